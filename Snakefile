@@ -1,0 +1,33 @@
+# sphmix: every study of M. Robinson's thesis "Turbulence and Viscous Mixing using SPH" (Monash 2009) as one DAG.
+#
+#   snakemake --cores 2                                   # default profile (config/config.yaml)
+#   snakemake --cores 2 --configfile config/smoke.yaml    # CI-sized run of the whole DAG
+#   snakemake -n                                          # dry run: what would run, and why
+#   open results/report/index.html                        # the report (works offline)
+#
+# A --configfile REPLACES config/config.yaml (it is not merged with it), so each profile is complete on its own;
+# --config key=value still overrides single keys on top of whichever profile is in use.
+
+import os
+
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+if not workflow.overwrite_configfiles:
+
+    configfile: os.path.join(workflow.basedir, "config", "config.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/validation.smk"
+include: "workflow/rules/checks.smk"
+include: "workflow/rules/report.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        REPORT_INDEX,

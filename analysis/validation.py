@@ -1,0 +1,439 @@
+"""Validation of sphmix runs against analytic and published reference solutions.
+
+Pure functions: arrays / ``xarray.Dataset`` in (netCDF layout of docs/interfaces.md), numbers / dicts /
+pandas out. The only solver import is ``solver.kernels.kernel_w`` (lazily, for SPH interpolation).
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+from scipy.spatial import cKDTree
+from scipy.special import erfc
+
+__all__ = [
+    "taylor_green_velocity",
+    "analytic_couette",
+    "analytic_poiseuille",
+    "ghia_table",
+    "sph_interpolate",
+    "run_error",
+    "fit_order",
+    "conservation_summary",
+    "validation_table",
+    "scene_config",
+]
+
+GHIA_CSV = Path(__file__).resolve().parent / "data" / "ghia1982_cavity.csv"
+LID_SPEED = 1.0  # lid_driven_cavity: lid speed 1 on the unit square (docs/interfaces.md)
+GHIA_RE = (100, 1000)
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Analytic solutions
+# ----------------------------------------------------------------------------------------------------------
+def taylor_green_velocity(x, y, t, nu):
+    """Taylor-Green vortex on the unit periodic square, an exact Navier-Stokes solution.
+
+    u = -cos(2 pi x) sin(2 pi y) e^{-8 pi^2 nu t},  v = sin(2 pi x) cos(2 pi y) e^{-8 pi^2 nu t};
+    each component obeys u_t = nu lap(u), so the kinetic energy decays as e^{-16 pi^2 nu t}.
+    """
+    x, y, t = np.asarray(x, float), np.asarray(y, float), np.asarray(t, float)
+    decay = np.exp(-8.0 * math.pi ** 2 * nu * t)
+    k = 2.0 * math.pi
+    u = -np.cos(k * x) * np.sin(k * y) * decay
+    v = np.sin(k * x) * np.cos(k * y) * decay
+    return u, v
+
+
+def analytic_couette(y, t, nu, width, wall_speed, n_terms=200):
+    """Start-up Couette flow (Morris, Fox & Zhu 1997, J. Comput. Phys. 136, Sec. 4).
+
+    Fluid in 0 < y < L at rest at t = 0, wall y = 0 at rest, wall y = L moving at V0 for t > 0:
+        u = V0 y/L + sum_{n=1}^{N} 2 V0 (-1)^n / (n pi) sin(n pi y/L) exp(-nu n^2 pi^2 t / L^2).
+    At t = 0 the series is the sine series of -V0 y/L (u = 0); as t -> inf u -> V0 y/L.
+    Where the N-term Fourier series has not converged (N^2 pi^2 nu t/L^2 < 36, i.e. very early times) the
+    equivalent method-of-images form is used instead, which converges fast at small t:
+        u = V0 sum_{k>=0} [erfc(((2k+1)L - y)/(2 sqrt(nu t))) - erfc(((2k+1)L + y)/(2 sqrt(nu t)))].
+    y and t broadcast against each other.
+    """
+    y, t = np.broadcast_arrays(np.asarray(y, float), np.asarray(t, float))
+    L, V0 = float(width), float(wall_speed)
+    tau = nu * t / L ** 2
+    out = np.empty(y.shape)
+    n = np.arange(1, int(n_terms) + 1, dtype=float)
+    use_series = tau * (n_terms * math.pi) ** 2 >= 36.0
+    use_images = (~use_series) & (t > 0)
+    at_rest = (~use_series) & (t <= 0)
+    if np.any(use_series):
+        ys, ts = y[use_series], tau[use_series]
+        modes = (2.0 * V0 * (-1.0) ** n / (n * math.pi)
+                 * np.sin(np.multiply.outer(ys / L, n * math.pi))
+                 * np.exp(-np.multiply.outer(ts, (n * math.pi) ** 2)))
+        out[use_series] = V0 * ys / L + modes.sum(axis=-1)
+    if np.any(use_images):
+        yi = y[use_images]
+        delta = 2.0 * np.sqrt(nu * t[use_images])
+        n_images = int(np.ceil(3.0 * delta.max() / L)) + 3  # erfc(6) ~ 2e-17
+        acc = np.zeros(yi.shape)
+        for k in range(n_images):
+            acc += erfc(((2 * k + 1) * L - yi) / delta) - erfc(((2 * k + 1) * L + yi) / delta)
+        out[use_images] = V0 * acc
+    if np.any(at_rest):  # initial condition: fluid at rest, only the moving wall itself at V0
+        out[at_rest] = np.where(y[at_rest] >= L, V0, 0.0)
+    return out
+
+
+def analytic_poiseuille(y, t, nu, width, body_force, n_terms=200):
+    """Start-up plane Poiseuille flow driven by a body force F (Morris, Fox & Zhu 1997, Sec. 4).
+
+    Fluid in 0 < y < L at rest at t = 0, both walls at rest, F in +x. Solves u_t = nu u_yy + F:
+        u = F y (L - y)/(2 nu) - sum_{n odd} 4 F L^2/(nu pi^3 n^3) sin(n pi y/L) exp(-n^2 pi^2 nu t/L^2),
+    with the sum over the first ``n_terms`` odd n. The steady peak (y = L/2) is F L^2/(8 nu).
+    y and t broadcast against each other.
+    """
+    y, t = np.broadcast_arrays(np.asarray(y, float), np.asarray(t, float))
+    L, F = float(width), float(body_force)
+    n = 2.0 * np.arange(int(n_terms), dtype=float) + 1.0
+    modes = (4.0 * F * L ** 2 / (nu * math.pi ** 3 * n ** 3)
+             * np.sin(np.multiply.outer(y / L, n * math.pi))
+             * np.exp(-np.multiply.outer(nu * t / L ** 2, (n * math.pi) ** 2)))
+    return F * y * (L - y) / (2.0 * nu) - modes.sum(axis=-1)
+
+
+def ghia_table():
+    """Ghia, Ghia & Shin (1982) cavity centreline velocities (Tables I, II) as a DataFrame.
+
+    Columns y, u_re100, u_re1000 (u on x = 0.5) and x, v_re100, v_re1000 (v on y = 0.5); 17 rows.
+    """
+    return pd.read_csv(GHIA_CSV, comment="#")
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Dataset helpers
+# ----------------------------------------------------------------------------------------------------------
+def scene_config(ds):
+    """The resolved scene configuration of a run: ``yaml.safe_load(ds.attrs['config'])``."""
+    cfg = yaml.safe_load(ds.attrs["config"]) or {}
+    if not isinstance(cfg, dict):
+        raise ValueError("ds.attrs['config'] is not a YAML mapping")
+    return cfg
+
+
+def _scene(ds):
+    return str(ds.attrs.get("scene", scene_config(ds).get("scene")))
+
+
+def _snapshot_fields(ds, snapshot):
+    """numpy arrays x, y, u, v, rho, kind and the time of one snapshot (negative index allowed)."""
+    snap = ds.isel(snapshot=int(snapshot))
+    out = {k: np.asarray(snap[k].values, float) for k in ("x", "y", "u", "v", "rho")}
+    out["kind"] = np.asarray(ds["kind"].values).astype(int)
+    out["time"] = float(snap["snapshot_time"].values)
+    return out
+
+
+def _kernel_for(ds):
+    """W(r, h) callable of the run's kernel (config keys kernel, q0) from solver.kernels.kernel_w."""
+    from solver.kernels import kernel_w  # lazy: analysis works without the solver for everything else
+
+    cfg = scene_config(ds)
+    name = cfg.get("kernel", "cubic_spline")
+    q0 = float(cfg.get("q0") or 1.0)
+    return lambda r, h: kernel_w(name, r, h, q0=q0)
+
+
+def _periodic_images(px, py, values, ds, reach):
+    """Append periodic images of particles within ``reach`` of a periodic edge of the fluid region."""
+    for axis, flag in ((0, "periodic_x"), (1, "periodic_y")):
+        if not int(ds.attrs.get(flag, 0)):
+            continue
+        lo = float(ds.attrs["domain_xmin" if axis == 0 else "domain_ymin"])
+        hi = float(ds.attrs["domain_xmax" if axis == 0 else "domain_ymax"])
+        period = hi - lo
+        coord = px if axis == 0 else py
+        near_lo = coord < lo + reach
+        near_hi = coord > hi - reach
+        shifted = []
+        for mask, shift in ((near_lo, period), (near_hi, -period)):
+            sx = px[mask] + (shift if axis == 0 else 0.0)
+            sy = py[mask] + (shift if axis == 1 else 0.0)
+            shifted.append((sx, sy, [val[mask] for val in values]))
+        px = np.concatenate([px] + [s[0] for s in shifted])
+        py = np.concatenate([py] + [s[1] for s in shifted])
+        values = [np.concatenate([val] + [s[2][i] for s in shifted]) for i, val in enumerate(values)]
+    return px, py, values
+
+
+def sph_interpolate(ds, snapshot, xq, yq, kernel=None):
+    """Shepard-corrected SPH interpolation of u, v at query points from one snapshot (thesis Eq. 2.3.2).
+
+    A(r) = sum_b V_b A_b W(r - r_b, h) / sum_b V_b W(r - r_b, h),  V_b = m/rho_b,
+    over all particles (fluid and wall; wall particles carry the wall velocity) within 2h, found with a
+    cKDTree; periodic images are added for periodic_x / periodic_y. All particles have one mass, which
+    cancels. (Eq. 2.3.2 as printed divides by sum_b W; dividing by sum_b V_b W is the dimensionally
+    consistent Shepard form and the same on a uniform lattice.) ``kernel``: optional W(r, h) callable;
+    default is solver.kernels.kernel_w with the run's kernel and q0. Points with no neighbour give NaN.
+    """
+    xq = np.atleast_1d(np.asarray(xq, float))
+    yq = np.atleast_1d(np.asarray(yq, float))
+    xq, yq = np.broadcast_arrays(xq, yq)
+    shape = xq.shape
+    h = float(ds.attrs["h"])
+    if kernel is None:
+        kernel = _kernel_for(ds)
+    f = _snapshot_fields(ds, snapshot)
+    rho = f["rho"]
+    rho_ref = float(ds.attrs.get("rho_ref", np.nanmean(rho[np.isfinite(rho) & (rho > 0)])))
+    rho = np.where(np.isfinite(rho) & (rho > 0), rho, rho_ref)
+    reach = 2.0 * h
+    px, py, (pu, pv, prho) = _periodic_images(f["x"], f["y"], [f["u"], f["v"], rho], ds, reach)
+    particles = cKDTree(np.column_stack([px, py]))
+    queries = cKDTree(np.column_stack([xq.ravel(), yq.ravel()]))
+    pairs = queries.sparse_distance_matrix(particles, reach, output_type="ndarray")
+    qi, pj, r = pairs["i"], pairs["j"], pairs["v"]
+    w = np.asarray(kernel(r, h), float) / prho[pj]
+    n = xq.size
+    den = np.bincount(qi, weights=w, minlength=n)
+    num_u = np.bincount(qi, weights=w * pu[pj], minlength=n)
+    num_v = np.bincount(qi, weights=w * pv[pj], minlength=n)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = np.where(den > 0, num_u / den, np.nan)
+        v = np.where(den > 0, num_v / den, np.nan)
+    return u.reshape(shape), v.reshape(shape)
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Errors per scene
+# ----------------------------------------------------------------------------------------------------------
+def _common(ds, cfg):
+    scene = _scene(ds)
+    res_key = "ny" if scene in ("couette", "poiseuille") else "nx"
+    kernel = cfg.get("kernel", "cubic_spline")
+    q0 = cfg.get("q0", 1.0)
+    out = {
+        "scene": scene,
+        "resolution": int(cfg[res_key]) if cfg.get(res_key) is not None else np.nan,
+        "dp": float(ds.attrs.get("dp", np.nan)),
+        "n_particles": int(ds.attrs.get("n_fluid", -1)),
+        "n_steps": int(ds.attrs.get("n_steps", -1)),
+        "wall_time_s": float(ds.attrs.get("wall_time_s", np.nan)),
+        "loop_time_s": float(ds.attrs.get("loop_time_s", np.nan)),
+        "kernel": kernel,
+        "q0": q0,
+        "h_over_dp": cfg.get("h_over_dp"),
+        "viscosity": cfg.get("viscosity"),
+        "density": cfg.get("density"),
+        "reinit_every": cfg.get("reinit_every"),
+        "anticlump": cfg.get("anticlump"),
+        "sound_speed": cfg.get("sound_speed"),
+        "re": cfg.get("re"),
+    }
+    out["variant"] = _variant(cfg)
+    return out
+
+
+def _variant(cfg):
+    """Short label of the numerical settings (kernel, h/dp, viscosity, density treatment)."""
+    kernel = str(cfg.get("kernel", "cubic_spline"))
+    if kernel == "generalised_cubic":
+        kernel += f"(q0={cfg.get('q0', 1.0)})"
+    parts = [kernel, f"h/dp={cfg.get('h_over_dp')}", str(cfg.get("viscosity")), str(cfg.get("density"))]
+    if cfg.get("reinit_every"):
+        parts.append(f"reinit={cfg['reinit_every']}")
+    if cfg.get("anticlump"):
+        parts.append(f"anticlump={cfg['anticlump']}")
+    return ", ".join(parts)
+
+
+def _taylor_green_error(ds, cfg):
+    nu = float(ds.attrs["nu"])
+    time = np.asarray(ds["time"].values, float)
+    ke = np.asarray(ds["kinetic_energy"].values, float)
+    t_end = float(cfg.get("t_end") or time.max())
+    keep = (time >= 0.1 * t_end) & np.isfinite(ke) & (ke > 0)
+    exact = 16.0 * math.pi ** 2 * nu
+    if keep.sum() >= 2 and np.ptp(time[keep]) > 0:
+        slope = np.polyfit(time[keep], np.log(ke[keep]), 1)[0]
+        rate = -float(slope)
+    else:
+        rate = np.nan
+    f = _snapshot_fields(ds, -1)
+    fluid = f["kind"] == 0
+    ue, ve = taylor_green_velocity(f["x"][fluid], f["y"][fluid], f["time"], nu)
+    diff2 = (f["u"][fluid] - ue) ** 2 + (f["v"][fluid] - ve) ** 2
+    peak = math.exp(-8.0 * math.pi ** 2 * nu * f["time"])  # max |v| of the exact field
+    return {
+        "decay_rate": rate,
+        "decay_rate_exact": exact,
+        "error": abs(rate / exact - 1.0),
+        "velocity_l2": float(np.sqrt(diff2.mean()) / peak),
+        "error_metric": "relative error |k/k_exact - 1| of the kinetic-energy decay rate "
+                        "(k_exact = 16 pi^2 nu), fitted over t >= 0.1 t_end",
+    }
+
+
+def _channel_error(ds, cfg, scene):
+    nu = float(ds.attrs["nu"])
+    width = float(cfg.get("width") or (ds.attrs["domain_ymax"] - ds.attrs["domain_ymin"]))
+    y0 = float(ds.attrs.get("domain_ymin", 0.0))  # lower wall
+    if scene == "couette":
+        speed = float(cfg["wall_speed"])
+        peak = speed
+        exact = lambda y, t: analytic_couette(y, t, nu, width, speed)  # noqa: E731
+        what = "wall speed"
+    else:
+        force = float(cfg["body_force"])
+        peak = force * width ** 2 / (8.0 * nu)
+        exact = lambda y, t: analytic_poiseuille(y, t, nu, width, force)  # noqa: E731
+        what = "steady peak speed F L^2/(8 nu)"
+    profile, vertical = [], []
+    times = np.asarray(ds["snapshot_time"].values, float)
+    for k in np.flatnonzero(times > 0):
+        f = _snapshot_fields(ds, k)
+        fluid = f["kind"] == 0
+        ue = exact(f["y"][fluid] - y0, f["time"])
+        err = float(np.sqrt(np.mean((f["u"][fluid] - ue) ** 2)) / peak)
+        profile.append((f["time"], err))
+        vertical.append(float(np.sqrt(np.mean(f["v"][fluid] ** 2)) / peak))
+    return {
+        "error": max(e for _, e in profile) if profile else np.nan,
+        "profile_errors": profile,
+        "vertical_velocity_rms": max(vertical) if vertical else np.nan,
+        "error_metric": f"max over snapshots (t > 0) of the RMS deviation of u from the analytic "
+                        f"start-up profile over fluid particles, relative to the {what}",
+    }
+
+
+def _cavity_error(ds, cfg):
+    re = cfg.get("re")
+    if re is None or float(re) not in GHIA_RE or int(float(re)) != float(re):
+        raise ValueError(f"lid_driven_cavity: Ghia et al. (1982) data only for re in {GHIA_RE}, got {re!r}")
+    re = int(float(re))
+    g = ghia_table()
+    xmin, xmax = float(ds.attrs["domain_xmin"]), float(ds.attrs["domain_xmax"])
+    ymin, ymax = float(ds.attrs["domain_ymin"]), float(ds.attrs["domain_ymax"])
+    gu = g[(g["y"] > 0) & (g["y"] < 1)]  # skip the wall end points
+    gv = g[(g["x"] > 0) & (g["x"] < 1)]
+    yq = ymin + gu["y"].to_numpy() * (ymax - ymin)
+    xq = xmin + gv["x"].to_numpy() * (xmax - xmin)
+    u_sph, _ = sph_interpolate(ds, -1, np.full_like(yq, 0.5 * (xmin + xmax)), yq)
+    _, v_sph = sph_interpolate(ds, -1, xq, np.full_like(xq, 0.5 * (ymin + ymax)))
+    u_ref = gu[f"u_re{re}"].to_numpy()
+    v_ref = gv[f"v_re{re}"].to_numpy()
+    dev = np.concatenate([u_sph - u_ref, v_sph - v_ref]) / LID_SPEED
+    return {
+        "error": float(np.sqrt(np.mean(dev ** 2))),
+        "max_error": float(np.max(np.abs(dev))),
+        "u_profile": {"y": gu["y"].tolist(), "u_sph": (u_sph / LID_SPEED).tolist(), "u_ghia": u_ref.tolist()},
+        "v_profile": {"x": gv["x"].tolist(), "v_sph": (v_sph / LID_SPEED).tolist(), "v_ghia": v_ref.tolist()},
+        "error_metric": f"RMS deviation from Ghia et al. (1982) Re={re} centreline velocities "
+                        f"(u on x=0.5, v on y=0.5, final snapshot), relative to the lid speed",
+    }
+
+
+def run_error(ds):
+    """Validation error of one run (dict), dispatching on ds.attrs['scene'].
+
+    taylor_green: kinetic-energy decay rate vs 16 pi^2 nu, plus velocity_l2 at the final snapshot;
+    couette / poiseuille: max relative L2 profile error over snapshots vs the start-up solutions;
+    lid_driven_cavity: RMS deviation from Ghia et al. (1982) centrelines (re 100 or 1000 only).
+    """
+    cfg = scene_config(ds)
+    scene = _scene(ds)
+    out = _common(ds, cfg)
+    if scene == "taylor_green":
+        out.update(_taylor_green_error(ds, cfg))
+    elif scene in ("couette", "poiseuille"):
+        out.update(_channel_error(ds, cfg, scene))
+    elif scene == "lid_driven_cavity":
+        out.update(_cavity_error(ds, cfg))
+    else:
+        raise ValueError(f"run_error: no reference solution for scene {scene!r}")
+    return out
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Convergence, conservation, tables
+# ----------------------------------------------------------------------------------------------------------
+def fit_order(resolution, error):
+    """Least-squares fit of error = C * resolution^(-p) in log-log; returns (p, C).
+
+    Uses the finite, positive pairs; NaN, NaN with fewer than two distinct resolutions.
+    """
+    n = np.asarray(resolution, float).ravel()
+    e = np.asarray(error, float).ravel()
+    ok = np.isfinite(n) & np.isfinite(e) & (n > 0) & (e > 0)
+    n, e = n[ok], e[ok]
+    if n.size < 2 or np.unique(n).size < 2:
+        return float("nan"), float("nan")
+    slope, intercept = np.polyfit(np.log(n), np.log(e), 1)
+    return float(-slope), float(math.exp(intercept))
+
+
+def _drift(series, reference):
+    series = np.asarray(series, float)
+    if series.size == 0:
+        return float("nan")
+    dev = np.max(np.abs(series - series[0]))
+    return float(dev / reference) if reference > 0 else (0.0 if dev == 0 else float("inf"))
+
+
+def conservation_summary(ds):
+    """Conservation diagnostics of one run from its time series.
+
+    momentum_{x,y}_drift = max_t |P(t) - P(0)| / (M U), M = mean_density(0) x fluid-region area,
+    U = velocity_scale; mechanical_energy_drift = max_t |E(t) - E(0)| / E(0) for E = kinetic + elastic;
+    total_energy_drift likewise for total_energy (should be ~0: thesis Sec. 2.9, Eq. 2.9.3).
+    When E(0) = 0 (flows started from rest) the energy drifts are relative to max_t |E(t)| instead.
+    """
+    area = ((float(ds.attrs["domain_xmax"]) - float(ds.attrs["domain_xmin"]))
+            * (float(ds.attrs["domain_ymax"]) - float(ds.attrs["domain_ymin"])))
+    mass = float(np.asarray(ds["mean_density"].values, float)[0]) * area
+    scale = float(ds.attrs.get("velocity_scale", 1.0))
+    out = {"scene": _scene(ds), "mass": mass,
+           "momentum_x_drift": _drift(ds["momentum_x"].values, mass * scale),
+           "momentum_y_drift": _drift(ds["momentum_y"].values, mass * scale)}
+    for key, series in (("mechanical_energy_drift",
+                         np.asarray(ds["kinetic_energy"].values, float)
+                         + np.asarray(ds["elastic_energy"].values, float)),
+                        ("total_energy_drift", np.asarray(ds["total_energy"].values, float))):
+        ref = abs(series[0]) if series.size and series[0] != 0 else np.max(np.abs(series), initial=0.0)
+        out[key] = _drift(series, ref)
+    return out
+
+
+_SORT = ["scene", "kernel", "q0", "h_over_dp", "viscosity", "density", "variant", "re", "resolution"]
+
+
+def validation_table(paths):
+    """run_error of every netCDF path (opened with xarray, closed after) as a DataFrame, one row per run,
+    sorted by scene, kernel / variant settings and resolution; column ``path`` holds the file."""
+    import xarray as xr
+
+    if isinstance(paths, (str, Path)):
+        paths = [paths]
+    rows = []
+    for p in paths:
+        with xr.open_dataset(p) as ds:
+            ds.load()
+            row = run_error(ds)
+        row["path"] = str(p)
+        rows.append(row)
+    df = pd.DataFrame(rows)
+    if df.empty:
+        return df
+    keys = [k for k in _SORT if k in df.columns]
+    order = pd.DataFrame({k: _sort_key(df[k]) for k in keys}).sort_values(keys, kind="stable").index
+    return df.loc[order].reset_index(drop=True)
+
+
+def _sort_key(col):
+    """Numeric sort key if every present value is a number, else the string form ('' for missing)."""
+    num = pd.to_numeric(col, errors="coerce")
+    if num.notna().sum() == col.notna().sum():
+        return num.astype(float).fillna(-np.inf)
+    return col.map(lambda v: "" if v is None or (isinstance(v, float) and math.isnan(v)) else str(v))

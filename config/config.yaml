@@ -1,0 +1,75 @@
+# Default profile: the chapter 2 validation study at laptop scale (finishes in under 10 minutes with
+# `snakemake --cores 2`). Keys and defaults: workflow/schemas/config.schema.yaml; solver keys: docs/interfaces.md.
+# A --configfile replaces this file rather than merging with it (see Snakefile).
+profile: default
+threads_per_run: 1
+
+targets:
+  taylor_green_decay_rel: 0.05   # TG kinetic-energy decay rate within 5% ...
+  taylor_green_nx: 50            # ... at nx = 50, Re = 100
+  taylor_green_re: 100
+  profile_rel: 0.02              # Couette / Poiseuille transient profiles: L2 within 2% of the peak speed
+  cavity_rel: 0.05               # cavity centrelines within 5% of Ghia et al. (1982), Re = 100
+  cavity_re: 100
+
+validation:
+  baseline: {kernel: wendland_c2, h_over_dp: 1.95, viscosity: monaghan_signal}
+  reference_variant: baseline
+  variants:
+    baseline: {}
+    cubic_spline: {kernel: cubic_spline}
+    h1.3: {h_over_dp: 1.3}
+    morris: {viscosity: morris}
+  scenes:
+    taylor_green:
+      resolutions: [20, 30, 50]
+      params: {re: 100, t_end: 1.0}
+    couette:
+      resolutions: [10, 20, 40]
+      params: {t_end: 0.5, snapshot_times: [0.0225, 0.045, 0.1125, 0.5]}
+    poiseuille:
+      resolutions: [10, 20, 40]
+      params: {t_end: 0.5, snapshot_times: [0.0225, 0.045, 0.1125, 0.5]}
+    lid_driven_cavity:
+      resolutions: [20, 30, 50]
+      variants: [baseline, morris]
+      params: {re: 100, t_end: 10.0}
+
+reversibility:
+  params: {nx: 30}
+  dt: 0            # 0 = 0.2 h/c
+  n_steps: 500
+
+conservation:
+  params: {nx: 30, t_end: 1.0}
+
+stability:
+  base: {nx: 20, re: 100, t_end: 0.1}
+  cases:
+    sound_speed_40:
+      description: stiff EOS, c = 40 U (16 times the pressure stiffness of c = 10 U)
+      overrides: {sound_speed: 40}
+      expect: ran
+    h_over_dp_4:
+      description: very wide kernel, h = 4 dp (about 200 neighbours)
+      overrides: {h_over_dp: 4.0}
+      expect: ran
+    dt_above_cfl:
+      description: fixed dt 10 times the Courant bound 0.4 h/c
+      dt_over_cfl: 10
+      expect: stopped
+    re_1e6:
+      description: nearly inviscid, Re = 1e6 (nu = 1e-6)
+      overrides: {re: 1.0e+6}
+      expect: ran
+    re_0.01:
+      description: stiff viscous limit, Re = 0.01 (viscous dt = 0.125 h^2/nu), default step budget
+      overrides: {re: 0.01, t_end: 1.0}
+      expect: refused
+    re_0.01_allow_stiff:
+      description: the same stiff viscous case with allow_stiff and a short t_end, so it runs
+      overrides: {re: 0.01, t_end: 0.01, allow_stiff: true}
+      expect: ran
+
+report:
+  title: "sphmix: Turbulence and Viscous Mixing using SPH, regenerated"

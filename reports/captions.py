@@ -1,0 +1,296 @@
+"""Captions computed from the data: what the reference (thesis, analytic solution, published data) says, what
+our runs found, and, where a target applies, whether we meet it, said plainly.
+
+Every number in a caption comes from the tables passed in; the only fixed numbers here are the published ones
+(exact solutions, the thesis' statements) and the targets handed in by the workflow config.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from .style import scene_title
+from .tables import format_value as fv
+
+REFERENCE = {
+    "taylor_green": "the exact Navier–Stokes solution, whose kinetic energy decays as exp(−16π²νt) "
+                    "(Taylor & Green 1937)",
+    "couette": "the analytic start-up series solution (Morris, Fox & Zhu 1997)",
+    "poiseuille": "the analytic start-up series solution (Morris, Fox & Zhu 1997)",
+    "lid_driven_cavity": "the centreline velocities of Ghia, Ghia & Shin (1982)",
+}
+RES_KEY = {"taylor_green": "nx", "couette": "ny", "poiseuille": "ny", "lid_driven_cavity": "nx"}
+METRIC = {
+    "taylor_green": "the relative error of the fitted kinetic-energy decay rate",
+    "couette": "the largest (over snapshot times) RMS deviation of the particle velocities from the analytic "
+               "profile, relative to the wall speed",
+    "poiseuille": "the largest (over snapshot times) RMS deviation of the particle velocities from the analytic "
+                  "profile, relative to the steady peak speed",
+    "lid_driven_cavity": "the RMS deviation of the SPH centreline velocities from Ghia et al. at their "
+                         "tabulated points, relative to the lid speed",
+}
+
+
+def pct(x):
+    """0.0123 -> '1.23%' (3 significant digits)."""
+    if x is None or not np.isfinite(x):
+        return "n/a"
+    return f"{100 * float(x):.3g}%"
+
+
+def _finest(df):
+    return df.sort_values("resolution").iloc[-1]
+
+
+def _verdict(value, target):
+    if value is None or not np.isfinite(value):
+        return "could not be evaluated (no finite error)"
+    return (f"meets the {pct(target)} target" if value <= target
+            else f"FAILS the {pct(target)} target")
+
+
+def _scene_target(scene, targets):
+    return {"taylor_green": targets.get("taylor_green_decay_rel"), "couette": targets.get("profile_rel"),
+            "poiseuille": targets.get("profile_rel"), "lid_driven_cavity": targets.get("cavity_rel")}.get(scene)
+
+
+def target_sentence(errors, scene, targets, reference):
+    """One sentence: is the scene's target met by the reference variant (or why it is not checked)."""
+    df = errors[(errors["scene"] == scene)]
+    ref = df[df["variant"].astype(str) == str(reference)]
+    key = RES_KEY[scene]
+    if ref.empty:
+        return f"The reference variant {reference} was not run for this scene, so the target is not checked."
+    if scene == "taylor_green":
+        n_t, re_t, tol = int(targets["taylor_green_nx"]), float(targets["taylor_green_re"]), \
+            float(targets["taylor_green_decay_rel"])
+        hit = ref[(ref["resolution"].astype(int) == n_t)
+                  & np.isclose(pd.to_numeric(ref.get("re"), errors="coerce"), re_t)]
+        if hit.empty:
+            finest = _finest(ref)
+            return (f"Target: decay rate within {pct(tol)} at nx = {n_t}, Re = {re_t:g}. This profile did not run "
+                    f"that case (finest nx = {int(finest['resolution'])}, Re = {fv(finest.get('re'))}); at its "
+                    f"finest resolution the {reference} error is {pct(finest['error'])}, which "
+                    f"{'would meet' if finest['error'] <= tol else 'would not meet'} the target.")
+        e = float(hit["error"].iloc[0])
+        return (f"Target: decay rate within {pct(tol)} at nx = {n_t}, Re = {re_t:g}: {reference} is off by "
+                f"{pct(e)}, so it {_verdict(e, tol)}.")
+    if scene in ("couette", "poiseuille"):
+        tol = float(targets["profile_rel"])
+        f = _finest(ref)
+        return (f"Target: transient profiles within {pct(tol)} (L2, relative to the peak speed). The finest "
+                f"{reference} run ({key} = {int(f['resolution'])}) has a largest profile error of "
+                f"{pct(f['error'])}: it {_verdict(float(f['error']), tol)}.")
+    if scene == "lid_driven_cavity":
+        tol = float(targets["cavity_rel"])
+        f = _finest(ref)
+        rms, mx = float(f["error"]), float(f.get("max_error", np.nan))
+        text = (f"Target: centrelines within {pct(tol)} of Ghia et al. (relative to the lid speed). The finest "
+                f"{reference} run ({key} = {int(f['resolution'])}) deviates by {pct(rms)} RMS and {pct(mx)} at "
+                f"worst: in RMS it {_verdict(rms, tol)}")
+        if np.isfinite(mx):
+            text += f", point by point it {_verdict(mx, tol)}."
+        else:
+            text += "."
+        return text
+    return ""
+
+
+def error_vs_resolution(errors, orders, scene, targets, reference):
+    df = errors[errors["scene"] == scene]
+    key = RES_KEY[scene]
+    parts = [f"{scene_title(scene)}: error against resolution ({key}), log–log, one line per variant; dashed "
+             f"lines are least-squares fits error = C·{key}^−p. The error is {METRIC[scene]}; the reference is "
+             f"{REFERENCE[scene]}."]
+    found = []
+    for _, row in orders[orders["scene"] == scene].iterrows():
+        p = row["order"]
+        found.append(f"{row['variant']}: p = {fv(p, '.2f') if np.isfinite(p) else 'n/a'}, "
+                     f"{pct(row['error_at_finest'])} at {key} = {int(row['resolution_max'])}")
+    if found:
+        parts.append("We find " + "; ".join(found) + ".")
+    if len(df):
+        finest = df[df["resolution"] == df["resolution"].max()]
+        if len(finest) > 1 and finest["error"].notna().any():
+            best = finest.loc[finest["error"].idxmin()]
+            parts.append(f"Most accurate at the finest resolution: {best['variant']}.")
+    parts.append("SPH's integral interpolant is second-order accurate, but the summation over disordered "
+                 "particles adds an error that does not vanish with resolution alone (thesis Sec. 2.1), so an "
+                 "order below 2, or a flattening at fine resolution, is the expected SPH behaviour.")
+    parts.append(target_sentence(errors, scene, targets, reference))
+    return " ".join(parts)
+
+
+def error_vs_runtime(errors, scene, targets, reference):
+    df = errors[errors["scene"] == scene]
+    key = RES_KEY[scene]
+    parts = [f"{scene_title(scene)}: error against wall time of the run, log–log, one line per variant; the "
+             f"numbers by the points are the resolution {key}."]
+    rows = []
+    for variant, sub in df.groupby("variant", sort=False):
+        f = _finest(sub)
+        rows.append((str(variant), float(f["wall_time_s"]), float(f["error"]), int(f["resolution"])))
+    if rows:
+        parts.append("At each variant's finest resolution: " + "; ".join(
+            f"{v} {fv(t, '.3g')} s for {pct(e)} ({key} = {n})" for v, t, e, n in rows) + ".")
+        finite = [r for r in rows if np.isfinite(r[1]) and np.isfinite(r[2]) and r[2] > 0]
+        if len(finite) > 1:
+            cheapest = min(finite, key=lambda r: r[1] * r[2])
+            parts.append(f"Smallest error × time product: {cheapest[0]}.")
+    return " ".join(parts)
+
+
+def runtime_panel(errors, scenes):
+    total = pd.to_numeric(errors["wall_time_s"], errors="coerce").sum()
+    return (f"Error against run time for all {len(list(scenes))} validation scenes, one panel each, one line per "
+            f"variant (resolution increases along each line). The {len(errors)} validation runs took "
+            f"{fv(total, '.4g')} s of solver wall time in total.")
+
+
+def channel_profiles(profiles, targets):
+    scene = str(profiles.attrs.get("scene"))
+    key = profiles.attrs.get("resolution_key", "ny")
+    res = profiles.attrs.get("resolution")
+    variant = profiles.attrs.get("variant")
+    tol = float(targets["profile_rel"])
+    times = np.asarray(profiles["snapshot_time"].values, float)
+    errs = np.asarray(profiles["profile_error"].values, float)
+    each = "; ".join(f"t = {t:.4g} s: {pct(e)}" for t, e in zip(times, errs))
+    worst = float(np.nanmax(errs)) if errs.size and np.isfinite(errs).any() else float("nan")
+    what = "the upper wall set moving at t = 0" if scene == "couette" else "a body force switched on at t = 0"
+    return (f"{scene_title(scene)} from rest with {what}: velocity u of every fluid particle (dots) against "
+            f"{REFERENCE[scene]} (lines) at each snapshot time; finest {variant} run, {key} = {res}. Morris, Fox "
+            f"& Zhu (1997) found their SPH profiles indistinguishable from the series solution at these times. "
+            f"We find L2 errors (relative to the peak speed) of {each}. Largest {pct(worst)}: this "
+            f"{_verdict(worst, tol)}.")
+
+
+def cavity_centreline(centreline, targets, meta):
+    tol = float(targets["cavity_rel"])
+    g = centreline[centreline["kind"] == "ghia"]
+    dev = (g["sph"] - g["ghia"]).abs()
+    rms = float(np.sqrt(np.mean(dev ** 2))) if len(dev) else float("nan")
+    worst = g.loc[dev.idxmax()] if len(dev) else None
+    text = (f"Lid-driven cavity at Re = {fv(meta.get('re'))}: u on the vertical centreline and v on the horizontal "
+            f"one (SPH, Shepard-interpolated from the final snapshot at t = {fv(meta.get('time'))}, "
+            f"{meta.get('variant')} run, nx = {meta.get('resolution')}) against {REFERENCE['lid_driven_cavity']}. "
+            f"Deviation relative to the lid speed: {pct(rms)} RMS")
+    if worst is not None:
+        where = "y" if worst["line"] == "u_vertical" else "x"
+        text += (f", largest {pct(float(dev.max()))} ({'u' if where == 'y' else 'v'} at {where} = "
+                 f"{float(worst['s']):.4g})")
+    text += f". Against the {pct(tol)} target this {_verdict(float(dev.max()) if len(dev) else float('nan'), tol)}"
+    text += " point by point" + (f" and {_verdict(rms, tol)} in RMS." if np.isfinite(rms) else ".")
+    return text
+
+
+def decay_table(table, targets):
+    tol = float(targets["taylor_green_decay_rel"])
+    checked = table[table["meets_target"].notna()]
+    text = ("Taylor–Green kinetic-energy decay rate k (fitted to log E over t ≥ 0.1 t_end) against the exact "
+            f"16π²ν. Target: within {pct(tol)} at nx = {int(targets['taylor_green_nx'])}, "
+            f"Re = {float(targets['taylor_green_re']):g}.")
+    if checked.empty:
+        return text + " No run of this profile is at the target resolution and Reynolds number."
+    fails = checked[~checked["meets_target"].astype(bool)]
+    text += f" {len(checked) - len(fails)} of {len(checked)} variants at the target resolution meet it"
+    text += (f"; failing: {', '.join(f'{r.variant} ({pct(r.relative_error)})' for r in fails.itertuples())}."
+             if len(fails) else ".")
+    return text
+
+
+def channel_errors_table(table, targets):
+    if table.empty:
+        return "Couette / Poiseuille profile errors: no runs."
+    tol = float(targets["profile_rel"])
+    fails = table[~table["meets_target"].astype(bool)]
+    return (f"Couette and Poiseuille profile error at every snapshot time of every run (RMS over fluid particles, "
+            f"relative to the peak speed), against the {pct(tol)} target: {len(table) - len(fails)} of "
+            f"{len(table)} (run, time) pairs meet it.")
+
+
+def cavity_table(table, targets):
+    tol = float(targets["cavity_rel"])
+    n_ok = int(table["meets_target"].sum())
+    return (f"SPH centreline velocities at the points tabulated by Ghia et al. (1982), beside their values; "
+            f"{n_ok} of {len(table)} points lie within {pct(tol)} of the lid speed.")
+
+
+def errors_table(table):
+    return (f"All {len(table)} validation runs: settings, size, error (metric per scene as in the figures) and "
+            f"the solver's own wall time (wall_time_s, whole run; loop_time_s, time stepping only).")
+
+
+def orders_table(table):
+    return ("Convergence orders p from least-squares fits of log error against log resolution, per scene and "
+            "variant, with the error at the finest resolution.")
+
+
+def reversibility_sentence(rev):
+    if not rev:
+        return ""
+    mx = float(rev.get("max_distance_dp", float("nan")))
+    if not np.isfinite(mx):
+        verdict = "the round trip produced no finite distance"
+    elif mx < 1e-8:
+        verdict = "the particles return to their starting positions to round-off, as the thesis states"
+    elif mx < 1e-3:
+        verdict = ("the particles return close to their starting positions but not to round-off: something in "
+                   "the step is not exactly time-symmetric")
+    else:
+        verdict = "the particles do NOT return to their starting positions: the step is not reversible"
+    return (f"Reversibility (thesis Sec. 2.7: without viscosity the leapfrog of (2.7.6)–(2.7.11), with dρ/dt "
+            f"evaluated at the end of the step, is reversible up to machine precision). We ran "
+            f"{rev.get('n_steps')} steps of an inviscid Taylor–Green vortex (nx = {rev.get('nx')}, fixed "
+            f"dt = {fv(rev.get('dt'))}), reversed every velocity and ran {rev.get('n_steps')} steps again: the "
+            f"largest distance from the start is {fv(mx)} dp (RMS {fv(rev.get('rms_distance_dp'))} dp), so "
+            f"{verdict}.")
+
+
+def conservation_sentence(cons):
+    if not cons:
+        return ""
+    px, py = cons.get("momentum_x_drift"), cons.get("momentum_y_drift")
+    em, et = cons.get("mechanical_energy_drift"), cons.get("total_energy_drift")
+    mom = max(abs(float(px)), abs(float(py)))
+    mom_verdict = ("conserved to round-off" if mom < 1e-10 else
+                   "not conserved to round-off (the antisymmetric pair forces should make it so)")
+    return (f"Conservation (thesis Sec. 2.5.2: antisymmetric pair forces conserve linear momentum; Sec. 2.9: without "
+            f"viscosity kinetic plus elastic energy is conserved). Inviscid periodic Taylor–Green, nx = "
+            f"{cons.get('nx')}, t_end = {fv(cons.get('t_end'))}, {cons.get('n_steps')} steps: momentum drift "
+            f"{fv(px)} (x) and {fv(py)} (y) of M·U, so momentum is {mom_verdict}; kinetic + elastic energy drifts "
+            f"by {pct(em)} and the total energy by {pct(et)} of its initial value.")
+
+
+def stability_table(table):
+    if table.empty:
+        return "No stability cases in this profile."
+    counts = table["outcome"].value_counts()
+    summary = ", ".join(f"{int(n)} {k}" for k, n in counts.items())
+    bad = table[~table["as_expected"].astype(bool)]
+    text = (f"Stiff and extreme Taylor–Green cases: ran = finished (exit 0), refused = the solver declined the "
+            f"input before stepping (exit 2, e.g. the step-budget check of a stiff viscous case), stopped = a guard "
+            f"ended the run (exit 3). Outcomes: {summary}. ")
+    if len(bad):
+        text += ("NOT as expected: " + "; ".join(f"{r.case} (expected {r.expected}, got {r.outcome})"
+                                                 for r in bad.itertuples()) + ".")
+    else:
+        text += "Every case behaved as expected."
+    return text
+
+
+def runtime_total(benchmarks):
+    if benchmarks is None or benchmarks.empty:
+        return ""
+    total = float(benchmarks["s"].sum())
+    return (f"Wall time of every solver job as Snakemake measured it ({len(benchmarks)} jobs, "
+            f"{total:.4g} s in total, {total / 60:.3g} min).")
+
+
+def isfinite(x):
+    try:
+        return math.isfinite(float(x))
+    except (TypeError, ValueError):
+        return False

@@ -1,0 +1,240 @@
+"""Assemble results/report/index.html from the analysis files, figures and tables the workflow produced.
+
+Sections follow the thesis: "The SPH method" (chapter 2's formulation) and "Validation" (benchmarks of that
+formulation, reversibility and conservation checks, stiff and extreme cases), then provenance. Captions are
+computed from the data (reports.captions). The report folder is self-contained: figures and CSV tables are
+copied next to index.html and referenced by relative paths.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import html
+import json
+import shutil
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+import yaml
+
+from . import captions, tables
+from .html import Figure, Section, Table, Text, write
+from .provenance import git_info, package_versions, read_benchmarks
+from .style import scene_title
+
+SCENE_ORDER = ["taylor_green", "couette", "poiseuille", "lid_driven_cavity"]
+
+
+def _read_json(path):
+    if not path:
+        return None
+    with open(path) as fh:
+        return json.load(fh)
+
+
+def _read_csv(path):
+    return pd.read_csv(path) if path and Path(path).exists() else None
+
+
+def method_html():
+    return resources.files("reports").joinpath("templates/method.html").read_text()
+
+
+def _copy(src, dest):
+    dest = Path(dest)
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(src, dest)
+    return dest
+
+
+def _rel(dest, index):
+    return Path(dest).resolve().relative_to(Path(index).resolve().parent).as_posix()
+
+
+def _figure(name, figures, report_figures, index, caption, alt):
+    if name not in figures:
+        return None
+    dest = _copy(figures[name], report_figures[name])
+    return Figure(src=_rel(dest, index), caption=caption, alt=alt, id=name)
+
+
+def _table(name, table_files, report_tables, index, caption):
+    if name not in table_files:
+        return None
+    files = table_files[name]
+    dest = _copy(files["csv"], report_tables[name])
+    fragment = Path(files["html"]).read_text()
+    return Table(fragment=fragment, caption=caption, csv=_rel(dest, index), id=f"table-{name}")
+
+
+def targets_summary(errors, targets, reference):
+    """One row per scene: the target, our number, and whether it is met (the report's at-a-glance table)."""
+    rows = []
+    for scene in [s for s in SCENE_ORDER if s in set(errors["scene"])]:
+        sentence = captions.target_sentence(errors, scene, targets, reference)
+        ref = errors[(errors["scene"] == scene) & (errors["variant"].astype(str) == str(reference))]
+        value, met, where = np.nan, None, ""
+        if not ref.empty:
+            if scene == "taylor_green":
+                hit = ref[(ref["resolution"].astype(int) == int(targets["taylor_green_nx"]))
+                          & np.isclose(pd.to_numeric(ref.get("re"), errors="coerce"), float(targets["taylor_green_re"]))]
+                tol = float(targets["taylor_green_decay_rel"])
+                if not hit.empty:
+                    value, where = float(hit["error"].iloc[0]), f"nx = {int(hit['resolution'].iloc[0])}"
+                    met = bool(value <= tol)
+                else:
+                    where = "target resolution not run"
+            else:
+                f = ref.sort_values("resolution").iloc[-1]
+                tol = float(targets["profile_rel"] if scene != "lid_driven_cavity" else targets["cavity_rel"])
+                value = float(f.get("max_error", f["error"]) if scene == "lid_driven_cavity" else f["error"])
+                if not np.isfinite(value):
+                    value = float(f["error"])
+                where = f"{captions.RES_KEY[scene]} = {int(f['resolution'])}"
+                met = bool(value <= tol) if np.isfinite(value) else False
+        rows.append({"scene": scene_title(scene), "target": captions.pct(tol), "ours": value,
+                     "run": f"{reference}, {where}", "meets_target": met, "note": sentence})
+    return pd.DataFrame(rows, columns=["scene", "target", "ours", "run", "meets_target", "note"])
+
+
+def _validation_sections(p, index):
+    """The per-scene subsections of Validation, plus the all-scene ones."""
+    errors, orders = p["errors"], p["orders"]
+    targets, reference = p["targets"], p["reference"]
+    figs, rfigs, tabs, rtabs = p["figures"], p["report_figures"], p["tables"], p["report_tables"]
+    subs = []
+    scenes = [s for s in SCENE_ORDER if s in p["scenes"]]
+    for scene in scenes:
+        blocks = []
+        title = scene_title(scene)
+        blocks.append(Text(f"<p>{html.escape(captions.target_sentence(errors, scene, targets, reference))}</p>"))
+        blocks.append(_figure(f"validation_{scene}_error_vs_resolution", figs, rfigs, index,
+                              captions.error_vs_resolution(errors, orders, scene, targets, reference),
+                              f"{title}: error against resolution"))
+        blocks.append(_figure(f"validation_{scene}_error_vs_runtime", figs, rfigs, index,
+                              captions.error_vs_runtime(errors, scene, targets, reference),
+                              f"{title}: error against run time"))
+        if scene == "taylor_green":
+            t = _read_csv(tabs.get("taylor_green_decay", {}).get("csv"))
+            if t is not None:
+                blocks.append(_table("taylor_green_decay", tabs, rtabs, index, captions.decay_table(t, targets)))
+        if scene in ("couette", "poiseuille") and p["profiles"].get(scene):
+            with xr.open_dataset(p["profiles"][scene]) as prof:
+                prof.load()
+            blocks.append(_figure(f"validation_{scene}_profiles", figs, rfigs, index,
+                                  captions.channel_profiles(prof, targets),
+                                  f"{title}: SPH against analytic velocity profiles"))
+        if scene == "lid_driven_cavity" and p["centreline"] is not None:
+            cl, meta = p["centreline"], p["centreline_meta"]
+            blocks.append(_figure("validation_cavity_centreline", figs, rfigs, index,
+                                  captions.cavity_centreline(cl, targets, meta),
+                                  "Lid-driven cavity centrelines against Ghia et al. (1982)"))
+            t = _read_csv(tabs.get("cavity_centreline", {}).get("csv"))
+            if t is not None:
+                blocks.append(_table("cavity_centreline", tabs, rtabs, index, captions.cavity_table(t, targets)))
+        subs.append(Section(title, [b for b in blocks if b is not None], id=f"validation-{scene}"))
+
+    if scenes:
+        blocks = [_figure("validation_error_vs_runtime_panel", figs, rfigs, index,
+                          captions.runtime_panel(errors, scenes), "Error against run time, all scenes")]
+        t = _read_csv(tabs.get("validation_errors", {}).get("csv"))
+        if t is not None:
+            blocks.append(_table("validation_errors", tabs, rtabs, index, captions.errors_table(t)))
+        t = _read_csv(tabs.get("validation_orders", {}).get("csv"))
+        if t is not None:
+            blocks.append(_table("validation_orders", tabs, rtabs, index, captions.orders_table(t)))
+        t = _read_csv(tabs.get("channel_profile_errors", {}).get("csv"))
+        if t is not None:
+            blocks.append(_table("channel_profile_errors", tabs, rtabs, index,
+                                 captions.channel_errors_table(t, targets)))
+        subs.append(Section("Accuracy against cost, all scenes", [b for b in blocks if b is not None],
+                            id="validation-cost"))
+
+    rev, cons = p["reversibility"], p["conservation"]
+    if rev or cons:
+        blocks = [Text(f"<p>{html.escape(captions.reversibility_sentence(rev))}</p>") if rev else None,
+                  Text(f"<p>{html.escape(captions.conservation_sentence(cons))}</p>") if cons else None]
+        t = _read_csv(tabs.get("method_checks", {}).get("csv"))
+        if t is not None:
+            blocks.append(_table("method_checks", tabs, rtabs, index,
+                                 "Reversibility and conservation numbers (distances in particle spacings dp)."))
+        subs.append(Section("Reversibility and conservation", [b for b in blocks if b is not None],
+                            id="validation-checks"))
+
+    t = _read_csv(tabs.get("stability", {}).get("csv"))
+    if t is not None:
+        blocks = [_table("stability", tabs, rtabs, index, captions.stability_table(t))]
+        subs.append(Section("Stiff and extreme cases", blocks, id="validation-stability"))
+    return subs
+
+
+def _provenance_section(p):
+    git = git_info(p["repo"])
+    versions = package_versions()
+    bench = read_benchmarks(p["benchmarks"])
+    kv = {
+        "profile": p["profile"],
+        "config files": ", ".join(p["configfiles"]) or "(none)",
+        "git commit": git["describe"],
+        "generated": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "packages": ", ".join(f"{k} {v}" for k, v in versions.items()),
+    }
+    dl = "<dl class=\"kv\">" + "".join(f"<dt>{html.escape(k)}</dt><dd>{html.escape(str(v))}</dd>"
+                                     for k, v in kv.items()) + "</dl>"
+    blocks = [Text(dl)]
+    if not bench.empty:
+        shown = bench.sort_values(["rule", "job"]).rename(columns={"s": "wall_time_s"})
+        blocks.append(Table(fragment=tables.html_table(shown), caption=captions.runtime_total(bench),
+                            id="table-benchmarks"))
+    cfg_yaml = yaml.safe_dump(p["config"], sort_keys=False, default_flow_style=None)
+    blocks.append(Text("<details><summary>Resolved configuration (after defaults)</summary><pre>"
+                       + html.escape(cfg_yaml) + "</pre></details>"))
+    return Section("Provenance", blocks, id="provenance")
+
+
+def build_report(index, *, title, profile, targets, reference, scenes, figures, report_figures, tables_,
+                 report_tables, errors_csv=None, orders_csv=None, details_json=None, profiles=None,
+                 centreline_csv=None, centreline_meta=None, reversibility_json=None, conservation_json=None,
+                 benchmarks=(), repo=".", config=None, configfiles=()):
+    """Write index.html (and copy its figures and CSVs beside it). Returns the index path.
+
+    figures / report_figures: name -> source PNG / destination inside the report folder;
+    tables_ / report_tables: name -> {csv, html} / destination of the CSV copy.
+    """
+    index = Path(index)
+    errors = _read_csv(errors_csv)
+    if errors is None:
+        errors = pd.DataFrame(columns=["scene", "variant", "resolution", "error", "wall_time_s"])
+    orders = _read_csv(orders_csv)
+    if orders is None:
+        orders = pd.DataFrame(columns=["scene", "variant", "order", "C", "resolution_max", "error_at_finest"])
+    p = {
+        "errors": errors, "orders": orders, "targets": targets, "reference": reference, "scenes": list(scenes),
+        "figures": figures, "report_figures": report_figures, "tables": tables_, "report_tables": report_tables,
+        "profiles": profiles or {}, "centreline": _read_csv(centreline_csv),
+        "centreline_meta": centreline_meta,
+        "reversibility": _read_json(reversibility_json), "conservation": _read_json(conservation_json),
+        "benchmarks": list(benchmarks), "repo": repo, "config": config or {}, "configfiles": list(configfiles),
+        "profile": profile,
+    }
+    if p["centreline"] is not None and p["centreline_meta"] is None:
+        first = p["centreline"].iloc[0]
+        p["centreline_meta"] = {k: first[k] for k in ("re", "time", "variant", "resolution") if k in first}
+    method = Section("The SPH method", [Text(method_html())], id="method")
+    intro = ("<p>The thesis (chapter 2) states the formulation but does not benchmark it on these flows; the four "
+             "scenes below check it against exact or published solutions, with a ladder of resolutions per "
+             "numerical variant, so that accuracy, order of convergence and cost can be compared. Targets and "
+             "whether we meet them:</p>")
+    blocks = [Text(intro)]
+    if not errors.empty:
+        summary = targets_summary(errors, targets, reference)
+        blocks.append(Table(fragment=tables.html_table(summary.drop(columns="note"), status_column="meets_target"),
+                            caption="Validation targets at a glance (reference variant; details in each "
+                                    "subsection).", id="table-targets"))
+    validation = Section("Validation", blocks, subsections=_validation_sections(p, index), id="validation")
+    provenance = _provenance_section(p)
+    subtitle = f"Profile {profile}. Thesis: M. Robinson, Turbulence and Viscous Mixing using SPH (Monash 2009)."
+    write(index, title, [method, validation, provenance], subtitle)
+    return index

@@ -1,0 +1,95 @@
+"""Command line: `sphmix scenes [NAME]`, `sphmix run SCENE [--set k=v ...] --out FILE.nc [--quiet] [--resume]`.
+
+Exit codes: 0 done, 2 bad input (one line, nothing on disk touched), 3 numerical failure.
+"""
+import argparse
+import os
+import sys
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        print(f"sphmix: {message}", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def _parser():
+    ap = _Parser(prog="sphmix", description="2D weakly-compressible SPH solver of the sphmix pipeline")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    sc = sub.add_parser("scenes", help="list scenes, or one scene's parameters")
+    sc.add_argument("name", nargs="?")
+    r = sub.add_parser("run", help="run a scene to t_end and write a netCDF file")
+    r.add_argument("scene", help="built-in scene name or YAML file")
+    r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a scene key")
+    r.add_argument("--out", required=True, help="output netCDF file")
+    r.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    r.add_argument("--resume", action="store_true", help="continue from the checkpoint beside --out")
+    for p in (ap, sc, r):
+        p.error = _Parser.error.__get__(p)
+    return ap
+
+
+def _scenes(name):
+    from .scenes import SCENES, specs_for
+
+    if not name:
+        w = max(len(n) for n in SCENES)
+        for n, s in SCENES.items():
+            print(f"{n:<{w}}  {s.doc}")
+        return 0
+    if name not in SCENES:
+        print(f"sphmix: unknown scene '{name}'; built-in scenes: {', '.join(SCENES)}", file=sys.stderr)
+        return 2
+    s = SCENES[name]
+    print(f"{name}: {s.doc}\n")
+    print(f"{'key':<20} {'default':<28} {'units':<16} description")
+    for p in specs_for(s.params):
+        d = p.default
+        print(f"{p.name:<20} {str(d):<28} {p.units:<16} {p.doc}")
+    return 0
+
+
+def _run(a):
+    from .errors import InputError, NumericalFailure
+
+    out = a.out
+    if not out.endswith(".nc"):
+        print(f"sphmix: --out {out}: the output must be a .nc file", file=sys.stderr)
+        return 2
+    d = os.path.dirname(os.path.abspath(out))
+    if os.path.exists(d) and not os.path.isdir(d):
+        print(f"sphmix: --out {out}: {d} is not a directory", file=sys.stderr)
+        return 2
+    try:
+        from . import build
+        from .runner import Runner
+        from .scenes import parse_set
+
+        sim = build(a.scene, parse_set(a.set))
+        runner = Runner(sim, out, quiet=a.quiet)
+        runner.run(resume=a.resume)
+    except InputError as e:
+        print(f"sphmix: {e}", file=sys.stderr)
+        return 2
+    except NumericalFailure as e:
+        print(f"sphmix: {e}; last good state written to {os.path.splitext(out)[0]}.failed.nc", file=sys.stderr)
+        return 3
+    except KeyboardInterrupt:
+        print("sphmix: interrupted; rerun with --resume to continue from the last checkpoint", file=sys.stderr)
+        return 130
+    if not a.quiet:
+        print(f"wrote {out}: {sim.n_steps} steps, t = {sim.time:.6g}, loop {runner.loop_time:.1f} s",
+              file=sys.stderr)
+    return 0
+
+
+def main(argv=None):
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    a = _parser().parse_args(argv)
+    if a.cmd == "scenes":
+        return _scenes(a.name)
+    return _run(a)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

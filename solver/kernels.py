@@ -1,0 +1,110 @@
+"""SPH kernels in 2D, all with compact support q = r/h < 2.
+
+Each kernel is a code (an int) so one compiled pair loop serves every kernel:
+
+* ``cubic_spline``      (2.4.5)  W = beta/h^2 [(2-q)^3 - 4(1-q)^3 | (2-q)^3],  beta = 5/(14 pi)
+* ``wendland_c2``       (2.4.6)  W = beta/h^2 (2-q)^4 (1+2q),                   beta = 7/(64 pi)
+* ``generalised_cubic`` (7.2.2)  W = beta/h^2 [(2-q)^3 - 4/q0^3 (q0-q)^3 | (2-q)^3]
+
+For (7.2.2) the thesis prints beta = 10/(pi (32 + 4 q0^3)); that value does not normalise the kernel
+(at q0 = 1 it gives 10/(36 pi), not the cubic spline's 5/(14 pi)). Integrating 2 pi q W dq gives
+beta = 5 / (pi (16 - 2 q0^2)), which we use; tests check the normalisation numerically.
+
+``kernel_value(code, q, q0)`` returns h^2 W and ``kernel_gradient_factor(code, q, q0)`` returns
+h^4 F, where grad_a W_ab = F(r) r_ab, F = (1/r) dW/dr (2.4.7), so the pair loops need one sqrt per pair.
+"""
+import math
+
+import numpy as np
+from numba import njit
+
+CUBIC_SPLINE = 0
+WENDLAND_C2 = 1
+GENERALISED_CUBIC = 2
+KERNEL_CODES = {"cubic_spline": CUBIC_SPLINE, "wendland_c2": WENDLAND_C2, "generalised_cubic": GENERALISED_CUBIC}
+
+SUPPORT = 2.0  # kernel radius in units of h
+
+
+@njit(inline="always", cache=True)
+def _generalised_beta(q0):
+    return 5.0 / (math.pi * (16.0 - 2.0 * q0 * q0))
+
+
+@njit(inline="always", cache=True)
+def kernel_value(code, q, q0):
+    """h^2 W(q): the 2D-normalised kernel without its 1/h^2 factor; zero for q >= 2."""
+    if q >= 2.0:
+        return 0.0
+    t = 2.0 - q
+    if code == WENDLAND_C2:
+        t2 = t * t
+        return 7.0 / (64.0 * math.pi) * t2 * t2 * (1.0 + 2.0 * q)
+    if code == CUBIC_SPLINE:
+        w = t * t * t
+        if q < 1.0:
+            s = 1.0 - q
+            w -= 4.0 * s * s * s
+        return 5.0 / (14.0 * math.pi) * w
+    # generalised cubic spline (7.2.2)
+    w = t * t * t
+    if q < q0:
+        s = q0 - q
+        w -= 4.0 / (q0 * q0 * q0) * s * s * s
+    return _generalised_beta(q0) * w
+
+
+@njit(inline="always", cache=True)
+def kernel_gradient_factor(code, q, q0):
+    """h^4 F(q) with F = (1/r) dW/dr, so that grad_a W_ab = F r_ab (2.4.7). Finite at q = 0."""
+    if q >= 2.0:
+        return 0.0
+    t = 2.0 - q
+    if code == WENDLAND_C2:
+        # d/dq[(2-q)^4 (1+2q)] = -10 q (2-q)^3
+        return 7.0 / (64.0 * math.pi) * (-10.0) * t * t * t
+    if code == CUBIC_SPLINE:
+        # d/dq = -3(2-q)^2 + 12(1-q)^2 (q<1); divide by q
+        if q < 1.0:
+            # -3(4 - 4q + q^2) + 12(1 - 2q + q^2) = -12q + 9q^2  ->  /q = -12 + 9q
+            return 5.0 / (14.0 * math.pi) * (-12.0 + 9.0 * q)
+        return 5.0 / (14.0 * math.pi) * (-3.0 * t * t / q)
+    beta = _generalised_beta(q0)
+    if q < q0:
+        # dW/dq = -3(2-q)^2 + 12/q0^3 (q0-q)^2, divided by q. For q0 != 1 dW/dq(0) = 12/q0 - 12 != 0:
+        # the kernel has a cusp at the origin and F ~ 1/q; the self pair (q = 0) contributes nothing.
+        a = 12.0 / (q0 * q0 * q0)
+        # -3(4 - 4q + q^2) + a(q0^2 - 2 q0 q + q^2) = (-12 + a q0^2) + (12 - 2 a q0) q + (a - 3) q^2
+        c0 = -12.0 + a * q0 * q0
+        c1 = 12.0 - 2.0 * a * q0
+        c2 = a - 3.0
+        if q > 1e-12:
+            return beta * (c0 / q + c1 + c2 * q)
+        return 0.0
+    return beta * (-3.0 * t * t / q)
+
+
+def kernel_code(name):
+    return KERNEL_CODES[name]
+
+
+def kernel_w(name, r, h, q0=1.0):
+    """Numpy-vectorised W(r, h) normalised in 2D (for analysis and tests)."""
+    code = KERNEL_CODES[name]
+    q = np.asarray(r, dtype=float) / h
+    out = np.empty(q.shape)
+    flat = out.reshape(-1)
+    for i, qi in enumerate(q.reshape(-1)):
+        flat[i] = kernel_value(code, float(qi), float(q0))
+    return out / (h * h)
+
+
+def kernel_dwdr(name, r, h, q0=1.0):
+    """Numpy-vectorised dW/dr (for tests): F(r) * r."""
+    code = KERNEL_CODES[name]
+    r = np.asarray(r, dtype=float)
+    out = np.empty(r.shape)
+    flat = out.reshape(-1)
+    for i, ri in enumerate(r.reshape(-1)):
+        flat[i] = kernel_gradient_factor(code, float(ri) / h, float(q0)) * ri
+    return out / h ** 4

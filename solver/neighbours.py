@@ -1,0 +1,224 @@
+"""Cell-linked list (Section 2.11) and periodic ghost particles.
+
+Particles 0..n_real-1 are owned; ghost copies of particles near a periodic edge are appended after them
+(DESIGN: ghosts unify periodicity and, later, MPI). Cells have side >= 2h (1 + skin) so that a list built at
+one position serves a later evaluation as long as no particle has moved more than skin*h since the build.
+Owned particles are counting-sorted by cell (so neighbours are close in memory); the cell list indexes both
+owned and ghost particles through ``cell_order``.
+"""
+import math
+
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True)
+def bounding_box(x, y, n):
+    xmin = x[0]
+    xmax = x[0]
+    ymin = y[0]
+    ymax = y[0]
+    for i in range(1, n):
+        if x[i] < xmin:
+            xmin = x[i]
+        elif x[i] > xmax:
+            xmax = x[i]
+        if y[i] < ymin:
+            ymin = y[i]
+        elif y[i] > ymax:
+            ymax = y[i]
+    return xmin, xmax, ymin, ymax
+
+
+@njit(parallel=True, cache=True)
+def assign_cells(x, y, n, x0, y0, inv_cell, ncx, ncy, cell_of):
+    for i in prange(n):
+        cx = int((x[i] - x0) * inv_cell)
+        cy = int((y[i] - y0) * inv_cell)
+        cx = min(max(cx, 0), ncx - 1)
+        cy = min(max(cy, 0), ncy - 1)
+        cell_of[i] = cy * ncx + cx
+
+
+@njit(cache=True)
+def counting_sort(cell_of, n, ncell, cell_start, order):
+    """Stable counting sort of indices 0..n-1 by cell; cell_start has ncell+1 entries."""
+    for c in range(ncell + 1):
+        cell_start[c] = 0
+    for i in range(n):
+        cell_start[cell_of[i] + 1] += 1
+    for c in range(ncell):
+        cell_start[c + 1] += cell_start[c]
+    fill = cell_start[:ncell].copy()
+    for i in range(n):
+        c = cell_of[i]
+        order[fill[c]] = i
+        fill[c] += 1
+
+
+@njit(parallel=True, cache=True)
+def permute(src, order, n, dst):
+    for p in prange(n):
+        dst[p] = src[order[p]]
+
+
+@njit(cache=True)
+def find_ghosts(x, y, n, periodic_x, periodic_y, xlo, xhi, ylo, yhi, margin, src, sx, sy):
+    """Ghost copies of owned particles within `margin` of a periodic edge (corners get three).
+    Returns the count; if it exceeds the capacity of src, returns -count and writes nothing past it."""
+    cap = src.shape[0]
+    lx = xhi - xlo
+    ly = yhi - ylo
+    g = 0
+    for i in range(n):
+        shx = 0.0
+        shy = 0.0
+        if periodic_x:
+            if x[i] < xlo + margin:
+                shx = lx
+            elif x[i] >= xhi - margin:
+                shx = -lx
+        if periodic_y:
+            if y[i] < ylo + margin:
+                shy = ly
+            elif y[i] >= yhi - margin:
+                shy = -ly
+        for k in range(3):
+            if k == 0:
+                ax, ay = shx, 0.0
+            elif k == 1:
+                ax, ay = 0.0, shy
+            else:
+                ax, ay = shx, shy
+            if (k == 0 and shx != 0.0) or (k == 1 and shy != 0.0) or (k == 2 and shx != 0.0 and shy != 0.0):
+                if g < cap:
+                    src[g] = i
+                    sx[g] = ax
+                    sy[g] = ay
+                g += 1
+    if g > cap:
+        return -g
+    return g
+
+
+@njit(parallel=True, cache=True)
+def wrap_periodic(x, y, n, periodic_x, periodic_y, xlo, xhi, ylo, yhi):
+    lx = xhi - xlo
+    ly = yhi - ylo
+    for i in prange(n):
+        if periodic_x:
+            if x[i] < xlo:
+                x[i] += lx
+            elif x[i] >= xhi:
+                x[i] -= lx
+        if periodic_y:
+            if y[i] < ylo:
+                y[i] += ly
+            elif y[i] >= yhi:
+                y[i] -= ly
+
+
+@njit(parallel=True, cache=True)
+def refresh_ghost_positions(x, y, n_real, n_ghost, src, sx, sy):
+    for g in prange(n_ghost):
+        j = src[g]
+        x[n_real + g] = x[j] + sx[g]
+        y[n_real + g] = y[j] + sy[g]
+
+
+@njit(parallel=True, cache=True)
+def refresh_ghost_field(f, n_real, n_ghost, src):
+    for g in prange(n_ghost):
+        f[n_real + g] = f[src[g]]
+
+
+class CellList:
+    """Grid, cell list and ghost bookkeeping, rebuilt from the current positions."""
+
+    def __init__(self, support, skin=0.1):
+        self.cell = support * (1.0 + skin)  # support = 2h
+        self.skin_length = support * skin
+        self.inv_cell = 1.0 / self.cell
+        self.ncx = self.ncy = 0
+        self.cell_start = np.zeros(1, np.int64)
+        self.cell_order = np.zeros(0, np.int64)
+        self.cell_of = np.zeros(0, np.int64)
+        self.n_total = 0
+
+    def build(self, x, y, n_total):
+        """Cell list over particles 0..n_total-1 (owned and ghosts)."""
+        xmin, xmax, ymin, ymax = bounding_box(x, y, n_total)
+        self.x0 = xmin - 1e-9 * self.cell
+        self.y0 = ymin - 1e-9 * self.cell
+        ncx = max(int(math.floor((xmax - self.x0) * self.inv_cell)) + 1, 1)
+        ncy = max(int(math.floor((ymax - self.y0) * self.inv_cell)) + 1, 1)
+        if ncx * ncy > 16 * n_total + 1024:
+            raise RuntimeError("particles are spread over far too many cells (a particle has escaped)")
+        self.ncx, self.ncy = ncx, ncy
+        if self.cell_start.shape[0] < ncx * ncy + 1:
+            self.cell_start = np.zeros(ncx * ncy + 1, np.int64)
+        if self.cell_of.shape[0] < n_total:
+            self.cell_of = np.zeros(int(n_total * 1.2) + 16, np.int64)
+            self.cell_order = np.zeros_like(self.cell_of)
+        assign_cells(x, y, n_total, self.x0, self.y0, self.inv_cell, ncx, ncy, self.cell_of)
+        counting_sort(self.cell_of, n_total, ncx * ncy, self.cell_start, self.cell_order)
+        self.n_total = n_total
+
+    def sort_order(self, x, y, n):
+        """Permutation that puts particles 0..n-1 in cell order (for locality), on a grid of this cell size."""
+        xmin, xmax, ymin, ymax = bounding_box(x, y, n)
+        x0 = xmin - 1e-9 * self.cell
+        y0 = ymin - 1e-9 * self.cell
+        ncx = max(int(math.floor((xmax - x0) * self.inv_cell)) + 1, 1)
+        ncy = max(int(math.floor((ymax - y0) * self.inv_cell)) + 1, 1)
+        if ncx * ncy > 16 * n + 1024:
+            raise RuntimeError("particles are spread over far too many cells (a particle has escaped)")
+        cell_of = np.empty(n, np.int64)
+        assign_cells(x, y, n, x0, y0, self.inv_cell, ncx, ncy, cell_of)
+        start = np.empty(ncx * ncy + 1, np.int64)
+        order = np.empty(n, np.int64)
+        counting_sort(cell_of, n, ncx * ncy, start, order)
+        return order
+
+
+@njit(cache=True)
+def brute_force_pairs(x, y, n_real, n_total, radius):
+    """All (a, b) with a owned, b any, a != b, |r_ab| < radius: the reference for the cell list."""
+    r2 = radius * radius
+    out = []
+    for a in range(n_real):
+        for b in range(n_total):
+            if b != a:
+                dx = x[a] - x[b]
+                dy = y[a] - y[b]
+                if dx * dx + dy * dy < r2:
+                    out.append((a, b))
+    return out
+
+
+@njit(cache=True)
+def cell_list_pairs(x, y, n_real, cell_of, cell_start, cell_order, ncx, ncy, radius):
+    """The same pairs found through the cell list (for tests)."""
+    r2 = radius * radius
+    out = []
+    for a in range(n_real):
+        c = cell_of[a]
+        cy = c // ncx
+        cx = c - cy * ncx
+        for oy in range(-1, 2):
+            yy = cy + oy
+            if yy < 0 or yy >= ncy:
+                continue
+            for ox in range(-1, 2):
+                xx = cx + ox
+                if xx < 0 or xx >= ncx:
+                    continue
+                nb = yy * ncx + xx
+                for k in range(cell_start[nb], cell_start[nb + 1]):
+                    b = cell_order[k]
+                    if b != a:
+                        dx = x[a] - x[b]
+                        dy = y[a] - y[b]
+                        if dx * dx + dy * dy < r2:
+                            out.append((a, b))
+    return out

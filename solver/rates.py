@@ -1,0 +1,196 @@
+"""SPH rates: small inline pair terms and fused neighbour loops (gather form, prange over owned particles).
+
+Pair quantities are handed to the terms ready-made: r_ab, |r_ab|, v_ab, the kernel gradient factor F
+(grad_a W_ab = F r_ab, 2.4.7). Each loop walks the neighbours once and calls only the terms it needs.
+Viscosity forms are integer codes (one compiled loop serves all of them):
+
+  0 none
+  1 monaghan_signal  (2.5.18) Pi = -alpha v_sig (v_ab.r_ab) / (rho_bar |r_ab|), v_sig = c_a + c_b + 2|w|
+  2 monaghan_gingold (2.5.14) Pi = -alpha h c_bar (v_ab.r_ab) / (rho_bar (r^2 + eps h^2))
+  3 cleary           (2.5.17) Pi = -C mu_a mu_b / (rho_a rho_b (mu_a + mu_b)) (v_ab.r_ab) / (r^2 + eps h^2)
+  4 morris           (2.5.19) dv_a/dt += m_b (mu_a + mu_b) F v_ab / (rho_a rho_b)
+
+How nu maps onto each form's parameter is in solver/viscosity.py.
+"""
+import math
+
+from numba import njit, prange
+
+from .kernels import kernel_gradient_factor, kernel_value
+
+VISC_NONE = 0
+VISC_MONAGHAN_SIGNAL = 1
+VISC_MONAGHAN_GINGOLD = 2
+VISC_CLEARY = 3
+VISC_MORRIS = 4
+
+
+@njit(inline="always", cache=True)
+def density_rate_term(mb, dvx, dvy, gx, gy):
+    # (2.5.5) m_b v_ab . grad_a W_ab
+    return mb * (dvx * gx + dvy * gy)
+
+
+@njit(inline="always", cache=True)
+def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_eps):
+    """Pi_ab of the forms that act through (... + Pi_ab) grad W; 0 for none and morris."""
+    if code == VISC_MONAGHAN_SIGNAL:
+        w = vdr / r
+        vsig = ca + cb + 2.0 * abs(w)
+        return -visc_a * vsig * w / (0.5 * (rhoa + rhob))
+    if code == VISC_MONAGHAN_GINGOLD:
+        return -visc_a * h * 0.5 * (ca + cb) * vdr / (0.5 * (rhoa + rhob) * (r2 + visc_eps * h * h))
+    if code == VISC_CLEARY:
+        # with mu = rho nu_c:  mu_a mu_b / (rho_a rho_b (mu_a + mu_b)) = nu_c / (rho_a + rho_b)
+        return -visc_a * vdr / ((rhoa + rhob) * (r2 + visc_eps * h * h))
+    return 0.0
+
+
+@njit(parallel=True, fastmath=False, cache=True)
+def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_order, ncx, ncy,
+               h, kcode, q0, vcode, visc_a, visc_eps, nu, ac_eps, ac_n, ac_winv, shift,
+               drho, ax, ay, avx, avy, gcx, gcy):
+    """Continuity (2.5.5), pressure (2.5.12) with optional anti-clumping (2.10.1-2.10.2) and viscosity.
+
+    Writes drho, the total acceleration (ax, ay) and its viscous part (avx, avy) for owned particles, and,
+    when `shift` is set, the gradient of the particle concentration grad C_a = sum_b (m_b/rho_b) grad W_ab
+    (gcx, gcy) for particle shifting. Returns the number of interacting pairs.
+    """
+    r2max = 4.0 * h * h
+    invh = 1.0 / h
+    fscale = 1.0 / (h * h * h * h)  # kernel_gradient_factor returns h^4 F
+    npairs = 0
+    for a in prange(n_real):
+        c = cell_of[a]
+        cy = c // ncx
+        cx = c - cy * ncx
+        xa = x[a]
+        ya = y[a]
+        ua = u[a]
+        va = v[a]
+        rhoa = rho[a]
+        pa = pr2[a]
+        ca = cs[a]
+        sd = 0.0
+        sx = 0.0
+        sy = 0.0
+        svx = 0.0
+        svy = 0.0
+        scx = 0.0
+        scy = 0.0
+        cnt = 0
+        for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for xx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                nb = yy * ncx + xx
+                for k in range(cell_start[nb], cell_start[nb + 1]):
+                    b = cell_order[k]
+                    dx = xa - x[b]
+                    dy = ya - y[b]
+                    r2 = dx * dx + dy * dy
+                    if r2 >= r2max or b == a:
+                        continue
+                    r = math.sqrt(r2)
+                    q = r * invh
+                    F = kernel_gradient_factor(kcode, q, q0) * fscale
+                    gx = F * dx
+                    gy = F * dy
+                    dvx = ua - u[b]
+                    dvy = va - v[b]
+                    mb = m[b]
+                    sd += density_rate_term(mb, dvx, dvy, gx, gy)
+                    coef = pa + pr2[b]
+                    if ac_eps > 0.0:
+                        # (2.10.2) f_ab = eps (P_a/rho_a^2 + P_b/rho_b^2) (W(r)/W(dp))^n
+                        coef += ac_eps * coef * (kernel_value(kcode, q, q0) * ac_winv) ** ac_n
+                    sx -= mb * coef * gx
+                    sy -= mb * coef * gy
+                    if vcode == VISC_MORRIS:
+                        rhob = rho[b]
+                        f = mb * nu * (rhoa + rhob) * F / (rhoa * rhob)
+                        svx += f * dvx
+                        svy += f * dvy
+                    elif vcode != VISC_NONE:
+                        vdr = dvx * dx + dvy * dy
+                        pi = artificial_viscosity(vcode, vdr, r, r2, rhoa, rho[b], ca, cs[b], h, visc_a, visc_eps)
+                        svx -= mb * pi * gx
+                        svy -= mb * pi * gy
+                    if shift:
+                        vb = mb / rho[b]
+                        scx += vb * gx
+                        scy += vb * gy
+                    cnt += 1
+        drho[a] = sd
+        ax[a] = sx + svx
+        ay[a] = sy + svy
+        avx[a] = svx
+        avy[a] = svy
+        if shift:
+            gcx[a] = scx
+            gcy[a] = scy
+        npairs += cnt
+    return npairs
+
+
+@njit(parallel=True, fastmath=False, cache=True)
+def density_rate(n_real, x, y, u, v, m, cell_of, cell_start, cell_order, ncx, ncy, h, kcode, q0, drho):
+    """Continuity equation (2.5.5) alone: the end-of-step D(r^1, v^1) of (2.7.11)."""
+    r2max = 4.0 * h * h
+    invh = 1.0 / h
+    fscale = 1.0 / (h * h * h * h)
+    for a in prange(n_real):
+        c = cell_of[a]
+        cy = c // ncx
+        cx = c - cy * ncx
+        xa = x[a]
+        ya = y[a]
+        ua = u[a]
+        va = v[a]
+        sd = 0.0
+        for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for xx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                nb = yy * ncx + xx
+                for k in range(cell_start[nb], cell_start[nb + 1]):
+                    b = cell_order[k]
+                    dx = xa - x[b]
+                    dy = ya - y[b]
+                    r2 = dx * dx + dy * dy
+                    if r2 >= r2max or b == a:
+                        continue
+                    F = kernel_gradient_factor(kcode, math.sqrt(r2) * invh, q0) * fscale
+                    sd += density_rate_term(m[b], ua - u[b], va - v[b], F * dx, F * dy)
+        drho[a] = sd
+
+
+@njit(parallel=True, fastmath=False, cache=True)
+def density_sum(n_real, x, y, m, cell_of, cell_start, cell_order, ncx, ncy, h, kcode, q0, shepard, rho):
+    """rho_a = sum_b m_b W_ab (2.5.3 / 6.3.3), or its Shepard-corrected form (6.3.4) divided by
+    sum_b (m_b/rho_b) W_ab -- with the old rho_b as the volume estimate, which is what makes the
+    correction restore a uniform density exactly. The self term b = a is included."""
+    r2max = 4.0 * h * h
+    invh = 1.0 / h
+    wscale = 1.0 / (h * h)
+    out = rho.copy()
+    for a in prange(n_real):
+        c = cell_of[a]
+        cy = c // ncx
+        cx = c - cy * ncx
+        xa = x[a]
+        ya = y[a]
+        s = 0.0
+        sw = 0.0
+        for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for xx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                nb = yy * ncx + xx
+                for k in range(cell_start[nb], cell_start[nb + 1]):
+                    b = cell_order[k]
+                    dx = xa - x[b]
+                    dy = ya - y[b]
+                    r2 = dx * dx + dy * dy
+                    if r2 >= r2max:
+                        continue
+                    w = kernel_value(kcode, math.sqrt(r2) * invh, q0) * wscale
+                    s += m[b] * w
+                    sw += m[b] / rho[b] * w
+        out[a] = s / sw if shepard else s
+    for a in prange(n_real):
+        rho[a] = out[a]

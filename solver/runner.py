@@ -1,0 +1,193 @@
+"""Run a simulation to t_end: advance, maybe diagnose, maybe snapshot, maybe checkpoint, report progress."""
+import os
+import sys
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+
+from . import __version__
+from .errors import InputError, NumericalFailure
+from .output import build_dataset, config_yaml, git_commit, write_atomic
+
+TIME_EPS = 1e-12
+
+
+def snapshot_schedule(params):
+    t_end = params["t_end"]
+    if params.get("snapshot_times"):
+        ts = sorted({float(t) for t in params["snapshot_times"] if 0.0 < t < t_end})
+    else:
+        k = params["n_snapshots"]
+        ts = list(np.linspace(0.0, t_end, k + 1)[1:-1])
+    return ts + [t_end]
+
+
+def check_stiffness(sim):
+    """Refuse a run whose estimated step count exceeds max_steps (exit 2), unless allow_stiff."""
+    p = sim.params
+    dt = sim.next_dt()
+    steps = p["t_end"] / dt
+    if steps > p["max_steps"] and not p["allow_stiff"]:
+        raise InputError(
+            f"stiff case refused: about {steps:,.0f} steps to t_end = {p['t_end']:g} exceed max_steps = "
+            f"{p['max_steps']:,}; dt = {dt:.3g} is set by the {sim.dt_limiter} condition "
+            f"(set allow_stiff=true to run anyway, or raise max_steps)")
+    return steps, dt, sim.dt_limiter
+
+
+class Runner:
+    def __init__(self, sim, out, quiet=False, progress_every=2.0):
+        self.sim = sim
+        self.out = Path(out)
+        self.quiet = quiet
+        self.progress_every = progress_every
+        self.diag = []
+        self.snaps = []
+        self.targets = snapshot_schedule(sim.params)
+        self.next_target = 0
+        self.loop_time = 0.0
+        self.checkpoint_path = self.out.with_name(self.out.name + ".ckpt.npz")
+        self.failed_path = self.out.with_name(self.out.stem + ".failed.nc")
+
+    # ---------------------------------------------------------- records
+    def _record_diag(self):
+        row = self.sim.diagnostics()
+        row["time"] = self.sim.time
+        self.diag.append(row)
+
+    def _record_snapshot(self):
+        s = self.sim.particles()
+        s["time"] = self.sim.time
+        self.snaps.append(s)
+
+    def attrs(self, wall_time):
+        s = self.sim
+        return {
+            "scene": s.params["scene"], "config": config_yaml(s.params), "sphmix_version": __version__,
+            "git_commit": git_commit(), "n_fluid": s.n_fluid, "n_boundary": s.n_boundary, "n_steps": s.n_steps,
+            "wall_time_s": wall_time, "loop_time_s": self.loop_time, "threads": numba.get_num_threads(),
+            "ranks": 1, "seed": s.params["seed"], "nu": s.setup.nu, "dp": s.dp, "h": s.h,
+            "rho_ref": s.rho_fluid, "velocity_scale": s.U, "sound_speed": s.c_fluid,
+            "domain_xmin": s.xlo, "domain_xmax": s.xhi, "domain_ymin": s.ylo, "domain_ymax": s.yhi,
+            "periodic_x": int(s.periodic_x), "periodic_y": int(s.periodic_y),
+            "numba_version": numba.__version__, "numpy_version": np.__version__,
+            "python_version": sys.version.split()[0],
+            "units_length": s.setup.units["length"], "units_time": s.setup.units["time"],
+        }
+
+    # ---------------------------------------------------------- checkpoint
+    def save_checkpoint(self):
+        d = self.sim.state_dict()
+        d["runner"] = np.array([self.next_target, self.loop_time])
+        d["config"] = np.array(config_yaml(self.sim.params))
+        d["diag_keys"] = np.array(list(self.diag[0].keys()))
+        d["diag"] = np.array([[r[k] for k in self.diag[0]] for r in self.diag])
+        for i, sn in enumerate(self.snaps):
+            for k, v in sn.items():
+                d[f"snap{i}_{k}"] = np.asarray(v)
+        d["n_snaps"] = np.array(len(self.snaps))
+        tmp = self.checkpoint_path.with_name(self.checkpoint_path.name + f".tmp{os.getpid()}.npz")
+        np.savez(tmp, **d)
+        os.replace(tmp, self.checkpoint_path)
+
+    def load_checkpoint(self):
+        with np.load(self.checkpoint_path, allow_pickle=False) as z:
+            if str(z["config"]) != config_yaml(self.sim.params):
+                raise InputError(f"checkpoint {self.checkpoint_path} was written for a different configuration")
+            d = {k: z[k] for k in z.files}
+        self.sim.load_state_dict(d)
+        self.next_target = int(d["runner"][0])
+        self.loop_time = float(d["runner"][1])
+        keys = [str(k) for k in d["diag_keys"]]
+        self.diag = [dict(zip(keys, map(float, row))) for row in d["diag"]]
+        self.snaps = []
+        for i in range(int(d["n_snaps"])):
+            sn = {k[len(f"snap{i}_"):]: d[k] for k in d if k.startswith(f"snap{i}_")}
+            sn["time"] = float(sn["time"])
+            self.snaps.append(sn)
+
+    # ---------------------------------------------------------- loop
+    def _progress(self, t0_wall, steps0, t_sim0):
+        s = self.sim
+        el = time.perf_counter() - t0_wall
+        rate = (s.n_steps - steps0) / el if el > 0 else 0.0
+        frac = (s.time - t_sim0) / max(s.params["t_end"] - t_sim0, 1e-300)
+        eta = el * (1 - frac) / frac if frac > 0 else float("nan")
+        print(f"[{s.params['scene']}] t = {s.time:.5g} / {s.params['t_end']:g}  step {s.n_steps}  "
+              f"dt = {s.last_dt:.3g} ({s.dt_limiter})  {rate:.1f} steps/s  ETA {eta:.0f} s",
+              file=sys.stderr, flush=True)
+
+    def run(self, resume=False):
+        wall0 = time.perf_counter()
+        s = self.sim
+        p = s.params
+        if resume and self.checkpoint_path.exists():
+            self.load_checkpoint()
+            if not self.quiet:
+                print(f"resumed from {self.checkpoint_path} at t = {s.time:.6g}, step {s.n_steps}", file=sys.stderr)
+        else:
+            check_stiffness(s)
+            self._record_diag()
+            self._record_snapshot()
+        last_good = s.state_dict()
+        last_good_t = (s.n_steps, s.time)
+        t_end = p["t_end"]
+        last_print = last_ckpt = time.perf_counter()
+        steps0, tsim0 = s.n_steps, s.time
+        loop0 = time.perf_counter()
+        try:
+            while s.time < t_end * (1 - TIME_EPS):
+                target = self.targets[self.next_target]
+                dt = s.next_dt()
+                if not dt > 0 or not np.isfinite(dt) or (p["dt"] == 0 and dt < 1e-9 * t_end):
+                    raise NumericalFailure(f"time step collapsed to {dt:.3g} ({s.dt_limiter})", s.n_steps, s.time)
+                if s.time + dt > target - TIME_EPS * max(t_end, 1.0):
+                    dt = target - s.time  # land on the snapshot time
+                s.step(dt)
+                hit = s.time >= target - TIME_EPS * max(t_end, 1.0)
+                if hit:
+                    s.time = target if abs(s.time - target) < 1e-9 * max(t_end, 1.0) else s.time
+                if s.n_steps % p["diag_every"] == 0 or hit:
+                    self._record_diag()
+                    last_good = s.state_dict()
+                    last_good_t = (s.n_steps, s.time)
+                if hit:
+                    self._record_snapshot()
+                    self.next_target += 1
+                now = time.perf_counter()
+                if not self.quiet and now - last_print > self.progress_every:
+                    self._progress(loop0, steps0, tsim0)
+                    last_print = now
+                if p["checkpoint_interval"] > 0 and now - last_ckpt > p["checkpoint_interval"]:
+                    self.loop_time += now - loop0
+                    loop0 = now
+                    self.save_checkpoint()
+                    last_ckpt = time.perf_counter()
+                    loop0 = last_ckpt
+        except NumericalFailure as e:
+            self.loop_time += time.perf_counter() - loop0
+            self._write_failed(last_good, last_good_t, wall0, str(e))
+            raise
+        self.loop_time += time.perf_counter() - loop0
+        if self.diag[-1]["time"] != s.time:
+            self._record_diag()
+        ds = build_dataset(self.diag, self.snaps, self.attrs(time.perf_counter() - wall0), s.setup.units)
+        write_atomic(ds, self.out)
+        if self.checkpoint_path.exists():
+            self.checkpoint_path.unlink()
+        return ds
+
+    def _write_failed(self, last_good, at, wall0, message):
+        """The last state that passed the guards, beside the output (never at --out)."""
+        s = self.sim
+        s.load_state_dict(last_good)
+        snap = s.particles()
+        snap["time"] = s.time
+        diag = [r for r in self.diag if r["time"] <= s.time] or [dict(s.diagnostics(), time=s.time)]
+        attrs = self.attrs(time.perf_counter() - wall0)
+        attrs["failure"] = message
+        attrs["last_good_step"] = at[0]
+        ds = build_dataset(diag, [sn for sn in self.snaps if sn["time"] < s.time] + [snap], attrs, s.setup.units)
+        write_atomic(ds, self.failed_path)

@@ -1,0 +1,52 @@
+"""Scene registry: name -> (doc, parameter specs, builder)."""
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from ..errors import InputError
+from . import cavity, taylor_green
+from .channel import Couette, Poiseuille
+from .params import parse_set, resolve, specs_for
+
+
+@dataclass(frozen=True)
+class Scene:
+    name: str
+    doc: str
+    params: list
+    build: object
+
+
+SCENES = {s.name: s for s in [
+    Scene(taylor_green.NAME, taylor_green.DOC, taylor_green.PARAMS, taylor_green.build),
+    Scene(Couette.NAME, Couette.DOC, Couette.PARAMS, Couette.build),
+    Scene(Poiseuille.NAME, Poiseuille.DOC, Poiseuille.PARAMS, Poiseuille.build),
+    Scene(cavity.NAME, cavity.DOC, cavity.PARAMS, cavity.build),
+]}
+
+
+def load_scene(scene, overrides):
+    """SCENE is a built-in name or a YAML file (`scene: NAME` plus keys). Returns (Scene, resolved params)."""
+    values = {}
+    name = str(scene)
+    if name not in SCENES and (name.endswith((".yaml", ".yml")) or Path(name).is_file()):
+        path = Path(name)
+        if not path.is_file():
+            raise InputError(f"scene file {name} does not exist")
+        try:
+            doc = yaml.safe_load(path.read_text())
+        except yaml.YAMLError as e:
+            raise InputError(f"scene file {name} is not valid YAML: {str(e).splitlines()[0]}") from None
+        if not isinstance(doc, dict) or "scene" not in doc:
+            raise InputError(f"scene file {name} must be a mapping with a 'scene' key naming a built-in scene")
+        name = str(doc.pop("scene"))
+        values.update(doc)
+    if name not in SCENES:
+        raise InputError(f"unknown scene '{name}'; built-in scenes: {', '.join(SCENES)}")
+    values.update(overrides)
+    sc = SCENES[name]
+    return sc, resolve(name, sc.params, values)
+
+
+__all__ = ["SCENES", "Scene", "load_scene", "parse_set", "specs_for"]

@@ -1,0 +1,86 @@
+"""What a scene builder hands the solver: particles, domain, wall motions, physical constants."""
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+
+FLUID = 0
+WALL = 1
+
+
+@dataclass
+class WallMotion:
+    """Prescribed rigid motion of one wall group.
+
+    rest: v = 0. slide: a moving belt -- velocity set, particles stay put (a lid). translate: velocity
+    set and particles move with it. rotate: about `centre` with angular velocity omega(t) (a callable or
+    a number); particles move along the rotation."""
+    kind: str = "rest"
+    velocity: tuple = (0.0, 0.0)
+    centre: tuple = (0.0, 0.0)
+    omega: object = 0.0
+
+    @property
+    def moves(self):
+        return self.kind in ("translate", "rotate")
+
+    def omega_at(self, t):
+        return float(self.omega(t)) if callable(self.omega) else float(self.omega)
+
+
+@dataclass
+class SceneSetup:
+    x: np.ndarray
+    y: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+    rho: np.ndarray
+    m: np.ndarray
+    kind: np.ndarray  # 0 fluid, 1 wall
+    dp: float
+    rho_fluid: float
+    velocity_scale: float
+    nu: float
+    domain: tuple  # (xlo, xhi, ylo, yhi): the fluid region; periodic directions wrap on it
+    periodic: tuple  # (periodic_x, periodic_y)
+    group: np.ndarray = None  # wall group index per particle (-1 for fluid)
+    wall_motions: list = field(default_factory=list)
+    body_force: tuple = (0.0, 0.0)
+    forcing: object = None  # callable(sim) -> power, adds to the accelerations; None when unused
+    units: dict = field(default_factory=lambda: {"length": "1", "time": "1", "velocity": "1", "density": "1"})
+
+    def __post_init__(self):
+        n = self.x.shape[0]
+        if self.group is None:
+            self.group = np.where(self.kind == FLUID, -1, 0).astype(np.int16)
+        if not self.wall_motions and np.any(self.kind != FLUID):
+            self.wall_motions = [WallMotion()]
+        for a in ("x", "y", "u", "v", "rho", "m"):
+            arr = np.ascontiguousarray(getattr(self, a), dtype=np.float64)
+            if arr.shape != (n,):
+                raise ValueError(f"scene array {a} has shape {arr.shape}, expected ({n},)")
+            setattr(self, a, arr)
+        self.kind = np.ascontiguousarray(self.kind, dtype=np.int8)
+        self.group = np.ascontiguousarray(self.group, dtype=np.int16)
+
+
+def lattice(nx, ny, dp, x0=0.0, y0=0.0):
+    """Cell-centred square lattice of nx * ny points with spacing dp, lower-left corner (x0, y0)."""
+    i, j = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
+    return x0 + (i.ravel() + 0.5) * dp, y0 + (j.ravel() + 0.5) * dp
+
+
+def periodic_columns(params, dp_min_columns=12):
+    """Columns of a periodic direction that is otherwise of no interest (channel flows): long enough for the
+    ghost margin on both sides (> 2 * 2h * 1.1)."""
+    need = int(np.ceil(2 * 2.0 * params["h_over_dp"] * 1.1)) + 2
+    return max(dp_min_columns, need)
+
+
+def check_resolution(n, name, h_over_dp, periodic_length_cells=None):
+    if n < 4:
+        raise InputError(f"{name}: at least 4 particles per side are needed, got {n}")
+    if periodic_length_cells is not None and periodic_length_cells < 2 * 2.0 * h_over_dp * 1.1:
+        raise InputError(f"{name}={n} is too small for h_over_dp={h_over_dp}: a periodic side must span more "
+                         f"than {2 * 2.0 * h_over_dp * 1.1:.1f} particle spacings")

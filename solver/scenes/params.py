@@ -1,0 +1,163 @@
+"""Scene parameters: each key has a type, a default, units and a one-line description.
+
+Every scene takes the COMMON keys (physics, time control, outputs) plus its own. Values from the command
+line (`--set key=value`) and from YAML files are checked here; a bad key or value raises InputError with
+one line naming the key and what is allowed.
+"""
+from dataclasses import dataclass, field
+
+import yaml
+
+from ..errors import InputError
+
+
+@dataclass(frozen=True)
+class Param:
+    name: str
+    default: object
+    units: str
+    doc: str
+    kind: type = float  # float, int, bool, str, list
+    choices: tuple = ()
+    minimum: float = None
+    exclusive_minimum: bool = False
+    nullable: bool = False
+
+    def check(self, value):
+        """Coerce and validate one value; raise InputError naming the key."""
+        if value is None:
+            if self.nullable:
+                return None
+            raise InputError(f"{self.name}: a value is required")
+        v = value
+        try:
+            if self.kind is bool:
+                if isinstance(v, str) and v.lower() in ("true", "false", "yes", "no", "1", "0"):
+                    v = v.lower() in ("true", "yes", "1")
+                elif not isinstance(v, bool):
+                    raise ValueError
+            elif self.kind is int:
+                if isinstance(v, bool) or (isinstance(v, float) and not v.is_integer()):
+                    raise ValueError
+                v = int(v)
+            elif self.kind is float:
+                if isinstance(v, bool):
+                    raise ValueError
+                v = float(v)
+                if v != v or v in (float("inf"), float("-inf")):
+                    raise ValueError
+            elif self.kind is str:
+                if not isinstance(v, str):
+                    raise ValueError
+            elif self.kind is list:
+                if isinstance(v, (int, float)) and not isinstance(v, bool):
+                    v = [v]
+                if not isinstance(v, (list, tuple)):
+                    raise ValueError
+                v = [float(t) for t in v]
+        except (TypeError, ValueError):
+            raise InputError(f"{self.name}: expected {self.kind.__name__}, got {value!r}") from None
+        if self.choices and v not in self.choices:
+            raise InputError(f"{self.name}: {v!r} is not one of {', '.join(map(str, self.choices))}")
+        if self.minimum is not None and self.kind in (int, float):
+            if v < self.minimum or (self.exclusive_minimum and v == self.minimum):
+                op = ">" if self.exclusive_minimum else ">="
+                raise InputError(f"{self.name}: must be {op} {self.minimum}, got {v}")
+        if self.kind is list and self.minimum is not None and any(t < self.minimum for t in v):
+            raise InputError(f"{self.name}: every entry must be >= {self.minimum}")
+        return v
+
+
+def _p(*args, **kw):
+    return Param(*args, **kw)
+
+
+COMMON = [
+    _p("kernel", "wendland_c2", "-", "SPH kernel: cubic_spline (2.4.5), wendland_c2 (2.4.6), "
+       "generalised_cubic (7.2.2, spline point q0)", str, ("cubic_spline", "wendland_c2", "generalised_cubic")),
+    _p("q0", 1.0, "-", "spline point of generalised_cubic (q = r/h)", float, minimum=0.0, exclusive_minimum=True),
+    _p("h_over_dp", 1.95, "-", "smoothing length over particle spacing", float, minimum=0.5),
+    _p("viscosity", "monaghan_signal", "-", "viscosity form: monaghan_signal (2.5.18), monaghan_gingold "
+       "(2.5.14), cleary (2.5.17), morris (2.5.19), none", str,
+       ("monaghan_signal", "monaghan_gingold", "cleary", "morris", "none")),
+    _p("sound_speed", 10.0, "velocity scale", "sound speed c0 in units of the scene's velocity scale",
+       float, minimum=0.0, exclusive_minimum=True),
+    _p("density", "continuity", "-", "density from the continuity equation (2.5.5) or by summation (2.5.3)",
+       str, ("continuity", "summation")),
+    _p("reinit_every", 0, "steps", "re-initialise density by the Shepard-corrected sum (6.3.4) every N steps "
+       "(0 = never)", int, minimum=0),
+    _p("rho0_ratio", 1.0, "-", "EOS reference density over fluid density (< 1 adds a background pressure)",
+       float, minimum=0.0, exclusive_minimum=True),
+    _p("anticlump", 0.0, "-", "anti-clumping strength eps of (2.10.2); thesis 0.01 with the cubic spline; "
+       "0 = off", float, minimum=0.0),
+    _p("shifting", 0.0, "-", "particle shifting strength (beyond the thesis): dr = -shifting h^2 grad C per "
+       "step; 0 = off", float, minimum=0.0),
+    _p("anticlump_n", 4, "-", "exponent n of (2.10.2)", int, minimum=1),
+    _p("t_end", 1.0, "time", "end time", float, minimum=0.0, exclusive_minimum=True),
+    _p("seed", 0, "-", "seed of every random draw", int, minimum=0),
+    _p("dt", 0.0, "time", "fixed time step (0 = adaptive from 2.7.12, 2.7.13 and the force condition)",
+       float, minimum=0.0),
+    _p("cfl", 0.8, "-", "Courant factor of (2.7.12): dt1 = cfl h / (c_a + c_b)", float, minimum=0.0,
+       exclusive_minimum=True),
+    _p("visc_factor", 0.125, "-", "viscous factor of (2.7.13): dt2 = visc_factor h^2 / nu", float,
+       minimum=0.0, exclusive_minimum=True),
+    _p("force_factor", 0.25, "-", "force condition: dt3 = force_factor sqrt(h / max|a|)", float,
+       minimum=0.0, exclusive_minimum=True),
+    _p("n_snapshots", 4, "-", "snapshots evenly spaced in time after t = 0 (the initial state is always "
+       "stored and the final state is always the last)", int, minimum=1),
+    _p("snapshot_times", None, "time", "explicit snapshot times (overrides n_snapshots)", list, minimum=0.0,
+       nullable=True),
+    _p("diag_every", 10, "steps", "steps between diagnostics", int, minimum=1),
+    _p("checkpoint_interval", 600.0, "s (wall clock)", "wall-clock seconds between checkpoints (0 = never)",
+       float, minimum=0.0),
+    _p("max_steps", 1_000_000, "steps", "step budget: a run whose estimated step count exceeds it is refused "
+       "as stiff unless allow_stiff", int, minimum=1),
+    _p("allow_stiff", False, "-", "run even if the estimated step count exceeds max_steps", bool),
+    _p("density_bound", 0.1, "-", "guard: stop when max |rho/rho_fluid - 1| exceeds this", float, minimum=0.0,
+       exclusive_minimum=True),
+    _p("wall_layers", 4, "-", "layers of fixed SPH particles in each no-slip wall", int, minimum=1),
+]
+
+
+def resolve(scene_name, scene_params, overrides):
+    """Merge defaults and overrides; every key must be known. Returns a flat dict with key `scene`."""
+    specs = {p.name: p for p in COMMON}
+    for p in scene_params:
+        specs[p.name] = p  # a scene may change a common default (e.g. t_end)
+    out = {"scene": scene_name}
+    for name, p in specs.items():
+        out[name] = p.default
+    for key, value in overrides.items():
+        if key == "scene":
+            continue
+        if key not in specs:
+            raise InputError(f"unknown key '{key}' for scene {scene_name} (see `sphmix scenes {scene_name}`)")
+        out[key] = specs[key].check(value)
+    for name, p in specs.items():
+        if name not in overrides:
+            out[name] = p.check(p.default) if p.default is not None else None
+    return out
+
+
+def parse_set(items):
+    """['key=value', ...] -> dict, values parsed as YAML scalars (so 1e-3, true, [0.1, 0.2] work)."""
+    out = {}
+    for item in items or []:
+        if "=" not in item:
+            raise InputError(f"--set {item!r}: expected key=value")
+        k, v = item.split("=", 1)
+        k = k.strip()
+        if not k:
+            raise InputError(f"--set {item!r}: empty key")
+        try:
+            out[k] = yaml.safe_load(v) if v.strip() else None
+        except yaml.YAMLError:
+            out[k] = v
+    return out
+
+
+def specs_for(scene_params):
+    specs = {p.name: p for p in COMMON}
+    for p in scene_params:
+        specs[p.name] = p
+    return list(specs.values())

@@ -1,0 +1,295 @@
+# common.smk: validate the configuration, then derive every path of the workflow from wildcards, in one place.
+#
+# The merged config (config/config.yaml, or the files given with --configfile, plus --config key=value) is
+# checked against workflow/schemas/config.schema.yaml before any rule exists. A wrong key or value prints ONE
+# line naming the key and what is allowed, and Snakemake exits with status 2. Defaults come from the schema.
+
+import copy
+import itertools
+import json
+import math
+import os
+import re
+import shlex
+import sys
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+REPO = Path(workflow.basedir).resolve()
+SCHEMA_FILE = REPO / "workflow" / "schemas" / "config.schema.yaml"
+
+
+# ------------------------------------------------------------------------------------------------ validation
+def _dotted(path):
+    """['validation', 'scenes', 'couette', 'resolutions', 0] -> 'validation.scenes.couette.resolutions[0]'."""
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out or "(top level)"
+
+
+def config_error(path, message):
+    """Print one line naming the config key and what is allowed, then stop Snakemake (exit status 2)."""
+    files = ", ".join(os.path.relpath(str(f)) for f in workflow.configfiles) or "the config"
+    where = _dotted(path) if isinstance(path, (list, tuple)) else str(path)
+    print(f"sphmix: config error in {files}: {where}: {' '.join(str(message).split())}", file=sys.stderr)
+    sys.exit(2)
+
+
+def _short(value, limit=60):
+    text = json.dumps(value) if not isinstance(value, str) else repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _explain(err):
+    """(path, message) for one jsonschema error, worded for a person editing a YAML file."""
+    path = list(err.absolute_path)
+    kind, expected, got = err.validator, err.validator_value, err.instance
+    if kind == "additionalProperties" and expected is False:
+        allowed = sorted(err.schema.get("properties", {}))
+        extra = sorted(set(got) - set(allowed))
+        return path + extra[:1], f"unknown key; allowed keys here: {', '.join(allowed)}"
+    if kind == "required":
+        missing = [k for k in expected if k not in got]
+        return path, f"missing required key '{missing[0]}'"
+    if kind == "enum":
+        return path, f"{_short(got)} is not allowed; allowed: {', '.join(map(str, expected))}"
+    if kind == "type":
+        wanted = expected if isinstance(expected, str) else " or ".join(expected)
+        return path, f"expected {wanted}, got {_short(got)}"
+    if kind == "pattern":
+        return path, f"{_short(got)} is not a valid name (letters, digits and _ . + - only, no spaces)"
+    if kind in ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum"):
+        op = {"minimum": ">=", "exclusiveMinimum": ">", "maximum": "<=", "exclusiveMaximum": "<"}[kind]
+        return path, f"must be {op} {expected}, got {_short(got)}"
+    if kind == "uniqueItems":
+        return path, f"entries must be unique, got {_short(got)}"
+    if kind == "minItems":
+        return path, f"needs at least {expected} entr{'y' if expected == 1 else 'ies'}"
+    if kind == "oneOf" and path and path[-1] == "snapshot_times":
+        return path, f"expected null or a list of times >= 0, got {_short(got)}"
+    return path, err.message
+
+
+def _validator_with_defaults():
+    """Draft 7 validator that fills in each property's schema default before validating it."""
+    base = jsonschema.Draft7Validator
+    check_properties = base.VALIDATORS["properties"]
+
+    def properties_with_defaults(validator, properties, instance, schema):
+        if isinstance(instance, dict):
+            for key, sub in properties.items():
+                if isinstance(sub, dict) and "default" in sub and key not in instance:
+                    instance[key] = copy.deepcopy(sub["default"])
+        yield from check_properties(validator, properties, instance, schema)
+
+    return jsonschema.validators.extend(base, {"properties": properties_with_defaults})
+
+
+def validate_config(cfg):
+    """Validate (and fill defaults into) ``cfg`` in place; stop with one line on the first problem."""
+    with open(SCHEMA_FILE) as fh:
+        schema = yaml.safe_load(fh)
+    validator = _validator_with_defaults()(schema)
+    errors = list(validator.iter_errors(cfg))  # fills the defaults as it goes
+    if errors:
+        config_error(*_explain(jsonschema.exceptions.best_match(errors)))
+    _check_semantics(cfg)
+    return cfg
+
+
+def _factorial_variants(factorial, variants):
+    """Every combination of the factorial lists as a named variant (values joined by '__')."""
+    keys = [k for k, vals in factorial.items() if vals]
+    out = {}
+    seen = [json.dumps(v, sort_keys=True) for v in variants.values()]
+    for combo in itertools.product(*(factorial[k] for k in keys)):
+        overrides = dict(zip(keys, combo))
+        name = "__".join(v if isinstance(v, str) else f"{k}{v}" for k, v in overrides.items())
+        if name in variants or json.dumps(overrides, sort_keys=True) in seen:
+            continue
+        out[name] = overrides
+    return out
+
+
+RESOLUTION_KEY = {"taylor_green": "nx", "couette": "ny", "poiseuille": "ny", "lid_driven_cavity": "nx"}
+
+
+def _check_semantics(cfg):
+    """Cross-key checks the schema cannot express."""
+    val = cfg["validation"]
+    val["variants"].update(_factorial_variants(val["factorial"], val["variants"]))
+    names = list(val["variants"])
+    if val["reference_variant"] not in val["variants"]:
+        config_error(["validation", "reference_variant"],
+                     f"{val['reference_variant']!r} is not a variant; variants: {', '.join(names)}")
+    for scene, spec in val["scenes"].items():
+        spec.setdefault("variants", list(names))
+        for i, name in enumerate(spec["variants"]):
+            if name not in val["variants"]:
+                config_error(["validation", "scenes", scene, "variants", i],
+                             f"{name!r} is not a variant; variants: {', '.join(names)}")
+        if val["reference_variant"] not in spec["variants"]:
+            config_error(["validation", "scenes", scene, "variants"],
+                         f"must include the reference variant {val['reference_variant']!r}")
+        key = RESOLUTION_KEY[scene]
+        if key in spec["params"]:
+            config_error(["validation", "scenes", scene, "params", key],
+                         f"set the resolution through validation.scenes.{scene}.resolutions, not params")
+        spec["resolutions"] = sorted(spec["resolutions"])
+    for case, spec in cfg["stability"]["cases"].items():
+        if "dt_over_cfl" in spec and "dt" in spec["overrides"]:
+            config_error(["stability", "cases", case], "give either dt_over_cfl or overrides.dt, not both")
+
+
+validate_config(config)
+
+PROFILE = config["profile"]
+THREADS = config["threads_per_run"]
+TARGETS = config["targets"]
+VALIDATION = config["validation"]
+VARIANTS = VALIDATION["variants"]
+REFERENCE_VARIANT = VALIDATION["reference_variant"]
+SCENES = list(VALIDATION["scenes"])
+CHANNEL_SCENES = [s for s in SCENES if s in ("couette", "poiseuille")]
+STABILITY = config["stability"]
+STABILITY_CASES = list(STABILITY["cases"]) if STABILITY["enabled"] else []
+
+# The solver CLI that belongs to the Python running Snakemake (the venv's), else whatever is on PATH.
+_SPHMIX = Path(sys.executable).parent / "sphmix"
+SPHMIX = str(_SPHMIX) if _SPHMIX.exists() else "sphmix"
+# Thread pinning of every simulation job: numba gets the job's threads, BLAS/OpenMP one each (no fighting).
+SIM_ENV = "NUMBA_NUM_THREADS={threads} OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1"
+
+
+# ------------------------------------------------------------------------------------------------ paths
+# Every file the workflow writes is named here and nowhere else.
+RUN_NC = "results/runs/{study}/{scene}/{variant}/{res}.nc"
+ANALYSIS = "results/analysis/{name}"
+FIGURE = "results/figures/{name}.png"
+TABLE = "results/tables/{name}.{ext}"
+STABILITY_JSON = "results/analysis/stability/{case}.json"
+REPORT_DIR = "results/report"
+REPORT_INDEX = f"{REPORT_DIR}/index.html"
+
+
+def log_file(rule, pattern="all"):
+    return f"logs/{rule}/{pattern}.log"
+
+
+def bench_file(rule, pattern="all"):
+    # Snakemake benchmark records live under results/benchmarks/, apart from the repository's benchmarks/ package
+    return f"results/benchmarks/{rule}/{pattern}.tsv"
+
+
+def res_name(scene, n):
+    return f"{RESOLUTION_KEY[scene]}{int(n)}"
+
+
+def run_nc(study, scene, variant, res):
+    return RUN_NC.format(study=study, scene=scene, variant=variant, res=res)
+
+
+def analysis_file(name):
+    return ANALYSIS.format(name=name)
+
+
+def figure_file(name):
+    return FIGURE.format(name=name)
+
+
+def table_files(name):
+    return {"csv": TABLE.format(name=name, ext="csv"), "html": TABLE.format(name=name, ext="html")}
+
+
+def validation_runs(scene=None, variant=None):
+    """Every validation run as a list of dicts: scene, variant, resolution, res (wildcard), path."""
+    out = []
+    for sc in SCENES if scene is None else [scene]:
+        spec = VALIDATION["scenes"][sc]
+        for var in spec["variants"] if variant is None else [variant]:
+            for n in spec["resolutions"]:
+                res = res_name(sc, n)
+                out.append({"scene": sc, "variant": var, "resolution": n, "res": res,
+                            "path": run_nc("validation", sc, var, res)})
+    return out
+
+
+def reference_run(scene):
+    """The finest run of the reference variant: the one the profile and centreline figures show."""
+    return validation_runs(scene, REFERENCE_VARIANT)[-1]["path"]
+
+
+CONSERVATION_NC = run_nc("conservation", "taylor_green", "inviscid",
+                         res_name("taylor_green", config["conservation"]["params"].get("nx", 50)))
+
+
+# ------------------------------------------------------------------------------------------------ overrides
+def run_overrides(study, scene, variant, res):
+    """The full --set mapping of one simulation, resolved from the study's config entry."""
+    if study == "validation":
+        spec = VALIDATION["scenes"][scene]
+        key = RESOLUTION_KEY[scene]
+        if not res.startswith(key) or not res[len(key):].isdigit():
+            raise ValueError(f"resolution wildcard {res!r} does not match {key}<N> for {scene}")
+        out = dict(VALIDATION["baseline"])
+        out.update(spec["params"])
+        out.update(VARIANTS[variant])
+        out[key] = int(res[len(key):])
+        return out
+    if study == "conservation":
+        out = dict(config["conservation"]["params"])
+        out["viscosity"] = "none"
+        out["nx"] = int(res[2:])
+        return out
+    raise ValueError(f"no simulations for study {study!r}")
+
+
+def stability_overrides(case):
+    """Overrides of one stability case: base, then the case's own keys; dt from dt_over_cfl if given."""
+    spec = STABILITY["cases"][case]
+    out = dict(STABILITY["base"])
+    out.update(spec["overrides"])
+    if "dt_over_cfl" in spec:
+        out["dt"] = spec["dt_over_cfl"] * courant_dt(out)
+    return out
+
+
+def courant_dt(overrides):
+    """0.4 h/c for a Taylor-Green run: the 0.8 h/(c_a + c_b) bound of (2.7.12), unit square, U = 1."""
+    nx = overrides.get("nx", 50)
+    h = overrides.get("h_over_dp", 1.95) / nx
+    c = overrides.get("sound_speed", 10.0)
+    return 0.4 * h / c
+
+
+def _yaml_value(value):
+    """A value as the CLI's YAML-scalar parser reads it back exactly (1e-06 -> 1.0e-06, True -> true)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if value is None:
+        return "null"
+    if isinstance(value, float):
+        text = repr(value)
+        mantissa, _, exponent = text.partition("e")
+        if exponent and "." not in mantissa:
+            text = f"{mantissa}.0e{exponent if exponent[0] in '+-' else '+' + exponent}"
+        return text
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_yaml_value(v) for v in value) + "]"
+    return str(value)
+
+
+def cli_sets(overrides):
+    """--set arguments for `sphmix run`, shell-quoted, in a stable order."""
+    return " ".join(f"--set {shlex.quote(f'{k}={_yaml_value(v)}')}" for k, v in sorted(overrides.items()))
+
+
+wildcard_constraints:
+    study="validation|conservation",
+    scene="|".join(RESOLUTION_KEY),
+    variant="|".join(re.escape(v) for v in sorted(set(VARIANTS) | {"inviscid"}, key=len, reverse=True)),
+    res=r"n[xy]\d+",
+    case="|".join(re.escape(c) for c in STABILITY_CASES) or "NO_CASES",

@@ -1,0 +1,26 @@
+"""tables_checks: reversibility + conservation numbers, and the stability cases, as tables."""
+import json
+import sys
+
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+
+from reports import tables  # noqa: E402
+
+
+def load(paths):
+    out = []
+    for p in paths:
+        with open(p) as fh:
+            out.append(json.load(fh))
+    return out
+
+
+inp, out = snakemake.input, snakemake.output  # noqa: F821
+rev = load(inp.reversibility)
+cons = load(inp.conservation)
+if hasattr(out, "method_checks_csv"):
+    tables.write_table(tables.method_checks_table(rev[0] if rev else None, cons[0] if cons else None),
+                       out.method_checks_csv, out.method_checks_html)
+if hasattr(out, "stability_csv"):
+    tables.write_table(tables.stability_table(load(inp.stability)), out.stability_csv, out.stability_html,
+                       status_column="as_expected")
