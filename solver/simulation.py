@@ -351,7 +351,10 @@ class Simulation:
         cmax = float(self.eos.sound_speed(max(rmax, self.rho_fluid)))
         lim = {"courant (2.7.12)": p["cfl"] * self.h / (2.0 * cmax)}
         if self.nu > 0:
-            lim["viscous (2.7.13)"] = p["visc_factor"] * self.h ** 2 / self.nu
+            # the artificial-viscosity forms also carry a bulk part 2 nu grad(div v) (see viscosity.py), so
+            # compressive modes diffuse with 3 nu: (2.7.13) uses that for them
+            nu_eff = self.nu if self.vcode == rates.VISC_MORRIS else 3.0 * self.nu
+            lim["viscous (2.7.13)"] = p["visc_factor"] * self.h ** 2 / nu_eff
         if amax > 0:
             lim["force"] = p["force_factor"] * math.sqrt(self.h / amax)
         return lim

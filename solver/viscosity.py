@@ -14,7 +14,9 @@ shear viscosity nu = -(1/2) int x^2 y^2 K(r) F(r) / r^2 dA (plus a bulk part). H
   C = 19.8. (Taken literally with nu_c = nu the decay would be 19.8/16 = 1.24 times too fast.)
 * morris (2.5.19) uses nu itself: its continuum limit is nu laplacian(v) exactly.
 
-c is the sound speed at the fluid density.
+c is the sound speed at the fluid density. The same expansion gives the three artificial forms a bulk term
+2 nu grad(div v) besides nu laplacian(v): compressive modes diffuse at 3 nu, which the viscous time-step
+condition (2.7.13) takes into account (solver/simulation.py, timestep_limits).
 """
 import math
 from functools import lru_cache
