@@ -49,12 +49,19 @@ def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_e
 @njit(parallel=True, fastmath=False, cache=True)
 def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_order, ncx, ncy,
                h, kcode, q0, vcode, visc_a, visc_eps, nu, ac_eps, ac_n, ac_winv, shift,
+               kind, bplane, plane_nx, plane_ny, plane_c, beta_max,
                drho, ax, ay, avx, avy, gcx, gcy):
     """Continuity (2.5.5), pressure (2.5.12) with optional anti-clumping (2.10.1-2.10.2) and viscosity.
 
     Writes drho, the total acceleration (ax, ay) and its viscous part (avx, avy) for owned particles, and,
     when `shift` is set, the gradient of the particle concentration grad C_a = sum_b (m_b/rho_b) grad W_ab
-    (gcx, gcy) for particle shifting. Returns the number of interacting pairs.
+    (gcx, gcy) for particle shifting.
+
+    First-order no-slip (Morris et al. 1997, Section 2.6): when fluid particle a meets wall particle b whose
+    wall is the plane n.r = c (bplane[b] >= 0), the viscous terms see v_ab = beta (v_a - v_wall) with
+    beta = min(beta_max, 1 + d_b/d_a), d the distances to the plane: the wall velocity extrapolated
+    antisymmetrically across the boundary. Continuity and pressure use the wall velocity itself.
+    Returns the number of interacting pairs.
     """
     r2max = 4.0 * h * h
     invh = 1.0 / h
@@ -71,6 +78,7 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_or
         rhoa = rho[a]
         pa = pr2[a]
         ca = cs[a]
+        fluid_a = kind[a] == 0
         sd = 0.0
         sx = 0.0
         sy = 0.0
@@ -104,6 +112,15 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_or
                         coef += ac_eps * coef * (kernel_value(kcode, q, q0) * ac_winv) ** ac_n
                     sx -= mb * coef * gx
                     sy -= mb * coef * gy
+                    if fluid_a and bplane[b] >= 0:
+                        g = bplane[b]
+                        da = plane_nx[g] * xa + plane_ny[g] * ya - plane_c[g]
+                        db = plane_c[g] - plane_nx[g] * x[b] - plane_ny[g] * y[b]
+                        beta = beta_max
+                        if da > 0.0 and 1.0 + db / da < beta_max:
+                            beta = 1.0 + db / da
+                        dvx *= beta
+                        dvy *= beta
                     if vcode == VISC_MORRIS:
                         rhob = rho[b]
                         f = mb * nu * (rhoa + rhob) * F / (rhoa * rhob)

@@ -155,6 +155,14 @@ class Simulation:
         self.xlo, self.xhi, self.ylo, self.yhi = (float(t) for t in setup.domain)
         self.periodic_x, self.periodic_y = (bool(t) for t in setup.periodic)
         self.moving_groups = [g for g, w in enumerate(setup.wall_motions) if w.moves]
+        # first-order no-slip for plane walls that do not move (Section 2.6); wall_order 0 = zeroth order
+        planes = [w.plane if (w.plane is not None and not w.moves and p["wall_order"] == 1) else None
+                  for w in setup.wall_motions]
+        self.plane_nx = np.array([pl[0] if pl else 0.0 for pl in planes] + [0.0])
+        self.plane_ny = np.array([pl[1] if pl else 0.0 for pl in planes] + [0.0])
+        self.plane_c = np.array([pl[2] if pl else 0.0 for pl in planes] + [0.0])
+        # index by group (-1 for fluid maps to the last entry, -1)
+        self.plane_of_group = np.array([g if pl else -1 for g, pl in enumerate(planes)] + [-1], np.int64)
         pad = p["wall_layers"] * dp
         self.escape_box = (self.xlo - pad, self.xhi + pad, self.ylo - pad, self.yhi + pad)
 
@@ -210,6 +218,7 @@ class Simulation:
         self.ghost_src = np.zeros(self.ghost_cap, np.int64)
         self.ghost_sx = np.zeros(self.ghost_cap)
         self.ghost_sy = np.zeros(self.ghost_cap)
+        self.bplane = np.full(cap, -1, np.int64)
         self.n_ghost = 0
         self._tmp_f = np.zeros(n)
         self._tmp_i = {np.dtype(np.int8): np.zeros(n, np.int8), np.dtype(np.int64): np.zeros(n, np.int64),
@@ -248,6 +257,9 @@ class Simulation:
             self.n_ghost = g
             refresh_ghost_positions(self.x, self.y, n, g, self.ghost_src, self.ghost_sx, self.ghost_sy)
             refresh_ghost_field(self.m, n, g, self.ghost_src)
+        self.bplane[:n] = self.plane_of_group[self.group]
+        if self.n_ghost:
+            refresh_ghost_field(self.bplane, n, self.n_ghost, self.ghost_src)
         try:
             self.cells.build(self.x, self.y, n + self.n_ghost)
         except RuntimeError as e:
@@ -266,6 +278,7 @@ class Simulation:
         self.ghost_src = np.zeros(self.ghost_cap, np.int64)
         self.ghost_sx = np.zeros(self.ghost_cap)
         self.ghost_sy = np.zeros(self.ghost_cap)
+        self.bplane = np.full(cap, -1, np.int64)
 
     def _refresh_ghosts(self, positions=True):
         n, g = self.n_real, self.n_ghost
@@ -303,7 +316,8 @@ class Simulation:
         self.n_pairs = rates.full_rates(
             n, self.x, self.y, self.u, self.v, self.rho, self.m, self.pr2, self.cs, c.cell_of, c.cell_start,
             c.cell_order, c.ncx, c.ncy, self.h, self.kcode, self.q0, self.vcode, self.visc_a, SOFTENING,
-            self.nu, self.ac_eps, self.ac_n, self.ac_winv, self.shift_coef > 0, self.drho, self.ax, self.ay,
+            self.nu, self.ac_eps, self.ac_n, self.ac_winv, self.shift_coef > 0, self.kind, self.bplane,
+            self.plane_nx, self.plane_ny, self.plane_c, 1.5, self.drho, self.ax, self.ay,
             self.avx, self.avy, self.gcx, self.gcy)
         return fluid_power(n, self.kind, self.m, self.u, self.v, self.avx, self.avy)
 

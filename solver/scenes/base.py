@@ -20,6 +20,7 @@ class WallMotion:
     velocity: tuple = (0.0, 0.0)
     centre: tuple = (0.0, 0.0)
     omega: object = 0.0
+    plane: tuple = None  # (nx, ny, c): the wall surface n.r = c, n pointing into the fluid (plane walls)
 
     @property
     def moves(self):

@@ -21,19 +21,20 @@ def build(p):
     nl = p["wall_layers"]
     xa, ya = lattice(nx + 2 * nl, nx + 2 * nl, dp, -nl * dp, -nl * dp)
     inside = (xa > 0) & (xa < 1) & (ya > 0) & (ya < 1)
-    lid = ya > 1
-    order = np.concatenate([np.flatnonzero(inside), np.flatnonzero(~inside & ~lid), np.flatnonzero(lid)])
-    x, y = xa[order], ya[order]
-    nf = int(inside.sum())
-    nlid = int(lid.sum())
-    kind = np.full(x.size, WALL, np.int8)
-    kind[:nf] = FLUID
-    group = np.zeros(x.size, np.int16)
-    group[:nf] = -1
-    group[x.size - nlid:] = 1
-    u = np.zeros(x.size)
-    u[x.size - nlid:] = 1.0
+    # wall groups, each with its plane (n.r = c, n into the fluid): bottom (corners included), left, right, lid
+    group = np.full(xa.size, -1, np.int16)
+    group[ya < 0] = 0
+    group[(xa < 0) & (ya > 0) & (ya < 1)] = 1
+    group[(xa > 1) & (ya > 0) & (ya < 1)] = 2
+    group[ya > 1] = 3
+    order = np.argsort(group, kind="stable")
+    x, y, group = xa[order], ya[order], group[order]
+    kind = np.where(group < 0, FLUID, WALL).astype(np.int8)
+    u = np.where(group == 3, 1.0, 0.0)
+    motions = [WallMotion("rest", plane=(0.0, 1.0, 0.0)), WallMotion("rest", plane=(1.0, 0.0, 0.0)),
+               WallMotion("rest", plane=(-1.0, 0.0, -1.0)),
+               WallMotion("slide", velocity=(1.0, 0.0), plane=(0.0, -1.0, -1.0))]
     return SceneSetup(x=x, y=y, u=u, v=np.zeros(x.size), rho=np.ones(x.size), m=np.full(x.size, dp * dp), kind=kind,
-                      group=group, wall_motions=[WallMotion("rest"), WallMotion("slide", velocity=(1.0, 0.0))],
+                      group=group, wall_motions=motions,
                       dp=dp, rho_fluid=1.0, velocity_scale=1.0, nu=1.0 / p["re"], domain=(0.0, 1.0, 0.0, 1.0),
                       periodic=(False, False))

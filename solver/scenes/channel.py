@@ -32,7 +32,10 @@ def _channel(p, top_velocity, velocity_scale, body_force):
     group = np.concatenate([np.full(nf, -1), np.zeros(nw), np.ones(nw)]).astype(np.int16)
     u = np.zeros(x.size)
     u[nf + nw:] = top_velocity[0]
-    motions = [WallMotion("rest"), WallMotion("slide", velocity=top_velocity) if top_velocity[0] else WallMotion()]
+    bottom = (0.0, 1.0, 0.0)  # n.r = c with n into the fluid: y = 0 and -y = -L
+    top = (0.0, -1.0, -L)
+    motions = [WallMotion("rest", plane=bottom),
+               WallMotion("slide", velocity=top_velocity, plane=top) if top_velocity[0] else WallMotion(plane=top)]
     return SceneSetup(x=x, y=y, u=u, v=np.zeros(x.size), rho=np.full(x.size, RHO), m=np.full(x.size, RHO * dp * dp),
                       kind=kind, group=group, wall_motions=motions, dp=dp, rho_fluid=RHO,
                       velocity_scale=velocity_scale, nu=p["nu"], domain=(0.0, lx, 0.0, L), periodic=(True, False),

@@ -115,6 +115,8 @@ COMMON = [
     _p("allow_stiff", False, "-", "run even if the estimated step count exceeds max_steps", bool),
     _p("density_bound", 0.1, "-", "guard: stop when max |rho/rho_fluid - 1| exceeds this", float, minimum=0.0,
        exclusive_minimum=True),
+    _p("wall_order", 1, "-", "no-slip order of plane walls: 1 = Morris et al. (1997) extrapolation of the wall "
+       "velocity in the viscous term (Section 2.6), 0 = wall particles carry the wall velocity", int, (0, 1)),
     _p("wall_layers", 4, "-", "layers of fixed SPH particles in each no-slip wall", int, minimum=1),
 ]
 
