@@ -9,7 +9,7 @@ owned and ghost particles through ``cell_order``.
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 
 @njit(cache=True)
@@ -30,9 +30,9 @@ def bounding_box(x, y, n):
     return xmin, xmax, ymin, ymax
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def assign_cells(x, y, n, x0, y0, inv_cell, ncx, ncy, cell_of):
-    for i in prange(n):
+    for i in range(n):
         cx = int((x[i] - x0) * inv_cell)
         cy = int((y[i] - y0) * inv_cell)
         cx = min(max(cx, 0), ncx - 1)
@@ -56,9 +56,9 @@ def counting_sort(cell_of, n, ncell, cell_start, order):
         fill[c] += 1
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def permute(src, order, n, dst):
-    for p in prange(n):
+    for p in range(n):
         dst[p] = src[order[p]]
 
 
@@ -101,11 +101,11 @@ def find_ghosts(x, y, n, periodic_x, periodic_y, xlo, xhi, ylo, yhi, margin, src
     return g
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def wrap_periodic(x, y, n, periodic_x, periodic_y, xlo, xhi, ylo, yhi):
     lx = xhi - xlo
     ly = yhi - ylo
-    for i in prange(n):
+    for i in range(n):
         if periodic_x:
             if x[i] < xlo:
                 x[i] += lx
@@ -118,17 +118,17 @@ def wrap_periodic(x, y, n, periodic_x, periodic_y, xlo, xhi, ylo, yhi):
                 y[i] -= ly
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def refresh_ghost_positions(x, y, n_real, n_ghost, src, sx, sy):
-    for g in prange(n_ghost):
+    for g in range(n_ghost):
         j = src[g]
         x[n_real + g] = x[j] + sx[g]
         y[n_real + g] = y[j] + sy[g]
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def refresh_ghost_field(f, n_real, n_ghost, src):
-    for g in prange(n_ghost):
+    for g in range(n_ghost):
         f[n_real + g] = f[src[g]]
 
 

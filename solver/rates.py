@@ -53,6 +53,7 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_or
                drho, ax, ay, avx, avy, gcx, gcy):
     """Continuity (2.5.5), pressure (2.5.12) with optional anti-clumping (2.10.1-2.10.2) and viscosity.
 
+    `kind` covers owned and ghost particles: 0 fluid, 1 wall, 2 sliding wall. Wall-wall pairs are skipped.
     Writes drho, the total acceleration (ax, ay) and its viscous part (avx, avy) for owned particles, and,
     when `shift` is set, the gradient of the particle concentration grad C_a = sum_b (m_b/rho_b) grad W_ab
     (gcx, gcy) for particle shifting.
@@ -79,6 +80,10 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_or
         pa = pr2[a]
         ca = cs[a]
         fluid_a = kind[a] == 0
+        # a sliding wall (kind 2, a belt: velocity set, particles fixed) does not move, so its own
+        # continuity sees zero velocity; its neighbours still see the belt velocity
+        ua_c = 0.0 if kind[a] == 2 else ua
+        va_c = 0.0 if kind[a] == 2 else va
         sd = 0.0
         sx = 0.0
         sy = 0.0
@@ -95,8 +100,8 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_or
                     dx = xa - x[b]
                     dy = ya - y[b]
                     r2 = dx * dx + dy * dy
-                    if r2 >= r2max or b == a:
-                        continue
+                    if r2 >= r2max or b == a or (not fluid_a and kind[b] != 0):
+                        continue  # wall-wall pairs carry nothing (a sliding lid would corrupt corner densities)
                     r = math.sqrt(r2)
                     q = r * invh
                     F = kernel_gradient_factor(kcode, q, q0) * fscale
@@ -105,7 +110,7 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_or
                     dvx = ua - u[b]
                     dvy = va - v[b]
                     mb = m[b]
-                    sd += density_rate_term(mb, dvx, dvy, gx, gy)
+                    sd += density_rate_term(mb, ua_c - u[b], va_c - v[b], gx, gy)
                     coef = pa + pr2[b]
                     if ac_eps > 0.0:
                         # (2.10.2) f_ab = eps (P_a/rho_a^2 + P_b/rho_b^2) (W(r)/W(dp))^n
@@ -149,8 +154,9 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_or
 
 
 @njit(parallel=True, fastmath=False, cache=True)
-def density_rate(n_real, x, y, u, v, m, cell_of, cell_start, cell_order, ncx, ncy, h, kcode, q0, drho):
-    """Continuity equation (2.5.5) alone: the end-of-step D(r^1, v^1) of (2.7.11)."""
+def density_rate(n_real, x, y, u, v, m, kind, cell_of, cell_start, cell_order, ncx, ncy, h, kcode, q0, drho):
+    """Continuity equation (2.5.5) alone: the end-of-step D(r^1, v^1) of (2.7.11). Wall particles sum over
+    fluid neighbours only."""
     r2max = 4.0 * h * h
     invh = 1.0 / h
     fscale = 1.0 / (h * h * h * h)
@@ -162,6 +168,10 @@ def density_rate(n_real, x, y, u, v, m, cell_of, cell_start, cell_order, ncx, nc
         ya = y[a]
         ua = u[a]
         va = v[a]
+        fluid_a = kind[a] == 0
+        if kind[a] == 2:  # a sliding wall does not move
+            ua = 0.0
+            va = 0.0
         sd = 0.0
         for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
             for xx in range(max(cx - 1, 0), min(cx + 2, ncx)):
@@ -171,7 +181,7 @@ def density_rate(n_real, x, y, u, v, m, cell_of, cell_start, cell_order, ncx, nc
                     dx = xa - x[b]
                     dy = ya - y[b]
                     r2 = dx * dx + dy * dy
-                    if r2 >= r2max or b == a:
+                    if r2 >= r2max or b == a or (not fluid_a and kind[b] != 0):
                         continue
                     F = kernel_gradient_factor(kcode, math.sqrt(r2) * invh, q0) * fscale
                     sd += density_rate_term(m[b], ua - u[b], va - v[b], F * dx, F * dy)

@@ -17,7 +17,7 @@ import math
 import time as _time
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from . import rates
 from .eos import Tait, eos_fields
@@ -31,11 +31,11 @@ SKIN = 0.1  # cell side = 2h (1 + SKIN)
 
 
 # ------------------------------------------------------------------ integrator pieces (2.7.6)-(2.7.11)
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def first_half(n, kind, x, y, u, v, rho, u0, v0, ax, ay, drho, dt):
     """(2.7.6)-(2.7.8); walls keep their velocity and position (moving walls are placed separately)."""
     hdt = 0.5 * dt
-    for i in prange(n):
+    for i in range(n):
         rho[i] += hdt * drho[i]
         if kind[i] == 0:
             u0[i] = u[i]
@@ -46,11 +46,11 @@ def first_half(n, kind, x, y, u, v, rho, u0, v0, ax, ay, drho, dt):
             v[i] += hdt * ay[i]
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def second_half(n, kind, x, y, u, v, u0, v0, ax, ay, fx, fy, dt):
     """(2.7.9)-(2.7.10), with a uniform body force (fx, fy) on the fluid."""
     hdt = 0.5 * dt
-    for i in prange(n):
+    for i in range(n):
         if kind[i] == 0:
             u[i] = u0[i] + dt * (ax[i] + fx)
             v[i] = v0[i] + dt * (ay[i] + fy)
@@ -58,11 +58,11 @@ def second_half(n, kind, x, y, u, v, u0, v0, ax, ay, fx, fy, dt):
             y[i] += hdt * v[i]
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def shift_particles(n, kind, x, y, gcx, gcy, coef, cap):
     """Particle shifting (beyond the thesis; after Xu et al. 2009, Lind et al. 2012): move fluid particles
     down the gradient of particle concentration, dr = -coef grad C, each shift capped at `cap`."""
-    for i in prange(n):
+    for i in range(n):
         if kind[i] == 0:
             dx = -coef * gcx[i]
             dy = -coef * gcy[i]
@@ -74,23 +74,23 @@ def shift_particles(n, kind, x, y, gcx, gcy, coef, cap):
             y[i] += dy
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def add_half_rate(n, rho, drho, dt):
-    for i in prange(n):
+    for i in range(n):
         rho[i] += 0.5 * dt * drho[i]  # (2.7.11)
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def fluid_power(n, kind, m, u, v, ax, ay):
     """sum over fluid of m_a v_a . a_a (2.9.8, 2.9.9)."""
     s = 0.0
-    for i in prange(n):
+    for i in range(n):
         if kind[i] == 0:
             s += m[i] * (u[i] * ax[i] + v[i] * ay[i])
     return s
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def guard_scan(n, kind, x, y, u, v, rho, ax, ay, rho_ref, walled_x, walled_y, xlo, xhi, ylo, yhi):
     """One pass over the owned particles: counts of non-finite values and of escaped fluid particles,
     max |rho/rho_ref - 1| (fluid), max speed, max |a| and max density (for the sound speed)."""
@@ -100,7 +100,7 @@ def guard_scan(n, kind, x, y, u, v, rho, ax, ay, rho_ref, walled_x, walled_y, xl
     v2 = 0.0
     a2 = 0.0
     rmax = 0.0
-    for i in prange(n):
+    for i in range(n):
         s = x[i] + y[i] + u[i] + v[i] + rho[i]
         if not math.isfinite(s):
             bad += 1
@@ -163,6 +163,8 @@ class Simulation:
         self.plane_c = np.array([pl[2] if pl else 0.0 for pl in planes] + [0.0])
         # index by group (-1 for fluid maps to the last entry, -1)
         self.plane_of_group = np.array([g if pl else -1 for g, pl in enumerate(planes)] + [-1], np.int64)
+        # kind seen by the pair loops: 0 fluid, 1 wall, 2 sliding wall (index by group; fluid -> last entry)
+        self.loop_kind_of_group = np.array([2 if w.kind == "slide" else 1 for w in setup.wall_motions] + [0], np.int8)
         pad = p["wall_layers"] * dp
         self.escape_box = (self.xlo - pad, self.xhi + pad, self.ylo - pad, self.yhi + pad)
 
@@ -219,6 +221,7 @@ class Simulation:
         self.ghost_sx = np.zeros(self.ghost_cap)
         self.ghost_sy = np.zeros(self.ghost_cap)
         self.bplane = np.full(cap, -1, np.int64)
+        self.kind_all = np.zeros(cap, np.int8)  # kind of owned and ghost particles, for the pair loops
         self.n_ghost = 0
         self._tmp_f = np.zeros(n)
         self._tmp_i = {np.dtype(np.int8): np.zeros(n, np.int8), np.dtype(np.int64): np.zeros(n, np.int64),
@@ -258,8 +261,10 @@ class Simulation:
             refresh_ghost_positions(self.x, self.y, n, g, self.ghost_src, self.ghost_sx, self.ghost_sy)
             refresh_ghost_field(self.m, n, g, self.ghost_src)
         self.bplane[:n] = self.plane_of_group[self.group]
+        self.kind_all[:n] = self.loop_kind_of_group[self.group]
         if self.n_ghost:
             refresh_ghost_field(self.bplane, n, self.n_ghost, self.ghost_src)
+            refresh_ghost_field(self.kind_all, n, self.n_ghost, self.ghost_src)
         try:
             self.cells.build(self.x, self.y, n + self.n_ghost)
         except RuntimeError as e:
@@ -279,6 +284,7 @@ class Simulation:
         self.ghost_sx = np.zeros(self.ghost_cap)
         self.ghost_sy = np.zeros(self.ghost_cap)
         self.bplane = np.full(cap, -1, np.int64)
+        self.kind_all = np.zeros(cap, np.int8)
 
     def _refresh_ghosts(self, positions=True):
         n, g = self.n_real, self.n_ghost
@@ -316,15 +322,15 @@ class Simulation:
         self.n_pairs = rates.full_rates(
             n, self.x, self.y, self.u, self.v, self.rho, self.m, self.pr2, self.cs, c.cell_of, c.cell_start,
             c.cell_order, c.ncx, c.ncy, self.h, self.kcode, self.q0, self.vcode, self.visc_a, SOFTENING,
-            self.nu, self.ac_eps, self.ac_n, self.ac_winv, self.shift_coef > 0, self.kind, self.bplane,
-            self.plane_nx, self.plane_ny, self.plane_c, 1.5, self.drho, self.ax, self.ay,
+            self.nu, self.ac_eps, self.ac_n, self.ac_winv, self.shift_coef > 0, self.kind_all, self.bplane,
+            self.plane_nx, self.plane_ny, self.plane_c, self.params["wall_beta_max"], self.drho, self.ax, self.ay,
             self.avx, self.avy, self.gcx, self.gcy)
         return fluid_power(n, self.kind, self.m, self.u, self.v, self.avx, self.avy)
 
     def _evaluate_density_rate(self):
         self._refresh_ghosts(positions=False)
         c = self.cells
-        rates.density_rate(self.n_real, self.x, self.y, self.u, self.v, self.m, c.cell_of, c.cell_start,
+        rates.density_rate(self.n_real, self.x, self.y, self.u, self.v, self.m, self.kind_all, c.cell_of, c.cell_start,
                            c.cell_order, c.ncx, c.ncy, self.h, self.kcode, self.q0, self.drho)
 
     # -------------------------------------------------------------- walls
