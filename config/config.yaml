@@ -26,10 +26,10 @@ validation:
       params: {re: 100, t_end: 1.0}
     couette:
       resolutions: [10, 20, 40]
-      params: {t_end: 0.5, snapshot_times: [0.0225, 0.045, 0.1125, 0.5]}
+      params: {t_end: 0.5}   # snapshots at Morris et al.'s 0.0225, 0.045, 0.1125, 0.225 s (scene default)
     poiseuille:
       resolutions: [10, 20, 40]
-      params: {t_end: 0.5, snapshot_times: [0.0225, 0.045, 0.1125, 0.5]}
+      params: {t_end: 0.5}   # snapshots at Morris et al.'s 0.0225, 0.045, 0.1125, 0.225 s (scene default)
     lid_driven_cavity:
       resolutions: [20, 30, 50]
       variants: [baseline, morris]
@@ -41,7 +41,7 @@ reversibility:
   n_steps: 500
 
 conservation:
-  params: {nx: 30, t_end: 1.0}
+  params: {nx: 30, t_end: 0.5}   # without shifting the inviscid lattice collapses into lines after t ~ 0.8
 
 stability:
   base: {nx: 20, re: 100, t_end: 0.1}
@@ -57,6 +57,7 @@ stability:
     dt_above_cfl:
       description: fixed dt 10 times the Courant bound 0.4 h/c
       dt_over_cfl: 10
+      overrides: {t_end: 0.5}   # long enough for a few of the oversized steps
       expect: stopped
     re_1e6:
       description: nearly inviscid, Re = 1e6 (nu = 1e-6)
@@ -64,11 +65,11 @@ stability:
       expect: ran
     re_0.01:
       description: stiff viscous limit, Re = 0.01 (viscous dt = 0.125 h^2/nu), default step budget
-      overrides: {re: 0.01, t_end: 1.0}
+      overrides: {re: 0.01, nx: 50, t_end: 10}   # > 1e6 viscous steps
       expect: refused
     re_0.01_allow_stiff:
       description: the same stiff viscous case with allow_stiff and a short t_end, so it runs
-      overrides: {re: 0.01, t_end: 0.01, allow_stiff: true}
+      overrides: {re: 0.01, nx: 50, t_end: 0.002, allow_stiff: true}
       expect: ran
 
 report:

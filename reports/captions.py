@@ -162,7 +162,7 @@ def channel_profiles(profiles, targets):
     what = "the upper wall set moving at t = 0" if scene == "couette" else "a body force switched on at t = 0"
     return (f"{scene_title(scene)} from rest with {what}: velocity u of every fluid particle (dots) against "
             f"{REFERENCE[scene]} (lines) at each snapshot time; finest {variant} run, {key} = {res}. Morris, Fox "
-            f"& Zhu (1997) found their SPH profiles indistinguishable from the series solution at these times. "
+            f"& Zhu (1997) report close agreement of their SPH profiles with the series solution at these times. "
             f"We find L2 errors (relative to the peak speed) of {each}. Largest {pct(worst)}: this "
             f"{_verdict(worst, tol)}.")
 

@@ -20,6 +20,7 @@ import math
 
 import numpy as np
 import pandas as pd
+from matplotlib.ticker import NullFormatter, NullLocator, ScalarFormatter
 
 from .style import PANEL_2x2, SINGLE, WIDE, new_figure, scene_title, variant_styles
 
@@ -66,6 +67,28 @@ def _log_axes(ax):
     ax.grid(True, which="both", alpha=0.25)
 
 
+def _resolution_ticks(ax, resolutions):
+    """Label the log x axis at the resolutions that were run (plain integers, no minor labels)."""
+    ticks = sorted(int(n) for n in resolutions if np.isfinite(n) and n > 0)
+    if not ticks:
+        return
+    ax.xaxis.set_minor_locator(NullLocator())
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xticks(ticks)
+    fmt = ScalarFormatter()
+    fmt.set_scientific(False)
+    ax.xaxis.set_major_formatter(fmt)
+    if len(ticks) == 1:
+        ax.set_xlim(ticks[0] / 1.3, ticks[0] * 1.3)
+
+
+def _legend(ax, n_entries):
+    if n_entries > 8:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=6, ncol=1 if n_entries <= 24 else 2)
+    else:
+        ax.legend(loc="best")
+
+
 def error_vs_resolution(errors, orders, scene, reference=None, target=None):
     """Log-log error against resolution for one scene: one line per variant, fitted order in the legend."""
     df = errors[errors["scene"] == scene].copy()
@@ -85,10 +108,11 @@ def error_vs_resolution(errors, orders, scene, reference=None, target=None):
             ax.plot(grid, c * grid ** (-p), linestyle="--", linewidth=0.8, color=style["color"], alpha=0.7)
     _target_line(ax, target)
     _log_axes(ax)
+    _resolution_ticks(ax, pd.to_numeric(df["resolution"], errors="coerce").dropna().unique())
     ax.set_xlabel(f"resolution {RESOLUTION_LABEL.get(scene, 'n')}")
     ax.set_ylabel(ERROR_LABEL.get(scene, "error"))
     ax.set_title(f"{scene_title(scene)}: error vs resolution")
-    ax.legend(loc="best")
+    _legend(ax, len(styles) + 1)
     return fig
 
 
@@ -110,7 +134,7 @@ def _runtime_axes(ax, df, scene, reference=None, target=None, legend=True, annot
     ax.set_ylabel(ERROR_LABEL.get(scene, "error"))
     ax.set_title(scene_title(scene))
     if legend:
-        ax.legend(loc="best")
+        _legend(ax, len(styles) + 1)
 
 
 def error_vs_runtime(errors, scene, reference=None, target=None):

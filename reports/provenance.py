@@ -41,10 +41,10 @@ def package_versions(packages=PACKAGES):
     return out
 
 
-def read_benchmarks(paths, root="results/benchmarks"):
-    """Snakemake benchmark TSVs -> DataFrame: rule, job (the wildcard part of the path), s, max_rss (MB)."""
+def read_benchmarks(paths):
+    """Snakemake benchmark TSVs (.../benchmarks/<rule>/<job>.tsv) -> DataFrame: rule, job (the wildcard part of
+    the path), s (wall seconds), max_rss_mb."""
     rows = []
-    root = Path(root)
     for p in paths:
         p = Path(p)
         try:
@@ -53,10 +53,11 @@ def read_benchmarks(paths, root="results/benchmarks"):
             continue
         if df.empty or "s" not in df.columns:
             continue
-        try:
-            rel = p.relative_to(root)
-            rule, job = rel.parts[0], str(Path(*rel.parts[1:]).with_suffix(""))
-        except ValueError:
+        parts = p.with_suffix("").parts
+        at = max((i for i, part in enumerate(parts) if part == "benchmarks"), default=None)
+        if at is not None and len(parts) > at + 2:
+            rule, job = parts[at + 1], "/".join(parts[at + 2:])
+        else:
             rule, job = p.parent.name, p.stem
         rss = pd.to_numeric(df["max_rss"], errors="coerce").iloc[-1] if "max_rss" in df.columns else float("nan")
         rows.append({"rule": rule, "job": job, "s": float(df["s"].iloc[-1]), "max_rss_mb": rss})

@@ -75,7 +75,7 @@ def targets_summary(errors, targets, reference):
     for scene in [s for s in SCENE_ORDER if s in set(errors["scene"])]:
         sentence = captions.target_sentence(errors, scene, targets, reference)
         ref = errors[(errors["scene"] == scene) & (errors["variant"].astype(str) == str(reference))]
-        value, met, where = np.nan, None, ""
+        value, met, where, tol = np.nan, None, "", captions._scene_target(scene, targets)
         if not ref.empty:
             if scene == "taylor_green":
                 hit = ref[(ref["resolution"].astype(int) == int(targets["taylor_green_nx"]))
@@ -94,9 +94,29 @@ def targets_summary(errors, targets, reference):
                     value = float(f["error"])
                 where = f"{captions.RES_KEY[scene]} = {int(f['resolution'])}"
                 met = bool(value <= tol) if np.isfinite(value) else False
-        rows.append({"scene": scene_title(scene), "target": captions.pct(tol), "ours": value,
+        rows.append({"scene": scene_title(scene), "target": captions.pct(tol), "ours": captions.pct(value),
                      "run": f"{reference}, {where}", "meets_target": met, "note": sentence})
     return pd.DataFrame(rows, columns=["scene", "target", "ours", "run", "meets_target", "note"])
+
+
+def design_table(config):
+    """The validation study as configured: one row per scene (resolutions, scene parameters, variants) and one
+    per variant (its overrides on top of the baseline)."""
+    val = (config or {}).get("validation") or {}
+    rows = []
+    base = ", ".join(f"{k}={tables.format_value(v)}" for k, v in (val.get("baseline") or {}).items())
+    for scene in [s for s in SCENE_ORDER if s in (val.get("scenes") or {})]:
+        spec = val["scenes"][scene]
+        params = ", ".join(f"{k}={tables.format_value(v)}" for k, v in (spec.get("params") or {}).items())
+        rows.append({"what": scene_title(scene),
+                     "settings": f"{spec.get('resolution_key', captions.RES_KEY[scene])} in "
+                                 f"{', '.join(map(str, spec.get('resolutions', [])))}" + (f"; {params}" if params else ""),
+                     "variants": ", ".join(spec.get("variants") or list(val.get("variants") or {}))})
+    for name, ov in (val.get("variants") or {}).items():
+        over = ", ".join(f"{k}={tables.format_value(v)}" for k, v in ov.items()) or "(the baseline itself)"
+        rows.append({"what": f"variant {name}", "settings": over, "variants": ""})
+    rows.append({"what": "baseline", "settings": base, "variants": ""})
+    return pd.DataFrame(rows, columns=["what", "settings", "variants"])
 
 
 def _validation_sections(p, index):
@@ -233,6 +253,11 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
         blocks.append(Table(fragment=tables.html_table(summary.drop(columns="note"), status_column="meets_target"),
                             caption="Validation targets at a glance (reference variant; details in each "
                                     "subsection).", id="table-targets"))
+    if p["config"].get("validation"):
+        blocks.append(Table(fragment=tables.html_table(design_table(p["config"])),
+                            caption="The study as configured in this profile: resolution ladders and scene "
+                                    "parameters, and each variant's overrides of the baseline numerical settings.",
+                            id="table-design"))
     validation = Section("Validation", blocks, subsections=_validation_sections(p, index), id="validation")
     provenance = _provenance_section(p)
     subtitle = f"Profile {profile}. Thesis: M. Robinson, Turbulence and Viscous Mixing using SPH (Monash 2009)."

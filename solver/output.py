@@ -61,7 +61,7 @@ def build_dataset(diag_rows, snapshots, attrs, units):
     coords = {
         "time": ("time", times, {"units": _unit("time", units), "long_name": "simulation time"}),
         "snapshot_time": ("snapshot", snap_t, {"units": _unit("time", units), "long_name": "snapshot time"}),
-        "particle": ("particle", ids, {"long_name": "stable particle id"}),
+        "particle": ("particle", ids, {"long_name": "stable particle id", "units": "1"}),
         "kind": ("particle", snapshots[0]["kind"], {"long_name": "particle kind", "flag_values": "0 1",
                                                     "flag_meanings": "fluid wall", "units": "1"}),
     }

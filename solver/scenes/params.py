@@ -37,6 +37,8 @@ class Param:
                 elif not isinstance(v, bool):
                     raise ValueError
             elif self.kind is int:
+                if isinstance(v, str):
+                    v = float(v)
                 if isinstance(v, bool) or (isinstance(v, float) and not v.is_integer()):
                     raise ValueError
                 v = int(v)
@@ -154,9 +156,15 @@ def parse_set(items):
         if not k:
             raise InputError(f"--set {item!r}: empty key")
         try:
-            out[k] = yaml.safe_load(v) if v.strip() else None
+            val = yaml.safe_load(v) if v.strip() else None
         except yaml.YAMLError:
-            out[k] = v
+            val = v
+        if isinstance(val, str):  # YAML 1.1 reads 1e-5 (no dot) as a string
+            try:
+                val = float(val)
+            except ValueError:
+                pass
+        out[k] = val
     return out
 
 

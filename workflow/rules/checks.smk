@@ -2,16 +2,6 @@
 # (thesis Sec. 2.7), conservation of momentum and energy (Sec. 2.5.2, 2.9), and how the solver behaves on stiff
 # and extreme input (runs, refuses with exit 2, or is stopped by a guard with exit 3).
 
-REVERSIBILITY_JSON = analysis_file("reversibility.json")
-CONSERVATION_JSON = analysis_file("conservation.json")
-STABILITY_RECORDS = [STABILITY_JSON.format(case=c) for c in STABILITY_CASES]
-
-CHECK_TABLES = {}
-if config["reversibility"]["enabled"] or config["conservation"]["enabled"]:
-    CHECK_TABLES["method_checks"] = table_files("method_checks")
-if STABILITY_CASES:
-    CHECK_TABLES["stability"] = table_files("stability")
-
 
 rule reversibility:
     output:
@@ -22,7 +12,8 @@ rule reversibility:
         bench_file("reversibility")
     threads: THREADS
     params:
-        overrides={**config["reversibility"]["params"], "viscosity": "none"},
+        # no viscosity (always) and no particle shifting (unless asked for): the thesis' reversible leapfrog
+        overrides={"shifting": 0.0, **config["reversibility"]["params"], "viscosity": "none"},
         dt=config["reversibility"]["dt"],
         n_steps=config["reversibility"]["n_steps"],
     script:
@@ -32,6 +23,7 @@ rule reversibility:
 rule analyse_conservation:
     input:
         run=CONSERVATION_NC,
+        code=ANALYSIS_CODE,
     output:
         CONSERVATION_JSON,
     log:
@@ -66,8 +58,15 @@ rule tables_checks:
         reversibility=REVERSIBILITY_JSON if config["reversibility"]["enabled"] else [],
         conservation=CONSERVATION_JSON if config["conservation"]["enabled"] else [],
         stability=STABILITY_RECORDS,
+        code=REPORTS_CODE,
     output:
-        **{f"{name}_{ext}": path for name, files in CHECK_TABLES.items() for ext, path in files.items()},
+        **{
+            f"{name}_{ext}": (
+                report(path, caption="../report/checks_table.rst", category="Checks") if ext == "csv" else path
+            )
+            for name, files in CHECK_TABLES.items()
+            for ext, path in files.items()
+        },
     log:
         log_file("tables_checks"),
     benchmark:

@@ -32,7 +32,11 @@ def _dotted(path):
 
 def config_error(path, message):
     """Print one line naming the config key and what is allowed, then stop Snakemake (exit status 2)."""
-    files = ", ".join(os.path.relpath(str(f)) for f in workflow.configfiles) or "the config"
+    def shown(f):
+        rel = os.path.relpath(str(f))
+        return str(f) if rel.startswith("..") else rel
+
+    files = ", ".join(shown(f) for f in workflow.configfiles) or "the config"
     where = _dotted(path) if isinstance(path, (list, tuple)) else str(path)
     print(f"sphmix: config error in {files}: {where}: {' '.join(str(message).split())}", file=sys.stderr)
     sys.exit(2)
@@ -164,6 +168,18 @@ SPHMIX = str(_SPHMIX) if _SPHMIX.exists() else "sphmix"
 SIM_ENV = "NUMBA_NUM_THREADS={threads} OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1"
 
 
+# Package code as rule input: editing reports/ or analysis/ reruns the figures, tables and analyses that use it
+# (Snakemake's code trigger only sees the rule's own script). The solver is deliberately not listed: rerun
+# simulations after a solver change with `--forcerun simulate` (every run file records the solver's git commit).
+def package_files(package, patterns=("*.py",)):
+    root = REPO / package
+    return sorted(str(p) for pat in patterns for p in root.rglob(pat) if "__pycache__" not in p.parts)
+
+
+REPORTS_CODE = package_files("reports", ("*.py", "*.css", "*.html"))
+ANALYSIS_CODE = package_files("analysis", ("*.py", "*.csv"))
+
+
 # ------------------------------------------------------------------------------------------------ paths
 # Every file the workflow writes is named here and nowhere else.
 RUN_NC = "results/runs/{study}/{scene}/{variant}/{res}.nc"
@@ -196,6 +212,10 @@ def analysis_file(name):
     return ANALYSIS.format(name=name)
 
 
+def channel_profiles_nc(scene):
+    return analysis_file(f"{scene}_profiles.nc")
+
+
 def figure_file(name):
     return FIGURE.format(name=name)
 
@@ -226,6 +246,64 @@ CONSERVATION_NC = run_nc("conservation", "taylor_green", "inviscid",
                          res_name("taylor_green", config["conservation"]["params"].get("nx", 50)))
 
 
+# ---- validation study: analysis files, and the figures and tables of exactly the scenes this profile runs
+VALIDATION_ERRORS = analysis_file("validation_errors.csv")
+VALIDATION_ORDERS = analysis_file("validation_orders.csv")
+VALIDATION_DETAILS = analysis_file("validation_details.json")
+CAVITY_CENTRELINE = analysis_file("cavity_centreline.csv")
+
+# figure name -> path, and table name -> {csv, html}, for exactly the scenes this profile runs
+VALIDATION_FIGURES = {}
+for _scene in SCENES:
+    VALIDATION_FIGURES[f"validation_{_scene}_error_vs_resolution"] = figure_file(
+        f"validation_{_scene}_error_vs_resolution")
+    VALIDATION_FIGURES[f"validation_{_scene}_error_vs_runtime"] = figure_file(f"validation_{_scene}_error_vs_runtime")
+if SCENES:
+    VALIDATION_FIGURES["validation_error_vs_runtime_panel"] = figure_file("validation_error_vs_runtime_panel")
+for _scene in CHANNEL_SCENES:
+    VALIDATION_FIGURES[f"validation_{_scene}_profiles"] = figure_file(f"validation_{_scene}_profiles")
+if "lid_driven_cavity" in SCENES:
+    VALIDATION_FIGURES["validation_cavity_centreline"] = figure_file("validation_cavity_centreline")
+
+VALIDATION_TABLES = {}
+if SCENES:
+    VALIDATION_TABLES["validation_errors"] = table_files("validation_errors")
+    VALIDATION_TABLES["validation_orders"] = table_files("validation_orders")
+if "taylor_green" in SCENES:
+    VALIDATION_TABLES["taylor_green_decay"] = table_files("taylor_green_decay")
+if CHANNEL_SCENES:
+    VALIDATION_TABLES["channel_profile_errors"] = table_files("channel_profile_errors")
+if "lid_driven_cavity" in SCENES:
+    VALIDATION_TABLES["cavity_centreline"] = table_files("cavity_centreline")
+
+
+# ---- method checks: reversibility, conservation, stability cases
+REVERSIBILITY_JSON = analysis_file("reversibility.json")
+CONSERVATION_JSON = analysis_file("conservation.json")
+STABILITY_RECORDS = [STABILITY_JSON.format(case=c) for c in STABILITY_CASES]
+
+CHECK_TABLES = {}
+if config["reversibility"]["enabled"] or config["conservation"]["enabled"]:
+    CHECK_TABLES["method_checks"] = table_files("method_checks")
+if STABILITY_CASES:
+    CHECK_TABLES["stability"] = table_files("stability")
+
+
+# ---- the report folder: copies of the figures and CSV tables it shows, and the benchmark records it reads
+REPORT_FIGURES = {name: f"{REPORT_DIR}/figures/{Path(path).name}" for name, path in VALIDATION_FIGURES.items()}
+ALL_TABLES = {**VALIDATION_TABLES, **CHECK_TABLES}
+REPORT_TABLES = {name: f"{REPORT_DIR}/tables/{Path(files['csv']).name}" for name, files in ALL_TABLES.items()}
+
+# Snakemake benchmark records of the jobs that run the solver: the per-run wall times of the provenance table
+RUN_BENCHMARKS = (
+    [bench_file("simulate", f"validation/{r['scene']}/{r['variant']}/{r['res']}") for r in validation_runs()]
+    + ([bench_file("simulate", f"conservation/taylor_green/inviscid/{Path(CONSERVATION_NC).stem}")]
+       if config["conservation"]["enabled"] else [])
+    + ([bench_file("reversibility")] if config["reversibility"]["enabled"] else [])
+    + [bench_file("stability_case", c) for c in STABILITY_CASES]
+)
+
+
 # ------------------------------------------------------------------------------------------------ overrides
 def run_overrides(study, scene, variant, res):
     """The full --set mapping of one simulation, resolved from the study's config entry."""
@@ -240,7 +318,9 @@ def run_overrides(study, scene, variant, res):
         out[key] = int(res[len(key):])
         return out
     if study == "conservation":
-        out = dict(config["conservation"]["params"])
+        # the thesis' method without extras: no particle shifting (it moves particles outside the Hamiltonian
+        # dynamics) unless the config asks for it; no viscosity, always
+        out = {"shifting": 0.0, **config["conservation"]["params"]}
         out["viscosity"] = "none"
         out["nx"] = int(res[2:])
         return out

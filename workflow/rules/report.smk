@@ -1,19 +1,6 @@
 # report.smk: everything -> results/report/index.html. The report folder is self-contained: the figures it shows
 # and the CSV tables it links are copied next to it, the stylesheet is inlined, nothing is fetched from the web.
 
-REPORT_FIGURES = {name: f"{REPORT_DIR}/figures/{Path(path).name}" for name, path in VALIDATION_FIGURES.items()}
-ALL_TABLES = {**VALIDATION_TABLES, **CHECK_TABLES}
-REPORT_TABLES = {name: f"{REPORT_DIR}/tables/{Path(files['csv']).name}" for name, files in ALL_TABLES.items()}
-
-# Snakemake benchmark records of the jobs that run the solver: the per-run wall times of the provenance table
-RUN_BENCHMARKS = (
-    [bench_file("simulate", f"validation/{r['scene']}/{r['variant']}/{r['res']}") for r in validation_runs()]
-    + ([bench_file("simulate", f"conservation/taylor_green/inviscid/{Path(CONSERVATION_NC).stem}")]
-       if config["conservation"]["enabled"] else [])
-    + ([bench_file("reversibility")] if config["reversibility"]["enabled"] else [])
-    + [bench_file("stability_case", c) for c in STABILITY_CASES]
-)
-
 
 rule build_report:
     input:
@@ -22,10 +9,13 @@ rule build_report:
         errors=VALIDATION_ERRORS if SCENES else [],
         orders=VALIDATION_ORDERS if SCENES else [],
         details=VALIDATION_DETAILS if SCENES else [],
+        profiles=[channel_profiles_nc(s) for s in CHANNEL_SCENES],
+        centreline=CAVITY_CENTRELINE if "lid_driven_cavity" in SCENES else [],
         reversibility=REVERSIBILITY_JSON if config["reversibility"]["enabled"] else [],
         conservation=CONSERVATION_JSON if config["conservation"]["enabled"] else [],
         stability=STABILITY_RECORDS,
         benchmarks=RUN_BENCHMARKS,
+        code=REPORTS_CODE,
     output:
         index=REPORT_INDEX,
         figures=list(REPORT_FIGURES.values()),
@@ -47,5 +37,6 @@ rule build_report:
         report_tables=REPORT_TABLES,
         scenes=SCENES,
         reference_variant=REFERENCE_VARIANT,
+        profiles={s: channel_profiles_nc(s) for s in CHANNEL_SCENES},
     script:
         "../scripts/build_report.py"

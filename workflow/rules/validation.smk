@@ -2,45 +2,11 @@
 # `simulate` job; the analysis tables every run's error (analysis.validation.run_error) and fits convergence
 # orders; figures and tables are built from those analysis files only.
 
-VALIDATION_ERRORS = analysis_file("validation_errors.csv")
-VALIDATION_ORDERS = analysis_file("validation_orders.csv")
-VALIDATION_DETAILS = analysis_file("validation_details.json")
-
-
-def channel_profiles_nc(scene):
-    return analysis_file(f"{scene}_profiles.nc")
-
-
-CAVITY_CENTRELINE = analysis_file("cavity_centreline.csv")
-
-# figure name -> path, and table name -> {csv, html}, for exactly the scenes this profile runs
-VALIDATION_FIGURES = {}
-for _scene in SCENES:
-    VALIDATION_FIGURES[f"validation_{_scene}_error_vs_resolution"] = figure_file(
-        f"validation_{_scene}_error_vs_resolution")
-    VALIDATION_FIGURES[f"validation_{_scene}_error_vs_runtime"] = figure_file(f"validation_{_scene}_error_vs_runtime")
-if SCENES:
-    VALIDATION_FIGURES["validation_error_vs_runtime_panel"] = figure_file("validation_error_vs_runtime_panel")
-for _scene in CHANNEL_SCENES:
-    VALIDATION_FIGURES[f"validation_{_scene}_profiles"] = figure_file(f"validation_{_scene}_profiles")
-if "lid_driven_cavity" in SCENES:
-    VALIDATION_FIGURES["validation_cavity_centreline"] = figure_file("validation_cavity_centreline")
-
-VALIDATION_TABLES = {}
-if SCENES:
-    VALIDATION_TABLES["validation_errors"] = table_files("validation_errors")
-    VALIDATION_TABLES["validation_orders"] = table_files("validation_orders")
-if "taylor_green" in SCENES:
-    VALIDATION_TABLES["taylor_green_decay"] = table_files("taylor_green_decay")
-if CHANNEL_SCENES:
-    VALIDATION_TABLES["channel_profile_errors"] = table_files("channel_profile_errors")
-if "lid_driven_cavity" in SCENES:
-    VALIDATION_TABLES["cavity_centreline"] = table_files("cavity_centreline")
-
 
 rule analyse_validation:
     input:
         runs=[r["path"] for r in validation_runs()],
+        code=ANALYSIS_CODE + REPORTS_CODE,
     output:
         errors=VALIDATION_ERRORS,
         orders=VALIDATION_ORDERS,
@@ -58,6 +24,7 @@ rule analyse_validation:
 rule extract_channel_profiles:
     input:
         run=lambda w: reference_run(w.scene),
+        code=ANALYSIS_CODE,
     output:
         analysis_file("{scene}_profiles.nc"),
     log:
@@ -75,6 +42,7 @@ rule extract_channel_profiles:
 rule extract_cavity_centreline:
     input:
         run=reference_run("lid_driven_cavity") if "lid_driven_cavity" in SCENES else [],
+        code=ANALYSIS_CODE,
     output:
         CAVITY_CENTRELINE,
     log:
@@ -83,7 +51,6 @@ rule extract_cavity_centreline:
         bench_file("extract_cavity_centreline")
     params:
         variant=REFERENCE_VARIANT,
-        re=TARGETS["cavity_re"],
     script:
         "../scripts/extract_cavity_centreline.py"
 
@@ -92,6 +59,7 @@ rule plot_validation_scene:
     input:
         errors=VALIDATION_ERRORS,
         orders=VALIDATION_ORDERS,
+        code=REPORTS_CODE,
     output:
         resolution=report(
             figure_file("validation_{scene}_error_vs_resolution"),
@@ -116,6 +84,7 @@ rule plot_validation_scene:
 rule plot_runtime_panel:
     input:
         errors=VALIDATION_ERRORS,
+        code=REPORTS_CODE,
     output:
         report(
             figure_file("validation_error_vs_runtime_panel"),
@@ -136,6 +105,7 @@ rule plot_runtime_panel:
 rule plot_channel_profiles:
     input:
         profiles=analysis_file("{scene}_profiles.nc"),
+        code=REPORTS_CODE,
     output:
         report(
             figure_file("validation_{scene}_profiles"),
@@ -156,6 +126,7 @@ rule plot_channel_profiles:
 rule plot_cavity_centreline:
     input:
         centreline=CAVITY_CENTRELINE,
+        code=REPORTS_CODE,
     output:
         report(
             figure_file("validation_cavity_centreline"),
@@ -176,6 +147,7 @@ rule tables_validation:
         errors=VALIDATION_ERRORS,
         orders=VALIDATION_ORDERS,
         details=VALIDATION_DETAILS,
+        code=REPORTS_CODE,
     output:
         **{
             f"{name}_{ext}": (
@@ -201,6 +173,7 @@ rule tables_validation:
 rule table_cavity_centreline:
     input:
         centreline=CAVITY_CENTRELINE,
+        code=REPORTS_CODE,
     output:
         csv=report(
             table_files("cavity_centreline")["csv"], caption="../report/validation_table.rst", category="Tables"

@@ -22,6 +22,7 @@ definitions:
     rho0_ratio: {type: number, exclusiveMinimum: 0}
     anticlump: {type: number, minimum: 0}
     anticlump_n: {type: integer, minimum: 1}
+    shifting: {type: number, minimum: 0}
     t_end: {type: number, exclusiveMinimum: 0}
     seed: {type: integer, minimum: 0}
     dt: {type: number, minimum: 0}
@@ -39,6 +40,8 @@ definitions:
     allow_stiff: {type: boolean}
     density_bound: {type: number, exclusiveMinimum: 0}
     wall_layers: {type: integer, minimum: 1}
+    wall_order: {type: integer, enum: [0, 1]}
+    wall_beta_max: {type: number, minimum: 1}
 
   solver_overrides:
     description: numerical settings shared by every scene (a variant or the baseline)
@@ -54,6 +57,7 @@ definitions:
       <<: *common
       nx: {type: integer, minimum: 4}
       re: {type: number, exclusiveMinimum: 0}
+      jitter: {type: number, minimum: 0}
 
   channel_keys: &channel
     ny: {type: integer, minimum: 4}

@@ -8,6 +8,7 @@ from reports import tables  # noqa: E402
 
 
 def load(paths):
+    paths = [paths] if isinstance(paths, str) else list(paths)
     out = []
     for p in paths:
         with open(p) as fh:

@@ -1,0 +1,804 @@
+#!/usr/bin/env python
+"""Throughput benchmarks of the sphmix solver step, against the naive numba yardstick.
+
+    python benchmarks/bench_step.py [--sizes 100 200 300] [--threads 1 2] [--repeats 7]
+                                    [--out benchmarks/results/step.json]
+
+Scene: periodic Taylor-Green, Wendland C2, h/dp = 1.95, Monaghan signal viscosity, no shifting -- the same
+kernel, smoothing length and periodicity as the yardstick (``../shared/bench/reference_rates.py`` from the
+repository root, run as a subprocess, never imported). For each thread count a fresh worker process runs
+with NUMBA_NUM_THREADS set and OPENBLAS_NUM_THREADS = OMP_NUM_THREADS = 1, and measures for N = n^2:
+
+* the rate evaluation alone, ``sim._evaluate_full()`` (it refreshes the ghosts itself; it is checked not to
+  rebuild the cell list), and the whole step ``sim.step(sim.next_dt())``: medians of --repeats samples after
+  a warm-up, as ns per particle-step and pair interactions per second (``sim.n_pairs`` per evaluation);
+* the split of a step (full rate evaluation, density-rate pass, rebuild, integrator, guards, other) by
+  wrapping the methods and compiled kernels the step calls with timers;
+* the cost of unused features: the plain step against the same simulation with a forcing hook that does
+  nothing and with a zero-motion moving-wall configuration (a translating wall group at zero velocity that
+  owns no particles), interleaved.
+
+It also runs the yardstick at each thread count (and at 1 thread), before and after the workers, measures
+the JIT compile time cold (empty NUMBA_CACHE_DIR) and warm (same directory again), writes JSON and rewrites
+the measured section of benchmarks/README.md.
+"""
+import argparse
+import datetime
+import json
+import math
+import os
+import platform
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+DEFAULT_REF = "../shared/bench/reference_rates.py"  # relative to the repository root
+PARAMS = {"kernel": "wendland_c2", "h_over_dp": 1.95, "viscosity": "monaghan_signal", "shifting": 0}
+TARGET_STEP_RATIO = 1.6  # whole step at 300^2, 1 thread: <= 1.6x the yardstick's ns per particle
+TARGET_SPEEDUP = 1.8  # 2 threads >= 1.8x faster than 1
+TARGET_N = 300
+README_BEGIN = "<!-- BEGIN MEASURED (written by bench_step.py; edits between these markers are lost) -->"
+README_END = "<!-- END MEASURED -->"
+
+
+def log(*a):
+    print(*a, file=sys.stderr, flush=True)
+
+
+# =====================================================================================================
+# machine load
+# =====================================================================================================
+def _proc_stat():
+    """(total, idle) jiffies of all CPUs."""
+    f = [int(v) for v in Path("/proc/stat").read_text().splitlines()[0].split()[1:]]
+    return sum(f[:8]), f[3] + (f[4] if len(f) > 4 else 0)
+
+
+def cpu_busy(window=2.0):
+    """Fraction of all CPUs busy over `window` seconds (from /proc/stat), or None."""
+    try:
+        t0, i0 = _proc_stat()
+        time.sleep(window)
+        t1, i1 = _proc_stat()
+    except (OSError, ValueError, IndexError):
+        return None
+    return 1.0 - (i1 - i0) / max(t1 - t0, 1)
+
+
+def wait_idle(max_wait, threshold=0.15):
+    """Wait (up to max_wait seconds) until the machine is idle; returns the last busy fraction."""
+    t0 = time.time()
+    busy = cpu_busy()
+    while busy is not None and busy > threshold and time.time() - t0 < max_wait:
+        log(f"machine {100 * busy:.0f}% busy; waiting for it to go idle ({time.time() - t0:.0f} of {max_wait:.0f} s)")
+        time.sleep(10)
+        busy = cpu_busy()
+    return busy
+
+
+class OtherLoad:
+    """Share of the machine's CPU time that other processes used during a block: all busy CPU time from
+    /proc/stat minus this process's own (or, with children=True, its finished children's) CPU time."""
+
+    def __init__(self, children=False):
+        self.children = children
+        self.other = None
+
+    def _own(self):
+        if self.children:
+            r = resource.getrusage(resource.RUSAGE_CHILDREN)
+            return r.ru_utime + r.ru_stime
+        return time.process_time()
+
+    def __enter__(self):
+        try:
+            self.s0 = _proc_stat()
+        except (OSError, ValueError, IndexError):
+            self.s0 = None
+        self.c0 = self._own()
+        self.t0 = time.perf_counter()
+        return self
+
+    def __exit__(self, *exc):
+        wall = time.perf_counter() - self.t0
+        own = self._own() - self.c0
+        if self.s0 is None or wall <= 0:
+            return False
+        s1 = _proc_stat()
+        tick = os.sysconf("SC_CLK_TCK")
+        busy = ((s1[0] - self.s0[0]) - (s1[1] - self.s0[1])) / tick
+        self.other = min(1.0, max(0.0, (busy - own) / (wall * (os.cpu_count() or 1))))
+        return False
+
+
+# =====================================================================================================
+# worker: runs inside a fresh process with the thread environment already set
+# =====================================================================================================
+class _Profiler:
+    """Exclusive wall time per call path (names joined by '/'), for wrapped callables."""
+
+    def __init__(self):
+        self.excl = {}
+        self.calls = {}
+        self._names = []
+        self._child = []
+
+    def wrap(self, name, fn):
+        perf = time.perf_counter
+
+        def timed(*a, **kw):
+            self._names.append(name)
+            self._child.append(0.0)
+            t0 = perf()
+            try:
+                return fn(*a, **kw)
+            finally:
+                dt = perf() - t0
+                child = self._child.pop()
+                key = "/".join(self._names)
+                self._names.pop()
+                self.excl[key] = self.excl.get(key, 0.0) + dt - child
+                self.calls[key] = self.calls.get(key, 0) + 1
+                if self._child:
+                    self._child[-1] += dt
+        return timed
+
+
+INTEGRATOR = ("first_half", "second_half", "add_half_rate", "shift_particles")
+GUARDS = ("guard_scan", "check_guards")
+
+
+def _category(path):
+    parts = path.split("/")
+    if "_rebuild" in parts:
+        return "rebuild"
+    if "_evaluate_full" in parts:
+        return "full_rates_eval"
+    if "_evaluate_density_rate" in parts:
+        return "density_rate_pass"
+    if parts[-1] in INTEGRATOR:
+        return "integrator"
+    if parts[-1] in GUARDS:
+        return "guards"
+    return "other"
+
+
+def _profile_steps(sim, n_steps):
+    """Run n_steps real steps with the methods and kernels of the step wrapped by timers.
+    Returns per-step mean seconds per call path and per category."""
+    import solver.rates as R
+    import solver.simulation as S
+
+    prof = _Profiler()
+    module_patches = [(S, name) for name in INTEGRATOR + ("guard_scan", "eos_fields", "fluid_power", "wrap_periodic",
+                                                          "find_ghosts", "refresh_ghost_positions",
+                                                          "refresh_ghost_field")]
+    module_patches += [(R, "full_rates"), (R, "density_rate")]
+    saved = [(mod, name, getattr(mod, name)) for mod, name in module_patches]
+    inst = [(sim, m) for m in ("step", "next_dt", "_evaluate_full", "_evaluate_density_rate", "_rebuild",
+                               "_reorder", "_refresh_ghosts", "_moved_too_far", "check_guards")]
+    inst += [(sim.cells, "sort_order"), (sim.cells, "build")]
+    try:
+        for mod, name, fn in saved:
+            setattr(mod, name, prof.wrap(name, fn))
+        for obj, name in inst:
+            setattr(obj, name, prof.wrap(name, getattr(obj, name)))
+        sim.step(sim.next_dt())  # one profiled warm-up step, discarded
+        prof.excl.clear()
+        prof.calls.clear()
+        for _ in range(n_steps):
+            sim.step(sim.next_dt())
+    finally:
+        for mod, name, fn in saved:
+            setattr(mod, name, fn)
+        for obj, name in inst:
+            try:
+                delattr(obj, name)
+            except AttributeError:
+                pass
+    paths = {k: v / n_steps for k, v in sorted(prof.excl.items(), key=lambda kv: -kv[1])}
+    cats = {c: 0.0 for c in ("full_rates_eval", "density_rate_pass", "rebuild", "integrator", "guards", "other")}
+    for k, v in paths.items():
+        cats[_category(k)] += v
+    return {"seconds_per_step": cats, "total_seconds_per_step": sum(cats.values()), "paths_seconds_per_step": paths,
+            "calls_per_step": {k: v / n_steps for k, v in prof.calls.items()}, "profiled_steps": n_steps}
+
+
+def _feature_overhead(sim, repeats, min_sample=0.1):
+    """Step time of the plain periodic run against the same simulation with a do-nothing forcing hook and with a
+    zero-motion moving-wall configuration (interleaved rounds, rotating order). Returns medians and ratios."""
+    from solver.scenes.base import WallMotion
+
+    plain_forcing = sim.forcing
+    plain_groups = list(sim.moving_groups)
+    n_motions = len(sim.setup.wall_motions)
+
+    def noop(s):
+        return 0.0
+
+    def configure(name):
+        sim.forcing = noop if name in ("forcing_noop", "forcing_and_zero_motion") else plain_forcing
+        del sim.setup.wall_motions[n_motions:]
+        sim.moving_groups = list(plain_groups)
+        if name in ("zero_motion", "forcing_and_zero_motion"):
+            # a translating wall group at zero velocity that owns no particle: the wall-placement code runs
+            sim.setup.wall_motions.append(WallMotion(kind="translate", velocity=(0.0, 0.0)))
+            sim.moving_groups.append(n_motions)
+
+    variants = ["plain", "forcing_noop", "zero_motion", "forcing_and_zero_motion"]
+    configure("plain")
+    t0 = time.perf_counter()
+    sim.step(sim.next_dt())
+    k = max(1, int(math.ceil(min_sample / max(time.perf_counter() - t0, 1e-6))))
+    samples = {v: [] for v in variants}
+    try:
+        for r in range(repeats):
+            for i in range(len(variants)):
+                name = variants[(i + r) % len(variants)]
+                configure(name)
+                sim.step(sim.next_dt())  # untimed step after the switch
+                t0 = time.perf_counter()
+                for _ in range(k):
+                    sim.step(sim.next_dt())
+                samples[name].append((time.perf_counter() - t0) / k)
+    finally:
+        configure("plain")
+    med = {v: statistics.median(s) for v, s in samples.items()}
+    q = statistics.quantiles(samples["plain"], n=4) if repeats >= 2 else [med["plain"]] * 3
+    return {"median_step_seconds": med, "ratio_to_plain": {v: med[v] / med["plain"] for v in variants},
+            "plain_iqr_over_median": (q[2] - q[0]) / med["plain"], "steps_per_sample": k, "samples": samples,
+            "zero_motion_config": "WallMotion(kind='translate', velocity=(0, 0)) appended to setup.wall_motions "
+                                  "and its group index to sim.moving_groups; the group owns no particles"}
+
+
+RATE_ARRAYS = ("ax", "ay", "drho", "avx", "avy", "gcx", "gcy")
+
+
+def _measured(label, fn, cfg):
+    """Run fn() (a measurement block) and record the CPU share other processes took meanwhile; redo the block
+    (after waiting for the machine to go idle, if asked) while that share exceeds cfg['max_other']."""
+    tries = []
+    for attempt in range(cfg["retries"] + 1):
+        if cfg["wait_idle"] > 0:
+            wait_idle(cfg["wait_idle"])
+        with OtherLoad() as ol:
+            res = fn()
+        tries.append(ol.other)
+        if ol.other is None or ol.other <= cfg["max_other"]:
+            break
+        log(f"  {label}: other processes used {100 * ol.other:.0f}% of the CPUs meanwhile; "
+            f"{'retrying' if attempt < cfg['retries'] else 'giving up, kept'}")
+    res["other_cpu_fraction"] = tries[-1]
+    res["other_cpu_fraction_tries"] = tries
+    return res
+
+
+def _time_step_and_eval(sim, repeats, min_sample=0.05):
+    """Interleaved samples of the whole step and of the rate evaluation alone at the state the step left
+    (median of `repeats` each). The evaluation's outputs are saved and restored around its samples, so the
+    trajectory is the one plain stepping would give; a counting wrapper checks that it never rebuilds."""
+    import numpy as np
+
+    N = sim.n_real
+
+    def one_step():
+        sim.step(sim.next_dt())
+
+    saved = {k: np.empty_like(getattr(sim, k)) for k in RATE_ARRAYS}
+    rebuilds = [0]
+    orig_rebuild = sim._rebuild
+
+    def counting_rebuild():
+        rebuilds[0] += 1
+        orig_rebuild()
+
+    def eval_block(k):
+        for name in RATE_ARRAYS:
+            saved[name][:] = getattr(sim, name)
+        n_pairs = sim.n_pairs
+        sim._rebuild = counting_rebuild
+        try:
+            t0 = time.perf_counter()
+            for _ in range(k):
+                sim._evaluate_full()
+            dt = time.perf_counter() - t0
+            pairs = sim.n_pairs
+        finally:
+            del sim._rebuild
+            for name in RATE_ARRAYS:
+                getattr(sim, name)[:] = saved[name]
+            sim.n_pairs = n_pairs
+        return dt / k, pairs
+
+    t0 = time.perf_counter()
+    one_step()
+    k_step = max(1, int(math.ceil(min_sample / max(time.perf_counter() - t0, 1e-6))))
+    k_eval = max(1, int(math.ceil(min_sample / max(eval_block(1)[0], 1e-6))))
+    s_step, s_eval, p_step, p_eval = [], [], [], []
+    wall = {"step": 0.0, "eval": 0.0}
+    cpu = {"step": 0.0, "eval": 0.0}
+    for _ in range(repeats):
+        c0 = time.process_time()
+        t0 = time.perf_counter()
+        for _ in range(k_step):
+            one_step()
+        dt = time.perf_counter() - t0
+        cpu["step"] += time.process_time() - c0
+        wall["step"] += dt
+        s_step.append(dt / k_step)
+        p_step.append(sim.n_pairs)
+        c0 = time.process_time()
+        te, pairs = eval_block(k_eval)
+        cpu["eval"] += time.process_time() - c0
+        wall["eval"] += te * k_eval
+        s_eval.append(te)
+        p_eval.append(pairs)
+    if rebuilds[0]:
+        raise RuntimeError(f"_evaluate_full rebuilt the cell list {rebuilds[0]} times")
+    t_eval = statistics.median(s_eval)
+    t_step = statistics.median(s_step)
+    pe = statistics.median(p_eval)
+    ps = statistics.median(p_step)
+    return {
+        "eval": {"seconds": t_eval, "samples": s_eval, "calls_per_sample": k_eval,
+                 "cpu_per_wall": cpu["eval"] / wall["eval"], "ns_per_particle": 1e9 * t_eval / N, "pairs": pe,
+                 "pairs_samples": p_eval, "pairs_per_particle": pe / N, "pairs_per_second": pe / t_eval,
+                 "rebuilds_during_timing": rebuilds[0]},
+        "step": {"seconds": t_step, "samples": s_step, "steps_per_sample": k_step,
+                 "cpu_per_wall": cpu["step"] / wall["step"], "ns_per_particle_step": 1e9 * t_step / N,
+                 "pairs": ps, "pairs_per_particle": ps / N, "pairs_per_second": ps / t_step, "dt": sim.last_dt,
+                 "dt_limiter": sim.dt_limiter},
+        "first_step_number": sim.n_steps - repeats * k_step + 1, "last_step_number": sim.n_steps}
+
+
+def worker(cfg):
+    import numba
+    import numpy as np
+
+    sys.path.insert(0, str(ROOT))
+    import solver
+
+    out = {"threads_env": os.environ.get("NUMBA_NUM_THREADS"), "numba_threads": numba.get_num_threads(),
+           "numba": numba.__version__, "numpy": np.__version__, "python": platform.python_version(),
+           "solver_file": solver.__file__, "sizes": []}
+    repeats = cfg["repeats"]
+    tag = f"[worker t={out['numba_threads']}]"
+    for n in cfg["sizes"]:
+        log(f"{tag} n={n}: build, {cfg['warmup_steps']} warm-up steps")
+        sim = solver.build("taylor_green", dict(PARAMS, nx=n))
+        N = sim.n_real
+        res = {"n": n, "N": N, "n_ghost": sim.n_ghost, "h_over_dp": sim.h / sim.dp,
+               "warmup_steps": cfg["warmup_steps"]}
+        sim._evaluate_full()  # compiles/loads everything the evaluation needs; outputs unchanged (same state)
+        for _ in range(cfg["warmup_steps"]):
+            sim.step(sim.next_dt())
+
+        log(f"{tag} n={n}: step and rate evaluation")
+        res.update(_measured(f"n={n} step/eval", lambda: _time_step_and_eval(sim, repeats), cfg))
+        log(f"{tag} n={n}: split")
+        res["split"] = _measured(f"n={n} split", lambda: _profile_steps(sim, max(repeats, 5)), cfg)
+        log(f"{tag} n={n}: unused features")
+        res["features"] = _measured(f"n={n} features", lambda: _feature_overhead(sim, repeats), cfg)
+        res["steps_taken"] = sim.n_steps
+        res["time_reached"] = sim.time
+        out["sizes"].append(res)
+    out["threading_layer"] = numba.threading_layer()
+    return out
+
+
+def jit_child(cfg):
+    """Time from import to the end of the first step (run with NUMBA_CACHE_DIR set by the parent)."""
+    t0 = time.perf_counter()
+    sys.path.insert(0, str(ROOT))
+    import solver  # noqa: F401
+    import solver.simulation  # noqa: F401  (imports numba and compiles nothing yet)
+    t_import = time.perf_counter()
+    sim = solver.build("taylor_green", dict(PARAMS, nx=cfg["n"]))
+    t_build = time.perf_counter()
+    sim.step(sim.next_dt())
+    t_step = time.perf_counter()
+    return {"import_seconds": t_import - t0, "build_seconds": t_build - t_import,
+            "first_step_seconds": t_step - t_build, "import_to_first_step_end_seconds": t_step - t0}
+
+
+# =====================================================================================================
+# parent
+# =====================================================================================================
+def thread_env(threads, cache_dir):
+    env = dict(os.environ)
+    env.update({"NUMBA_NUM_THREADS": str(threads), "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
+                "MKL_NUM_THREADS": "1", "NUMBA_CACHE_DIR": str(cache_dir)})
+    return env
+
+
+def run_json(cmd, env, timeout):
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, env=env, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                       timeout=timeout)
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        raise RuntimeError(f"{' '.join(map(str, cmd))} failed ({p.returncode}):\n{p.stderr[-3000:]}")
+    lines = [ln for ln in p.stdout.splitlines() if ln.strip().startswith("{")]
+    if not lines:
+        raise RuntimeError(f"no JSON from {' '.join(map(str, cmd))}:\n{p.stdout[-2000:]}\n{p.stderr[-2000:]}")
+    return json.loads(lines[-1]), wall, p.stderr
+
+
+def run_reference(python, ref, n, threads, cache_dir, a):
+    env = thread_env(threads, cache_dir)
+    tries = []
+    for attempt in range(a.retries + 1):
+        if a.wait_idle > 0:
+            wait_idle(a.wait_idle)
+        with OtherLoad(children=True) as ol:
+            res, wall, _ = run_json([python, str(ref), "--n", str(n)], env, timeout=1800)
+        tries.append(ol.other)
+        if ol.other is None or ol.other <= a.max_other:
+            break
+        log(f"  reference ({threads} thread(s)): other processes used {100 * ol.other:.0f}% of the CPUs meanwhile; "
+            f"{'retrying' if attempt < a.retries else 'giving up, kept'}")
+    res["process_wall_seconds"] = wall
+    res["other_cpu_fraction"] = tries[-1]
+    res["other_cpu_fraction_tries"] = tries
+    if res.get("threads") != threads:
+        raise RuntimeError(f"reference ran with {res.get('threads')} threads, expected {threads}")
+    return res
+
+
+def machine_info(python):
+    cpu = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+
+    def git(*a):
+        try:
+            return subprocess.run(["git", *a], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                                  text=True, timeout=30).stdout.strip()
+        except (OSError, subprocess.SubprocessError):
+            return ""
+    vers = subprocess.run([python, "-c", "import numba, numpy, platform; print(numba.__version__, "
+                           "numpy.__version__, platform.python_version())"], stdout=subprocess.PIPE, text=True,
+                          timeout=300).stdout.split()
+    return {"cpu_model": cpu, "logical_cpus": os.cpu_count(), "platform": platform.platform(),
+            "python": vers[2] if len(vers) > 2 else "", "numba": vers[0] if vers else "",
+            "numpy": vers[1] if len(vers) > 1 else "", "python_executable": python,
+            "git_commit": git("rev-parse", "HEAD"), "git_solver_dirty": bool(git("status", "--porcelain", "--", "solver")),
+            "git_tree_dirty": bool(git("status", "--porcelain")),
+            "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
+
+
+def loadavg():
+    try:
+        f = Path("/proc/loadavg").read_text().split()
+        return {"1min": float(f[0]), "5min": float(f[1]), "running": f[3]}
+    except OSError:
+        return None
+
+
+def derive(result):
+    """Ratios to the yardstick and the targets."""
+    ref = result["reference"]["ns_per_particle"]  # {threads: ns}
+    by_t = {w["numba_threads"]: w for w in result["workers"]}
+    rows = []
+    for t, w in sorted(by_t.items()):
+        for s in w["sizes"]:
+            n = s["n"]
+            base = by_t.get(1)
+            base_s = next((b for b in base["sizes"] if b["n"] == n), None) if base else None
+            row = {"n": n, "N": s["N"], "threads": t, "pairs_per_particle": s["eval"]["pairs_per_particle"],
+                   "eval_ns_per_particle": s["eval"]["ns_per_particle"],
+                   "eval_pairs_per_second": s["eval"]["pairs_per_second"],
+                   "step_ns_per_particle_step": s["step"]["ns_per_particle_step"],
+                   "step_pairs_per_second": s["step"]["pairs_per_second"],
+                   "step_cpu_per_wall": s["step"]["cpu_per_wall"]}
+            for key in ("eval_ns_per_particle", "step_ns_per_particle_step"):
+                if str(t) in ref:
+                    row[key + "_over_ref_same_threads"] = row[key] / ref[str(t)]
+                if "1" in ref:
+                    row[key + "_over_ref_1_thread"] = row[key] / ref["1"]
+            if base_s is not None:
+                row["eval_speedup_vs_1_thread"] = base_s["eval"]["seconds"] / s["eval"]["seconds"]
+                row["step_speedup_vs_1_thread"] = base_s["step"]["seconds"] / s["step"]["seconds"]
+            split = s["split"]["seconds_per_step"]
+            tot = s["split"]["total_seconds_per_step"]
+            row["split_fraction"] = {k: v / tot for k, v in split.items()}
+            row["split_ns_per_particle"] = {k: 1e9 * v / s["N"] for k, v in split.items()}
+            row["feature_ratio_to_plain"] = s["features"]["ratio_to_plain"]
+            rows.append(row)
+    result["table"] = rows
+    tg = {}
+    r1 = next((r for r in rows if r["n"] == TARGET_N and r["threads"] == 1), None)
+    r2 = next((r for r in rows if r["n"] == TARGET_N and r["threads"] == 2), None)
+    if r1 and "step_ns_per_particle_step_over_ref_1_thread" in r1:
+        v = r1["step_ns_per_particle_step_over_ref_1_thread"]
+        tg["step_1_thread_vs_reference"] = {"target": f"<= {TARGET_STEP_RATIO}", "measured": v,
+                                            "met": v <= TARGET_STEP_RATIO, "missed_by_factor": v / TARGET_STEP_RATIO}
+    else:
+        tg["step_1_thread_vs_reference"] = {"target": f"<= {TARGET_STEP_RATIO}", "measured": None, "met": None}
+    if r2 and "step_speedup_vs_1_thread" in r2:
+        v = r2["step_speedup_vs_1_thread"]
+        tg["step_2_thread_speedup"] = {"target": f">= {TARGET_SPEEDUP}", "measured": v, "met": v >= TARGET_SPEEDUP,
+                                       "missed_by_factor": TARGET_SPEEDUP / v}
+    else:
+        tg["step_2_thread_speedup"] = {"target": f">= {TARGET_SPEEDUP}", "measured": None, "met": None}
+    result["targets"] = tg
+
+
+# ----------------------------------------------------------------------------------------------- README
+def _f(v, fmt="{:.0f}"):
+    return "–" if v is None else fmt.format(v)
+
+
+def measured_section(result):
+    m = result["machine"]
+    ref = result["reference"]
+    L = [f"Measured {m['date']} on {m['cpu_model']} ({m['logical_cpus']} logical CPUs), Python {m['python']}, "
+         f"numba {m['numba']}, numpy {m['numpy']}, commit `{m['git_commit'][:10]}`"
+         f"{' (solver/ modified)' if m['git_solver_dirty'] else ''}; repeats = {result['config']['repeats']}; "
+         f"load average at start {result['load']['start']['1min'] if result['load']['start'] else '?'}, "
+         f"at end {result['load']['end']['1min'] if result['load']['end'] else '?'}; other CPU use just before the "
+         f"measurements: " + ", ".join(f"{100 * b:.0f}%" for b in result["load"]["cpu_busy_before"].values()
+                                       if b is not None) + ".", ""]
+    others = [b.get("other_cpu_fraction") for w in result["workers"] for sz in w["sizes"]
+              for b in (sz, sz["split"], sz["features"])]
+    others += [r.get("other_cpu_fraction") for rs in ref["runs"].values() for r in rs]
+    others = [o for o in others if o is not None]
+    if others:
+        L[-2] += (f" Other processes' share of the CPUs during the measurement blocks: at most "
+                  f"{100 * max(others):.0f}% (median {100 * statistics.median(others):.0f}%).")
+    refs = ", ".join(f"{t} thread{'s' if t != '1' else ''}: **{v:.0f} ns/particle** (runs: "
+                     + ", ".join(f"{r['ns_per_particle']:.0f}" for r in ref["runs"][t]) + ")"
+                     for t, v in sorted(ref["ns_per_particle"].items(), key=lambda kv: int(kv[0])))
+    L += [f"Yardstick (`reference_rates.py --n {ref['n']}`, one neighbour search + one gather rate evaluation, "
+          f"{ref['pairs_per_particle']:.1f} pairs/particle): {refs}.", ""]
+    L += ["| N | threads | pairs/particle | eval ns/particle | eval Mpairs/s | eval / ref(t) | eval / ref(1) "
+          "| step ns/particle-step | step Mpairs/s | step / ref(t) | step / ref(1) | step speed-up vs 1 thread |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in result["table"]:
+        L.append(f"| {r['n']}² | {r['threads']} | {r['pairs_per_particle']:.1f} | {r['eval_ns_per_particle']:.0f} | "
+                 f"{r['eval_pairs_per_second'] / 1e6:.1f} | {_f(r.get('eval_ns_per_particle_over_ref_same_threads'), '{:.2f}')} | "
+                 f"{_f(r.get('eval_ns_per_particle_over_ref_1_thread'), '{:.2f}')} | "
+                 f"{r['step_ns_per_particle_step']:.0f} | {r['step_pairs_per_second'] / 1e6:.1f} | "
+                 f"{_f(r.get('step_ns_per_particle_step_over_ref_same_threads'), '{:.2f}')} | "
+                 f"{_f(r.get('step_ns_per_particle_step_over_ref_1_thread'), '{:.2f}')} | "
+                 f"{_f(r.get('step_speedup_vs_1_thread'), '{:.2f}')} |")
+    L += ["", "Split of the step (ns per particle-step; share of the profiled step in brackets):", "",
+          "| N | threads | full rate eval | density-rate pass | rebuild | integrator | guards | other |",
+          "|---|---|---|---|---|---|---|---|"]
+    for r in result["table"]:
+        ns, fr = r["split_ns_per_particle"], r["split_fraction"]
+        L.append(f"| {r['n']}² | {r['threads']} | " + " | ".join(
+            f"{ns[k]:.0f} ({100 * fr[k]:.0f}%)" for k in ("full_rates_eval", "density_rate_pass", "rebuild",
+                                                          "integrator", "guards", "other")) + " |")
+    L += ["", "Unused features (step time over the plain periodic step, same simulation, interleaved):", "",
+          "| N | threads | no-op forcing hook | zero-motion wall config | both | plain-run spread (IQR/median) |",
+          "|---|---|---|---|---|---|"]
+    for w in sorted(result["workers"], key=lambda w: w["numba_threads"]):
+        for s in w["sizes"]:
+            f = s["features"]
+            rr = f["ratio_to_plain"]
+            L.append(f"| {s['n']}² | {w['numba_threads']} | {rr['forcing_noop']:.3f} | {rr['zero_motion']:.3f} | "
+                     f"{rr['forcing_and_zero_motion']:.3f} | {f['plain_iqr_over_median']:.3f} |")
+    j = result["jit"]
+    L += ["", f"JIT, import to the end of the first step (TG {j['n']}², {j['threads']} thread(s)): "
+          f"cold **{j['cold']['import_to_first_step_end_seconds']:.1f} s** "
+          f"({j['compiled_cache_entries']} cache index entries written), warm (same cache) "
+          f"**{j['warm']['import_to_first_step_end_seconds']:.2f} s**; process wall times "
+          f"{j['cold']['process_wall_seconds']:.1f} s / {j['warm']['process_wall_seconds']:.1f} s.", ""]
+    t1, t2 = result["targets"]["step_1_thread_vs_reference"], result["targets"]["step_2_thread_speedup"]
+
+    def status(t, better):
+        if t["met"] is None:
+            return "not measured in this run"
+        return f"{t['measured']:.2f} — {'met' if t['met'] else 'MISSED'}" + (
+            "" if t["met"] else f" (by a factor {t['missed_by_factor']:.2f}; {better})")
+    L += ["Targets:", "",
+          f"* whole step at 300², 1 thread ≤ {TARGET_STEP_RATIO}× the yardstick's ns per particle (1 thread): "
+          + status(t1, "the step would have to be that much faster"),
+          f"* 2 threads ≥ {TARGET_SPEEDUP}× faster than 1 (whole step at 300²): "
+          + status(t2, "the speed-up would have to be that much larger")]
+    return "\n".join(L)
+
+
+README_HEAD = f"""# sphmix benchmarks
+
+## How to run
+
+```
+.venv/bin/python benchmarks/bench_step.py                       # sizes 100 200 300, threads 1 2, repeats 7
+.venv/bin/python benchmarks/bench_step.py --sizes 100 --threads 1 --repeats 3 --out /tmp/quick.json --no-readme
+```
+
+Options: `--sizes` (n, N = n²), `--threads` (one fresh worker process per thread count), `--repeats`,
+`--out` (JSON, default `benchmarks/results/step.json`), `--reference` (default `{DEFAULT_REF}` relative to
+the repository root), `--ref-n` (300), `--jit-n`, `--cache-dir`, `--readme`/`--no-readme`, `--wait-idle S`
+(wait up to S seconds before each measurement for other CPU use to drop below 15%). A full run takes several
+minutes; run it on an otherwise idle machine (the other CPU use before each measurement and the load average are
+recorded, and `cpu_per_wall` in the JSON hints whether a worker got its cores). Numba's cache goes to `benchmarks/results/numba_cache` (or
+`--cache-dir`), never next to the solver's sources.
+
+## What is measured
+
+Scene: periodic Taylor–Green, `solver.build('taylor_green', {{'nx': n, 'kernel': 'wendland_c2',
+'h_over_dp': 1.95, 'viscosity': 'monaghan_signal', 'shifting': 0}})` — the yardstick's kernel, h/Δp and
+periodicity. Each thread count runs in a fresh process with `NUMBA_NUM_THREADS` set and
+`OPENBLAS_NUM_THREADS=OMP_NUM_THREADS=1`. After the build, `--warmup-steps` (20) untimed steps are taken: the
+scene starts from a perfect lattice, on which the neighbour loops run faster than on a disordered one (the
+accept/reject pattern of the distance test is regular), and the cost per step keeps rising slowly as the
+lattice deforms — the JSON keeps every sample (`eval.samples`, `step.samples`) and the pair counts. Then
+step samples and rate-evaluation samples are taken alternately, `repeats` of each, and the medians reported (a
+sample averages enough calls to last ≥ 50 ms). Every measurement block records the share of the CPUs other
+processes used meanwhile and is redone (up to `--retries`) when it exceeds `--max-other` (10%).
+
+* **eval ns/particle** — `sim._evaluate_full()` alone (the half-step rate evaluation: displacement check, ghost
+  refresh, EOS, fused continuity + pressure + viscosity loop, viscous power) divided by N, timed at the state
+  the previous step left; its outputs are saved and restored so that the stepping is undisturbed, and a counting
+  wrapper checks that it never rebuilds the cell list.
+* **step ns/particle-step** — `sim.step(sim.next_dt())`, the whole leapfrog step (integrator halves, one full rate
+  evaluation, the rebuild, the continuity-only pass, guards), divided by N.
+* **Mpairs/s** — `sim.n_pairs` (interacting ordered pairs a≠b of one full evaluation) per second of the eval or of
+  the step; the density-rate pass walks the same pairs again but is not counted twice.
+* **/ ref(t)**, **/ ref(1)** — our ns per particle over the yardstick's ns per particle (its one neighbour
+  search + one gather evaluation at 300²) at the same thread count, and at 1 thread. Below 1 is faster than the
+  yardstick. For the 100² and 200² rows the denominator is still the 300² yardstick.
+* **speed-up vs 1 thread** — 1-thread time over this thread count's time, same N.
+* **split** — the step's methods and compiled kernels are wrapped with timers for a few real steps
+  (exclusive time per call path, in the JSON under `split.paths_seconds_per_step`): *full rate eval* =
+  everything in `_evaluate_full`; *density-rate pass* = `_evaluate_density_rate` (ghost velocity refresh +
+  `rates.density_rate`); *rebuild* = `_rebuild` (periodic wrap, cell sort order, reorder of all fields, ghost
+  search and refresh, cell list of owned + ghosts); *integrator* = `first_half`, `second_half`,
+  `add_half_rate`; *guards* = `guard_scan` + `check_guards`; *other* = Python in `step`, `next_dt`.
+* **unused features** — the plain periodic step against the same simulation with `sim.forcing = lambda s: 0.0`,
+  with a zero-motion moving-wall configuration (a `translate` wall group at zero velocity that owns no
+  particles, so the wall-placement code runs and moves nothing), and with both; interleaved rounds. 1.000 means
+  no cost; compare with the plain run's own spread. (The solver has no colour feature to switch on.)
+* **JIT** — a fresh process with `NUMBA_CACHE_DIR` an empty temporary directory: time from the first import of
+  the solver to the end of the first step (cold); then the same again with the now filled directory (warm).
+
+Targets: whole step at 300², 1 thread ≤ {TARGET_STEP_RATIO}× the yardstick's time per particle; 2 threads
+≥ {TARGET_SPEEDUP}× faster than 1.
+
+## Results
+"""
+
+
+def write_readme(path, result):
+    section = measured_section(result)
+    block = f"{README_BEGIN}\n{section}\n{README_END}\n"
+    if path.exists():
+        text = path.read_text()
+        if README_BEGIN in text and README_END in text:
+            a = text.index(README_BEGIN)
+            b = text.index(README_END) + len(README_END)
+            rest = text[b:]
+            path.write_text(text[:a] + block.rstrip("\n") + (rest if rest.startswith("\n") else "\n" + rest))
+            return
+    path.write_text(README_HEAD + "\n" + block)
+
+
+# ----------------------------------------------------------------------------------------------- main
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[100, 200, 300], help="particles per side")
+    ap.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="numba thread counts")
+    ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--out", default="benchmarks/results/step.json", help="JSON output (relative to the repo root)")
+    ap.add_argument("--reference", default=DEFAULT_REF, help="yardstick script, relative to the repository root")
+    ap.add_argument("--ref-n", type=int, default=TARGET_N, help="yardstick particles per side")
+    ap.add_argument("--jit-n", type=int, default=50, help="particles per side of the JIT-time run")
+    ap.add_argument("--python", default=None, help="interpreter for the subprocesses (default: .venv/bin/python)")
+    ap.add_argument("--cache-dir", default="benchmarks/results/numba_cache",
+                    help="NUMBA_CACHE_DIR of the timing processes (relative to the repo root)")
+    ap.add_argument("--readme", default="benchmarks/README.md")
+    ap.add_argument("--no-readme", action="store_true")
+    ap.add_argument("--wait-idle", type=float, default=0.0, metavar="SECONDS",
+                    help="before each measurement, wait up to this long for the machine to go idle (0 = no wait)")
+    ap.add_argument("--warmup-steps", type=int, default=20,
+                    help="steps taken after the build before anything is timed (the start is a perfect lattice)")
+    ap.add_argument("--max-other", type=float, default=0.10,
+                    help="redo a measurement block if other processes took more than this share of the CPUs")
+    ap.add_argument("--retries", type=int, default=3, help="redos of a disturbed measurement block")
+    ap.add_argument("--_worker", help=argparse.SUPPRESS)
+    ap.add_argument("--_jit", help=argparse.SUPPRESS)
+    a = ap.parse_args(argv)
+
+    if a._worker:
+        print(json.dumps(worker(json.loads(a._worker))))
+        return 0
+    if a._jit:
+        print(json.dumps(jit_child(json.loads(a._jit))))
+        return 0
+
+    venv_py = ROOT / ".venv" / "bin" / "python"
+    python = a.python or (str(venv_py) if venv_py.exists() else sys.executable)
+    ref = (ROOT / a.reference).resolve()
+    if not ref.is_file():
+        ap.error(f"reference script {ref} not found (--reference)")
+    cache_dir = (ROOT / a.cache_dir).resolve()
+    cache_dir.mkdir(parents=True, exist_ok=True)
+    out = ROOT / a.out
+    threads = list(dict.fromkeys(a.threads))
+    ref_threads = sorted(set(threads) | {1})
+    me = str(Path(__file__).resolve())
+
+    result = {"config": {"sizes": a.sizes, "threads": threads, "repeats": a.repeats, "params": PARAMS,
+                         "reference": str(ref), "ref_n": a.ref_n, "warmup_steps": a.warmup_steps,
+                         "max_other": a.max_other, "retries": a.retries, "wait_idle": a.wait_idle},
+              "machine": machine_info(python), "load": {"start": loadavg()}}
+    busy_log = result["load"]["cpu_busy_before"] = {}
+
+    def settle(label):
+        b = wait_idle(a.wait_idle) if a.wait_idle > 0 else cpu_busy()
+        busy_log[label] = b
+        if b is not None and b > 0.15:
+            log(f"warning: the machine is {100 * b:.0f}% busy before '{label}' -- other work will skew the timings")
+
+    runs = {str(t): [] for t in ref_threads}
+
+    def reference_pass(label):
+        for t in ref_threads:
+            settle(f"reference {label}, {t} thread(s)")
+            log(f"[{label}] reference, {t} thread(s)")
+            runs[str(t)].append(run_reference(python, ref, a.ref_n, t, cache_dir, a))
+
+    reference_pass("before")
+    result["workers"] = []
+    for t in threads:
+        settle(f"worker, {t} thread(s)")
+        log(f"worker, {t} thread(s), sizes {a.sizes}")
+        cfg = json.dumps({"sizes": a.sizes, "repeats": a.repeats, "warmup_steps": a.warmup_steps,
+                          "wait_idle": a.wait_idle, "max_other": a.max_other, "retries": a.retries})
+        w, wall, _ = run_json([python, me, "--_worker", cfg], thread_env(t, cache_dir), timeout=7200)
+        w["process_wall_seconds"] = wall
+        if w["numba_threads"] != t:
+            raise RuntimeError(f"worker ran with {w['numba_threads']} threads, expected {t}")
+        result["workers"].append(w)
+    reference_pass("after")
+    result["reference"] = {
+        "n": a.ref_n, "runs": runs,
+        "ns_per_particle": {t: statistics.mean(r["ns_per_particle"] for r in rs) for t, rs in runs.items()},
+        "pairs_per_particle": runs["1"][0]["pairs_per_particle"],
+        "note": "ns_per_particle is the mean of the runs before and after the workers"}
+
+    jt = threads[0]
+    settle("jit")
+    log(f"JIT cold/warm, {jt} thread(s)")
+    with tempfile.TemporaryDirectory(prefix="sphmix-jit-") as tmp:
+        env = thread_env(jt, tmp)
+        cfg = json.dumps({"n": a.jit_n})
+        with OtherLoad(children=True) as ol:
+            cold, wcold, _ = run_json([python, me, "--_jit", cfg], env, timeout=3600)
+        cold["process_wall_seconds"] = wcold
+        cold["other_cpu_fraction"] = ol.other
+        entries = sum(1 for _ in Path(tmp).rglob("*.nbi"))
+        with OtherLoad(children=True) as ol:
+            warm, wwarm, _ = run_json([python, me, "--_jit", cfg], env, timeout=3600)
+        warm["process_wall_seconds"] = wwarm
+        warm["other_cpu_fraction"] = ol.other
+    result["jit"] = {"n": a.jit_n, "threads": jt, "cold": cold, "warm": warm, "compiled_cache_entries": entries}
+    result["load"]["end"] = loadavg()
+
+    derive(result)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(result, indent=1) + "\n")
+    log(f"wrote {out}")
+    if not a.no_readme:
+        write_readme(ROOT / a.readme, result)
+        log(f"wrote {ROOT / a.readme}")
+    print(measured_section(result))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,61 @@
+# Smoke profile (CI): the whole DAG at toy size, in well under 3 minutes on 2 cores. The numbers it produces
+# are NOT converged and the report will say that targets fail; the point is that every rule runs.
+#   snakemake --cores 2 --configfile config/smoke.yaml
+profile: smoke
+threads_per_run: 1
+
+validation:
+  baseline: {kernel: wendland_c2, h_over_dp: 1.95, viscosity: monaghan_signal}
+  variants:
+    baseline: {}
+    morris: {viscosity: morris}
+  scenes:
+    taylor_green:
+      resolutions: [12, 16]
+      params: {re: 100, t_end: 0.1}
+    couette:
+      resolutions: [6, 8]
+      params: {t_end: 0.05, snapshot_times: [0.0225, 0.045]}
+    poiseuille:
+      resolutions: [6, 8]
+      params: {t_end: 0.05, snapshot_times: [0.0225, 0.045]}
+    lid_driven_cavity:
+      resolutions: [10, 12]
+      variants: [baseline]
+      params: {re: 100, t_end: 0.2}
+
+reversibility:
+  params: {nx: 12}
+  n_steps: 20
+
+conservation:
+  params: {nx: 12, t_end: 0.1}
+
+stability:
+  base: {nx: 12, re: 100, t_end: 0.02}
+  cases:
+    sound_speed_40:
+      description: stiff EOS, c = 40 U
+      overrides: {sound_speed: 40}
+      expect: ran
+    h_over_dp_4:
+      description: very wide kernel, h = 4 dp (nx = 20 is the smallest periodic box that holds it)
+      overrides: {h_over_dp: 4.0, nx: 20}
+      expect: ran
+    dt_above_cfl:
+      description: fixed dt 10 times the Courant bound 0.4 h/c
+      dt_over_cfl: 10
+      overrides: {t_end: 0.5}   # long enough for a few of the oversized steps
+      expect: stopped
+    re_1e6:
+      description: nearly inviscid, Re = 1e6
+      overrides: {re: 1.0e+6}
+      expect: ran
+    re_0.01:
+      description: stiff viscous limit, Re = 0.01, default step budget
+      overrides: {re: 0.01, nx: 20, t_end: 20}   # > 1e6 viscous steps
+      expect: refused
+    re_0.01_allow_stiff:
+      description: the same stiff viscous case with allow_stiff and a short t_end
+      overrides: {re: 0.01, nx: 20, t_end: 0.002, allow_stiff: true}
+      expect: ran

@@ -1,0 +1,73 @@
+# Thesis profile: full factorial of the chapter 2 numerical choices over long resolution ladders, for a cluster.
+#   snakemake --profile workflow/profiles/<cluster> --configfile config/thesis.yaml
+# Expect on the order of 10^3 CPU hours (the cavity at nx = 200 to t = 20 dominates).
+profile: thesis
+threads_per_run: 4
+
+validation:
+  baseline: {kernel: wendland_c2, h_over_dp: 1.95, viscosity: monaghan_signal}
+  reference_variant: baseline
+  variants:
+    baseline: {}
+    # the thesis always adds the anti-clumping force (2.10.2), eps = 0.01, to the cubic spline
+    cubic_spline_anticlump: {kernel: cubic_spline, anticlump: 0.01}
+    summation_density: {density: summation}
+    reinit_20: {reinit_every: 20}
+  factorial:        # every combination is one more variant (duplicates of the baseline are dropped)
+    kernel: [wendland_c2, cubic_spline]
+    h_over_dp: [1.3, 1.5, 1.95]
+    viscosity: [monaghan_signal, monaghan_gingold, cleary, morris]
+  scenes:
+    taylor_green:
+      resolutions: [25, 50, 100, 200, 400]
+      params: {re: 100, t_end: 1.0}
+    couette:
+      resolutions: [10, 20, 40, 80, 160]
+      params: {t_end: 0.5}
+    poiseuille:
+      resolutions: [10, 20, 40, 80, 160]
+      params: {t_end: 0.5}
+    lid_driven_cavity:
+      resolutions: [25, 50, 100, 200]
+      params: {re: 100, t_end: 20.0}
+
+reversibility:
+  params: {nx: 100}
+  n_steps: 5000
+
+conservation:
+  params: {nx: 100, t_end: 0.5}   # without shifting the inviscid lattice collapses into lines after t ~ 0.8
+
+stability:
+  base: {nx: 50, re: 100, t_end: 0.5}
+  cases:
+    sound_speed_40:
+      description: stiff EOS, c = 40 U (16 times the pressure stiffness of c = 10 U)
+      overrides: {sound_speed: 40}
+      expect: ran
+    h_over_dp_4:
+      description: very wide kernel, h = 4 dp (about 200 neighbours)
+      overrides: {h_over_dp: 4.0}
+      expect: ran
+    dt_above_cfl:
+      description: fixed dt 10 times the Courant bound 0.4 h/c
+      dt_over_cfl: 10
+      overrides: {t_end: 0.5}   # long enough for a few of the oversized steps
+      expect: stopped
+    dt_above_cfl_2:
+      description: fixed dt twice the Courant bound 0.4 h/c
+      dt_over_cfl: 2
+      overrides: {t_end: 0.5}
+      expect: stopped
+    re_1e6:
+      description: nearly inviscid, Re = 1e6
+      overrides: {re: 1.0e+6}
+      expect: ran
+    re_0.01:
+      description: stiff viscous limit, Re = 0.01, default step budget
+      overrides: {re: 0.01, nx: 50, t_end: 10}   # > 1e6 viscous steps
+      expect: refused
+    re_0.01_allow_stiff:
+      description: the same stiff viscous case with allow_stiff and a short t_end
+      overrides: {re: 0.01, nx: 50, t_end: 0.002, allow_stiff: true}
+      expect: ran

@@ -1,0 +1,251 @@
+"""The compiled rate loops against an O(N^2) numpy evaluation of the thesis formulas with the minimum-image
+convention: continuity (2.5.5), pressure gradient (2.5.12) and the four viscous terms (2.5.14), (2.5.17),
+(2.5.18), (2.5.19), and the anti-clumping term (2.10.1)-(2.10.2).
+
+(2.5.12) as printed reads (P_b/rho_b^2 + P_b/rho_b^2), a typo: the symmetric form of (2.5.11) and (2.10.1)
+is (P_a/rho_a^2 + P_b/rho_b^2), which is what the reference below uses."""
+import numpy as np
+import pytest
+
+import solver
+from solver.viscosity import CLEARY_C, SOFTENING
+
+from sph_helpers import KERNELS_NP, pair_geometry
+
+REL = 1e-10
+
+
+def _state(kernel, viscosity, steps=3):
+    sim = solver.build("taylor_green", {"nx": 20, "jitter": 0.4, "shifting": 0.0, "kernel": kernel,
+                                        "viscosity": viscosity, "re": 50, "seed": 3})
+    sim.advance(steps)
+    sim._refresh_ghosts()
+    sim._evaluate_full(initial=True)
+    n = sim.n_real
+    st = {k: getattr(sim, k)[:n].copy() for k in ("x", "y", "u", "v", "rho", "m")}
+    return sim, st
+
+
+def _brute(sim, st, kernel):
+    """Numpy rates from the thesis formulas; returns drho, pressure acceleration, pair arrays."""
+    w_fn, dw_fn = KERNELS_NP[kernel]
+    x, y, u, v, rho, m = (st[k] for k in ("x", "y", "u", "v", "rho", "m"))
+    dx, dy, r = pair_geometry(x, y, 1.0, 1.0)
+    near = (r < 2.0 * sim.h) & (r > 0)
+    dwdr = np.where(near, dw_fn(r, sim.h), 0.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        gx = np.where(near, dwdr * dx / r, 0.0)  # grad_a W_ab = r_ab/|r_ab| dW/dr (2.4.7)
+        gy = np.where(near, dwdr * dy / r, 0.0)
+    rho0 = sim.eos.rho0
+    c0 = sim.eos.c0
+    B = rho0 * c0 ** 2 / 7.0  # (2.5.7)
+    P = B * ((rho / rho0) ** 7 - 1.0)  # (2.5.6)
+    dvx = u[:, None] - u[None, :]
+    dvy = v[:, None] - v[None, :]
+    drho = np.sum(m[None, :] * (dvx * gx + dvy * gy), axis=1)  # (2.5.5)
+    coef = P[:, None] / rho[:, None] ** 2 + P[None, :] / rho[None, :] ** 2
+    apx = -np.sum(m[None, :] * coef * gx, axis=1)  # (2.5.12)
+    apy = -np.sum(m[None, :] * coef * gy, axis=1)
+    geo = dict(dx=dx, dy=dy, r=r, near=near, gx=gx, gy=gy, dwdr=dwdr, dvx=dvx, dvy=dvy, P=P,
+               c=c0 * (rho / rho0) ** 3)
+    return drho, apx, apy, geo
+
+
+def _close(got, ref, terms=None):
+    """max |got - ref| < REL max |ref|; when the sums cancel strongly (`terms` = the sum of |terms| per
+    particle), rounding is bounded by 1e-13 of the largest term sum instead."""
+    scale = np.max(np.abs(ref))
+    assert scale > 0
+    tol = REL * scale
+    if terms is not None:
+        tol = max(tol, 1e-13 * np.max(terms))
+    err = np.max(np.abs(got - ref))
+    assert err < tol, (err, scale)
+
+
+@pytest.mark.parametrize("kernel", ["wendland_c2", "cubic_spline"])
+def test_continuity_and_pressure_gradient_brute_force(kernel):
+    sim, st = _state(kernel, "none")
+    drho, apx, apy, _ = _brute(sim, st, kernel)
+    n = sim.n_real
+    _close(sim.drho[:n], drho)
+    _close(sim.ax[:n], apx)
+    _close(sim.ay[:n], apy)
+    assert np.all(sim.avx[:n] == 0.0) and np.all(sim.avy[:n] == 0.0)
+
+
+@pytest.mark.parametrize("n_exp", [4, 2])
+def test_anticlumping_term_brute_force(n_exp):
+    """(2.10.1)-(2.10.2): f_ab = eps (P_a/rho_a^2 + P_b/rho_b^2) (W(r_ab)/W(dp))^n added to the pressure term."""
+    eps = 0.01
+    sim = solver.build("taylor_green", {"nx": 20, "jitter": 0.4, "shifting": 0.0, "kernel": "cubic_spline",
+                                        "viscosity": "none", "anticlump": eps, "anticlump_n": n_exp, "seed": 3})
+    sim.advance(3)
+    sim._refresh_ghosts()
+    sim._evaluate_full(initial=True)
+    n = sim.n_real
+    st = {k: getattr(sim, k)[:n].copy() for k in ("x", "y", "u", "v", "rho", "m")}
+    drho, apx, apy, geo = _brute(sim, st, "cubic_spline")
+    w = KERNELS_NP["cubic_spline"][0]
+    rho, m, P = st["rho"], st["m"], geo["P"]
+    coef = P[:, None] / rho[:, None] ** 2 + P[None, :] / rho[None, :] ** 2
+    f = eps * coef * (w(geo["r"], sim.h) / w(sim.dp, sim.h)) ** n_exp
+    fx = -np.sum(m[None, :] * f * geo["gx"], axis=1)
+    fy = -np.sum(m[None, :] * f * geo["gy"], axis=1)
+    assert np.max(np.abs(fx)) > 1e-4 * np.max(np.abs(apx))  # the term is not negligible here
+    _close(sim.ax[:n], apx + fx)
+    _close(sim.ay[:n], apy + fy)
+    _close(sim.drho[:n], drho)
+
+
+def _viscous_brute(form, sim, st, geo):
+    rho, m = st["rho"], st["m"]
+    dx, dy, r, near, gx, gy = (geo[k] for k in ("dx", "dy", "r", "near", "gx", "gy"))
+    dvx, dvy, c = geo["dvx"], geo["dvy"], geo["c"]
+    h, a = sim.h, sim.visc_a
+    vdr = dvx * dx + dvy * dy
+    rbar = 0.5 * (rho[:, None] + rho[None, :])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        if form == "morris":
+            # (2.5.19)/(2.5.20) with mu = rho nu: dv_a/dt = sum m_b (mu_a+mu_b)/(rho_a rho_b) (1/r dW/dr) v_ab
+            mu = rho * sim.nu
+            f = np.where(near, m[None, :] * (mu[:, None] + mu[None, :]) / (rho[:, None] * rho[None, :])
+                         * geo["dwdr"] / r, 0.0)
+            return (np.sum(f * dvx, axis=1), np.sum(f * dvy, axis=1),
+                    np.sum(np.abs(f) * (np.abs(dvx) + np.abs(dvy)), axis=1))
+        if form == "monaghan_signal":  # (2.5.18), v_sig = c_a + c_b + 2 |v_ab . r_ab| / |r_ab|
+            w = np.where(near, vdr / r, 0.0)
+            vsig = c[:, None] + c[None, :] + 2.0 * np.abs(w)
+            pi = -a * vsig * w / rbar
+        elif form == "monaghan_gingold":  # (2.5.14)
+            cbar = 0.5 * (c[:, None] + c[None, :])
+            pi = -a * h * cbar / rbar * vdr / (r ** 2 + SOFTENING * h ** 2)
+        elif form == "cleary":  # (2.5.17) with mu = rho nu_c and C nu_c = visc_a
+            nu_c = a / CLEARY_C
+            mu = rho * nu_c
+            pi = (-CLEARY_C * mu[:, None] * mu[None, :]
+                  / (rho[:, None] * rho[None, :] * (mu[:, None] + mu[None, :]))
+                  * vdr / (r ** 2 + SOFTENING * h ** 2))
+        pi = np.where(near, pi, 0.0)
+    return (-np.sum(m[None, :] * pi * gx, axis=1), -np.sum(m[None, :] * pi * gy, axis=1),
+            np.sum(m[None, :] * np.abs(pi) * (np.abs(gx) + np.abs(gy)), axis=1))
+
+
+@pytest.mark.parametrize("form", ["monaghan_signal", "monaghan_gingold", "cleary", "morris"])
+def test_viscous_terms_brute_force(form):
+    sim, st = _state("wendland_c2", form)
+    drho, apx, apy, geo = _brute(sim, st, "wendland_c2")
+    n = sim.n_real
+    vx, vy, _ = _viscous_brute(form, sim, st, geo)
+    _close(sim.drho[:n], drho)
+    _close(sim.avx[:n], vx)
+    _close(sim.avy[:n], vy)
+    _close(sim.ax[:n] - sim.avx[:n], apx)
+    _close(sim.ay[:n], apy + vy)
+
+
+def test_rates_vanish_for_uniform_lattice_at_rest():
+    """A uniform periodic lattice at the reference density and at rest is an exact equilibrium."""
+    sim = solver.build("taylor_green", {"nx": 16, "viscosity": "monaghan_signal"})
+    n = sim.n_real
+    sim.u[:n] = 0.0
+    sim.v[:n] = 0.0
+    sim.rho[:n] = sim.rho_fluid
+    sim._refresh_ghosts()
+    sim._evaluate_full(initial=True)
+    assert np.max(np.abs(sim.drho[:n])) == 0.0
+    assert np.max(np.abs(sim.ax[:n])) == 0.0  # P = 0 everywhere at rho = rho0
+    # with a background pressure the forces still cancel by symmetry (to rounding)
+    sim = solver.build("taylor_green", {"nx": 16, "rho0_ratio": 0.9, "viscosity": "none"})
+    sim.u[:n] = 0.0
+    sim.v[:n] = 0.0
+    sim.rho[:n] = sim.rho_fluid
+    sim._refresh_ghosts()
+    sim._evaluate_full(initial=True)
+    p = float(sim.eos.pressure(sim.rho_fluid))
+    assert p > 0
+    assert np.max(np.abs(sim.ax[:n])) < 1e-10 * p / (sim.rho_fluid * sim.h)
+
+
+def _beta_cases():
+    from solver.scenes.params import COMMON
+
+    cases = [{}]
+    if any(p.name == "wall_beta_max" for p in COMMON):
+        cases.append({"wall_beta_max": 1.5})  # the cap of Morris et al. (1997)
+    return cases
+
+
+@pytest.mark.parametrize("extra", _beta_cases(), ids=lambda e: "-".join(f"{k}={v}" for k, v in e.items()) or "default")
+@pytest.mark.parametrize("scene,form", [("poiseuille", "morris"), ("poiseuille", "monaghan_signal"),
+                                        ("couette", "morris")])
+def test_channel_rates_with_first_order_walls_brute_force(scene, form, extra):
+    """Channels (periodic in x, wall particles below y = 0 and above y = L; couette: the upper wall is a
+    belt sliding at wall_speed, its particles fixed in place).
+
+    Fluid particles: continuity and pressure see the wall velocity itself (Section 2.6); in the viscous term
+    the wall velocity is extrapolated antisymmetrically across the wall plane (Morris et al. 1997):
+    v_ab -> beta (v_a - v_wall), beta = min(beta_max, 1 + d_b/d_a), d the distances to the plane.
+    Wall particles: their density rate sums over fluid neighbours only, with their own velocity of motion
+    (zero: belt particles do not move)."""
+    sim = solver.build(scene, dict({"ny": 10, "viscosity": form, "kernel": "wendland_c2"}, **extra))
+    beta_max = float(sim.params.get("wall_beta_max", 1.5))
+    sim.advance(5)
+    sim._refresh_ghosts()
+    sim._evaluate_full(initial=True)
+    n = sim.n_real
+    st = {k: getattr(sim, k)[:n].copy() for k in ("x", "y", "u", "v", "rho", "m")}
+    kind = sim.kind[:n]
+    fl, wl = kind == 0, kind == 1
+    lx, L = sim.xhi - sim.xlo, sim.yhi - sim.ylo
+    top = wl & (st["y"] > L)
+    speed = float(sim.params.get("wall_speed", 0.0)) if scene == "couette" else 0.0
+    assert np.all(st["u"][wl & ~top] == 0) and np.all(st["u"][top] == speed)
+    assert np.any(st["u"][fl] > 0)
+    w_fn, dw_fn = KERNELS_NP["wendland_c2"]
+    x, y, u, v, rho, m = (st[k] for k in ("x", "y", "u", "v", "rho", "m"))
+    dx, dy, r = pair_geometry(x, y, lx, None)
+    near = (r < 2.0 * sim.h) & (r > 0)
+    near_w = near & ~(wl[:, None] & wl[None, :])  # no wall-wall pairs
+    with np.errstate(invalid="ignore", divide="ignore"):
+        dwdr = np.where(near, dw_fn(r, sim.h), 0.0)
+        gx = np.where(near, dwdr * dx / r, 0.0)
+        gy = np.where(near, dwdr * dy / r, 0.0)
+    e = sim.eos
+    P = e.B * ((rho / e.rho0) ** 7 - 1.0)
+    dvx = u[:, None] - u[None, :]
+    dvy = v[:, None] - v[None, :]
+    gabs = np.abs(gx) + np.abs(gy)
+    u_own = np.where(top, 0.0, u)  # a belt particle's own continuity: it does not move
+    cvx = np.where(wl[:, None], u_own[:, None] - u[None, :], dvx)
+    dterm = np.where(near_w, m[None, :] * (cvx * gx + dvy * gy), 0.0)
+    dabs = np.where(near_w, m[None, :] * (np.abs(cvx) + np.abs(dvy)) * gabs, 0.0)
+    _close(sim.drho[:n][fl], dterm.sum(1)[fl], dabs.sum(1)[fl])
+    _close(sim.drho[:n][wl], dterm.sum(1)[wl], dabs.sum(1)[wl])
+    coef = P[:, None] / rho[:, None] ** 2 + P[None, :] / rho[None, :] ** 2
+    apx = -np.sum(m[None, :] * coef * gx, axis=1)
+    apy = -np.sum(m[None, :] * coef * gy, axis=1)
+    # (the pressure part is recovered as ax - avx, so its rounding also scales with |avx|)
+    pterms = np.sum(m[None, :] * np.abs(coef) * gabs, axis=1) + 10.0 * (np.abs(sim.avx[:n]) + np.abs(sim.avy[:n]))
+    _close((sim.ax[:n] - sim.avx[:n])[fl], apx[fl], pterms[fl])
+    _close((sim.ay[:n] - sim.avy[:n])[fl], apy[fl], pterms[fl])
+    # distance of a fluid particle from the plane of the wall particle it meets, and of that wall particle
+    d_wall = np.where(y < 0, -y, y - L)  # depth of a wall particle behind its own plane
+    da = np.where(y[None, :] < 0, y[:, None], L - y[:, None])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        b = np.minimum(beta_max, 1.0 + d_wall[None, :] / da)
+    beta = np.ones((n, n))
+    pair_fw = fl[:, None] & wl[None, :]
+    beta[pair_fw] = b[pair_fw]
+    assert np.any(pair_fw & near & (beta > 1.0))
+    if beta_max < 2.0:
+        assert np.any(pair_fw & near & (beta == beta_max))  # the cap is exercised
+    geo = dict(dx=dx, dy=dy, r=r, near=near, gx=gx, gy=gy, dwdr=dwdr, dvx=beta * dvx, dvy=beta * dvy, P=P,
+               c=e.c0 * (rho / e.rho0) ** 3)
+    vx, vy, vterms = _viscous_brute(form, sim, st, geo)
+    _close(sim.avx[:n][fl], vx[fl], vterms[fl])
+    assert np.max(np.abs(sim.avy[:n][fl] - vy[fl])) < 1e-13 * np.max(vterms[fl])
+    # the extrapolation matters: without it (beta = 1) the wall-adjacent viscous force is clearly different
+    geo0 = dict(geo, dvx=dvx, dvy=dvy)
+    vx0, _, _ = _viscous_brute(form, sim, st, geo0)
+    assert np.max(np.abs(vx0[fl] - vx[fl])) > 0.05 * np.max(np.abs(vx[fl]))

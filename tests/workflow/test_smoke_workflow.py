@@ -1,0 +1,137 @@
+"""End to end: the smoke profile runs the whole DAG in a scratch directory and ends in an offline HTML report.
+
+Marked ``workflow`` (select alone with ``pytest -m workflow``); it runs in the default ``pytest`` invocation.
+Takes about 1.5-3 minutes on 2 cores.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from reports.check import chromium, find_chromium, png_size, references, static_problems
+
+REPO = Path(__file__).resolve().parents[2]
+SNAKEMAKE = Path(sys.executable).with_name("snakemake")
+pytestmark = pytest.mark.workflow
+
+
+def snakemake(workdir, *args, timeout=900):
+    cmd = [str(SNAKEMAKE), "-s", str(REPO / "Snakefile"), "-d", str(workdir),
+           "--configfile", str(REPO / "config" / "smoke.yaml"), *map(str, args)]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=workdir,
+                          env={k: v for k, v in os.environ.items() if k != "SNAKEMAKE_PROFILE"})
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    work = tmp_path_factory.mktemp("smoke")
+    t0 = time.perf_counter()
+    res = snakemake(work, "--cores", "2")
+    elapsed = time.perf_counter() - t0
+    if res.returncode != 0:
+        logs = "\n".join(f"== {p}\n{p.read_text()[-1500:]}" for p in sorted((work / "logs").rglob("*.log"))
+                         if p.stat().st_size)
+        pytest.fail(f"smoke workflow failed (exit {res.returncode}):\n{res.stderr[-6000:]}\n{logs[-6000:]}")
+    print(f"\nsmoke workflow: {elapsed:.0f} s")
+    return {"dir": work, "elapsed": elapsed, "stderr": res.stderr}
+
+
+def test_report_is_produced(smoke):
+    index = smoke["dir"] / "results" / "report" / "index.html"
+    assert index.is_file()
+    text = index.read_text()
+    for heading in ("The SPH method", "Validation", "Taylor–Green vortex", "Couette flow", "Poiseuille flow",
+                    "Lid-driven cavity", "Reversibility and conservation", "Stiff and extreme cases", "Provenance"):
+        assert heading in text, heading
+    assert "Profile smoke" in text
+
+
+def test_report_opens_offline(smoke):
+    index = smoke["dir"] / "results" / "report" / "index.html"
+    assert static_problems(index) == []
+    imgs = references(index).imgs
+    assert len(imgs) == 12
+    for src in imgs:
+        assert png_size(index.parent / src) is not None
+
+
+def test_report_folder_works_when_moved(smoke, tmp_path):
+    moved = tmp_path / "report"
+    shutil.copytree(smoke["dir"] / "results" / "report", moved)
+    assert static_problems(moved / "index.html") == []
+
+
+@pytest.mark.skipif(find_chromium() is None, reason="headless chromium not installed")
+def test_report_renders_in_chromium(smoke):
+    index = smoke["dir"] / "results" / "report" / "index.html"
+    res = chromium(index, "--dump-dom")
+    assert res.returncode == 0, res.stderr[-2000:]
+    for src in references(index).imgs:
+        assert f'src="{src}"' in res.stdout
+
+
+def test_every_rule_has_log_and_benchmark(smoke):
+    work = smoke["dir"]
+    logs = {p.relative_to(work / "logs").parts[0] for p in (work / "logs").rglob("*.log")}
+    benches = {p.relative_to(work / "results" / "benchmarks").parts[0]
+               for p in (work / "results" / "benchmarks").rglob("*.tsv")}
+    expected = {"simulate", "analyse_validation", "extract_channel_profiles", "extract_cavity_centreline",
+                "plot_validation_scene", "plot_runtime_panel", "plot_channel_profiles", "plot_cavity_centreline",
+                "tables_validation", "table_cavity_centreline", "reversibility", "analyse_conservation",
+                "stability_case", "tables_checks", "build_report"}
+    assert expected <= logs, expected - logs
+    assert expected <= benches, expected - benches
+    assert not (work / "benchmarks").exists(), "benchmark records belong under results/benchmarks/"
+
+
+def test_layout_of_runs(smoke):
+    runs = smoke["dir"] / "results" / "runs"
+    assert (runs / "validation" / "taylor_green" / "baseline" / "nx16.nc").is_file()
+    assert (runs / "validation" / "couette" / "morris" / "ny8.nc").is_file()
+    assert (runs / "conservation" / "taylor_green" / "inviscid" / "nx12.nc").is_file()
+    errors = pd.read_csv(smoke["dir"] / "results" / "analysis" / "validation_errors.csv")
+    assert set(errors.scene) == {"taylor_green", "couette", "poiseuille", "lid_driven_cavity"}
+    assert set(errors.variant) == {"baseline", "morris"}
+    assert errors.wall_time_s.gt(0).all()
+
+
+def test_checks_recorded(smoke):
+    ana = smoke["dir"] / "results" / "analysis"
+    rev = json.loads((ana / "reversibility.json").read_text())
+    assert {"max_distance_dp", "rms_distance_dp", "n_steps", "dt"} <= set(rev)
+    cons = json.loads((ana / "conservation.json").read_text())
+    assert {"momentum_x_drift", "momentum_y_drift", "mechanical_energy_drift", "total_energy_drift"} <= set(cons)
+    outcomes = {}
+    for p in (ana / "stability").glob("*.json"):
+        r = json.loads(p.read_text())
+        assert {"case", "overrides", "exit_code", "outcome", "message", "wall_time"} <= set(r)
+        outcomes[r["case"]] = r["outcome"]
+    assert outcomes["re_0.01"] == "refused"  # the step-budget check, exit 2
+    assert outcomes["dt_above_cfl"] == "stopped"  # a guard, exit 3
+    assert outcomes["re_0.01_allow_stiff"] == "ran"
+
+
+def test_nothing_left_to_do(smoke):
+    res = snakemake(smoke["dir"], "-n")
+    assert res.returncode == 0
+    assert "Nothing to be done" in res.stdout + res.stderr
+
+
+def test_targeted_rerun_of_one_rule(smoke):
+    res = snakemake(smoke["dir"], "-n", "--forcerun", "plot_runtime_panel")
+    assert res.returncode == 0
+    out = res.stdout
+    assert "rule plot_runtime_panel:" in out and "rule build_report:" in out
+    assert "rule simulate:" not in out
+
+
+def test_snakemake_html_report(smoke):
+    res = snakemake(smoke["dir"], "--report", "snakemake-report.html", timeout=600)
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert (smoke["dir"] / "snakemake-report.html").stat().st_size > 10_000

@@ -1,0 +1,27 @@
+"""build_report: everything -> results/report/index.html (reports.report.build_report)."""
+import sys
+
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+
+from reports.report import build_report  # noqa: E402
+
+
+def one(x):
+    if isinstance(x, str):
+        return x
+    x = list(x)
+    return x[0] if x else None
+
+
+inp, p = snakemake.input, snakemake.params  # noqa: F821
+build_report(
+    snakemake.output.index,  # noqa: F821
+    title=p.title, profile=p.profile, targets=p.targets, reference=p.reference_variant, scenes=p.scenes,
+    figures=p.figures, report_figures=p.report_figures, tables_=p.tables, report_tables=p.report_tables,
+    errors_csv=one(inp.errors), orders_csv=one(inp.orders), details_json=one(inp.details),
+    profiles=dict(p.profiles), centreline_csv=one(inp.centreline),
+    reversibility_json=one(inp.reversibility), conservation_json=one(inp.conservation),
+    benchmarks=[inp.benchmarks] if isinstance(inp.benchmarks, str) else list(inp.benchmarks),
+    repo=p.repo, config=p.config, configfiles=p.configfiles,
+)
+print("report written:", snakemake.output.index)  # noqa: F821
