@@ -49,11 +49,13 @@ def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_e
 @njit(parallel=True, fastmath=False, cache=True)
 def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_order, ncx, ncy,
                h, kcode, q0, vcode, visc_a, visc_eps, nu, ac_eps, ac_n, ac_winv, shift,
-               kind, bplane, plane_nx, plane_ny, plane_c, beta_max,
+               walls, kind, bplane, plane_nx, plane_ny, plane_c, beta_max,
                drho, ax, ay, avx, avy, gcx, gcy):
     """Continuity (2.5.5), pressure (2.5.12) with optional anti-clumping (2.10.1-2.10.2) and viscosity.
 
-    `kind` covers owned and ghost particles: 0 fluid, 1 wall, 2 sliding wall. Wall-wall pairs are skipped.
+    `walls` is False for a scene without wall particles: then kind and bplane are never read, so a periodic
+    scene pays nothing for them. `kind` covers owned and ghost particles: 0 fluid, 1 wall, 2 sliding wall.
+    Wall-wall pairs are skipped.
     Writes drho, the total acceleration (ax, ay) and its viscous part (avx, avy) for owned particles, and,
     when `shift` is set, the gradient of the particle concentration grad C_a = sum_b (m_b/rho_b) grad W_ab
     (gcx, gcy) for particle shifting.
@@ -79,11 +81,14 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_or
         rhoa = rho[a]
         pa = pr2[a]
         ca = cs[a]
-        fluid_a = kind[a] == 0
+        fluid_a = (not walls) or kind[a] == 0
         # a sliding wall (kind 2, a belt: velocity set, particles fixed) does not move, so its own
         # continuity sees zero velocity; its neighbours still see the belt velocity
-        ua_c = 0.0 if kind[a] == 2 else ua
-        va_c = 0.0 if kind[a] == 2 else va
+        ua_c = ua
+        va_c = va
+        if walls and kind[a] == 2:
+            ua_c = 0.0
+            va_c = 0.0
         sd = 0.0
         sx = 0.0
         sy = 0.0
@@ -117,7 +122,7 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_or
                         coef += ac_eps * coef * (kernel_value(kcode, q, q0) * ac_winv) ** ac_n
                     sx -= mb * coef * gx
                     sy -= mb * coef * gy
-                    if fluid_a and bplane[b] >= 0:
+                    if walls and fluid_a and bplane[b] >= 0:
                         g = bplane[b]
                         da = plane_nx[g] * xa + plane_ny[g] * ya - plane_c[g]
                         db = plane_c[g] - plane_nx[g] * x[b] - plane_ny[g] * y[b]

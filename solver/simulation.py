@@ -322,7 +322,7 @@ class Simulation:
         self.n_pairs = rates.full_rates(
             n, self.x, self.y, self.u, self.v, self.rho, self.m, self.pr2, self.cs, c.cell_of, c.cell_start,
             c.cell_order, c.ncx, c.ncy, self.h, self.kcode, self.q0, self.vcode, self.visc_a, SOFTENING,
-            self.nu, self.ac_eps, self.ac_n, self.ac_winv, self.shift_coef > 0, self.kind_all, self.bplane,
+            self.nu, self.ac_eps, self.ac_n, self.ac_winv, self.shift_coef > 0, self.n_boundary > 0, self.kind_all, self.bplane,
             self.plane_nx, self.plane_ny, self.plane_c, self.params["wall_beta_max"], self.drho, self.ax, self.ay,
             self.avx, self.avy, self.gcx, self.gcy)
         return fluid_power(n, self.kind, self.m, self.u, self.v, self.avx, self.avy)
