@@ -108,7 +108,7 @@ class OtherLoad:
     def __exit__(self, *exc):
         wall = time.perf_counter() - self.t0
         own = self._own() - self.c0
-        if self.s0 is None or wall <= 0:
+        if self.s0 is None or wall < 0.3:  # /proc/stat counts in 10 ms ticks: too short to tell
             return False
         s1 = _proc_stat()
         tick = os.sysconf("SC_CLK_TCK")
@@ -210,9 +210,11 @@ def _profile_steps(sim, n_steps):
             "calls_per_step": {k: v / n_steps for k, v in prof.calls.items()}, "profiled_steps": n_steps}
 
 
-def _feature_overhead(sim, repeats, min_sample=0.1):
-    """Step time of the plain periodic run against the same simulation with a do-nothing forcing hook and with a
-    zero-motion moving-wall configuration (interleaved rounds, rotating order). Returns medians and ratios."""
+def _feature_overhead(sim, rounds, min_sample=0.2):
+    """Step time of the plain periodic run against the same simulation with a do-nothing forcing hook, with a
+    zero-motion moving-wall configuration, and with both; plus a second plain sample per round as a control of
+    the noise. Rounds are interleaved with a rotating order; each variant's ratio is the median over rounds of
+    its time over the same round's plain time."""
     from solver.scenes.base import WallMotion
 
     plain_forcing = sim.forcing
@@ -231,14 +233,14 @@ def _feature_overhead(sim, repeats, min_sample=0.1):
             sim.setup.wall_motions.append(WallMotion(kind="translate", velocity=(0.0, 0.0)))
             sim.moving_groups.append(n_motions)
 
-    variants = ["plain", "forcing_noop", "zero_motion", "forcing_and_zero_motion"]
+    variants = ["plain", "forcing_noop", "zero_motion", "forcing_and_zero_motion", "plain_control"]
     configure("plain")
     t0 = time.perf_counter()
     sim.step(sim.next_dt())
     k = max(1, int(math.ceil(min_sample / max(time.perf_counter() - t0, 1e-6))))
     samples = {v: [] for v in variants}
     try:
-        for r in range(repeats):
+        for r in range(rounds):
             for i in range(len(variants)):
                 name = variants[(i + r) % len(variants)]
                 configure(name)
@@ -249,10 +251,10 @@ def _feature_overhead(sim, repeats, min_sample=0.1):
                 samples[name].append((time.perf_counter() - t0) / k)
     finally:
         configure("plain")
-    med = {v: statistics.median(s) for v, s in samples.items()}
-    q = statistics.quantiles(samples["plain"], n=4) if repeats >= 2 else [med["plain"]] * 3
-    return {"median_step_seconds": med, "ratio_to_plain": {v: med[v] / med["plain"] for v in variants},
-            "plain_iqr_over_median": (q[2] - q[0]) / med["plain"], "steps_per_sample": k, "samples": samples,
+    med = {v: statistics.median(x) for v, x in samples.items()}
+    ratios = {v: statistics.median(x / p for x, p in zip(samples[v], samples["plain"])) for v in variants}
+    return {"median_step_seconds": med, "ratio_to_plain": ratios, "rounds": rounds, "steps_per_sample": k,
+            "samples": samples,
             "zero_motion_config": "WallMotion(kind='translate', velocity=(0, 0)) appended to setup.wall_motions "
                                   "and its group index to sim.moving_groups; the group owns no particles"}
 
@@ -279,30 +281,29 @@ def _measured(label, fn, cfg):
     return res
 
 
-def _time_step_and_eval(sim, repeats, min_sample=0.05):
-    """Interleaved samples of the whole step and of the rate evaluation alone at the state the step left
-    (median of `repeats` each). The evaluation's outputs are saved and restored around its samples, so the
-    trajectory is the one plain stepping would give; a counting wrapper checks that it never rebuilds."""
-    import numpy as np
+class _EvalTimer:
+    """Times sim._evaluate_full() at the current state without disturbing the run: the rate arrays and n_pairs
+    are saved before and restored after; a counting wrapper on sim._rebuild checks that it never rebuilds."""
 
-    N = sim.n_real
+    def __init__(self, sim):
+        import numpy as np
 
-    def one_step():
-        sim.step(sim.next_dt())
+        self.sim = sim
+        self.saved = {k: np.empty_like(getattr(sim, k)) for k in RATE_ARRAYS}
+        self.rebuilds = 0
+        self._orig = sim._rebuild
 
-    saved = {k: np.empty_like(getattr(sim, k)) for k in RATE_ARRAYS}
-    rebuilds = [0]
-    orig_rebuild = sim._rebuild
+    def _counting_rebuild(self):
+        self.rebuilds += 1
+        self._orig()
 
-    def counting_rebuild():
-        rebuilds[0] += 1
-        orig_rebuild()
-
-    def eval_block(k):
+    def block(self, k):
+        """Seconds per call of k back-to-back evaluations, and the pair count."""
+        sim = self.sim
         for name in RATE_ARRAYS:
-            saved[name][:] = getattr(sim, name)
+            self.saved[name][:] = getattr(sim, name)
         n_pairs = sim.n_pairs
-        sim._rebuild = counting_rebuild
+        sim._rebuild = self._counting_rebuild
         try:
             t0 = time.perf_counter()
             for _ in range(k):
@@ -312,14 +313,26 @@ def _time_step_and_eval(sim, repeats, min_sample=0.05):
         finally:
             del sim._rebuild
             for name in RATE_ARRAYS:
-                getattr(sim, name)[:] = saved[name]
+                getattr(sim, name)[:] = self.saved[name]
             sim.n_pairs = n_pairs
+        if self.rebuilds:
+            raise RuntimeError(f"_evaluate_full rebuilt the cell list {self.rebuilds} times")
         return dt / k, pairs
+
+
+def _time_step_and_eval(sim, repeats, min_sample=0.05):
+    """Interleaved samples of the whole step and of the rate evaluation alone at the state the step left
+    (median of `repeats` each)."""
+    N = sim.n_real
+    ev = _EvalTimer(sim)
+
+    def one_step():
+        sim.step(sim.next_dt())
 
     t0 = time.perf_counter()
     one_step()
     k_step = max(1, int(math.ceil(min_sample / max(time.perf_counter() - t0, 1e-6))))
-    k_eval = max(1, int(math.ceil(min_sample / max(eval_block(1)[0], 1e-6))))
+    k_eval = max(1, int(math.ceil(min_sample / max(ev.block(1)[0], 1e-6))))
     s_step, s_eval, p_step, p_eval = [], [], [], []
     wall = {"step": 0.0, "eval": 0.0}
     cpu = {"step": 0.0, "eval": 0.0}
@@ -334,27 +347,40 @@ def _time_step_and_eval(sim, repeats, min_sample=0.05):
         s_step.append(dt / k_step)
         p_step.append(sim.n_pairs)
         c0 = time.process_time()
-        te, pairs = eval_block(k_eval)
+        te, pairs = ev.block(k_eval)
         cpu["eval"] += time.process_time() - c0
         wall["eval"] += te * k_eval
         s_eval.append(te)
         p_eval.append(pairs)
-    if rebuilds[0]:
-        raise RuntimeError(f"_evaluate_full rebuilt the cell list {rebuilds[0]} times")
     t_eval = statistics.median(s_eval)
     t_step = statistics.median(s_step)
     pe = statistics.median(p_eval)
     ps = statistics.median(p_step)
+
+    def trend(x):  # last third over first third of the samples (1 = flat)
+        m = max(1, len(x) // 3)
+        return statistics.median(x[-m:]) / statistics.median(x[:m])
     return {
         "eval": {"seconds": t_eval, "samples": s_eval, "calls_per_sample": k_eval,
                  "cpu_per_wall": cpu["eval"] / wall["eval"], "ns_per_particle": 1e9 * t_eval / N, "pairs": pe,
                  "pairs_samples": p_eval, "pairs_per_particle": pe / N, "pairs_per_second": pe / t_eval,
-                 "rebuilds_during_timing": rebuilds[0]},
+                 "rebuilds_during_timing": ev.rebuilds, "trend_last_over_first": trend(s_eval)},
         "step": {"seconds": t_step, "samples": s_step, "steps_per_sample": k_step,
                  "cpu_per_wall": cpu["step"] / wall["step"], "ns_per_particle_step": 1e9 * t_step / N,
                  "pairs": ps, "pairs_per_particle": ps / N, "pairs_per_second": ps / t_step, "dt": sim.last_dt,
-                 "dt_limiter": sim.dt_limiter},
+                 "dt_limiter": sim.dt_limiter, "trend_last_over_first": trend(s_step)},
         "first_step_number": sim.n_steps - repeats * k_step + 1, "last_step_number": sim.n_steps}
+
+
+def _eval_initial(sim, repeats):
+    """The rate evaluation on the initial (perfect) lattice, before any step: best of `repeats` calls."""
+    ev = _EvalTimer(sim)
+    ts = []
+    t0 = time.perf_counter()
+    while len(ts) < max(3, repeats) or time.perf_counter() - t0 < 0.5:  # long enough for the load check
+        ts.append(ev.block(1))
+    t = min(x[0] for x in ts)
+    return {"seconds": t, "ns_per_particle": 1e9 * t / sim.n_real, "pairs_per_particle": ts[0][1] / sim.n_real}
 
 
 def worker(cfg):
@@ -376,6 +402,7 @@ def worker(cfg):
         res = {"n": n, "N": N, "n_ghost": sim.n_ghost, "h_over_dp": sim.h / sim.dp,
                "warmup_steps": cfg["warmup_steps"]}
         sim._evaluate_full()  # compiles/loads everything the evaluation needs; outputs unchanged (same state)
+        res["eval_initial_lattice"] = _measured(f"n={n} eval at step 0", lambda: _eval_initial(sim, repeats), cfg)
         for _ in range(cfg["warmup_steps"]):
             sim.step(sim.next_dt())
 
@@ -384,7 +411,7 @@ def worker(cfg):
         log(f"{tag} n={n}: split")
         res["split"] = _measured(f"n={n} split", lambda: _profile_steps(sim, max(repeats, 5)), cfg)
         log(f"{tag} n={n}: unused features")
-        res["features"] = _measured(f"n={n} features", lambda: _feature_overhead(sim, repeats), cfg)
+        res["features"] = _measured(f"n={n} features", lambda: _feature_overhead(sim, 2 * repeats), cfg)
         res["steps_taken"] = sim.n_steps
         res["time_reached"] = sim.time
         out["sizes"].append(res)
@@ -417,17 +444,20 @@ def thread_env(threads, cache_dir):
     return env
 
 
-def run_json(cmd, env, timeout):
+def run_json(cmd, env, timeout, show_stderr=False):
+    """Run cmd, return (the last JSON line of its stdout, wall seconds). Its stderr is passed through when
+    show_stderr, else kept for the error message."""
     t0 = time.perf_counter()
-    p = subprocess.run(cmd, env=env, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                       timeout=timeout)
+    p = subprocess.run(cmd, env=env, cwd=ROOT, stdout=subprocess.PIPE, stderr=None if show_stderr else subprocess.PIPE,
+                       text=True, timeout=timeout)
     wall = time.perf_counter() - t0
+    err = p.stderr or ""
     if p.returncode != 0:
-        raise RuntimeError(f"{' '.join(map(str, cmd))} failed ({p.returncode}):\n{p.stderr[-3000:]}")
+        raise RuntimeError(f"{' '.join(map(str, cmd[:3]))} failed ({p.returncode}):\n{err[-3000:]}")
     lines = [ln for ln in p.stdout.splitlines() if ln.strip().startswith("{")]
     if not lines:
-        raise RuntimeError(f"no JSON from {' '.join(map(str, cmd))}:\n{p.stdout[-2000:]}\n{p.stderr[-2000:]}")
-    return json.loads(lines[-1]), wall, p.stderr
+        raise RuntimeError(f"no JSON from {' '.join(map(str, cmd[:3]))}:\n{p.stdout[-2000:]}\n{err[-2000:]}")
+    return json.loads(lines[-1]), wall
 
 
 def run_reference(python, ref, n, threads, cache_dir, a):
@@ -437,7 +467,7 @@ def run_reference(python, ref, n, threads, cache_dir, a):
         if a.wait_idle > 0:
             wait_idle(a.wait_idle)
         with OtherLoad(children=True) as ol:
-            res, wall, _ = run_json([python, str(ref), "--n", str(n)], env, timeout=1800)
+            res, wall = run_json([python, str(ref), "--n", str(n)], env, timeout=1800)
         tries.append(ol.other)
         if ol.other is None or ol.other <= a.max_other:
             break
@@ -501,7 +531,9 @@ def derive(result):
                    "eval_pairs_per_second": s["eval"]["pairs_per_second"],
                    "step_ns_per_particle_step": s["step"]["ns_per_particle_step"],
                    "step_pairs_per_second": s["step"]["pairs_per_second"],
-                   "step_cpu_per_wall": s["step"]["cpu_per_wall"]}
+                   "step_cpu_per_wall": s["step"]["cpu_per_wall"],
+                   "eval_initial_ns_per_particle": s["eval_initial_lattice"]["ns_per_particle"],
+                   "steps_timed": [s["first_step_number"], s["last_step_number"]]}
             for key in ("eval_ns_per_particle", "step_ns_per_particle_step"):
                 if str(t) in ref:
                     row[key + "_over_ref_same_threads"] = row[key] / ref[str(t)]
@@ -551,7 +583,7 @@ def measured_section(result):
          f"measurements: " + ", ".join(f"{100 * b:.0f}%" for b in result["load"]["cpu_busy_before"].values()
                                        if b is not None) + ".", ""]
     others = [b.get("other_cpu_fraction") for w in result["workers"] for sz in w["sizes"]
-              for b in (sz, sz["split"], sz["features"])]
+              for b in (sz, sz["eval_initial_lattice"], sz["split"], sz["features"])]
     others += [r.get("other_cpu_fraction") for rs in ref["runs"].values() for r in rs]
     others = [o for o in others if o is not None]
     if others:
@@ -563,8 +595,9 @@ def measured_section(result):
     L += [f"Yardstick (`reference_rates.py --n {ref['n']}`, one neighbour search + one gather rate evaluation, "
           f"{ref['pairs_per_particle']:.1f} pairs/particle): {refs}.", ""]
     L += ["| N | threads | pairs/particle | eval ns/particle | eval Mpairs/s | eval / ref(t) | eval / ref(1) "
-          "| step ns/particle-step | step Mpairs/s | step / ref(t) | step / ref(1) | step speed-up vs 1 thread |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "| step ns/particle-step | step Mpairs/s | step / ref(t) | step / ref(1) | step speed-up vs 1 thread "
+          "| eval ns/particle at step 0 |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in result["table"]:
         L.append(f"| {r['n']}² | {r['threads']} | {r['pairs_per_particle']:.1f} | {r['eval_ns_per_particle']:.0f} | "
                  f"{r['eval_pairs_per_second'] / 1e6:.1f} | {_f(r.get('eval_ns_per_particle_over_ref_same_threads'), '{:.2f}')} | "
@@ -572,7 +605,7 @@ def measured_section(result):
                  f"{r['step_ns_per_particle_step']:.0f} | {r['step_pairs_per_second'] / 1e6:.1f} | "
                  f"{_f(r.get('step_ns_per_particle_step_over_ref_same_threads'), '{:.2f}')} | "
                  f"{_f(r.get('step_ns_per_particle_step_over_ref_1_thread'), '{:.2f}')} | "
-                 f"{_f(r.get('step_speedup_vs_1_thread'), '{:.2f}')} |")
+                 f"{_f(r.get('step_speedup_vs_1_thread'), '{:.2f}')} | {r['eval_initial_ns_per_particle']:.0f} |")
     L += ["", "Split of the step (ns per particle-step; share of the profiled step in brackets):", "",
           "| N | threads | full rate eval | density-rate pass | rebuild | integrator | guards | other |",
           "|---|---|---|---|---|---|---|---|"]
@@ -582,14 +615,14 @@ def measured_section(result):
             f"{ns[k]:.0f} ({100 * fr[k]:.0f}%)" for k in ("full_rates_eval", "density_rate_pass", "rebuild",
                                                           "integrator", "guards", "other")) + " |")
     L += ["", "Unused features (step time over the plain periodic step, same simulation, interleaved):", "",
-          "| N | threads | no-op forcing hook | zero-motion wall config | both | plain-run spread (IQR/median) |",
+          "| N | threads | no-op forcing hook | zero-motion wall config | both | plain again (control) |",
           "|---|---|---|---|---|---|"]
     for w in sorted(result["workers"], key=lambda w: w["numba_threads"]):
         for s in w["sizes"]:
             f = s["features"]
             rr = f["ratio_to_plain"]
             L.append(f"| {s['n']}² | {w['numba_threads']} | {rr['forcing_noop']:.3f} | {rr['zero_motion']:.3f} | "
-                     f"{rr['forcing_and_zero_motion']:.3f} | {f['plain_iqr_over_median']:.3f} |")
+                     f"{rr['forcing_and_zero_motion']:.3f} | {rr['plain_control']:.3f} |")
     j = result["jit"]
     L += ["", f"JIT, import to the end of the first step (TG {j['n']}², {j['threads']} thread(s)): "
           f"cold **{j['cold']['import_to_first_step_end_seconds']:.1f} s** "
@@ -633,12 +666,14 @@ recorded, and `cpu_per_wall` in the JSON hints whether a worker got its cores). 
 Scene: periodic Taylor–Green, `solver.build('taylor_green', {{'nx': n, 'kernel': 'wendland_c2',
 'h_over_dp': 1.95, 'viscosity': 'monaghan_signal', 'shifting': 0}})` — the yardstick's kernel, h/Δp and
 periodicity. Each thread count runs in a fresh process with `NUMBA_NUM_THREADS` set and
-`OPENBLAS_NUM_THREADS=OMP_NUM_THREADS=1`. After the build, `--warmup-steps` (20) untimed steps are taken: the
-scene starts from a perfect lattice, on which the neighbour loops run faster than on a disordered one (the
-accept/reject pattern of the distance test is regular), and the cost per step keeps rising slowly as the
-lattice deforms — the JSON keeps every sample (`eval.samples`, `step.samples`) and the pair counts. Then
-step samples and rate-evaluation samples are taken alternately, `repeats` of each, and the medians reported (a
-sample averages enough calls to last ≥ 50 ms). Every measurement block records the share of the CPUs other
+`OPENBLAS_NUM_THREADS=OMP_NUM_THREADS=1`. After the build, `--warmup-steps` (150) untimed steps are taken. The
+scene starts from a perfect lattice, on which the neighbour loops run much faster than on a disordered one (the
+accept/reject pattern of the distance test is regular and well predicted; the last column of the table is the
+rate evaluation at step 0): in one exploratory run at 300², 1 thread, the evaluation cost ≈680 ns/particle at step 0,
+≈880 at step 25, ≈970 at step 100 and levels off at ≈1,000–1,020 from step ≈150 to 500 (the step ≈1,350 in
+its first 25 steps, ≈1,850 from step 150); at 100² the plateau is reached by step ≈75. Then step samples and
+rate-evaluation samples are taken alternately, `repeats` of each, and the medians reported (a sample averages
+enough calls to last ≥ 50 ms); the JSON keeps every sample, the pair counts and the step numbers timed. Every measurement block records the share of the CPUs other
 processes used meanwhile and is redone (up to `--retries`) when it exceeds `--max-other` (10%).
 
 * **eval ns/particle** — `sim._evaluate_full()` alone (the half-step rate evaluation: displacement check, ghost
@@ -661,8 +696,10 @@ processes used meanwhile and is redone (up to `--retries`) when it exceeds `--ma
   `add_half_rate`; *guards* = `guard_scan` + `check_guards`; *other* = Python in `step`, `next_dt`.
 * **unused features** — the plain periodic step against the same simulation with `sim.forcing = lambda s: 0.0`,
   with a zero-motion moving-wall configuration (a `translate` wall group at zero velocity that owns no
-  particles, so the wall-placement code runs and moves nothing), and with both; interleaved rounds. 1.000 means
-  no cost; compare with the plain run's own spread. (The solver has no colour feature to switch on.)
+  particles, so the wall-placement code runs and moves nothing), and with both: 2 × `repeats` interleaved rounds
+  (rotating order, ≥ 0.2 s per sample), each ratio the median over rounds of the variant's time over the same
+  round's plain time. 1.000 means no cost; the *plain again* column is a second plain sample per round, i.e. the
+  noise floor. (The solver has no colour feature to switch on.)
 * **JIT** — a fresh process with `NUMBA_CACHE_DIR` an empty temporary directory: time from the first import of
   the solver to the end of the first step (cold); then the same again with the now filled directory (warm).
 
@@ -704,7 +741,7 @@ def main(argv=None):
     ap.add_argument("--no-readme", action="store_true")
     ap.add_argument("--wait-idle", type=float, default=0.0, metavar="SECONDS",
                     help="before each measurement, wait up to this long for the machine to go idle (0 = no wait)")
-    ap.add_argument("--warmup-steps", type=int, default=20,
+    ap.add_argument("--warmup-steps", type=int, default=150,
                     help="steps taken after the build before anything is timed (the start is a perfect lattice)")
     ap.add_argument("--max-other", type=float, default=0.10,
                     help="redo a measurement block if other processes took more than this share of the CPUs")
@@ -759,7 +796,8 @@ def main(argv=None):
         log(f"worker, {t} thread(s), sizes {a.sizes}")
         cfg = json.dumps({"sizes": a.sizes, "repeats": a.repeats, "warmup_steps": a.warmup_steps,
                           "wait_idle": a.wait_idle, "max_other": a.max_other, "retries": a.retries})
-        w, wall, _ = run_json([python, me, "--_worker", cfg], thread_env(t, cache_dir), timeout=7200)
+        w, wall = run_json([python, me, "--_worker", cfg], thread_env(t, cache_dir), timeout=7200,
+                           show_stderr=True)
         w["process_wall_seconds"] = wall
         if w["numba_threads"] != t:
             raise RuntimeError(f"worker ran with {w['numba_threads']} threads, expected {t}")
@@ -778,12 +816,12 @@ def main(argv=None):
         env = thread_env(jt, tmp)
         cfg = json.dumps({"n": a.jit_n})
         with OtherLoad(children=True) as ol:
-            cold, wcold, _ = run_json([python, me, "--_jit", cfg], env, timeout=3600)
+            cold, wcold = run_json([python, me, "--_jit", cfg], env, timeout=3600)
         cold["process_wall_seconds"] = wcold
         cold["other_cpu_fraction"] = ol.other
         entries = sum(1 for _ in Path(tmp).rglob("*.nbi"))
         with OtherLoad(children=True) as ol:
-            warm, wwarm, _ = run_json([python, me, "--_jit", cfg], env, timeout=3600)
+            warm, wwarm = run_json([python, me, "--_jit", cfg], env, timeout=3600)
         warm["process_wall_seconds"] = wwarm
         warm["other_cpu_fraction"] = ol.other
     result["jit"] = {"n": a.jit_n, "threads": jt, "cold": cold, "warm": warm, "compiled_cache_entries": entries}

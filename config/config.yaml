@@ -22,18 +22,18 @@ validation:
     morris: {viscosity: morris}
   scenes:
     taylor_green:
-      resolutions: [20, 30, 50]
+      resolutions: [20, 30, 50, 80]
       params: {re: 100, t_end: 1.0}
     couette:
-      resolutions: [10, 20, 40]
+      resolutions: [10, 20, 30, 40]
       params: {t_end: 0.5}   # snapshots at Morris et al.'s 0.0225, 0.045, 0.1125, 0.225 s (scene default)
     poiseuille:
-      resolutions: [10, 20, 40]
+      resolutions: [10, 20, 30, 40]
       params: {t_end: 0.5}   # snapshots at Morris et al.'s 0.0225, 0.045, 0.1125, 0.225 s (scene default)
     lid_driven_cavity:
       resolutions: [20, 30, 50]
       variants: [baseline, morris]
-      params: {re: 100, t_end: 10.0}
+      params: {re: 100, t_end: 10.0}   # the scene default t_end = 20 is closer to steady; 10 keeps the budget
 
 reversibility:
   params: {nx: 30}

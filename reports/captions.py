@@ -111,6 +111,11 @@ def error_vs_resolution(errors, orders, scene, targets, reference):
                      f"{pct(row['error_at_finest'])} at {key} = {int(row['resolution_max'])}")
     if found:
         parts.append("We find " + "; ".join(found) + ".")
+    sub = orders[orders["scene"] == scene]
+    diverging = [str(v) for v, p in zip(sub["variant"], sub["order"]) if np.isfinite(p) and p < 0]
+    if diverging:
+        parts.append(f"The error of {', '.join(diverging)} GROWS with resolution: "
+                     f"{'it does' if len(diverging) == 1 else 'they do'} not converge on this ladder.")
     if len(df):
         finest = df[df["resolution"] == df["resolution"].max()]
         if len(finest) > 1 and finest["error"].notna().any():
@@ -228,25 +233,29 @@ def orders_table(table):
             "variant, with the error at the finest resolution.")
 
 
-def reversibility_sentence(rev):
+def reversibility_sentence(rev, roundoff=1e-8):
     if not rev:
         return ""
-    mx = float(rev.get("max_distance_dp", float("nan")))
-    if not np.isfinite(mx):
+    ladder = rev.get("ladder") or [{"n_steps": rev.get("n_steps"), "max_distance_dp": rev.get("max_distance_dp")}]
+    first, last = ladder[0], ladder[-1]
+    d0, d1 = float(first["max_distance_dp"]), float(last["max_distance_dp"])
+    if not np.isfinite(d1):
         verdict = "the round trip produced no finite distance"
-    elif mx < 1e-8:
+    elif d1 < roundoff:
         verdict = "the particles return to their starting positions to round-off, as the thesis states"
-    elif mx < 1e-3:
-        verdict = ("the particles return close to their starting positions but not to round-off: something in "
-                   "the step is not exactly time-symmetric")
+    elif d0 < roundoff:
+        verdict = (f"the step is reversible to round-off (the {first['n_steps']}-step round trip ends "
+                   f"{fv(d0)} dp from the start), and the longer trips show that round-off being amplified by the "
+                   f"chaotic particle dynamics, not a time-asymmetric step")
     else:
-        verdict = "the particles do NOT return to their starting positions: the step is not reversible"
+        verdict = (f"the particles do NOT return to their starting positions even after {first['n_steps']} steps "
+                   f"({fv(d0)} dp): the step is not time-reversible")
+    trips = "; ".join(f"{r['n_steps']} steps: {fv(float(r['max_distance_dp']))} dp" for r in ladder)
     return (f"Reversibility (thesis Sec. 2.7: without viscosity the leapfrog of (2.7.6)–(2.7.11), with dρ/dt "
-            f"evaluated at the end of the step, is reversible up to machine precision). We ran "
-            f"{rev.get('n_steps')} steps of an inviscid Taylor–Green vortex (nx = {rev.get('nx')}, fixed "
-            f"dt = {fv(rev.get('dt'))}), reversed every velocity and ran {rev.get('n_steps')} steps again: the "
-            f"largest distance from the start is {fv(mx)} dp (RMS {fv(rev.get('rms_distance_dp'))} dp), so "
-            f"{verdict}.")
+            f"evaluated at the end of the step, is reversible up to machine precision). An inviscid Taylor–Green "
+            f"vortex (nx = {rev.get('nx')}, fixed dt = {fv(rev.get('dt'))}, no particle shifting) was run N steps, "
+            f"every velocity reversed, and run N steps again; the largest distance from the start is {trips} "
+            f"(RMS at the longest trip {fv(rev.get('rms_distance_dp'))} dp). So {verdict}.")
 
 
 def conservation_sentence(cons):

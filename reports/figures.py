@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 import pandas as pd
-from matplotlib.ticker import NullFormatter, NullLocator, ScalarFormatter
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter, NullLocator, ScalarFormatter
 
 from .style import PANEL_2x2, SINGLE, WIDE, new_figure, scene_title, variant_styles
 
@@ -40,6 +40,12 @@ def _variant_order(df, reference=None):
         names.remove(reference)
         names.insert(0, reference)
     return names
+
+
+def _present(styles, df):
+    """The styles of the variants that appear in ``df`` (colours stay those of the full variant list)."""
+    present = set(df["variant"].astype(str))
+    return {k: v for k, v in styles.items() if k in present}
 
 
 def _positive(series):
@@ -65,6 +71,13 @@ def _log_axes(ax):
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.grid(True, which="both", alpha=0.25)
+
+
+def _plain_log_ticks(axis):
+    """Major ticks at 1, 2, 5 x 10^k labelled as plain numbers, unlabelled minor ticks: readable at any range."""
+    axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    axis.set_minor_formatter(NullFormatter())
 
 
 def _resolution_ticks(ax, resolutions):
@@ -94,7 +107,7 @@ def error_vs_resolution(errors, orders, scene, reference=None, target=None):
     df = errors[errors["scene"] == scene].copy()
     fig, axes = new_figure(SINGLE)
     ax = axes[0, 0]
-    styles = variant_styles(_variant_order(df, reference))
+    styles = _present(variant_styles(_variant_order(errors, reference)), df)
     for name, style in styles.items():
         sub = df[df["variant"].astype(str) == name].sort_values("resolution")
         n = pd.to_numeric(sub["resolution"], errors="coerce").to_numpy(float)
@@ -116,8 +129,8 @@ def error_vs_resolution(errors, orders, scene, reference=None, target=None):
     return fig
 
 
-def _runtime_axes(ax, df, scene, reference=None, target=None, legend=True, annotate=True):
-    styles = variant_styles(_variant_order(df, reference))
+def _runtime_axes(ax, df, scene, reference=None, target=None, legend=True, annotate=True, names=None):
+    styles = _present(variant_styles(names or _variant_order(df, reference)), df)
     for name, style in styles.items():
         sub = df[df["variant"].astype(str) == name].sort_values("resolution")
         t = _positive(sub["wall_time_s"]).to_numpy(float)
@@ -130,6 +143,7 @@ def _runtime_axes(ax, df, scene, reference=None, target=None, legend=True, annot
                             color=style["color"])
     _target_line(ax, target)
     _log_axes(ax)
+    _plain_log_ticks(ax.xaxis)
     ax.set_xlabel("wall time per run [s]")
     ax.set_ylabel(ERROR_LABEL.get(scene, "error"))
     ax.set_title(scene_title(scene))
@@ -142,7 +156,7 @@ def error_vs_runtime(errors, scene, reference=None, target=None):
     resolution. Shows what accuracy each variant buys per second of computing."""
     df = errors[errors["scene"] == scene]
     fig, axes = new_figure(SINGLE)
-    _runtime_axes(axes[0, 0], df, scene, reference, target)
+    _runtime_axes(axes[0, 0], df, scene, reference, target, names=_variant_order(errors, reference))
     axes[0, 0].set_title(f"{scene_title(scene)}: error vs run time")
     return fig
 
@@ -158,7 +172,7 @@ def runtime_panel(errors, scenes, reference=None, targets=None):
     for i, scene in enumerate(scenes):
         ax = axes[i // ncols, i % ncols]
         _runtime_axes(ax, errors[errors["scene"] == scene], scene, reference, targets.get(scene),
-                      legend=True, annotate=False)
+                      legend=True, annotate=False, names=_variant_order(errors, reference))
     for j in range(len(scenes), nrows * ncols):
         axes[j // ncols, j % ncols].set_visible(False)
     fig.suptitle("Validation error against run time, all scenes", fontsize=11)

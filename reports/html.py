@@ -30,6 +30,7 @@ class Table:
     caption: str      # plain text
     csv: str = ""     # relative link to the CSV
     id: str = ""
+    collapse_over: int = 25  # tables with more rows than this start folded (<details>)
 
 
 @dataclass
@@ -74,9 +75,13 @@ def _render_block(block, counter):
         counter.table += 1
         tid = block.id or f"table-{counter.table}"
         link = (f' <a class="csv" href="{html.escape(block.csv, quote=True)}">CSV</a>' if block.csv else "")
+        body = f'<div class="scroll">{block.fragment}</div>'
+        n_rows = block.fragment.count("<tr") - 1
+        if n_rows > block.collapse_over:
+            body = f'<details class="rows"><summary>show all {n_rows} rows</summary>{body}</details>'
         return (f'<div class="table" id="{html.escape(tid)}">\n'
                 f"<p class=\"table-caption\"><strong>Table {counter.table}.</strong> {html.escape(block.caption)}"
-                f"{link}</p>\n<div class=\"scroll\">{block.fragment}</div>\n</div>")
+                f"{link}</p>\n{body}\n</div>")
     raise TypeError(f"unknown report block {type(block).__name__}")
 
 

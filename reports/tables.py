@@ -177,13 +177,18 @@ def method_checks_table(reversibility=None, conservation=None):
     rows = []
     if reversibility:
         r = reversibility
+        ladder = r.get("ladder") or [r]
+        for trip in ladder:
+            rows.append({"check": "reversibility", "quantity": f"max |x1 - x0| / dp, N = {trip.get('n_steps')}",
+                         "value": trip.get("max_distance_dp"),
+                         "meaning": f"N steps forward, velocities reversed, N steps back (dt = "
+                                    f"{format_value(r.get('dt'))}, nx = {r.get('nx')}, viscosity none)"})
         rows += [
-            {"check": "reversibility", "quantity": "max |x1 - x0| / dp", "value": r.get("max_distance_dp"),
-             "meaning": f"after {r.get('n_steps')} steps forward, velocities reversed, {r.get('n_steps')} back "
-                        f"(dt = {format_value(r.get('dt'))}, nx = {r.get('nx')}, viscosity none)"},
-            {"check": "reversibility", "quantity": "RMS |x1 - x0| / dp", "value": r.get("rms_distance_dp"),
+            {"check": "reversibility", "quantity": f"RMS |x1 - x0| / dp, N = {r.get('n_steps')}",
+             "value": r.get("rms_distance_dp"),
              "meaning": "RMS over all particles of the distance from the starting position"},
-            {"check": "reversibility", "quantity": "max |v1 + v0| / U", "value": r.get("max_velocity_error"),
+            {"check": "reversibility", "quantity": f"max |v1 + v0| / U, N = {r.get('n_steps')}",
+             "value": r.get("max_velocity_error"),
              "meaning": "velocity mismatch after the round trip (sign flipped back), relative to U = 1"},
         ]
     if conservation:

@@ -373,7 +373,9 @@ class Simulation:
         if self.nu > 0:
             # the artificial-viscosity forms also carry a bulk part 2 nu grad(div v) (see viscosity.py), so
             # compressive modes diffuse with 3 nu: (2.7.13) uses that for them
-            nu_eff = self.nu if self.vcode == rates.VISC_MORRIS else 3.0 * self.nu
+            # and so does the extrapolated first-order wall (its beta up to wall_beta_max stiffens the wall rows)
+            plain = self.vcode == rates.VISC_MORRIS and not np.any(self.plane_of_group >= 0)
+            nu_eff = self.nu if plain else 3.0 * self.nu
             lim["viscous (2.7.13)"] = p["visc_factor"] * self.h ** 2 / nu_eff
         if amax > 0:
             lim["force"] = p["force_factor"] * math.sqrt(self.h / amax)
@@ -442,6 +444,9 @@ class Simulation:
                                    self.n_steps, self.time)
         if out:
             raise NumericalFailure(f"{out} fluid particles left the domain", self.n_steps, self.time)
+        if vmax > self.eos.c0:
+            raise NumericalFailure(f"max speed {vmax:.3g} exceeds the sound speed {self.eos.c0:.3g} (Mach > 1)",
+                                   self.n_steps, self.time)
         if not derr <= self.params["density_bound"]:
             raise NumericalFailure(f"max |rho/rho0 - 1| = {derr:.3g} exceeds density_bound = "
                                    f"{self.params['density_bound']:g}", self.n_steps, self.time)

@@ -119,8 +119,9 @@ COMMON = [
        exclusive_minimum=True),
     _p("wall_order", 1, "-", "no-slip order of plane walls: 1 = Morris et al. (1997) extrapolation of the wall "
        "velocity in the viscous term (Section 2.6), 0 = wall particles carry the wall velocity", int, (0, 1)),
-    _p("wall_beta_max", 8.0, "-", "cap of the extrapolation factor beta = 1 + d_wall/d_fluid of wall_order 1 "
-       "(Morris et al. use 1.5; 8 leaves the four layers of a lattice uncapped)", float, minimum=1.0),
+    _p("wall_beta_max", 3.0, "-", "cap of the extrapolation factor beta = 1 + d_wall/d_fluid of wall_order 1 "
+       "(Morris et al. use 1.5; 8 would leave a lattice's four layers uncapped but makes the cavity's lid "
+       "corners unstable)", float, minimum=1.0),
     _p("wall_layers", 4, "-", "layers of fixed SPH particles in each no-slip wall", int, minimum=1),
 ]
 

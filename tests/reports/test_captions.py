@@ -56,6 +56,11 @@ def test_reversibility_and_conservation_sentences():
     bad = captions.reversibility_sentence({"max_distance_dp": 0.5, "rms_distance_dp": 0.1, "n_steps": 5,
                                            "nx": 20, "dt": 0.001})
     assert "NOT return" in bad
+    chaotic = captions.reversibility_sentence({
+        "nx": 30, "dt": 0.001, "n_steps": 500, "max_distance_dp": 6e-5, "rms_distance_dp": 4e-6,
+        "ladder": [{"n_steps": 31, "max_distance_dp": 3e-14}, {"n_steps": 125, "max_distance_dp": 2e-10},
+                   {"n_steps": 500, "max_distance_dp": 6e-5}]})
+    assert "reversible to round-off" in chaotic and "chaotic" in chaotic and "31 steps: 3.000e-14 dp" in chaotic
     cons = captions.conservation_sentence({"momentum_x_drift": 1e-3, "momentum_y_drift": 0.0,
                                            "mechanical_energy_drift": 0.01, "total_energy_drift": 0.02,
                                            "nx": 20, "t_end": 1, "n_steps": 10})
@@ -72,3 +77,10 @@ def test_stability_caption_names_surprises(stability_records):
 
 def test_pct():
     assert captions.pct(0.0123) == "1.23%" and captions.pct(np.nan) == "n/a"
+
+
+def test_diverging_variant_is_named(errors, orders, targets):
+    o = orders.copy()
+    o.loc[(o.scene == "couette") & (o.variant == "h1.3"), "order"] = -2.0
+    text = captions.error_vs_resolution(errors, o, "couette", targets, "baseline")
+    assert "The error of h1.3 GROWS with resolution" in text

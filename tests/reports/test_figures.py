@@ -98,3 +98,21 @@ def test_saved_png_is_reproducible(errors, orders, tmp_path):
     p1 = save_figure(figures.error_vs_resolution(errors, orders, "couette"), tmp_path / "a.png")
     p2 = save_figure(figures.error_vs_resolution(errors, orders, "couette"), tmp_path / "b.png")
     assert p1.read_bytes() == p2.read_bytes()
+
+
+def test_variant_colours_agree_across_scenes(errors, orders):
+    """A variant keeps its colour in every figure, also where a scene runs only some of the variants."""
+    some = errors[~((errors.scene == "lid_driven_cavity") & (errors.variant == "cubic_spline"))]
+    colour = {}
+    for scene in ["taylor_green", "lid_driven_cavity"]:
+        fig = figures.error_vs_resolution(some, orders, scene, reference="baseline")
+        for ln in fig.axes[0].get_lines():
+            name = ln.get_label().split(" (")[0]
+            if name in ("baseline", "cubic_spline", "h1.3"):
+                colour.setdefault(name, set()).add(ln.get_color())
+        fig = figures.runtime_panel(some, ["taylor_green", "lid_driven_cavity"], reference="baseline")
+        for ax in fig.axes:
+            for ln in ax.get_lines():
+                if ln.get_label() in ("baseline", "cubic_spline", "h1.3"):
+                    colour.setdefault(ln.get_label(), set()).add(ln.get_color())
+    assert all(len(c) == 1 for c in colour.values()), colour

@@ -74,6 +74,7 @@ def test_report_sections_follow_the_thesis(synthetic_report):
     assert text.count("<figcaption>") == 12
     assert "FAILS" in text  # the synthetic cavity misses its target, and the report says so
     assert "git commit" in text and "numpy" in text
+    assert '<details class="rows"><summary>show all 36 rows</summary>' in text  # long tables start folded
 
 
 def test_report_folder_is_self_contained(synthetic_report, tmp_path):
