@@ -345,6 +345,11 @@ def run_error(ds):
     cfg = scene_config(ds)
     scene = _scene(ds)
     out = _common(ds, cfg)
+    if "failure" in ds.attrs:  # stopped by a guard: the file holds the last good state, there is no error
+        out.update(error=float("nan"), failure=str(ds.attrs["failure"]),
+                   stopped_at=float(ds["snapshot_time"].values[-1]), error_metric="run stopped by a guard")
+        return out
+    out["failure"] = ""
     if scene == "taylor_green":
         out.update(_taylor_green_error(ds, cfg))
     elif scene in ("couette", "poiseuille"):

@@ -96,9 +96,10 @@ def _ordered(df, reference=None, by=("scene", "variant", "resolution")):
 
 
 def validation_errors_table(errors, reference=None):
-    """Every validation run: scene, variant, settings, resolution, size, error, run time."""
+    """Every validation run: scene, variant, settings, resolution, size, error, run time, and why a run that a
+    guard stopped has no error (column `failure`, empty for runs that finished)."""
     cols = ["scene", "variant", "kernel", "h_over_dp", "viscosity", "resolution", "n_particles", "n_steps",
-            "error", "wall_time_s", "loop_time_s"]
+            "error", "wall_time_s", "loop_time_s", "failure"]
     df = _ordered(errors, reference)
     return df[[c for c in cols if c in df.columns]]
 

@@ -12,6 +12,10 @@ rule simulate:
     threads: THREADS
     params:
         sets=lambda w: cli_sets(run_overrides(w.study, w.scene, w.variant, w.res)),
+        failed=lambda w, output: output[0][: -len(".nc")] + ".failed.nc",
+    # A run stopped by a guard (exit 3) is a result of the study, not a broken DAG: its last good state
+    # (attribute `failure` names the cause) becomes the output and the report shows it as stopped.
     shell:
         f"{SIM_ENV} {shlex.quote(SPHMIX)} run {{wildcards.scene}} {{params.sets}} --out {{output}} --quiet"
-        " > {log} 2>&1"
+        " > {log} 2>&1 || {{ rc=$?; if [ $rc -eq 3 ] && [ -f {params.failed} ]; then"
+        " mv {params.failed} {output}; else exit $rc; fi; }}"
