@@ -1,8 +1,10 @@
 """Cell-linked list (Section 2.11) and periodic ghost particles.
 
 Particles 0..n_real-1 are owned; ghost copies of particles near a periodic edge are appended after them
-(DESIGN: ghosts unify periodicity and, later, MPI). Cells have side >= 2h (1 + skin) so that a list built at
-one position serves a later evaluation as long as no particle has moved more than skin*h since the build.
+(DESIGN: ghosts unify periodicity and, later, MPI). The thesis uses cells of side 2h and a 3x3 stencil; we use
+cells of side 2h (1 + skin) / REACH and a (2 REACH + 1)^2 stencil: with REACH = 2 the candidate area is
+30 h^2 instead of 44 h^2 for the same 12.6 h^2 of true neighbours. The skin lets a list built at one position
+serve a later evaluation as long as no particle has moved more than skin*h since the build.
 Owned particles are counting-sorted by cell (so neighbours are close in memory); the cell list indexes both
 owned and ghost particles through ``cell_order``.
 """
@@ -10,6 +12,8 @@ import math
 
 import numpy as np
 from numba import njit
+
+REACH = 2  # cells per interaction radius
 
 
 @njit(cache=True)
@@ -136,7 +140,8 @@ class CellList:
     """Grid, cell list and ghost bookkeeping, rebuilt from the current positions."""
 
     def __init__(self, support, skin=0.1):
-        self.cell = support * (1.0 + skin)  # support = 2h
+        self.reach_length = support * (1.0 + skin)  # support = 2h: interaction radius plus skin
+        self.cell = self.reach_length / REACH
         self.skin_length = support * skin
         self.inv_cell = 1.0 / self.cell
         self.ncx = self.ncy = 0
@@ -152,7 +157,7 @@ class CellList:
         self.y0 = ymin - 1e-9 * self.cell
         ncx = max(int(math.floor((xmax - self.x0) * self.inv_cell)) + 1, 1)
         ncy = max(int(math.floor((ymax - self.y0) * self.inv_cell)) + 1, 1)
-        if ncx * ncy > 16 * n_total + 1024:
+        if ncx * ncy > 64 * n_total + 4096:
             raise RuntimeError("particles are spread over far too many cells (a particle has escaped)")
         self.ncx, self.ncy = ncx, ncy
         if self.cell_start.shape[0] < ncx * ncy + 1:
@@ -171,7 +176,7 @@ class CellList:
         y0 = ymin - 1e-9 * self.cell
         ncx = max(int(math.floor((xmax - x0) * self.inv_cell)) + 1, 1)
         ncy = max(int(math.floor((ymax - y0) * self.inv_cell)) + 1, 1)
-        if ncx * ncy > 16 * n + 1024:
+        if ncx * ncy > 64 * n + 4096:
             raise RuntimeError("particles are spread over far too many cells (a particle has escaped)")
         cell_of = np.empty(n, np.int64)
         assign_cells(x, y, n, x0, y0, self.inv_cell, ncx, ncy, cell_of)
@@ -205,11 +210,11 @@ def cell_list_pairs(x, y, n_real, cell_of, cell_start, cell_order, ncx, ncy, rad
         c = cell_of[a]
         cy = c // ncx
         cx = c - cy * ncx
-        for oy in range(-1, 2):
+        for oy in range(-REACH, REACH + 1):
             yy = cy + oy
             if yy < 0 or yy >= ncy:
                 continue
-            for ox in range(-1, 2):
+            for ox in range(-REACH, REACH + 1):
                 xx = cx + ox
                 if xx < 0 or xx >= ncx:
                     continue

@@ -17,6 +17,7 @@ import math
 from numba import njit, prange
 
 from .kernels import kernel_gradient_factor, kernel_value
+from .neighbours import REACH
 
 VISC_NONE = 0
 VISC_MONAGHAN_SIGNAL = 1
@@ -97,8 +98,8 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_or
         scx = 0.0
         scy = 0.0
         cnt = 0
-        for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-            for xx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+        for yy in range(max(cy - REACH, 0), min(cy + REACH + 1, ncy)):
+            for xx in range(max(cx - REACH, 0), min(cx + REACH + 1, ncx)):
                 nb = yy * ncx + xx
                 for k in range(cell_start[nb], cell_start[nb + 1]):
                     b = cell_order[k]
@@ -178,8 +179,8 @@ def density_rate(n_real, x, y, u, v, m, kind, cell_of, cell_start, cell_order, n
             ua = 0.0
             va = 0.0
         sd = 0.0
-        for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-            for xx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+        for yy in range(max(cy - REACH, 0), min(cy + REACH + 1, ncy)):
+            for xx in range(max(cx - REACH, 0), min(cx + REACH + 1, ncx)):
                 nb = yy * ncx + xx
                 for k in range(cell_start[nb], cell_start[nb + 1]):
                     b = cell_order[k]
@@ -210,8 +211,8 @@ def density_sum(n_real, x, y, m, cell_of, cell_start, cell_order, ncx, ncy, h, k
         ya = y[a]
         s = 0.0
         sw = 0.0
-        for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
-            for xx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+        for yy in range(max(cy - REACH, 0), min(cy + REACH + 1, ncy)):
+            for xx in range(max(cx - REACH, 0), min(cx + REACH + 1, ncx)):
                 nb = yy * ncx + xx
                 for k in range(cell_start[nb], cell_start[nb + 1]):
                     b = cell_order[k]

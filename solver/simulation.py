@@ -173,7 +173,7 @@ class Simulation:
         self.n_fluid = int(np.count_nonzero(setup.kind == FLUID))
         self.n_boundary = n - self.n_fluid
         self.cells = CellList(2.0 * self.h, SKIN)
-        self.margin = self.cells.cell
+        self.margin = self.cells.reach_length
         if self.periodic_x and (self.xhi - self.xlo) < 2 * self.margin:
             raise InputError("the periodic x length is shorter than twice the ghost margin 2h(1+skin)")
         if self.periodic_y and (self.yhi - self.ylo) < 2 * self.margin:

@@ -69,7 +69,7 @@ def test_cell_list_with_find_ghosts_gives_minimum_image_pairs(seed):
     h = 0.06
     radius = 2.0 * h
     cells = CellList(radius, SKIN)
-    margin = cells.cell
+    margin = cells.reach_length  # the ghost margin: interaction radius plus skin
     n = 500
     x = rng.uniform(0.0, lx, n)
     y = rng.uniform(0.0, ly, n)
