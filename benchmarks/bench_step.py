@@ -108,7 +108,7 @@ class OtherLoad:
     def __exit__(self, *exc):
         wall = time.perf_counter() - self.t0
         own = self._own() - self.c0
-        if self.s0 is None or wall < 0.3:  # /proc/stat counts in 10 ms ticks: too short to tell
+        if self.s0 is None or wall < 0.2:  # /proc/stat counts in 10 ms ticks: too short to tell
             return False
         s1 = _proc_stat()
         tick = os.sysconf("SC_CLK_TCK")
@@ -210,7 +210,7 @@ def _profile_steps(sim, n_steps):
             "calls_per_step": {k: v / n_steps for k, v in prof.calls.items()}, "profiled_steps": n_steps}
 
 
-def _feature_overhead(sim, rounds, min_sample=0.2):
+def _feature_overhead(sim, rounds, cfg, min_sample=0.2):
     """Step time of the plain periodic run against the same simulation with a do-nothing forcing hook, with a
     zero-motion moving-wall configuration, and with both; plus a second plain sample per round as a control of
     the noise. Rounds are interleaved with a rotating order; each variant's ratio is the median over rounds of
@@ -235,26 +235,49 @@ def _feature_overhead(sim, rounds, min_sample=0.2):
 
     variants = ["plain", "forcing_noop", "zero_motion", "forcing_and_zero_motion", "plain_control"]
     configure("plain")
-    t0 = time.perf_counter()
-    sim.step(sim.next_dt())
-    k = max(1, int(math.ceil(min_sample / max(time.perf_counter() - t0, 1e-6))))
+    k = _calls_per_sample(lambda: sim.step(sim.next_dt()), min_sample)
     samples = {v: [] for v in variants}
+    kept_other, dropped = [], 0
+    disturbed = []  # (other share, {variant: seconds}) of dropped rounds, used only if no round is clean
+    r = 0
     try:
-        for r in range(rounds):
-            for i in range(len(variants)):
-                name = variants[(i + r) % len(variants)]
-                configure(name)
-                sim.step(sim.next_dt())  # untimed step after the switch
-                t0 = time.perf_counter()
-                for _ in range(k):
-                    sim.step(sim.next_dt())
-                samples[name].append((time.perf_counter() - t0) / k)
+        while len(samples["plain"]) < rounds and r < 3 * rounds:
+            # a round whose time other processes disturbed (share > max_other) is dropped and done again
+            if cfg["wait_idle"] > 0 and dropped:
+                wait_idle(cfg["wait_idle"])
+            got = {}
+            with OtherLoad() as ol:
+                for i in range(len(variants)):
+                    name = variants[(i + r) % len(variants)]
+                    configure(name)
+                    sim.step(sim.next_dt())  # untimed step after the switch
+                    t0 = time.perf_counter()
+                    for _ in range(k):
+                        sim.step(sim.next_dt())
+                    got[name] = (time.perf_counter() - t0) / k
+            r += 1
+            k_used = k
+            k = max(k, int(math.ceil(min_sample / max(min(got.values()), 1e-6))))  # if the first guess was short
+            if ol.other is not None and ol.other > cfg["max_other"]:
+                dropped += 1
+                disturbed.append((ol.other, got))
+                continue
+            kept_other.append(ol.other)
+            for name, t in got.items():
+                samples[name].append(t)
     finally:
         configure("plain")
+    if not samples["plain"]:  # nothing clean: keep the disturbed rounds, and say how disturbed they were
+        for other, got in disturbed:
+            kept_other.append(other)
+            for name, t in got.items():
+                samples[name].append(t)
     med = {v: statistics.median(x) for v, x in samples.items()}
     ratios = {v: statistics.median(x / p for x, p in zip(samples[v], samples["plain"])) for v in variants}
-    return {"median_step_seconds": med, "ratio_to_plain": ratios, "rounds": rounds, "steps_per_sample": k,
-            "samples": samples,
+    known = [o for o in kept_other if o is not None]
+    return {"median_step_seconds": med, "ratio_to_plain": ratios, "rounds": len(samples["plain"]),
+            "rounds_dropped_as_disturbed": dropped, "steps_per_sample": k_used, "samples": samples,
+            "other_cpu_fraction_self": max(known) if known else None,
             "zero_motion_config": "WallMotion(kind='translate', velocity=(0, 0)) appended to setup.wall_motions "
                                   "and its group index to sim.moving_groups; the group owns no particles"}
 
@@ -271,14 +294,25 @@ def _measured(label, fn, cfg):
             wait_idle(cfg["wait_idle"])
         with OtherLoad() as ol:
             res = fn()
-        tries.append(ol.other)
-        if ol.other is None or ol.other <= cfg["max_other"]:
+        other = res.pop("other_cpu_fraction_self", ol.other)  # a block that checks itself says so
+        tries.append(other)
+        if other is None or other <= cfg["max_other"]:
             break
-        log(f"  {label}: other processes used {100 * ol.other:.0f}% of the CPUs meanwhile; "
+        log(f"  {label}: other processes used {100 * other:.0f}% of the CPUs meanwhile; "
             f"{'retrying' if attempt < cfg['retries'] else 'giving up, kept'}")
     res["other_cpu_fraction"] = tries[-1]
     res["other_cpu_fraction_tries"] = tries
     return res
+
+
+def _calls_per_sample(fn, min_sample):
+    """How many calls of fn make a sample of at least min_sample seconds (from the fastest of 3 calls)."""
+    best = float("inf")
+    for _ in range(3):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return max(1, int(math.ceil(min_sample / max(best, 1e-6))))
 
 
 class _EvalTimer:
@@ -329,10 +363,8 @@ def _time_step_and_eval(sim, repeats, min_sample=0.05):
     def one_step():
         sim.step(sim.next_dt())
 
-    t0 = time.perf_counter()
-    one_step()
-    k_step = max(1, int(math.ceil(min_sample / max(time.perf_counter() - t0, 1e-6))))
-    k_eval = max(1, int(math.ceil(min_sample / max(ev.block(1)[0], 1e-6))))
+    k_step = _calls_per_sample(one_step, min_sample)
+    k_eval = max(1, int(math.ceil(min_sample / max(min(ev.block(1)[0] for _ in range(3)), 1e-6))))
     s_step, s_eval, p_step, p_eval = [], [], [], []
     wall = {"step": 0.0, "eval": 0.0}
     cpu = {"step": 0.0, "eval": 0.0}
@@ -383,6 +415,17 @@ def _eval_initial(sim, repeats):
     return {"seconds": t, "ns_per_particle": 1e9 * t / sim.n_real, "pairs_per_particle": ts[0][1] / sim.n_real}
 
 
+def solver_source_hash():
+    """sha256 over the solver's Python sources (what a worker actually imported, if nobody edits mid-run)."""
+    import hashlib
+
+    h = hashlib.sha256()
+    for f in sorted((ROOT / "solver").rglob("*.py")):
+        h.update(str(f.relative_to(ROOT)).encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
+
+
 def worker(cfg):
     import numba
     import numpy as np
@@ -392,7 +435,7 @@ def worker(cfg):
 
     out = {"threads_env": os.environ.get("NUMBA_NUM_THREADS"), "numba_threads": numba.get_num_threads(),
            "numba": numba.__version__, "numpy": np.__version__, "python": platform.python_version(),
-           "solver_file": solver.__file__, "sizes": []}
+           "solver_file": solver.__file__, "solver_source_sha256": solver_source_hash(), "sizes": []}
     repeats = cfg["repeats"]
     tag = f"[worker t={out['numba_threads']}]"
     for n in cfg["sizes"]:
@@ -409,9 +452,11 @@ def worker(cfg):
         log(f"{tag} n={n}: step and rate evaluation")
         res.update(_measured(f"n={n} step/eval", lambda: _time_step_and_eval(sim, repeats), cfg))
         log(f"{tag} n={n}: split")
-        res["split"] = _measured(f"n={n} split", lambda: _profile_steps(sim, max(repeats, 5)), cfg)
-        log(f"{tag} n={n}: unused features")
-        res["features"] = _measured(f"n={n} features", lambda: _feature_overhead(sim, 2 * repeats), cfg)
+        n_prof = max(repeats, 5, int(math.ceil(0.5 / res["step"]["seconds"])))
+        res["split"] = _measured(f"n={n} split", lambda: _profile_steps(sim, n_prof), cfg)
+        if cfg.get("features", True):
+            log(f"{tag} n={n}: unused features")
+            res["features"] = _measured(f"n={n} features", lambda: _feature_overhead(sim, 2 * repeats, cfg), cfg)
         res["steps_taken"] = sim.n_steps
         res["time_reached"] = sim.time
         out["sizes"].append(res)
@@ -516,6 +561,43 @@ def loadavg():
         return None
 
 
+def combine_rounds(ws):
+    """One worker entry per thread count from its rounds: eval and step times, pairs and the split are medians
+    over rounds; everything else (the step-0 evaluation, the feature comparison) is the first round's. Every
+    round's own figures stay under sizes[i]['rounds']."""
+    base = json.loads(json.dumps(ws[0]))
+    base["process_wall_seconds"] = [w["process_wall_seconds"] for w in ws]
+    base["solver_source_sha256"] = sorted({w["solver_source_sha256"] for w in ws})[0]
+    med = statistics.median
+    for i, s in enumerate(base["sizes"]):
+        rs = [w["sizes"][i] for w in ws]
+        N = s["N"]
+        s["rounds"] = [{"eval_ns_per_particle": r["eval"]["ns_per_particle"],
+                        "step_ns_per_particle_step": r["step"]["ns_per_particle_step"],
+                        "split_total_ns_per_particle": 1e9 * r["split"]["total_seconds_per_step"] / N,
+                        "other_cpu_fraction": r["other_cpu_fraction"], "steps_timed": [r["first_step_number"],
+                                                                                        r["last_step_number"]]}
+                       for r in rs]
+        for key in ("eval", "step"):
+            t = med(r[key]["seconds"] for r in rs)
+            pairs = med(r[key]["pairs"] for r in rs)
+            s[key]["seconds"] = t
+            s[key]["pairs"] = pairs
+            s[key]["pairs_per_particle"] = pairs / N
+            s[key]["pairs_per_second"] = pairs / t
+            s[key]["cpu_per_wall"] = med(r[key]["cpu_per_wall"] for r in rs)
+            s[key]["samples"] = [r[key]["samples"] for r in rs]
+        s["eval"]["ns_per_particle"] = 1e9 * s["eval"]["seconds"] / N
+        s["step"]["ns_per_particle_step"] = 1e9 * s["step"]["seconds"] / N
+        cats = {c: med(r["split"]["seconds_per_step"][c] for r in rs) for c in s["split"]["seconds_per_step"]}
+        s["split"]["seconds_per_step"] = cats
+        s["split"]["total_seconds_per_step"] = sum(cats.values())
+        s["split"]["note"] = "categories are medians over rounds; paths_seconds_per_step is the first round's"
+        s["other_cpu_fraction"] = max((r["other_cpu_fraction"] for r in rs if r["other_cpu_fraction"] is not None),
+                                      default=None)
+    return base
+
+
 def derive(result):
     """Ratios to the yardstick and the targets."""
     ref = result["reference"]["ns_per_particle"]  # {threads: ns}
@@ -577,7 +659,9 @@ def measured_section(result):
     ref = result["reference"]
     L = [f"Measured {m['date']} on {m['cpu_model']} ({m['logical_cpus']} logical CPUs), Python {m['python']}, "
          f"numba {m['numba']}, numpy {m['numpy']}, commit `{m['git_commit'][:10]}`"
-         f"{' (solver/ modified)' if m['git_solver_dirty'] else ''}; repeats = {result['config']['repeats']}; "
+         f"{' (solver/ modified)' if m['git_solver_dirty'] else ''} (solver sources sha256 "
+         f"{', '.join(h[:12] for h in result['solver_source_sha256'])}); repeats = {result['config']['repeats']}, "
+         f"warm-up steps = {result['config']['warmup_steps']}; "
          f"load average at start {result['load']['start']['1min'] if result['load']['start'] else '?'}, "
          f"at end {result['load']['end']['1min'] if result['load']['end'] else '?'}; other CPU use just before the "
          f"measurements: " + ", ".join(f"{100 * b:.0f}%" for b in result["load"]["cpu_busy_before"].values()
@@ -606,6 +690,23 @@ def measured_section(result):
                  f"{_f(r.get('step_ns_per_particle_step_over_ref_same_threads'), '{:.2f}')} | "
                  f"{_f(r.get('step_ns_per_particle_step_over_ref_1_thread'), '{:.2f}')} | "
                  f"{_f(r.get('step_speedup_vs_1_thread'), '{:.2f}')} | {r['eval_initial_ns_per_particle']:.0f} |")
+    byt = {w["numba_threads"]: w for w in result["workers"]}
+    nr = result["config"].get("rounds", 1)
+    if nr > 1:
+        L += ["", f"Per round ({nr} rounds of fresh workers, alternating thread counts; the table above gives the "
+              "medians):", "",
+              "| N | threads | step ns/particle-step by round | eval ns/particle by round | step speed-up vs 1 thread by round |",
+              "|---|---|---|---|---|"]
+        for t, w in sorted(byt.items()):
+            for i, sz in enumerate(w["sizes"]):
+                steps = [r["step_ns_per_particle_step"] for r in sz["rounds"]]
+                evals = [r["eval_ns_per_particle"] for r in sz["rounds"]]
+                sp = "–"
+                if 1 in byt and t != 1:
+                    b = byt[1]["sizes"][i]["rounds"]
+                    sp = ", ".join(f"{x['step_ns_per_particle_step'] / y:.2f}" for x, y in zip(b, steps))
+                L.append(f"| {sz['n']}² | {t} | {', '.join(f'{v:.0f}' for v in steps)} | "
+                         f"{', '.join(f'{v:.0f}' for v in evals)} | {sp} |")
     L += ["", "Split of the step (ns per particle-step; share of the profiled step in brackets):", "",
           "| N | threads | full rate eval | density-rate pass | rebuild | integrator | guards | other |",
           "|---|---|---|---|---|---|---|---|"]
@@ -666,15 +767,22 @@ recorded, and `cpu_per_wall` in the JSON hints whether a worker got its cores). 
 Scene: periodic Taylor–Green, `solver.build('taylor_green', {{'nx': n, 'kernel': 'wendland_c2',
 'h_over_dp': 1.95, 'viscosity': 'monaghan_signal', 'shifting': 0}})` — the yardstick's kernel, h/Δp and
 periodicity. Each thread count runs in a fresh process with `NUMBA_NUM_THREADS` set and
-`OPENBLAS_NUM_THREADS=OMP_NUM_THREADS=1`. After the build, `--warmup-steps` (150) untimed steps are taken. The
+`OPENBLAS_NUM_THREADS=OMP_NUM_THREADS=1`; this is done `--rounds` (3) times, alternating the thread counts, and
+the figures are medians over the rounds (the yardstick runs before each round and once after the last; its
+figure is the median of those runs). On a shared virtual machine the 2-thread figures in particular vary from
+one process to the next by more than the spread within one process, which is why there are rounds; the
+per-round figures are listed below the main table. In a worker, after the build, `--warmup-steps` (150) untimed
+steps are taken. The
 scene starts from a perfect lattice, on which the neighbour loops run much faster than on a disordered one (the
 accept/reject pattern of the distance test is regular and well predicted; the last column of the table is the
 rate evaluation at step 0): in one exploratory run at 300², 1 thread, the evaluation cost ≈680 ns/particle at step 0,
-≈880 at step 25, ≈970 at step 100 and levels off at ≈1,000–1,020 from step ≈150 to 500 (the step ≈1,350 in
+≈880 at step 25, ≈970 at step 100 and levelled off at ≈1,000–1,020 from step ≈150 to 500 (the step ≈1,350 in
 its first 25 steps, ≈1,850 from step 150); at 100² the plateau is reached by step ≈75. Then step samples and
 rate-evaluation samples are taken alternately, `repeats` of each, and the medians reported (a sample averages
-enough calls to last ≥ 50 ms); the JSON keeps every sample, the pair counts and the step numbers timed. Every measurement block records the share of the CPUs other
-processes used meanwhile and is redone (up to `--retries`) when it exceeds `--max-other` (10%).
+enough calls to last ≥ 50 ms); the JSON keeps every sample, the pair counts and the step numbers timed. Every
+measurement block records the share of the CPUs other processes used meanwhile and is redone (up to
+`--retries`) when it exceeds `--max-other` (10%); the feature comparison drops and redoes single disturbed
+rounds instead.
 
 * **eval ns/particle** — `sim._evaluate_full()` alone (the half-step rate evaluation: displacement check, ghost
   refresh, EOS, fused continuity + pressure + viscosity loop, viscous power) divided by N, timed at the state
@@ -741,6 +849,9 @@ def main(argv=None):
     ap.add_argument("--no-readme", action="store_true")
     ap.add_argument("--wait-idle", type=float, default=0.0, metavar="SECONDS",
                     help="before each measurement, wait up to this long for the machine to go idle (0 = no wait)")
+    ap.add_argument("--rounds", type=int, default=3,
+                    help="fresh workers per thread count, alternating; figures are medians over rounds (the "
+                         "unused-features comparison runs in the first round only)")
     ap.add_argument("--warmup-steps", type=int, default=150,
                     help="steps taken after the build before anything is timed (the start is a perfect lattice)")
     ap.add_argument("--max-other", type=float, default=0.10,
@@ -770,7 +881,7 @@ def main(argv=None):
     me = str(Path(__file__).resolve())
 
     result = {"config": {"sizes": a.sizes, "threads": threads, "repeats": a.repeats, "params": PARAMS,
-                         "reference": str(ref), "ref_n": a.ref_n, "warmup_steps": a.warmup_steps,
+                         "reference": str(ref), "ref_n": a.ref_n, "warmup_steps": a.warmup_steps, "rounds": a.rounds,
                          "max_other": a.max_other, "retries": a.retries, "wait_idle": a.wait_idle},
               "machine": machine_info(python), "load": {"start": loadavg()}}
     busy_log = result["load"]["cpu_busy_before"] = {}
@@ -789,25 +900,39 @@ def main(argv=None):
             log(f"[{label}] reference, {t} thread(s)")
             runs[str(t)].append(run_reference(python, ref, a.ref_n, t, cache_dir, a))
 
-    reference_pass("before")
-    result["workers"] = []
-    for t in threads:
-        settle(f"worker, {t} thread(s)")
-        log(f"worker, {t} thread(s), sizes {a.sizes}")
-        cfg = json.dumps({"sizes": a.sizes, "repeats": a.repeats, "warmup_steps": a.warmup_steps,
-                          "wait_idle": a.wait_idle, "max_other": a.max_other, "retries": a.retries})
-        w, wall = run_json([python, me, "--_worker", cfg], thread_env(t, cache_dir), timeout=7200,
-                           show_stderr=True)
-        w["process_wall_seconds"] = wall
-        if w["numba_threads"] != t:
-            raise RuntimeError(f"worker ran with {w['numba_threads']} threads, expected {t}")
-        result["workers"].append(w)
-    reference_pass("after")
+    start_hash = solver_source_hash()
+    result["solver_source_sha256_at_start"] = start_hash
+    by_round = []
+    for rd in range(a.rounds):
+        reference_pass(f"round {rd + 1}")
+        got = {}
+        for t in threads:
+            settle(f"round {rd + 1}, worker, {t} thread(s)")
+            log(f"round {rd + 1} of {a.rounds}: worker, {t} thread(s), sizes {a.sizes}")
+            cfg = json.dumps({"sizes": a.sizes, "repeats": a.repeats, "warmup_steps": a.warmup_steps,
+                              "wait_idle": a.wait_idle, "max_other": a.max_other, "retries": a.retries,
+                              "features": rd == 0})
+            w, wall = run_json([python, me, "--_worker", cfg], thread_env(t, cache_dir), timeout=7200,
+                               show_stderr=True)
+            w["process_wall_seconds"] = wall
+            if w["numba_threads"] != t:
+                raise RuntimeError(f"worker ran with {w['numba_threads']} threads, expected {t}")
+            if w["solver_source_sha256"] != start_hash:
+                raise RuntimeError("the solver's sources changed while the benchmark ran (a worker imported "
+                                   "different code than was there at the start); nothing written -- run it again")
+            got[t] = w
+        by_round.append(got)
+    result["workers"] = [combine_rounds([r[t] for r in by_round]) for t in threads]
+    hashes = {r[t]["solver_source_sha256"] for r in by_round for t in threads}
+    result["solver_source_sha256"] = sorted(hashes)
+    if len(hashes) > 1:
+        log("warning: the solver's sources changed between the workers; the thread counts ran different code")
+    reference_pass("after the workers")
     result["reference"] = {
         "n": a.ref_n, "runs": runs,
-        "ns_per_particle": {t: statistics.mean(r["ns_per_particle"] for r in rs) for t, rs in runs.items()},
+        "ns_per_particle": {t: statistics.median(r["ns_per_particle"] for r in rs) for t, rs in runs.items()},
         "pairs_per_particle": runs["1"][0]["pairs_per_particle"],
-        "note": "ns_per_particle is the mean of the runs before and after the workers"}
+        "note": "ns_per_particle is the median of the runs (one before each round of workers, one after all)"}
 
     jt = threads[0]
     settle("jit")
