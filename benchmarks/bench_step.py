@@ -7,20 +7,23 @@
 Scene: periodic Taylor-Green, Wendland C2, h/dp = 1.95, Monaghan signal viscosity, no shifting -- the same
 kernel, smoothing length and periodicity as the yardstick (``../shared/bench/reference_rates.py`` from the
 repository root, run as a subprocess, never imported). For each thread count a fresh worker process runs
-with NUMBA_NUM_THREADS set and OPENBLAS_NUM_THREADS = OMP_NUM_THREADS = 1, and measures for N = n^2:
+with NUMBA_NUM_THREADS set and OPENBLAS_NUM_THREADS = OMP_NUM_THREADS = 1 (--rounds times, alternating), and
+measures for N = n^2, after --warmup-steps untimed steps (the start is a perfect lattice, which is cheaper):
 
 * the rate evaluation alone, ``sim._evaluate_full()`` (it refreshes the ghosts itself; it is checked not to
-  rebuild the cell list), and the whole step ``sim.step(sim.next_dt())``: medians of --repeats samples after
-  a warm-up, as ns per particle-step and pair interactions per second (``sim.n_pairs`` per evaluation);
+  rebuild the cell list; its outputs are saved and restored), interleaved with the whole step
+  ``sim.step(sim.next_dt())``: medians of --repeats samples, as ns per particle-step and pair interactions per
+  second (``sim.n_pairs`` per evaluation); also the evaluation on the initial lattice;
 * the split of a step (full rate evaluation, density-rate pass, rebuild, integrator, guards, other) by
   wrapping the methods and compiled kernels the step calls with timers;
-* the cost of unused features: the plain step against the same simulation with a forcing hook that does
-  nothing and with a zero-motion moving-wall configuration (a translating wall group at zero velocity that
-  owns no particles), interleaved.
+* the cost of unused features (first round only): the plain periodic step against the same simulation with a
+  forcing hook that does nothing and with a zero-motion moving-wall configuration (a translating wall group at
+  zero velocity that owns no particles), in interleaved rounds with a plain-again control.
 
-It also runs the yardstick at each thread count (and at 1 thread), before and after the workers, measures
-the JIT compile time cold (empty NUMBA_CACHE_DIR) and warm (same directory again), writes JSON and rewrites
-the measured section of benchmarks/README.md.
+It also runs the yardstick at each thread count (and at 1 thread) before each round and after the last, measures
+the JIT compile time cold (empty NUMBA_CACHE_DIR) and warm (same directory again), checks that other processes
+left the CPUs alone during each measurement block (redoing disturbed blocks), writes JSON and rewrites the
+measured section of benchmarks/README.md (the whole file if it has no markers).
 """
 import argparse
 import datetime
@@ -657,22 +660,20 @@ def _f(v, fmt="{:.0f}"):
 def measured_section(result):
     m = result["machine"]
     ref = result["reference"]
+    others = [b.get("other_cpu_fraction") for w in result["workers"] for sz in w["sizes"]
+              for b in [sz["eval_initial_lattice"], sz["split"], sz.get("features", {})] + sz.get("rounds", [sz])]
+    others += [r.get("other_cpu_fraction") for rs in ref["runs"].values() for r in rs]
+    others = [o for o in others if o is not None]
+    la0, la1 = result["load"]["start"], result["load"].get("end")
     L = [f"Measured {m['date']} on {m['cpu_model']} ({m['logical_cpus']} logical CPUs), Python {m['python']}, "
          f"numba {m['numba']}, numpy {m['numpy']}, commit `{m['git_commit'][:10]}`"
          f"{' (solver/ modified)' if m['git_solver_dirty'] else ''} (solver sources sha256 "
-         f"{', '.join(h[:12] for h in result['solver_source_sha256'])}); repeats = {result['config']['repeats']}, "
-         f"warm-up steps = {result['config']['warmup_steps']}; "
-         f"load average at start {result['load']['start']['1min'] if result['load']['start'] else '?'}, "
-         f"at end {result['load']['end']['1min'] if result['load']['end'] else '?'}; other CPU use just before the "
-         f"measurements: " + ", ".join(f"{100 * b:.0f}%" for b in result["load"]["cpu_busy_before"].values()
-                                       if b is not None) + ".", ""]
-    others = [b.get("other_cpu_fraction") for w in result["workers"] for sz in w["sizes"]
-              for b in (sz, sz["eval_initial_lattice"], sz["split"], sz["features"])]
-    others += [r.get("other_cpu_fraction") for rs in ref["runs"].values() for r in rs]
-    others = [o for o in others if o is not None]
-    if others:
-        L[-2] += (f" Other processes' share of the CPUs during the measurement blocks: at most "
-                  f"{100 * max(others):.0f}% (median {100 * statistics.median(others):.0f}%).")
+         f"{', '.join(h[:12] for h in result['solver_source_sha256'])}); repeats {result['config']['repeats']}, "
+         f"{result['config'].get('rounds', 1)} round(s), {result['config']['warmup_steps']} warm-up steps. "
+         + (f"Other processes used at most {100 * max(others):.0f}% of the CPUs during any measurement block "
+            f"(median {100 * statistics.median(others):.0f}%); " if others else "")
+         + f"load average {la0['1min'] if la0 else '?'} at start, {la1['1min'] if la1 else '?'} at end. "
+         f"Full data: `{result.get('out', 'benchmarks/results/step.json')}`.", ""]
     refs = ", ".join(f"{t} thread{'s' if t != '1' else ''}: **{v:.0f} ns/particle** (runs: "
                      + ", ".join(f"{r['ns_per_particle']:.0f}" for r in ref["runs"][t]) + ")"
                      for t, v in sorted(ref["ns_per_particle"].items(), key=lambda kv: int(kv[0])))
@@ -750,66 +751,71 @@ README_HEAD = f"""# sphmix benchmarks
 ## How to run
 
 ```
-.venv/bin/python benchmarks/bench_step.py                       # sizes 100 200 300, threads 1 2, repeats 7
-.venv/bin/python benchmarks/bench_step.py --sizes 100 --threads 1 --repeats 3 --out /tmp/quick.json --no-readme
+.venv/bin/python benchmarks/bench_step.py              # sizes 100 200 300, threads 1 2, repeats 7, 3 rounds
+.venv/bin/python benchmarks/bench_step.py --sizes 100 --threads 1 --repeats 3 --rounds 1 \\
+    --out /tmp/quick.json --no-readme                  # a quick check
+.venv/bin/python benchmarks/bench_step.py --from-json benchmarks/results/step.json   # README from a JSON
 ```
 
-Options: `--sizes` (n, N = n²), `--threads` (one fresh worker process per thread count), `--repeats`,
-`--out` (JSON, default `benchmarks/results/step.json`), `--reference` (default `{DEFAULT_REF}` relative to
-the repository root), `--ref-n` (300), `--jit-n`, `--cache-dir`, `--readme`/`--no-readme`, `--wait-idle S`
-(wait up to S seconds before each measurement for other CPU use to drop below 15%). A full run takes several
-minutes; run it on an otherwise idle machine (the other CPU use before each measurement and the load average are
-recorded, and `cpu_per_wall` in the JSON hints whether a worker got its cores). Numba's cache goes to `benchmarks/results/numba_cache` (or
-`--cache-dir`), never next to the solver's sources.
+Options: `--sizes` (n; N = n²), `--threads` (a fresh worker process per thread count), `--repeats` (samples per
+median), `--rounds` (3), `--warmup-steps` (150), `--out` (JSON, default `benchmarks/results/step.json`),
+`--reference` (the yardstick, default `{DEFAULT_REF}` relative to the repository root; it is run, never
+imported or copied), `--ref-n` (300), `--jit-n` (50), `--wait-idle S` (wait up to S seconds before each
+measurement for other CPU use to drop below 15%), `--max-other` (0.10) and `--retries` (3), `--cache-dir`
+(Numba's cache for the timing processes, default `benchmarks/results/numba_cache`, never next to the solver's
+sources), `--readme`/`--no-readme`, `--python`. A full run takes about 15 minutes on an idle 2-core machine.
+It stops without writing anything if the solver's sources change while it runs.
 
 ## What is measured
 
 Scene: periodic Taylor–Green, `solver.build('taylor_green', {{'nx': n, 'kernel': 'wendland_c2',
 'h_over_dp': 1.95, 'viscosity': 'monaghan_signal', 'shifting': 0}})` — the yardstick's kernel, h/Δp and
 periodicity. Each thread count runs in a fresh process with `NUMBA_NUM_THREADS` set and
-`OPENBLAS_NUM_THREADS=OMP_NUM_THREADS=1`; this is done `--rounds` (3) times, alternating the thread counts, and
-the figures are medians over the rounds (the yardstick runs before each round and once after the last; its
-figure is the median of those runs). On a shared virtual machine the 2-thread figures in particular vary from
-one process to the next by more than the spread within one process, which is why there are rounds; the
-per-round figures are listed below the main table. In a worker, after the build, `--warmup-steps` (150) untimed
-steps are taken. The
-scene starts from a perfect lattice, on which the neighbour loops run much faster than on a disordered one (the
-accept/reject pattern of the distance test is regular and well predicted; the last column of the table is the
-rate evaluation at step 0): in one exploratory run at 300², 1 thread, the evaluation cost ≈680 ns/particle at step 0,
-≈880 at step 25, ≈970 at step 100 and levelled off at ≈1,000–1,020 from step ≈150 to 500 (the step ≈1,350 in
-its first 25 steps, ≈1,850 from step 150); at 100² the plateau is reached by step ≈75. Then step samples and
-rate-evaluation samples are taken alternately, `repeats` of each, and the medians reported (a sample averages
-enough calls to last ≥ 50 ms); the JSON keeps every sample, the pair counts and the step numbers timed. Every
-measurement block records the share of the CPUs other processes used meanwhile and is redone (up to
-`--retries`) when it exceeds `--max-other` (10%); the feature comparison drops and redoes single disturbed
-rounds instead.
+`OPENBLAS_NUM_THREADS=OMP_NUM_THREADS=1`. This is done `--rounds` times, alternating the thread counts, and the
+figures are medians over the rounds; the yardstick (`NUMBA_NUM_THREADS=t python <ref> --n 300`, same
+environment) runs before each round and once after the last, and its figure is the median of those runs. On a
+shared virtual machine the 2-thread figures vary from one process to the next by more than within one process,
+hence the rounds; the per-round figures are listed under the main table.
+
+In a worker, after the build, `--warmup-steps` untimed steps are taken. The scene starts from a perfect lattice,
+on which the neighbour loops run much faster than on a disordered one (the accept/reject pattern of the distance
+test is regular, so well predicted); the last column of the main table is the rate evaluation at step 0. In an
+exploratory run (commit 7e4a89c, before the 5×5 stencil; 300², 1 thread) the evaluation cost ≈680 ns/particle at
+step 0, ≈880 at step 25, ≈970 at step 100 and stayed at ≈1,000–1,020 from step ≈150 to 500; the step cost
+≈1,350 ns in its first 25 steps and ≈1,850 from step 150 on. At 100² the plateau came by step ≈75. After the
+warm-up, step samples and rate-evaluation samples are taken alternately, `repeats` of each, and the medians
+reported (a sample averages enough calls to last ≥ 50 ms); the JSON keeps every sample, the pair counts and the
+step numbers timed. Every measurement block records the share of the CPUs other processes used meanwhile
+(/proc/stat minus the worker's own CPU time) and is redone, up to `--retries` times, when it exceeds
+`--max-other`; the feature comparison drops and redoes single disturbed rounds instead.
 
 * **eval ns/particle** — `sim._evaluate_full()` alone (the half-step rate evaluation: displacement check, ghost
-  refresh, EOS, fused continuity + pressure + viscosity loop, viscous power) divided by N, timed at the state
-  the previous step left; its outputs are saved and restored so that the stepping is undisturbed, and a counting
-  wrapper checks that it never rebuilds the cell list.
-* **step ns/particle-step** — `sim.step(sim.next_dt())`, the whole leapfrog step (integrator halves, one full rate
-  evaluation, the rebuild, the continuity-only pass, guards), divided by N.
-* **Mpairs/s** — `sim.n_pairs` (interacting ordered pairs a≠b of one full evaluation) per second of the eval or of
-  the step; the density-rate pass walks the same pairs again but is not counted twice.
-* **/ ref(t)**, **/ ref(1)** — our ns per particle over the yardstick's ns per particle (its one neighbour
-  search + one gather evaluation at 300²) at the same thread count, and at 1 thread. Below 1 is faster than the
-  yardstick. For the 100² and 200² rows the denominator is still the 300² yardstick.
+  refresh `_refresh_ghosts()`, EOS, the fused continuity + pressure + viscosity loop, viscous power) divided by
+  N, at the state the previous step left. Its outputs are saved and restored so that the stepping is
+  undisturbed, and a counting wrapper on `_rebuild` checks that it never rebuilds the cell list.
+* **step ns/particle-step** — `sim.step(sim.next_dt())`, the whole leapfrog step (integrator halves, one full
+  rate evaluation, the rebuild, the continuity-only pass, guards), divided by N.
+* **Mpairs/s** — `sim.n_pairs` (interacting ordered pairs a≠b of one full evaluation) per second of the
+  evaluation or of the step; the density-rate pass walks the same pairs again but is not counted twice.
+* **/ ref(t)**, **/ ref(1)** — our ns per particle over the yardstick's ns per particle (one neighbour search +
+  one gather rate evaluation at 300²) at the same thread count, and at 1 thread. Below 1 is faster than the
+  yardstick. The 100² and 200² rows are divided by the same 300² yardstick.
 * **speed-up vs 1 thread** — 1-thread time over this thread count's time, same N.
-* **split** — the step's methods and compiled kernels are wrapped with timers for a few real steps
-  (exclusive time per call path, in the JSON under `split.paths_seconds_per_step`): *full rate eval* =
+* **split** — the step's methods and compiled kernels are wrapped with timers for a few real steps (exclusive
+  time per call path; the JSON has every path under `split.paths_seconds_per_step`): *full rate eval* =
   everything in `_evaluate_full`; *density-rate pass* = `_evaluate_density_rate` (ghost velocity refresh +
-  `rates.density_rate`); *rebuild* = `_rebuild` (periodic wrap, cell sort order, reorder of all fields, ghost
+  `rates.density_rate`); *rebuild* = `_rebuild` (periodic wrap, cell sort order, reorder of every field, ghost
   search and refresh, cell list of owned + ghosts); *integrator* = `first_half`, `second_half`,
-  `add_half_rate`; *guards* = `guard_scan` + `check_guards`; *other* = Python in `step`, `next_dt`.
+  `add_half_rate`; *guards* = `guard_scan` + `check_guards`; *other* = the Python of `step` and `next_dt`.
 * **unused features** — the plain periodic step against the same simulation with `sim.forcing = lambda s: 0.0`,
   with a zero-motion moving-wall configuration (a `translate` wall group at zero velocity that owns no
   particles, so the wall-placement code runs and moves nothing), and with both: 2 × `repeats` interleaved rounds
-  (rotating order, ≥ 0.2 s per sample), each ratio the median over rounds of the variant's time over the same
-  round's plain time. 1.000 means no cost; the *plain again* column is a second plain sample per round, i.e. the
-  noise floor. (The solver has no colour feature to switch on.)
+  (rotating order, ≥ 0.2 s per sample, first round of workers only), each ratio the median over rounds of the
+  variant's time over the same round's plain time. 1.000 means no cost; *plain again* is a second plain sample
+  per round, i.e. the noise floor. (The solver has no colour feature to switch on.)
 * **JIT** — a fresh process with `NUMBA_CACHE_DIR` an empty temporary directory: time from the first import of
-  the solver to the end of the first step (cold); then the same again with the now filled directory (warm).
+  the solver to the end of the first step (cold; TG `--jit-n`², first thread count); then the same again with the
+  now filled directory (warm).
 
 Targets: whole step at 300², 1 thread ≤ {TARGET_STEP_RATIO}× the yardstick's time per particle; 2 threads
 ≥ {TARGET_SPEEDUP}× faster than 1.
@@ -857,6 +863,7 @@ def main(argv=None):
     ap.add_argument("--max-other", type=float, default=0.10,
                     help="redo a measurement block if other processes took more than this share of the CPUs")
     ap.add_argument("--retries", type=int, default=3, help="redos of a disturbed measurement block")
+    ap.add_argument("--from-json", metavar="JSON", help="only rewrite the README from an earlier run's JSON")
     ap.add_argument("--_worker", help=argparse.SUPPRESS)
     ap.add_argument("--_jit", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
@@ -866,6 +873,12 @@ def main(argv=None):
         return 0
     if a._jit:
         print(json.dumps(jit_child(json.loads(a._jit))))
+        return 0
+
+    if a.from_json:
+        result = json.loads((ROOT / a.from_json).read_text())
+        write_readme(ROOT / a.readme, result)
+        log(f"wrote {ROOT / a.readme}")
         return 0
 
     venv_py = ROOT / ".venv" / "bin" / "python"
@@ -953,6 +966,7 @@ def main(argv=None):
     result["load"]["end"] = loadavg()
 
     derive(result)
+    result["out"] = a.out
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(result, indent=1) + "\n")
     log(f"wrote {out}")
