@@ -14,7 +14,6 @@ D(r^1, v^1) and, thanks to its skin, F at the next half step. Wall particles kee
 (zeroth-order no-slip, Section 2.6) and evolve their density by continuity like the fluid.
 """
 import math
-import time as _time
 
 import numpy as np
 from numba import njit

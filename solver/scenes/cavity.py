@@ -20,7 +20,6 @@ def build(p):
     dp = 1.0 / nx
     nl = p["wall_layers"]
     xa, ya = lattice(nx + 2 * nl, nx + 2 * nl, dp, -nl * dp, -nl * dp)
-    inside = (xa > 0) & (xa < 1) & (ya > 0) & (ya < 1)
     # wall groups, each with its plane (n.r = c, n into the fluid): bottom (corners included), left, right, lid
     group = np.full(xa.size, -1, np.int16)
     group[ya < 0] = 0

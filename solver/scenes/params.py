@@ -4,7 +4,7 @@ Every scene takes the COMMON keys (physics, time control, outputs) plus its own.
 line (`--set key=value`) and from YAML files are checked here; a bad key or value raises InputError with
 one line naming the key and what is allowed.
 """
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import yaml
 
