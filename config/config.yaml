@@ -3,6 +3,8 @@
 # A --configfile replaces this file rather than merging with it (see Snakefile).
 profile: default
 threads_per_run: 1
+ranks_per_run: 1          # MPI ranks of every simulate job (1 = no launcher)
+mpiexec: "mpiexec --oversubscribe --allow-run-as-root"   # the `mpi` resource; SLURM profile: srun
 
 targets:
   taylor_green_decay_rel: 0.05   # TG kinetic-energy decay rate within 5% ...
@@ -11,6 +13,9 @@ targets:
   profile_rel: 0.02              # Couette / Poiseuille transient profiles: L2 within 2% of the peak speed
   cavity_rel: 0.05               # cavity centrelines within 5% of Ghia et al. (1982), Re = 100
   cavity_re: 100
+  scaling_speedup_2ranks: 1.7    # 2 ranks at least 1.7x faster per step than 1 rank ...
+  scaling_ghost_fraction: 0.15   # ... and ghost exchange + migration under 15% of the loop ...
+  scaling_nx: 700                # ... at 700^2
 
 validation:
   baseline: {kernel: wendland_c2, h_over_dp: 1.95, viscosity: monaghan_signal}
@@ -71,6 +76,20 @@ stability:
       description: the same stiff viscous case with allow_stiff and a short t_end, so it runs
       overrides: {re: 0.01, nx: 50, t_end: 0.002, allow_stiff: true}
       expect: ran
+
+scaling:   # thesis Sec. 2.12, Fig. 2.5; about 2 minutes on 2 cores (4 runs of 30 steps, ping-pong)
+  params: {re: 100, n_snapshots: 1, diag_every: 1000, checkpoint_interval: 0}
+  n_steps: 30
+  dt: 0              # half the smaller of 0.4 h/c and 0.125 h^2/nu
+  job_cores: 2       # every timing job has both cores to itself
+  strong:
+    nx: 700
+    runs: [{ranks: 1, threads: 1}, {ranks: 1, threads: 2}, {ranks: 2, threads: 1}]
+  weak:
+    nx_per_rank: 495   # P = 1: 495^2; P = 2: 700^2 (the strong 2-rank run)
+    ranks: [1, 2]
+    threads: 1
+  extrapolate_ranks: [4, 9, 16, 25, 36, 64]
 
 report:
   title: "sphmix: Turbulence and Viscous Mixing using SPH, regenerated"

@@ -59,3 +59,15 @@ stability:
       description: the same stiff viscous case with allow_stiff and a short t_end
       overrides: {re: 0.01, nx: 20, t_end: 0.002, allow_stiff: true}
       expect: ran
+
+scaling:   # toy size: 60^2, 5 steps (the median skips the first two)
+  n_steps: 5
+  job_cores: 2
+  strong:
+    nx: 60
+    runs: [{ranks: 1, threads: 1}, {ranks: 1, threads: 2}]
+  weak:
+    nx_per_rank: 40
+    ranks: [1]
+  extrapolate_ranks: [4, 16]
+  pingpong: {sizes: [8, 65536, 1048576], repeats: 50}

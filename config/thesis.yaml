@@ -71,3 +71,14 @@ stability:
       description: the same stiff viscous case with allow_stiff and a short t_end
       overrides: {re: 0.01, nx: 50, t_end: 0.002, allow_stiff: true}
       expect: ran
+
+scaling:   # Fig. 2.5 on a cluster: 700^2 on 1..36 ranks (1 thread each), weak at ~13,600 particles per rank
+  n_steps: 50
+  job_cores: 0      # a job reserves exactly ranks x threads cores (SLURM: tasks x cpus_per_task)
+  strong:
+    nx: 700
+    runs: [{ranks: 1}, {ranks: 2}, {ranks: 4}, {ranks: 9}, {ranks: 16}, {ranks: 25}, {ranks: 36}]
+  weak:
+    nx_per_rank: 116.67   # P = 36: 700^2
+    ranks: [1, 4, 9, 16, 25, 36]
+  extrapolate_ranks: [49, 64, 100, 144]

@@ -1,7 +1,8 @@
 """Assemble results/report/index.html from the analysis files, figures and tables the workflow produced.
 
-Sections follow the thesis: "The SPH method" (chapter 2's formulation) and "Validation" (benchmarks of that
-formulation, reversibility and conservation checks, stiff and extreme cases), then provenance. Captions are
+Sections follow the thesis: "The SPH method" (chapter 2's formulation), "Validation" (benchmarks of that
+formulation, reversibility and conservation checks, stiff and extreme cases) and "Parallel scaling" (Sec. 2.12),
+then provenance. Captions are
 computed from the data (reports.captions). The report folder is self-contained: figures and CSV tables are
 copied next to index.html and referenced by relative paths.
 """
@@ -10,6 +11,7 @@ from __future__ import annotations
 import datetime as _dt
 import html
 import json
+import os
 import shutil
 from importlib import resources
 from pathlib import Path
@@ -18,6 +20,8 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 import yaml
+
+from analysis.scaling import scaling_targets
 
 from . import captions, tables
 from .html import Figure, Section, Table, Text, write
@@ -190,6 +194,49 @@ def _validation_sections(p, index):
     return subs
 
 
+def scaling_reductions(config, runs):
+    """What this profile ran against what the thesis ran (Sec. 2.12), computed from the config (or the runs)."""
+    sc = (config or {}).get("scaling") or {}
+    strong = runs[runs["study"] == "strong"] if runs is not None else None
+    if sc:
+        layouts = ", ".join(f"({r['ranks']}, {r.get('threads', 1)})" for r in sc["strong"]["runs"])
+        nx, steps = sc["strong"]["nx"], sc["n_steps"]
+        weak = (f"weak scaling at nx = round({tables.format_value(sc['weak']['nx_per_rank'])} √P) for P in "
+                f"{', '.join(map(str, sc['weak']['ranks']))}")
+    elif strong is not None and len(strong):
+        layouts = ", ".join(f"({int(r.ranks)}, {int(r.threads)})" for r in strong.itertuples())
+        nx, steps, weak = int(strong["nx"].iloc[0]), int(strong["n_steps"].iloc[0]), "weak scaling as tabled"
+    else:
+        return ""
+    max_ranks = int(runs["ranks"].max()) if runs is not None and len(runs) else 1
+    text = (f"This profile: strong scaling of the {nx}² periodic Taylor–Green lattice with (ranks, threads per rank) "
+            f"in {layouts}, {weak}, {steps} fixed steps per run, each job alone on the machine. ")
+    if max_ranks < 36:
+        text += (f"Reduced against the thesis, which ran up to 36 CPUs: at most {max_ranks} rank"
+                 f"{'s' if max_ranks > 1 else ''} here (the machine has {os.cpu_count()} cores); larger rank counts "
+                 f"are the cost model's extrapolation, not measurements.")
+    return text
+
+
+def _scaling_section(p, index):
+    runs, model, params = p["scaling_runs"], p["scaling_model"], p["scaling_params"]
+    if runs is None:
+        return None
+    check = scaling_targets(runs, p["targets"])
+    met = [c["met"] for c in (check["speedup"], check["ghost_fraction"]) if c["met"] is not None]
+    cls = "" if not met else (' class="verdict-pass"' if all(met) else ' class="verdict-fail"')
+    reductions = scaling_reductions(p["config"], runs)
+    blocks = [Text(f"<p{cls}>{html.escape(captions.scaling_targets_sentence(check))}</p>"),
+              Text(f"<p>{html.escape(reductions)}</p>") if reductions else None,
+              _figure("scaling_speedup", p["figures"], p["report_figures"], index,
+                      captions.scaling_figure(runs, model, params),
+                      "Strong-scaling speed-up against the ideal line, and weak-scaling efficiency"),
+              _table("scaling_runs", p["tables"], p["report_tables"], index, captions.scaling_runs_table(runs)),
+              _table("scaling_model", p["tables"], p["report_tables"], index,
+                     captions.scaling_model_table(model, params))]
+    return Section("Parallel scaling (Section 2.12, Fig. 2.5)", [b for b in blocks if b is not None], id="scaling")
+
+
 def _provenance_section(p):
     git = git_info(p["repo"])
     versions = package_versions()
@@ -217,7 +264,8 @@ def _provenance_section(p):
 def build_report(index, *, title, profile, targets, reference, scenes, figures, report_figures, tables_,
                  report_tables, errors_csv=None, orders_csv=None, details_json=None, profiles=None,
                  centreline_csv=None, centreline_meta=None, reversibility_json=None, conservation_json=None,
-                 benchmarks=(), repo=".", config=None, configfiles=()):
+                 benchmarks=(), repo=".", config=None, configfiles=(), scaling_runs_csv=None,
+                 scaling_model_csv=None, scaling_params_json=None):
     """Write index.html (and copy its figures and CSVs beside it). Returns the index path.
 
     figures / report_figures: name -> source PNG / destination inside the report folder;
@@ -238,6 +286,8 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
         "reversibility": _read_json(reversibility_json), "conservation": _read_json(conservation_json),
         "benchmarks": list(benchmarks), "repo": repo, "config": config or {}, "configfiles": list(configfiles),
         "profile": profile,
+        "scaling_runs": _read_csv(scaling_runs_csv), "scaling_model": _read_csv(scaling_model_csv),
+        "scaling_params": (_read_json(scaling_params_json) or {}).get("model"),
     }
     if p["centreline"] is not None and p["centreline_meta"] is None:
         first = p["centreline"].iloc[0]
@@ -259,7 +309,8 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
                                     "parameters, and each variant's overrides of the baseline numerical settings.",
                             id="table-design"))
     validation = Section("Validation", blocks, subsections=_validation_sections(p, index), id="validation")
+    scaling = _scaling_section(p, index)
     provenance = _provenance_section(p)
     subtitle = f"Profile {profile}. Thesis: M. Robinson, Turbulence and Viscous Mixing using SPH (Monash 2009)."
-    write(index, title, [method, validation, provenance], subtitle)
+    write(index, title, [s for s in (method, validation, scaling, provenance) if s is not None], subtitle)
     return index

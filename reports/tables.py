@@ -223,3 +223,24 @@ def stability_table(records):
         })
     return pd.DataFrame(rows, columns=["case", "description", "overrides", "expected", "outcome", "exit_code",
                                        "as_expected", "wall_time_s", "message"])
+
+
+# ----------------------------------------------------------------------------------------------- scaling
+
+
+def scaling_runs_table(runs):
+    """Every scaling run (per study): layout, size, time per step, cost per particle-step, speed-up,
+    efficiency, ghost fraction and communication per rank (analysis.scaling.scaling_table)."""
+    cols = ["study", "ranks", "threads", "decomposition", "particles", "particles_per_rank", "n_steps",
+            "step_time_s", "core_ns_per_particle_step", "speedup", "efficiency", "ghost_fraction",
+            "comm_bytes_per_rank_per_step", "comm_messages_per_rank_per_step", "step_time_source"]
+    return runs[[c for c in cols if c in runs.columns]].reset_index(drop=True)
+
+
+def scaling_model_table(model):
+    """The cost model beside the measurement where there is one, and its extrapolation (model_table)."""
+    cols = ["study", "ranks", "nx", "decomposition", "particles_per_rank", "measured_step_time_s",
+            "model_step_time_s", "calibrated_step_time_s", "model_error", "speedup_calibrated",
+            "efficiency_calibrated", "ghost_fraction_model", "comm_bytes_per_rank_per_step",
+            "comm_messages_per_rank_per_step"]
+    return model[[c for c in cols if c in model.columns]].reset_index(drop=True)

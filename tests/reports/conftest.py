@@ -9,6 +9,8 @@ import xarray as xr
 
 TARGETS = {"taylor_green_decay_rel": 0.05, "taylor_green_nx": 50, "taylor_green_re": 100, "profile_rel": 0.02,
            "cavity_rel": 0.05, "cavity_re": 100}
+TARGETS_SCALING = {"scaling_speedup_2ranks": 1.7, "scaling_ghost_fraction": 0.15, "scaling_nx": 700}
+TARGETS.update(TARGETS_SCALING)
 SCENES = ["taylor_green", "couette", "poiseuille", "lid_driven_cavity"]
 RES = {"taylor_green": [20, 30, 50], "couette": [10, 20, 40], "poiseuille": [10, 20, 40],
        "lid_driven_cavity": [20, 30, 50]}
@@ -127,6 +129,46 @@ STABILITY = [
 ]
 
 
+# Scaling runs with known step times: 700^2 strong (1,1) 1.0 s, (1,2) 0.6 s, (2,1) 0.625 s (speed-up 1.6, misses
+# the 1.7 target), weak n1 = 495 (P = 1 at 495^2: 0.5 s; P = 2 is the 700^2 2-rank run)
+SCALING_T = {(1, 1, 700): 1.0, (1, 2, 700): 0.6, (2, 1, 700): 0.625, (1, 1, 495): 0.5}
+
+
+def synthetic_scaling_attrs():
+    out = []
+    for (ranks, threads, nx), t in SCALING_T.items():
+        ghost = {1: 0.04, 2: 0.12}[ranks]
+        out.append({"ranks": ranks, "threads": threads, "decomposition": f"{ranks}x1", "n_fluid": nx * nx,
+                    "n_boundary": 0, "n_steps": 30, "step_time_median_s": t, "loop_time_s": 31 * t,
+                    "wall_time_s": 33 * t, "ghost_time_s": ghost * 31 * t, "ghost_fraction": ghost,
+                    "comm_bytes_per_rank_per_step": 0.0 if ranks == 1 else 2.0e6,
+                    "comm_messages_per_rank_per_step": 0.0 if ranks == 1 else 6.0})
+    return out
+
+
+def synthetic_scaling():
+    """(runs table, model table, model params) from synthetic_scaling_attrs, as analyse_scaling builds them."""
+    from analysis import scaling
+
+    records = []
+    for a in synthetic_scaling_attrs():
+        r = scaling.run_record(a)
+        r["studies"] = (["strong"] if r["nx"] == 700 else []) + (["weak"] if r["threads"] == 1 and
+                                                                  r["nx"] in (495, 700) and
+                                                                  (r["ranks"], r["nx"]) != (1, 700) else [])
+        records.append(r)
+    table = scaling.scaling_table(records, 700, 495, 1)
+    params = scaling.fit_model(table, 1e-6, 1e10, 1.95)
+    params["network_source"] = "synthetic"
+    model = scaling.model_table(params, table, [4, 9, 16, 36], 495)
+    return table, model, params
+
+
+@pytest.fixture
+def scaling_data():
+    return synthetic_scaling()
+
+
 @pytest.fixture
 def stability_records():
     return [dict(r) for r in STABILITY]
@@ -186,6 +228,14 @@ def write_synthetic_report(root):
     (root / "analysis/conservation.json").write_text(json.dumps(cons))
     tab("method_checks", tables.method_checks_table(rev, cons))
     tab("stability", tables.stability_table(STABILITY), status_column="as_expected")
+    sc_runs, sc_model, sc_params = synthetic_scaling()
+    sc_runs.to_csv(root / "analysis/scaling_runs.csv", index=False)
+    sc_model.to_csv(root / "analysis/scaling_model.csv", index=False)
+    (root / "analysis/scaling_model.json").write_text(json.dumps({"model": sc_params}))
+    figs["scaling_speedup"] = str(save_figure(figures.scaling_speedup(sc_runs, sc_model, TARGETS_SCALING),
+                                              root / "figures/scaling_speedup.png"))
+    tab("scaling_runs", tables.scaling_runs_table(sc_runs))
+    tab("scaling_model", tables.scaling_model_table(sc_model))
     bench = root / "benchmarks/simulate/validation/taylor_green/baseline/nx20.tsv"
     bench.write_text("s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
                      "1.25\t0:00:01\t250.1\t900\t200\t210\t0\t1\t95\t1.2\n")
@@ -201,6 +251,9 @@ def write_synthetic_report(root):
         reversibility_json=str(root / "analysis/reversibility.json"),
         conservation_json=str(root / "analysis/conservation.json"),
         benchmarks=[str(bench)], repo=".", config={"profile": "synthetic"}, configfiles=["synthetic.yaml"],
+        scaling_runs_csv=str(root / "analysis/scaling_runs.csv"),
+        scaling_model_csv=str(root / "analysis/scaling_model.csv"),
+        scaling_params_json=str(root / "analysis/scaling_model.json"),
     )
     return index
 

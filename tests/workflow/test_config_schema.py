@@ -71,7 +71,57 @@ def _cavity_re(cfg):
     cfg["validation"]["scenes"]["lid_driven_cavity"]["params"]["re"] = 400
 
 
+def _scaling_unknown_key(cfg):
+    cfg["scaling"]["strong"]["nxx"] = 700
+
+
+def _scaling_ranks_zero(cfg):
+    cfg["scaling"]["strong"]["runs"] = [{"ranks": 1, "threads": 1}, {"ranks": 0, "threads": 1}]
+
+
+def _scaling_no_baseline(cfg):
+    cfg["scaling"]["strong"]["runs"] = [{"ranks": 1, "threads": 2}]
+
+
+def _scaling_duplicate_layout(cfg):
+    cfg["scaling"]["strong"]["runs"] = [{"ranks": 1}, {"ranks": 1, "threads": 1}]
+
+
+def _scaling_nx_in_params(cfg):
+    cfg["scaling"]["params"] = {"nx": 100}
+
+
+def _scaling_weak_without_1(cfg):
+    cfg["scaling"]["weak"]["ranks"] = [2, 4]
+
+
+def _scaling_steps(cfg):
+    cfg["scaling"]["n_steps"] = 2
+
+
+def _ranks_per_run(cfg):
+    cfg["ranks_per_run"] = 0
+
+
+def _mpiexec_empty(cfg):
+    cfg["mpiexec"] = ""
+
+
+def _scaling_target(cfg):
+    cfg["targets"] = {"scaling_speedup_2ranks": -1}
+
+
 CASES = {
+    "scaling unknown key": (_scaling_unknown_key, ["scaling.strong.nxx", "unknown key", "nx, runs"]),
+    "scaling ranks 0": (_scaling_ranks_zero, ["scaling.strong.runs[1].ranks", ">= 1"]),
+    "scaling without baseline": (_scaling_no_baseline, ["scaling.strong.runs", "ranks: 1, threads: 1"]),
+    "scaling duplicate layout": (_scaling_duplicate_layout, ["scaling.strong.runs", "unique"]),
+    "scaling nx in params": (_scaling_nx_in_params, ["scaling.params.nx", "set by the study"]),
+    "scaling weak without 1": (_scaling_weak_without_1, ["scaling.weak.ranks", "must include 1"]),
+    "scaling too few steps": (_scaling_steps, ["scaling.n_steps", ">= 3"]),
+    "ranks_per_run 0": (_ranks_per_run, ["ranks_per_run", ">= 1"]),
+    "mpiexec empty": (_mpiexec_empty, ["mpiexec"]),
+    "scaling target": (_scaling_target, ["targets.scaling_speedup_2ranks", "> 0"]),
     "wrong key": (_wrong_key, ["validation.scenes.taylor_green.params.ree", "unknown key", "re,"]),
     "wrong top-level key": (_wrong_top_key, ["threads:", "unknown key", "threads_per_run"]),
     "wrong value": (_wrong_enum, ["validation.variants.morris.viscosity", "'moris'", "morris"]),
@@ -149,3 +199,24 @@ def test_schema_matches_the_solver_keys():
         schema_keys = set(defs[f"{name}_params"]["properties"])
         assert schema_keys == solver_keys, (name, "schema only:", schema_keys - solver_keys,
                                             "solver only:", solver_keys - schema_keys)
+
+
+def test_schema_fills_scaling_defaults(snakemake_in, tmp_path):
+    """A profile without a scaling section gets the schema's: 700^2 on 1 rank x 1 thread, 30 steps."""
+    cfg = {"validation": {"scenes": {"taylor_green": {"resolutions": [12]}}}, "stability": {"enabled": False},
+           "reversibility": {"enabled": False}, "conservation": {"enabled": False},
+           "scaling": {"pingpong": {"enabled": False}}}
+    res = snakemake_in("-n", "--configfile", write(tmp_path, cfg))
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert "results/runs/scaling/taylor_green/r1t1/nx700.nc" in res.stdout
+    assert "results/runs/scaling/taylor_green/r1t1/nx495.nc" in res.stdout
+    assert "mpi_pingpong" not in res.stdout
+
+
+def test_scaling_can_be_disabled(snakemake_in, tmp_path):
+    cfg = load()
+    cfg["scaling"]["enabled"] = False
+    res = snakemake_in("-n", "--configfile", write(tmp_path, cfg))
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert "simulate_scaling" not in res.stdout and "mpi_pingpong" not in res.stdout
+    assert "build_report" in res.stdout

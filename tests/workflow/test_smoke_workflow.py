@@ -47,7 +47,8 @@ def test_report_is_produced(smoke):
     assert index.is_file()
     text = index.read_text()
     for heading in ("The SPH method", "Validation", "Taylor–Green vortex", "Couette flow", "Poiseuille flow",
-                    "Lid-driven cavity", "Reversibility and conservation", "Stiff and extreme cases", "Provenance"):
+                    "Lid-driven cavity", "Reversibility and conservation", "Stiff and extreme cases",
+                    "Parallel scaling (Section 2.12, Fig. 2.5)", "Provenance"):
         assert heading in text, heading
     assert "Profile smoke" in text
 
@@ -56,7 +57,7 @@ def test_report_opens_offline(smoke):
     index = smoke["dir"] / "results" / "report" / "index.html"
     assert static_problems(index) == []
     imgs = references(index).imgs
-    assert len(imgs) == 12
+    assert len(imgs) == 13
     for src in imgs:
         assert png_size(index.parent / src) is not None
 
@@ -84,7 +85,8 @@ def test_every_rule_has_log_and_benchmark(smoke):
     expected = {"simulate", "analyse_validation", "extract_channel_profiles", "extract_cavity_centreline",
                 "plot_validation_scene", "plot_runtime_panel", "plot_channel_profiles", "plot_cavity_centreline",
                 "tables_validation", "table_cavity_centreline", "reversibility", "analyse_conservation",
-                "stability_case", "tables_checks", "build_report"}
+                "stability_case", "tables_checks", "simulate_scaling", "mpi_pingpong", "analyse_scaling",
+                "plot_scaling", "tables_scaling", "build_report"}
     assert expected <= logs, expected - logs
     assert expected <= benches, expected - benches
     assert not (work / "benchmarks").exists(), "benchmark records belong under results/benchmarks/"
@@ -115,6 +117,18 @@ def test_checks_recorded(smoke):
     assert outcomes["re_0.01"] == "refused"  # the step-budget check, exit 2
     assert outcomes["dt_above_cfl"] == "stopped"  # a guard, exit 3
     assert outcomes["re_0.01_allow_stiff"] == "ran"
+
+
+def test_scaling_recorded(smoke):
+    ana = smoke["dir"] / "results" / "analysis"
+    runs = pd.read_csv(ana / "scaling_runs.csv")
+    assert set(runs.study) == {"strong", "weak"}
+    assert runs.step_time_s.gt(0).all() and (runs.n_steps == 5).all()
+    assert runs[runs.study == "strong"].speedup.notna().all()
+    pp = json.loads((ana / "scaling" / "mpi_pingpong.json").read_text())
+    assert pp["ranks"] == 2 and pp["latency_s"] > 0 and pp["bandwidth_bytes_per_s"] > 0
+    model = pd.read_csv(ana / "scaling_model.csv")
+    assert {4, 16} <= set(model.ranks)
 
 
 def test_nothing_left_to_do(smoke):

@@ -146,12 +146,26 @@ def _check_semantics(cfg):
     for case, spec in cfg["stability"]["cases"].items():
         if "dt_over_cfl" in spec and "dt" in spec["overrides"]:
             config_error(["stability", "cases", case], "give either dt_over_cfl or overrides.dt, not both")
+    sc = cfg["scaling"]
+    for key in ("nx", "t_end", "dt"):
+        if key in sc["params"]:
+            config_error(["scaling", "params", key], "set by the study (strong.nx / weak.nx_per_rank, n_steps, dt)")
+    layouts = [(r["ranks"], r["threads"]) for r in sc["strong"]["runs"]]
+    if len(set(layouts)) != len(layouts):
+        config_error(["scaling", "strong", "runs"], f"(ranks, threads) pairs must be unique, got {layouts}")
+    if sc["enabled"] and (1, 1) not in layouts:
+        config_error(["scaling", "strong", "runs"], "must include {ranks: 1, threads: 1}, the baseline T(1)")
+    if sc["enabled"] and 1 not in sc["weak"]["ranks"]:
+        config_error(["scaling", "weak", "ranks"], "must include 1, the baseline")
+    sc["weak"]["ranks"] = sorted(sc["weak"]["ranks"])
+    sc["extrapolate_ranks"] = sorted(sc["extrapolate_ranks"])
 
 
 validate_config(config)
 
 PROFILE = config["profile"]
 THREADS = config["threads_per_run"]
+RANKS = config["ranks_per_run"]
 TARGETS = config["targets"]
 VALIDATION = config["validation"]
 VARIANTS = VALIDATION["variants"]
@@ -166,6 +180,27 @@ _SPHMIX = Path(sys.executable).parent / "sphmix"
 SPHMIX = str(_SPHMIX) if _SPHMIX.exists() else "sphmix"
 # Thread pinning of every simulation job: numba gets the job's threads, BLAS/OpenMP one each (no fighting).
 SIM_ENV = "NUMBA_NUM_THREADS={threads} OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1"
+# ... and for MPI jobs, whose Snakemake threads cover all ranks: numba threads per rank from params.
+MPI_SIM_ENV = SIM_ENV.replace("{threads}", "{params.threads_per_rank}")
+
+
+def mpi_launcher(text):
+    """config `mpiexec` with a leading `mpiexec` resolved to the pinned install's (.venv/bin/mpiexec)."""
+    words = shlex.split(text)
+    local = Path(sys.executable).parent / "mpiexec"
+    if words and words[0] == "mpiexec" and local.exists():
+        words[0] = str(local)
+    return shlex.join(words)
+
+
+# The `mpi` resource of every MPI rule; a profile replaces it per rule (SLURM: srun) with set-resources.
+MPIEXEC = mpi_launcher(config["mpiexec"])
+PYTHON = sys.executable
+
+
+def mpi_resources(ranks, threads_per_rank):
+    """Snakemake resources of a job of `ranks` MPI ranks: the `mpi` launcher, tasks, and (SLURM) cpus per task."""
+    return {"mpi": MPIEXEC, "tasks": ranks, "cpus_per_task": threads_per_rank}
 
 
 # Package code as rule input: editing reports/ or analysis/ reruns the figures, tables and analyses that use it
@@ -289,9 +324,65 @@ if STABILITY_CASES:
     CHECK_TABLES["stability"] = table_files("stability")
 
 
+# ---- parallel scaling (thesis Sec. 2.12): runs named by layout r<ranks>t<threads> and lattice nx<N>
+SCALING = config["scaling"]
+SCALING_ON = SCALING["enabled"]
+SCALING_NC = "results/runs/scaling/taylor_green/r{ranks}t{rank_threads}/nx{n}.nc"
+PINGPONG_JSON = analysis_file("scaling/mpi_pingpong.json")
+PINGPONG_SCRIPT = str(REPO / "workflow" / "scripts" / "mpi_pingpong.py")
+SCALING_RUNS_CSV = analysis_file("scaling_runs.csv")
+SCALING_MODEL_CSV = analysis_file("scaling_model.csv")
+SCALING_MODEL_JSON = analysis_file("scaling_model.json")
+
+
+def weak_nx(n1, ranks):
+    return int(round(n1 * math.sqrt(ranks)))
+
+
+def scaling_runs():
+    """Every scaling run once: dicts ranks, threads, nx, studies (strong / weak), path."""
+    if not SCALING_ON:
+        return []
+    runs = {}
+    for r in SCALING["strong"]["runs"]:
+        key = (r["ranks"], r["threads"], SCALING["strong"]["nx"])
+        runs.setdefault(key, set()).add("strong")
+    weak = SCALING["weak"]
+    for p in weak["ranks"]:
+        runs.setdefault((p, weak["threads"], weak_nx(weak["nx_per_rank"], p)), set()).add("weak")
+    return [{"ranks": p, "threads": t, "nx": n, "studies": sorted(st),
+             "path": SCALING_NC.format(ranks=p, rank_threads=t, n=n)} for (p, t, n), st in sorted(runs.items())]
+
+
+def scaling_dt(nx):
+    """The fixed step of a scaling run: config dt, or half the smaller of 0.4 h/c and 0.125 h^2/nu."""
+    if SCALING["dt"] > 0:
+        return float(SCALING["dt"])
+    p = SCALING["params"]
+    h = p.get("h_over_dp", 1.95) / nx
+    nu = 1.0 / p.get("re", 100.0)
+    return 0.5 * min(0.4 * h / p.get("sound_speed", 10.0), 0.125 * h * h / nu)
+
+
+def scaling_overrides(nx):
+    dt = scaling_dt(nx)
+    # the runner clips the last step onto t_end (with a tolerance): exactly n_steps steps of dt
+    return {**SCALING["params"], "nx": int(nx), "dt": dt, "t_end": SCALING["n_steps"] * dt}
+
+
+def scaling_job_threads(ranks, threads):
+    return max(int(ranks) * int(threads), SCALING["job_cores"])
+
+
+SCALING_FIGURES = {"scaling_speedup": figure_file("scaling_speedup")} if SCALING_ON else {}
+SCALING_TABLES = ({"scaling_runs": table_files("scaling_runs"), "scaling_model": table_files("scaling_model")}
+                  if SCALING_ON else {})
+
+
 # ---- the report folder: copies of the figures and CSV tables it shows, and the benchmark records it reads
-REPORT_FIGURES = {name: f"{REPORT_DIR}/figures/{Path(path).name}" for name, path in VALIDATION_FIGURES.items()}
-ALL_TABLES = {**VALIDATION_TABLES, **CHECK_TABLES}
+ALL_FIGURES = {**VALIDATION_FIGURES, **SCALING_FIGURES}
+REPORT_FIGURES = {name: f"{REPORT_DIR}/figures/{Path(path).name}" for name, path in ALL_FIGURES.items()}
+ALL_TABLES = {**VALIDATION_TABLES, **CHECK_TABLES, **SCALING_TABLES}
 REPORT_TABLES = {name: f"{REPORT_DIR}/tables/{Path(files['csv']).name}" for name, files in ALL_TABLES.items()}
 
 # Snakemake benchmark records of the jobs that run the solver: the per-run wall times of the provenance table
@@ -301,6 +392,8 @@ RUN_BENCHMARKS = (
        if config["conservation"]["enabled"] else [])
     + ([bench_file("reversibility")] if config["reversibility"]["enabled"] else [])
     + [bench_file("stability_case", c) for c in STABILITY_CASES]
+    + [bench_file("simulate_scaling", f"r{r['ranks']}t{r['threads']}/nx{r['nx']}") for r in scaling_runs()]
+    + ([bench_file("mpi_pingpong")] if SCALING_ON and SCALING["pingpong"]["enabled"] else [])
 )
 
 
@@ -373,3 +466,6 @@ wildcard_constraints:
     variant="|".join(re.escape(v) for v in sorted(set(VARIANTS) | {"inviscid"}, key=len, reverse=True)),
     res=r"n[xy]\d+",
     case="|".join(re.escape(c) for c in STABILITY_CASES) or "NO_CASES",
+    ranks=r"\d+",
+    rank_threads=r"\d+",
+    n=r"\d+",

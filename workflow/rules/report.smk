@@ -4,7 +4,7 @@
 
 rule build_report:
     input:
-        figures=list(VALIDATION_FIGURES.values()),
+        figures=list(ALL_FIGURES.values()),
         tables=[f for files in ALL_TABLES.values() for f in files.values()],
         errors=VALIDATION_ERRORS if SCENES else [],
         orders=VALIDATION_ORDERS if SCENES else [],
@@ -14,6 +14,9 @@ rule build_report:
         reversibility=REVERSIBILITY_JSON if config["reversibility"]["enabled"] else [],
         conservation=CONSERVATION_JSON if config["conservation"]["enabled"] else [],
         stability=STABILITY_RECORDS,
+        scaling_runs=SCALING_RUNS_CSV if SCALING_ON else [],
+        scaling_model=SCALING_MODEL_CSV if SCALING_ON else [],
+        scaling_params=SCALING_MODEL_JSON if SCALING_ON else [],
         benchmarks=RUN_BENCHMARKS,
         code=REPORTS_CODE,
     output:
@@ -31,7 +34,7 @@ rule build_report:
         targets=TARGETS,
         config=config,
         configfiles=[str(f) for f in workflow.configfiles],
-        figures=VALIDATION_FIGURES,
+        figures=ALL_FIGURES,
         report_figures=REPORT_FIGURES,
         tables=ALL_TABLES,
         report_tables=REPORT_TABLES,

@@ -1,5 +1,9 @@
 # simulate.smk: the one rule that turns (study, scene, variant, resolution) into a netCDF run with `sphmix run`.
 # Its overrides come from common.smk:run_overrides, which reads the study's entry of the config.
+# With ranks_per_run > 1 the run goes through the `mpi` resource (config mpiexec; srun on SLURM) with that many
+# tasks; with 1 it is a plain `sphmix run`, no launcher.
+
+SIM_MPI = RANKS > 1
 
 
 rule simulate:
@@ -9,13 +13,17 @@ rule simulate:
         log_file("simulate", "{study}/{scene}/{variant}/{res}"),
     benchmark:
         bench_file("simulate", "{study}/{scene}/{variant}/{res}")
-    threads: THREADS
+    threads: RANKS * THREADS
+    resources:
+        **(mpi_resources(RANKS, THREADS) if SIM_MPI else {}),
     params:
         sets=lambda w: cli_sets(run_overrides(w.study, w.scene, w.variant, w.res)),
         failed=lambda w, output: output[0][: -len(".nc")] + ".failed.nc",
+        threads_per_rank=THREADS,
     # A run stopped by a guard (exit 3) is a result of the study, not a broken DAG: its last good state
     # (attribute `failure` names the cause) becomes the output and the report shows it as stopped.
     shell:
-        f"{SIM_ENV} {shlex.quote(SPHMIX)} run {{wildcards.scene}} {{params.sets}} --out {{output}} --quiet"
+        f"{MPI_SIM_ENV} {'{resources.mpi} -n {resources.tasks} ' if SIM_MPI else ''}"
+        f"{shlex.quote(SPHMIX)} run {{wildcards.scene}} {{params.sets}} --out {{output}} --quiet"
         " > {log} 2>&1 || {{ rc=$?; if [ $rc -eq 3 ] && [ -f {params.failed} ]; then"
         " mv {params.failed} {output}; else exit $rc; fi; }}"

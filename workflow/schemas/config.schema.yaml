@@ -100,6 +100,14 @@ definitions:
     uniqueItems: true
     items: {type: string}
 
+  rank_layout:
+    type: object
+    additionalProperties: false
+    required: [ranks]
+    properties:
+      ranks: {type: integer, minimum: 1}
+      threads: {type: integer, minimum: 1, default: 1}
+
   name_map_key:
     type: string
     pattern: "^[A-Za-z0-9][A-Za-z0-9_.+-]*$"
@@ -116,6 +124,24 @@ properties:
     type: integer
     minimum: 1
     default: 1
+
+  ranks_per_run:
+    description: >-
+      MPI ranks of every `simulate` job (1 = a plain `sphmix run`, no launcher); the job reserves
+      ranks_per_run x threads_per_run Snakemake threads
+    type: integer
+    minimum: 1
+    default: 1
+
+  mpiexec:
+    description: >-
+      MPI launcher of the MPI rules (their Snakemake `mpi` resource); a leading `mpiexec` is the pinned
+      install's (.venv/bin/mpiexec). --oversubscribe lets a small machine start more ranks than it has cores;
+      --allow-run-as-root lets Open MPI run in root containers (no effect otherwise). The SLURM profile
+      replaces it with srun (set-resources).
+    type: string
+    minLength: 1
+    default: "mpiexec --oversubscribe --allow-run-as-root"
 
   targets:
     description: acceptance targets the report checks our numbers against
@@ -151,6 +177,21 @@ properties:
         type: number
         enum: [100, 1000]
         default: 100
+      scaling_speedup_2ranks:
+        description: 2 MPI ranks (1 thread each) at least this many times faster per step than 1 rank
+        type: number
+        exclusiveMinimum: 0
+        default: 1.7
+      scaling_ghost_fraction:
+        description: ghost exchange + migration below this fraction of the loop time on 2 ranks
+        type: number
+        exclusiveMinimum: 0
+        default: 0.15
+      scaling_nx:
+        description: lattice (nx^2 particles) at which the two scaling targets apply
+        type: integer
+        minimum: 4
+        default: 700
 
   validation:
     description: "chapter 2 validation study: every (scene, variant, resolution) is one run"
@@ -294,6 +335,109 @@ properties:
               type: number
               exclusiveMinimum: 0
               default: 600
+
+  scaling:
+    description: >-
+      parallel scaling of the periodic Taylor-Green lattice (thesis Sec. 2.12, Fig. 2.5): time per step of
+      strong scaling (fixed nx, several ranks x threads) and weak scaling (fixed particles per rank); every
+      run takes n_steps fixed steps and each job has the machine to itself (job_cores)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled: {type: boolean, default: true}
+      params:
+        description: Taylor-Green overrides of every scaling run (nx, t_end and dt are set by the study)
+        $ref: "#/definitions/taylor_green_params"
+        default: {re: 100, n_snapshots: 1, diag_every: 1000, checkpoint_interval: 0}
+      n_steps:
+        description: fixed steps per run (t_end = n_steps dt); the step-time median skips the first two
+        type: integer
+        minimum: 3
+        default: 30
+      dt:
+        description: fixed step; 0 = half the smaller of the Courant bound 0.4 h/c and the viscous bound 0.125 h^2/nu of each run
+        type: number
+        minimum: 0
+        default: 0
+      job_cores:
+        description: >-
+          Snakemake threads every scaling job reserves at least, so that nothing runs beside it (the
+          machine's cores for fair timings); 0 = ranks x threads of the run
+        type: integer
+        minimum: 0
+        default: 0
+      strong:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          nx:
+            description: particles per side of the lattice (the thesis' Fig. 2.5 uses 700)
+            type: integer
+            minimum: 4
+            default: 700
+          runs:
+            description: (ranks, threads per rank) of each run; must include ranks 1, threads 1 (the baseline T(1))
+            type: array
+            minItems: 1
+            default: [{ranks: 1, threads: 1}]
+            items: {$ref: "#/definitions/rank_layout"}
+      weak:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          nx_per_rank:
+            description: n1; a P-rank run has nx = round(n1 sqrt(P)), i.e. about n1^2 particles per rank
+            type: number
+            minimum: 4
+            default: 495
+          ranks:
+            description: rank counts; must include 1 (the baseline)
+            type: array
+            minItems: 1
+            uniqueItems: true
+            default: [1]
+            items: {type: integer, minimum: 1}
+          threads:
+            description: numba threads per rank of every weak-scaling run
+            type: integer
+            minimum: 1
+            default: 1
+      extrapolate_ranks:
+        description: rank counts the cost model predicts (beyond what this machine can run)
+        type: array
+        uniqueItems: true
+        default: [4, 9, 16, 25, 36, 64]
+        items: {type: integer, minimum: 1}
+      pingpong:
+        description: 2-rank mpi4py ping-pong measuring latency and bandwidth for the cost model
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled: {type: boolean, default: true}
+          sizes:
+            description: message sizes in bytes (the smallest gives the latency, the largest the bandwidth)
+            type: array
+            minItems: 2
+            uniqueItems: true
+            default: [8, 1024, 65536, 1048576, 8388608]
+            items: {type: integer, minimum: 1}
+          repeats:
+            description: round trips per size (fewer for large messages, at least 5)
+            type: integer
+            minimum: 5
+            default: 500
+      network:
+        description: latency and bandwidth the model uses when the ping-pong is disabled (PERFORMANCE.md values)
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          latency_s: {type: number, exclusiveMinimum: 0, default: 8.0e-7}
+          bandwidth_bytes_per_s: {type: number, exclusiveMinimum: 0, default: 1.2e+10}
 
   report:
     type: object

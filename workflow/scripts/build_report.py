@@ -23,5 +23,7 @@ build_report(
     reversibility_json=one(inp.reversibility), conservation_json=one(inp.conservation),
     benchmarks=[inp.benchmarks] if isinstance(inp.benchmarks, str) else list(inp.benchmarks),
     repo=p.repo, config=p.config, configfiles=p.configfiles,
+    scaling_runs_csv=one(inp.scaling_runs), scaling_model_csv=one(inp.scaling_model),
+    scaling_params_json=one(inp.scaling_params),
 )
 print("report written:", snakemake.output.index)  # noqa: F821

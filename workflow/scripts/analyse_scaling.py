@@ -1,0 +1,39 @@
+"""analyse_scaling: scaling runs (+ ping-pong) -> per-run table, cost model and its extrapolation."""
+import json
+import sys
+
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+
+import xarray as xr  # noqa: E402
+
+from analysis import scaling  # noqa: E402
+
+inp, out, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
+records = []
+for run in p.runs:
+    with xr.open_dataset(run["path"]) as ds:
+        rec = scaling.run_record(ds.attrs, nx=run["nx"])
+    if (rec["ranks"], rec["threads"]) != (run["ranks"], run["threads"]):
+        print(f"warning: {run['path']} says ranks={rec['ranks']} threads={rec['threads']}, the workflow asked for "
+              f"ranks={run['ranks']} threads={run['threads']}")
+    rec["studies"] = list(run["studies"])
+    records.append(rec)
+
+pingpong = None
+if inp.pingpong:
+    with open(inp.pingpong if isinstance(inp.pingpong, str) else inp.pingpong[0]) as fh:
+        pingpong = json.load(fh)
+net = pingpong or p.network
+table = scaling.scaling_table(records, p.strong_nx, p.weak["nx_per_rank"], p.weak["threads"])
+params = scaling.fit_model(table, net["latency_s"], net["bandwidth_bytes_per_s"], p.h_over_dp)
+params["network_source"] = ("2-rank ping-pong on this machine" if pingpong
+                            else "config scaling.network (ping-pong disabled)")
+params["weak_n1"] = p.weak["nx_per_rank"]
+model = scaling.model_table(params, table, p.extrapolate, p.weak["nx_per_rank"])
+table.to_csv(out.runs, index=False)
+model.to_csv(out.model, index=False)
+with open(out.params, "w") as fh:
+    json.dump({"model": params, "pingpong": pingpong}, fh, indent=1)
+print(table.to_string())
+print(model.to_string())
+print(json.dumps(params, indent=1))
