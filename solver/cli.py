@@ -60,24 +60,29 @@ def _run(a):
     if os.path.exists(d) and not os.path.isdir(d):
         print(f"sphmix: --out {out}: {d} is not a directory", file=sys.stderr)
         return 2
+    root = True
     try:
-        from . import build
+        from . import build, parallel
         from .runner import Runner
         from .scenes import parse_set
 
+        root = parallel.world().is_root  # under mpiexec only rank 0 speaks
         sim = build(a.scene, parse_set(a.set))
         runner = Runner(sim, out, quiet=a.quiet)
         runner.run(resume=a.resume)
     except InputError as e:
-        print(f"sphmix: {e}", file=sys.stderr)
+        if root:
+            print(f"sphmix: {e}", file=sys.stderr)
         return 2
     except NumericalFailure as e:
-        print(f"sphmix: {e}; last good state written to {os.path.splitext(out)[0]}.failed.nc", file=sys.stderr)
+        if root:
+            print(f"sphmix: {e}; last good state written to {os.path.splitext(out)[0]}.failed.nc",
+                  file=sys.stderr)
         return 3
     except KeyboardInterrupt:
         print("sphmix: interrupted; rerun with --resume to continue from the last checkpoint", file=sys.stderr)
         return 130
-    if not a.quiet:
+    if not a.quiet and root:
         print(f"wrote {out}: {sim.n_steps} steps, t = {sim.time:.6g}, loop {runner.loop_time:.1f} s",
               file=sys.stderr)
     return 0

@@ -1,7 +1,7 @@
 """Cell-linked list (Section 2.11) and periodic ghost particles.
 
-Particles 0..n_real-1 are owned; ghost copies of particles near a periodic edge are appended after them
-(DESIGN: ghosts unify periodicity and, later, MPI). The thesis uses cells of side 2h and a 3x3 stencil; we use
+Particles 0..n_real-1 are owned; ghost copies (of particles near a periodic edge or on a neighbouring rank,
+see solver/parallel.py) are appended after them. The thesis uses cells of side 2h and a 3x3 stencil; we use
 cells of side 2h (1 + skin) / REACH and a (2 REACH + 1)^2 stencil: with REACH = 2 the candidate area is
 30 h^2 instead of 44 h^2 for the same 12.6 h^2 of true neighbours. The skin lets a list built at one position
 serve a later evaluation as long as no particle has moved more than skin*h since the build.
@@ -35,13 +35,29 @@ def bounding_box(x, y, n):
 
 
 @njit(cache=True)
-def assign_cells(x, y, n, x0, y0, inv_cell, ncx, ncy, cell_of):
+def assign_cells(x, y, n, x0, y0, inv_cell, ix0, iy0, ncx, ncy, cell_of):
+    """Cell of each particle on the grid anchored at (x0, y0): the same cell on every rank for the same
+    position, so neighbour sums run in the same order however the domain is cut."""
     for i in range(n):
-        cx = int((x[i] - x0) * inv_cell)
-        cy = int((y[i] - y0) * inv_cell)
+        cx = int(math.floor((x[i] - x0) * inv_cell)) - ix0
+        cy = int(math.floor((y[i] - y0) * inv_cell)) - iy0
         cx = min(max(cx, 0), ncx - 1)
         cy = min(max(cy, 0), ncy - 1)
         cell_of[i] = cy * ncx + cx
+
+
+@njit(cache=True)
+def sort_cells_by_key(cell_start, order, ncell, key):
+    """Within each cell, order the entries by key (particle id): insertion sort, cells hold a few particles."""
+    for c in range(ncell):
+        for k in range(cell_start[c] + 1, cell_start[c + 1]):
+            e = order[k]
+            ke = key[e]
+            j = k - 1
+            while j >= cell_start[c] and key[order[j]] > ke:
+                order[j + 1] = order[j]
+                j -= 1
+            order[j + 1] = e
 
 
 @njit(cache=True)
@@ -67,45 +83,6 @@ def permute(src, order, n, dst):
 
 
 @njit(cache=True)
-def find_ghosts(x, y, n, periodic_x, periodic_y, xlo, xhi, ylo, yhi, margin, src, sx, sy):
-    """Ghost copies of owned particles within `margin` of a periodic edge (corners get three).
-    Returns the count; if it exceeds the capacity of src, returns -count and writes nothing past it."""
-    cap = src.shape[0]
-    lx = xhi - xlo
-    ly = yhi - ylo
-    g = 0
-    for i in range(n):
-        shx = 0.0
-        shy = 0.0
-        if periodic_x:
-            if x[i] < xlo + margin:
-                shx = lx
-            elif x[i] >= xhi - margin:
-                shx = -lx
-        if periodic_y:
-            if y[i] < ylo + margin:
-                shy = ly
-            elif y[i] >= yhi - margin:
-                shy = -ly
-        for k in range(3):
-            if k == 0:
-                ax, ay = shx, 0.0
-            elif k == 1:
-                ax, ay = 0.0, shy
-            else:
-                ax, ay = shx, shy
-            if (k == 0 and shx != 0.0) or (k == 1 and shy != 0.0) or (k == 2 and shx != 0.0 and shy != 0.0):
-                if g < cap:
-                    src[g] = i
-                    sx[g] = ax
-                    sy[g] = ay
-                g += 1
-    if g > cap:
-        return -g
-    return g
-
-
-@njit(cache=True)
 def wrap_periodic(x, y, n, periodic_x, periodic_y, xlo, xhi, ylo, yhi):
     lx = xhi - xlo
     ly = yhi - ylo
@@ -122,67 +99,58 @@ def wrap_periodic(x, y, n, periodic_x, periodic_y, xlo, xhi, ylo, yhi):
                 y[i] -= ly
 
 
-@njit(cache=True)
-def refresh_ghost_positions(x, y, n_real, n_ghost, src, sx, sy):
-    for g in range(n_ghost):
-        j = src[g]
-        x[n_real + g] = x[j] + sx[g]
-        y[n_real + g] = y[j] + sy[g]
-
-
-@njit(cache=True)
-def refresh_ghost_field(f, n_real, n_ghost, src):
-    for g in range(n_ghost):
-        f[n_real + g] = f[src[g]]
-
-
 class CellList:
-    """Grid, cell list and ghost bookkeeping, rebuilt from the current positions."""
+    """Grid, cell list and ghost bookkeeping, rebuilt from the current positions. The grid is anchored at
+    `origin` (any fixed point, the same on every rank); entries of a cell are ordered by particle id."""
 
-    def __init__(self, support, skin=0.1):
+    def __init__(self, support, skin=0.1, origin=(0.0, 0.0)):
         self.reach_length = support * (1.0 + skin)  # support = 2h: interaction radius plus skin
         self.cell = self.reach_length / REACH
         self.skin_length = support * skin
         self.inv_cell = 1.0 / self.cell
+        self.origin = (float(origin[0]), float(origin[1]))
         self.ncx = self.ncy = 0
         self.cell_start = np.zeros(1, np.int64)
         self.cell_order = np.zeros(0, np.int64)
         self.cell_of = np.zeros(0, np.int64)
         self.n_total = 0
 
-    def build(self, x, y, n_total):
-        """Cell list over particles 0..n_total-1 (owned and ghosts)."""
-        xmin, xmax, ymin, ymax = bounding_box(x, y, n_total)
-        self.x0 = xmin - 1e-9 * self.cell
-        self.y0 = ymin - 1e-9 * self.cell
-        ncx = max(int(math.floor((xmax - self.x0) * self.inv_cell)) + 1, 1)
-        ncy = max(int(math.floor((ymax - self.y0) * self.inv_cell)) + 1, 1)
-        if ncx * ncy > 64 * n_total + 4096:
+    def _grid(self, x, y, n):
+        xmin, xmax, ymin, ymax = bounding_box(x, y, n)
+        x0, y0 = self.origin
+        ix0 = int(math.floor((xmin - x0) * self.inv_cell))
+        iy0 = int(math.floor((ymin - y0) * self.inv_cell))
+        ncx = int(math.floor((xmax - x0) * self.inv_cell)) - ix0 + 1
+        ncy = int(math.floor((ymax - y0) * self.inv_cell)) - iy0 + 1
+        if not (ncx > 0 and ncy > 0) or ncx * ncy > 64 * n + 4096:
             raise RuntimeError("particles are spread over far too many cells (a particle has escaped)")
+        return ix0, iy0, ncx, ncy
+
+    def build(self, x, y, ids, n_total):
+        """Cell list over particles 0..n_total-1 (owned and ghosts)."""
+        ix0, iy0, ncx, ncy = self._grid(x, y, n_total)
         self.ncx, self.ncy = ncx, ncy
         if self.cell_start.shape[0] < ncx * ncy + 1:
             self.cell_start = np.zeros(ncx * ncy + 1, np.int64)
         if self.cell_of.shape[0] < n_total:
             self.cell_of = np.zeros(int(n_total * 1.2) + 16, np.int64)
             self.cell_order = np.zeros_like(self.cell_of)
-        assign_cells(x, y, n_total, self.x0, self.y0, self.inv_cell, ncx, ncy, self.cell_of)
+        assign_cells(x, y, n_total, self.origin[0], self.origin[1], self.inv_cell, ix0, iy0, ncx, ncy,
+                     self.cell_of)
         counting_sort(self.cell_of, n_total, ncx * ncy, self.cell_start, self.cell_order)
+        sort_cells_by_key(self.cell_start, self.cell_order, ncx * ncy, ids)
         self.n_total = n_total
 
-    def sort_order(self, x, y, n):
-        """Permutation that puts particles 0..n-1 in cell order (for locality), on a grid of this cell size."""
-        xmin, xmax, ymin, ymax = bounding_box(x, y, n)
-        x0 = xmin - 1e-9 * self.cell
-        y0 = ymin - 1e-9 * self.cell
-        ncx = max(int(math.floor((xmax - x0) * self.inv_cell)) + 1, 1)
-        ncy = max(int(math.floor((ymax - y0) * self.inv_cell)) + 1, 1)
-        if ncx * ncy > 64 * n + 4096:
-            raise RuntimeError("particles are spread over far too many cells (a particle has escaped)")
+    def sort_order(self, x, y, ids, n):
+        """Permutation that puts particles 0..n-1 in (cell, id) order: locality, and an order that does not
+        depend on the history of the arrays."""
+        ix0, iy0, ncx, ncy = self._grid(x, y, n)
         cell_of = np.empty(n, np.int64)
-        assign_cells(x, y, n, x0, y0, self.inv_cell, ncx, ncy, cell_of)
+        assign_cells(x, y, n, self.origin[0], self.origin[1], self.inv_cell, ix0, iy0, ncx, ncy, cell_of)
         start = np.empty(ncx * ncy + 1, np.int64)
         order = np.empty(n, np.int64)
         counting_sort(cell_of, n, ncx * ncy, start, order)
+        sort_cells_by_key(start, order, ncx * ncy, ids)
         return order
 
 

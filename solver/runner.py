@@ -1,4 +1,7 @@
-"""Run a simulation to t_end: advance, maybe diagnose, maybe snapshot, maybe checkpoint, report progress."""
+"""Run a simulation to t_end: advance, maybe diagnose, maybe snapshot, maybe checkpoint, report progress.
+
+Under MPI every rank runs the loop (the simulation's methods are collective); rank 0 alone prints, decides
+when to checkpoint (and tells the others) and writes files."""
 import os
 import sys
 import time
@@ -12,6 +15,10 @@ from .errors import InputError, NumericalFailure
 from .output import build_dataset, config_yaml, git_commit, write_atomic
 
 TIME_EPS = 1e-12
+# attributes that describe this process's run (clock, traffic), not the result: they differ between a resumed
+# and an uninterrupted run, or between rank counts
+PROCESS_ATTRS = ("wall_time_s", "loop_time_s", "step_time_median_s", "ghost_time_s", "ghost_fraction",
+                 "comm_bytes_per_rank_per_step", "comm_messages_per_rank_per_step")
 
 
 def snapshot_schedule(params):
@@ -37,6 +44,17 @@ def check_stiffness(sim):
     return steps, dt, sim.dt_limiter
 
 
+def same_config(saved_yaml, params):
+    """A checkpoint resumes the same run: every key equal except the block grid (any rank count resumes)."""
+    import yaml
+
+    saved = yaml.safe_load(saved_yaml)
+    saved.pop("decomposition", None)
+    now = yaml.safe_load(config_yaml(params))
+    now.pop("decomposition", None)
+    return saved == now
+
+
 class Runner:
     def __init__(self, sim, out, quiet=False, progress_every=2.0):
         self.sim = sim
@@ -48,6 +66,8 @@ class Runner:
         self.targets = snapshot_schedule(sim.params)
         self.next_target = 0
         self.loop_time = 0.0
+        self.comm = sim.comm
+        self.step_times = []
         self.checkpoint_path = self.out.with_name(self.out.name + ".ckpt.npz")
         self.failed_path = self.out.with_name(self.out.stem + ".failed.nc")
 
@@ -59,16 +79,33 @@ class Runner:
 
     def _record_snapshot(self):
         s = self.sim.particles()
-        s["time"] = self.sim.time
-        self.snaps.append(s)
+        if s is not None:  # rank 0
+            s["time"] = self.sim.time
+            self.snaps.append(s)
 
-    def attrs(self, wall_time):
-        s = self.sim
+    def comm_stats(self):
+        """Timing and traffic of the ranks (collective): ghost time is the slowest rank's, volumes are means."""
+        d = self.sim.domain
+        c = self.comm
+        steps = max(self.sim.n_steps - self.steps_at_start, 1)
+        ghost = float(c.max(d.comm_time))
+        sent = c.sum(np.array([d.comm_bytes, d.comm_messages], float)) / c.size
+        times = self.step_times[2:] or self.step_times
         return {
+            "ranks": c.size, "decomposition": d.label,
+            "step_time_median_s": float(np.median(times)) if times else 0.0,
+            "ghost_time_s": ghost, "ghost_fraction": ghost / self.loop_time if self.loop_time > 0 else 0.0,
+            "comm_bytes_per_rank_per_step": float(sent[0]) / steps,
+            "comm_messages_per_rank_per_step": float(sent[1]) / steps,
+        }
+
+    def attrs(self, wall_time, stats):
+        s = self.sim
+        return stats | {
             "scene": s.params["scene"], "config": config_yaml(s.params), "sphmix_version": __version__,
             "git_commit": git_commit(), "n_fluid": s.n_fluid, "n_boundary": s.n_boundary, "n_steps": s.n_steps,
             "wall_time_s": wall_time, "loop_time_s": self.loop_time, "threads": numba.get_num_threads(),
-            "ranks": 1, "seed": s.params["seed"], "nu": s.setup.nu, "dp": s.dp, "h": s.h,
+            "seed": s.params["seed"], "nu": s.setup.nu, "dp": s.dp, "h": s.h,
             "rho_ref": s.rho_fluid, "velocity_scale": s.U, "sound_speed": s.c_fluid,
             "domain_xmin": s.xlo, "domain_xmax": s.xhi, "domain_ymin": s.ylo, "domain_ymax": s.yhi,
             "periodic_x": int(s.periodic_x), "periodic_y": int(s.periodic_y),
@@ -79,7 +116,9 @@ class Runner:
 
     # ---------------------------------------------------------- checkpoint
     def save_checkpoint(self):
-        d = self.sim.state_dict()
+        d = self.sim.state_dict()  # collective; None except on rank 0
+        if d is None:
+            return
         d["runner"] = np.array([self.next_target, self.loop_time])
         d["config"] = np.array(config_yaml(self.sim.params))
         d["diag_keys"] = np.array(list(self.diag[0].keys()))
@@ -94,7 +133,7 @@ class Runner:
 
     def load_checkpoint(self):
         with np.load(self.checkpoint_path, allow_pickle=False) as z:
-            if str(z["config"]) != config_yaml(self.sim.params):
+            if not same_config(str(z["config"]), self.sim.params):
                 raise InputError(f"checkpoint {self.checkpoint_path} was written for a different configuration")
             d = {k: z[k] for k in z.files}
         self.sim.load_state_dict(d)
@@ -125,14 +164,15 @@ class Runner:
         p = s.params
         if resume and self.checkpoint_path.exists():
             self.load_checkpoint()
-            if not self.quiet:
+            if not self.quiet and self.comm.is_root:
                 print(f"resumed from {self.checkpoint_path} at t = {s.time:.6g}, step {s.n_steps}", file=sys.stderr)
         else:
             check_stiffness(s)
             self._record_diag()
             self._record_snapshot()
-        last_good = s.state_dict()
+        last_good = s.local_state()
         last_good_t = (s.n_steps, s.time)
+        self.steps_at_start = s.n_steps
         t_end = p["t_end"]
         last_print = last_ckpt = time.perf_counter()
         steps0, tsim0 = s.n_steps, s.time
@@ -145,22 +185,27 @@ class Runner:
                     raise NumericalFailure(f"time step collapsed to {dt:.3g} ({s.dt_limiter})", s.n_steps, s.time)
                 if s.time + dt > target - TIME_EPS * max(t_end, 1.0):
                     dt = target - s.time  # land on the snapshot time
+                ts = time.perf_counter()
                 s.step(dt)
+                self.step_times.append(time.perf_counter() - ts)
                 hit = s.time >= target - TIME_EPS * max(t_end, 1.0)
                 if hit:
                     s.time = target if abs(s.time - target) < 1e-9 * max(t_end, 1.0) else s.time
                 if s.n_steps % p["diag_every"] == 0 or hit:
                     self._record_diag()
-                    last_good = s.state_dict()
+                    last_good = s.local_state()
                     last_good_t = (s.n_steps, s.time)
                 if hit:
                     self._record_snapshot()
                     self.next_target += 1
                 now = time.perf_counter()
-                if not self.quiet and now - last_print > self.progress_every:
+                if not self.quiet and self.comm.is_root and now - last_print > self.progress_every:
                     self._progress(loop0, steps0, tsim0)
                     last_print = now
-                if p["checkpoint_interval"] > 0 and now - last_ckpt > p["checkpoint_interval"]:
+                due = p["checkpoint_interval"] > 0 and now - last_ckpt > p["checkpoint_interval"]
+                if self.comm.size > 1:
+                    due = self.comm.bcast(due)  # rank 0's clock decides for everyone
+                if due:
                     self.loop_time += now - loop0
                     loop0 = now
                     self.save_checkpoint()
@@ -173,7 +218,10 @@ class Runner:
         self.loop_time += time.perf_counter() - loop0
         if self.diag[-1]["time"] != s.time:
             self._record_diag()
-        ds = build_dataset(self.diag, self.snaps, self.attrs(time.perf_counter() - wall0), s.setup.units)
+        stats = self.comm_stats()
+        if not self.comm.is_root:
+            return None
+        ds = build_dataset(self.diag, self.snaps, self.attrs(time.perf_counter() - wall0, stats), s.setup.units)
         write_atomic(ds, self.out)
         if self.checkpoint_path.exists():
             self.checkpoint_path.unlink()
@@ -182,11 +230,15 @@ class Runner:
     def _write_failed(self, last_good, at, wall0, message):
         """The last state that passed the guards, beside the output (never at --out)."""
         s = self.sim
-        s.load_state_dict(last_good)
+        s.restore_local(last_good)
         snap = s.particles()
+        fallback = dict(s.diagnostics(), time=s.time)
+        stats = self.comm_stats()
+        if not self.comm.is_root:
+            return
         snap["time"] = s.time
-        diag = [r for r in self.diag if r["time"] <= s.time] or [dict(s.diagnostics(), time=s.time)]
-        attrs = self.attrs(time.perf_counter() - wall0)
+        diag = [r for r in self.diag if r["time"] <= s.time] or [fallback]
+        attrs = self.attrs(time.perf_counter() - wall0, stats)
         attrs["failure"] = message
         attrs["last_good_step"] = at[0]
         ds = build_dataset(diag, [sn for sn in self.snaps if sn["time"] < s.time] + [snap], attrs, s.setup.units)

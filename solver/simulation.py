@@ -22,7 +22,8 @@ from . import rates
 from .eos import Tait, eos_fields
 from .errors import InputError, NumericalFailure
 from .kernels import KERNEL_CODES, kernel_value
-from .neighbours import CellList, find_ghosts, permute, refresh_ghost_field, refresh_ghost_positions, wrap_periodic
+from . import parallel
+from .neighbours import CellList, permute, wrap_periodic
 from .scenes.base import FLUID
 from .viscosity import SOFTENING, VISCOSITY_CODES, viscosity_parameter
 
@@ -121,14 +122,20 @@ def guard_scan(n, kind, x, y, u, v, rho, ax, ay, rho_ref, walled_x, walled_y, xl
 REAL_FLOAT = ("u0", "v0", "ax", "ay", "drho", "avx", "avy", "gcx", "gcy", "xw0", "yw0")
 SHARED_FLOAT = ("x", "y", "u", "v", "rho", "m", "p", "pr2", "cs")  # arrays that also hold ghosts
 INT_FIELDS = ("kind", "id", "group")
+STATE_FIELDS = SHARED_FLOAT[:6] + REAL_FLOAT + INT_FIELDS  # what a particle carries when it migrates
+GHOST_INT = ("id", "kind_all", "bplane")  # integer fields the pair loops read for ghosts too
 
 
 class Simulation:
-    """State + physics + time stepping. Build it with solver.build(scene, overrides)."""
+    """State + physics + time stepping. Build it with solver.build(scene, overrides).
 
-    def __init__(self, setup, params):
+    Under MPI each rank holds the particles of its block (solver/parallel.py); every method is then
+    collective (all ranks call it) and diagnostics, guards and the time step are global."""
+
+    def __init__(self, setup, params, comm=None):
         self.params = dict(params)
         self.setup = setup
+        self.comm = comm if comm is not None else parallel.world()
         p = self.params
         dp = setup.dp
         self.dp = dp
@@ -167,22 +174,15 @@ class Simulation:
         pad = p["wall_layers"] * dp
         self.escape_box = (self.xlo - pad, self.xhi + pad, self.ylo - pad, self.yhi + pad)
 
-        n = setup.x.shape[0]
-        self.n_real = n
-        self.n_fluid = int(np.count_nonzero(setup.kind == FLUID))
-        self.n_boundary = n - self.n_fluid
-        self.cells = CellList(2.0 * self.h, SKIN)
+        self.n_fluid = int(np.count_nonzero(setup.kind == FLUID))  # global counts
+        self.n_boundary = setup.x.shape[0] - self.n_fluid
+        self.cells = CellList(2.0 * self.h, SKIN, origin=(self.xlo, self.ylo))
         self.margin = self.cells.reach_length
         if self.periodic_x and (self.xhi - self.xlo) < 2 * self.margin:
             raise InputError("the periodic x length is shorter than twice the ghost margin 2h(1+skin)")
         if self.periodic_y and (self.yhi - self.ylo) < 2 * self.margin:
             raise InputError("the periodic y length is shorter than twice the ghost margin 2h(1+skin)")
-        edge = 0
-        if self.periodic_x:
-            edge += 2 * (self.yhi - self.ylo + 2 * pad)
-        if self.periodic_y:
-            edge += 2 * (self.xhi - self.xlo + 2 * pad)
-        self.ghost_cap = int(1.5 * edge * self.margin / dp ** 2) + 64 if edge else 0
+        self.domain = self._decompose(setup)
         self._allocate(setup)
 
         self.time = 0.0
@@ -198,106 +198,137 @@ class Simulation:
         self._rebuild()
         self._evaluate_full(initial=True)  # F(r^0) stands in for F^(-1/2) in the first step
         self._place_moving_walls(0.0)
-        self._scan = guard_scan(self.n_real, self.kind, self.x, self.y, self.u, self.v, self.rho, self.ax,
-                                self.ay, self.rho_fluid, not self.periodic_x, not self.periodic_y,
-                                *self.escape_box)
+        self._scan = self._global_scan()
+
+    # -------------------------------------------------------------- ranks
+    def _decompose(self, s):
+        """The block decomposition (Section 2.12): the box a periodic direction wraps on, or the walled
+        region, cut into px x py blocks; px x py chosen for the shortest block perimeter unless given."""
+        ex = self.escape_box
+        x0, x1 = (self.xlo, self.xhi) if self.periodic_x else (ex[0], ex[1])
+        y0, y1 = (self.ylo, self.yhi) if self.periodic_y else (ex[2], ex[3])
+        size = self.comm.size
+        blocks = parallel.parse_decomposition(self.params.get("decomposition", "auto"), size)
+        if blocks is None:
+            blocks = parallel.choose_blocks(size, x1 - x0, y1 - y0)
+        return parallel.Domain(self.comm, blocks, (x0, x1, y0, y1), (self.periodic_x, self.periodic_y),
+                               self.margin)
+
+    def _owned(self, x, y):
+        """Mask of the particles (global arrays) in this rank's block, after the periodic wrap."""
+        x, y = x.copy(), y.copy()
+        wrap_periodic(x, y, x.shape[0], self.periodic_x, self.periodic_y, self.xlo, self.xhi, self.ylo, self.yhi)
+        return self.domain.owners(x, y, x.shape[0]) == self.comm.rank
 
     # -------------------------------------------------------------- arrays
     def _allocate(self, s):
-        n = self.n_real
-        cap = n + self.ghost_cap
-        for name in SHARED_FLOAT:
-            setattr(self, name, np.zeros(cap))
-        for name in REAL_FLOAT:
-            setattr(self, name, np.zeros(n))
-        self.x[:n], self.y[:n], self.u[:n], self.v[:n] = s.x, s.y, s.u, s.v
-        self.rho[:n], self.m[:n] = s.rho, s.m
-        self.xw0[:], self.yw0[:] = s.x, s.y
-        self.kind = s.kind.copy()
-        self.id = np.arange(n, dtype=np.int64)
-        self.group = s.group.copy()
-        self.ghost_src = np.zeros(self.ghost_cap, np.int64)
-        self.ghost_sx = np.zeros(self.ghost_cap)
-        self.ghost_sy = np.zeros(self.ghost_cap)
-        self.bplane = np.full(cap, -1, np.int64)
-        self.kind_all = np.zeros(cap, np.int8)  # kind of owned and ghost particles, for the pair loops
+        mine = self._owned(s.x, s.y) if self.comm.size > 1 else np.ones(s.x.shape[0], bool)
+        n = int(np.count_nonzero(mine))
+        self.n_real = n
         self.n_ghost = 0
-        self._tmp_f = np.zeros(n)
-        self._tmp_i = {np.dtype(np.int8): np.zeros(n, np.int8), np.dtype(np.int64): np.zeros(n, np.int64),
-                       np.dtype(np.int16): np.zeros(n, np.int16)}
+        self._resize(int(1.3 * n) + 256)
+        for name, src in (("x", s.x), ("y", s.y), ("u", s.u), ("v", s.v), ("rho", s.rho), ("m", s.m),
+                          ("xw0", s.x), ("yw0", s.y), ("kind", s.kind), ("group", s.group),
+                          ("id", np.arange(s.x.shape[0], dtype=np.int64))):
+            getattr(self, name)[:n] = src[mine]
+
+    def _resize(self, cap):
+        """(Re)allocate every per-particle array with room for `cap` owned + ghost particles, keeping the
+        owned particles."""
+        n = getattr(self, "n_real", 0)
+        old = getattr(self, "cap", 0)
+        spec = [(f, np.float64) for f in SHARED_FLOAT + REAL_FLOAT] + \
+            [("kind", np.int8), ("id", np.int64), ("group", np.int16), ("kind_all", np.int8), ("bplane", np.int64)]
+        for name, dt in spec:
+            new = np.zeros(cap, dt)
+            if old:
+                new[:n] = getattr(self, name)[:n]
+            setattr(self, name, new)
+        self.cap = cap
+        self._tmp_f = np.zeros(cap)
+        self._tmp_i = {np.dtype(t): np.zeros(cap, t) for t in (np.int8, np.int16, np.int64)}
 
     def _reorder(self, order):
         n = self.n_real
-        for name in SHARED_FLOAT[:6] + REAL_FLOAT:
+        for name in STATE_FIELDS:
             arr = getattr(self, name)
-            permute(arr, order, n, self._tmp_f)
-            arr[:n] = self._tmp_f
-        for name in INT_FIELDS:
-            arr = getattr(self, name)
-            tmp = self._tmp_i[arr.dtype]
+            tmp = self._tmp_f if arr.dtype == np.float64 else self._tmp_i[arr.dtype]
             permute(arr, order, n, tmp)
-            arr[:] = tmp
+            arr[:n] = tmp[:n]
 
     # -------------------------------------------------------------- neighbours
-    def _rebuild(self):
+    def _collective_failure(self, message):
+        """Raise NumericalFailure on every rank if any rank has a message (rebuild problems are local)."""
+        bad = self.comm.max(1.0 if message else 0.0)
+        if bad:
+            raise NumericalFailure(message or "a particle escaped on another rank", self.n_steps, self.time)
+
+    def _migrate(self):
         n = self.n_real
+        arrays = [getattr(self, name) for name in STATE_FIELDS]
+        keep, recv = self.domain.migrate(arrays, n)
+        nk, m = keep.shape[0], recv.shape[0]
+        if nk + m > self.cap:
+            self._resize(int(1.3 * (nk + m)) + 256)
+        for r, name in enumerate(STATE_FIELDS):
+            arr = getattr(self, name)
+            arr[:nk] = arr[keep]
+            arr[nk:nk + m] = recv[:, r]
+        self.n_real = nk + m
+
+    def _rebuild(self):
+        """Wrap, migrate, sort owned particles by (cell, id), find ghosts, build the cell list."""
         if self.periodic_x or self.periodic_y:
-            wrap_periodic(self.x, self.y, n, self.periodic_x, self.periodic_y,
+            wrap_periodic(self.x, self.y, self.n_real, self.periodic_x, self.periodic_y,
                           self.xlo, self.xhi, self.ylo, self.yhi)
+        if self.comm.size > 1:
+            self._migrate()
+        n = self.n_real
+        message = ""
         try:
-            order = self.cells.sort_order(self.x, self.y, n)
+            order = self.cells.sort_order(self.x, self.y, self.id, n)
         except RuntimeError as e:
-            raise NumericalFailure(str(e), self.n_steps, self.time) from None
+            message = str(e)
+        self._collective_failure(message)
         self._reorder(order)
-        if self.ghost_cap:
-            while True:
-                g = find_ghosts(self.x, self.y, n, self.periodic_x, self.periodic_y, self.xlo, self.xhi,
-                                self.ylo, self.yhi, self.margin, self.ghost_src, self.ghost_sx, self.ghost_sy)
-                if g >= 0:
-                    break
-                self._grow_ghosts(-g)
-            self.n_ghost = g
-            refresh_ghost_positions(self.x, self.y, n, g, self.ghost_src, self.ghost_sx, self.ghost_sy)
-            refresh_ghost_field(self.m, n, g, self.ghost_src)
-        self.bplane[:n] = self.plane_of_group[self.group]
-        self.kind_all[:n] = self.loop_kind_of_group[self.group]
-        if self.n_ghost:
-            refresh_ghost_field(self.bplane, n, self.n_ghost, self.ghost_src)
-            refresh_ghost_field(self.kind_all, n, self.n_ghost, self.ghost_src)
+        self.bplane[:n] = self.plane_of_group[self.group[:n]]
+        self.kind_all[:n] = self.loop_kind_of_group[self.group[:n]]
+        g = self.domain.build_halo(self.x, self.y, n)
+        if n + g > self.cap:
+            self._resize(int(1.3 * (n + g)) + 256)
+        self.n_ghost = g
+        self.domain.update(n, [self.x, self.y, self.m, self.id, self.kind_all, self.bplane], shifted=("x", "y"))
         try:
-            self.cells.build(self.x, self.y, n + self.n_ghost)
+            self.cells.build(self.x, self.y, self.id, n + g)
         except RuntimeError as e:
-            raise NumericalFailure(str(e), self.n_steps, self.time) from None
+            message = str(e)
+        self._collective_failure(message)
         self._built_x = self.x[:n].copy()
         self._built_y = self.y[:n].copy()
 
-    def _grow_ghosts(self, need):
-        self.ghost_cap = int(need * 1.3) + 64
-        cap = self.n_real + self.ghost_cap
-        for name in SHARED_FLOAT:
-            old = getattr(self, name)
-            new = np.zeros(cap)
-            new[:self.n_real] = old[:self.n_real]
-            setattr(self, name, new)
-        self.ghost_src = np.zeros(self.ghost_cap, np.int64)
-        self.ghost_sx = np.zeros(self.ghost_cap)
-        self.ghost_sy = np.zeros(self.ghost_cap)
-        self.bplane = np.full(cap, -1, np.int64)
-        self.kind_all = np.zeros(cap, np.int8)
-
     def _refresh_ghosts(self, positions=True):
-        n, g = self.n_real, self.n_ghost
-        if not g:
-            return
+        """Ghost copies of the current owned values (positions too, unless they have not moved since)."""
         if positions:
-            refresh_ghost_positions(self.x, self.y, n, g, self.ghost_src, self.ghost_sx, self.ghost_sy)
-        for f in (self.u, self.v, self.rho):
-            refresh_ghost_field(f, n, g, self.ghost_src)
+            self.domain.update(self.n_real, [self.x, self.y, self.u, self.v, self.rho], shifted=("x", "y"))
+        else:
+            self.domain.update(self.n_real, [self.u, self.v, self.rho])
 
     def _moved_too_far(self):
         n = self.n_real
         d2 = (self.x[:n] - self._built_x) ** 2 + (self.y[:n] - self._built_y) ** 2
-        return 2.0 * math.sqrt(float(d2.max())) > self.cells.skin_length
+        local = math.sqrt(float(d2.max())) if n else 0.0
+        return 2.0 * self.comm.max(local) > self.cells.skin_length
+
+    def _global_scan(self):
+        """guard_scan over the owned particles of every rank: (bad, out, derr, vmax, amax, rmax)."""
+        bad, out, derr, vmax, amax, rmax = guard_scan(
+            self.n_real, self.kind, self.x, self.y, self.u, self.v, self.rho, self.ax, self.ay, self.rho_fluid,
+            not self.periodic_x, not self.periodic_y, *self.escape_box)
+        if self.comm.size == 1:
+            return bad, out, derr, vmax, amax, rmax
+        counts = self.comm.sum(np.array([bad, out], float))
+        peaks = self.comm.max(np.array([derr, vmax, amax, rmax]))
+        return int(counts[0]), int(counts[1]), *map(float, peaks)
 
     # -------------------------------------------------------------- rates
     def _summation_density(self, shepard):
@@ -324,7 +355,7 @@ class Simulation:
             self.nu, self.ac_eps, self.ac_n, self.ac_winv, self.shift_coef > 0, self.n_boundary > 0, self.kind_all, self.bplane,
             self.plane_nx, self.plane_ny, self.plane_c, self.params["wall_beta_max"], self.drho, self.ax, self.ay,
             self.avx, self.avy, self.gcx, self.gcy)
-        return fluid_power(n, self.kind, self.m, self.u, self.v, self.avx, self.avy)
+        return self.comm.sum(fluid_power(n, self.kind, self.m, self.u, self.v, self.avx, self.avy))
 
     def _evaluate_density_rate(self):
         self._refresh_ghosts(positions=False)
@@ -334,26 +365,28 @@ class Simulation:
 
     # -------------------------------------------------------------- walls
     def _place_moving_walls(self, t):
+        n = self.n_real
+        x, y, u, v = self.x[:n], self.y[:n], self.u[:n], self.v[:n]
         for g in self.moving_groups:
             w = self.setup.wall_motions[g]
-            sel = self.group == g
+            sel = self.group[:n] == g
             if w.kind == "translate":
-                self.x[:self.n_real][sel] = self.xw0[sel] + w.velocity[0] * t
-                self.y[:self.n_real][sel] = self.yw0[sel] + w.velocity[1] * t
-                self.u[:self.n_real][sel] = w.velocity[0]
-                self.v[:self.n_real][sel] = w.velocity[1]
+                x[sel] = self.xw0[:n][sel] + w.velocity[0] * t
+                y[sel] = self.yw0[:n][sel] + w.velocity[1] * t
+                u[sel] = w.velocity[0]
+                v[sel] = w.velocity[1]
             else:  # rotate: theta(t) = int_0^t omega dt, accumulated by the step
                 th = self._wall_angle.get(g, 0.0)
                 om = w.omega_at(t)
                 cx, cy = w.centre
-                dx, dy = self.xw0[sel] - cx, self.yw0[sel] - cy
+                dx, dy = self.xw0[:n][sel] - cx, self.yw0[:n][sel] - cy
                 ct, st = math.cos(th), math.sin(th)
                 xr = cx + ct * dx - st * dy
                 yr = cy + st * dx + ct * dy
-                self.x[:self.n_real][sel] = xr
-                self.y[:self.n_real][sel] = yr
-                self.u[:self.n_real][sel] = -om * (yr - cy)
-                self.v[:self.n_real][sel] = om * (xr - cx)
+                x[sel] = xr
+                y[sel] = yr
+                u[sel] = -om * (yr - cy)
+                v[sel] = om * (xr - cx)
 
     def _advance_wall_angles(self, t, dt):
         for g in self.moving_groups:
@@ -403,7 +436,7 @@ class Simulation:
         if fx or fy:
             p_ext = self._body_force_power(fx, fy)  # (2.9.9) at the half step
         if self.forcing is not None:
-            p_ext += self.forcing(self)
+            p_ext += self.comm.sum(self.forcing(self))  # the hook returns this rank's power
         second_half(n, self.kind, self.x, self.y, self.u, self.v, self.u0, self.v0, self.ax, self.ay, fx, fy, dt)
         if self.shift_coef > 0:
             shift_particles(n, self.kind, self.x, self.y, self.gcx, self.gcy, self.shift_coef, 0.05 * self.h)
@@ -415,26 +448,26 @@ class Simulation:
         self.last_dt = dt
         self.viscous_energy -= dt * p_visc
         self.external_energy += dt * p_ext
-        self._rebuild()
+        self._rebuild()  # particles may migrate: n_real changes
         if self.summation:
             self._refresh_ghosts(positions=False)
             self._summation_density(False)
         else:
             self._evaluate_density_rate()
-            add_half_rate(n, self.rho, self.drho, dt)
+            add_half_rate(self.n_real, self.rho, self.drho, dt)
         every = self.params["reinit_every"]
         if every and self.n_steps % every == 0:
             before = self.elastic_energy()
             self._refresh_ghosts(positions=False)
             self._summation_density(True)  # (6.3.4)
             self.smoothing_energy += before - self.elastic_energy()
-        self._scan = guard_scan(n, self.kind, self.x, self.y, self.u, self.v, self.rho, self.ax, self.ay,
-                                self.rho_fluid, not self.periodic_x, not self.periodic_y, *self.escape_box)
+        self._scan = self._global_scan()
         self.check_guards()
 
     def _body_force_power(self, fx, fy):
-        f = self.kind[:self.n_real] == FLUID
-        return float(np.sum(self.m[:self.n_real][f] * (fx * self.u[:self.n_real][f] + fy * self.v[:self.n_real][f])))
+        n = self.n_real
+        f = self.kind[:n] == FLUID
+        return self.comm.sum(float(np.sum(self.m[:n][f] * (fx * self.u[:n][f] + fy * self.v[:n][f]))))
 
     def check_guards(self):
         bad, out, derr, vmax, amax, rmax = self._scan
@@ -456,25 +489,32 @@ class Simulation:
 
     def reverse_velocities(self):
         """v -> -v for every fluid particle; D and the stored F flip/stay so the leapfrog runs backwards."""
-        f = self.kind == FLUID
         n = self.n_real
+        f = self.kind[:n] == FLUID
         self.u[:n][f] *= -1.0
         self.v[:n][f] *= -1.0
-        self.drho[:] *= -1.0  # D is linear in v
+        self.drho[:n] *= -1.0  # D is linear in v
 
     # -------------------------------------------------------------- diagnostics
     def elastic_energy(self):
         n = self.n_real
-        return float(np.sum(self.m[:n] * self.eos.elastic_energy_per_mass(self.rho[:n], self.rho_fluid)))
+        return self.comm.sum(float(np.sum(self.m[:n] * self.eos.elastic_energy_per_mass(self.rho[:n],
+                                                                                        self.rho_fluid))))
 
     def diagnostics(self):
         n = self.n_real
-        f = self.kind == FLUID
+        f = self.kind[:n] == FLUID
         m, x, y, u, v, rho = (a[:n][f] for a in (self.m, self.x, self.y, self.u, self.v, self.rho))
-        ke = 0.5 * float(np.sum(m * (u * u + v * v)))
-        el = self.elastic_energy()
         xc = 0.5 * (self.xlo + self.xhi)
         yc = 0.5 * (self.ylo + self.yhi)
+        sums = self.comm.sum(np.array([
+            0.5 * float(np.sum(m * (u * u + v * v))),
+            float(np.sum(self.m[:n] * self.eos.elastic_energy_per_mass(self.rho[:n], self.rho_fluid))),
+            float(np.sum(m * u)), float(np.sum(m * v)),
+            float(np.sum(m * ((x - xc) * v - (y - yc) * u))),
+            float(np.sum(rho)), float(rho.shape[0])]))
+        ke, el, mx, my, am, rsum, count = (float(t) for t in sums)
+        derr = float(self.comm.max(float(np.max(np.abs(rho / self.rho_fluid - 1.0))) if rho.shape[0] else 0.0))
         return {
             "kinetic_energy": ke,
             "elastic_energy": el,
@@ -482,41 +522,78 @@ class Simulation:
             "external_energy": self.external_energy,
             "smoothing_energy": self.smoothing_energy,
             "total_energy": ke + el + self.viscous_energy + self.smoothing_energy - self.external_energy,
-            "momentum_x": float(np.sum(m * u)),
-            "momentum_y": float(np.sum(m * v)),
-            "angular_momentum": float(np.sum(m * ((x - xc) * v - (y - yc) * u))),
-            "mean_density": float(rho.mean()),
-            "max_density_error": float(np.max(np.abs(rho / self.rho_fluid - 1.0))),
+            "momentum_x": mx,
+            "momentum_y": my,
+            "angular_momentum": am,
+            "mean_density": rsum / count,
+            "max_density_error": derr,
             "dt": self.last_dt,
         }
 
-    def particles(self):
-        """Owned particles sorted by id (copies)."""
+    def _gather_sorted(self, names):
+        """The owned values of `names` from every rank, concatenated on rank 0 and sorted by id (None on the
+        other ranks)."""
         n = self.n_real
-        order = np.argsort(self.id)
-        out = {k: getattr(self, k)[:n][order].copy() for k in ("x", "y", "u", "v", "rho")}
-        out["p"] = self.eos.pressure(out["rho"])
-        out["id"] = self.id[order].copy()
-        out["kind"] = self.kind[order].copy()
+        local = {k: getattr(self, k)[:n].copy() for k in names + ("id",)}
+        parts = self.comm.gather(local)
+        if not self.comm.is_root:
+            return None
+        allp = {k: np.concatenate([q[k] for q in parts]) if len(parts) > 1 else parts[0][k] for k in local}
+        order = np.argsort(allp["id"], kind="stable")
+        return {k: a[order] for k, a in allp.items()}
+
+    def particles(self):
+        """All particles sorted by id (copies) on rank 0; None on the other ranks."""
+        out = self._gather_sorted(("x", "y", "u", "v", "rho", "kind"))
+        if out is not None:
+            out["p"] = self.eos.pressure(out["rho"])
         return out
 
     # -------------------------------------------------------------- checkpoint
-    def state_dict(self):
+    def _scalars(self):
+        return np.array([self.time, self.n_steps, self.viscous_energy, self.external_energy,
+                         self.smoothing_energy, self.last_dt])
+
+    def _wall_angles(self):
+        return np.array([self._wall_angle.get(g, 0.0) for g in range(len(self.setup.wall_motions))])
+
+    def local_state(self):
+        """This rank's particles and the run's scalars (a cheap copy for rolling back after a failure)."""
         n = self.n_real
-        d = {name: getattr(self, name)[:n].copy() for name in SHARED_FLOAT[:6] + REAL_FLOAT + INT_FIELDS}
-        d["scalars"] = np.array([self.time, self.n_steps, self.viscous_energy, self.external_energy,
-                                 self.smoothing_energy, self.last_dt])
-        d["wall_angles"] = np.array([self._wall_angle.get(g, 0.0) for g in range(len(self.setup.wall_motions))])
+        d = {name: getattr(self, name)[:n].copy() for name in STATE_FIELDS}
+        d["scalars"] = self._scalars()
+        d["wall_angles"] = self._wall_angles()
+        return d
+
+    def restore_local(self, d):
+        """Back to a local_state() taken at the same step on every rank."""
+        self.n_real = d["id"].shape[0]
+        self._load_fields(d)
+
+    def state_dict(self):
+        """The whole state, every rank's particles sorted by id, on rank 0 (None elsewhere): a checkpoint that
+        any rank count can resume."""
+        d = self._gather_sorted(STATE_FIELDS)
+        if d is not None:
+            d["scalars"] = self._scalars()
+            d["wall_angles"] = self._wall_angles()
         return d
 
     def load_state_dict(self, d):
+        """Resume from a state_dict (every rank passes the same one and keeps its own block's particles)."""
+        mine = self._owned(d["x"], d["y"]) if self.comm.size > 1 else np.ones(d["id"].shape[0], bool)
+        self.n_real = int(np.count_nonzero(mine))
+        self._load_fields({k: (v[mine] if k in STATE_FIELDS else v) for k, v in d.items()})
+
+    def _load_fields(self, d):
         n = self.n_real
-        for name in SHARED_FLOAT[:6] + REAL_FLOAT + INT_FIELDS:
+        if n + 64 > self.cap:
+            self._resize(int(1.3 * n) + 256)
+        for name in STATE_FIELDS:
             getattr(self, name)[:n] = d[name]
         s = d["scalars"]
         self.time, self.n_steps = float(s[0]), int(s[1])
         self.viscous_energy, self.external_energy, self.smoothing_energy, self.last_dt = map(float, s[2:6])
         self._wall_angle = {g: float(a) for g, a in enumerate(d["wall_angles"])}
         self._rebuild()
-        self._scan = guard_scan(n, self.kind, self.x, self.y, self.u, self.v, self.rho, self.ax, self.ay,
-                                self.rho_fluid, not self.periodic_x, not self.periodic_y, *self.escape_box)
+        self._scan = self._global_scan()

@@ -122,6 +122,8 @@ COMMON = [
     _p("wall_beta_max", 3.0, "-", "cap of the extrapolation factor beta = 1 + d_wall/d_fluid of wall_order 1 "
        "(Morris et al. use 1.5; 8 would leave a lattice's four layers uncapped but makes the cavity's lid "
        "corners unstable)", float, minimum=1.0),
+    _p("decomposition", "auto", "-", "MPI block grid PXxPY (e.g. 2x1; px * py = ranks) or auto (the grid with the "
+       "shortest block perimeter); the answer does not depend on it", str),
     _p("wall_layers", 4, "-", "layers of fixed SPH particles in each no-slip wall", int, minimum=1),
 ]
 

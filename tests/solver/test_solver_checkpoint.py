@@ -5,10 +5,10 @@ import pytest
 import xarray as xr
 
 import solver
-from solver.runner import Runner
+from solver.runner import PROCESS_ATTRS, Runner
 
 CFG = {"nx": 12, "t_end": 0.1, "n_snapshots": 3, "diag_every": 3, "checkpoint_interval": 1e-9, "jitter": 0.2}
-CLOCK_ATTRS = {"wall_time_s", "loop_time_s"}
+CLOCK_ATTRS = set(PROCESS_ATTRS)
 
 
 class Interrupt(KeyboardInterrupt):

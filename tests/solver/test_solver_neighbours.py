@@ -1,12 +1,14 @@
 """Cell-linked list and periodic ghosts (Section 2.11): the pairs found through the cell list are exactly
-the brute-force pairs, and with ghosts they are exactly the minimum-image pairs of the periodic box."""
+the brute-force pairs, and with ghosts (one rank's halo, solver/parallel.py) they are exactly the
+minimum-image pairs of the periodic box."""
 import math
 
 import numpy as np
 import pytest
 
 import solver
-from solver.neighbours import CellList, brute_force_pairs, cell_list_pairs, find_ghosts
+from solver.neighbours import CellList, brute_force_pairs, cell_list_pairs
+from solver.parallel import Domain, SerialComm
 
 from sph_helpers import min_image
 
@@ -38,10 +40,10 @@ def test_cell_list_equals_brute_force_open_box(seed):
     h = 0.05
     radius = 2.0 * h
     cells = CellList(radius, SKIN)
-    # corners pin the bounding box, so the grid origin (xmin - 1e-9 cell) and the cell edges are known
+    # the grid is anchored at the origin (0, 0), so the cell edges are known
     x = np.concatenate([[0.0, 1.0], rng.uniform(0.0, 1.0, 400)])
     y = np.concatenate([[0.0, 1.0], rng.uniform(0.0, 1.0, 400)])
-    x0 = -1e-9 * cells.cell
+    x0 = 0.0
     ex, ey = _edge_points(x0, cells.cell, int(1.0 / cells.cell), rng, 120)
     ex, ey = np.clip(ex, 0.0, 1.0), np.clip(ey, 0.0, 1.0)
     # pairs straddling an edge at a separation just under and just over the radius
@@ -51,7 +53,7 @@ def test_cell_list_equals_brute_force_open_box(seed):
     x = np.concatenate([x, ex, px])
     y = np.concatenate([y, ey, py])
     n = x.size
-    cells.build(x, y, n)
+    cells.build(x, y, np.arange(n), n)
     cl, bf = _pairs_both_ways(x, y, n, n, radius, cells)
     assert len(bf) > 1000
     assert cl == bf
@@ -62,8 +64,18 @@ def test_cell_list_equals_brute_force_open_box(seed):
     assert bf == ref
 
 
+def _serial_halo(x, y, lx, ly, periodic, margin):
+    """Ghosts of one rank with periodic edges: positions and the index of the particle each one copies."""
+    n = x.size
+    dom = Domain(SerialComm(), (1, 1), (0.0, lx, 0.0, ly), periodic, margin)
+    g = dom.build_halo(x, y, n)
+    xa, ya, ia = (np.concatenate([a, np.zeros(g)]) for a in (x, y, np.arange(n, dtype=float)))
+    dom.update(n, [xa, ya, ia], shifted=("x", "y"))
+    return g, xa, ya, ia.astype(int)
+
+
 @pytest.mark.parametrize("seed", [0, 3])
-def test_cell_list_with_find_ghosts_gives_minimum_image_pairs(seed):
+def test_cell_list_with_periodic_ghosts_gives_minimum_image_pairs(seed):
     rng = np.random.default_rng(seed)
     lx, ly = 1.0, 0.8
     h = 0.06
@@ -76,16 +88,9 @@ def test_cell_list_with_find_ghosts_gives_minimum_image_pairs(seed):
     # particles exactly on the periodic edges and exactly at the ghost margin
     x[:6] = [0.0, 0.0, margin, lx - margin, 0.5, 0.25]
     y[:6] = [0.0, ly - margin, 0.3, 0.0, margin, ly - margin]
-    cap = 4 * n
-    src = np.zeros(cap, np.int64)
-    sx = np.zeros(cap)
-    sy = np.zeros(cap)
-    g = find_ghosts(x, y, n, True, True, 0.0, lx, 0.0, ly, margin, src, sx, sy)
+    g, xa, ya, owner = _serial_halo(x, y, lx, ly, (True, True), margin)
     assert g > 0
-    xa = np.concatenate([x, x[src[:g]] + sx[:g]])
-    ya = np.concatenate([y, y[src[:g]] + sy[:g]])
-    owner = np.concatenate([np.arange(n), src[:g]])
-    cells.build(xa, ya, n + g)
+    cells.build(xa, ya, owner, n + g)
     cl, bf = _pairs_both_ways(xa, ya, n, n + g, radius, cells)
     assert cl == bf
     # mapped to owners, the pairs are exactly the minimum-image pairs, each image once
@@ -97,23 +102,32 @@ def test_cell_list_with_find_ghosts_gives_minimum_image_pairs(seed):
     ref = {(a, b) for a, b in zip(*np.nonzero(d < radius)) if a != b}
     assert set(mapped) == ref
     # ghosts are copies shifted by whole periods, only of particles within the margin of an edge
-    assert np.all(np.isin(np.abs(sx[:g]), [0.0, lx])) and np.all(np.isin(np.abs(sy[:g]), [0.0, ly]))
+    sx, sy = xa[n:] - x[owner[n:]], ya[n:] - y[owner[n:]]
+    assert np.all(np.isclose(np.abs(sx), 0.0) | np.isclose(np.abs(sx), lx))
+    assert np.all(np.isclose(np.abs(sy), 0.0) | np.isclose(np.abs(sy), ly))
     near = (x < margin) | (x >= lx - margin) | (y < margin) | (y >= ly - margin)
-    assert set(src[:g].tolist()) == set(np.flatnonzero(near).tolist())
+    assert set(owner[n:].tolist()) == set(np.flatnonzero(near).tolist())
+    # a corner particle has three images, an edge particle one
+    counts = np.bincount(owner[n:], minlength=n)
+    corner = ((x < margin) | (x >= lx - margin)) & ((y < margin) | (y >= ly - margin))
+    assert np.all(counts[corner] == 3) and np.all(counts[near & ~corner] == 1)
 
 
-def test_find_ghosts_reports_the_needed_capacity():
+def test_ghosts_of_a_direction_that_is_not_periodic_do_not_exist():
     rng = np.random.default_rng(5)
     n = 300
     x, y = rng.uniform(0, 1, n), rng.uniform(0, 1, n)
-    big = [np.zeros(4 * n, np.int64), np.zeros(4 * n), np.zeros(4 * n)]
-    g = find_ghosts(x, y, n, True, True, 0.0, 1.0, 0.0, 1.0, 0.2, *big)
-    small = [np.zeros(g // 2, np.int64), np.zeros(g // 2), np.zeros(g // 2)]
-    assert find_ghosts(x, y, n, True, True, 0.0, 1.0, 0.0, 1.0, 0.2, *small) == -g
-    # only-x periodicity: shifts only in x
-    g1 = find_ghosts(x, y, n, True, False, 0.0, 1.0, 0.0, 1.0, 0.2, *big)
-    assert np.all(big[2][:g1] == 0.0) and np.all(big[1][:g1] != 0.0)
-    assert g1 == np.count_nonzero((x < 0.2) | (x >= 0.8))
+    g, xa, ya, owner = _serial_halo(x, y, 1.0, 1.0, (True, False), 0.2)
+    assert np.all(ya[n:] == y[owner[n:]]) and np.allclose(np.abs(xa[n:] - x[owner[n:]]), 1.0, atol=1e-15)
+    assert g == np.count_nonzero((x < 0.2) | (x >= 0.8))
+
+
+def _ghost_owner(sim):
+    """Owned index of the particle each ghost copies (serial run: ids are unique among owned)."""
+    n, g = sim.n_real, sim.n_ghost
+    index_of = np.empty(sim.id[:n].max() + 1, int)
+    index_of[sim.id[:n]] = np.arange(n)
+    return np.concatenate([np.arange(n), index_of[sim.id[n:n + g]]])
 
 
 def _sim_pairs(sim):
@@ -128,7 +142,7 @@ def test_simulation_cell_list_taylor_green():
     cl, bf = _sim_pairs(sim)
     assert cl == bf
     n = sim.n_real
-    owner = np.concatenate([np.arange(n), sim.ghost_src[:sim.n_ghost]])
+    owner = _ghost_owner(sim)
     mapped = {(a, int(owner[b])) for a, b in bf}
     x, y = sim.x[:n], sim.y[:n]
     d = np.hypot(min_image(x[:, None] - x[None, :], 1.0), min_image(y[:, None] - y[None, :], 1.0))
@@ -148,7 +162,7 @@ def test_simulation_cell_list_channel_with_walls():
     assert cl == bf
     n = sim.n_real
     lx = sim.xhi - sim.xlo
-    owner = np.concatenate([np.arange(n), sim.ghost_src[:sim.n_ghost]])
+    owner = _ghost_owner(sim)
     mapped = {(a, int(owner[b])) for a, b in bf}
     x, y = sim.x[:n], sim.y[:n]
     d = np.hypot(min_image(x[:, None] - x[None, :], lx), y[:, None] - y[None, :])

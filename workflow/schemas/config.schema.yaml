@@ -42,6 +42,7 @@ definitions:
     wall_layers: {type: integer, minimum: 1}
     wall_order: {type: integer, enum: [0, 1]}
     wall_beta_max: {type: number, minimum: 1}
+    decomposition: {type: string, pattern: '^(auto|[1-9][0-9]*x[1-9][0-9]*)$'}
 
   solver_overrides:
     description: numerical settings shared by every scene (a variant or the baseline)
