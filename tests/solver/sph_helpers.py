@@ -26,6 +26,30 @@ def run_cli(args, cwd, timeout=300):
                           timeout=timeout, env=env)
 
 
+def mpiexec():
+    """The launcher of the venv's Open MPI (pip wheel), else one on PATH; None when there is none."""
+    import shutil
+
+    for cand in (Path(sys.executable).parent / "mpiexec", shutil.which("mpiexec")):
+        if cand and Path(cand).exists():
+            return str(cand)
+    return None
+
+
+def mpi_env():
+    env = dict(os.environ)
+    env.update({"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+                "OMPI_MCA_mpi_yield_when_idle": "1",
+                "NUMBA_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"})
+    return env
+
+
+def run_mpi(ranks, command, cwd, timeout=600):
+    """Run `command` (a list) on `ranks` MPI ranks in cwd; returns the CompletedProcess (text)."""
+    cmd = [mpiexec(), "--oversubscribe", "-n", str(ranks)] + [str(a) for a in command]
+    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout, env=mpi_env())
+
+
 def min_image(d, length):
     """Minimum-image separation on a periodic side of the given length."""
     return d - length * np.round(d / length)
