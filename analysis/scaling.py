@@ -6,7 +6,7 @@ n_steps, loop_time_s, wall_time_s) in, pandas / dicts out.
 
 Cost model of one step of an nx^2 periodic lattice on P ranks in px x py blocks (1 thread per rank):
 
-    T(P) = C (nx / nx0)^2 / P  +  s G(P)  +  alpha m k(P)  +  b R(P) / beta   (+ delta for P > 1, calibrated)
+    T(P) = C (nx / nx0)^2 / (e P)  +  s G(P)  +  alpha m k(P)  +  b R(P) / beta   (e = 1, or calibrated for P > 1)
 
 C     compute time per step of the nx0 lattice on one core: T(1) (1 - ghost fraction of the 1-rank run)
 s G   building ghosts: G = ghost particles per rank (a band of L = ceil(2 h/dp) layers along the 4 block
@@ -15,8 +15,9 @@ alpha latency, beta bandwidth (ping-pong); k(P) = neighbour ranks of a block (2 
       if both are split), m = messages per neighbour per step; R(P) = remote ghosts per rank (edges shared with
       other ranks), b = bytes per remote ghost per step. m and b come from the measured multi-rank run with the
       most ranks (per-rank volume scaled by the block perimeter); without one they are assumed.
-delta the measured-minus-model step time at that run (synchronisation, imbalance, packing the model misses),
-      added for every P > 1 in the calibrated variant, so it reproduces both T(1) and T(P_m).
+e     compute efficiency of multi-rank runs: 1 in the plain model; in the calibrated variant the value that makes
+      the model reproduce that run's measured time (load imbalance, ranks sharing memory bandwidth, a busy
+      machine), kept for every P > 1, so the calibrated model reproduces both T(1) and T(P_m).
 """
 from __future__ import annotations
 
@@ -35,6 +36,7 @@ __all__ = [
     "model_step_time",
     "model_table",
     "scaling_targets",
+    "cores_used",
 ]
 
 # without a multi-rank run: 8 float64 fields per ghost, sent twice a step (two rate evaluations), and
@@ -90,6 +92,16 @@ def run_record(attrs, nx=None):
     }
 
 
+def cores_used(benchmark_tsv):
+    """cpu_time / wall seconds of a Snakemake benchmark record: the cores a job really got (nan if unknown)."""
+    try:
+        df = pd.read_csv(benchmark_tsv, sep="\t")
+        cpu, wall = float(df["cpu_time"].iloc[-1]), float(df["s"].iloc[-1])
+    except (OSError, KeyError, IndexError, ValueError, pd.errors.EmptyDataError):
+        return math.nan
+    return cpu / wall if wall > 0 else math.nan
+
+
 def blocks(ranks):
     """The most nearly square px x py = ranks (px >= py)."""
     ranks = int(ranks)
@@ -132,11 +144,13 @@ def scaling_table(records, strong_nx, weak_n1, weak_threads=1):
     df = pd.DataFrame(list(records))
     cols = ["study", "ranks", "threads", "cores", "decomposition", "nx", "particles", "particles_per_rank",
             "n_steps", "step_time_s", "core_ns_per_particle_step", "speedup", "efficiency", "ghost_fraction",
-            "comm_bytes_per_rank_per_step", "comm_messages_per_rank_per_step", "step_time_source",
+            "comm_bytes_per_rank_per_step", "comm_messages_per_rank_per_step", "cpu_cores_used", "step_time_source",
             "loop_time_s", "wall_time_s"]
     if df.empty:
         return pd.DataFrame(columns=cols)
     df["particles_per_rank"] = df["particles"] / df["ranks"]
+    if "cpu_cores_used" not in df.columns:
+        df["cpu_cores_used"] = math.nan
     df["core_ns_per_particle_step"] = 1e9 * df["step_time_s"] * df["cores"] / df["particles"].where(df["particles"] > 0)
     out = []
     # which study a run belongs to: its `studies` list if given (the workflow's), else its nx
@@ -179,7 +193,7 @@ def fit_model(table, latency_s, bandwidth_bytes_per_s, h_over_dp=1.95):
         "bytes_per_remote_ghost": float(ASSUMED_BYTES_PER_GHOST),
         "messages_per_neighbour": ASSUMED_MESSAGES_PER_NEIGHBOUR,
         "comm_source": "assumed (no multi-rank run measured)",
-        "calibrated_at_ranks": None, "calibrated_decomposition": None, "overhead_s": 0.0,
+        "calibrated_at_ranks": None, "calibrated_decomposition": None, "compute_efficiency": 1.0,
     }
     multi = strong[(strong["ranks"] > 1) & (strong["threads"] == 1)
                    & np.isfinite(strong["comm_bytes_per_rank_per_step"])]
@@ -193,8 +207,10 @@ def fit_model(table, latency_s, bandwidth_bytes_per_s, h_over_dp=1.95):
             params["comm_source"] = f"measured at {int(m['ranks'])} ranks ({px}x{py})"
         params["calibrated_at_ranks"] = int(m["ranks"])
         params["calibrated_decomposition"] = f"{px}x{py}"
-        params["overhead_s"] = float(m["step_time_s"]) - model_step_time(params, m["ranks"], nx0, (px, py),
-                                                                         calibrated=False)
+        compute, local, wire = model_parts(params, m["ranks"], nx0, (px, py))
+        left = float(m["step_time_s"]) - local - wire
+        if left > 0:
+            params["compute_efficiency"] = compute / left
     return params
 
 
@@ -211,10 +227,10 @@ def model_parts(params, ranks, nx, decomposition=None):
 
 def model_step_time(params, ranks, nx, decomposition=None, calibrated=True):
     """Model time per step of an nx^2 lattice on `ranks` ranks (1 thread each)."""
-    t = sum(model_parts(params, ranks, nx, decomposition))
+    compute, local, wire = model_parts(params, ranks, nx, decomposition)
     if calibrated and int(ranks) > 1:
-        t += params["overhead_s"]
-    return t
+        compute /= params["compute_efficiency"]
+    return compute + local + wire
 
 
 def model_table(params, table, extrapolate_ranks, weak_n1):

@@ -65,9 +65,9 @@ scaling:   # toy size: 60^2, 5 steps (the median skips the first two)
   job_cores: 2
   strong:
     nx: 60
-    runs: [{ranks: 1, threads: 1}, {ranks: 1, threads: 2}]
+    runs: [{ranks: 1, threads: 1}, {ranks: 1, threads: 2}, {ranks: 2, threads: 1}]
   weak:
-    nx_per_rank: 40
-    ranks: [1]
+    nx_per_rank: 42.43   # P = 1: 42^2; P = 2: 60^2 (the strong 2-rank run)
+    ranks: [1, 2]
   extrapolate_ranks: [4, 16]
   pingpong: {sizes: [8, 65536, 1048576], repeats: 50}

@@ -360,6 +360,9 @@ def scaling_figure(runs, model, params, reductions=""):
                       if r.ranks > 1)
         parts.append(f"(b) Weak scaling at about {int(weak.particles_per_rank.iloc[0]):,} particles per rank, "
                      f"efficiency T(1)/T(P): " + (w if w else "only the 1-rank run was made") + ".")
+    starved = starved_runs(runs)
+    if starved:
+        parts.append(starved)
     ms = model[model["study"] == "strong"] if model is not None and len(model) else None
     if ms is not None and len(ms):
         top = ms.sort_values("ranks").iloc[-1]
@@ -373,11 +376,33 @@ def scaling_figure(runs, model, params, reductions=""):
     return " ".join(parts)
 
 
+def starved_runs(runs, below=0.8):
+    """A sentence naming the runs that got less than `below` of their cores (cpu time / wall time), if any."""
+    if runs is None or "cpu_cores_used" not in runs.columns:
+        return ""
+    seen, bad = set(), []
+    for r in runs.itertuples():
+        key = (r.ranks, r.threads, r.nx)
+        if key in seen or not isfinite(r.cpu_cores_used):
+            continue
+        seen.add(key)
+        if r.cpu_cores_used < below * r.cores:
+            bad.append(f"{int(r.ranks)} × {int(r.threads)} at {int(r.nx)}² got {r.cpu_cores_used:.2g} of its "
+                       f"{int(r.cores)} core{'s' if r.cores > 1 else ''}")
+    if not bad:
+        return ""
+    return ("The machine is shared and was busy: " + "; ".join(bad) + " on average (cpu time / wall time of the "
+            "whole job, start-up and output included), so those step times are probably slowed by other load: a "
+            "slowed 1-core baseline inflates every speed-up, a slowed multi-core run deflates its own.")
+
+
 def scaling_model_text(params):
     p = params or {}
-    cal = (f"; calibrated variant adds the {fv(p.get('overhead_s'))} s per step by which the plain model misses the "
-           f"{p.get('calibrated_at_ranks')}-rank run" if p.get("calibrated_at_ranks") else "")
-    return (f"T(P) = C/P + s·G(P) + α·m·k(P) + b·R(P)/β with C = {fv(p.get('compute_s'))} s the 1-core compute time, "
+    cal = (f"; the calibrated variant divides the compute term of every multi-rank run by e = "
+           f"{fv(p.get('compute_efficiency'))}, the compute efficiency that makes it reproduce the measured "
+           f"{p.get('calibrated_at_ranks')}-rank run (imbalance, shared memory bandwidth, a busy machine)"
+           if p.get("calibrated_at_ranks") else "")
+    return (f"T(P) = C/(e·P) + s·G(P) + α·m·k(P) + b·R(P)/β with C = {fv(p.get('compute_s'))} s the 1-core compute time, "
             f"s = {fv(p.get('ghost_cost_s_per_particle'))} s per ghost particle from the 1-rank run, G and R the ghost "
             f"and remote-ghost particles per rank (a {p.get('layers')}-layer band along the block perimeter), k the "
             f"neighbour ranks, α = {_us(p.get('latency_s'))} and β = {_gbs(p.get('bandwidth_bytes_per_s'))} from the "
@@ -394,7 +419,8 @@ def scaling_runs_table(runs):
             "1-thread yardstick of PERFORMANCE.md for one rate evaluation at 300²), speed-up and efficiency (strong: "
             "T(1)/T and speed-up / cores; weak: efficiency T(1)/T(P) and scaled speed-up P × efficiency), ghost "
             "fraction (ghost exchange + migration over the loop time, slowest rank) and the bytes and messages each "
-            "rank sends per step.")
+            "rank sends per step; cpu_cores_used = cpu time / wall time of the job (Snakemake's benchmark), the "
+            "cores it really got on this shared machine.")
 
 
 def scaling_model_table(model, params):
@@ -405,5 +431,6 @@ def scaling_model_table(model, params):
                     f"{fv(r.measured_step_time_s)} s ({pct(r.model_error)})" for r in meas.itertuples())
     return ("Cost model against measurement and its extrapolation to more ranks (1 thread each; blocks chosen as "
             "square as P allows). " + (f"Where both exist: {err}. " if err else "")
-            + "Calibrated = model + the offset that makes it reproduce the largest measured multi-rank run. "
+            + "Calibrated = the model with the compute efficiency that makes it reproduce the largest measured "
+              "multi-rank run. "
               "Rows without a measured time are predictions only.")

@@ -233,7 +233,8 @@ def scaling_runs_table(runs):
     efficiency, ghost fraction and communication per rank (analysis.scaling.scaling_table)."""
     cols = ["study", "ranks", "threads", "decomposition", "particles", "particles_per_rank", "n_steps",
             "step_time_s", "core_ns_per_particle_step", "speedup", "efficiency", "ghost_fraction",
-            "comm_bytes_per_rank_per_step", "comm_messages_per_rank_per_step", "step_time_source"]
+            "comm_bytes_per_rank_per_step", "comm_messages_per_rank_per_step", "cpu_cores_used",
+            "step_time_source"]
     return runs[[c for c in cols if c in runs.columns]].reset_index(drop=True)
 
 

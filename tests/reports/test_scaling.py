@@ -79,7 +79,8 @@ def test_model_reproduces_its_inputs(scaling_data):
     row = model[(model.study == "strong") & (model.ranks == 36)].iloc[0]
     assert not row.measured and row.decomposition == "6x6"
     assert row.model_step_time_s == pytest.approx(compute + local + wire)
-    assert row.calibrated_step_time_s == pytest.approx(compute + local + wire + params["overhead_s"])
+    assert row.calibrated_step_time_s == pytest.approx(compute / params["compute_efficiency"] + local + wire)
+    assert 0 < params["compute_efficiency"] < 1  # the synthetic 2-rank run is slower than the plain model
     assert row.speedup_model == pytest.approx(t1 / row.model_step_time_s)
     # weak: the model's own P = 1 is the baseline
     w1 = model[(model.study == "weak") & (model.ranks == 1)].iloc[0]
@@ -90,7 +91,7 @@ def test_model_without_a_multi_rank_run_assumes_the_volume(scaling_data):
     runs, _, _ = scaling_data
     single = runs[runs.ranks == 1]
     params = scaling.fit_model(single, 1e-6, 1e10)
-    assert params["calibrated_at_ranks"] is None and params["overhead_s"] == 0.0
+    assert params["calibrated_at_ranks"] is None and params["compute_efficiency"] == 1.0
     assert "assumed" in params["comm_source"]
     assert params["bytes_per_remote_ghost"] == scaling.ASSUMED_BYTES_PER_GHOST
     with pytest.raises(ValueError):
@@ -137,5 +138,19 @@ def test_tables_and_captions(scaling_data):
     assert {"model_step_time_s", "calibrated_step_time_s", "measured_step_time_s"} <= set(m.columns)
     cap = captions.scaling_figure(runs, model, params)
     assert "36 CPUs" in cap and "1.6×" in cap and "80%" in cap  # thesis statement, our speed-up and efficiency
-    assert "T(P) = C/P" in cap and "1 µs" in cap and "10 GB/s" in cap
+    assert "T(P) = C/(e·P)" in cap and "1 µs" in cap and "10 GB/s" in cap
     assert "model" in captions.scaling_model_table(model, params)
+
+
+def test_starved_runs_are_named(scaling_data, tmp_path):
+    runs, _, _ = scaling_data
+    bench = tmp_path / "b.tsv"
+    bench.write_text("s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
+                     "20.0\t0:00:20\t1\t1\t1\t1\t0\t0\t60\t24.0\n")
+    assert scaling.cores_used(bench) == pytest.approx(1.2)
+    assert math.isnan(scaling.cores_used(tmp_path / "missing.tsv"))
+    runs = runs.copy()
+    runs["cpu_cores_used"] = [1.0 if c == 1 else (1.2 if t == 2 else 1.9) for c, t in zip(runs.cores, runs.threads)]
+    text = captions.starved_runs(runs)
+    assert "1 × 2 at 700² got 1.2 of its 2 cores" in text and "2 × 1" not in text
+    assert captions.starved_runs(runs.assign(cpu_cores_used=runs.cores)) == ""

@@ -354,6 +354,10 @@ def scaling_runs():
              "path": SCALING_NC.format(ranks=p, rank_threads=t, n=n)} for (p, t, n), st in sorted(runs.items())]
 
 
+def scaling_bench(run):
+    return bench_file("simulate_scaling", f"r{run['ranks']}t{run['threads']}/nx{run['nx']}")
+
+
 def scaling_dt(nx):
     """The fixed step of a scaling run: config dt, or half the smaller of 0.4 h/c and 0.125 h^2/nu."""
     if SCALING["dt"] > 0:
@@ -392,7 +396,7 @@ RUN_BENCHMARKS = (
        if config["conservation"]["enabled"] else [])
     + ([bench_file("reversibility")] if config["reversibility"]["enabled"] else [])
     + [bench_file("stability_case", c) for c in STABILITY_CASES]
-    + [bench_file("simulate_scaling", f"r{r['ranks']}t{r['threads']}/nx{r['nx']}") for r in scaling_runs()]
+    + [scaling_bench(r) for r in scaling_runs()]
     + ([bench_file("mpi_pingpong")] if SCALING_ON and SCALING["pingpong"]["enabled"] else [])
 )
 

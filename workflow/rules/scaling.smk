@@ -52,6 +52,8 @@ rule mpi_pingpong:
 rule analyse_scaling:
     input:
         runs=[r["path"] for r in scaling_runs()],
+        # Snakemake's record of each run: cpu_time / s says how many cores it really got on a shared machine
+        benchmarks=[scaling_bench(r) for r in scaling_runs()],
         pingpong=PINGPONG_JSON if SCALING_ON and SCALING["pingpong"]["enabled"] else [],
         code=ANALYSIS_CODE,
     output:
@@ -63,7 +65,7 @@ rule analyse_scaling:
     benchmark:
         bench_file("analyse_scaling")
     params:
-        runs=scaling_runs(),
+        runs=[{**r, "benchmark": scaling_bench(r)} for r in scaling_runs()],
         strong_nx=SCALING["strong"]["nx"],
         weak=SCALING["weak"],
         extrapolate=SCALING["extrapolate_ranks"],

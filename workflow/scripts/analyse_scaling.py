@@ -17,6 +17,7 @@ for run in p.runs:
         print(f"warning: {run['path']} says ranks={rec['ranks']} threads={rec['threads']}, the workflow asked for "
               f"ranks={run['ranks']} threads={run['threads']}")
     rec["studies"] = list(run["studies"])
+    rec["cpu_cores_used"] = scaling.cores_used(run["benchmark"])
     records.append(rec)
 
 pingpong = None
