@@ -66,7 +66,10 @@ def _run(a):
         from .runner import Runner
         from .scenes import parse_set
 
-        root = parallel.world().is_root  # under mpiexec only rank 0 speaks
+        comm = parallel.world()
+        root = comm.is_root  # under mpiexec only rank 0 speaks
+        if comm.size > 1:
+            _share_cores()
         sim = build(a.scene, parse_set(a.set))
         runner = Runner(sim, out, quiet=a.quiet)
         runner.run(resume=a.resume)
@@ -86,6 +89,19 @@ def _run(a):
         print(f"wrote {out}: {sim.n_steps} steps, t = {sim.time:.6g}, loop {runner.loop_time:.1f} s",
               file=sys.stderr)
     return 0
+
+
+def _share_cores():
+    """Under MPI without NUMBA_NUM_THREADS, split the node's cores between its ranks (no oversubscription)."""
+    if "NUMBA_NUM_THREADS" in os.environ:
+        return
+    import numba
+
+    per_task = os.environ.get("SLURM_CPUS_PER_TASK", "")
+    local = next((int(os.environ[k]) for k in ("OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS")
+                  if os.environ.get(k, "").isdigit()), 1)
+    n = int(per_task) if per_task.isdigit() else max(1, (os.cpu_count() or 1) // local)
+    numba.set_num_threads(max(1, min(n, numba.config.NUMBA_NUM_THREADS)))
 
 
 def main(argv=None):
