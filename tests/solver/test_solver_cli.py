@@ -8,7 +8,7 @@ import pytest
 import xarray as xr
 import yaml
 
-SCENES = ["taylor_green", "couette", "poiseuille", "lid_driven_cavity"]
+SCENES = ["taylor_green", "couette", "poiseuille", "lid_driven_cavity", "decaying_box"]
 TIME_VARS = ["kinetic_energy", "elastic_energy", "viscous_energy", "external_energy", "total_energy", "momentum_x",
              "momentum_y", "angular_momentum", "mean_density", "max_density_error", "dt"]
 SNAP_VARS = ["x", "y", "u", "v", "rho", "p"]
@@ -21,7 +21,8 @@ COMMON_KEYS = ["kernel", "q0", "h_over_dp", "viscosity", "sound_speed", "density
                "n_snapshots", "snapshot_times", "diag_every", "checkpoint_interval", "max_steps", "allow_stiff",
                "density_bound", "wall_layers"]
 SCENE_KEYS = {"taylor_green": ["nx", "re"], "couette": ["ny", "nu", "width", "wall_speed"],
-              "poiseuille": ["ny", "nu", "width", "body_force"], "lid_driven_cavity": ["nx", "re"]}
+              "poiseuille": ["ny", "nu", "width", "body_force"], "lid_driven_cavity": ["nx", "re"],
+              "decaying_box": ["n", "re", "modes", "projection"]}
 
 
 def _one_line_error(r, *words):
@@ -34,7 +35,7 @@ def _one_line_error(r, *words):
     return lines[0]
 
 
-def test_scenes_lists_all_four(cli):
+def test_scenes_lists_every_scene(cli):
     r = cli("scenes")
     assert r.returncode == 0, r.stderr
     listed = [ln.split()[0] for ln in r.stdout.splitlines() if ln.strip()]

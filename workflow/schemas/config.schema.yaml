@@ -87,6 +87,16 @@ definitions:
       nx: {type: integer, minimum: 4}
       re: {type: number, enum: [100, 1000], description: Ghia et al. (1982) tabulate Re 100 and 1000}
 
+  decaying_box_params:
+    type: object
+    additionalProperties: false
+    properties:
+      <<: *common
+      n: {type: integer, minimum: 8}
+      re: {type: number, exclusiveMinimum: 0}
+      modes: {type: integer, minimum: 1}
+      projection: {type: string, enum: [taper, neumann]}
+
   resolutions:
     description: resolution ladder (particles across the domain), strictly increasing
     type: array

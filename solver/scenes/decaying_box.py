@@ -1,0 +1,204 @@
+"""Decaying 2D turbulence in a no-slip box (Robinson 2009, Sections 5.1-5.2; Clercx et al. 1999).
+
+Fluid fills [-1, 1]^2 (rho = 1000) on a cell-centred lattice of n x n particles (dp = 2/n), surrounded by
+`wall_layers` layers of fixed SPH particles at rest (four plane wall groups, as in the cavity, so the
+first-order no-slip of Section 2.6 applies). Initial velocity (Section 5.2):
+
+1. each component is the Chebyshev series (5.2.1), v = sum_{n,m=0..modes} C_nm T_n(x) T_m(y), with
+   T_n(x) = cos(n arccos x), evaluated in the separable form V = T_x C T_y^T on the lattice;
+2. C_nm ~ N(0, sigma_nm) (zero mean, VARIANCE sigma_nm of (5.2.2); every C_0m and C_n0 is 0), drawn as
+   `numpy.random.default_rng(seed).standard_normal((2, modes + 1, modes + 1))` -- index 0 the u
+   coefficients, 1 the v coefficients, then n (x order), then m (y order), C order -- times sqrt(sigma);
+3. tapered by f(x) f(y) of (5.2.3);
+4. projected onto its divergence-free part, (5.2.4)-(5.2.5): solve D G phi = D v, v_d = v - G phi;
+5. scaled so the RMS speed over the fluid particles is 1.
+
+Projection operators (second order, on the lattice). G is the central difference with the even ghost
+phi(-1) = phi(0) across each wall (homogeneous Neumann, d phi/dn = 0 on the wall face); D is the central
+difference with the odd ghost u(-1) = -u(0) (normal velocity 0 on the wall face). Then D = -G^T, so
+L = D G is symmetric, its null space is exactly the constants (the even ghosts couple the two sub-lattices
+of the 2 dp stencil) and D v always lies in its range: the Neumann problem is solvable for every v, and
+D v_d = D v - L phi = 0 to solver precision. phi is pinned to 0 at one point (the constant is irrelevant).
+Why Neumann: the impermeable wall must stay impermeable, i.e. the projection must not add normal flow at
+the wall, which is exactly d phi/dn = 0 (a Dirichlet phi would push fluid through the walls).
+
+The projection cannot also keep the tangential velocity zero (that would over-determine phi), and it does
+not: the plain projection (`projection: neumann`, the thesis' recipe read literally) leaves a slip of RMS
+~0.4 (for U_rms = 1) on the first particle row at every n, i.e. a vortex sheet at t = 0, which undoes the
+quiet start that (5.2.3) is for. `projection: taper` (default) therefore re-applies the taper to the
+stream function: with the discrete stream function psi of v_d (least squares v_d ~ curl psi, i.e.
+curl^T curl psi = curl^T v_d, a Poisson problem with psi = 0 on the wall face by the odd ghost), the field is v = curl(f(x) f(y) psi) with
+curl = (Dy, -Dx). Because Dx = d x I and Dy = I x d (Kronecker products) commute, D curl = 0 exactly, so
+this field is divergence-free to rounding as well; both components vanish at the walls like s^2 (s the
+wall distance), and away from the walls (f f = 1) it equals v_d.
+
+Scales: L = 1 (half-width), U = 1 (the initial RMS speed), nu = 1/re. The kinetic energy is then
+E(0) = 1/2 sum m |v|^2 = 1/2 rho (area) <|v|^2> = 1/2 * 1000 * 4 * 1 = 2000, the value quoted in Section 5.5
+(and Clercx et al.'s E(0) = 1/2 int |u|^2 dA = 2 per unit density). The "E(0) = 1 per unit mass" of
+Section 5.2 is then <|v|^2> = sum m |v|^2 / M = 1 (twice the kinetic energy per unit mass, 0.5); we follow
+the unambiguous U_rms = 1 of Section 5.1 and E(0) = 2000 of Section 5.5. The velocity scale handed to the
+solver is the maximum initial speed |v|max, so `sound_speed` (in units of it) = 10 gives c0 = 10 |v|max
+as in Section 5.2.
+"""
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.polynomial import chebyshev
+
+from ..errors import InputError
+from .base import FLUID, WALL, SceneSetup, WallMotion, lattice
+from .params import Param
+
+NAME = "decaying_box"
+DOC = ("decaying 2D turbulence in the no-slip box [-1, 1]^2, Chebyshev random initial field, U_rms = 1, "
+       "L = 1 (Robinson 2009 Ch. 5, Clercx et al. 1999)")
+RHO = 1000.0
+PARAMS = [
+    Param("n", 100, "-", "fluid particles per side (dp = 2/n; thesis 300)", int, minimum=8),
+    Param("re", 1500.0, "-", "Reynolds number L U / nu (L = 1 half-width, U = 1 initial RMS speed): nu = 1/re",
+          float, minimum=0.0, exclusive_minimum=True),
+    Param("modes", 65, "-", "highest Chebyshev order per direction of the initial series (5.2.1)", int, minimum=1),
+    Param("projection", "taper", "-", "divergence-free projection of the initial field: neumann (5.2.5) with "
+          "d phi/dn = 0, or taper (default: then also taper (5.2.3) its stream function, so the walls start "
+          "without slip)", str, ("taper", "neumann")),
+    Param("seed", 0, "-", "seed of the initial coefficients C_nm (numpy default_rng; see the scene docstring "
+          "for the draw order)", int, minimum=0),
+    Param("kernel", "cubic_spline", "-", "SPH kernel (the thesis uses the cubic spline (2.4.5) in Ch. 5)", str,
+          ("cubic_spline", "wendland_c2", "generalised_cubic")),
+    Param("h_over_dp", 1.95, "-", "smoothing length over particle spacing (thesis 1.95)", float, minimum=0.5),
+    Param("sound_speed", 10.0, "velocity scale", "sound speed c0 in units of the scene's velocity scale, "
+          "which is the maximum initial speed |v|max (thesis: c0 = 10 |v|max)", float, minimum=0.0,
+          exclusive_minimum=True),
+    Param("t_end", 60.0, "L/U", "end time (E decays to ~1e-3 E(0) and L~ reaches ~0.6 by t ~ 60)", float,
+          minimum=0.0, exclusive_minimum=True),
+]
+
+
+# ---- the initial field (Section 5.2) ----
+
+def sigma(modes):
+    """(5.2.2) variance of C_nm, n, m = 0..modes: s(n) s(m) with s(k) = k / (1 + (k/8)^4)."""
+    k = np.arange(modes + 1, dtype=np.float64)
+    s = k / (1.0 + (k / 8.0) ** 4)
+    return np.outer(s, s)
+
+
+def draw_coefficients(modes, rng):
+    """C[c, n, m] for the components c = 0 (u), 1 (v): zero-mean Gaussian with variance sigma_nm."""
+    z = rng.standard_normal((2, modes + 1, modes + 1))
+    return z * np.sqrt(sigma(modes))
+
+
+def chebyshev_grid(xs, ys, C):
+    """(5.2.1) on the grid xs x ys, separable: V[i, j] = sum_nm T_n(xs_i) C_nm T_m(ys_j) = (T_x C T_y^T)_ij."""
+    deg_x, deg_y = C.shape[0] - 1, C.shape[1] - 1
+    return chebyshev.chebvander(xs, deg_x) @ C @ chebyshev.chebvander(ys, deg_y).T
+
+
+def chebyshev_points(x, y, C):
+    """(5.2.1) at scattered points (x_a, y_a): sum_n T_n(x_a) (C T_y^T)_na."""
+    deg_x, deg_y = C.shape[0] - 1, C.shape[1] - 1
+    return np.einsum("am,am->a", chebyshev.chebvander(x, deg_x) @ C, chebyshev.chebvander(y, deg_y))
+
+
+def taper(x):
+    """(5.2.3) f(x) = 1 - exp(-100 (1 - x^2)^2)."""
+    return 1.0 - np.exp(-100.0 * (1.0 - x * x) ** 2)
+
+
+def _grad_1d(n, dp):
+    """Central difference with the even (Neumann) ghost phi(-1) = phi(0), phi(n) = phi(n-1)."""
+    g = sp.diags([-np.ones(n - 1), np.ones(n - 1)], [-1, 1], shape=(n, n), format="lil")
+    g[0, 0] = -1.0
+    g[n - 1, n - 1] = 1.0
+    return (g / (2.0 * dp)).tocsr()
+
+
+def fd_operators(n, dp):
+    """(Gx, Gy, Dx, Dy) on the n x n lattice flattened with x index major (as base.lattice). D = -G^T: the
+    central difference with the odd ghost u(-1) = -u(0) (zero normal velocity at the wall face)."""
+    g = _grad_1d(n, dp)
+    eye = sp.identity(n, format="csr")
+    gx, gy = sp.kron(g, eye, format="csr"), sp.kron(eye, g, format="csr")
+    return gx, gy, (-gx.T).tocsr(), (-gy.T).tocsr()
+
+
+def divergence(u, v, n, dp):
+    """Discrete divergence D v of the projection (u, v flattened like base.lattice)."""
+    _, _, dx, dy = fd_operators(n, dp)
+    return dx @ u + dy @ v
+
+
+def project(u, v, n, dp):
+    """(5.2.4)-(5.2.5): v_d = v - G phi with D G phi = D v (Neumann, phi pinned to 0 at the first point)."""
+    gx, gy, dx, dy = fd_operators(n, dp)
+    lap = (dx @ gx + dy @ gy).tocsc()  # (5.2.5) L = D G
+    rhs = dx @ u + dy @ v
+    phi = _solve_pinned(lap, rhs)
+    return u - gx @ phi, v - gy @ phi
+
+
+def _solve_pinned(a, rhs):
+    """Solve the singular symmetric a x = rhs (null space spanned by z with z[0] != 0, rhs in the range) with
+    x[0] = 0: the residual r is 0 except r[0], and z.r = 0, so the dropped first equation holds too."""
+    x = np.zeros(rhs.size)
+    x[1:] = spla.splu(a[1:, 1:].tocsc(), permc_spec="MMD_AT_PLUS_A").solve(rhs[1:])
+    return x
+
+
+def stream_taper(u, v, n, dp, weight):
+    """curl(weight psi) with curl = (Dy, -Dx) and psi the least-squares stream function of (u, v):
+    (Dx^T Dx + Dy^T Dy) psi = Dy^T u - Dx^T v. Its null space is the lattice checkerboard (killed by D)."""
+    _, _, dx, dy = fd_operators(n, dp)
+    psi = _solve_pinned((dx.T @ dx + dy.T @ dy).tocsc(), dy.T @ u - dx.T @ v)
+    q = weight * psi
+    return dy @ q, -(dx @ q)
+
+
+def initial_velocity(n, modes, seed, projection="taper"):
+    """Fluid lattice (x, y) and the initial velocity (u, v) of Section 5.2, RMS speed 1. projection: taper,
+    neumann or none (the tapered series, not divergence-free; for tests)."""
+    dp = 2.0 / n
+    xs = -1.0 + (np.arange(n) + 0.5) * dp
+    C = draw_coefficients(modes, np.random.default_rng(seed))
+    f = taper(xs)
+    ff = np.outer(f, f)
+    u = (chebyshev_grid(xs, xs, C[0]) * ff).ravel()
+    v = (chebyshev_grid(xs, xs, C[1]) * ff).ravel()
+    if projection != "none":
+        u, v = project(u, v, n, dp)
+    if projection == "taper":
+        u, v = stream_taper(u, v, n, dp, ff.ravel())
+    s = np.sqrt(np.mean(u * u + v * v))
+    if not s > 0:
+        raise InputError("decaying_box: the initial field vanishes (modes too small?)")
+    x, y = lattice(n, n, dp, -1.0, -1.0)
+    return x, y, u / s, v / s
+
+
+def build(p):
+    n = p["n"]
+    if n < 8:
+        raise InputError(f"n: at least 8 fluid particles per side are needed, got {n}")
+    dp = 2.0 / n
+    nl = p["wall_layers"]
+    xf, yf, uf, vf = initial_velocity(n, p["modes"], p["seed"], p["projection"])
+    xa, ya = lattice(n + 2 * nl, n + 2 * nl, dp, -1.0 - nl * dp, -1.0 - nl * dp)
+    out = (np.abs(xa) > 1.0) | (np.abs(ya) > 1.0)
+    xw, yw = xa[out], ya[out]
+    # wall groups with their planes n.r = c (n into the fluid): bottom (corners included), left, right, top
+    gw = np.where(yw < -1.0, 0, np.where(yw > 1.0, 3, np.where(xw < -1.0, 1, 2))).astype(np.int16)
+    order = np.argsort(gw, kind="stable")
+    xw, yw, gw = xw[order], yw[order], gw[order]
+    x = np.concatenate([xf, xw])
+    y = np.concatenate([yf, yw])
+    group = np.concatenate([np.full(xf.size, -1, np.int16), gw])
+    kind = np.where(group < 0, FLUID, WALL).astype(np.int8)
+    u = np.concatenate([uf, np.zeros(xw.size)])
+    v = np.concatenate([vf, np.zeros(xw.size)])
+    motions = [WallMotion("rest", plane=(0.0, 1.0, -1.0)), WallMotion("rest", plane=(1.0, 0.0, -1.0)),
+               WallMotion("rest", plane=(-1.0, 0.0, -1.0)), WallMotion("rest", plane=(0.0, -1.0, -1.0))]
+    vmax = float(np.sqrt(np.max(uf * uf + vf * vf)))
+    return SceneSetup(x=x, y=y, u=u, v=v, rho=np.full(x.size, RHO), m=np.full(x.size, RHO * dp * dp), kind=kind,
+                      group=group, wall_motions=motions, dp=dp, rho_fluid=RHO, velocity_scale=vmax,
+                      nu=1.0 / p["re"], domain=(-1.0, 1.0, -1.0, 1.0), periodic=(False, False))
