@@ -7,11 +7,14 @@ cells of side 2h (1 + skin) / REACH and a (2 REACH + 1)^2 stencil: with REACH = 
 serve a later evaluation as long as no particle has moved more than skin*h since the build.
 Owned particles are counting-sorted by cell (so neighbours are close in memory); the cell list indexes both
 owned and ghost particles through ``cell_order``.
+
+The pair loops walk a half Verlet list (NeighbourList) built from the cell list with the same radius
+2h (1 + skin): each owned pair once, each owned-ghost pair once from the owned side.
 """
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 REACH = 2  # cells per interaction radius
 
@@ -113,13 +116,28 @@ def wrap_periodic(x, y, n, periodic_x, periodic_y, xlo, xhi, ylo, yhi):
         if periodic_x:
             if x[i] < xlo:
                 x[i] += lx
+                if x[i] >= xhi:  # -tiny + lx rounds to xhi: keep the result in [xlo, xhi) (wrap is idempotent)
+                    x[i] = xlo
             elif x[i] >= xhi:
                 x[i] -= lx
         if periodic_y:
             if y[i] < ylo:
                 y[i] += ly
+                if y[i] >= yhi:
+                    y[i] = ylo
             elif y[i] >= yhi:
                 y[i] -= ly
+
+
+@njit(cache=True)
+def max_displacement2(x, y, x0, y0, n):
+    """max_i |r_i - r0_i|^2 over owned particles."""
+    d = 0.0
+    for i in range(n):
+        dx = x[i] - x0[i]
+        dy = y[i] - y0[i]
+        d = max(d, dx * dx + dy * dy)
+    return d
 
 
 @njit(cache=True)
@@ -184,6 +202,146 @@ class CellList:
         order = np.empty(n, np.int64)
         counting_sort(cell_of, n, ncx * ncy, start, order)
         return order
+
+
+@njit(parallel=True, cache=True)
+def count_half_pairs(x, y, n_real, cell_of, cell_start, cell_order, ncx, ncy, r2list, count, top):
+    """Per owned a: the number of partners b > a (owned or ghost) with |r_ab|^2 < r2list, and top[a] = 1 + the
+    largest owned partner (at least a + 1)."""
+    for a in prange(n_real):
+        c = cell_of[a]
+        cy = c // ncx
+        cx = c - cy * ncx
+        xa = x[a]
+        ya = y[a]
+        cnt = 0
+        t = a + 1
+        for yy in range(max(cy - REACH, 0), min(cy + REACH + 1, ncy)):
+            for xx in range(max(cx - REACH, 0), min(cx + REACH + 1, ncx)):
+                nb = yy * ncx + xx
+                for k in range(cell_start[nb], cell_start[nb + 1]):
+                    b = cell_order[k]
+                    if b <= a:
+                        continue
+                    dx = xa - x[b]
+                    dy = ya - y[b]
+                    if dx * dx + dy * dy < r2list:
+                        cnt += 1
+                        if b < n_real and b >= t:
+                            t = b + 1
+        count[a] = cnt
+        top[a] = t
+
+
+@njit(parallel=True, cache=True)
+def fill_half_pairs(x, y, n_real, cell_of, cell_start, cell_order, ncx, ncy, r2list, nbr_start, nbr_index):
+    """The partners counted by count_half_pairs, in cell-stencil order."""
+    for a in prange(n_real):
+        c = cell_of[a]
+        cy = c // ncx
+        cx = c - cy * ncx
+        xa = x[a]
+        ya = y[a]
+        j = nbr_start[a]
+        for yy in range(max(cy - REACH, 0), min(cy + REACH + 1, ncy)):
+            for xx in range(max(cx - REACH, 0), min(cx + REACH + 1, ncx)):
+                nb = yy * ncx + xx
+                for k in range(cell_start[nb], cell_start[nb + 1]):
+                    b = cell_order[k]
+                    if b <= a:
+                        continue
+                    dx = xa - x[b]
+                    dy = ya - y[b]
+                    if dx * dx + dy * dy < r2list:
+                        nbr_index[j] = b
+                        j += 1
+
+
+@njit(cache=True)
+def chunk_table(count, top, n_real, nbr_start, ch_lo, ch_top, ch_off, ch_first):
+    """CSR offsets from the counts, and the chunks: chunk c owns particles ch_lo[c]..ch_lo[c+1]-1 and
+    accumulates into rows ch_off[c].. of the shared buffer for particles ch_lo[c]..ch_top[c]-1 (its own and
+    the later owned partners); ch_first[c] is the first chunk whose window reaches chunk c. Returns the rows."""
+    nbr_start[0] = 0
+    for a in range(n_real):
+        nbr_start[a + 1] = nbr_start[a] + count[a]
+    nch = ch_lo.shape[0] - 1
+    for c in range(nch + 1):
+        ch_lo[c] = (c * n_real) // nch
+    off = 0
+    for c in range(nch):
+        t = ch_lo[c + 1]
+        for a in range(ch_lo[c], ch_lo[c + 1]):
+            t = max(t, top[a])
+        ch_top[c] = t
+        ch_off[c] = off
+        off += t - ch_lo[c]
+    ch_off[nch] = off
+    for c in range(nch):
+        f = c
+        for c2 in range(c):
+            if ch_top[c2] > ch_lo[c]:
+                f = c2
+                break
+        ch_first[c] = f
+    return off
+
+
+def n_chunks(n_real):
+    """Chunks of the pair loops: a function of n_real only (never of the thread count), so that the sums, and
+    hence the results, do not depend on the number of threads. A multiple of 24 (prange splits its range
+    evenly over the threads: 1, 2, 3, 4, 6, 8, 12 or 24 threads get equal shares), about 4096 particles each,
+    at least 64 particles each."""
+    return max(1, min(n_real // 64, 24 * max(1, round(n_real / (24 * 4096)))))
+
+
+class NeighbourList:
+    """Half Verlet list in CSR form: the partners of owned a are nbr_index[nbr_start[a]:nbr_start[a+1]], every
+    b > a (owned or ghost) closer than `radius` when built. Each pair is visited once; the loops add the
+    partner's share into chunk-private rows of `acc` (see chunk_table), reduced in a fixed order."""
+
+    def __init__(self, radius):
+        self.radius = radius
+        self.n_real = 0
+        self.nbr_start = np.zeros(1, np.int64)
+        self.nbr_index = np.zeros(0, np.int32)
+        self._count = np.zeros(0, np.int64)
+        self._top = np.zeros(0, np.int64)
+        self.ch_lo = self.ch_top = self.ch_off = self.ch_first = np.zeros(1, np.int64)
+        self.rows = 0
+        self._acc = np.zeros(0)
+
+    def build(self, x, y, n_real, cells):
+        if self._count.shape[0] != n_real:
+            self._count = np.zeros(n_real, np.int64)
+            self._top = np.zeros(n_real, np.int64)
+            self.nbr_start = np.zeros(n_real + 1, np.int64)
+        nch = n_chunks(n_real)
+        if self.ch_lo.shape[0] != nch + 1:
+            self.ch_lo = np.zeros(nch + 1, np.int64)
+            self.ch_top = np.zeros(nch, np.int64)
+            self.ch_off = np.zeros(nch + 1, np.int64)
+            self.ch_first = np.zeros(nch, np.int64)
+        r2 = self.radius * self.radius
+        count_half_pairs(x, y, n_real, cells.cell_of, cells.cell_start, cells.cell_order, cells.ncx, cells.ncy, r2,
+                         self._count, self._top)
+        self.rows = chunk_table(self._count, self._top, n_real, self.nbr_start, self.ch_lo, self.ch_top, self.ch_off,
+                                self.ch_first)
+        total = int(self.nbr_start[n_real])
+        if self.nbr_index.shape[0] < total:
+            self.nbr_index = np.zeros(int(total * 1.2) + 64, np.int32)
+        fill_half_pairs(x, y, n_real, cells.cell_of, cells.cell_start, cells.cell_order, cells.ncx, cells.ncy, r2,
+                        self.nbr_start, self.nbr_index)
+        if self._acc.shape[0] < 8 * self.rows:
+            self._acc = np.zeros(8 * (int(self.rows * 1.2) + 64))
+        self.n_real = n_real
+
+    def acc(self, fields):
+        """The accumulation buffer viewed as (rows, fields) (a view: no allocation of data)."""
+        return self._acc[:self.rows * fields].reshape(self.rows, fields)
+
+    def chunks(self):
+        return self.ch_lo, self.ch_top, self.ch_off, self.ch_first
 
 
 @njit(cache=True)

@@ -9,8 +9,9 @@ One step is the reversible leapfrog (2.7.6)-(2.7.11):
     r^1     = r^1/2 + dt/2 v^1                    (2.7.10)
     rho^1   = rho^1/2 + dt/2 D(r^1, v^1)          (2.7.11)
 
-so each step costs one full rate evaluation and one continuity-only pass. The cell list built at r^1 serves
-D(r^1, v^1) and, thanks to its skin, F at the next half step. Wall particles keep their prescribed velocity
+so each step costs one full rate evaluation and one continuity-only pass. Both walk a half Verlet list of
+radius 2h (1 + skin), rebuilt (with the cell sort and the ghosts) only when some particle has moved more than
+half the skin since the last rebuild (_needs_rebuild); in between only the ghosts are refreshed. Wall particles keep their prescribed velocity
 (zeroth-order no-slip, Section 2.6) and evolve their density by continuity like the fluid.
 """
 import math
@@ -22,7 +23,8 @@ from . import rates
 from .eos import Tait, eos_fields
 from .errors import InputError, NumericalFailure
 from .kernels import KERNEL_CODES, kernel_value
-from .neighbours import CellList, find_ghosts, permute, refresh_ghost_field, refresh_ghost_positions, wrap_periodic
+from .neighbours import (CellList, NeighbourList, find_ghosts, max_displacement2, permute, refresh_ghost_field,
+                         refresh_ghost_positions, wrap_periodic)
 from .scenes.base import FLUID
 from .viscosity import SOFTENING, VISCOSITY_CODES, viscosity_parameter
 
@@ -222,6 +224,7 @@ class Simulation:
         self.bplane = np.full(cap, -1, np.int64)
         self.kind_all = np.zeros(cap, np.int8)  # kind of owned and ghost particles, for the pair loops
         self.n_ghost = 0
+        self.nlist = NeighbourList(self.cells.reach_length)  # half Verlet list + pair-loop accumulators
         self._tmp_f = np.zeros(n)
         self._tmp_i = {np.dtype(np.int8): np.zeros(n, np.int8), np.dtype(np.int64): np.zeros(n, np.int64),
                        np.dtype(np.int16): np.zeros(n, np.int16)}
@@ -268,6 +271,7 @@ class Simulation:
             self.cells.build(self.x, self.y, n + self.n_ghost)
         except RuntimeError as e:
             raise NumericalFailure(str(e), self.n_steps, self.time) from None
+        self.nlist.build(self.x, self.y, n, self.cells)
         self._built_x = self.x[:n].copy()
         self._built_y = self.y[:n].copy()
 
@@ -294,21 +298,22 @@ class Simulation:
         for f in (self.u, self.v, self.rho):
             refresh_ghost_field(f, n, g, self.ghost_src)
 
-    def _moved_too_far(self):
-        n = self.n_real
-        d2 = (self.x[:n] - self._built_x) ** 2 + (self.y[:n] - self._built_y) ** 2
-        return 2.0 * math.sqrt(float(d2.max())) > self.cells.skin_length
+    def _needs_rebuild(self):
+        """True when two particles may have approached by more than the skin since the last rebuild (twice the
+        largest displacement): the neighbour list and the ghosts no longer hold every pair closer than 2h."""
+        d2 = max_displacement2(self.x, self.y, self._built_x, self._built_y, self.n_real)
+        return 2.0 * math.sqrt(d2) > self.cells.skin_length
 
     # -------------------------------------------------------------- rates
     def _summation_density(self, shepard):
-        c = self.cells
-        rates.density_sum(self.n_real, self.x, self.y, self.m, c.cell_of, c.cell_start, c.cell_order, c.ncx,
-                          c.ncy, self.h, self.kcode, self.q0, shepard, self.rho)
+        nl = self.nlist
+        rates.density_sum(self.n_real, self.x, self.y, self.m, nl.nbr_start, nl.nbr_index, *nl.chunks(), nl.acc(2),
+                          self.h, self.kcode, self.q0, shepard, self.rho)
 
     def _evaluate_full(self, initial=False):
         """F and D at the current (half-step) state; returns the viscous power."""
         n = self.n_real
-        if not initial and self._moved_too_far():
+        if not initial and self._needs_rebuild():
             self._rebuild()
         self._refresh_ghosts()
         if self.summation:
@@ -317,10 +322,10 @@ class Simulation:
         nt = n + self.n_ghost
         e = self.eos
         eos_fields(nt, self.rho, e.rho0, e.B, e.c0, self.pr2, self.cs, self.p)
-        c = self.cells
+        nl = self.nlist
         self.n_pairs = rates.full_rates(
-            n, self.x, self.y, self.u, self.v, self.rho, self.m, self.pr2, self.cs, c.cell_of, c.cell_start,
-            c.cell_order, c.ncx, c.ncy, self.h, self.kcode, self.q0, self.vcode, self.visc_a, SOFTENING,
+            n, self.x, self.y, self.u, self.v, self.rho, self.m, self.pr2, self.cs, nl.nbr_start, nl.nbr_index,
+            *nl.chunks(), nl.acc(7), self.h, self.kcode, self.q0, self.vcode, self.visc_a, SOFTENING,
             self.nu, self.ac_eps, self.ac_n, self.ac_winv, self.shift_coef > 0, self.n_boundary > 0, self.kind_all, self.bplane,
             self.plane_nx, self.plane_ny, self.plane_c, self.params["wall_beta_max"], self.drho, self.ax, self.ay,
             self.avx, self.avy, self.gcx, self.gcy)
@@ -328,9 +333,10 @@ class Simulation:
 
     def _evaluate_density_rate(self):
         self._refresh_ghosts(positions=False)
-        c = self.cells
-        rates.density_rate(self.n_real, self.x, self.y, self.u, self.v, self.m, self.kind_all, c.cell_of, c.cell_start,
-                           c.cell_order, c.ncx, c.ncy, self.h, self.kcode, self.q0, self.drho)
+        nl = self.nlist
+        rates.density_rate(self.n_real, self.x, self.y, self.u, self.v, self.m, self.n_boundary > 0, self.kind_all,
+                           nl.nbr_start, nl.nbr_index, *nl.chunks(), nl.acc(1), self.h, self.kcode, self.q0,
+                           self.drho)
 
     # -------------------------------------------------------------- walls
     def _place_moving_walls(self, t):
@@ -415,7 +421,10 @@ class Simulation:
         self.last_dt = dt
         self.viscous_energy -= dt * p_visc
         self.external_energy += dt * p_ext
-        self._rebuild()
+        if self._needs_rebuild():
+            self._rebuild()
+        else:
+            self._refresh_ghosts()
         if self.summation:
             self._refresh_ghosts(positions=False)
             self._summation_density(False)
@@ -507,6 +516,8 @@ class Simulation:
         d["scalars"] = np.array([self.time, self.n_steps, self.viscous_energy, self.external_energy,
                                  self.smoothing_energy, self.last_dt])
         d["wall_angles"] = np.array([self._wall_angle.get(g, 0.0) for g in range(len(self.setup.wall_motions))])
+        d["built_x"] = self._built_x.copy()  # positions at the last rebuild: the neighbour-list schedule
+        d["built_y"] = self._built_y.copy()
         return d
 
     def load_state_dict(self, d):
@@ -517,6 +528,15 @@ class Simulation:
         self.time, self.n_steps = float(s[0]), int(s[1])
         self.viscous_energy, self.external_energy, self.smoothing_energy, self.last_dt = map(float, s[2:6])
         self._wall_angle = {g: float(a) for g, a in enumerate(d["wall_angles"])}
-        self._rebuild()
+        if "built_x" in d:
+            # rebuild at the positions of the saved run's last rebuild (the sort is then the identity), so the
+            # particle order, ghosts, neighbour list and rebuild schedule are those of an uninterrupted run
+            x, y = self.x[:n].copy(), self.y[:n].copy()
+            self.x[:n], self.y[:n] = d["built_x"], d["built_y"]
+            self._rebuild()
+            self.x[:n], self.y[:n] = x, y
+            self._refresh_ghosts()
+        else:
+            self._rebuild()
         self._scan = guard_scan(n, self.kind, self.x, self.y, self.u, self.v, self.rho, self.ax, self.ay,
                                 self.rho_fluid, not self.periodic_x, not self.periodic_y, *self.escape_box)
