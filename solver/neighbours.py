@@ -2,14 +2,16 @@
 
 Particles 0..n_real-1 are owned; ghost copies of particles near a periodic edge are appended after them
 (DESIGN: ghosts unify periodicity and, later, MPI). The thesis uses cells of side 2h and a 3x3 stencil; we use
-cells of side 2h (1 + skin) / REACH and a (2 REACH + 1)^2 stencil: with REACH = 2 the candidate area is
-30 h^2 instead of 44 h^2 for the same 12.6 h^2 of true neighbours. The skin lets a list built at one position
-serve a later evaluation as long as no particle has moved more than skin*h since the build.
+cells of side 2h (1 + skin) / REACH and a (2 REACH + 1)^2 stencil: with REACH = 2 and skin 0.2 the candidate
+area is 36 h^2 instead of 52 h^2 for the 18 h^2 of the list radius 2.4 h. The skin lets a list built at one
+position serve later evaluations as long as no two particles have approached by more than skin*2h (each moved
+at most skin*h) since the build.
 Owned particles are counting-sorted by cell (so neighbours are close in memory); the cell list indexes both
 owned and ghost particles through ``cell_order``.
 
 The pair loops walk a half Verlet list (NeighbourList) built from the cell list with the same radius
-2h (1 + skin): each owned pair once, each owned-ghost pair once from the owned side.
+2h (1 + skin): each owned pair once, each owned-ghost pair once from the owned side. It is built in one pass
+(scan_half_pairs, into chunk regions of a scratch sized from the previous build) and compacted to CSR.
 """
 import math
 
@@ -205,69 +207,88 @@ class CellList:
 
 
 @njit(parallel=True, cache=True)
-def count_half_pairs(x, y, n_real, cell_of, cell_start, cell_order, ncx, ncy, r2list, count, top):
-    """Per owned a: the number of partners b > a (owned or ghost) with |r_ab|^2 < r2list, and top[a] = 1 + the
-    largest owned partner (at least a + 1)."""
-    for a in prange(n_real):
-        c = cell_of[a]
-        cy = c // ncx
-        cx = c - cy * ncx
-        xa = x[a]
-        ya = y[a]
-        cnt = 0
-        t = a + 1
-        for yy in range(max(cy - REACH, 0), min(cy + REACH + 1, ncy)):
-            for xx in range(max(cx - REACH, 0), min(cx + REACH + 1, ncx)):
-                nb = yy * ncx + xx
-                for k in range(cell_start[nb], cell_start[nb + 1]):
+def scan_half_pairs(x, y, n_real, cell_of, cell_start, cell_order, ncx, ncy, r2list, r2core, ch_lo, scr_off, scratch,
+                    local_start, ch_count, top):
+    """One pass over the cell stencils, chunk by chunk: the partners b > a (owned or ghost) of each owned a with
+    |r_ab|^2 < r2list, those closer than sqrt(r2core) (the interaction radius) first and the skin ones after
+    them (so the pair loops' distance test is well predicted), appended to the chunk's scratch region
+    scr_off[c]..scr_off[c+1]-1 from local_start[a]; top[a] = 1 + the largest owned partner (at least a + 1).
+    ch_count[c] = the entries written, or -1 when the region could be too small (then nothing is usable)."""
+    nch = ch_lo.shape[0] - 1
+    for c in prange(nch):
+        p = scr_off[c]
+        end = scr_off[c + 1]
+        skin_b = np.empty(256, np.int32)
+        ch_count[c] = -1
+        full = False
+        for a in range(ch_lo[c], ch_lo[c + 1]):
+            cell = cell_of[a]
+            cy = cell // ncx
+            cx = cell - cy * ncx
+            x0 = max(cx - REACH, 0)
+            x1 = min(cx + REACH + 1, ncx)
+            y0 = max(cy - REACH, 0)
+            y1 = min(cy + REACH + 1, ncy)
+            cand = 0
+            for yy in range(y0, y1):
+                cand += cell_start[yy * ncx + x1] - cell_start[yy * ncx + x0]
+            if p + cand > end:
+                full = True
+                break
+            if cand > skin_b.shape[0]:
+                skin_b = np.empty(2 * cand, np.int32)
+            local_start[a] = p
+            xa = x[a]
+            ya = y[a]
+            ns = 0
+            t = a + 1
+            for yy in range(y0, y1):
+                # the stencil cells of one row are consecutive in cell_order: one loop per row
+                for k in range(cell_start[yy * ncx + x0], cell_start[yy * ncx + x1]):
                     b = cell_order[k]
                     if b <= a:
                         continue
                     dx = xa - x[b]
                     dy = ya - y[b]
-                    if dx * dx + dy * dy < r2list:
-                        cnt += 1
-                        if b < n_real and b >= t:
-                            t = b + 1
-        count[a] = cnt
-        top[a] = t
+                    r2 = dx * dx + dy * dy
+                    inside = r2 < r2list
+                    core = r2 < r2core
+                    # branch-free (no `and`/`or`: they branch): write, then keep it only if accepted
+                    scratch[p] = b
+                    p += core
+                    skin_b[ns] = b
+                    ns += inside != core
+                    t = max(t, (b + 1) * (inside & (b < n_real)))
+            for i in range(ns):
+                scratch[p + i] = skin_b[i]
+            p += ns
+            top[a] = t
+        if not full:
+            ch_count[c] = p - scr_off[c]
 
 
 @njit(parallel=True, cache=True)
-def fill_half_pairs(x, y, n_real, cell_of, cell_start, cell_order, ncx, ncy, r2list, nbr_start, nbr_index):
-    """The partners counted by count_half_pairs, in cell-stencil order."""
-    for a in prange(n_real):
-        c = cell_of[a]
-        cy = c // ncx
-        cx = c - cy * ncx
-        xa = x[a]
-        ya = y[a]
-        j = nbr_start[a]
-        for yy in range(max(cy - REACH, 0), min(cy + REACH + 1, ncy)):
-            for xx in range(max(cx - REACH, 0), min(cx + REACH + 1, ncx)):
-                nb = yy * ncx + xx
-                for k in range(cell_start[nb], cell_start[nb + 1]):
-                    b = cell_order[k]
-                    if b <= a:
-                        continue
-                    dx = xa - x[b]
-                    dy = ya - y[b]
-                    if dx * dx + dy * dy < r2list:
-                        nbr_index[j] = b
-                        j += 1
+def compact_half_pairs(n_real, ch_lo, scr_off, scratch, local_start, ch_count, nbr_start, nbr_index):
+    """Chunk regions of the scratch -> the CSR list (nbr_start has n_real + 1 entries)."""
+    nch = ch_lo.shape[0] - 1
+    base = np.zeros(nch + 1, np.int64)
+    for c in range(nch):
+        base[c + 1] = base[c] + ch_count[c]
+    nbr_start[n_real] = base[nch]
+    for c in prange(nch):
+        shift = base[c] - scr_off[c]
+        for a in range(ch_lo[c], ch_lo[c + 1]):
+            nbr_start[a] = local_start[a] + shift
+        for k in range(ch_count[c]):
+            nbr_index[base[c] + k] = scratch[scr_off[c] + k]
 
 
 @njit(cache=True)
-def chunk_table(count, top, n_real, nbr_start, ch_lo, ch_top, ch_off, ch_first):
-    """CSR offsets from the counts, and the chunks: chunk c owns particles ch_lo[c]..ch_lo[c+1]-1 and
-    accumulates into rows ch_off[c].. of the shared buffer for particles ch_lo[c]..ch_top[c]-1 (its own and
-    the later owned partners); ch_first[c] is the first chunk whose window reaches chunk c. Returns the rows."""
-    nbr_start[0] = 0
-    for a in range(n_real):
-        nbr_start[a + 1] = nbr_start[a] + count[a]
+def chunk_table(top, ch_lo, ch_top, ch_off, ch_first):
+    """Chunk c owns particles ch_lo[c]..ch_lo[c+1]-1 and accumulates into rows ch_off[c].. of the shared buffer
+    for particles ch_lo[c]..ch_top[c]-1 (its own and the later owned partners); ch_first[c] is the first chunk
+    whose window reaches chunk c. Returns the rows."""
     nch = ch_lo.shape[0] - 1
-    for c in range(nch + 1):
-        ch_lo[c] = (c * n_real) // nch
     off = 0
     for c in range(nch):
         t = ch_lo[c + 1]
@@ -297,44 +318,57 @@ def n_chunks(n_real):
 
 class NeighbourList:
     """Half Verlet list in CSR form: the partners of owned a are nbr_index[nbr_start[a]:nbr_start[a+1]], every
-    b > a (owned or ghost) closer than `radius` when built. Each pair is visited once; the loops add the
-    partner's share into chunk-private rows of `acc` (see chunk_table), reduced in a fixed order."""
+    b > a (owned or ghost) closer than `radius` when built, those closer than `core` (the interaction radius)
+    first. Each pair is visited once; the loops add the partner's share into chunk-private rows of `acc` (see
+    chunk_table), reduced in a fixed order."""
 
-    def __init__(self, radius):
+    def __init__(self, radius, core):
         self.radius = radius
-        self.n_real = 0
-        self.nbr_start = np.zeros(1, np.int64)
-        self.nbr_index = np.zeros(0, np.int32)
-        self._count = np.zeros(0, np.int64)
-        self._top = np.zeros(0, np.int64)
-        self.ch_lo = self.ch_top = self.ch_off = self.ch_first = np.zeros(1, np.int64)
+        self.core = core
+        self.n_real = -1
         self.rows = 0
         self._acc = np.zeros(0)
+        self.nbr_index = np.zeros(0, np.int32)
+        self._scratch = np.zeros(0, np.int32)
+
+    def _resize(self, n_real):
+        nch = n_chunks(n_real)
+        self.nbr_start = np.zeros(n_real + 1, np.int64)
+        self._local = np.zeros(n_real, np.int64)
+        self._top = np.zeros(n_real, np.int64)
+        self.ch_lo = np.array([(c * n_real) // nch for c in range(nch + 1)], np.int64)
+        self.ch_top = np.zeros(nch, np.int64)
+        self.ch_off = np.zeros(nch + 1, np.int64)
+        self.ch_first = np.zeros(nch, np.int64)
+        self._ch_count = np.zeros(nch, np.int64)
+        self._cap = 64 * np.diff(self.ch_lo) + 1024  # scratch entries per chunk, adapted to what the builds need
+        self.n_real = n_real
 
     def build(self, x, y, n_real, cells):
-        if self._count.shape[0] != n_real:
-            self._count = np.zeros(n_real, np.int64)
-            self._top = np.zeros(n_real, np.int64)
-            self.nbr_start = np.zeros(n_real + 1, np.int64)
-        nch = n_chunks(n_real)
-        if self.ch_lo.shape[0] != nch + 1:
-            self.ch_lo = np.zeros(nch + 1, np.int64)
-            self.ch_top = np.zeros(nch, np.int64)
-            self.ch_off = np.zeros(nch + 1, np.int64)
-            self.ch_first = np.zeros(nch, np.int64)
-        r2 = self.radius * self.radius
-        count_half_pairs(x, y, n_real, cells.cell_of, cells.cell_start, cells.cell_order, cells.ncx, cells.ncy, r2,
-                         self._count, self._top)
-        self.rows = chunk_table(self._count, self._top, n_real, self.nbr_start, self.ch_lo, self.ch_top, self.ch_off,
-                                self.ch_first)
-        total = int(self.nbr_start[n_real])
+        if n_real != self.n_real:
+            self._resize(n_real)
+        while True:
+            scr_off = np.zeros(self._cap.shape[0] + 1, np.int64)
+            np.cumsum(self._cap, out=scr_off[1:])
+            if self._scratch.shape[0] < scr_off[-1]:
+                self._scratch = np.zeros(int(scr_off[-1]), np.int32)
+            scan_half_pairs(x, y, n_real, cells.cell_of, cells.cell_start, cells.cell_order, cells.ncx, cells.ncy,
+                            self.radius ** 2, self.core ** 2, self.ch_lo, scr_off, self._scratch, self._local,
+                            self._ch_count, self._top)
+            short = self._ch_count < 0
+            if not short.any():
+                break
+            self._cap[short] *= 2
+        total = int(self._ch_count.sum())
         if self.nbr_index.shape[0] < total:
             self.nbr_index = np.zeros(int(total * 1.2) + 64, np.int32)
-        fill_half_pairs(x, y, n_real, cells.cell_of, cells.cell_start, cells.cell_order, cells.ncx, cells.ncy, r2,
-                        self.nbr_start, self.nbr_index)
+        compact_half_pairs(n_real, self.ch_lo, scr_off, self._scratch, self._local, self._ch_count, self.nbr_start,
+                           self.nbr_index)
+        # room for the next build: 30% more than this one needed, plus one candidate scan
+        self._cap = np.maximum(self._cap, (self._ch_count * 13) // 10 + 1024)
+        self.rows = chunk_table(self._top, self.ch_lo, self.ch_top, self.ch_off, self.ch_first)
         if self._acc.shape[0] < 8 * self.rows:
             self._acc = np.zeros(8 * (int(self.rows * 1.2) + 64))
-        self.n_real = n_real
 
     def acc(self, fields):
         """The accumulation buffer viewed as (rows, fields) (a view: no allocation of data)."""

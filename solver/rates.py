@@ -33,9 +33,11 @@ VISC_MORRIS = 4
 def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_eps):
     """Pi_ab of the forms that act through (... + Pi_ab) grad W; 0 for none and morris."""
     if code == VISC_MONAGHAN_SIGNAL:
-        w = vdr / r
-        vsig = ca + cb + 2.0 * abs(w)
-        return -visc_a * vsig * w / (0.5 * (rhoa + rhob))
+        # w = vdr / r, Pi = -visc_a v_sig w / rho_bar, with one division
+        rs = rhoa + rhob
+        d = 1.0 / (r * rs)
+        vsig = ca + cb + 2.0 * abs(vdr * rs * d)
+        return -2.0 * visc_a * vsig * vdr * d
     if code == VISC_MONAGHAN_GINGOLD:
         return -visc_a * h * 0.5 * (ca + cb) * vdr / (0.5 * (rhoa + rhob) * (r2 + visc_eps * h * h))
     if code == VISC_CLEARY:

@@ -28,7 +28,7 @@ from .neighbours import (CellList, NeighbourList, find_ghosts, max_displacement2
 from .scenes.base import FLUID
 from .viscosity import SOFTENING, VISCOSITY_CODES, viscosity_parameter
 
-SKIN = 0.1  # cell side = 2h (1 + SKIN)
+SKIN = 0.2  # cell side = 2h (1 + SKIN); list radius 2h (1 + SKIN), reused while no particle moved SKIN h
 
 
 # ------------------------------------------------------------------ integrator pieces (2.7.6)-(2.7.11)
@@ -224,7 +224,7 @@ class Simulation:
         self.bplane = np.full(cap, -1, np.int64)
         self.kind_all = np.zeros(cap, np.int8)  # kind of owned and ghost particles, for the pair loops
         self.n_ghost = 0
-        self.nlist = NeighbourList(self.cells.reach_length)  # half Verlet list + pair-loop accumulators
+        self.nlist = NeighbourList(self.cells.reach_length, 2.0 * self.h)  # half Verlet list + pair-loop accumulators
         self._tmp_f = np.zeros(n)
         self._tmp_i = {np.dtype(np.int8): np.zeros(n, np.int8), np.dtype(np.int64): np.zeros(n, np.int64),
                        np.dtype(np.int16): np.zeros(n, np.int16)}

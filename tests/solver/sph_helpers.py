@@ -11,7 +11,7 @@ from numba import njit, prange
 
 from solver.kernels import kernel_gradient_factor, kernel_value
 from solver.neighbours import REACH
-from solver.rates import VISC_MORRIS, VISC_NONE, artificial_viscosity
+from solver.rates import VISC_CLEARY, VISC_MONAGHAN_GINGOLD, VISC_MONAGHAN_SIGNAL, VISC_MORRIS, VISC_NONE
 
 REPO = Path(__file__).resolve().parents[2]
 SPHMIX = REPO / ".venv" / "bin" / "sphmix"
@@ -84,6 +84,20 @@ def pair_geometry(x, y, lx=None, ly=None):
 # The gather form of the rate loops as the solver had it before the half-pair form (commit acb5700): every
 # owned particle a sums over all its neighbours b through the cell list, one particle per prange iteration.
 # Kept solely as the reference of tests/solver/test_solver_pair_loops.py.
+
+@njit(inline="always", cache=True)
+def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_eps):
+    """Pi_ab of (2.5.18), (2.5.14), (2.5.17) as printed (solver.rates has an equivalent with fewer divisions)."""
+    if code == VISC_MONAGHAN_SIGNAL:
+        w = vdr / r
+        vsig = ca + cb + 2.0 * abs(w)
+        return -visc_a * vsig * w / (0.5 * (rhoa + rhob))
+    if code == VISC_MONAGHAN_GINGOLD:
+        return -visc_a * h * 0.5 * (ca + cb) * vdr / (0.5 * (rhoa + rhob) * (r2 + visc_eps * h * h))
+    if code == VISC_CLEARY:
+        return -visc_a * vdr / ((rhoa + rhob) * (r2 + visc_eps * h * h))
+    return 0.0
+
 
 @njit(parallel=True, fastmath=False, cache=True)
 def gather_full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_order, ncx, ncy,
