@@ -43,7 +43,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 DEFAULT_REF = "../shared/bench/reference_rates.py"  # relative to the repository root
 PARAMS = {"kernel": "wendland_c2", "h_over_dp": 1.95, "viscosity": "monaghan_signal", "shifting": 0}
-TARGET_STEP_RATIO = 1.6  # whole step at 300^2, 1 thread: <= 1.6x the yardstick's ns per particle
+TARGET_STEP_RATIO = 0.6  # whole step at 300^2, 1 thread: <= 0.6x the yardstick's ns per particle (issue 3)
 TARGET_SPEEDUP = 1.8  # 2 threads >= 1.8x faster than 1
 TARGET_N = 300
 README_BEGIN = "<!-- BEGIN MEASURED (written by bench_step.py; edits between these markers are lost) -->"
@@ -185,8 +185,8 @@ def _profile_steps(sim, n_steps):
     module_patches += [(R, "full_rates"), (R, "density_rate")]
     saved = [(mod, name, getattr(mod, name)) for mod, name in module_patches]
     inst = [(sim, m) for m in ("step", "next_dt", "_evaluate_full", "_evaluate_density_rate", "_rebuild",
-                               "_reorder", "_refresh_ghosts", "_moved_too_far", "check_guards")]
-    inst += [(sim.cells, "sort_order"), (sim.cells, "build")]
+                               "_reorder", "_refresh_ghosts", "_needs_rebuild", "check_guards")]
+    inst += [(sim.cells, "sort_order"), (sim.cells, "build"), (sim.nlist, "build")]
     try:
         for mod, name, fn in saved:
             setattr(mod, name, prof.wrap(name, fn))
@@ -357,16 +357,24 @@ class _EvalTimer:
         return dt / k, pairs
 
 
-def _time_step_and_eval(sim, repeats, min_sample=0.05):
+def _time_step_and_eval(sim, repeats, min_sample=0.05, step_sample=1.0):
     """Interleaved samples of the whole step and of the rate evaluation alone at the state the step left
-    (median of `repeats` each)."""
+    (median of `repeats` each). A step sample lasts >= step_sample seconds, so that it spans several
+    neighbour-list rebuilds (one every few steps) and gives their amortised cost."""
     N = sim.n_real
     ev = _EvalTimer(sim)
+    rebuilds = {"n": 0}
+    orig_build = sim.nlist.build  # (sim._rebuild is wrapped and unwrapped by the eval timer)
+
+    def counting_build(*a):
+        rebuilds["n"] += 1
+        orig_build(*a)
 
     def one_step():
         sim.step(sim.next_dt())
 
-    k_step = _calls_per_sample(one_step, min_sample)
+    k_step = _calls_per_sample(one_step, step_sample)
+    sim.nlist.build = counting_build
     k_eval = max(1, int(math.ceil(min_sample / max(min(ev.block(1)[0] for _ in range(3)), 1e-6))))
     s_step, s_eval, p_step, p_eval = [], [], [], []
     wall = {"step": 0.0, "eval": 0.0}
@@ -387,6 +395,7 @@ def _time_step_and_eval(sim, repeats, min_sample=0.05):
         wall["eval"] += te * k_eval
         s_eval.append(te)
         p_eval.append(pairs)
+    del sim.nlist.build
     t_eval = statistics.median(s_eval)
     t_step = statistics.median(s_step)
     pe = statistics.median(p_eval)
@@ -403,6 +412,8 @@ def _time_step_and_eval(sim, repeats, min_sample=0.05):
         "step": {"seconds": t_step, "samples": s_step, "steps_per_sample": k_step,
                  "cpu_per_wall": cpu["step"] / wall["step"], "ns_per_particle_step": 1e9 * t_step / N,
                  "pairs": ps, "pairs_per_particle": ps / N, "pairs_per_second": ps / t_step, "dt": sim.last_dt,
+                 "rebuilds_per_step": rebuilds["n"] / (repeats * k_step),
+                 "mean_ns_per_particle_step": 1e9 * wall["step"] / (repeats * k_step * N),
                  "dt_limiter": sim.dt_limiter, "trend_last_over_first": trend(s_step)},
         "first_step_number": sim.n_steps - repeats * k_step + 1, "last_step_number": sim.n_steps}
 
@@ -455,7 +466,7 @@ def worker(cfg):
         log(f"{tag} n={n}: step and rate evaluation")
         res.update(_measured(f"n={n} step/eval", lambda: _time_step_and_eval(sim, repeats), cfg))
         log(f"{tag} n={n}: split")
-        n_prof = max(repeats, 5, int(math.ceil(0.5 / res["step"]["seconds"])))
+        n_prof = max(repeats, 5, int(math.ceil(2.0 / res["step"]["seconds"])))  # several rebuild periods
         res["split"] = _measured(f"n={n} split", lambda: _profile_steps(sim, n_prof), cfg)
         if cfg.get("features", True):
             log(f"{tag} n={n}: unused features")
@@ -590,6 +601,8 @@ def combine_rounds(ws):
             s[key]["pairs_per_second"] = pairs / t
             s[key]["cpu_per_wall"] = med(r[key]["cpu_per_wall"] for r in rs)
             s[key]["samples"] = [r[key]["samples"] for r in rs]
+        if all("rebuilds_per_step" in r["step"] for r in rs):
+            s["step"]["rebuilds_per_step"] = med(r["step"]["rebuilds_per_step"] for r in rs)
         s["eval"]["ns_per_particle"] = 1e9 * s["eval"]["seconds"] / N
         s["step"]["ns_per_particle_step"] = 1e9 * s["step"]["seconds"] / N
         cats = {c: med(r["split"]["seconds_per_step"][c] for r in rs) for c in s["split"]["seconds_per_step"]}
@@ -617,6 +630,7 @@ def derive(result):
                    "step_ns_per_particle_step": s["step"]["ns_per_particle_step"],
                    "step_pairs_per_second": s["step"]["pairs_per_second"],
                    "step_cpu_per_wall": s["step"]["cpu_per_wall"],
+                   "rebuilds_per_step": s["step"].get("rebuilds_per_step"),
                    "eval_initial_ns_per_particle": s["eval_initial_lattice"]["ns_per_particle"],
                    "steps_timed": [s["first_step_number"], s["last_step_number"]]}
             for key in ("eval_ns_per_particle", "step_ns_per_particle_step"):
@@ -709,13 +723,15 @@ def measured_section(result):
                 L.append(f"| {sz['n']}² | {t} | {', '.join(f'{v:.0f}' for v in steps)} | "
                          f"{', '.join(f'{v:.0f}' for v in evals)} | {sp} |")
     L += ["", "Split of the step (ns per particle-step; share of the profiled step in brackets):", "",
-          "| N | threads | full rate eval | density-rate pass | rebuild | integrator | guards | other |",
-          "|---|---|---|---|---|---|---|---|"]
+          "| N | threads | full rate eval | density-rate pass | rebuild | integrator | guards | other "
+          "| rebuilds per step |",
+          "|---|---|---|---|---|---|---|---|---|"]
     for r in result["table"]:
         ns, fr = r["split_ns_per_particle"], r["split_fraction"]
         L.append(f"| {r['n']}² | {r['threads']} | " + " | ".join(
             f"{ns[k]:.0f} ({100 * fr[k]:.0f}%)" for k in ("full_rates_eval", "density_rate_pass", "rebuild",
-                                                          "integrator", "guards", "other")) + " |")
+                                                          "integrator", "guards", "other"))
+            + f" | {_f(r.get('rebuilds_per_step'), '{:.3f}')} |")
     L += ["", "Unused features (step time over the plain periodic step, same simulation, interleaved):", "",
           "| N | threads | no-op forcing hook | zero-motion wall config | both | plain again (control) |",
           "|---|---|---|---|---|---|"]
@@ -789,14 +805,18 @@ step numbers timed. Every measurement block records the share of the CPUs other 
 (/proc/stat minus the worker's own CPU time) and is redone, up to `--retries` times, when it exceeds
 `--max-other`; the feature comparison drops and redoes single disturbed rounds instead.
 
-* **eval ns/particle** — `sim._evaluate_full()` alone (the half-step rate evaluation: displacement check, ghost
-  refresh `_refresh_ghosts()`, EOS, the fused continuity + pressure + viscosity loop, viscous power) divided by
-  N, at the state the previous step left. Its outputs are saved and restored so that the stepping is
-  undisturbed, and a counting wrapper on `_rebuild` checks that it never rebuilds the cell list.
+* **eval ns/particle** — `sim._evaluate_full()` alone (the half-step rate evaluation: displacement check
+  `_needs_rebuild()`, ghost refresh `_refresh_ghosts()`, EOS, the fused continuity + pressure + viscosity loop
+  over the half neighbour list, viscous power) divided by N, at the state the previous step left. Its outputs
+  are saved and restored so that the stepping is undisturbed, and a counting wrapper on `_rebuild` checks that
+  it never rebuilds (the step that left this state has just decided that the list still holds).
 * **step ns/particle-step** — `sim.step(sim.next_dt())`, the whole leapfrog step (integrator halves, one full
-  rate evaluation, the rebuild, the continuity-only pass, guards), divided by N.
-* **Mpairs/s** — `sim.n_pairs` (interacting ordered pairs a≠b of one full evaluation) per second of the
-  evaluation or of the step; the density-rate pass walks the same pairs again but is not counted twice.
+  rate evaluation, the rebuild when `_needs_rebuild()` says so, else a ghost refresh, the continuity-only pass,
+  guards), divided by N. A step sample lasts ≥ 1 s (≈ 18 steps at 300², 1 thread), so it spans a couple of
+  rebuilds and the figure is the amortised cost; *rebuilds per step* in the split table counts them.
+* **Mpairs/s** — `sim.n_pairs` (interacting ordered pairs a≠b of one full evaluation; the loop visits each
+  owned pair once and counts it twice) per second of the evaluation or of the step; the density-rate pass walks
+  the same pairs again but is not counted twice.
 * **/ ref(t)**, **/ ref(1)** — our ns per particle over the yardstick's ns per particle (one neighbour search +
   one gather rate evaluation at 300²) at the same thread count, and at 1 thread. Below 1 is faster than the
   yardstick. The 100² and 200² rows are divided by the same 300² yardstick.
@@ -805,7 +825,8 @@ step numbers timed. Every measurement block records the share of the CPUs other 
   time per call path; the JSON has every path under `split.paths_seconds_per_step`): *full rate eval* =
   everything in `_evaluate_full`; *density-rate pass* = `_evaluate_density_rate` (ghost velocity refresh +
   `rates.density_rate`); *rebuild* = `_rebuild` (periodic wrap, cell sort order, reorder of every field, ghost
-  search and refresh, cell list of owned + ghosts); *integrator* = `first_half`, `second_half`,
+  search and refresh, cell list of owned + ghosts, half neighbour list), amortised over the steps that reuse
+  it; the ghost refresh of a step without rebuild counts as *other*; *integrator* = `first_half`, `second_half`,
   `add_half_rate`; *guards* = `guard_scan` + `check_guards`; *other* = the Python of `step` and `next_dt`.
 * **unused features** — the plain periodic step against the same simulation with `sim.forcing = lambda s: 0.0`,
   with a zero-motion moving-wall configuration (a `translate` wall group at zero velocity that owns no
@@ -817,8 +838,8 @@ step numbers timed. Every measurement block records the share of the CPUs other 
   the solver to the end of the first step (cold; TG `--jit-n`², first thread count); then the same again with the
   now filled directory (warm).
 
-Targets: whole step at 300², 1 thread ≤ {TARGET_STEP_RATIO}× the yardstick's time per particle; 2 threads
-≥ {TARGET_SPEEDUP}× faster than 1.
+Targets (issue 3): whole step at 300², 1 thread ≤ {TARGET_STEP_RATIO}× the yardstick's time per particle;
+2 threads ≥ {TARGET_SPEEDUP}× faster than 1.
 
 ## Results
 """
