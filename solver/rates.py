@@ -87,7 +87,8 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
     Wall-wall pairs are skipped.
     Writes drho, the total acceleration (ax, ay) and its viscous part (avx, avy) for owned particles, and,
     when `shift` is set, the gradient of the particle concentration grad C_a = sum_b (m_b/rho_b) grad W_ab
-    (gcx, gcy) for particle shifting. acc has 7 fields (drho, pressure x/y, viscous x/y, grad C x/y).
+    (gcx, gcy) for particle shifting. acc has >= 7 fields (drho, pressure x/y, viscous x/y, grad C x/y; 8
+    makes a row one cache line).
 
     First-order no-slip (Morris et al. 1997, Section 2.6): when fluid particle a meets wall particle b whose
     wall is the plane n.r = c (bplane[b] >= 0), the viscous terms of a see v_ab = beta (v_a - v_wall) (see
@@ -148,10 +149,15 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
                 vb = v[b]
                 mb = m[b]
                 rhob = rho[b]
-                ub_c = 0.0 if kb == 2 else ub
-                vb_c = 0.0 if kb == 2 else vb
-                # (2.5.5) for a and for b
-                sd += mb * ((ua_c - ub) * gx + (va_c - vb) * gy)
+                dvx = ua - ub
+                dvy = va - vb
+                # (2.5.5) for a and for b: v_ab . grad_a W_ab = v_ba . grad_b W_ba, but for a sliding wall
+                dda = dvx * gx + dvy * gy
+                ddb = dda
+                if walls:
+                    dda = (ua_c - ub) * gx + (va_c - vb) * gy
+                    ddb = (ua - (0.0 if kb == 2 else ub)) * gx + (va - (0.0 if kb == 2 else vb)) * gy
+                sd += mb * dda
                 # (2.5.12), (2.10.2) f_ab = eps (P_a/rho_a^2 + P_b/rho_b^2) (W(r)/W(dp))^n
                 coef = pa + pr2[b]
                 if ac_eps > 0.0:
@@ -159,12 +165,10 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
                 sx -= mb * coef * gx
                 sy -= mb * coef * gy
                 if own_b:
-                    acc[j, 0] += ma * ((ua - ub_c) * gx + (va - vb_c) * gy)
+                    acc[j, 0] += ma * ddb
                     acc[j, 1] += ma * coef * gx
                     acc[j, 2] += ma * coef * gy
                 if visc:
-                    dvx = ua - ub
-                    dvy = va - vb
                     beta_a = 1.0
                     beta_b = 1.0
                     if walls:
@@ -268,11 +272,14 @@ def density_rate(n_real, x, y, u, v, m, walls, kind, nbr_start, nbr_index, ch_lo
                 gy = F * dy
                 ub = u[b]
                 vb = v[b]
-                sd += m[b] * ((ua_c - ub) * gx + (va_c - vb) * gy)
+                dda = (ua - ub) * gx + (va - vb) * gy
+                ddb = dda
+                if walls:
+                    dda = (ua_c - ub) * gx + (va_c - vb) * gy
+                    ddb = (ua - (0.0 if kb == 2 else ub)) * gx + (va - (0.0 if kb == 2 else vb)) * gy
+                sd += m[b] * dda
                 if b < n_real:
-                    ub_c = 0.0 if kb == 2 else ub
-                    vb_c = 0.0 if kb == 2 else vb
-                    acc[off + b, 0] += ma * ((ua - ub_c) * gx + (va - vb_c) * gy)
+                    acc[off + b, 0] += ma * ddb
             acc[off + a, 0] += sd
     for c in prange(nch):
         for a in range(ch_lo[c], ch_lo[c + 1]):

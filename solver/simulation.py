@@ -325,7 +325,7 @@ class Simulation:
         nl = self.nlist
         self.n_pairs = rates.full_rates(
             n, self.x, self.y, self.u, self.v, self.rho, self.m, self.pr2, self.cs, nl.nbr_start, nl.nbr_index,
-            *nl.chunks(), nl.acc(7), self.h, self.kcode, self.q0, self.vcode, self.visc_a, SOFTENING,
+            *nl.chunks(), nl.acc(8), self.h, self.kcode, self.q0, self.vcode, self.visc_a, SOFTENING,
             self.nu, self.ac_eps, self.ac_n, self.ac_winv, self.shift_coef > 0, self.n_boundary > 0, self.kind_all, self.bplane,
             self.plane_nx, self.plane_ny, self.plane_c, self.params["wall_beta_max"], self.drho, self.ax, self.ay,
             self.avx, self.avy, self.gcx, self.gcy)

@@ -49,7 +49,7 @@ def _new_full(sim):
         out["gcx"][:] = out["gcy"][:] = 0.0
     pairs = rates.full_rates(
         n, sim.x, sim.y, sim.u, sim.v, sim.rho, sim.m, sim.pr2, sim.cs, nl.nbr_start, nl.nbr_index, *nl.chunks(),
-        nl.acc(7), sim.h, sim.kcode, sim.q0, sim.vcode, sim.visc_a, SOFTENING, sim.nu, sim.ac_eps, sim.ac_n,
+        nl.acc(8), sim.h, sim.kcode, sim.q0, sim.vcode, sim.visc_a, SOFTENING, sim.nu, sim.ac_eps, sim.ac_n,
         sim.ac_winv, sim.shift_coef > 0, sim.n_boundary > 0, sim.kind_all, sim.bplane, sim.plane_nx, sim.plane_ny,
         sim.plane_c, sim.params["wall_beta_max"], *(out[k] for k in OUT))
     return out, pairs
