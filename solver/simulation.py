@@ -10,9 +10,10 @@ One step is the reversible leapfrog (2.7.6)-(2.7.11):
     rho^1   = rho^1/2 + dt/2 D(r^1, v^1)          (2.7.11)
 
 so each step costs one full rate evaluation and one continuity-only pass. Both walk a half Verlet list of
-radius 2h (1 + skin), rebuilt (with the cell sort and the ghosts) only when some particle has moved more than
-half the skin since the last rebuild (_needs_rebuild); in between only the ghosts are refreshed. Wall particles keep their prescribed velocity
-(zeroth-order no-slip, Section 2.6) and evolve their density by continuity like the fluid.
+radius 2h (1 + skin), rebuilt (with the cell sort and the ghosts) only when two particles may have approached
+by more than the skin since the last rebuild (_needs_rebuild); in between only the ghosts are refreshed. Wall
+particles keep their prescribed velocity (zeroth-order no-slip, Section 2.6) and evolve their density by
+continuity like the fluid.
 """
 import math
 
@@ -28,7 +29,7 @@ from .neighbours import (CellList, NeighbourList, find_ghosts, max_displacement2
 from .scenes.base import FLUID
 from .viscosity import SOFTENING, VISCOSITY_CODES, viscosity_parameter
 
-SKIN = 0.2  # cell side = 2h (1 + SKIN); list radius 2h (1 + SKIN), reused while no particle moved SKIN h
+SKIN = 0.2  # cell side and neighbour-list radius 2h (1 + SKIN)
 
 
 # ------------------------------------------------------------------ integrator pieces (2.7.6)-(2.7.11)
@@ -224,7 +225,7 @@ class Simulation:
         self.bplane = np.full(cap, -1, np.int64)
         self.kind_all = np.zeros(cap, np.int8)  # kind of owned and ghost particles, for the pair loops
         self.n_ghost = 0
-        self.nlist = NeighbourList(self.cells.reach_length, 2.0 * self.h)  # half Verlet list + pair-loop accumulators
+        self.nlist = NeighbourList(self.cells.reach_length, 2.0 * self.h)  # half Verlet list + loop accumulators
         self._tmp_f = np.zeros(n)
         self._tmp_i = {np.dtype(np.int8): np.zeros(n, np.int8), np.dtype(np.int64): np.zeros(n, np.int64),
                        np.dtype(np.int16): np.zeros(n, np.int16)}
