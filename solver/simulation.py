@@ -9,9 +9,11 @@ One step is the reversible leapfrog (2.7.6)-(2.7.11):
     r^1     = r^1/2 + dt/2 v^1                    (2.7.10)
     rho^1   = rho^1/2 + dt/2 D(r^1, v^1)          (2.7.11)
 
-so each step costs one full rate evaluation and one continuity-only pass. The cell list built at r^1 serves
-D(r^1, v^1) and, thanks to its skin, F at the next half step. Wall particles keep their prescribed velocity
-(zeroth-order no-slip, Section 2.6) and evolve their density by continuity like the fluid.
+so each step costs one full rate evaluation and one continuity-only pass. Both walk a half Verlet list of
+radius 2h (1 + skin), rebuilt (with the cell sort and the ghosts) only when two particles may have approached
+by more than the skin since the last rebuild (_needs_rebuild); in between only the ghosts are refreshed. Wall
+particles keep their prescribed velocity (zeroth-order no-slip, Section 2.6) and evolve their density by
+continuity like the fluid.
 """
 import math
 
@@ -23,11 +25,11 @@ from .eos import Tait, eos_fields
 from .errors import InputError, NumericalFailure
 from .kernels import KERNEL_CODES, kernel_value
 from . import parallel
-from .neighbours import CellList, permute, wrap_periodic
+from .neighbours import CellList, NeighbourList, max_displacement2, permute, wrap_periodic
 from .scenes.base import FLUID
 from .viscosity import SOFTENING, VISCOSITY_CODES, viscosity_parameter
 
-SKIN = 0.1  # cell side = 2h (1 + SKIN)
+SKIN = 0.2  # cell side and neighbour-list radius 2h (1 + SKIN)
 
 
 # ------------------------------------------------------------------ integrator pieces (2.7.6)-(2.7.11)
@@ -119,7 +121,8 @@ def guard_scan(n, kind, x, y, u, v, rho, ax, ay, rho_ref, walled_x, walled_y, xl
     return bad, out, derr, math.sqrt(v2), math.sqrt(a2), rmax
 
 
-REAL_FLOAT = ("u0", "v0", "ax", "ay", "drho", "avx", "avy", "gcx", "gcy", "xw0", "yw0")
+REAL_FLOAT = ("u0", "v0", "ax", "ay", "drho", "avx", "avy", "gcx", "gcy", "xw0", "yw0",
+              "xb", "yb")  # xb, yb: positions at the last rebuild (the neighbour-list schedule)
 SHARED_FLOAT = ("x", "y", "u", "v", "rho", "m", "p", "pr2", "cs")  # arrays that also hold ghosts
 INT_FIELDS = ("kind", "id", "group")
 STATE_FIELDS = SHARED_FLOAT[:6] + REAL_FLOAT + INT_FIELDS  # what a particle carries when it migrates
@@ -194,7 +197,6 @@ class Simulation:
         self.dt_limiter = ""
         self.n_pairs = 0
         self._wall_angle = {}
-        self._built_x = None
         self._rebuild()
         self._evaluate_full(initial=True)  # F(r^0) stands in for F^(-1/2) in the first step
         self._place_moving_walls(0.0)
@@ -231,6 +233,7 @@ class Simulation:
                           ("xw0", s.x), ("yw0", s.y), ("kind", s.kind), ("group", s.group),
                           ("id", np.arange(s.x.shape[0], dtype=np.int64))):
             getattr(self, name)[:n] = src[mine]
+        self.nlist = NeighbourList(self.cells.reach_length, 2.0 * self.h)  # half Verlet list + loop accumulators
 
     def _resize(self, cap):
         """(Re)allocate every per-particle array with room for `cap` owned + ghost particles, keeping the
@@ -276,8 +279,9 @@ class Simulation:
             arr[nk:nk + m] = recv[:, r]
         self.n_real = nk + m
 
-    def _rebuild(self):
-        """Wrap, migrate, sort owned particles by (cell, id), find ghosts, build the cell list."""
+    def _rebuild(self, record=True):
+        """Wrap, migrate, sort owned particles by (cell, id), find ghosts (with their current velocity and
+        density), build the cell and neighbour lists; record the positions (xb, yb) unless told not to."""
         if self.periodic_x or self.periodic_y:
             wrap_periodic(self.x, self.y, self.n_real, self.periodic_x, self.periodic_y,
                           self.xlo, self.xhi, self.ylo, self.yhi)
@@ -297,14 +301,17 @@ class Simulation:
         if n + g > self.cap:
             self._resize(int(1.3 * (n + g)) + 256)
         self.n_ghost = g
-        self.domain.update(n, [self.x, self.y, self.m, self.id, self.kind_all, self.bplane], shifted=("x", "y"))
+        self.domain.update(n, [self.x, self.y, self.u, self.v, self.rho, self.m, self.id, self.kind_all, self.bplane],
+                           shifted=("x", "y"))
         try:
             self.cells.build(self.x, self.y, self.id, n + g)
         except RuntimeError as e:
             message = str(e)
         self._collective_failure(message)
-        self._built_x = self.x[:n].copy()
-        self._built_y = self.y[:n].copy()
+        self.nlist.build(self.x, self.y, n, self.cells)
+        if record:
+            self.xb[:n] = self.x[:n]
+            self.yb[:n] = self.y[:n]
 
     def _refresh_ghosts(self, positions=True):
         """Ghost copies of the current owned values (positions too, unless they have not moved since)."""
@@ -313,11 +320,12 @@ class Simulation:
         else:
             self.domain.update(self.n_real, [self.u, self.v, self.rho])
 
-    def _moved_too_far(self):
-        n = self.n_real
-        d2 = (self.x[:n] - self._built_x) ** 2 + (self.y[:n] - self._built_y) ** 2
-        local = math.sqrt(float(d2.max())) if n else 0.0
-        return 2.0 * self.comm.max(local) > self.cells.skin_length
+    def _needs_rebuild(self):
+        """True when two particles may have approached by more than the skin since the last rebuild (twice the
+        largest displacement, over all ranks): the neighbour list and the ghosts no longer hold every pair closer
+        than 2h."""
+        d2 = max_displacement2(self.x, self.y, self.xb, self.yb, self.n_real)
+        return 2.0 * math.sqrt(self.comm.max(d2)) > self.cells.skin_length
 
     def _global_scan(self):
         """guard_scan over the owned particles of every rank: (bad, out, derr, vmax, amax, rmax)."""
@@ -332,14 +340,14 @@ class Simulation:
 
     # -------------------------------------------------------------- rates
     def _summation_density(self, shepard):
-        c = self.cells
-        rates.density_sum(self.n_real, self.x, self.y, self.m, c.cell_of, c.cell_start, c.cell_order, c.ncx,
-                          c.ncy, self.h, self.kcode, self.q0, shepard, self.rho)
+        nl = self.nlist
+        rates.density_sum(self.n_real, self.x, self.y, self.m, nl.nbr_start, nl.nbr_index, *nl.chunks(), nl.acc(2),
+                          self.h, self.kcode, self.q0, shepard, self.rho)
 
     def _evaluate_full(self, initial=False):
         """F and D at the current (half-step) state; returns the viscous power."""
         n = self.n_real
-        if not initial and self._moved_too_far():
+        if not initial and self._needs_rebuild():
             self._rebuild()
         self._refresh_ghosts()
         if self.summation:
@@ -348,20 +356,21 @@ class Simulation:
         nt = n + self.n_ghost
         e = self.eos
         eos_fields(nt, self.rho, e.rho0, e.B, e.c0, self.pr2, self.cs, self.p)
-        c = self.cells
+        nl = self.nlist
         self.n_pairs = rates.full_rates(
-            n, self.x, self.y, self.u, self.v, self.rho, self.m, self.pr2, self.cs, c.cell_of, c.cell_start,
-            c.cell_order, c.ncx, c.ncy, self.h, self.kcode, self.q0, self.vcode, self.visc_a, SOFTENING,
+            n, self.x, self.y, self.u, self.v, self.rho, self.m, self.pr2, self.cs, nl.nbr_start, nl.nbr_index,
+            *nl.chunks(), nl.acc(8), self.h, self.kcode, self.q0, self.vcode, self.visc_a, SOFTENING,
             self.nu, self.ac_eps, self.ac_n, self.ac_winv, self.shift_coef > 0, self.n_boundary > 0, self.kind_all, self.bplane,
             self.plane_nx, self.plane_ny, self.plane_c, self.params["wall_beta_max"], self.drho, self.ax, self.ay,
             self.avx, self.avy, self.gcx, self.gcy)
         return self.comm.sum(fluid_power(n, self.kind, self.m, self.u, self.v, self.avx, self.avy))
 
     def _evaluate_density_rate(self):
-        self._refresh_ghosts(positions=False)
-        c = self.cells
-        rates.density_rate(self.n_real, self.x, self.y, self.u, self.v, self.m, self.kind_all, c.cell_of, c.cell_start,
-                           c.cell_order, c.ncx, c.ncy, self.h, self.kcode, self.q0, self.drho)
+        """D(r^1, v^1) of (2.7.11); the ghosts are fresh (the step has just rebuilt or refreshed them)."""
+        nl = self.nlist
+        rates.density_rate(self.n_real, self.x, self.y, self.u, self.v, self.m, self.n_boundary > 0, self.kind_all,
+                           nl.nbr_start, nl.nbr_index, *nl.chunks(), nl.acc(1), self.h, self.kcode, self.q0,
+                           self.drho)
 
     # -------------------------------------------------------------- walls
     def _place_moving_walls(self, t):
@@ -448,7 +457,10 @@ class Simulation:
         self.last_dt = dt
         self.viscous_energy -= dt * p_visc
         self.external_energy += dt * p_ext
-        self._rebuild()  # particles may migrate: n_real changes
+        if self._needs_rebuild():
+            self._rebuild()  # particles may migrate: n_real changes
+        else:
+            self._refresh_ghosts()
         if self.summation:
             self._refresh_ghosts(positions=False)
             self._summation_density(False)
@@ -581,7 +593,8 @@ class Simulation:
 
     def load_state_dict(self, d):
         """Resume from a state_dict (every rank passes the same one and keeps its own block's particles)."""
-        mine = self._owned(d["x"], d["y"]) if self.comm.size > 1 else np.ones(d["id"].shape[0], bool)
+        # ownership was decided at the last rebuild, at the positions xb, yb
+        mine = self._owned(d["xb"], d["yb"]) if self.comm.size > 1 else np.ones(d["id"].shape[0], bool)
         self.n_real = int(np.count_nonzero(mine))
         self._load_fields({k: (v[mine] if k in STATE_FIELDS else v) for k, v in d.items()})
 
@@ -595,5 +608,20 @@ class Simulation:
         self.time, self.n_steps = float(s[0]), int(s[1])
         self.viscous_energy, self.external_energy, self.smoothing_energy, self.last_dt = map(float, s[2:6])
         self._wall_angle = {g: float(a) for g, a in enumerate(d["wall_angles"])}
-        self._rebuild()
+        self._rebuild_at_built_positions()
         self._scan = self._global_scan()
+
+    def _rebuild_at_built_positions(self):
+        """Rebuild at the positions of the last rebuild (xb, yb), then put the current positions back: particle
+        order, ownership, ghosts, neighbour list and rebuild schedule are those of the run that saved the state
+        (with the same rank count; on another, the same up to the order of the pair sums)."""
+        self._swap_built()
+        self._rebuild(record=False)
+        self._swap_built()
+        self._refresh_ghosts()
+
+    def _swap_built(self):
+        n = self.n_real
+        for cur, built in (("x", "xb"), ("y", "yb")):
+            a, b = getattr(self, cur), getattr(self, built)
+            a[:n], b[:n] = b[:n].copy(), a[:n].copy()
