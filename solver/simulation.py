@@ -346,10 +346,11 @@ class Simulation:
 
     def _evaluate_full(self, initial=False):
         """F and D at the current (half-step) state; returns the viscous power."""
-        n = self.n_real
         if not initial and self._needs_rebuild():
-            self._rebuild()
-        self._refresh_ghosts()
+            self._rebuild()  # may migrate particles: n_real changes
+        else:
+            self._refresh_ghosts()
+        n = self.n_real
         if self.summation:
             self._summation_density(False)
             self._refresh_ghosts(positions=False)
@@ -446,6 +447,7 @@ class Simulation:
             p_ext = self._body_force_power(fx, fy)  # (2.9.9) at the half step
         if self.forcing is not None:
             p_ext += self.comm.sum(self.forcing(self))  # the hook returns this rank's power
+        n = self.n_real  # a rebuild in _evaluate_full may have migrated particles
         second_half(n, self.kind, self.x, self.y, self.u, self.v, self.u0, self.v0, self.ax, self.ay, fx, fy, dt)
         if self.shift_coef > 0:
             shift_particles(n, self.kind, self.x, self.y, self.gcx, self.gcy, self.shift_coef, 0.05 * self.h)
