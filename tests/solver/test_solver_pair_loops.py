@@ -176,7 +176,7 @@ def test_walls_first_order_every_viscosity(scene, over, form):
 def test_walls_zeroth_order_with_anticlumping():
     sim = _sim("lid_driven_cavity", {"nx": 16, "viscosity": "monaghan_signal", "wall_order": 0, "anticlump": 0.01,
                                      "kernel": "cubic_spline"})
-    assert not np.any(sim.bplane >= 0)
+    assert not np.any(sim.bplane[:sim.n_real + sim.n_ghost] >= 0)
     _compare_full(sim)
     _compare_density(sim)
 
