@@ -157,13 +157,15 @@ def test_periodic_anticlumping_and_shifting(kernel):
     _compare_density(sim)
 
 
-@pytest.mark.parametrize("form", FORMS)
-@pytest.mark.parametrize("scene,over", [("lid_driven_cavity", {"nx": 16, "re": 100}),
-                                        ("couette", {"ny": 10, "wall_speed": 1.25e-5}),
-                                        ("poiseuille", {"ny": 10, "wall_beta_max": 1.5})])
+WALLED = [("lid_driven_cavity", {"nx": 16, "re": 100}), ("couette", {"ny": 10, "wall_speed": 1.25e-5}),
+          ("poiseuille", {"ny": 10, "wall_beta_max": 1.5})]
+
+
+# every form on every walled scene, except an inviscid Poiseuille channel (a body force with nothing to
+# balance it: not a physical case, and it blows up at once)
+@pytest.mark.parametrize("scene,over,form", [(s, o, f) for s, o in WALLED for f in FORMS
+                                             if not (s == "poiseuille" and f == "none")])
 def test_walls_first_order_every_viscosity(scene, over, form):
-    if scene == "poiseuille" and form == "none":
-        pytest.skip("the inviscid driven channel blows up at once")
     sim = _sim(scene, dict(over, viscosity=form, wall_order=1), steps=8)
     assert sim.n_boundary > 0
     if scene != "poiseuille":
