@@ -41,18 +41,19 @@ def mpiexec():
     return None
 
 
-def mpi_env():
+def mpi_env(threads=1):
     env = dict(os.environ)
     env.update({"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
                 "OMPI_MCA_mpi_yield_when_idle": "1",
-                "NUMBA_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"})
+                "NUMBA_NUM_THREADS": str(threads), "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"})
     return env
 
 
-def run_mpi(ranks, command, cwd, timeout=600):
-    """Run `command` (a list) on `ranks` MPI ranks in cwd; returns the CompletedProcess (text)."""
+def run_mpi(ranks, command, cwd, timeout=600, threads=1):
+    """Run `command` (a list) on `ranks` MPI ranks (`threads` numba threads each) in cwd; returns the
+    CompletedProcess (text)."""
     cmd = [mpiexec(), "--oversubscribe", "-n", str(ranks)] + [str(a) for a in command]
-    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout, env=mpi_env())
+    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout, env=mpi_env(threads))
 
 
 def min_image(d, length):

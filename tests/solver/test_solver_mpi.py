@@ -115,16 +115,18 @@ def test_serial_run_does_not_import_mpi4py(tmp_path):
 
 # ------------------------------------------------------------------------------------- rank-count invariance
 @needs_mpi
-@pytest.mark.parametrize("ranks,grid", [(2, "2x1"), (4, "2x2")])
-def test_taylor_green_p_ranks_equal_one(tmp_path, ranks, grid):
-    """4 ranks oversubscribe the 2 cores: slower, but the answer must not change."""
+@pytest.mark.parametrize("ranks,grid,threads", [(2, "2x1", 1), (4, "2x2", 1), (2, "2x1", 2)])
+def test_taylor_green_p_ranks_equal_one(tmp_path, ranks, grid, threads):
+    """4 ranks, or 2 ranks of 2 numba threads, oversubscribe the 2 cores: slower, but the answer must not
+    change."""
     r1 = run_cli(["run", "taylor_green", *TG, "--out", "one.nc"], tmp_path)
     assert r1.returncode == 0, r1.stderr
-    r2 = run_mpi(ranks, sphmix_cmd() + ["run", "taylor_green", *TG, "--out", "two.nc"], tmp_path)
+    r2 = run_mpi(ranks, sphmix_cmd() + ["run", "taylor_green", *TG, "--out", "two.nc"], tmp_path,
+                 threads=threads)
     assert r2.returncode == 0, r2.stderr
     a, b = _open(tmp_path / "one.nc"), _open(tmp_path / "two.nc")
     assert a.attrs["n_steps"] == 200
-    assert b.attrs["ranks"] == ranks and b.attrs["decomposition"] == grid
+    assert b.attrs["ranks"] == ranks and b.attrs["decomposition"] == grid and b.attrs["threads"] == threads
     assert b.attrs["comm_bytes_per_rank_per_step"] > 0 and a.attrs["comm_bytes_per_rank_per_step"] == 0
     assert_same_run(a, b)
 
