@@ -25,6 +25,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/checks.smk"
 include: "workflow/rules/scaling.smk"
+include: "workflow/rules/decaying.smk"
 include: "workflow/rules/report.smk"
 
 

@@ -71,3 +71,19 @@ scaling:   # toy size: 60^2, 5 steps (the median skips the first two)
     ranks: [1, 2]
   extrapolate_ranks: [4, 16]
   pingpong: {sizes: [8, 65536, 1048576], repeats: 50}
+
+decaying:   # toy size: one seed at 20^2 to t = 0.5, two resolutions and two h/dp
+  n: 20
+  t_end: 0.5
+  seeds: [0]
+  snapshot_every: 0.25
+  snapshot_extra: []
+  figure_times: [0, 0.25, 0.5]
+  spectrum_times: [0.25, 0.5]
+  accuracy_time: 0.5
+  convergence:
+    seed: 0
+    t_end: 0.5
+    resolutions: [16, 20]
+    h_over_dp: [1.3, 1.95]
+    h: 0.195          # n = 13 and 20 (the n = 20 run is the ensemble run itself)

@@ -82,3 +82,21 @@ scaling:   # Fig. 2.5 on a cluster: 700^2 on 1..36 ranks (1 thread each), weak a
     nx_per_rank: 116.67   # P = 36: 700^2
     ranks: [1, 4, 9, 16, 25, 36]
   extrapolate_ranks: [49, 64, 100, 144]
+
+decaying:   # thesis Ch. 5: 300^2, Re 1500, 12 seeds to t = 60; Fig. 5.7 ladder and Fig. 5.8 at h = 0.013
+  n: 300
+  t_end: 60
+  seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]
+  snapshot_every: 1.0
+  snapshot_extra: [0.25, 0.5, 0.7, 1.5, 2.5, 3.5]
+  figure_times: [0, 2, 5, 10, 25, 60]
+  spectrum_times: [1, 5, 20, 40]
+  accuracy_time: 31   # the thesis' t ~ 31 (Fig. 4.4)
+  ranks: 4
+  threads: 1
+  convergence:
+    seed: 0
+    t_end: 60
+    resolutions: [100, 150, 200, 300, 400]
+    h_over_dp: [1.3, 1.4, 1.5, 1.95]    # n = 200, 215, 231, 300
+    h: 0.013

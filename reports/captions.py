@@ -434,3 +434,184 @@ def scaling_model_table(model, params):
             + "Calibrated = the model with the compute efficiency that makes it reproduce the largest measured "
               "multi-rank run. "
               "Rows without a measured time are predictions only.")
+
+
+# ----------------------------------------------------------------------------------------------- chapter 5
+def _t(value, t_end):
+    if value is None or not isfinite(value):
+        return f"not reached by t = {float(t_end):g}"
+    return f"t = {float(value):.3g}"
+
+
+def decaying_reduction(ens):
+    """What this profile reduced against the thesis' chapter 5 (300², t = 60, 12 runs), from the ensemble."""
+    a = ens.attrs
+    n, t_end, nr = int(a["n"]), float(a["t_end_common"]), int(a["n_runs"])
+    parts = []
+    if n < 300:
+        parts.append(f"{n}² fluid particles instead of 300² (h = {2 * float(a.get('h_over_dp', 1.95)) / n:.3g} "
+                     f"instead of 0.013)")
+    if t_end < 60:
+        parts.append(f"runs end at t = {t_end:g} instead of t ≥ 60")
+    if nr < 12:
+        parts.append(f"{nr} seed{'s' if nr != 1 else ''} instead of 12")
+    if not parts:
+        return "This profile runs the thesis' own settings (300², t ≥ 60, 12 seeds)."
+    return "Reduced against the thesis in this profile: " + "; ".join(parts) + "."
+
+
+def decaying_initial_field(fields):
+    n = int(fields.attrs.get("n", 0))
+    return (f"Initial velocity field (thesis Fig. 5.1), seed {fields.attrs.get('initial_seed')}: arrows are the "
+            f"velocity of the fluid particles on the {n}² lattice (at most 40 arrows per side), coloured by "
+            "the vorticity from the least-squares gradient (5.3.1); the dots are the four layers of wall particles. "
+            "The field is the 65 × 65 Chebyshev series (5.2.1)–(5.2.2), tapered by (5.2.3), projected onto its "
+            "divergence-free part (5.2.5) and, unlike the thesis' recipe read literally, with its stream function "
+            "tapered too, so that no slip velocity is left at the walls; U_rms = 1, E(0) = 2000.")
+
+
+def decaying_vorticity(fields, group):
+    cls = fields.attrs.get("classes", "")
+    if f"{group}_omega" not in fields:
+        what = "strong" if group == "strong" else "no or weak"
+        return (f"The thesis' Fig. {'5.2' if group == 'strong' else '5.4'} shows a run with {what} spin-up; none of "
+                f"our {fields.attrs.get('n_runs')} ensemble runs is in that class (classes {cls}), so there is "
+                "nothing to show.")
+    seed = fields.attrs.get(f"{group}_seed")
+    times = ", ".join(f"{t:.3g}" for t in fields[f"{group}_time"].values)
+    fluid = np.asarray(fields[f"{group}_kind"].values) == 0
+    peak = np.nanmax(np.abs(np.asarray(fields[f"{group}_omega"].values, float)[:, fluid]), axis=1)
+    pale = ""
+    if peak.size > 1 and peak[-1] < 0.2 * 5.0:
+        first_pale = float(fields[f"{group}_time"].values[int(np.argmax(peak < 1.0))])
+        pale = (f" The largest |ω| falls from {peak[0]:.3g} at the first panel to {peak[-1]:.2g} at the last; with "
+                f"the thesis' ±5 scale the panels from t = {first_pale:.3g} on are pale because the flow has lost "
+                "most of its energy by then (Fig. 5.5), not because the field is missing.")
+    if group == "strong":
+        return (f"Vorticity of seed {seed}, the ensemble run with the largest |L̃| among the strong spin-up runs "
+                f"(classes: {cls}), at t = {times}; colours clipped to ±5 as in the thesis' Fig. 5.2, where the "
+                "initial field decays into one large vortex filling the box." + pale)
+    other = fields.attrs.get("other_class")
+    return (f"Vorticity of seed {seed}, the run with the least spin-up among the '{other}' runs (classes: {cls}), "
+            f"at t = {times}; clipped to ±5. The thesis' Fig. 5.4 shows such a run decaying to a dipole rather than "
+            "a single monopole." + pale)
+
+
+def decaying_angular_momentum(ens, runs_table):
+    a = ens.attrs
+    level, by, t_end = float(a["strong_level"]), float(a["strong_by"]), float(a["t_end_common"])
+    reached = pd.to_numeric(runs_table["t_L"], errors="coerce").dropna()
+    when = (f"|L̃| reaches {level:g} at a median t = {reached.median():.3g} in {len(reached)} runs"
+            if len(reached) else f"no run reaches |L̃| = {level:g} by t = {t_end:g}")
+    return (f"Normalised angular momentum L̃(t) of each of the {int(a['n_runs'])} runs (thesis Fig. 5.3), from the "
+            f"diagnostics at every diag step. Left: L/L_R with L_R = √(2EI), I = 8ρ/3, a rigid rotation of the "
+            "same mass and energy (the definition the thesis states); right: the thesis' printed L_n = √(4ρE), "
+            "which is √(4/3) = 1.155 times smaller, so the same run reads 15% higher. Thick lines: runs with no "
+            f"or weak spin-up (colours: the class from the left-hand, rigid-rotation L̃, in both panels). Classes (|L̃| ≥ {level:g} by t = {by:g} strong, max |L̃| < "
+            f"{0.3:g} none, weak between): {int(a['counts_strong'])} strong, {int(a['counts_weak'])} weak, "
+            f"{int(a['counts_none'])} none; the thesis found 10 of 12 strong, 2 little or none, Clercx et al. "
+            f"(1999) 8 strong, 2 weak, 2 none. The thesis' strong runs reach {level:g} by t ≈ 60 (Clercx ≈ 100); "
+            f"here {when}. {decaying_reduction(ens)}")
+
+
+def decaying_energy(ens, conv_table=None):
+    a = ens.attrs
+    t_end, level = float(a["t_end_common"]), float(a["energy_level"])
+    t_e = float(a.get("t_E", math.nan))
+    e_end = float(ens["energy_norm_mean"].values[-1])
+    text = (f"Ensemble mean of E(t)/E(0) over {int(a['n_runs'])} runs (thick; each run thin), E(0) = 2000 (thesis "
+            f"Fig. 5.5). The thesis and Clercx et al. (1999) decay from 1 to {level:g} over about 60 time units at "
+            f"Re = 1500. Ours reaches {level:g} at {_t(t_e, t_end)}; E/E(0) = {e_end:.3g} at t = {t_end:g}.")
+    if isfinite(t_e) and t_e < 45 and int(a["n"]) < 300:
+        text += (f" The decay is much faster than the thesis': at {int(a['n'])}² the smoothing length is "
+                 f"{2 * float(a.get('h_over_dp', 1.95)) / int(a['n']):.3g} (thesis 0.013), so the energetic "
+                 "Chebyshev modes of order ~8 (wavelength ~0.5) span only a few h and are dissipated numerically "
+                 "within a few time units; see the resolution runs (Fig. 5.7) for how this changes with n.")
+    return text + " " + decaying_reduction(ens)
+
+
+def decaying_k2(ens):
+    a = ens.attrs
+    parts = [f"Ensemble mean of <k²> = Ω/E (5.6.2) in integer wavenumbers (λ = 2L/k), from the snapshots "
+             f"(thesis Fig. 5.6; thin: each run). Dashed: Clercx et al.'s t^−0.63 over 0.7 < t < 10 and the "
+             "thesis' t^−0.5 after t ≈ 20; dotted: our least-squares fits over the same windows."]
+    for name, who in (("clercx", "0.7 < t < 10"), ("late", "t > 20")):
+        p = a.get(f"p_{name}")
+        if p is not None and isfinite(p):
+            parts.append(f"{who}: p = {float(p):.2f} (samples {float(a[f'p_{name}_from']):g}–"
+                         f"{float(a[f'p_{name}_to']):g}).")
+        else:
+            parts.append(f"{who}: not measured ({a.get(f'p_{name}_why')}).")
+    p = a.get("p_clercx")
+    if p is not None and isfinite(p) and float(p) > 0:
+        parts.append("Our <k²> GROWS over the Clercx window instead of falling: the energetic eddies are "
+                     "dissipated faster than the inverse cascade moves energy to large scales, and what enstrophy "
+                     "is left sits in the wall boundary layers and in particle-scale noise, so Ω/E rises.")
+    return " ".join(parts) + " " + decaying_reduction(ens)
+
+
+def decaying_spectra(ens, runs, acc=None):
+    times = ", ".join(f"{t:.3g}" for t in runs[0]["spectrum_time"].values) if runs else ""
+    text = (f"Kinetic energy spectra E(k)/E(0), mean of {int(ens.attrs['n_runs'])} runs, at t = {times}: the SPH "
+            "Fourier transform (4.5.2) of the fluid velocities after the mean removal and radial Hann window "
+            "(4.5.5) of walled boxes, summed over shells k − 1 < |k| ≤ k (so that the shells add up to the "
+            "windowed energy); dashed k^−3 for reference.")
+    if acc is not None:
+        ka = int(acc.attrs["k_accurate"])
+        text += (f" Dotted: k = {ka}, up to which the transform is within {100 * float(acc.attrs['tol']):g}% on "
+                 "these particle positions (Section 4.5 test); beyond it, and wherever E(k) rises towards k = N/2, "
+                 "the shells measure particle-scale velocity noise rather than the flow.")
+    return text + " " + decaying_reduction(ens)
+
+
+def decaying_spectrum_accuracy(acc):
+    a = acc.attrs
+    n, ka, ratio = int(a["n_per_side"]), int(a["k_accurate"]), float(a["k_accurate_over_n"])
+    text = (f"Accuracy of the SPH Fourier transform (thesis Figs. 4.4–4.5): the test field (4.5.3) with modes "
+            f"up to {int(a['kmax_field'])} sampled on the fluid particle positions of a decaying run (seed "
+            f"{a.get('seed')}, t = {float(a['snapshot_time']):g}, N = {n} per side), transformed with (4.5.2) and "
+            f"shell averaged (4.5.4), against the same average of the exact transform. Within "
+            f"{100 * float(a['tol']):g}% up to k = {ka} = {ratio:.2f} N; the thesis finds 0.26 N (k ≈ 80 at "
+            "N = 300, on a forced periodic run at t ≈ 31).")
+    if ratio < 0.2:
+        text += (" Ours is lower: near the walls and in the boundary layers the particle arrangement is not a "
+                 "smooth deformation of the lattice, and disorder at the particle scale leaks power from the "
+                 "energetic k < 8 modes into every shell (analysis.spectra), which matters more at small N.")
+    return text
+
+
+def _monotone(values):
+    d = np.diff(np.asarray(values, float))
+    return "increasing" if np.all(d > 0) else ("decreasing" if np.all(d < 0) else "not monotonic")
+
+
+def decaying_convergence(table, by):
+    """Captions of Figs. 5.7 (by n) and 5.8 (by h/dp) from the convergence table (tables.decaying_convergence_table;
+    energy_early = E/E(0) at t_early if the table has it)."""
+    df = table.copy()
+    early = "energy_early" in df and df["energy_early"].notna().any()
+    if by == "n":
+        sub = (df[np.isclose(df["h_over_dp"], df["h_over_dp"].max())] if len(df) else df).sort_values("n")
+        each = "; ".join(f"n = {int(r.n)}: " + (f"{float(r.energy_early):.3g} at t = {float(r.t_early):g}, " if early
+                                                 else "") + f"{float(r.final_energy_norm):.3g} at t = {float(r.t_end):g}"
+                         for r in sub.itertuples())
+        trend = _monotone(sub["final_energy_norm"])
+        text = ("Fig. 5.7: E(t)/E(0) of one initial field (same seed) at several resolutions, h/Δp fixed. The "
+                "thesis finds strong numerical dissipation at its lowest resolution, less as n grows, and no "
+                f"significant change beyond 300². Ours, E/E(0): {each}. The energy left at the end is {trend} in n")
+        if trend != "increasing":
+            text += (": on these coarse lattices the runs are not yet in the thesis' regime. The initial field is "
+                     "the same Chebyshev series sampled on each lattice and rescaled to U_rms = 1, so a finer "
+                     "lattice holds more of its small-scale content, which then decays within the first time units")
+        return text + "."
+    each = "; ".join(f"h/Δp = {float(r.h_over_dp):g} (n = {int(r.n)}): E/E(0) = {float(r.final_energy_norm):.3g}"
+                     for r in df.sort_values("h_over_dp").itertuples())
+    return ("Fig. 5.8: E(t)/E(0) of one initial field for several h/Δp, n chosen so that h = h/Δp · 2/n stays "
+            f"(to rounding) fixed. The thesis (h = 0.013) finds h/Δp = 1.3 markedly more dissipative and "
+            f"h/Δp ≥ 1.4 close to the spectral decay. Ours at the end of the runs: {each}.")
+
+
+def decaying_comparison(ens):
+    return ("Chapter 5 at a glance: our ensemble beside the thesis' SPH runs (300², Re = 1500) and Clercx et al.'s "
+            "(1999) pseudospectral ones. 'Not reached by t = …' means the run ended before the threshold was "
+            "crossed. " + decaying_reduction(ens))

@@ -237,6 +237,73 @@ def _scaling_section(p, index):
     return Section("Parallel scaling (Section 2.12, Fig. 2.5)", [b for b in blocks if b is not None], id="scaling")
 
 
+def _open_nc(path):
+    if not path or not Path(path).exists():
+        return None
+    with xr.open_dataset(path) as ds:
+        return ds.load()
+
+
+def _decaying_section(p, index):
+    """Chapter 5 (with the Sec. 4.5 transform test it relies on), subsections in thesis order."""
+    d = p["decaying"] or {}
+    ens, runs = _open_nc(d.get("ensemble")), _read_csv(d.get("runs"))
+    if ens is None or runs is None:
+        return None
+    fields, acc = _open_nc(d.get("fields")), _open_nc(d.get("accuracy"))
+    first = [s for s in (_open_nc(x) for x in (d.get("summaries") or [])[:1]) if s is not None]
+    figs, rfigs, tabs, rtabs = p["figures"], p["report_figures"], p["tables"], p["report_tables"]
+
+    def fig(name, caption, alt):
+        return _figure(name, figs, rfigs, index, caption, alt)
+
+    intro = [Text(f"<p>{html.escape(captions.decaying_reduction(ens))}</p>"),
+             _table("decaying_comparison", tabs, rtabs, index, captions.decaying_comparison(ens)),
+             _table("decaying_runs", tabs, rtabs, index,
+                    "Every ensemble run: spin-up class in both normalisations, max and final L̃, crossing times "
+                    "(or 'not reached'), <k²> exponents of the run, steps and solver wall time.")]
+    subs = []
+    if acc is not None:
+        subs.append(Section("SPH Fourier transform (Section 4.5, Figs. 4.4–4.5)",
+                            [fig("decaying_spectrum_accuracy", captions.decaying_spectrum_accuracy(acc),
+                                 "Spectrum accuracy test on turbulence-run particle positions")],
+                            id="decaying-fourier"))
+    if fields is not None:
+        subs.append(Section("Initial turbulent velocity field (Section 5.2, Fig. 5.1)",
+                            [fig("decaying_initial_field", captions.decaying_initial_field(fields),
+                                 "Initial velocity field coloured by vorticity")], id="decaying-initial"))
+        subs.append(Section("Vorticity evolution (Section 5.3, Fig. 5.2)",
+                            [fig("decaying_vorticity_strong", captions.decaying_vorticity(fields, "strong"),
+                                 "Vorticity snapshots of a strong spin-up run")], id="decaying-vorticity"))
+    blocks = [fig("decaying_angular_momentum", captions.decaying_angular_momentum(ens, runs),
+                  "Normalised angular momentum of every run")]
+    if fields is not None:
+        blocks.append(fig("decaying_vorticity_weak", captions.decaying_vorticity(fields, "other"),
+                          "Vorticity snapshots of a run without strong spin-up"))
+    subs.append(Section("Angular momentum and spontaneous spin-up (Section 5.4, Figs. 5.3–5.4)",
+                        [b for b in blocks if b is not None], id="decaying-spin-up"))
+    subs.append(Section("Kinetic energy decay (Section 5.5, Fig. 5.5)",
+                        [fig("decaying_energy", captions.decaying_energy(ens), "Ensemble mean E/E(0)")],
+                        id="decaying-energy"))
+    subs.append(Section("Average wavenumber decay (Section 5.6, Fig. 5.6)",
+                        [b for b in (fig("decaying_k2", captions.decaying_k2(ens), "Ensemble mean <k^2>"),
+                                     fig("decaying_spectra", captions.decaying_spectra(ens, first, acc),
+                                         "Kinetic energy spectra")) if b is not None], id="decaying-k2"))
+    conv = _read_csv(tabs.get("decaying_convergence", {}).get("csv"))
+    if conv is not None:
+        res = conv[np.isclose(conv["h_over_dp"], conv["h_over_dp"].max())]
+        subs.append(Section("Convergence study (Section 5.7, Figs. 5.7–5.8)", [b for b in (
+            fig("decaying_convergence_resolution", captions.decaying_convergence(res, "n"),
+                "E/E(0) at several resolutions"),
+            fig("decaying_convergence_h_over_dp", captions.decaying_convergence(conv, "h_over_dp"),
+                "E/E(0) for several h/dp at fixed h"),
+            _table("decaying_convergence", tabs, rtabs, index,
+                   "The convergence runs: one seed, each (n, h/Δp); E/E(0) at the end and the spin-up class."))
+            if b is not None], id="decaying-convergence"))
+    return Section("Decaying turbulence (Chapter 5)", [b for b in intro if b is not None], subsections=subs,
+                   id="decaying")
+
+
 def _provenance_section(p):
     git = git_info(p["repo"])
     versions = package_versions()
@@ -265,11 +332,12 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
                  report_tables, errors_csv=None, orders_csv=None, details_json=None, profiles=None,
                  centreline_csv=None, centreline_meta=None, reversibility_json=None, conservation_json=None,
                  benchmarks=(), repo=".", config=None, configfiles=(), scaling_runs_csv=None,
-                 scaling_model_csv=None, scaling_params_json=None):
+                 scaling_model_csv=None, scaling_params_json=None, decaying=None):
     """Write index.html (and copy its figures and CSVs beside it). Returns the index path.
 
     figures / report_figures: name -> source PNG / destination inside the report folder;
     tables_ / report_tables: name -> {csv, html} / destination of the CSV copy.
+    decaying: chapter 5 analysis files, keys ensemble, runs, fields, accuracy, summaries (list).
     """
     index = Path(index)
     errors = _read_csv(errors_csv)
@@ -288,6 +356,7 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
         "profile": profile,
         "scaling_runs": _read_csv(scaling_runs_csv), "scaling_model": _read_csv(scaling_model_csv),
         "scaling_params": (_read_json(scaling_params_json) or {}).get("model"),
+        "decaying": decaying or {},
     }
     if p["centreline"] is not None and p["centreline_meta"] is None:
         first = p["centreline"].iloc[0]
@@ -310,7 +379,8 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
                             id="table-design"))
     validation = Section("Validation", blocks, subsections=_validation_sections(p, index), id="validation")
     scaling = _scaling_section(p, index)
+    decaying_ = _decaying_section(p, index)
     provenance = _provenance_section(p)
     subtitle = f"Profile {profile}. Thesis: M. Robinson, Turbulence and Viscous Mixing using SPH (Monash 2009)."
-    write(index, title, [s for s in (method, validation, scaling, provenance) if s is not None], subtitle)
+    write(index, title, [s for s in (method, validation, scaling, decaying_, provenance) if s is not None], subtitle)
     return index

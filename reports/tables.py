@@ -245,3 +245,135 @@ def scaling_model_table(model):
             "efficiency_calibrated", "ghost_fraction_model", "comm_bytes_per_rank_per_step",
             "comm_messages_per_rank_per_step"]
     return model[[c for c in cols if c in model.columns]].reset_index(drop=True)
+
+
+# ----------------------------------------------------------------------------------------------- chapter 5
+
+THESIS_CH5 = {"n": 300, "t_end": 60.0, "seeds": 12, "h": 0.013, "strong": 10, "weak": 0, "none": 2,
+              "t_L": 60.0, "t_E": 60.0, "p_late": -0.5, "k_accurate_over_n": 0.26}
+CLERCX_CH5 = {"runs": 12, "strong": 8, "weak": 2, "none": 2, "t_L": 100.0, "t_E": 60.0, "p_clercx": -0.63}
+
+
+def time_or_not_reached(value, t_end, fmt=".3g"):
+    """A crossing time as text, or "not reached by t = ..." when the run ended first (nan)."""
+    if _is_missing(value) or not np.isfinite(float(value)):
+        return f"not reached by t = {float(t_end):g}"
+    return format(float(value), fmt)
+
+
+def exponent_or_reason(attrs, name):
+    p = attrs.get(f"p_{name}")
+    if p is not None and np.isfinite(float(p)):
+        return f"{float(p):.2f} (fit over {float(attrs[f'p_{name}_from']):g}–{float(attrs[f'p_{name}_to']):g})"
+    return f"not measured: {attrs.get(f'p_{name}_why', 'no samples')}"
+
+
+def _median_time(runs, col):
+    vals = pd.to_numeric(runs[col], errors="coerce").dropna() if col in runs else pd.Series(dtype=float)
+    return (float(vals.median()), len(vals)) if len(vals) else (math.nan, 0)
+
+
+def decaying_comparison_table(ens, runs, acc=None):
+    """Ours beside the thesis' SPH ensemble and Clercx et al. (1999): spin-up counts, crossing times, <k^2>
+    exponents, spectrum accuracy; the note column says why ours differ where they do (from the data)."""
+    a = ens.attrs
+    nr, n, t_end = int(a["n_runs"]), int(a["n"]), float(a["t_end_common"])
+    level, strong_by = float(a.get("strong_level", 0.6)), float(a.get("strong_by", 60.0))
+    e_level = float(a.get("energy_level", 1e-3))
+    short = t_end < strong_by
+    coarse = n < THESIS_CH5["n"]
+    rows = [{"quantity": "ensemble", "thesis_sph": "12 runs, 300², t ≥ 60", "clercx_1999": "12 runs, spectral",
+             "ours": f"{nr} run{'s' if nr != 1 else ''}, {n}², t_end = {t_end:g}",
+             "note": "reduced from the thesis" if (coarse or short or nr < 12) else "the thesis' settings"}]
+
+    def count_note(cls):
+        if short and cls != "strong":
+            return f"runs end at t = {t_end:g} < {strong_by:g}: a later spin-up is not seen and counts as weak/none"
+        return ""
+
+    rows.append({"quantity": f"strong spin-up (|L̃| ≥ {level:g} by t = {strong_by:g})",
+                 "thesis_sph": f"{THESIS_CH5['strong']} of 12", "clercx_1999": f"{CLERCX_CH5['strong']} of 12",
+                 "ours": f"{int(a['counts_strong'])} of {nr}",
+                 "note": (f"runs end at t = {t_end:g} < {strong_by:g}" if short else "")})
+    rows.append({"quantity": "weak spin-up", "thesis_sph": "– (2 show little or no spin-up)",
+                 "clercx_1999": f"{CLERCX_CH5['weak']} of 12", "ours": f"{int(a['counts_weak'])} of {nr}",
+                 "note": count_note("weak")})
+    rows.append({"quantity": "no spin-up", "thesis_sph": f"{THESIS_CH5['none']} of 12",
+                 "clercx_1999": f"{CLERCX_CH5['none']} of 12", "ours": f"{int(a['counts_none'])} of {nr}",
+                 "note": count_note("none")})
+    rows.append({"quantity": "same counts with the thesis' L_n = √(4ρE)", "thesis_sph": "10 / – / 2",
+                 "clercx_1999": "8 / 2 / 2",
+                 "ours": f"{int(a['counts_strong_thesis'])} / {int(a['counts_weak_thesis'])} / "
+                         f"{int(a['counts_none_thesis'])}",
+                 "note": "√(4ρE) is √(4/3) smaller than the rigid-rotation √(16ρE/3), so |L̃| reads 15% higher"})
+    for col, conv in (("t_L", "rigid rotation"), ("t_L_thesis", "thesis √(4ρE)")):
+        med, k = _median_time(runs, col)
+        ours = (f"{med:.3g} (median of {k} runs that reach it)" if k else time_or_not_reached(math.nan, t_end))
+        t_e = float(a.get("t_E", math.nan))
+        why = (f": our energy decays faster too (mean E/E(0) = {e_level:g} at t = {t_e:.3g}), the thesis' own "
+               "'excess dissipation' explanation of its earlier spin-up" if np.isfinite(t_e) else "")
+        rows.append({"quantity": f"time for |L̃| to reach {level:g} ({conv})", "thesis_sph": "≈ 60",
+                     "clercx_1999": "≈ 100", "ours": ours,
+                     "note": (f"no run reaches it within t_end = {t_end:g}" if not k else
+                              ("earlier than the thesis" + why if med < 0.8 * THESIS_CH5["t_L"] else ""))})
+    t_e = float(a.get("t_E", math.nan))
+    note = ""
+    if np.isfinite(t_e) and t_e < 0.8 * THESIS_CH5["t_E"]:
+        note = (f"faster decay than the thesis: {n}² particles (h = {2 * 1.95 / n:.3g} vs 0.013) add numerical "
+                "dissipation (compare the resolution runs, Fig. 5.7)" if coarse else "faster decay than the thesis")
+    elif not np.isfinite(t_e):
+        note = f"the runs end at t = {t_end:g}"
+    rows.append({"quantity": f"time for mean E/E(0) to reach {e_level:g}", "thesis_sph": "≈ 60",
+                 "clercx_1999": "≈ 60 (Re 1500)", "ours": time_or_not_reached(t_e, t_end), "note": note})
+    p_c = float(a.get("p_clercx", math.nan))
+    rows.append({"quantity": "<k²> ~ t^p, 0.7 < t < 10", "thesis_sph": "slightly shallower than −0.63",
+                 "clercx_1999": "−0.63", "ours": exponent_or_reason(a, "clercx"),
+                 "note": ("" if not np.isfinite(p_c) else
+                          ("<k²> grows: the large eddies are dissipated faster than the cascade moves energy up "
+                           "in scale, and the boundary layers keep the enstrophy" if p_c > 0 else
+                           ("shallower than Clercx: a weaker inverse cascade, as the thesis found" if p_c > -0.63
+                            else "steeper than Clercx")))})
+    rows.append({"quantity": "<k²> ~ t^p, t > 20", "thesis_sph": "≈ −0.5", "clercx_1999": "similar to the thesis",
+                 "ours": exponent_or_reason(a, "late"),
+                 "note": (f"needs samples over t = {float(a.get('p_late_lo', 20)):g}–"
+                          f"{1.5 * float(a.get('p_late_lo', 20)):g} at least (ours end at {t_end:g})"
+                          if not np.isfinite(float(a.get("p_late", math.nan))) else
+                          (f"flatter than the thesis' −0.5 (E/E(0) is below {e_level:g} by then: little flow "
+                           "is left to organise)" if float(a["p_late"]) > -0.3 and np.isfinite(t_e)
+                           and t_e < float(a.get("p_late_lo", 20)) else
+                           ("flatter than the thesis' −0.5" if float(a["p_late"]) > -0.3 else "")))})
+    if acc is not None:
+        aa = acc.attrs
+        rows.append({"quantity": f"SPH Fourier transform within {100 * float(aa['tol']):g}% up to",
+                     "thesis_sph": "k ≈ 80 = 0.26 N (N = 300, forced run at t ≈ 31)", "clercx_1999": "–",
+                     "ours": f"k = {int(aa['k_accurate'])} = {float(aa['k_accurate_over_n']):.2f} N (N = "
+                             f"{int(aa['n_per_side'])}, t = {float(aa['snapshot_time']):g})",
+                     "note": ("lower: see the Fig. 4.5 caption" if float(aa["k_accurate_over_n"]) < 0.2 else "")})
+    return pd.DataFrame(rows, columns=["quantity", "thesis_sph", "clercx_1999", "ours", "note"])
+
+
+def decaying_runs_table(runs):
+    """One row per ensemble run: seed, class, crossing times (or not reached), exponents, cost."""
+    cols = ["seed", "n", "t_end", "spin_up", "spin_up_thesis", "max_abs_L", "final_L", "t_L", "t_L_thesis", "t_E",
+            "final_energy_norm", "p_clercx", "p_late", "n_steps", "wall_time_s", "failure"]
+    df = runs[[c for c in cols if c in runs.columns]].copy()
+    for c in ("t_L", "t_L_thesis", "t_E"):
+        if c in df:
+            df[c] = [time_or_not_reached(v, t) for v, t in zip(df[c], df["t_end"])]
+    return df.sort_values("seed").reset_index(drop=True)
+
+
+def decaying_convergence_table(summaries):
+    """The convergence runs (Figs. 5.7, 5.8): n, h/dp, h, E/E(0) at the end, crossing time, spin-up class."""
+    rows = []
+    for s in summaries:
+        a = s.attrs
+        t_early = min(2.0, float(a["t_end"]))
+        rows.append({"seed": a["seed"], "n": a["n"], "h_over_dp": a["h_over_dp"], "h": a["h"], "t_end": a["t_end"],
+                     "t_early": t_early,
+                     "energy_early": float(np.interp(t_early, s["time"].values, s["energy_norm"].values)),
+                     "final_energy_norm": a["final_energy_norm"],
+                     "t_E": time_or_not_reached(a["t_E"], a["t_end"]), "spin_up": a["spin_up"],
+                     "final_L": a["final_L"], "wall_time_s": a["wall_time_s"]})
+    df = pd.DataFrame(rows).drop_duplicates(subset=["n", "h_over_dp", "t_end"])
+    return df.sort_values(["h_over_dp", "n"]).reset_index(drop=True)

@@ -8,7 +8,15 @@ import pytest
 from analysis import scaling
 from reports import captions, figures, tables
 
-from conftest import SCALING_T, TARGETS_SCALING
+# the constants of this folder's conftest, by path: `from conftest import` picks up whichever conftest.py
+# (tests/analysis, tests/workflow) was imported first when several test folders run in one pytest call
+import importlib.util as _ilu  # noqa: E402
+from pathlib import Path as _Path  # noqa: E402
+
+_spec = _ilu.spec_from_file_location("reports_conftest_constants", _Path(__file__).with_name("conftest.py"))
+_conf = _ilu.module_from_spec(_spec)
+_spec.loader.exec_module(_conf)
+SCALING_T, TARGETS_SCALING = _conf.SCALING_T, _conf.TARGETS_SCALING
 
 
 def test_speedup_and_efficiency_from_known_times(scaling_data):

@@ -111,6 +111,22 @@ def _scaling_target(cfg):
     cfg["targets"] = {"scaling_speedup_2ranks": -1}
 
 
+def _decaying_n_in_params(cfg):
+    cfg["decaying"]["params"] = {"n": 30}
+
+
+def _decaying_bad_key(cfg):
+    cfg["decaying"]["seedz"] = [0]
+
+
+def _decaying_bad_hdp(cfg):
+    cfg["decaying"]["convergence"]["h_over_dp"] = [0.2]
+
+
+def _decaying_tiny_fixed_h(cfg):
+    cfg["decaying"]["convergence"]["h"] = 1.0
+
+
 CASES = {
     "scaling unknown key": (_scaling_unknown_key, ["scaling.strong.nxx", "unknown key", "nx, runs"]),
     "scaling ranks 0": (_scaling_ranks_zero, ["scaling.strong.runs[1].ranks", ">= 1"]),
@@ -133,6 +149,10 @@ CASES = {
     "resolution in params": (_resolution_in_params, ["validation.scenes.taylor_green.params.nx", "resolutions"]),
     "stability expect": (_bad_expect, ["stability.cases.re_1e6.expect", "ran, refused, stopped"]),
     "cavity re without Ghia data": (_cavity_re, ["lid_driven_cavity.params.re", "100, 1000"]),
+    "decaying n in params": (_decaying_n_in_params, ["decaying.params.n", "set by the study"]),
+    "decaying unknown key": (_decaying_bad_key, ["decaying.seedz", "unknown key", "seeds"]),
+    "decaying h/dp range": (_decaying_bad_hdp, ["decaying.convergence.h_over_dp[0]", ">= 0.5"]),
+    "decaying fixed h too large": (_decaying_tiny_fixed_h, ["decaying.convergence.h_over_dp[0]", "< 8"]),
 }
 
 
@@ -220,3 +240,34 @@ def test_scaling_can_be_disabled(snakemake_in, tmp_path):
     assert res.returncode == 0, res.stderr[-3000:]
     assert "simulate_scaling" not in res.stdout and "mpi_pingpong" not in res.stdout
     assert "build_report" in res.stdout
+
+
+def test_decaying_defaults_and_dag(snakemake_in, tmp_path):
+    """The chapter 5 section is filled from the schema defaults; its runs are named s<seed>_hdp<h/dp>_t<t_end>/n<n>,
+    the Fig. 5.8 runs get n = round(2 h_over_dp / h), and the DAG holds every chapter 5 rule."""
+    cfg = {"validation": {"scenes": {}}, "stability": {"enabled": False}, "reversibility": {"enabled": False},
+           "conservation": {"enabled": False}, "scaling": {"enabled": False},
+           "decaying": {"n": 20, "t_end": 2, "seeds": [3, 4], "convergence": {"t_end": 1, "resolutions": [16],
+                                                                               "h_over_dp": [1.3, 1.95], "h": 0.13}}}
+    res = snakemake_in("-n", "-p", "--configfile", write(tmp_path, cfg))
+    assert res.returncode == 0, res.stderr[-3000:]
+    out = res.stdout
+    for path in ("decaying_box/s3_hdp1.95_t2/n20.nc", "decaying_box/s4_hdp1.95_t2/n20.nc",
+                 "decaying_box/s0_hdp1.95_t1/n16.nc", "decaying_box/s0_hdp1.3_t1/n20.nc",
+                 "decaying_box/s0_hdp1.95_t1/n30.nc"):
+        assert path in out, path
+    for rule in ("simulate_decaying", "analyse_decaying_run", "analyse_decaying_ensemble", "extract_decaying_fields",
+                 "decaying_spectrum_accuracy", "plot_decaying_fields", "plot_decaying_ensemble",
+                 "plot_decaying_convergence", "tables_decaying"):
+        assert f"rule {rule}:" in out, rule
+    # snapshots: every 1.0 plus the schema's early extras, up to t_end
+    assert "snapshot_times=[0.25, 0.5, 0.7, 1.0, 1.5, 2.0]" in out
+
+
+def test_decaying_disabled_leaves_no_rule(snakemake_in, tmp_path):
+    cfg = load()
+    cfg["decaying"]["enabled"] = False
+    res = snakemake_in("-n", "--configfile", write(tmp_path, cfg))
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert "rule simulate_decaying" not in res.stdout and "decaying_box/" not in res.stdout
+    assert "rule tables_decaying" not in res.stdout

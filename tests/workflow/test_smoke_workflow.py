@@ -48,7 +48,9 @@ def test_report_is_produced(smoke):
     text = index.read_text()
     for heading in ("The SPH method", "Validation", "Taylor–Green vortex", "Couette flow", "Poiseuille flow",
                     "Lid-driven cavity", "Reversibility and conservation", "Stiff and extreme cases",
-                    "Parallel scaling (Section 2.12, Fig. 2.5)", "Provenance"):
+                    "Parallel scaling (Section 2.12, Fig. 2.5)", "Decaying turbulence (Chapter 5)",
+                    "SPH Fourier transform (Section 4.5, Figs. 4.4–4.5)", "Convergence study (Section 5.7, Figs. 5.7–5.8)",
+                    "Provenance"):
         assert heading in text, heading
     assert "Profile smoke" in text
 
@@ -57,7 +59,7 @@ def test_report_opens_offline(smoke):
     index = smoke["dir"] / "results" / "report" / "index.html"
     assert static_problems(index) == []
     imgs = references(index).imgs
-    assert len(imgs) == 13
+    assert len(imgs) == 13 + 10  # validation + scaling, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra)
     for src in imgs:
         assert png_size(index.parent / src) is not None
 
@@ -86,7 +88,10 @@ def test_every_rule_has_log_and_benchmark(smoke):
                 "plot_validation_scene", "plot_runtime_panel", "plot_channel_profiles", "plot_cavity_centreline",
                 "tables_validation", "table_cavity_centreline", "reversibility", "analyse_conservation",
                 "stability_case", "tables_checks", "simulate_scaling", "mpi_pingpong", "analyse_scaling",
-                "plot_scaling", "tables_scaling", "build_report"}
+                "plot_scaling", "tables_scaling", "simulate_decaying", "analyse_decaying_run",
+                "analyse_decaying_ensemble", "extract_decaying_fields", "decaying_spectrum_accuracy",
+                "plot_decaying_fields", "plot_decaying_ensemble", "plot_decaying_convergence", "tables_decaying",
+                "build_report"}
     assert expected <= logs, expected - logs
     assert expected <= benches, expected - benches
     assert not (work / "benchmarks").exists(), "benchmark records belong under results/benchmarks/"
@@ -101,6 +106,16 @@ def test_layout_of_runs(smoke):
     assert set(errors.scene) == {"taylor_green", "couette", "poiseuille", "lid_driven_cavity"}
     assert set(errors.variant) == {"baseline", "morris"}
     assert errors.wall_time_s.gt(0).all()
+
+
+def test_decaying_runs_and_tables(smoke):
+    runs = smoke["dir"] / "results" / "runs" / "decaying" / "decaying_box"
+    # the smoke ensemble run s0 at n = 20 to t = 0.5 is also the n = 20, h/dp = 1.95 convergence run
+    assert sorted(p.relative_to(runs).as_posix() for p in runs.rglob("*.nc")) == [
+        "s0_hdp1.3_t0.5/n13.nc", "s0_hdp1.95_t0.5/n16.nc", "s0_hdp1.95_t0.5/n20.nc"]
+    comp = pd.read_csv(smoke["dir"] / "results" / "tables" / "decaying_comparison.csv")
+    assert {"quantity", "thesis_sph", "clercx_1999", "ours", "note"} <= set(comp.columns)
+    assert comp["ours"].str.contains("not reached by t = 0.5").any()
 
 
 def test_checks_recorded(smoke):

@@ -159,6 +159,17 @@ def _check_semantics(cfg):
         config_error(["scaling", "weak", "ranks"], "must include 1, the baseline")
     sc["weak"]["ranks"] = sorted(sc["weak"]["ranks"])
     sc["extrapolate_ranks"] = sorted(sc["extrapolate_ranks"])
+    dec = cfg["decaying"]
+    for key in ("n", "seed", "t_end", "h_over_dp", "snapshot_times", "n_snapshots"):
+        if key in dec["params"]:
+            config_error(["decaying", "params", key],
+                         "set by the study (decaying.n, seeds, t_end, snapshot_every / snapshot_extra, convergence)")
+    conv = dec["convergence"]
+    conv["resolutions"] = sorted(conv["resolutions"])
+    for i, hdp in enumerate(conv["h_over_dp"]):
+        if round(2.0 * hdp / conv["h"]) < 8:
+            config_error(["decaying", "convergence", "h_over_dp", i],
+                         f"h = {conv['h']:g} with h/dp = {hdp:g} gives n = {round(2.0 * hdp / conv['h'])} < 8")
 
 
 validate_config(config)
@@ -383,10 +394,88 @@ SCALING_TABLES = ({"scaling_runs": table_files("scaling_runs"), "scaling_model":
                   if SCALING_ON else {})
 
 
+# ---- decaying turbulence (thesis Ch. 5): a run is (seed, n, h/dp, t_end), named s<seed>_hdp<h/dp>_t<t_end>/n<n>
+DECAYING = config["decaying"]
+DECAYING_ON = DECAYING["enabled"]
+DECAYING_CONV = DECAYING["convergence"]
+DECAYING_CONV_ON = DECAYING_ON and DECAYING_CONV["enabled"]
+DECAYING_NC = "results/runs/decaying/decaying_box/{dvariant}/n{n}.nc"
+DECAYING_SUMMARY = "results/analysis/decaying/{dvariant}/n{n}.nc"
+DECAYING_ENSEMBLE_NC = analysis_file("decaying_ensemble.nc")
+DECAYING_RUNS_CSV = analysis_file("decaying_runs.csv")
+DECAYING_CONVERGENCE_CSV = analysis_file("decaying_convergence.csv")
+DECAYING_FIELDS_NC = analysis_file("decaying_fields.nc")
+DECAYING_ACCURACY_NC = analysis_file("decaying_spectrum_accuracy.nc")
+
+
+def _num(x):
+    return f"{float(x):g}"
+
+
+def decaying_run(seed, n, h_over_dp, t_end, role):
+    variant = f"s{int(seed)}_hdp{_num(h_over_dp)}_t{_num(t_end)}"
+    return {"seed": int(seed), "n": int(n), "h_over_dp": float(h_over_dp), "t_end": float(t_end), "role": role,
+            "variant": variant, "path": DECAYING_NC.format(dvariant=variant, n=int(n)),
+            "summary": DECAYING_SUMMARY.format(dvariant=variant, n=int(n))}
+
+
+def fixed_h_n(h_over_dp, h):
+    """(Fig. 5.8) n = round(2 h_over_dp / h): particles per side that keep h = h_over_dp * 2 / n at h."""
+    return int(round(2.0 * float(h_over_dp) / float(h)))
+
+
+def decaying_runs(role=None):
+    """Every chapter 5 run as dicts (seed, n, h_over_dp, t_end, role, variant, path, summary); role is
+    ensemble, resolution (Fig. 5.7) or h_over_dp (Fig. 5.8). A run two roles share appears in both lists."""
+    if not DECAYING_ON:
+        return []
+    hdp0 = DECAYING["params"].get("h_over_dp", 1.95)
+    runs = [decaying_run(s, DECAYING["n"], hdp0, DECAYING["t_end"], "ensemble") for s in DECAYING["seeds"]]
+    if DECAYING_CONV_ON:
+        c = DECAYING_CONV
+        runs += [decaying_run(c["seed"], n, hdp0, c["t_end"], "resolution") for n in c["resolutions"]]
+        runs += [decaying_run(c["seed"], fixed_h_n(hdp, c["h"]), hdp, c["t_end"], "h_over_dp")
+                 for hdp in c["h_over_dp"]]
+    return [r for r in runs if role is None or r["role"] == role]
+
+
+def decaying_unique_runs():
+    return list({r["path"]: r for r in decaying_runs()}.values())
+
+
+def decaying_snapshot_times(t_end):
+    every = float(DECAYING["snapshot_every"])
+    grid = [round(i * every, 9) for i in range(int(math.floor(t_end / every + 1e-9)) + 1)]
+    # t = 0 is always stored by the solver; the final state is always the last snapshot
+    return sorted({float(t) for t in grid + list(DECAYING["snapshot_extra"]) if 0 < t <= t_end} | {float(t_end)})
+
+
+def decaying_overrides(dvariant, n):
+    m = re.fullmatch(r"s(\d+)_hdp([0-9.]+)_t([0-9.e+-]+)", dvariant)
+    if m is None:
+        raise ValueError(f"decaying run name {dvariant!r} is not s<seed>_hdp<h/dp>_t<t_end>")
+    t_end = float(m.group(3))
+    return {**DECAYING["params"], "seed": int(m.group(1)), "h_over_dp": float(m.group(2)), "t_end": t_end,
+            "n": int(n), "snapshot_times": decaying_snapshot_times(t_end)}
+
+
+DECAYING_FIGURE_NAMES = (
+    ["decaying_initial_field", "decaying_vorticity_strong", "decaying_vorticity_weak", "decaying_angular_momentum",
+     "decaying_energy", "decaying_k2", "decaying_spectra", "decaying_spectrum_accuracy"]
+    if DECAYING_ON else [])
+if DECAYING_CONV_ON:
+    DECAYING_FIGURE_NAMES += ["decaying_convergence_resolution", "decaying_convergence_h_over_dp"]
+DECAYING_FIGURES = {name: figure_file(name) for name in DECAYING_FIGURE_NAMES}
+DECAYING_TABLES = ({"decaying_comparison": table_files("decaying_comparison"),
+                    "decaying_runs": table_files("decaying_runs")} if DECAYING_ON else {})
+if DECAYING_CONV_ON:
+    DECAYING_TABLES["decaying_convergence"] = table_files("decaying_convergence")
+
+
 # ---- the report folder: copies of the figures and CSV tables it shows, and the benchmark records it reads
-ALL_FIGURES = {**VALIDATION_FIGURES, **SCALING_FIGURES}
+ALL_FIGURES = {**VALIDATION_FIGURES, **SCALING_FIGURES, **DECAYING_FIGURES}
 REPORT_FIGURES = {name: f"{REPORT_DIR}/figures/{Path(path).name}" for name, path in ALL_FIGURES.items()}
-ALL_TABLES = {**VALIDATION_TABLES, **CHECK_TABLES, **SCALING_TABLES}
+ALL_TABLES = {**VALIDATION_TABLES, **CHECK_TABLES, **SCALING_TABLES, **DECAYING_TABLES}
 REPORT_TABLES = {name: f"{REPORT_DIR}/tables/{Path(files['csv']).name}" for name, files in ALL_TABLES.items()}
 
 # Snakemake benchmark records of the jobs that run the solver: the per-run wall times of the provenance table
@@ -398,6 +487,7 @@ RUN_BENCHMARKS = (
     + [bench_file("stability_case", c) for c in STABILITY_CASES]
     + [scaling_bench(r) for r in scaling_runs()]
     + ([bench_file("mpi_pingpong")] if SCALING_ON and SCALING["pingpong"]["enabled"] else [])
+    + [bench_file("simulate_decaying", f"{r['variant']}/n{r['n']}") for r in decaying_unique_runs()]
 )
 
 
@@ -473,3 +563,4 @@ wildcard_constraints:
     ranks=r"\d+",
     rank_threads=r"\d+",
     n=r"\d+",
+    dvariant=r"s\d+_hdp[0-9.]+_t[0-9.e+-]+",

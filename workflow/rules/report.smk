@@ -17,6 +17,11 @@ rule build_report:
         scaling_runs=SCALING_RUNS_CSV if SCALING_ON else [],
         scaling_model=SCALING_MODEL_CSV if SCALING_ON else [],
         scaling_params=SCALING_MODEL_JSON if SCALING_ON else [],
+        decaying_ensemble=DECAYING_ENSEMBLE_NC if DECAYING_ON else [],
+        decaying_runs=DECAYING_RUNS_CSV if DECAYING_ON else [],
+        decaying_fields=DECAYING_FIELDS_NC if DECAYING_ON else [],
+        decaying_accuracy=DECAYING_ACCURACY_NC if DECAYING_ON else [],
+        decaying_summaries=[r["summary"] for r in decaying_runs("ensemble")],
         benchmarks=RUN_BENCHMARKS,
         code=REPORTS_CODE,
     output:

@@ -450,6 +450,95 @@ properties:
           latency_s: {type: number, exclusiveMinimum: 0, default: 8.0e-7}
           bandwidth_bytes_per_s: {type: number, exclusiveMinimum: 0, default: 1.2e+10}
 
+  decaying:
+    description: >-
+      chapter 5 decaying turbulence in the no-slip box (scene decaying_box): an ensemble of random initial
+      fields (one run per seed) for Figs. 5.1-5.6, and the convergence runs of Figs. 5.7 (several n at one
+      h/dp) and 5.8 (several h/dp at fixed h); a run is named s<seed>_hdp<h/dp>_t<t_end>/n<n>
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled: {type: boolean, default: true}
+      params:
+        description: decaying_box overrides of every run (n, seed, t_end, h_over_dp and snapshot_times are set by the study)
+        $ref: "#/definitions/decaying_box_params"
+        default: {}
+      n: {description: fluid particles per side of the ensemble runs (thesis 300), type: integer, minimum: 8, default: 40}
+      t_end: {description: end time of the ensemble runs (thesis >= 60), type: number, exclusiveMinimum: 0, default: 30}
+      seeds:
+        description: seeds of the random initial fields (C_nm of 5.2.1), one ensemble run each (thesis 12)
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+        default: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]
+      snapshot_every:
+        description: snapshot spacing in time (vorticity and <k^2>(t) are computed from snapshots; E and L from every diag step)
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+      snapshot_extra:
+        description: extra snapshot times (e.g. the early times of the 0.7 < t < 10 <k^2> fit)
+        type: array
+        items: {type: number, minimum: 0}
+        default: [0.25, 0.5, 0.7, 1.5, 2.5, 3.5]
+      figure_times:
+        description: times of the vorticity panels of Figs. 5.2 and 5.4 (the nearest snapshots are shown)
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0}
+        default: [0, 2, 5, 10, 20, 30]
+      spectrum_times:
+        description: times of the kinetic energy spectra E(k) (Hann-windowed, 4.5.5)
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0}
+        default: [1, 5, 20]
+      accuracy_time:
+        description: snapshot time whose particle positions the spectrum accuracy test (Figs. 4.4-4.5) uses (thesis t ~ 31)
+        type: number
+        minimum: 0
+        default: 30
+      accuracy_tol: {description: relative error defining the accurate wavenumber range, type: number, exclusiveMinimum: 0, default: 0.1}
+      spin_up:
+        description: spin-up classes from |L~|(t) (analysis.turbulence.classify_spin_up)
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          strong_level: {type: number, exclusiveMinimum: 0, default: 0.6}
+          strong_by: {type: number, exclusiveMinimum: 0, default: 60}
+          none_level: {type: number, exclusiveMinimum: 0, default: 0.3}
+      energy_level: {description: E/E(0) level whose crossing time is reported (thesis 0.001 at t ~ 60), type: number, exclusiveMinimum: 0, default: 0.001}
+      ranks: {description: MPI ranks per run (1 = no launcher), type: integer, minimum: 1, default: 1}
+      threads: {description: numba threads per rank, type: integer, minimum: 1, default: 1}
+      convergence:
+        description: one initial field (seed) at several resolutions (Fig. 5.7) and several h/dp at fixed h (Fig. 5.8)
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled: {type: boolean, default: true}
+          seed: {type: integer, minimum: 0, default: 0}
+          t_end: {type: number, exclusiveMinimum: 0, default: 30}
+          resolutions:
+            description: n of the Fig. 5.7 runs, all at h/dp = 1.95
+            $ref: "#/definitions/resolutions"
+            default: [24, 32, 40, 56]
+          h_over_dp:
+            description: h/dp of the Fig. 5.8 runs; n = round(2 h_over_dp / h) keeps h fixed
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: number, minimum: 0.5}
+            default: [1.3, 1.4, 1.5, 1.95]
+          h:
+            description: the fixed smoothing length of the Fig. 5.8 runs (thesis 0.013 = 1.95 x 2 / 300)
+            type: number
+            exclusiveMinimum: 0
+            default: 0.0975
+
   report:
     type: object
     additionalProperties: false

@@ -25,5 +25,9 @@ build_report(
     repo=p.repo, config=p.config, configfiles=p.configfiles,
     scaling_runs_csv=one(inp.scaling_runs), scaling_model_csv=one(inp.scaling_model),
     scaling_params_json=one(inp.scaling_params),
+    decaying={"ensemble": one(inp.decaying_ensemble), "runs": one(inp.decaying_runs),
+              "fields": one(inp.decaying_fields), "accuracy": one(inp.decaying_accuracy),
+              "summaries": [inp.decaying_summaries] if isinstance(inp.decaying_summaries, str)
+              else list(inp.decaying_summaries)},
 )
 print("report written:", snakemake.output.index)  # noqa: F821

@@ -1,0 +1,19 @@
+"""plot_decaying_convergence: Fig. 5.7 (E/E(0) at several n, h/dp fixed) and Fig. 5.8 (several h/dp, h fixed)."""
+import sys
+
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+
+import xarray as xr  # noqa: E402
+
+from reports import figures  # noqa: E402
+from reports.style import save_figure  # noqa: E402
+
+
+def load(path):
+    with xr.open_dataset(path) as d:
+        return d.load()
+
+
+inp, out = snakemake.input, snakemake.output  # noqa: F821
+save_figure(figures.decaying_convergence([load(p) for p in inp.resolution], by="n"), out.resolution)
+save_figure(figures.decaying_convergence([load(p) for p in inp.h_over_dp], by="h_over_dp"), out.h_over_dp)

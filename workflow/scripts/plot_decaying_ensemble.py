@@ -1,0 +1,24 @@
+"""plot_decaying_ensemble: Figs. 5.3, 5.5, 5.6, the energy spectra and the spectrum accuracy test (4.4-4.5)."""
+import sys
+
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+
+import xarray as xr  # noqa: E402
+
+from reports import figures  # noqa: E402
+from reports.style import save_figure  # noqa: E402
+
+
+def load(path):
+    with xr.open_dataset(path) as d:
+        return d.load()
+
+
+inp, out = snakemake.input, snakemake.output  # noqa: F821
+runs = [load(p) for p in inp.summaries]
+ens, acc = load(inp.ensemble), load(inp.accuracy)
+save_figure(figures.decaying_angular_momentum(runs), out.angular_momentum)
+save_figure(figures.decaying_energy(ens), out.energy)
+save_figure(figures.decaying_k2(ens), out.k2)
+save_figure(figures.decaying_spectra(runs, int(acc.attrs['k_accurate'])), out.spectra)
+save_figure(figures.decaying_spectrum_accuracy(acc), out.accuracy)

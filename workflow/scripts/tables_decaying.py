@@ -1,0 +1,27 @@
+"""tables_decaying: the chapter 5 comparison table (ours beside the thesis and Clercx et al.), the per-run table
+and the convergence runs (CSV + HTML fragment)."""
+import sys
+
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+
+import pandas as pd  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from reports import tables  # noqa: E402
+
+
+def load(path):
+    with xr.open_dataset(path) as d:
+        return d.load()
+
+
+inp, out = snakemake.input, snakemake.output  # noqa: F821
+ens, acc = load(inp.ensemble), load(inp.accuracy)
+runs = pd.read_csv(inp.runs)
+tables.write_table(tables.decaying_comparison_table(ens, runs, acc), out.decaying_comparison_csv,
+                   out.decaying_comparison_html)
+tables.write_table(tables.decaying_runs_table(runs), out.decaying_runs_csv, out.decaying_runs_html)
+if hasattr(out, "decaying_convergence_csv"):
+    conv = [load(p) for p in list(inp.resolution) + list(inp.h_over_dp)]
+    tables.write_table(tables.decaying_convergence_table(conv), out.decaying_convergence_csv,
+                       out.decaying_convergence_html)
