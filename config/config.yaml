@@ -94,10 +94,10 @@ scaling:   # thesis Sec. 2.12, Fig. 2.5; about 2 minutes on 2 cores (4 runs of 3
 report:
   title: "sphmix: Turbulence and Viscous Mixing using SPH, regenerated"
 
-decaying:   # thesis Ch. 5 at laptop scale (about 15 minutes on 2 cores): 40^2 instead of 300^2, t_end 30 instead of 60, 10 seeds instead of 12
-  n: 40
+decaying:   # thesis Ch. 5 at laptop scale (18 minutes with --cores 2 on a shared 2-core machine): 56^2 instead of 300^2, t_end 30 instead of 60, 12 seeds as the thesis
+  n: 56
   t_end: 30
-  seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+  seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]
   snapshot_every: 1.0
   snapshot_extra: [0.25, 0.5, 0.7, 1.5, 2.5, 3.5]
   figure_times: [0, 2, 5, 10, 20, 30]
@@ -108,6 +108,6 @@ decaying:   # thesis Ch. 5 at laptop scale (about 15 minutes on 2 cores): 40^2 i
   convergence:
     seed: 0
     t_end: 15
-    resolutions: [24, 32, 40, 56]       # Fig. 5.7 at h/dp = 1.95
-    h_over_dp: [1.3, 1.4, 1.5, 1.95]    # Fig. 5.8 at h = 0.0975 (= 1.95 x 2 / 40): n = 27, 29, 31, 40
-    h: 0.0975
+    resolutions: [24, 32, 40, 56, 80]   # Fig. 5.7 at h/dp = 1.95
+    h_over_dp: [1.3, 1.4, 1.5, 1.95]    # Fig. 5.8 at h = 0.0696 (= 1.95 x 2 / 56): n = 37, 40, 43, 56
+    h: 0.069643

@@ -437,6 +437,10 @@ def scaling_model_table(model, params):
 
 
 # ----------------------------------------------------------------------------------------------- chapter 5
+def _runs(n):
+    return f"{int(n)} run{'s' if int(n) != 1 else ''}"
+
+
 def _t(value, t_end):
     if value is None or not isfinite(value):
         return f"not reached by t = {float(t_end):g}"
@@ -503,7 +507,9 @@ def decaying_angular_momentum(ens, runs_table):
     reached = pd.to_numeric(runs_table["t_L"], errors="coerce").dropna()
     when = (f"|L̃| reaches {level:g} at a median t = {reached.median():.3g} in {len(reached)} runs"
             if len(reached) else f"no run reaches |L̃| = {level:g} by t = {t_end:g}")
-    return (f"Normalised angular momentum L̃(t) of each of the {int(a['n_runs'])} runs (thesis Fig. 5.3), from the "
+    short = (f" Our runs end at t = {t_end:g}, so a run that would reach {level:g} between t = {t_end:g} and "
+             f"{by:g} counts as weak or none here." if t_end < by else "")
+    return (f"Normalised angular momentum L̃(t) of each of the {_runs(a['n_runs'])} (thesis Fig. 5.3), from the "
             f"diagnostics at every diag step. Left: L/L_R with L_R = √(2EI), I = 8ρ/3, a rigid rotation of the "
             "same mass and energy (the definition the thesis states); right: the thesis' printed L_n = √(4ρE), "
             "which is √(4/3) = 1.155 times smaller, so the same run reads 15% higher. Thick lines: runs with no "
@@ -511,7 +517,7 @@ def decaying_angular_momentum(ens, runs_table):
             f"{0.3:g} none, weak between): {int(a['counts_strong'])} strong, {int(a['counts_weak'])} weak, "
             f"{int(a['counts_none'])} none; the thesis found 10 of 12 strong, 2 little or none, Clercx et al. "
             f"(1999) 8 strong, 2 weak, 2 none. The thesis' strong runs reach {level:g} by t ≈ 60 (Clercx ≈ 100); "
-            f"here {when}. {decaying_reduction(ens)}")
+            f"here {when}.{short} {decaying_reduction(ens)}")
 
 
 def decaying_energy(ens, conv_table=None):
@@ -519,9 +525,11 @@ def decaying_energy(ens, conv_table=None):
     t_end, level = float(a["t_end_common"]), float(a["energy_level"])
     t_e = float(a.get("t_E", math.nan))
     e_end = float(ens["energy_norm_mean"].values[-1])
-    text = (f"Ensemble mean of E(t)/E(0) over {int(a['n_runs'])} runs (thick; each run thin), E(0) = 2000 (thesis "
+    text = (f"Ensemble mean of E(t)/E(0) over {_runs(a['n_runs'])} (thick; each run thin), E(0) = 2000 (thesis "
             f"Fig. 5.5). The thesis and Clercx et al. (1999) decay from 1 to {level:g} over about 60 time units at "
-            f"Re = 1500. Ours reaches {level:g} at {_t(t_e, t_end)}; E/E(0) = {e_end:.3g} at t = {t_end:g}.")
+            f"Re = 1500. " + (f"Ours reaches {level:g} at t = {t_e:.3g}" if isfinite(t_e) else
+                               f"Ours does not reach {level:g}: not reached by t = {t_end:g}")
+            + f"; E/E(0) = {e_end:.3g} at t = {t_end:g}.")
     if isfinite(t_e) and t_e < 45 and int(a["n"]) < 300:
         text += (f" The decay is much faster than the thesis': at {int(a['n'])}² the smoothing length is "
                  f"{2 * float(a.get('h_over_dp', 1.95)) / int(a['n']):.3g} (thesis 0.013), so the energetic "
@@ -574,8 +582,8 @@ def decaying_spectrum_accuracy(acc):
             f"{100 * float(a['tol']):g}% up to k = {ka} = {ratio:.2f} N; the thesis finds 0.26 N (k ≈ 80 at "
             "N = 300, on a forced periodic run at t ≈ 31).")
     if ratio < 0.2:
-        text += (" Ours is lower: near the walls and in the boundary layers the particle arrangement is not a "
-                 "smooth deformation of the lattice, and disorder at the particle scale leaks power from the "
+        text += (" Ours is lower, probably because disorder at the particle scale (near the walls and in the "
+                 "boundary layers the arrangement is not a smooth deformation of the lattice) leaks power from the "
                  "energetic k < 8 modes into every shell (analysis.spectra), which matters more at small N.")
     return text
 
@@ -591,7 +599,7 @@ def decaying_convergence(table, by):
     df = table.copy()
     early = "energy_early" in df and df["energy_early"].notna().any()
     if by == "n":
-        sub = (df[np.isclose(df["h_over_dp"], df["h_over_dp"].max())] if len(df) else df).sort_values("n")
+        sub = df.sort_values("n")
         each = "; ".join(f"n = {int(r.n)}: " + (f"{float(r.energy_early):.3g} at t = {float(r.t_early):g}, " if early
                                                  else "") + f"{float(r.final_energy_norm):.3g} at t = {float(r.t_end):g}"
                          for r in sub.itertuples())
@@ -606,9 +614,17 @@ def decaying_convergence(table, by):
         return text + "."
     each = "; ".join(f"h/Δp = {float(r.h_over_dp):g} (n = {int(r.n)}): E/E(0) = {float(r.final_energy_norm):.3g}"
                      for r in df.sort_values("h_over_dp").itertuples())
-    return ("Fig. 5.8: E(t)/E(0) of one initial field for several h/Δp, n chosen so that h = h/Δp · 2/n stays "
+    text = ("Fig. 5.8: E(t)/E(0) of one initial field for several h/Δp, n chosen so that h = h/Δp · 2/n stays "
             f"(to rounding) fixed. The thesis (h = 0.013) finds h/Δp = 1.3 markedly more dissipative and "
             f"h/Δp ≥ 1.4 close to the spectral decay. Ours at the end of the runs: {each}.")
+    if len(df) > 1:
+        low = df.loc[df["final_energy_norm"].idxmin()]
+        rest = df[df.index != low.name]["final_energy_norm"]
+        text += (f" The most dissipative is h/Δp = {float(low.h_over_dp):g}, which keeps "
+                 f"{float(rest.min()) / max(float(low.final_energy_norm), 1e-300):.2g} to "
+                 f"{float(rest.max()) / max(float(low.final_energy_norm), 1e-300):.2g} times less energy than the others"
+                 + (", as in the thesis." if np.isclose(float(low.h_over_dp), float(df["h_over_dp"].min())) else "."))
+    return text
 
 
 def decaying_comparison(ens):

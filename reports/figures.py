@@ -383,7 +383,7 @@ def decaying_vorticity(fields, group="strong"):
         ax.set_title(f"t = {t:.3g}   (max |ω| = {np.nanmax(np.abs(w[f])):.2g})", fontsize=8.5)
     for j in range(len(times), nrows * ncols):
         axes[j // ncols, j % ncols].set_visible(False)
-    cls = "strong" if group == "strong" else fields.attrs.get("other_class", "")
+    cls = "strong" if group == "strong" else {"none": "no"}.get(fields.attrs.get("other_class", ""), "weak")
     fig.suptitle(f"Vorticity (clipped to ±{VORTICITY_CLIP:g}), seed {fields.attrs.get(f'{group}_seed')} "
                  f"({cls} spin-up)", fontsize=10.5)
     fig.tight_layout()

@@ -291,11 +291,13 @@ def _decaying_section(p, index):
                                          "Kinetic energy spectra")) if b is not None], id="decaying-k2"))
     conv = _read_csv(tabs.get("decaying_convergence", {}).get("csv"))
     if conv is not None:
-        res = conv[np.isclose(conv["h_over_dp"], conv["h_over_dp"].max())]
+        fig_col = conv["figure"].fillna("").astype(str) if "figure" in conv else pd.Series("", index=conv.index)
+        res = conv[fig_col.str.contains("5.7")] if fig_col.str.contains("5.7").any() else conv
+        hset = conv[fig_col.str.contains("5.8")] if fig_col.str.contains("5.8").any() else conv
         subs.append(Section("Convergence study (Section 5.7, Figs. 5.7–5.8)", [b for b in (
             fig("decaying_convergence_resolution", captions.decaying_convergence(res, "n"),
                 "E/E(0) at several resolutions"),
-            fig("decaying_convergence_h_over_dp", captions.decaying_convergence(conv, "h_over_dp"),
+            fig("decaying_convergence_h_over_dp", captions.decaying_convergence(hset, "h_over_dp"),
                 "E/E(0) for several h/dp at fixed h"),
             _table("decaying_convergence", tabs, rtabs, index,
                    "The convergence runs: one seed, each (n, h/Δp); E/E(0) at the end and the spin-up class."))

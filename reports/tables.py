@@ -363,10 +363,13 @@ def decaying_runs_table(runs):
     return df.sort_values("seed").reset_index(drop=True)
 
 
-def decaying_convergence_table(summaries):
-    """The convergence runs (Figs. 5.7, 5.8): n, h/dp, h, E/E(0) at the end, crossing time, spin-up class."""
+def decaying_convergence_table(summaries, figures=None):
+    """The convergence runs (Figs. 5.7, 5.8): n, h/dp, h, E/E(0) at t = 2 and at the end, crossing time, spin-up
+    class; ``figures`` (one label per summary, e.g. "5.7" / "5.8") goes into column `figure`, joined for a run
+    that two figures share."""
     rows = []
-    for s in summaries:
+    labels = list(figures) if figures is not None else [""] * len(summaries)
+    for s, label in zip(summaries, labels):
         a = s.attrs
         t_early = min(2.0, float(a["t_end"]))
         rows.append({"seed": a["seed"], "n": a["n"], "h_over_dp": a["h_over_dp"], "h": a["h"], "t_end": a["t_end"],
@@ -374,6 +377,9 @@ def decaying_convergence_table(summaries):
                      "energy_early": float(np.interp(t_early, s["time"].values, s["energy_norm"].values)),
                      "final_energy_norm": a["final_energy_norm"],
                      "t_E": time_or_not_reached(a["t_E"], a["t_end"]), "spin_up": a["spin_up"],
-                     "final_L": a["final_L"], "wall_time_s": a["wall_time_s"]})
-    df = pd.DataFrame(rows).drop_duplicates(subset=["n", "h_over_dp", "t_end"])
+                     "final_L": a["final_L"], "wall_time_s": a["wall_time_s"], "figure": label})
+    df = pd.DataFrame(rows)
+    key = ["n", "h_over_dp", "t_end"]
+    joined = df.groupby(key, sort=False)["figure"].agg(lambda x: ", ".join(dict.fromkeys(v for v in x if v)))
+    df = df.drop_duplicates(subset=key).drop(columns="figure").merge(joined.reset_index(), on=key)
     return df.sort_values(["h_over_dp", "n"]).reset_index(drop=True)

@@ -155,6 +155,9 @@ def test_convergence_table_and_captions():
     assert "not monotonic" in cap
     cap = captions.decaying_convergence(tables.decaying_convergence_table(runs), "h_over_dp")
     assert "h/Δp = 1.95 (n = 24)" in cap
+    # a run both figures use is listed once, with both labels
+    t = tables.decaying_convergence_table(runs + runs[-1:], ["5.7", "5.7", "5.7", "5.8"])
+    assert len(t) == 3 and list(t["figure"]) == ["5.7", "5.7", "5.7, 5.8"]
 
 
 def test_report_section_in_thesis_order(ensemble, tmp_path):

@@ -23,5 +23,6 @@ tables.write_table(tables.decaying_comparison_table(ens, runs, acc), out.decayin
 tables.write_table(tables.decaying_runs_table(runs), out.decaying_runs_csv, out.decaying_runs_html)
 if hasattr(out, "decaying_convergence_csv"):
     conv = [load(p) for p in list(inp.resolution) + list(inp.h_over_dp)]
-    tables.write_table(tables.decaying_convergence_table(conv), out.decaying_convergence_csv,
+    figs = ["5.7"] * len(inp.resolution) + ["5.8"] * len(inp.h_over_dp)
+    tables.write_table(tables.decaying_convergence_table(conv, figs), out.decaying_convergence_csv,
                        out.decaying_convergence_html)
