@@ -291,7 +291,8 @@ def _decaying_section(p, index):
                                          "Kinetic energy spectra")) if b is not None], id="decaying-k2"))
     conv = _read_csv(tabs.get("decaying_convergence", {}).get("csv"))
     if conv is not None:
-        fig_col = conv["figure"].fillna("").astype(str) if "figure" in conv else pd.Series("", index=conv.index)
+        fig_col = (conv["figure"].astype(object).where(conv["figure"].notna(), "").astype(str) if "figure" in conv
+                   else pd.Series("", index=conv.index))
         res = conv[fig_col.str.contains("5.7")] if fig_col.str.contains("5.7").any() else conv
         hset = conv[fig_col.str.contains("5.8")] if fig_col.str.contains("5.8").any() else conv
         subs.append(Section("Convergence study (Section 5.7, Figs. 5.7–5.8)", [b for b in (
