@@ -1,5 +1,5 @@
-# Default profile: the chapter 2 validation study at laptop scale (finishes in under 10 minutes with
-# `snakemake --cores 2`). Keys and defaults: workflow/schemas/config.schema.yaml; solver keys: docs/interfaces.md.
+# Default profile: every study at laptop scale (validation, scaling, chapter 5: about 20 minutes with
+# `snakemake --cores 2` on 2 cores). Keys and defaults: workflow/schemas/config.schema.yaml; solver keys: docs/interfaces.md.
 # A --configfile replaces this file rather than merging with it (see Snakefile).
 profile: default
 threads_per_run: 1
