@@ -41,9 +41,6 @@ class SerialComm:
     def bcast(self, obj):
         return obj
 
-    def barrier(self):
-        pass
-
 
 class MPIComm:
     """The few collectives the solver needs, over mpi4py's COMM_WORLD."""
@@ -57,8 +54,7 @@ class MPIComm:
 
     def _reduce(self, a, op):
         if np.isscalar(a):
-            return type(a)(self.c.allreduce(a, op=op)) if not isinstance(a, (bool, np.bool_)) else \
-                bool(self.c.allreduce(int(a), op=op))
+            return float(self.c.allreduce(float(a), op=op))
         a = np.ascontiguousarray(a, dtype=np.float64)
         out = np.empty_like(a)
         self.c.Allreduce(a, out, op=op)
@@ -75,9 +71,6 @@ class MPIComm:
 
     def bcast(self, obj):
         return self.c.bcast(obj, root=0)
-
-    def barrier(self):
-        self.c.Barrier()
 
 
 def launched_size():

@@ -463,8 +463,7 @@ class Simulation:
             self._rebuild()  # particles may migrate: n_real changes
         else:
             self._refresh_ghosts()
-        if self.summation:
-            self._refresh_ghosts(positions=False)
+        if self.summation:  # the ghosts were just rebuilt or refreshed
             self._summation_density(False)
         else:
             self._evaluate_density_rate()
