@@ -108,3 +108,34 @@ def kernel_dwdr(name, r, h, q0=1.0):
     for i, ri in enumerate(r.reshape(-1)):
         flat[i] = kernel_gradient_factor(code, float(ri) / h, float(q0)) * ri
     return out / h ** 4
+
+
+def fourier_2d(name, k, q0=1.0):
+    """2D Fourier transform of the unit-h kernel, W^(k) = 2 pi int_0^2 W(q) J0(k q) q dq (Hankel; W^(0) = 1)."""
+    from scipy.integrate import quad
+    from scipy.special import j0
+
+    code = KERNEL_CODES[name]
+    pts = [q0] if name == "generalised_cubic" else [1.0]
+    val, _ = quad(lambda q: 2.0 * math.pi * kernel_value(code, q, q0) * j0(k * q) * q, 0.0, 2.0, points=pts,
+                  limit=200)
+    return val
+
+
+_SHIFT_PEAK = {}
+
+
+def shift_peak(name, q0=1.0):
+    """max_k (k h)^2 W^(k h): the amplification of a displacement mode by one explicit shifting step
+    dr = -kappa h^2 grad C is g(k) = 1 - kappa (kh)^2 W^(kh) (grad C of a longitudinal displacement xi is
+    k^2 W^ xi). |g| <= 1 needs kappa <= 2 / peak; g >= 0 (no period-2 flip) needs kappa <= 1 / peak."""
+    key = (name, float(q0))
+    if key not in _SHIFT_PEAK:
+        ks = np.linspace(0.05, 12.0, 480)
+        vals = [kk * kk * fourier_2d(name, kk, q0) for kk in ks]
+        i = int(np.argmax(vals))
+        from scipy.optimize import minimize_scalar
+        res = minimize_scalar(lambda kk: -kk * kk * fourier_2d(name, kk, q0),
+                              bounds=(ks[max(i - 1, 0)], ks[min(i + 1, len(ks) - 1)]), method="bounded")
+        _SHIFT_PEAK[key] = float(-res.fun)
+    return _SHIFT_PEAK[key]

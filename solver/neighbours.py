@@ -19,6 +19,7 @@ import numpy as np
 from numba import njit, prange
 
 REACH = 2  # cells per interaction radius
+SKIN = 0.2  # neighbour-list skin: cells of side h (1 + SKIN), list radius 2h (1 + SKIN)
 
 
 @njit(cache=True)
@@ -339,7 +340,9 @@ class NeighbourList:
             self._acc = np.zeros(8 * (int(self.rows * 1.2) + 64))
 
     def acc(self, fields):
-        """The accumulation buffer viewed as (rows, fields) (a view: no allocation of data)."""
+        """The accumulation buffer viewed as (rows, fields) (a view; allocated once for the widest request)."""
+        if self._acc.shape[0] < self.rows * fields:
+            self._acc = np.zeros(fields * (int(self.rows * 1.2) + 64))
         return self._acc[:self.rows * fields].reshape(self.rows, fields)
 
     def chunks(self):

@@ -11,10 +11,15 @@ import yaml
 DIAG_META = {
     "kinetic_energy": ("energy", "kinetic energy of the fluid, sum m |v|^2 / 2"),
     "elastic_energy": ("energy", "elastic energy sum m u(rho), du/dt = P/rho^2 drho/dt (2.9.6)"),
-    "viscous_energy": ("energy", "cumulative viscous dissipation (2.9.8)"),
-    "external_energy": ("energy", "cumulative work of external forces (2.9.9)"),
+    "viscous_energy": ("energy", "cumulative viscous dissipation (2.9.8), without the work of moving walls and lids"),
+    "external_energy": ("energy", "cumulative work of the body force and the forcing on the fluid (2.9.9)"),
     "smoothing_energy": ("energy", "cumulative elastic energy removed by density re-initialisation (6.3.4)"),
-    "total_energy": ("energy", "kinetic + elastic + viscous + smoothing - external (conserved without moving walls)"),
+    "wall_energy": ("energy", "cumulative work of moving walls and sliding lids on the fluid"),
+    "anticlump_energy": ("energy", "cumulative work of the anti-clumping force (2.10.1) on the fluid"),
+    "shifting_energy": ("energy", "cumulative kinetic + elastic energy change made by particle shifting"),
+    "total_energy": ("energy", "kinetic + elastic + viscous + smoothing - external - wall - anticlump - shifting"),
+    "energy_residual": ("energy", "total_energy(t) - total_energy(0): what the booked terms do not explain "
+                                  "(time discretisation only)"),
     "momentum_x": ("momentum", "fluid linear momentum, x"),
     "momentum_y": ("momentum", "fluid linear momentum, y"),
     "angular_momentum": ("angular momentum", "fluid angular momentum about the centre of the fluid region"),

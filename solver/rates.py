@@ -10,6 +10,7 @@ Viscosity forms are integer codes (one compiled loop serves all of them):
 
   0 none
   1 monaghan_signal  (2.5.18) Pi = -alpha v_sig (v_ab.r_ab) / (rho_bar |r_ab|), v_sig = c_a + c_b + 2|w|
+                     (signal_velocity thesis) or c_a + c_b (linear), w = v_ab.r_ab / |r_ab|
   2 monaghan_gingold (2.5.14) Pi = -alpha h c_bar (v_ab.r_ab) / (rho_bar (r^2 + eps h^2))
   3 cleary           (2.5.17) Pi = -C mu_a mu_b / (rho_a rho_b (mu_a + mu_b)) (v_ab.r_ab) / (r^2 + eps h^2)
   4 morris           (2.5.19) dv_a/dt += m_b (mu_a + mu_b) F v_ab / (rho_a rho_b)
@@ -30,13 +31,16 @@ VISC_MORRIS = 4
 
 
 @njit(inline="always", cache=True)
-def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_eps):
-    """Pi_ab of the forms that act through (... + Pi_ab) grad W; 0 for none and morris."""
+def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_eps, vsig_w):
+    """Pi_ab of the forms that act through (... + Pi_ab) grad W; 0 for none and morris. vsig_w is the weight of
+    |w| in the signal velocity: 2 as (2.5.18) prints it, 0 for a linear viscosity."""
     if code == VISC_MONAGHAN_SIGNAL:
         # w = vdr / r, Pi = -visc_a v_sig w / rho_bar, with one division
+        if r == 0.0:
+            return 0.0  # coincident particles: grad W = 0 there anyway (avoids 0 * inf)
         rs = rhoa + rhob
         d = 1.0 / (r * rs)
-        vsig = ca + cb + 2.0 * abs(vdr * rs * d)
+        vsig = ca + cb + vsig_w * abs(vdr * rs * d)
         return -2.0 * visc_a * vsig * vdr * d
     if code == VISC_MONAGHAN_GINGOLD:
         return -visc_a * h * 0.5 * (ca + cb) * vdr / (0.5 * (rhoa + rhob) * (r2 + visc_eps * h * h))
@@ -59,6 +63,16 @@ def wall_beta(nx, ny, c, xf, yf, xw, yw, beta_max):
 
 
 @njit(inline="always", cache=True)
+def anticlump_coefficient(form, pa, pb, eps, tension):
+    """R_ab of the anti-clumping term R_ab (W/W(dp))^n (2.10.1), pa, pb = P/rho^2. Form 0: (2.10.2) as printed,
+    eps (P_a/rho_a^2 + P_b/rho_b^2). Form 1: Monaghan (2000): the same when both pressures are positive, else
+    tension (|P_a|/rho_a^2 [P_a < 0] + |P_b|/rho_b^2 [P_b < 0]), which repels under tension."""
+    if form == 0 or (pa > 0.0 and pb > 0.0):
+        return eps * (pa + pb)
+    return tension * (max(-pa, 0.0) + max(-pb, 0.0))
+
+
+@njit(inline="always", cache=True)
 def zero_window(acc, ch_lo, ch_top, ch_off, c):
     for i in range(ch_off[c], ch_off[c] + ch_top[c] - ch_lo[c]):
         for f in range(acc.shape[1]):
@@ -77,18 +91,23 @@ def gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, f):
 
 @njit(parallel=True, fastmath=False, cache=True)
 def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc,
-               h, kcode, q0, vcode, visc_a, visc_eps, nu, ac_eps, ac_n, ac_winv, shift,
-               walls, kind, bplane, plane_nx, plane_ny, plane_c, beta_max,
-               drho, ax, ay, avx, avy, gcx, gcy):
+               h, kcode, q0, vcode, visc_a, visc_eps, vsig_w, nu, ac_eps, ac_n, ac_winv, ac_form, ac_tension, shift,
+               walls, kind, bplane, plane_nx, plane_ny, plane_c, beta_max, wallpow,
+               drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad):
     """Continuity (2.5.5), pressure (2.5.12) with optional anti-clumping (2.10.1-2.10.2) and viscosity.
 
     `walls` is False for a scene without wall particles: then kind and bplane are never read, so a periodic
     scene pays nothing for them. `kind` covers owned and ghost particles: 0 fluid, 1 wall, 2 sliding wall.
     Wall-wall pairs are skipped.
-    Writes drho, the total acceleration (ax, ay) and its viscous part (avx, avy) for owned particles, and,
-    when `shift` is set, the gradient of the particle concentration grad C_a = sum_b (m_b/rho_b) grad W_ab
-    (gcx, gcy) for particle shifting. acc has >= 7 fields (drho, pressure x/y, viscous x/y, grad C x/y; 8
-    makes a row one cache line).
+    Writes drho, the total acceleration (ax, ay), its viscous part (avx, avy) and, with anti-clumping
+    (ac_eps > 0), its anti-clumping part (acx, acy) for owned particles. When `shift` is set, grad has 8 rows:
+    the gradient of the particle concentration grad C_a = sum_b (m_b/rho_b) grad W_ab and the first-order
+    gradients sum_b (m_b/rho_b) (f_b - f_a) grad W_ab of u, v and rho (for particle shifting).
+    With `wallpow` (a wall moves or slides), wpp and wpv get, per fluid particle, the power that walls feed
+    into the fluid's kinetic + elastic energy through the pressure and the viscous pair terms (derived in
+    docs/energy.md): the work of moving walls and lids, which is not dissipation.
+    acc fields: 0 drho, 1-2 pressure (incl. anti-clumping), 3-4 viscous, 5-6 wall power, 7-8 anti-clumping,
+    9-16 shifting gradients.
 
     First-order no-slip (Morris et al. 1997, Section 2.6): when fluid particle a meets wall particle b whose
     wall is the plane n.r = c (bplane[b] >= 0), the viscous terms of a see v_ab = beta (v_a - v_wall) (see
@@ -101,6 +120,7 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
     fscale = 1.0 / (h * h * h * h)  # kernel_gradient_factor returns h^4 F
     visc = vcode != VISC_NONE
     morris = vcode == VISC_MORRIS
+    ac = ac_eps > 0.0 or (ac_form == 1 and ac_tension > 0.0)
     nch = ch_lo.shape[0] - 1
     npairs = 0
     for c in prange(nch):
@@ -126,8 +146,10 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
             sy = 0.0
             svx = 0.0
             svy = 0.0
-            scx = 0.0
-            scy = 0.0
+            sacx = 0.0
+            sacy = 0.0
+            swp = 0.0
+            swv = 0.0
             for k in range(nbr_start[a], nbr_start[a + 1]):
                 b = nbr_index[k]
                 dx = xa - x[b]
@@ -158,16 +180,36 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
                     dda = (ua_c - ub) * gx + (va_c - vb) * gy
                     ddb = (ua - (0.0 if kb == 2 else ub)) * gx + (va - (0.0 if kb == 2 else vb)) * gy
                 sd += mb * dda
-                # (2.5.12), (2.10.2) f_ab = eps (P_a/rho_a^2 + P_b/rho_b^2) (W(r)/W(dp))^n
-                coef = pa + pr2[b]
-                if ac_eps > 0.0:
-                    coef += ac_eps * coef * (kernel_value(kcode, q, q0) * ac_winv) ** ac_n
+                # (2.5.12) with the anti-clumping f_ab of (2.10.1)
+                pb = pr2[b]
+                coef = pa + pb
+                if ac:
+                    fac = anticlump_coefficient(ac_form, pa, pb, ac_eps, ac_tension) * \
+                        (kernel_value(kcode, q, q0) * ac_winv) ** ac_n
+                    coef += fac
+                    sacx -= mb * fac * gx
+                    sacy -= mb * fac * gy
+                    if own_b:
+                        acc[j, 7] += ma * fac * gx
+                        acc[j, 8] += ma * fac * gy
                 sx -= mb * coef * gx
                 sy -= mb * coef * gy
                 if own_b:
                     acc[j, 0] += ma * ddb
                     acc[j, 1] += ma * coef * gx
                     acc[j, 2] += ma * coef * gy
+                # moving walls and lids: power fed into the fluid (k = kinematic velocity, m = motion velocity:
+                # a lid's particles stay put) -m_f m_w (P_f/rho_f^2 v^k_w + P_w/rho_w^2 v^m_w) . grad_f W
+                fluid_a = wallpow and ka == 0 and kb != 0
+                fluid_b = wallpow and kb == 0 and ka != 0 and own_b
+                if fluid_a:
+                    mwx = 0.0 if kb == 2 else ub
+                    mwy = 0.0 if kb == 2 else vb
+                    swp -= ma * mb * ((pa * ub + pb * mwx) * gx + (pa * vb + pb * mwy) * gy)
+                elif fluid_b:
+                    mwx = 0.0 if ka == 2 else ua
+                    mwy = 0.0 if ka == 2 else va
+                    acc[j, 5] += ma * mb * ((pb * ua + pa * mwx) * gx + (pb * va + pa * mwy) * gy)
                 if visc:
                     beta_a = 1.0
                     beta_b = 1.0
@@ -180,7 +222,7 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
                             beta_b = wall_beta(plane_nx[g], plane_ny[g], plane_c[g], x[b], y[b], xa, ya, beta_max)
                     if morris:
                         # (2.5.19) with mu = rho nu
-                        f = nu * (rhoa + rhob) * F / (rhoa * rhob)
+                        f = visc_a * (rhoa + rhob) * F / (rhoa * rhob)  # visc_a = nu (or its lattice calibration)
                         fa = mb * f * beta_a
                         svx += fa * dvx
                         svy += fa * dvy
@@ -188,27 +230,54 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
                             fb = ma * f * beta_b
                             acc[j, 3] -= fb * dvx
                             acc[j, 4] -= fb * dvy
+                        # wall work: m_f m_w f beta v_w . (v_f - v_w)
+                        if fluid_a:
+                            swv += ma * fa * (ub * dvx + vb * dvy)
+                        elif fluid_b:
+                            acc[j, 6] -= mb * ma * f * beta_b * (ua * dvx + va * dvy)
                     else:
                         vdr = dvx * dx + dvy * dy  # v_ba . r_ba = v_ab . r_ab
                         pi_a = artificial_viscosity(vcode, beta_a * vdr, r, r2, rhoa, rhob, ca, cs[b], h,
-                                                    visc_a, visc_eps)
+                                                    visc_a, visc_eps, vsig_w)
                         svx -= mb * pi_a * gx
                         svy -= mb * pi_a * gy
                         if own_b:
                             pi_b = pi_a
                             if beta_b != beta_a:
                                 pi_b = artificial_viscosity(vcode, beta_b * vdr, r, r2, rhoa, rhob, ca, cs[b], h,
-                                                            visc_a, visc_eps)
+                                                            visc_a, visc_eps, vsig_w)
                             acc[j, 3] += ma * pi_b * gx
                             acc[j, 4] += ma * pi_b * gy
+                            if fluid_b:  # wall work -m_f m_w Pi_f v_w . grad_f W
+                                acc[j, 6] += mb * ma * pi_b * (ua * gx + va * gy)
+                        if fluid_a:
+                            swv -= ma * mb * pi_a * (ub * gx + vb * gy)
                 if shift:
+                    # grad C and the first-order gradients of u, v, rho: both particles get (f_b - f_a) grad_a W
+                    # times the partner's volume
                     wb = mb / rhob
-                    scx += wb * gx
-                    scy += wb * gy
+                    dub = ub - ua
+                    dvb = vb - va
+                    drb = rhob - rhoa
+                    ia = off + a  # a's own row (chunk-private)
+                    acc[ia, 9] += wb * gx
+                    acc[ia, 10] += wb * gy
+                    acc[ia, 11] += wb * dub * gx
+                    acc[ia, 12] += wb * dub * gy
+                    acc[ia, 13] += wb * dvb * gx
+                    acc[ia, 14] += wb * dvb * gy
+                    acc[ia, 15] += wb * drb * gx
+                    acc[ia, 16] += wb * drb * gy
                     if own_b:
                         wa = ma / rhoa
-                        acc[j, 5] -= wa * gx
-                        acc[j, 6] -= wa * gy
+                        acc[j, 9] -= wa * gx
+                        acc[j, 10] -= wa * gy
+                        acc[j, 11] += wa * dub * gx
+                        acc[j, 12] += wa * dub * gy
+                        acc[j, 13] += wa * dvb * gx
+                        acc[j, 14] += wa * dvb * gy
+                        acc[j, 15] += wa * drb * gx
+                        acc[j, 16] += wa * drb * gy
                 cnt += 2 if own_b else 1
             i = off + a
             acc[i, 0] += sd
@@ -216,9 +285,12 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
             acc[i, 2] += sy
             acc[i, 3] += svx
             acc[i, 4] += svy
-            if shift:
-                acc[i, 5] += scx
-                acc[i, 6] += scy
+            if wallpow:
+                acc[i, 5] += swp
+                acc[i, 6] += swv
+            if ac:
+                acc[i, 7] += sacx
+                acc[i, 8] += sacy
         npairs += cnt
     for c in prange(nch):
         for a in range(ch_lo[c], ch_lo[c + 1]):
@@ -229,10 +301,21 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
             ay[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 2) + tvy
             avx[a] = tvx
             avy[a] = tvy
+            if wallpow:
+                wpp[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 5)
+                wpv[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 6)
+            if ac:
+                acx[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 7)
+                acy[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 8)
             if shift:
-                gcx[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 5)
-                gcy[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 6)
+                for f in range(8):
+                    grad[f, a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 9 + f)
     return npairs
+
+
+def full_rates_fields(shift, anticlump):
+    """acc fields full_rates needs (8 make a row one cache line)."""
+    return 17 if shift else (9 if anticlump else 8)
 
 
 @njit(parallel=True, fastmath=False, cache=True)
@@ -288,11 +371,12 @@ def density_rate(n_real, x, y, u, v, m, walls, kind, nbr_start, nbr_index, ch_lo
 
 @njit(parallel=True, fastmath=False, cache=True)
 def density_sum(n_real, x, y, m, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h, kcode, q0,
-                shepard, rho):
+                shepard, fluid_only, kind, rho):
     """rho_a = sum_b m_b W_ab (2.5.3 / 6.3.3), or its Shepard-corrected form (6.3.4) divided by
     sum_b (m_b/rho_b) W_ab -- with the old rho_b as the volume estimate, which is what makes the
     correction restore a uniform density exactly. The self term b = a is included; wall-wall pairs too.
-    acc has 2 fields."""
+    With fluid_only, rows of wall particles (kind != 0) are left alone: their kernel sums are truncated at
+    the outer layers, so they keep their continuity density. acc has 2 fields."""
     r2max = 4.0 * h * h
     invh = 1.0 / h
     wscale = 1.0 / (h * h)
@@ -327,4 +411,5 @@ def density_sum(n_real, x, y, m, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch
         for a in range(ch_lo[c], ch_lo[c + 1]):
             s = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 0)
             sw = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 1)
-            rho[a] = s / sw if shepard else s
+            if not (fluid_only and kind[a] != 0):
+                rho[a] = s / sw if shepard else s

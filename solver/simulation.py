@@ -3,7 +3,7 @@
 One step is the reversible leapfrog (2.7.6)-(2.7.11):
 
     r^1/2   = r^0 + dt/2 v^0                      (2.7.6)
-    v^1/2   = v^0 + dt/2 F^(-1/2)                 (2.7.7)  F from the previous step (viscosity only)
+    v^1/2   = v^0 + dt/2 (F^(-1/2) + f)           (2.7.7)  F from the previous step, f the body force
     rho^1/2 = rho^0 + dt/2 D(r^0, v^0)            (2.7.8)  D from the end of the previous step
     v^1     = v^0 + dt F(r^1/2, v^1/2, rho^1/2)   (2.7.9)
     r^1     = r^1/2 + dt/2 v^1                    (2.7.10)
@@ -12,8 +12,16 @@ One step is the reversible leapfrog (2.7.6)-(2.7.11):
 so each step costs one full rate evaluation and one continuity-only pass. Both walk a half Verlet list of
 radius 2h (1 + skin), rebuilt (with the cell sort and the ghosts) only when two particles may have approached
 by more than the skin since the last rebuild (_needs_rebuild); in between only the ghosts are refreshed. Wall
-particles keep their prescribed velocity (zeroth-order no-slip, Section 2.6) and evolve their density by
-continuity like the fluid.
+particles keep their prescribed velocity and evolve their density by continuity like the fluid (also with
+summation density: their kernel sums are truncated). Plane walls that do not move use Morris et al.'s
+first-order extrapolation in the viscous term (wall_order 1, the sphmix method) or the thesis' zeroth-order
+condition (wall_order 0: the wall particles simply carry the wall velocity, Sections 2.6 and 5.1).
+
+Energy ledger (2.9): kinetic + elastic + dissipated (viscous, density smoothing) - booked work (body force and
+forcing, moving walls and lids, anti-clumping, shifting) is `total_energy`; `energy_residual` is its change
+since t = 0, which only the time discretisation of the pressure / continuity pair leaves (second order in dt).
+The work terms use the time-centred velocity (v^0 + v^1)/2, so the kinetic energy change of a step is split
+among them exactly. docs/energy.md derives the wall terms.
 """
 import math
 
@@ -25,17 +33,17 @@ from .eos import Tait, eos_fields
 from .errors import InputError, NumericalFailure
 from .kernels import KERNEL_CODES, kernel_value
 from . import parallel
-from .neighbours import CellList, NeighbourList, max_displacement2, permute, wrap_periodic
+from .kernels import shift_peak
+from .neighbours import SKIN, CellList, NeighbourList, max_displacement2, permute, wrap_periodic
 from .scenes.base import FLUID
 from .viscosity import SOFTENING, VISCOSITY_CODES, viscosity_parameter
-
-SKIN = 0.2  # cell side and neighbour-list radius 2h (1 + SKIN)
 
 
 # ------------------------------------------------------------------ integrator pieces (2.7.6)-(2.7.11)
 @njit(cache=True)
-def first_half(n, kind, x, y, u, v, rho, u0, v0, ax, ay, drho, dt):
-    """(2.7.6)-(2.7.8); walls keep their velocity and position (moving walls are placed separately)."""
+def first_half(n, kind, x, y, u, v, rho, u0, v0, ax, ay, drho, fx, fy, dt):
+    """(2.7.6)-(2.7.8) with the body force (fx, fy) in the predictor; walls keep their velocity and position
+    (moving walls are placed separately)."""
     hdt = 0.5 * dt
     for i in range(n):
         rho[i] += hdt * drho[i]
@@ -44,8 +52,8 @@ def first_half(n, kind, x, y, u, v, rho, u0, v0, ax, ay, drho, dt):
             v0[i] = v[i]
             x[i] += hdt * u[i]
             y[i] += hdt * v[i]
-            u[i] += hdt * ax[i]
-            v[i] += hdt * ay[i]
+            u[i] += hdt * (ax[i] + fx)
+            v[i] += hdt * (ay[i] + fy)
 
 
 @njit(cache=True)
@@ -61,19 +69,25 @@ def second_half(n, kind, x, y, u, v, u0, v0, ax, ay, fx, fy, dt):
 
 
 @njit(cache=True)
-def shift_particles(n, kind, x, y, gcx, gcy, coef, cap):
-    """Particle shifting (beyond the thesis; after Xu et al. 2009, Lind et al. 2012): move fluid particles
-    down the gradient of particle concentration, dr = -coef grad C, each shift capped at `cap`."""
+def shift_increments(n, kind, grad, coef, cap, sdx, sdy, sdu, sdv, sdr):
+    """Particle shifting (beyond the thesis; after Lind et al. 2012): fluid particles move down the gradient of
+    particle concentration, dr = -coef grad C (each shift capped at `cap`), carrying v and rho along to first
+    order, df = dr . grad f (grad rows: C, u, v, rho, each x then y). Walls get zero increments."""
     for i in range(n):
+        dx = 0.0
+        dy = 0.0
         if kind[i] == 0:
-            dx = -coef * gcx[i]
-            dy = -coef * gcy[i]
+            dx = -coef * grad[0, i]
+            dy = -coef * grad[1, i]
             d = math.sqrt(dx * dx + dy * dy)
             if d > cap:
                 dx *= cap / d
                 dy *= cap / d
-            x[i] += dx
-            y[i] += dy
+        sdx[i] = dx
+        sdy[i] = dy
+        sdu[i] = dx * grad[2, i] + dy * grad[3, i]
+        sdv[i] = dx * grad[4, i] + dy * grad[5, i]
+        sdr[i] = dx * grad[6, i] + dy * grad[7, i]
 
 
 @njit(cache=True)
@@ -83,13 +97,21 @@ def add_half_rate(n, rho, drho, dt):
 
 
 @njit(cache=True)
-def fluid_power(n, kind, m, u, v, ax, ay):
-    """sum over fluid of m_a v_a . a_a (2.9.8, 2.9.9)."""
-    s = 0.0
+def step_powers(n, kind, m, u0, v0, u, v, avx, avy, acx, acy, anticlump, fx, fy):
+    """(viscous, anti-clumping, body-force) power on the fluid, sum m a . (v^0 + v^1)/2 (2.9.8, 2.9.9): with
+    the time-centred velocity the kinetic energy change of a step splits exactly among the terms."""
+    pv = 0.0
+    pa = 0.0
+    pf = 0.0
     for i in range(n):
         if kind[i] == 0:
-            s += m[i] * (u[i] * ax[i] + v[i] * ay[i])
-    return s
+            ub = 0.5 * (u0[i] + u[i])
+            vb = 0.5 * (v0[i] + v[i])
+            pv += m[i] * (ub * avx[i] + vb * avy[i])
+            pf += m[i] * (ub * fx + vb * fy)
+            if anticlump:
+                pa += m[i] * (ub * acx[i] + vb * acy[i])
+    return pv, pa, pf
 
 
 @njit(cache=True)
@@ -121,8 +143,11 @@ def guard_scan(n, kind, x, y, u, v, rho, ax, ay, rho_ref, walled_x, walled_y, xl
     return bad, out, derr, math.sqrt(v2), math.sqrt(a2), rmax
 
 
-REAL_FLOAT = ("u0", "v0", "ax", "ay", "drho", "avx", "avy", "gcx", "gcy", "xw0", "yw0",
-              "xb", "yb")  # xb, yb: positions at the last rebuild (the neighbour-list schedule)
+REAL_FLOAT = ("u0", "v0", "ax", "ay", "drho", "xw0", "yw0",
+              "xb", "yb",  # xb, yb: positions at the last rebuild (the neighbour-list schedule)
+              "sdx", "sdy", "sdu", "sdv", "sdr")  # this step's shifting increments (carried through a rebuild)
+SHIFT_SAFETY = 0.9  # shifting's kappa at most this fraction of the stability bound 2 / max (kh)^2 W^(kh)
+TEMP_FLOAT = ("avx", "avy", "acx", "acy", "wpp", "wpv")  # parts of one step's rates (not migrated)
 SHARED_FLOAT = ("x", "y", "u", "v", "rho", "m", "p", "pr2", "cs")  # arrays that also hold ghosts
 INT_FIELDS = ("kind", "id", "group")
 STATE_FIELDS = SHARED_FLOAT[:6] + REAL_FLOAT + INT_FIELDS  # what a particle carries when it migrates
@@ -152,13 +177,21 @@ class Simulation:
         self.kcode = KERNEL_CODES[p["kernel"]]
         self.q0 = float(p["q0"]) if p["kernel"] == "generalised_cubic" else 1.0
         self.vcode = VISCOSITY_CODES[p["viscosity"]]
-        self.visc_a = viscosity_parameter(p["viscosity"], self.nu, self.h, self.c_fluid, p["kernel"], self.q0)
+        self.visc_a = viscosity_parameter(p["viscosity"], self.nu, self.h, self.c_fluid, p["kernel"], self.q0,
+                                          p["viscosity_calibration"], p["h_over_dp"])
+        self.vsig_w = 2.0 if p["signal_velocity"] == "thesis" else 0.0
         self.ac_eps = float(p["anticlump"])
         self.ac_n = float(p["anticlump_n"])
-        self.ac_winv = 1.0 / kernel_value(self.kcode, dp / self.h, self.q0) if self.ac_eps > 0 else 0.0
+        self.ac_form = 1 if p["anticlump_form"] == "monaghan" else 0
+        self.ac_tension = float(p["anticlump_tension"]) if self.ac_form == 1 else 0.0
+        self.anticlump = self.ac_eps > 0 or self.ac_tension > 0
+        self.ac_winv = 1.0 / kernel_value(self.kcode, dp / self.h, self.q0) if self.anticlump else 0.0
         self.summation = p["density"] == "summation"
-        # shifting: dr = -shift * h^2 * grad C per step (capped at 0.05 h); 0 = off (the thesis method)
-        self.shift_coef = float(p["shifting"]) * self.h ** 2
+        # shifting (beyond the thesis): dr = -kappa h^2 grad C with kappa = A U dt / h, capped at 90 % of the
+        # bound 2/peak above which a displacement mode grows (kernels.shift_peak); 0 = off
+        self.shift_A = float(p["shifting"])
+        self.shift_kappa_max = SHIFT_SAFETY * 2.0 / shift_peak(p["kernel"], self.q0) if self.shift_A > 0 else 0.0
+        self.shift_kappa = 0.0  # of the last step
         self.body_force = tuple(float(f) for f in setup.body_force)
         self.forcing = setup.forcing
         self.xlo, self.xhi, self.ylo, self.yhi = (float(t) for t in setup.domain)
@@ -179,6 +212,13 @@ class Simulation:
 
         self.n_fluid = int(np.count_nonzero(setup.kind == FLUID))  # global counts
         self.n_boundary = setup.x.shape[0] - self.n_fluid
+        need = math.ceil(2.0 * p["h_over_dp"] - 1e-9)
+        if self.n_boundary and p["wall_layers"] < need:
+            raise InputError(f"wall_layers: {p['wall_layers']} layers are thinner than the kernel support 2h = "
+                             f"{2 * p['h_over_dp']:g} dp; h_over_dp = {p['h_over_dp']:g} needs wall_layers >= {need}")
+        # walls that feed work into the fluid: lids (slide) and moving walls
+        self.wallpow = any(w.kind in ("slide", "translate", "rotate") for w in setup.wall_motions) and \
+            bool(self.n_boundary)
         self.cells = CellList(2.0 * self.h, SKIN, origin=(self.xlo, self.ylo))
         self.margin = self.cells.reach_length
         if self.periodic_x and (self.xhi - self.xlo) < 2 * self.margin:
@@ -193,6 +233,9 @@ class Simulation:
         self.viscous_energy = 0.0
         self.external_energy = 0.0
         self.smoothing_energy = 0.0
+        self.wall_energy = 0.0
+        self.anticlump_energy = 0.0
+        self.shifting_energy = 0.0
         self.last_dt = 0.0
         self.dt_limiter = ""
         self.n_pairs = 0
@@ -201,6 +244,8 @@ class Simulation:
         self._evaluate_full(initial=True)  # F(r^0) stands in for F^(-1/2) in the first step
         self._place_moving_walls(0.0)
         self._scan = self._global_scan()
+        self.energy0 = 0.0
+        self.energy0 = self.diagnostics()["total_energy"]
 
     # -------------------------------------------------------------- ranks
     def _decompose(self, s):
@@ -240,7 +285,7 @@ class Simulation:
         owned particles."""
         n = getattr(self, "n_real", 0)
         old = getattr(self, "cap", 0)
-        spec = [(f, np.float64) for f in SHARED_FLOAT + REAL_FLOAT] + \
+        spec = [(f, np.float64) for f in SHARED_FLOAT + REAL_FLOAT + TEMP_FLOAT] + \
             [("kind", np.int8), ("id", np.int64), ("group", np.int16), ("kind_all", np.int8), ("bplane", np.int64)]
         for name, dt in spec:
             new = np.zeros(cap, dt)
@@ -248,6 +293,7 @@ class Simulation:
                 new[:n] = getattr(self, name)[:n]
             setattr(self, name, new)
         self.cap = cap
+        self.grad = np.zeros((8, cap) if getattr(self, "shift_A", 0.0) > 0 else (8, 1))
         self._tmp_f = np.zeros(cap)
         self._tmp_i = {np.dtype(t): np.zeros(cap, t) for t in (np.int8, np.int16, np.int64)}
 
@@ -340,12 +386,16 @@ class Simulation:
 
     # -------------------------------------------------------------- rates
     def _summation_density(self, shepard):
+        """(2.5.3) for the fluid (wall particles keep their continuity density: their sums are truncated), or
+        the Shepard re-initialisation (6.3.4) of every particle."""
         nl = self.nlist
         rates.density_sum(self.n_real, self.x, self.y, self.m, nl.nbr_start, nl.nbr_index, *nl.chunks(), nl.acc(2),
-                          self.h, self.kcode, self.q0, shepard, self.rho)
+                          self.h, self.kcode, self.q0, shepard, not shepard and self.n_boundary > 0,
+                          self.kind, self.rho)
 
     def _evaluate_full(self, initial=False):
-        """F and D at the current (half-step) state; returns the viscous power."""
+        """F and D at the current (half-step) state; returns the (pressure, viscous) power walls feed into the
+        fluid (zero without moving walls or lids)."""
         if not initial and self._needs_rebuild():
             self._rebuild()  # may migrate particles: n_real changes
         else:
@@ -358,13 +408,19 @@ class Simulation:
         e = self.eos
         eos_fields(nt, self.rho, e.rho0, e.B, e.c0, self.pr2, self.cs, self.p)
         nl = self.nlist
+        shift = self.shift_A > 0
         self.n_pairs = rates.full_rates(
             n, self.x, self.y, self.u, self.v, self.rho, self.m, self.pr2, self.cs, nl.nbr_start, nl.nbr_index,
-            *nl.chunks(), nl.acc(8), self.h, self.kcode, self.q0, self.vcode, self.visc_a, SOFTENING,
-            self.nu, self.ac_eps, self.ac_n, self.ac_winv, self.shift_coef > 0, self.n_boundary > 0, self.kind_all, self.bplane,
-            self.plane_nx, self.plane_ny, self.plane_c, self.params["wall_beta_max"], self.drho, self.ax, self.ay,
-            self.avx, self.avy, self.gcx, self.gcy)
-        return self.comm.sum(fluid_power(n, self.kind, self.m, self.u, self.v, self.avx, self.avy))
+            *nl.chunks(), nl.acc(rates.full_rates_fields(shift, self.anticlump)), self.h, self.kcode, self.q0,
+            self.vcode, self.visc_a, SOFTENING, self.vsig_w, self.nu, self.ac_eps, self.ac_n, self.ac_winv, self.ac_form,
+            self.ac_tension, shift, self.n_boundary > 0, self.kind_all, self.bplane, self.plane_nx, self.plane_ny,
+            self.plane_c, self.params["wall_beta_max"], self.wallpow, self.drho, self.ax, self.ay,
+            self.avx, self.avy, self.acx, self.acy, self.wpp, self.wpv, self.grad)
+        if not self.wallpow:
+            return 0.0, 0.0
+        f = self.kind[:n] == FLUID
+        w = self.comm.sum(np.array([float(np.sum(self.wpp[:n][f])), float(np.sum(self.wpv[:n][f]))]))
+        return float(w[0]), float(w[1])
 
     def _evaluate_density_rate(self):
         """D(r^1, v^1) of (2.7.11); the ghosts are fresh (the step has just rebuilt or refreshed them)."""
@@ -435,39 +491,41 @@ class Simulation:
     def step(self, dt):
         n = self.n_real
         t = self.time
+        fx, fy = self.body_force
         first_half(n, self.kind, self.x, self.y, self.u, self.v, self.rho, self.u0, self.v0, self.ax, self.ay,
-                   self.drho, dt)
+                   self.drho, fx, fy, dt)
         if self.moving_groups:
             self._advance_wall_angles(t, 0.5 * dt)
             self._place_moving_walls(t + 0.5 * dt)
-        p_visc = self._evaluate_full()
-        fx, fy = self.body_force
-        p_ext = 0.0
-        if fx or fy:
-            p_ext = self._body_force_power(fx, fy)  # (2.9.9) at the half step
+        p_wall_pressure, p_wall_viscous = self._evaluate_full()
+        p_forcing = 0.0
         if self.forcing is not None:
-            p_ext += self.comm.sum(self.forcing(self))  # the hook returns this rank's power
+            p_forcing = self.comm.sum(self.forcing(self))  # the hook returns this rank's power
         n = self.n_real  # a rebuild in _evaluate_full may have migrated particles
         second_half(n, self.kind, self.x, self.y, self.u, self.v, self.u0, self.v0, self.ax, self.ay, fx, fy, dt)
-        if self.shift_coef > 0:
-            shift_particles(n, self.kind, self.x, self.y, self.gcx, self.gcy, self.shift_coef, 0.05 * self.h)
+        pv, pa, pf = step_powers(n, self.kind, self.m, self.u0, self.v0, self.u, self.v, self.avx, self.avy,
+                                 self.acx, self.acy, self.anticlump, fx, fy)
+        pv, pa, pf = (float(t_) for t_ in self.comm.sum(np.array([pv, pa, pf])))
+        # (2.9.8): the fluid's viscous power less what moving walls and lids feed in through the viscous terms
+        self.viscous_energy += dt * (p_wall_viscous - pv)
+        self.wall_energy += dt * (p_wall_pressure + p_wall_viscous)
+        self.anticlump_energy += dt * pa
+        self.external_energy += dt * (pf + p_forcing)  # (2.9.9)
+        if self.shift_A > 0:  # from the half-step gradients, before a rebuild reorders the particles
+            self.shift_kappa = min(self.shift_A * self.U * dt / self.h, self.shift_kappa_max)
+            shift_increments(n, self.kind, self.grad, self.shift_kappa * self.h ** 2, 0.1 * self.h,
+                             self.sdx, self.sdy, self.sdu, self.sdv, self.sdr)
         if self.moving_groups:
             self._advance_wall_angles(t + 0.5 * dt, 0.5 * dt)
             self._place_moving_walls(t + dt)
         self.time = t + dt
         self.n_steps += 1
         self.last_dt = dt
-        self.viscous_energy -= dt * p_visc
-        self.external_energy += dt * p_ext
-        if self._needs_rebuild():
-            self._rebuild()  # particles may migrate: n_real changes
-        else:
-            self._refresh_ghosts()
-        if self.summation:  # the ghosts were just rebuilt or refreshed
-            self._summation_density(False)
-        else:
-            self._evaluate_density_rate()
-            add_half_rate(self.n_real, self.rho, self.drho, dt)
+        self._end_of_step_density(dt)
+        if self.shift_A > 0:
+            # after the leapfrog is complete, so that D(r^0) and D(r^1) stay symmetric about the half step
+            self._shift()
+            self._end_of_step_density(0.0)  # D at the shifted positions, for the next step's (2.7.8)
         every = self.params["reinit_every"]
         if every and self.n_steps % every == 0:
             before = self.elastic_energy()
@@ -477,10 +535,33 @@ class Simulation:
         self._scan = self._global_scan()
         self.check_guards()
 
-    def _body_force_power(self, fx, fy):
+    def _end_of_step_density(self, dt):
+        """Ghosts (rebuilt if due), then (2.7.11) with D(r^1, v^1) (walls keep continuity under summation
+        density), or the summation density (2.5.3)."""
+        if self._needs_rebuild():
+            self._rebuild()  # particles may migrate: n_real changes
+        else:
+            self._refresh_ghosts()
+        if not self.summation or self.n_boundary:
+            self._evaluate_density_rate()
+            if dt:
+                add_half_rate(self.n_real, self.rho, self.drho, dt)
+        if self.summation:  # the ghosts were just rebuilt or refreshed
+            self._summation_density(False)
+
+    def _fluid_mechanical_energy(self):
         n = self.n_real
         f = self.kind[:n] == FLUID
-        return self.comm.sum(float(np.sum(self.m[:n][f] * (fx * self.u[:n][f] + fy * self.v[:n][f]))))
+        m, u, v, rho = (a[:n][f] for a in (self.m, self.u, self.v, self.rho))
+        return float(np.sum(m * (0.5 * (u * u + v * v) + self.eos.elastic_energy_per_mass(rho, self.rho_fluid))))
+
+    def _shift(self):
+        """Apply this step's shifting increments (kappa = min(A U dt / h, 0.9 x 2/peak)); book the energy change."""
+        n = self.n_real
+        before = self._fluid_mechanical_energy()
+        for name, inc in (("x", "sdx"), ("y", "sdy"), ("u", "sdu"), ("v", "sdv"), ("rho", "sdr")):
+            getattr(self, name)[:n] += getattr(self, inc)[:n]
+        self.shifting_energy += self.comm.sum(self._fluid_mechanical_energy() - before)
 
     def check_guards(self):
         bad, out, derr, vmax, amax, rmax = self._scan
@@ -527,6 +608,8 @@ class Simulation:
             float(np.sum(m * ((x - xc) * v - (y - yc) * u))),
             float(np.sum(rho)), float(rho.shape[0])]))
         ke, el, mx, my, am, rsum, count = (float(t) for t in sums)
+        total = ke + el + self.viscous_energy + self.smoothing_energy - self.external_energy - self.wall_energy \
+            - self.anticlump_energy - self.shifting_energy
         derr = float(self.comm.max(float(np.max(np.abs(rho / self.rho_fluid - 1.0))) if rho.shape[0] else 0.0))
         return {
             "kinetic_energy": ke,
@@ -534,7 +617,11 @@ class Simulation:
             "viscous_energy": self.viscous_energy,
             "external_energy": self.external_energy,
             "smoothing_energy": self.smoothing_energy,
-            "total_energy": ke + el + self.viscous_energy + self.smoothing_energy - self.external_energy,
+            "wall_energy": self.wall_energy,
+            "anticlump_energy": self.anticlump_energy,
+            "shifting_energy": self.shifting_energy,
+            "total_energy": total,
+            "energy_residual": total - self.energy0,
             "momentum_x": mx,
             "momentum_y": my,
             "angular_momentum": am,
@@ -565,7 +652,8 @@ class Simulation:
     # -------------------------------------------------------------- checkpoint
     def _scalars(self):
         return np.array([self.time, self.n_steps, self.viscous_energy, self.external_energy,
-                         self.smoothing_energy, self.last_dt])
+                         self.smoothing_energy, self.last_dt, self.wall_energy, self.anticlump_energy,
+                         self.shifting_energy, self.energy0])
 
     def _wall_angles(self):
         return np.array([self._wall_angle.get(g, 0.0) for g in range(len(self.setup.wall_motions))])
@@ -607,7 +695,8 @@ class Simulation:
             getattr(self, name)[:n] = d[name]
         s = d["scalars"]
         self.time, self.n_steps = float(s[0]), int(s[1])
-        self.viscous_energy, self.external_energy, self.smoothing_energy, self.last_dt = map(float, s[2:6])
+        (self.viscous_energy, self.external_energy, self.smoothing_energy, self.last_dt, self.wall_energy,
+         self.anticlump_energy, self.shifting_energy, self.energy0) = map(float, s[2:10])
         self._wall_angle = {g: float(a) for g, a in enumerate(d["wall_angles"])}
         self._rebuild_at_built_positions()
         self._scan = self._global_scan()

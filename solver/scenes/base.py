@@ -4,6 +4,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..neighbours import SKIN
 
 FLUID = 0
 WALL = 1
@@ -74,14 +75,15 @@ def lattice(nx, ny, dp, x0=0.0, y0=0.0):
 
 def periodic_columns(params, dp_min_columns=12):
     """Columns of a periodic direction that is otherwise of no interest (channel flows): long enough for the
-    ghost margin on both sides (> 2 * 2h * 1.1)."""
-    need = int(np.ceil(2 * 2.0 * params["h_over_dp"] * 1.1)) + 2
+    ghost margin 2h (1 + SKIN) on both sides."""
+    need = int(np.ceil(2 * 2.0 * params["h_over_dp"] * (1.0 + SKIN))) + 2
     return max(dp_min_columns, need)
 
 
 def check_resolution(n, name, h_over_dp, periodic_length_cells=None):
     if n < 4:
         raise InputError(f"{name}: at least 4 particles per side are needed, got {n}")
-    if periodic_length_cells is not None and periodic_length_cells < 2 * 2.0 * h_over_dp * 1.1:
-        raise InputError(f"{name}={n} is too small for h_over_dp={h_over_dp}: a periodic side must span more "
-                         f"than {2 * 2.0 * h_over_dp * 1.1:.1f} particle spacings")
+    need = 2 * 2.0 * h_over_dp * (1.0 + SKIN)  # twice the ghost margin
+    if periodic_length_cells is not None and periodic_length_cells < need:
+        raise InputError(f"{name}={n} is too small for h_over_dp={h_over_dp}: a periodic side must span at least "
+                         f"{need:.1f} particle spacings")

@@ -21,6 +21,7 @@ class Param:
     choices: tuple = ()
     minimum: float = None
     exclusive_minimum: bool = False
+    maximum: float = None
     nullable: bool = False
 
     def check(self, value):
@@ -65,6 +66,8 @@ class Param:
             if v < self.minimum or (self.exclusive_minimum and v == self.minimum):
                 op = ">" if self.exclusive_minimum else ">="
                 raise InputError(f"{self.name}: must be {op} {self.minimum}, got {v}")
+        if self.maximum is not None and self.kind in (int, float) and v > self.maximum:
+            raise InputError(f"{self.name}: must be <= {self.maximum}, got {v}")
         if self.kind is list and self.minimum is not None and any(t < self.minimum for t in v):
             raise InputError(f"{self.name}: every entry must be >= {self.minimum}")
         return v
@@ -74,14 +77,27 @@ def _p(*args, **kw):
     return Param(*args, **kw)
 
 
+METHODS = ("sphmix", "thesis")
+
 COMMON = [
+    _p("method", "sphmix", "-", "method preset: thesis (what the thesis did: zeroth-order walls, anti-clumping "
+       "(2.10.2) with the cubic spline, no shifting, continuity density, continuum viscosity mapping) or sphmix "
+       "(our method: the scene's defaults); keys given explicitly override the preset", str, METHODS),
     _p("kernel", "wendland_c2", "-", "SPH kernel: cubic_spline (2.4.5), wendland_c2 (2.4.6), "
        "generalised_cubic (7.2.2, spline point q0)", str, ("cubic_spline", "wendland_c2", "generalised_cubic")),
-    _p("q0", 1.0, "-", "spline point of generalised_cubic (q = r/h)", float, minimum=0.0, exclusive_minimum=True),
+    _p("q0", 1.0, "-", "spline point of generalised_cubic (q = r/h), in (0, 2]: beyond 2 the kernel (7.2.2) is "
+       "discontinuous at its support and not normalised", float, minimum=0.0, exclusive_minimum=True, maximum=2.0),
     _p("h_over_dp", 1.95, "-", "smoothing length over particle spacing", float, minimum=0.5),
     _p("viscosity", "monaghan_signal", "-", "viscosity form: monaghan_signal (2.5.18), monaghan_gingold "
        "(2.5.14), cleary (2.5.17), morris (2.5.19), none", str,
-       ("monaghan_signal", "monaghan_gingold", "cleary", "morris", "none")),
+       ("monaghan_signal", "monaghan_gingold", "cleary", "cleary_literal", "morris", "none")),
+    _p("signal_velocity", "thesis", "-", "signal velocity of monaghan_signal: thesis, v_sig = 2(c + |w|) as (2.5.18) "
+       "prints it (the |w| part adds a viscosity ~ |grad v| h / c that no mapping includes), or linear (beyond the "
+       "thesis), v_sig = c_a + c_b, a linear viscosity that the mapping to nu describes", str, ("thesis", "linear")),
+    _p("viscosity_calibration", "continuum", "-", "how nu sets an artificial form's parameter: continuum (the "
+       "integral limit of the pair sum, solver/viscosity.py) or lattice (beyond the thesis: the same moment summed "
+       "over the square lattice at this h_over_dp, so the form hits nu on the lattice)", str,
+       ("continuum", "lattice")),
     _p("sound_speed", 10.0, "velocity scale", "sound speed c0 in units of the scene's velocity scale",
        float, minimum=0.0, exclusive_minimum=True),
     _p("density", "continuity", "-", "density from the continuity equation (2.5.5) or by summation (2.5.3)",
@@ -92,8 +108,16 @@ COMMON = [
        float, minimum=0.0, exclusive_minimum=True),
     _p("anticlump", 0.0, "-", "anti-clumping strength eps of (2.10.2); thesis 0.01 with the cubic spline; "
        "0 = off", float, minimum=0.0),
-    _p("shifting", 0.0, "-", "particle shifting strength (beyond the thesis): dr = -shifting h^2 grad C per "
-       "step; 0 = off", float, minimum=0.0),
+    _p("anticlump_form", "thesis", "-", "thesis: (2.10.2) as printed, f_ab = eps (P_a/rho_a^2 + P_b/rho_b^2) "
+       "(W/W(dp))^n (it strengthens the attraction under tension); monaghan: Monaghan (2000), f_ab = R_ab (W/W(dp))^n "
+       "with R_a = anticlump_tension |P_a|/rho_a^2 for P_a < 0, and eps (P_a/rho_a^2 + P_b/rho_b^2) when both "
+       "pressures are positive", str, ("thesis", "monaghan")),
+    _p("anticlump_tension", 0.2, "-", "Monaghan (2000)'s strength under tension (anticlump_form monaghan)", float,
+       minimum=0.0),
+    _p("shifting", 0.0, "-", "particle shifting strength A (beyond the thesis): each step dr = -D grad C with "
+       "D = A h U dt (U the scene's velocity scale), capped at the kernel's stability bound; rho and v are "
+       "corrected to first order along dr and the energy change is booked (shifting_energy); 0 = off", float,
+       minimum=0.0),
     _p("anticlump_n", 4, "-", "exponent n of (2.10.2)", int, minimum=1),
     _p("t_end", 1.0, "time", "end time", float, minimum=0.0, exclusive_minimum=True),
     _p("seed", 0, "-", "seed of every random draw", int, minimum=0),
@@ -145,7 +169,27 @@ def resolve(scene_name, scene_params, overrides):
     for name, p in specs.items():
         if name not in overrides:
             out[name] = p.check(p.default) if p.default is not None else None
+    for key, value in preset(out["method"], out["kernel"]).items():
+        if key not in overrides and key in specs:
+            out[key] = value
     return out
+
+
+def preset(method, kernel):
+    """The keys a method preset sets (explicit keys override them). sphmix is the scenes' own defaults plus
+    first-order walls and the lattice calibration of the viscosity; thesis is Sections 2.5-2.10 and 5.1 as the thesis ran them."""
+    if method == "thesis":
+        return {
+            "wall_order": 0,  # stationary wall particles carrying the wall velocity (Sections 2.6, 5.1, 8.1.2)
+            "anticlump": 0.01 if kernel == "cubic_spline" else 0.0,  # (2.10.2), every cubic-spline run
+            "anticlump_n": 4,
+            "anticlump_form": "thesis",
+            "shifting": 0.0,
+            "density": "continuity",  # (2.5.5)
+            "viscosity_calibration": "continuum",
+            "signal_velocity": "thesis",
+        }
+    return {"wall_order": 1, "viscosity_calibration": "lattice"}
 
 
 def parse_set(items):
