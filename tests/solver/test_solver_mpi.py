@@ -49,7 +49,12 @@ def assert_same_run(a, b, diag_rel=1e-10, pos_rel=1e-9):
     for k in a.data_vars:
         if a[k].dims != ("time",):
             continue
-        scale = mass_u if k.startswith("momentum") or k == "angular_momentum" else float(np.abs(a[k]).max())
+        if k.startswith("momentum") or k == "angular_momentum":
+            scale = mass_u
+        elif k == "energy_residual" or k.endswith("_energy"):  # near-zero series: on the energy scale
+            scale = max(float(np.abs(a[k]).max()), float(np.abs(a["kinetic_energy"]).max()))
+        else:
+            scale = float(np.abs(a[k]).max())
         diff = float(np.abs(a[k] - b[k]).max())
         assert diff <= diag_rel * max(scale, 1e-300), (k, diff, scale)
     for k, v in a.attrs.items():

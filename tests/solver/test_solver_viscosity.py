@@ -17,7 +17,8 @@ FORMS = ["monaghan_signal", "monaghan_gingold", "cleary", "morris"]
 @pytest.mark.parametrize("form", FORMS)
 def test_taylor_green_decay_rate_matches_nu(form, tmp_path):
     re = 100.0
-    sim = solver.build("taylor_green", {"nx": 32, "re": re, "t_end": 0.15, "viscosity": form, "diag_every": 2})
+    sim = solver.build("taylor_green", {"nx": 32, "re": re, "t_end": 0.15, "viscosity": form, "diag_every": 2,
+                                        "viscosity_calibration": "continuum"})  # the continuum mapping itself
     out = tmp_path / "tg.nc"
     Runner(sim, out, quiet=True).run()
     with xr.open_dataset(out) as ds:
