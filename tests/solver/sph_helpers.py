@@ -106,16 +106,20 @@ def pair_geometry(x, y, lx=None, ly=None):
 
 
 # --------------------------------------------------------------------------- reference pair loops
-# The gather form of the rate loops as the solver had it before the half-pair form (commit acb5700): every
-# owned particle a sums over all its neighbours b through the cell list, one particle per prange iteration.
-# Kept solely as the reference of tests/solver/test_solver_pair_loops.py.
+# The gather form of the rate loops (as the solver had it before the half-pair form, commit acb5700, brought up to
+# the present equations): every owned particle a sums over all its neighbours b through the cell list, one
+# particle per prange iteration, each output written straight from its equation. Kept solely as the reference
+# of tests/solver/test_solver_pair_loops.py; it shares nothing with solver.rates but the kernel functions.
 
 @njit(inline="always", cache=True)
-def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_eps):
-    """Pi_ab of (2.5.18), (2.5.14), (2.5.17) as printed (solver.rates has an equivalent with fewer divisions)."""
+def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_eps, vsig_w):
+    """Pi_ab of (2.5.18), (2.5.14), (2.5.17) as printed (solver.rates has an equivalent with fewer divisions);
+    vsig_w is the weight of |w| in the signal velocity of (2.5.18): 2 as printed, 0 linear."""
     if code == VISC_MONAGHAN_SIGNAL:
+        if r == 0.0:
+            return 0.0  # coincident particles: grad W = 0 there
         w = vdr / r
-        vsig = ca + cb + 2.0 * abs(w)
+        vsig = ca + cb + vsig_w * abs(w)
         return -visc_a * vsig * w / (0.5 * (rhoa + rhob))
     if code == VISC_MONAGHAN_GINGOLD:
         return -visc_a * h * 0.5 * (ca + cb) * vdr / (0.5 * (rhoa + rhob) * (r2 + visc_eps * h * h))
@@ -124,26 +128,50 @@ def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_e
     return 0.0
 
 
+@njit(inline="always", cache=True)
+def anticlump_r(form, pra, prb, eps, tension):
+    """R_ab of the anti-clumping term f_ab = R_ab (W(r_ab)/W(dp))^n of (2.10.1); pra, prb = P/rho^2.
+    form 0, (2.10.2) as printed: R_ab = eps (P_a/rho_a^2 + P_b/rho_b^2).
+    form 1, Monaghan (2000): R_ab = R_a + R_b with R_i = tension |P_i|/rho_i^2 if P_i < 0, else 0; but
+    R_ab = eps (P_a/rho_a^2 + P_b/rho_b^2) when both pressures are positive."""
+    if form == 0 or (pra > 0.0 and prb > 0.0):
+        return eps * (pra + prb)
+    ra = 0.0
+    rb = 0.0
+    if pra < 0.0:
+        ra = tension * abs(pra)
+    if prb < 0.0:
+        rb = tension * abs(prb)
+    return ra + rb
+
+
 @njit(parallel=True, fastmath=False, cache=True)
 def gather_full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, cell_order, ncx, ncy,
-               h, kcode, q0, vcode, visc_a, visc_eps, nu, ac_eps, ac_n, ac_winv, shift,
-               walls, kind, bplane, plane_nx, plane_ny, plane_c, beta_max,
-               drho, ax, ay, avx, avy, gcx, gcy):
-    """Continuity (2.5.5), pressure (2.5.12) with optional anti-clumping (2.10.1-2.10.2) and viscosity.
+                      h, kcode, q0, vcode, visc_a, visc_eps, vsig_w, ac_eps, ac_n, ac_winv, ac_form, ac_tension,
+                      walls, kind, bplane, plane_nx, plane_ny, plane_c, beta_max,
+                      drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad):
+    """Continuity (2.5.5), pressure (2.5.12) with anti-clumping (2.10.1) and viscosity, for every owned particle
+    a as a sum over all its neighbours b != a (owned or ghost), every output computed unconditionally:
 
-    `walls` is False for a scene without wall particles: then kind and bplane are never read, so a periodic
-    scene pays nothing for them. `kind` covers owned and ghost particles: 0 fluid, 1 wall, 2 sliding wall.
-    Wall-wall pairs are skipped.
-    Writes drho, the total acceleration (ax, ay) and its viscous part (avx, avy) for owned particles, and,
-    when `shift` is set, the gradient of the particle concentration grad C_a = sum_b (m_b/rho_b) grad W_ab
-    (gcx, gcy) for particle shifting.
+    drho       sum_b m_b (v^m_a - v_b) . grad_a W_ab, v^m_a a's velocity of motion (zero for a sliding wall,
+               kind 2: a belt whose particles stay put), v_b the velocity b carries
+    ax, ay     pressure + anti-clumping + viscous accelerations; avx, avy the viscous part; acx, acy the
+               anti-clumping part -sum_b m_b f_ab grad_a W_ab (see anticlump_r; W(dp) = 1/ac_winv)
+    wpp, wpv   for fluid a, the power its wall neighbours b feed in (0 for wall particles). Pressure: the
+               pair's rate of change of a's kinetic + elastic energy and of b's elastic energy,
+               m_a v_a . a^P_ab + m_a P_a/rho_a^2 drho_a(b) + m_b P_b/rho_b^2 drho_b(a)
+               (a^P_ab the pressure acceleration of a due to b without anti-clumping, drho_a(b) the term of b in
+               a's continuity sum, drho_b(a) that of a in b's). Viscous: the viscous force of b on a times b's
+               velocity, m_a a^visc_ab . v_b.
+    grad       (8, n): sum_b (m_b/rho_b) grad_a W_ab, then sum_b (m_b/rho_b) (f_b - f_a) grad_a W_ab for
+               f = u, v, rho (x and y components each).
 
-    First-order no-slip (Morris et al. 1997, Section 2.6): when fluid particle a meets wall particle b whose
-    wall is the plane n.r = c (bplane[b] >= 0), the viscous terms see v_ab = beta (v_a - v_wall) with
-    beta = min(beta_max, 1 + d_b/d_a), d the distances to the plane: the wall velocity extrapolated
-    antisymmetrically across the boundary. Continuity and pressure use the wall velocity itself.
-    Returns the number of interacting pairs.
-    """
+    kind (owned and ghosts, read only when `walls`): 0 fluid, 1 wall, 2 sliding wall; wall-wall pairs carry
+    nothing. Morris (2.5.19) with mu = rho visc_a. First-order no-slip (Morris et al. 1997): when fluid particle
+    a meets wall particle b whose wall is the plane n.r = c (bplane[b] >= 0), a's viscous term sees
+    v_ab = beta (v_a - v_b), beta = min(beta_max, 1 + d_b/d_a), d_a = n.r_a - c, d_b = c - n.r_b (beta_max when
+    d_a <= 0); a wall particle's own viscous term sees plain v_ab. Returns the number of interacting ordered
+    pairs (a, b)."""
     r2max = 4.0 * h * h
     invh = 1.0 / h
     fscale = 1.0 / (h * h * h * h)  # kernel_gradient_factor returns h^4 F
@@ -157,23 +185,22 @@ def gather_full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, 
         ua = u[a]
         va = v[a]
         rhoa = rho[a]
+        ma = m[a]
         pa = pr2[a]
         ca = cs[a]
-        fluid_a = (not walls) or kind[a] == 0
-        # a sliding wall (kind 2, a belt: velocity set, particles fixed) does not move, so its own
-        # continuity sees zero velocity; its neighbours still see the belt velocity
-        ua_c = ua
-        va_c = va
-        if walls and kind[a] == 2:
-            ua_c = 0.0
-            va_c = 0.0
+        ka = kind[a] if walls else 0
+        uma = 0.0 if ka == 2 else ua  # a's velocity of motion
+        vma = 0.0 if ka == 2 else va
         sd = 0.0
-        sx = 0.0
-        sy = 0.0
+        spx = 0.0
+        spy = 0.0
         svx = 0.0
         svy = 0.0
-        scx = 0.0
-        scy = 0.0
+        sax = 0.0
+        say = 0.0
+        swp = 0.0
+        swv = 0.0
+        g = np.zeros(8)
         cnt = 0
         for yy in range(max(cy - REACH, 0), min(cy + REACH + 1, ncy)):
             for xx in range(max(cx - REACH, 0), min(cx + REACH + 1, ncx)):
@@ -183,55 +210,88 @@ def gather_full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, 
                     dx = xa - x[b]
                     dy = ya - y[b]
                     r2 = dx * dx + dy * dy
-                    if r2 >= r2max or b == a or (not fluid_a and kind[b] != 0):
-                        continue  # wall-wall pairs carry nothing (a sliding lid would corrupt corner densities)
+                    if r2 >= r2max or b == a:
+                        continue
+                    kb = kind[b] if walls else 0
+                    if ka != 0 and kb != 0:
+                        continue  # wall-wall pairs carry nothing
                     r = math.sqrt(r2)
                     q = r * invh
                     F = kernel_gradient_factor(kcode, q, q0) * fscale
-                    gx = F * dx
+                    gx = F * dx  # grad_a W_ab (2.4.7)
                     gy = F * dy
-                    dvx = ua - u[b]
-                    dvy = va - v[b]
+                    ub = u[b]
+                    vb = v[b]
+                    umb = 0.0 if kb == 2 else ub  # b's velocity of motion
+                    vmb = 0.0 if kb == 2 else vb
                     mb = m[b]
-                    sd += mb * ((ua_c - u[b]) * gx + (va_c - v[b]) * gy)
-                    coef = pa + pr2[b]
-                    if ac_eps > 0.0:
-                        # (2.10.2) f_ab = eps (P_a/rho_a^2 + P_b/rho_b^2) (W(r)/W(dp))^n
-                        coef += ac_eps * coef * (kernel_value(kcode, q, q0) * ac_winv) ** ac_n
-                    sx -= mb * coef * gx
-                    sy -= mb * coef * gy
-                    if walls and fluid_a and bplane[b] >= 0:
-                        g = bplane[b]
-                        da = plane_nx[g] * xa + plane_ny[g] * ya - plane_c[g]
-                        db = plane_c[g] - plane_nx[g] * x[b] - plane_ny[g] * y[b]
+                    rhob = rho[b]
+                    pb = pr2[b]
+                    # (2.5.5)
+                    dd = mb * ((uma - ub) * gx + (vma - vb) * gy)
+                    sd += dd
+                    # (2.5.12)
+                    pxab = -mb * (pa + pb) * gx
+                    pyab = -mb * (pa + pb) * gy
+                    spx += pxab
+                    spy += pyab
+                    # (2.10.1)
+                    wr = kernel_value(kcode, q, q0) * ac_winv  # W(r_ab) / W(dp)
+                    fab = anticlump_r(ac_form, pa, pb, ac_eps, ac_tension) * wr ** ac_n
+                    sax -= mb * fab * gx
+                    say -= mb * fab * gy
+                    # viscosity
+                    beta = 1.0
+                    if walls and ka == 0 and bplane[b] >= 0:
+                        pl = bplane[b]
+                        da = plane_nx[pl] * xa + plane_ny[pl] * ya - plane_c[pl]
+                        db = plane_c[pl] - plane_nx[pl] * x[b] - plane_ny[pl] * y[b]
                         beta = beta_max
                         if da > 0.0 and 1.0 + db / da < beta_max:
                             beta = 1.0 + db / da
-                        dvx *= beta
-                        dvy *= beta
+                    dvx = beta * (ua - ub)
+                    dvy = beta * (va - vb)
+                    vxab = 0.0
+                    vyab = 0.0
                     if vcode == VISC_MORRIS:
-                        rhob = rho[b]
-                        f = mb * nu * (rhoa + rhob) * F / (rhoa * rhob)
-                        svx += f * dvx
-                        svy += f * dvy
+                        # (2.5.19): m_b (mu_a + mu_b) / (rho_a rho_b) F v_ab, mu = rho visc_a
+                        f = mb * (rhoa * visc_a + rhob * visc_a) / (rhoa * rhob) * F
+                        vxab = f * dvx
+                        vyab = f * dvy
                     elif vcode != VISC_NONE:
-                        vdr = dvx * dx + dvy * dy
-                        pi = artificial_viscosity(vcode, vdr, r, r2, rhoa, rho[b], ca, cs[b], h, visc_a, visc_eps)
-                        svx -= mb * pi * gx
-                        svy -= mb * pi * gy
-                    if shift:
-                        vb = mb / rho[b]
-                        scx += vb * gx
-                        scy += vb * gy
+                        pi = artificial_viscosity(vcode, dvx * dx + dvy * dy, r, r2, rhoa, rhob, ca, cs[b], h,
+                                                  visc_a, visc_eps, vsig_w)
+                        vxab = -mb * pi * gx
+                        vyab = -mb * pi * gy
+                    svx += vxab
+                    svy += vyab
+                    # power fed in by the walls
+                    if ka == 0 and kb != 0:
+                        ddb = ma * ((umb - ua) * -gx + (vmb - va) * -gy)  # a's term in b's continuity
+                        swp += ma * (ua * pxab + va * pyab) + ma * pa * dd + mb * pb * ddb
+                        swv += ma * (vxab * ub + vyab * vb)
+                    # shifting gradients
+                    wb = mb / rhob
+                    g[0] += wb * gx
+                    g[1] += wb * gy
+                    g[2] += wb * (ub - ua) * gx
+                    g[3] += wb * (ub - ua) * gy
+                    g[4] += wb * (vb - va) * gx
+                    g[5] += wb * (vb - va) * gy
+                    g[6] += wb * (rhob - rhoa) * gx
+                    g[7] += wb * (rhob - rhoa) * gy
                     cnt += 1
         drho[a] = sd
-        ax[a] = sx + svx
-        ay[a] = sy + svy
+        ax[a] = spx + sax + svx
+        ay[a] = spy + say + svy
         avx[a] = svx
         avy[a] = svy
-        if shift:
-            gcx[a] = scx
-            gcy[a] = scy
+        acx[a] = sax
+        acy[a] = say
+        wpp[a] = swp
+        wpv[a] = swv
+        for f in range(8):
+            grad[f, a] = g[f]
         npairs += cnt
     return npairs
 
@@ -272,10 +332,12 @@ def gather_density_rate(n_real, x, y, u, v, m, kind, cell_of, cell_start, cell_o
 
 
 @njit(parallel=True, fastmath=False, cache=True)
-def gather_density_sum(n_real, x, y, m, cell_of, cell_start, cell_order, ncx, ncy, h, kcode, q0, shepard, rho):
+def gather_density_sum(n_real, x, y, m, cell_of, cell_start, cell_order, ncx, ncy, h, kcode, q0, shepard,
+                       fluid_only, kind, rho):
     """rho_a = sum_b m_b W_ab (2.5.3 / 6.3.3), or its Shepard-corrected form (6.3.4) divided by
     sum_b (m_b/rho_b) W_ab -- with the old rho_b as the volume estimate, which is what makes the
-    correction restore a uniform density exactly. The self term b = a is included."""
+    correction restore a uniform density exactly. The self term b = a is included, wall-wall pairs too. With
+    fluid_only, particles of kind != 0 keep their density."""
     r2max = 4.0 * h * h
     invh = 1.0 / h
     wscale = 1.0 / (h * h)
@@ -301,6 +363,7 @@ def gather_density_sum(n_real, x, y, m, cell_of, cell_start, cell_order, ncx, nc
                     w = kernel_value(kcode, math.sqrt(r2) * invh, q0) * wscale
                     s += m[b] * w
                     sw += m[b] / rho[b] * w
-        out[a] = s / sw if shepard else s
+        if not (fluid_only and kind[a] != 0):
+            out[a] = s / sw if shepard else s
     for a in prange(n_real):
         rho[a] = out[a]

@@ -1,6 +1,8 @@
 """The compiled rate loops against an O(N^2) numpy evaluation of the thesis formulas with the minimum-image
 convention: continuity (2.5.5), pressure gradient (2.5.12) and the four viscous terms (2.5.14), (2.5.17),
-(2.5.18), (2.5.19), and the anti-clumping term (2.10.1)-(2.10.2).
+(2.5.18) (with the thesis' and the linear signal velocity), (2.5.19) (with the parameter the calibration gives),
+the anti-clumping term (2.10.1) in the form (2.10.2) and Monaghan (2000)'s, the shifting gradients, and in a
+channel with a sliding wall the power the wall feeds into the fluid.
 
 (2.5.12) as printed reads (P_b/rho_b^2 + P_b/rho_b^2), a typo: the symmetric form of (2.5.11) and (2.10.1)
 is (P_a/rho_a^2 + P_b/rho_b^2), which is what the reference below uses."""
@@ -15,9 +17,9 @@ from sph_helpers import KERNELS_NP, pair_geometry
 REL = 1e-10
 
 
-def _state(kernel, viscosity, steps=3):
-    sim = solver.build("taylor_green", {"nx": 20, "jitter": 0.4, "shifting": 0.0, "kernel": kernel,
-                                        "viscosity": viscosity, "re": 50, "seed": 3})
+def _state(kernel, viscosity, steps=3, **over):
+    sim = solver.build("taylor_green", dict({"nx": 20, "jitter": 0.4, "shifting": 0.0, "kernel": kernel,
+                                             "viscosity": viscosity, "re": 50, "seed": 3}, **over))
     sim.advance(steps)
     sim._refresh_ghosts()
     sim._evaluate_full(initial=True)
@@ -74,12 +76,16 @@ def test_continuity_and_pressure_gradient_brute_force(kernel):
     assert np.all(sim.avx[:n] == 0.0) and np.all(sim.avy[:n] == 0.0)
 
 
+@pytest.mark.parametrize("form", ["thesis", "monaghan"])
 @pytest.mark.parametrize("n_exp", [4, 2])
-def test_anticlumping_term_brute_force(n_exp):
-    """(2.10.1)-(2.10.2): f_ab = eps (P_a/rho_a^2 + P_b/rho_b^2) (W(r_ab)/W(dp))^n added to the pressure term."""
-    eps = 0.01
+def test_anticlumping_term_brute_force(n_exp, form):
+    """(2.10.1): f_ab = R_ab (W(r_ab)/W(dp))^n added to the pressure term, its part of the acceleration also in
+    (acx, acy). thesis, (2.10.2): R_ab = eps (P_a/rho_a^2 + P_b/rho_b^2). monaghan (Monaghan 2000): the same when
+    both pressures are positive, else R_ab = R_a + R_b, R_i = tension |P_i|/rho_i^2 for P_i < 0 (0 for P_i >= 0)."""
+    eps, tension = 0.01, 0.2
     sim = solver.build("taylor_green", {"nx": 20, "jitter": 0.4, "shifting": 0.0, "kernel": "cubic_spline",
-                                        "viscosity": "none", "anticlump": eps, "anticlump_n": n_exp, "seed": 3})
+                                        "viscosity": "none", "anticlump": eps, "anticlump_n": n_exp, "seed": 3,
+                                        "anticlump_form": form, "anticlump_tension": tension})
     sim.advance(3)
     sim._refresh_ghosts()
     sim._evaluate_full(initial=True)
@@ -88,17 +94,27 @@ def test_anticlumping_term_brute_force(n_exp):
     drho, apx, apy, geo = _brute(sim, st, "cubic_spline")
     w = KERNELS_NP["cubic_spline"][0]
     rho, m, P = st["rho"], st["m"], geo["P"]
-    coef = P[:, None] / rho[:, None] ** 2 + P[None, :] / rho[None, :] ** 2
-    f = eps * coef * (w(geo["r"], sim.h) / w(sim.dp, sim.h)) ** n_exp
+    pr = P / rho ** 2
+    coef = pr[:, None] + pr[None, :]
+    R = eps * coef
+    if form == "monaghan":
+        both = (P[:, None] > 0) & (P[None, :] > 0)
+        ri = np.where(P < 0, tension * np.abs(pr), 0.0)
+        assert np.any(~both & geo["near"]) and np.any(both & geo["near"])  # both branches
+        R = np.where(both, R, ri[:, None] + ri[None, :])
+    f = R * (w(geo["r"], sim.h) / w(sim.dp, sim.h)) ** n_exp
     fx = -np.sum(m[None, :] * f * geo["gx"], axis=1)
     fy = -np.sum(m[None, :] * f * geo["gy"], axis=1)
     assert np.max(np.abs(fx)) > 1e-4 * np.max(np.abs(apx))  # the term is not negligible here
     _close(sim.ax[:n], apx + fx)
     _close(sim.ay[:n], apy + fy)
+    _close(sim.acx[:n], fx)
+    _close(sim.acy[:n], fy)
     _close(sim.drho[:n], drho)
 
 
-def _viscous_brute(form, sim, st, geo):
+def _viscous_pairs(form, sim, st, geo):
+    """Per pair (a, b): the viscous acceleration of a due to b (x, y) and a bound of its |terms|."""
     rho, m = st["rho"], st["m"]
     dx, dy, r, near, gx, gy = (geo[k] for k in ("dx", "dy", "r", "near", "gx", "gy"))
     dvx, dvy, c = geo["dvx"], geo["dvy"], geo["c"]
@@ -107,15 +123,16 @@ def _viscous_brute(form, sim, st, geo):
     rbar = 0.5 * (rho[:, None] + rho[None, :])
     with np.errstate(invalid="ignore", divide="ignore"):
         if form == "morris":
-            # (2.5.19)/(2.5.20) with mu = rho nu: dv_a/dt = sum m_b (mu_a+mu_b)/(rho_a rho_b) (1/r dW/dr) v_ab
-            mu = rho * sim.nu
+            # (2.5.19)/(2.5.20) with mu = rho nu: dv_a/dt = sum m_b (mu_a+mu_b)/(rho_a rho_b) (1/r dW/dr) v_ab,
+            # nu being the parameter the form gets (nu itself, or its lattice calibration)
+            mu = rho * sim.visc_a
             f = np.where(near, m[None, :] * (mu[:, None] + mu[None, :]) / (rho[:, None] * rho[None, :])
                          * geo["dwdr"] / r, 0.0)
-            return (np.sum(f * dvx, axis=1), np.sum(f * dvy, axis=1),
-                    np.sum(np.abs(f) * (np.abs(dvx) + np.abs(dvy)), axis=1))
-        if form == "monaghan_signal":  # (2.5.18), v_sig = c_a + c_b + 2 |v_ab . r_ab| / |r_ab|
+            return f * dvx, f * dvy, np.abs(f) * (np.abs(dvx) + np.abs(dvy))
+        if form == "monaghan_signal":
+            # (2.5.18), v_sig = c_a + c_b + 2 |v_ab . r_ab| / |r_ab| (thesis) or c_a + c_b (linear)
             w = np.where(near, vdr / r, 0.0)
-            vsig = c[:, None] + c[None, :] + 2.0 * np.abs(w)
+            vsig = c[:, None] + c[None, :] + (2.0 if sim.params["signal_velocity"] == "thesis" else 0.0) * np.abs(w)
             pi = -a * vsig * w / rbar
         elif form == "monaghan_gingold":  # (2.5.14)
             cbar = 0.5 * (c[:, None] + c[None, :])
@@ -127,13 +144,25 @@ def _viscous_brute(form, sim, st, geo):
                   / (rho[:, None] * rho[None, :] * (mu[:, None] + mu[None, :]))
                   * vdr / (r ** 2 + SOFTENING * h ** 2))
         pi = np.where(near, pi, 0.0)
-    return (-np.sum(m[None, :] * pi * gx, axis=1), -np.sum(m[None, :] * pi * gy, axis=1),
-            np.sum(m[None, :] * np.abs(pi) * (np.abs(gx) + np.abs(gy)), axis=1))
+    return -m[None, :] * pi * gx, -m[None, :] * pi * gy, m[None, :] * np.abs(pi) * (np.abs(gx) + np.abs(gy))
 
 
-@pytest.mark.parametrize("form", ["monaghan_signal", "monaghan_gingold", "cleary", "morris"])
-def test_viscous_terms_brute_force(form):
-    sim, st = _state("wendland_c2", form)
+def _viscous_brute(form, sim, st, geo):
+    """The viscous acceleration (x, y) and the sum of its |terms| per particle."""
+    return tuple(np.sum(t, axis=1) for t in _viscous_pairs(form, sim, st, geo))
+
+
+@pytest.mark.parametrize("form,over", [
+    ("monaghan_signal", {"signal_velocity": "thesis"}), ("monaghan_signal", {"signal_velocity": "linear"}),
+    ("monaghan_gingold", {}), ("cleary", {}), ("morris", {"viscosity_calibration": "continuum"}),
+    ("morris", {"viscosity_calibration": "lattice"})], ids=lambda v: v if isinstance(v, str) else
+    "-".join(str(t) for t in v.values()) or "default")
+def test_viscous_terms_brute_force(form, over):
+    sim, st = _state("wendland_c2", form, **over)
+    if form == "morris" and over["viscosity_calibration"] == "lattice":
+        assert abs(sim.visc_a / sim.nu - 1.0) > 1e-3  # the calibrated parameter differs from nu
+    if "signal_velocity" in over:
+        assert sim.vsig_w == (2.0 if over["signal_velocity"] == "thesis" else 0.0)
     drho, apx, apy, geo = _brute(sim, st, "wendland_c2")
     n = sim.n_real
     vx, vy, _ = _viscous_brute(form, sim, st, geo)
@@ -142,6 +171,31 @@ def test_viscous_terms_brute_force(form):
     _close(sim.avy[:n], vy)
     _close(sim.ax[:n] - sim.avx[:n], apx)
     _close(sim.ay[:n], apy + vy)
+
+
+def test_signal_velocity_forms_differ():
+    """The |w| part of the thesis' signal velocity is not negligible in the brute-force case above."""
+    res = {}
+    for sv in ("thesis", "linear"):
+        sim, st = _state("wendland_c2", "monaghan_signal", signal_velocity=sv)
+        res[sv] = sim.avx[:sim.n_real].copy()
+    assert np.max(np.abs(res["thesis"] - res["linear"])) > 1e-3 * np.max(np.abs(res["linear"]))
+
+
+@pytest.mark.parametrize("kernel", ["wendland_c2", "cubic_spline"])
+def test_shifting_gradients_brute_force(kernel):
+    """grad C_a = sum_b (m_b/rho_b) grad_a W_ab and the first-order gradients sum_b (m_b/rho_b) (f_b - f_a)
+    grad_a W_ab of u, v and rho (sim.grad rows: C, u, v, rho, x then y each)."""
+    sim, st = _state(kernel, "morris", shifting=1.0)
+    assert sim.shift_A > 0 and sim.grad.shape[0] == 8
+    _, _, _, geo = _brute(sim, st, kernel)
+    n = sim.n_real
+    vol = st["m"] / st["rho"]
+    for row, f in enumerate((None, "u", "v", "rho")):
+        df = 1.0 if f is None else st[f][None, :] - st[f][:, None]
+        for c, g in enumerate(("gx", "gy")):
+            t = vol[None, :] * df * geo[g]
+            _close(sim.grad[2 * row + c, :n], t.sum(1), np.abs(t).sum(1))
 
 
 def test_rates_vanish_for_uniform_lattice_at_rest():
@@ -242,10 +296,26 @@ def test_channel_rates_with_first_order_walls_brute_force(scene, form, extra):
         assert np.any(pair_fw & near & (beta == beta_max))  # the cap is exercised
     geo = dict(dx=dx, dy=dy, r=r, near=near, gx=gx, gy=gy, dwdr=dwdr, dvx=beta * dvx, dvy=beta * dvy, P=P,
                c=e.c0 * (rho / e.rho0) ** 3)
-    vx, vy, vterms = _viscous_brute(form, sim, st, geo)
+    pvx, pvy, pvt = _viscous_pairs(form, sim, st, geo)
+    vx, vy, vterms = pvx.sum(1), pvy.sum(1), pvt.sum(1)
     _close(sim.avx[:n][fl], vx[fl], vterms[fl])
     assert np.max(np.abs(sim.avy[:n][fl] - vy[fl])) < 1e-13 * np.max(vterms[fl])
     # the extrapolation matters: without it (beta = 1) the wall-adjacent viscous force is clearly different
     geo0 = dict(geo, dvx=dvx, dvy=dvy)
     vx0, _, _ = _viscous_brute(form, sim, st, geo0)
     assert np.max(np.abs(vx0[fl] - vx[fl])) > 0.05 * np.max(np.abs(vx[fl]))
+    # a sliding belt feeds power into the fluid (per fluid particle f, from its wall neighbours w):
+    # pressure -m_f m_w (P_f/rho_f^2 v_w + P_w/rho_w^2 v^m_w) . grad_f W (v^m_w = 0: the belt particles stay put),
+    # viscous m_f a^visc_fw . v_w
+    assert sim.wallpow == (scene == "couette")
+    if sim.wallpow:
+        fw = (fl[:, None] & wl[None, :]) & near
+        pr = P / rho ** 2
+        um = np.where(top, 0.0, u)
+        t = -m[:, None] * m[None, :] * (pr[:, None] * (u[None, :] * gx + v[None, :] * gy)
+                                        + pr[None, :] * (um[None, :] * gx + v[None, :] * gy))
+        t = np.where(fw, t, 0.0)
+        _close(sim.wpp[:n][fl], t.sum(1)[fl], np.abs(t).sum(1)[fl])
+        t = np.where(fw, m[:, None] * (pvx * u[None, :] + pvy * v[None, :]), 0.0)
+        _close(sim.wpv[:n][fl], t.sum(1)[fl], (m[:, None] * pvt * np.abs(u[None, :])).sum(1)[fl])
+        assert np.all(sim.wpp[:n][wl] == 0) and np.all(sim.wpv[:n][wl] == 0)
