@@ -99,8 +99,9 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
     `walls` is False for a scene without wall particles: then kind and bplane are never read, so a periodic
     scene pays nothing for them. `kind` covers owned and ghost particles: 0 fluid, 1 wall, 2 sliding wall.
     Wall-wall pairs are skipped.
-    Writes drho, the total acceleration (ax, ay), its viscous part (avx, avy) and, with anti-clumping
-    (ac_eps > 0), its anti-clumping part (acx, acy) for owned particles. When `shift` is set, grad has 8 rows:
+    Writes drho, the total acceleration (ax, ay), its viscous part (avx, avy) and, with anti-clumping (ac_eps > 0,
+    or the monaghan form with ac_tension > 0), its anti-clumping part (acx, acy) for owned particles. When
+    `shift` is set, grad has 8 rows:
     the gradient of the particle concentration grad C_a = sum_b (m_b/rho_b) grad W_ab and the first-order
     gradients sum_b (m_b/rho_b) (f_b - f_a) grad W_ab of u, v and rho (for particle shifting).
     With `wallpow` (a wall moves or slides), wpp and wpv get, per fluid particle, the power that walls feed
