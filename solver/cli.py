@@ -30,7 +30,7 @@ def _parser():
 
 
 def _scenes(name):
-    from .scenes import SCENES, specs_for
+    from .scenes import SCENES, load_scene, specs_for
 
     if not name:
         w = max(len(n) for n in SCENES)
@@ -42,10 +42,15 @@ def _scenes(name):
         return 2
     s = SCENES[name]
     print(f"{name}: {s.doc}\n")
-    print(f"{'key':<20} {'default':<28} {'units':<16} description")
+    print("default = with method sphmix; [thesis: ...] where method thesis sets another value\n")
+    ours = load_scene(name, {})[1]
+    theirs = load_scene(name, {"method": "thesis"})[1]
+    print(f"{'key':<22} {'default':<28} {'units':<16} description")
     for p in specs_for(s.params):
-        d = p.default
-        print(f"{p.name:<20} {str(d):<28} {p.units:<16} {p.doc}")
+        d = str(ours[p.name])
+        if theirs[p.name] != ours[p.name]:
+            d += f" [thesis: {theirs[p.name]}]"
+        print(f"{p.name:<22} {d:<28} {p.units:<16} {p.doc}")
     return 0
 
 

@@ -63,6 +63,15 @@ def wall_beta(nx, ny, c, xf, yf, xw, yw, beta_max):
 
 
 @njit(inline="always", cache=True)
+def int_power(x, n):
+    """x^n for an integer n >= 1 by multiplication (a float power costs several times a pair term)."""
+    r = x
+    for _ in range(n - 1):
+        r *= x
+    return r
+
+
+@njit(inline="always", cache=True)
 def anticlump_coefficient(form, pa, pb, eps, tension):
     """R_ab of the anti-clumping term R_ab (W/W(dp))^n (2.10.1), pa, pb = P/rho^2. Form 0: (2.10.2) as printed,
     eps (P_a/rho_a^2 + P_b/rho_b^2). Form 1: Monaghan (2000): the same when both pressures are positive, else
@@ -186,7 +195,7 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
                 coef = pa + pb
                 if ac:
                     fac = anticlump_coefficient(ac_form, pa, pb, ac_eps, ac_tension) * \
-                        (kernel_value(kcode, q, q0) * ac_winv) ** ac_n
+                        int_power(kernel_value(kcode, q, q0) * ac_winv, ac_n)
                     coef += fac
                     sacx -= mb * fac * gx
                     sacy -= mb * fac * gy

@@ -181,7 +181,7 @@ class Simulation:
                                           p["viscosity_calibration"], p["h_over_dp"])
         self.vsig_w = 2.0 if p["signal_velocity"] == "thesis" else 0.0
         self.ac_eps = float(p["anticlump"])
-        self.ac_n = float(p["anticlump_n"])
+        self.ac_n = int(p["anticlump_n"])
         self.ac_form = 1 if p["anticlump_form"] == "monaghan" else 0
         self.ac_tension = float(p["anticlump_tension"]) if self.ac_form == 1 else 0.0
         self.anticlump = self.ac_eps > 0 or self.ac_tension > 0

@@ -81,15 +81,17 @@ METHODS = ("sphmix", "thesis")
 
 COMMON = [
     _p("method", "sphmix", "-", "method preset: thesis (what the thesis did: zeroth-order walls, anti-clumping "
-       "(2.10.2) with the cubic spline, no shifting, continuity density, continuum viscosity mapping) or sphmix "
-       "(our method: the scene's defaults); keys given explicitly override the preset", str, METHODS),
+       "(2.10.2) with the cubic spline, no shifting, continuity density, continuum viscosity mapping, the signal velocity of 2.5.18) "
+       "or sphmix (our method: the scene's defaults with first-order walls and the lattice viscosity calibration); "
+       "keys given explicitly override the preset", str, METHODS),
     _p("kernel", "wendland_c2", "-", "SPH kernel: cubic_spline (2.4.5), wendland_c2 (2.4.6), "
        "generalised_cubic (7.2.2, spline point q0)", str, ("cubic_spline", "wendland_c2", "generalised_cubic")),
     _p("q0", 1.0, "-", "spline point of generalised_cubic (q = r/h), in (0, 2]: beyond 2 the kernel (7.2.2) is "
        "discontinuous at its support and not normalised", float, minimum=0.0, exclusive_minimum=True, maximum=2.0),
     _p("h_over_dp", 1.95, "-", "smoothing length over particle spacing", float, minimum=0.5),
     _p("viscosity", "monaghan_signal", "-", "viscosity form: monaghan_signal (2.5.18), monaghan_gingold "
-       "(2.5.14), cleary (2.5.17), morris (2.5.19), none", str,
+       "(2.5.14), cleary (2.5.17, C = 19.8 with nu_c = 16 nu / C so it hits nu), cleary_literal (2.5.17 with "
+       "nu_c = nu as printed: 1.24 times too viscous), morris (2.5.19), none", str,
        ("monaghan_signal", "monaghan_gingold", "cleary", "cleary_literal", "morris", "none")),
     _p("signal_velocity", "thesis", "-", "signal velocity of monaghan_signal: thesis, v_sig = 2(c + |w|) as (2.5.18) "
        "prints it (the |w| part adds a viscosity ~ |grad v| h / c that no mapping includes), or linear (beyond the "
