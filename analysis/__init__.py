@@ -1,7 +1,12 @@
 """sphmix analysis: validation errors, convergence orders and conservation checks of solver output.
 
-Modules: ``analysis.validation`` (analytic / reference solutions and per-run error metrics),
+Modules: ``analysis.validation`` (analytic / reference solutions, per-run error metrics, the energy ledger),
+``analysis.error_budget`` (Taylor-Green decay-rate budget: t = 0 operator error, lattice floor, remainder),
+``analysis.clumping`` (nearest-neighbour clumping fraction, radial particle density R_rho of thesis 7.1.1),
 ``analysis.turbulence`` (vorticity by least squares, energy, angular momentum, enstrophy, spin-up; Ch. 5),
-``analysis.spectra`` (SPH Fourier transform as a NUFFT, windowing, shell spectra, accuracy test; Sec. 4.5).
-analysis may import ``solver.kernels`` only; it never imports reports or workflow.
+``analysis.spectra`` (SPH Fourier transform as a NUFFT, windowing, shell spectra, accuracy test; Sec. 4.5),
+``analysis.decaying`` (chapter 5 run and ensemble summaries), ``analysis.scaling`` (Sec. 2.12 cost model).
+analysis imports from the solver only ``solver.kernels`` and, lazily in ``analysis.error_budget``,
+``solver.viscosity.lattice_ratio`` and ``solver.build`` (to rebuild a run's initial state); it never imports
+reports or workflow.
 """

@@ -11,6 +11,10 @@ per-series quantities come from analysis.turbulence and analysis.spectra.
 * ``ensemble_summary``: the ensemble mean E/E(0) (Fig. 5.5) and <k^2> (Fig. 5.6) on a common time axis, with
   the same crossing times and fits applied to the means, and one table row per run.
 * ``vorticity_fields``: particle positions and vorticity (5.3.1) at chosen times (Figs. 5.1, 5.2, 5.4).
+
+Every summary carries the run's method settings (attributes cfg_<key> of PRESET_KEYS: method, wall order, kernel,
+anti-clumping, viscosity form ...), and an ensemble carries those of its runs, so that the chapter 5 tables can say
+which preset each ensemble used.
 """
 from __future__ import annotations
 
@@ -23,12 +27,27 @@ from .spectra import energy_spectrum, spectrum_accuracy
 from .turbulence import (classify_spin_up, normalised_angular_momentum, power_law_fit, snapshot_integrals,
                          square_moment_of_inertia, time_to_reach, vorticity)
 
-__all__ = ["K2_WINDOWS", "fit_window", "series_summary", "run_summary", "ensemble_summary", "runs_table", "vorticity_fields",
+__all__ = ["K2_WINDOWS", "PRESET_KEYS", "preset_attrs", "fit_window", "series_summary", "run_summary",
+           "ensemble_summary", "runs_table", "vorticity_fields",
            "nearest_snapshots", "accuracy_on_snapshot", "example_runs"]
 
 # <k^2> ~ t^p windows of Section 5.6: Clercx et al. p = -0.63 over 0.7 < t < 10; thesis SPH p ~ -0.5 after 20
 K2_WINDOWS = {"clercx": (0.7, 10.0), "late": (20.0, 60.0)}
 MIN_FIT_POINTS = 3
+# the resolved method settings a summary carries (attribute cfg_<key>), so that tables and captions can say what
+# each preset was: wall treatment, kernel, anti-clumping, viscosity form
+PRESET_KEYS = ("method", "wall_order", "kernel", "anticlump", "anticlump_n", "anticlump_form", "anticlump_tension",
+               "viscosity", "viscosity_calibration", "signal_velocity", "shifting", "density")
+
+
+def preset_attrs(cfg):
+    """{cfg_<key>: value} of the PRESET_KEYS in a run's resolved configuration (missing keys are left out)."""
+    out = {}
+    for key in PRESET_KEYS:
+        if cfg.get(key) is not None:
+            v = cfg[key]
+            out[f"cfg_{key}"] = v if isinstance(v, (int, float, str)) and not isinstance(v, bool) else str(v)
+    return out
 
 
 def fit_window(t, y, lo, hi, min_points=MIN_FIT_POINTS, min_span=1.5):
@@ -135,7 +154,8 @@ def run_summary(ds, spectrum_times=(), kmax=None, strong_level=0.6, strong_by=60
         windows, seed=int(cfg.get("seed", ds.attrs.get("seed", 0))), n=n,
         h_over_dp=float(cfg.get("h_over_dp", h / dp)), h=h, re=float(cfg.get("re", math.nan)),
         t_end_requested=float(cfg.get("t_end", t[-1])), n_steps=int(ds.attrs.get("n_steps", 0)),
-        wall_time_s=float(ds.attrs.get("wall_time_s", math.nan)), failure=str(ds.attrs.get("failure", "")))
+        wall_time_s=float(ds.attrs.get("wall_time_s", math.nan)), failure=str(ds.attrs.get("failure", "")),
+        **preset_attrs(cfg))
     out["snap_energy_norm"] = ("snapshot", snaps["energy_norm"].values)
     out["snap_L_tilde"] = ("snapshot", snaps["L_tilde_continuum"].values)
     out["enstrophy"] = ("snapshot", snaps["enstrophy"].values)
@@ -172,8 +192,9 @@ def runs_table(summaries):
     rows = []
     for s in summaries:
         a = s.attrs
-        row = {k: a.get(k) for k in ("seed", "n", "h_over_dp", "h", "re", "t_end", "spin_up", "spin_up_thesis",
-                                     "t_L", "t_L_thesis", "t_E", "max_abs_L", "final_L", "final_energy_norm")}
+        row = {"method": a.get("cfg_method", "")}
+        row.update({k: a.get(k) for k in ("seed", "n", "h_over_dp", "h", "re", "t_end", "spin_up", "spin_up_thesis",
+                                          "t_L", "t_L_thesis", "t_E", "max_abs_L", "final_L", "final_energy_norm")})
         for key in a:
             if key.startswith("p_") and not key.endswith(("_why", "_window")):
                 row[key] = a[key]
@@ -222,7 +243,12 @@ def ensemble_summary(summaries, windows=None, n_grid=601):
         "strong_level": float(a.get("strong_level", 0.6)), "strong_by": float(a.get("strong_by", 60.0)),
         "t_E": time_to_reach(grid, e.mean(0), level, direction="down", absolute=False),
         "n": int(a.get("n", 0)), "re": float(a.get("re", math.nan)), "h_over_dp": float(a.get("h_over_dp", math.nan)),
+        "seeds": ",".join(str(s) for s in seeds),
     })
+    for key in PRESET_KEYS:  # the runs' method settings; values that differ between runs are joined
+        values = list(dict.fromkeys(s.attrs[f"cfg_{key}"] for s in summaries if f"cfg_{key}" in s.attrs))
+        if values:
+            out.attrs[f"cfg_{key}"] = values[0] if len(values) == 1 else " / ".join(map(str, values))
     for c in ("strong", "weak", "none"):
         out.attrs[f"counts_{c}"] = int(sum(x == c for x in classes))
         out.attrs[f"counts_{c}_thesis"] = int(sum(s.attrs.get("spin_up_thesis") == c for s in summaries))

@@ -23,6 +23,8 @@ __all__ = [
     "run_error",
     "fit_order",
     "conservation_summary",
+    "energy_ledger",
+    "LEDGER_TERMS",
     "validation_table",
     "scene_config",
 ]
@@ -222,13 +224,19 @@ def _common(ds, cfg):
         "n_steps": int(ds.attrs.get("n_steps", -1)),
         "wall_time_s": float(ds.attrs.get("wall_time_s", np.nan)),
         "loop_time_s": float(ds.attrs.get("loop_time_s", np.nan)),
+        "method": cfg.get("method"),
         "kernel": kernel,
         "q0": q0,
         "h_over_dp": cfg.get("h_over_dp"),
         "viscosity": cfg.get("viscosity"),
+        "viscosity_calibration": cfg.get("viscosity_calibration"),
+        "signal_velocity": cfg.get("signal_velocity"),
+        "wall_order": cfg.get("wall_order"),
+        "shifting": cfg.get("shifting"),
         "density": cfg.get("density"),
         "reinit_every": cfg.get("reinit_every"),
         "anticlump": cfg.get("anticlump"),
+        "anticlump_form": cfg.get("anticlump_form"),
         "sound_speed": cfg.get("sound_speed"),
         "re": cfg.get("re"),
     }
@@ -270,6 +278,8 @@ def _taylor_green_error(ds, cfg):
         "decay_rate": rate,
         "decay_rate_exact": exact,
         "error": abs(rate / exact - 1.0),
+        "signed_error": rate / exact - 1.0,
+        "jitter": cfg.get("jitter"),
         "velocity_l2": float(np.sqrt(diff2.mean()) / peak),
         "error_metric": "relative error |k/k_exact - 1| of the kinetic-energy decay rate "
                         "(k_exact = 16 pi^2 nu), fitted over t >= 0.1 t_end",
@@ -408,6 +418,44 @@ def conservation_summary(ds):
                         ("total_energy_drift", np.asarray(ds["total_energy"].values, float))):
         ref = abs(series[0]) if series.size and series[0] != 0 else np.max(np.abs(series), initial=0.0)
         out[key] = _drift(series, ref)
+    return out
+
+
+LEDGER_TERMS = ("viscous_energy", "external_energy", "wall_energy", "anticlump_energy", "shifting_energy",
+                "smoothing_energy")
+
+
+def energy_ledger(ds, tolerance=1e-3):
+    """The energy ledger of one run (thesis Sec. 2.9) relative to its largest kinetic energy.
+
+    residual_rel = max_t |energy_residual(t)| / max_t KE(t), where energy_residual = total_energy(t) -
+    total_energy(0) and total_energy = kinetic + elastic + viscous + smoothing - external - wall - anticlump -
+    shifting (runs without the variable: total_energy - total_energy(0)); final_residual_rel is its value at
+    t_end. Each booked term (LEDGER_TERMS, cumulative work) and the kinetic and elastic energies are given at t_end
+    over max KE as <term>_rel (nan when the run does not have it). within_tolerance: residual_rel <= tolerance.
+    A run with no kinetic energy at all has nan ratios.
+    """
+    time = np.asarray(ds["time"].values, float)
+    ke = np.asarray(ds["kinetic_energy"].values, float)
+    ke_max = float(np.nanmax(ke)) if ke.size else float("nan")
+    if "energy_residual" in ds:
+        res = np.asarray(ds["energy_residual"].values, float)
+    else:
+        tot = np.asarray(ds["total_energy"].values, float)
+        res = tot - tot[0]
+    scale = ke_max if np.isfinite(ke_max) and ke_max > 0 else float("nan")
+    out = {"t_end": float(time[-1]) if time.size else float("nan"), "max_kinetic_energy": ke_max,
+           "residual_rel": float(np.nanmax(np.abs(res)) / scale) if res.size else float("nan"),
+           "final_residual_rel": float(res[-1] / scale) if res.size else float("nan"),
+           "kinetic_energy_rel": float(ke[-1] / scale) if ke.size else float("nan"),
+           "elastic_energy_rel": float(np.asarray(ds["elastic_energy"].values, float)[-1] / scale)
+           if "elastic_energy" in ds else float("nan")}
+    for term in LEDGER_TERMS:
+        out[f"{term}_rel"] = (float(np.asarray(ds[term].values, float)[-1] / scale) if term in ds
+                              else float("nan"))
+    out["tolerance"] = float(tolerance)
+    out["within_tolerance"] = bool(out["residual_rel"] <= tolerance) if np.isfinite(out["residual_rel"]) else False
+    out["failure"] = str(ds.attrs.get("failure", ""))
     return out
 
 

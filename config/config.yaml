@@ -7,8 +7,8 @@ ranks_per_run: 1          # MPI ranks of every simulate job (1 = no launcher)
 mpiexec: "mpiexec --oversubscribe --allow-run-as-root"   # the `mpi` resource; SLURM profile: srun
 
 targets:
-  taylor_green_decay_rel: 0.05   # TG kinetic-energy decay rate within 5% ...
-  taylor_green_nx: 50            # ... at nx = 50, Re = 100
+  taylor_green_decay_rel: 0.03   # TG kinetic-energy decay rate within 3% ...
+  taylor_green_nx: 80            # ... at nx = 80, Re = 100 (issue 8)
   taylor_green_re: 100
   profile_rel: 0.02              # Couette / Poiseuille transient profiles: L2 within 2% of the peak speed
   cavity_rel: 0.05               # cavity centrelines within 5% of Ghia et al. (1982), Re = 100
@@ -16,19 +16,26 @@ targets:
   scaling_speedup_2ranks: 1.7    # 2 ranks at least 1.7x faster per step than 1 rank ...
   scaling_ghost_fraction: 0.15   # ... and ghost exchange + migration under 15% of the loop ...
   scaling_nx: 700                # ... at 700^2
+  energy_residual_rel: 1.0e-3    # every run: max |energy_residual| below 1e-3 of its max kinetic energy
 
 validation:
-  baseline: {kernel: wendland_c2, h_over_dp: 1.95, viscosity: monaghan_signal}
+  # the sphmix method (first-order walls, lattice-calibrated viscosity, stable shifting) with Morris' viscosity
+  baseline: {method: sphmix, kernel: wendland_c2, h_over_dp: 1.95, viscosity: morris}
   reference_variant: baseline
   variants:
     baseline: {}
+    # the thesis' own method: zeroth-order walls, cubic spline with anti-clumping (2.10.2), no shifting, the
+    # signal viscosity (2.5.18) mapped to nu by the continuum integral
+    thesis: {method: thesis, kernel: cubic_spline, viscosity: monaghan_signal}
+    signal: {viscosity: monaghan_signal}   # sphmix with the thesis' viscosity form
     cubic_spline: {kernel: cubic_spline}
     h1.3: {h_over_dp: 1.3}
-    morris: {viscosity: morris}
+  budget:
+    variants: [baseline, signal, thesis]   # Taylor-Green error budget
   scenes:
     taylor_green:
       resolutions: [20, 30, 50, 80]
-      params: {re: 100, t_end: 1.0}
+      params: {re: 100, t_end: 1.0, jitter: 0.2}   # jitter: a lattice perturbed by +-0.1 dp (seeded)
     couette:
       resolutions: [10, 20, 30, 40]
       params: {t_end: 0.5}   # snapshots at Morris et al.'s 0.0225, 0.045, 0.1125, 0.225 s (scene default)
@@ -37,8 +44,19 @@ validation:
       params: {t_end: 0.5}   # snapshots at Morris et al.'s 0.0225, 0.045, 0.1125, 0.225 s (scene default)
     lid_driven_cavity:
       resolutions: [20, 30, 50]
-      variants: [baseline, morris]
+      variants: [baseline, thesis]
       params: {re: 100, t_end: 10.0}   # the scene default t_end = 20 is closer to steady; 10 keeps the budget
+
+anticlump:   # Sec. 2.10: which anti-clumping form prevents clumping (Taylor-Green, half the domain under tension)
+  nx: 40
+  params: {method: thesis, kernel: cubic_spline, h_over_dp: 1.95, viscosity: monaghan_signal, re: 100, t_end: 1.0,
+           rho0_ratio: 1.0}
+  cases:
+    none: {anticlump: 0.0}
+    thesis: {anticlump: 0.01, anticlump_form: thesis}                            # (2.10.2) as printed
+    monaghan: {anticlump: 0.01, anticlump_form: monaghan, anticlump_tension: 0.2}  # Monaghan (2000)
+  reference_case: none
+  close_distance: 0.5
 
 reversibility:
   params: {nx: 30}
@@ -95,6 +113,10 @@ report:
   title: "sphmix: Turbulence and Viscous Mixing using SPH, regenerated"
 
 decaying:   # thesis Ch. 5 at laptop scale (18 minutes with --cores 2 on a shared 2-core machine): 56^2 instead of 300^2, t_end 30 instead of 60, 12 seeds as the thesis
+  method: thesis      # the ensemble, its figures and the convergence runs use the thesis' own method ...
+  compare:            # ... and an ensemble with the sphmix method stands beside it in the comparison table
+    method: sphmix
+    seeds: [0, 1, 2, 3]
   n: 56
   t_end: 30
   seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]
@@ -108,6 +130,7 @@ decaying:   # thesis Ch. 5 at laptop scale (18 minutes with --cores 2 on a share
   convergence:
     seed: 0
     t_end: 15
+    cfl: 0.4          # half the scene's step: the coarse runs' energy residual (second order in dt) stays < 1e-3
     resolutions: [24, 32, 40, 56, 80]   # Fig. 5.7 at h/dp = 1.95
     h_over_dp: [1.3, 1.4, 1.5, 1.95]    # Fig. 5.8 at h = 0.0696 (= 1.95 x 2 / 56): n = 37, 40, 43, 56
     h: 0.069643

@@ -5,24 +5,35 @@ profile: smoke
 threads_per_run: 1
 
 validation:
-  baseline: {kernel: wendland_c2, h_over_dp: 1.95, viscosity: monaghan_signal}
+  baseline: {method: sphmix, kernel: wendland_c2, h_over_dp: 1.95, viscosity: morris}
   variants:
     baseline: {}
-    morris: {viscosity: morris}
+    thesis: {method: thesis, kernel: cubic_spline, viscosity: monaghan_signal}
+    signal: {viscosity: monaghan_signal}
+  budget:
+    variants: [baseline, signal, thesis]
   scenes:
     taylor_green:
       resolutions: [12, 16]
-      params: {re: 100, t_end: 0.1}
+      variant_resolutions: {signal: [16]}
+      params: {re: 100, t_end: 0.1, jitter: 0.2}
     couette:
       resolutions: [6, 8]
+      variants: [baseline, thesis]
       params: {t_end: 0.05, snapshot_times: [0.0225, 0.045]}
     poiseuille:
       resolutions: [6, 8]
+      variants: [baseline, thesis]
       params: {t_end: 0.05, snapshot_times: [0.0225, 0.045]}
     lid_driven_cavity:
       resolutions: [10, 12]
-      variants: [baseline]
+      variants: [baseline, thesis]
       params: {re: 100, t_end: 0.2}
+
+anticlump:   # toy size: 16^2 to t = 0.2
+  nx: 16
+  params: {method: thesis, kernel: cubic_spline, h_over_dp: 1.95, viscosity: monaghan_signal, re: 100, t_end: 0.2,
+           rho0_ratio: 1.0}
 
 reversibility:
   params: {nx: 12}
@@ -72,7 +83,9 @@ scaling:   # toy size: 60^2, 5 steps (the median skips the first two)
   extrapolate_ranks: [4, 16]
   pingpong: {sizes: [8, 65536, 1048576], repeats: 50}
 
-decaying:   # toy size: one seed at 20^2 to t = 0.5, two resolutions and two h/dp
+decaying:   # toy size: one seed at 20^2 to t = 0.5 per preset, two resolutions and two h/dp
+  method: thesis
+  compare: {method: sphmix, seeds: [0]}
   n: 20
   t_end: 0.5
   seeds: [0]

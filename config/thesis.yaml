@@ -5,22 +5,25 @@ profile: thesis
 threads_per_run: 4
 
 validation:
-  baseline: {kernel: wendland_c2, h_over_dp: 1.95, viscosity: monaghan_signal}
+  baseline: {method: sphmix, kernel: wendland_c2, h_over_dp: 1.95, viscosity: morris}
   reference_variant: baseline
   variants:
     baseline: {}
-    # the thesis always adds the anti-clumping force (2.10.2), eps = 0.01, to the cubic spline
-    cubic_spline_anticlump: {kernel: cubic_spline, anticlump: 0.01}
+    # the thesis' own method (zeroth-order walls, cubic spline with anti-clumping (2.10.2), no shifting)
+    thesis: {method: thesis, kernel: cubic_spline, viscosity: monaghan_signal}
+    signal: {viscosity: monaghan_signal}
     summation_density: {density: summation}
     reinit_20: {reinit_every: 20}
+  budget:
+    variants: [baseline, signal, thesis]
   factorial:        # every combination is one more variant (duplicates of the baseline are dropped)
     kernel: [wendland_c2, cubic_spline]
     h_over_dp: [1.3, 1.5, 1.95]
     viscosity: [monaghan_signal, monaghan_gingold, cleary, morris]
   scenes:
     taylor_green:
-      resolutions: [25, 50, 100, 200, 400]
-      params: {re: 100, t_end: 1.0}
+      resolutions: [20, 30, 50, 80, 100, 200, 400]
+      params: {re: 100, t_end: 1.0, jitter: 0.2}
     couette:
       resolutions: [10, 20, 40, 80, 160]
       params: {t_end: 0.5}
@@ -30,6 +33,11 @@ validation:
     lid_driven_cavity:
       resolutions: [25, 50, 100, 200]
       params: {re: 100, t_end: 20.0}
+
+anticlump:   # Sec. 2.10 at a finer lattice
+  nx: 100
+  params: {method: thesis, kernel: cubic_spline, h_over_dp: 1.95, viscosity: monaghan_signal, re: 100, t_end: 1.0,
+           rho0_ratio: 1.0}
 
 reversibility:
   params: {nx: 100}
@@ -84,6 +92,8 @@ scaling:   # Fig. 2.5 on a cluster: 700^2 on 1..36 ranks (1 thread each), weak a
   extrapolate_ranks: [49, 64, 100, 144]
 
 decaying:   # thesis Ch. 5: 300^2, Re 1500, 12 seeds to t = 60; Fig. 5.7 ladder and Fig. 5.8 at h = 0.013
+  method: thesis
+  compare: {method: sphmix, seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]}
   n: 300
   t_end: 60
   seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]

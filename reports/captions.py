@@ -76,7 +76,7 @@ def target_sentence(errors, scene, targets, reference):
                     f"{'would meet' if finest['error'] <= tol else 'would not meet'} the target.")
         e = float(hit["error"].iloc[0])
         return (f"Target: decay rate within {pct(tol)} at nx = {n_t}, Re = {re_t:g}: {reference} is off by "
-                f"{pct(e)}, so it {_verdict(e, tol)}.")
+                f"{pct(e)}, so it {_verdict(e, tol)}." + _falls_with_resolution(ref, reference))
     if scene in ("couette", "poiseuille"):
         tol = float(targets["profile_rel"])
         f = _finest(ref)
@@ -96,6 +96,19 @@ def target_sentence(errors, scene, targets, reference):
             text += "."
         return text
     return ""
+
+
+def _falls_with_resolution(ref, reference):
+    """' Its error falls with nx from ... to ...' (or does not), over the reference variant's ladder."""
+    sub = ref.sort_values("resolution")
+    e = pd.to_numeric(sub["error"], errors="coerce").to_numpy(float)
+    n = sub["resolution"].astype(int).to_numpy()
+    if len(e) < 2 or not np.all(np.isfinite(e)):
+        return ""
+    ladder = ", ".join(f"{pct(x)} (nx = {k})" for x, k in zip(e, n))
+    if np.all(np.diff(e) < 0):
+        return f" Its error falls with nx from {n[0]} to {n[-1]}: {ladder}."
+    return f" Its error does NOT fall monotonically with nx: {ladder}."
 
 
 def error_vs_resolution(errors, orders, scene, targets, reference):
@@ -224,13 +237,20 @@ def cavity_table(table, targets):
 
 
 def errors_table(table):
-    return (f"All {len(table)} validation runs: settings, size, error (metric per scene as in the figures) and "
-            f"the solver's own wall time (wall_time_s, whole run; loop_time_s, time stepping only).")
+    text = (f"All {len(table)} validation runs: method preset and settings, size, error (metric per scene as in the "
+            f"figures, against the exact Taylor–Green decay, Morris et al.'s start-up series and Ghia et al.'s "
+            f"centrelines; signed_error = k/k_exact − 1 for Taylor–Green) and the solver's own wall time "
+            f"(wall_time_s, whole run; loop_time_s, time stepping only).")
+    if "failure" in table and table["failure"].fillna("").astype(str).str.len().gt(0).any():
+        text += " Runs a guard stopped have no error; column failure says why."
+    return text
 
 
 def orders_table(table):
     return ("Convergence orders p from least-squares fits of log error against log resolution, per scene and "
-            "variant, with the error at the finest resolution.")
+            "variant, with the error at the finest resolution. SPH's integral interpolant is second order; the "
+            "thesis (Sec. 2.1) notes the summation over disordered particles adds an error that does not vanish "
+            "with resolution alone, so p < 2 is expected.")
 
 
 def reversibility_sentence(rev, roundoff=1e-8):
@@ -459,9 +479,17 @@ def decaying_reduction(ens):
         parts.append(f"runs end at t = {t_end:g} instead of t ≥ 60")
     if nr < 12:
         parts.append(f"{nr} seed{'s' if nr != 1 else ''} instead of 12")
+    method = a.get("cfg_method")
+    if method:
+        how = (f" Method: the {method} preset ({wall_text(a.get('cfg_wall_order')).split(' (')[0]}, "
+               f"{anticlump_text(a.get('cfg_anticlump'), a.get('cfg_anticlump_form'), a.get('cfg_anticlump_tension'))}"
+               f", {a.get('cfg_kernel')}, {a.get('cfg_viscosity')})"
+               + ("." if method == "thesis" else ", not the thesis' own method."))
+    else:
+        how = ""
     if not parts:
-        return "This profile runs the thesis' own settings (300², t ≥ 60, 12 seeds)."
-    return "Reduced against the thesis in this profile: " + "; ".join(parts) + "."
+        return "This profile runs the thesis' own settings (300², t ≥ 60, 12 seeds)." + how
+    return "Reduced against the thesis in this profile: " + "; ".join(parts) + "." + how
 
 
 def decaying_initial_field(fields):
@@ -627,7 +655,263 @@ def decaying_convergence(table, by):
     return text
 
 
-def decaying_comparison(ens):
-    return ("Chapter 5 at a glance: our ensemble beside the thesis' SPH runs (300², Re = 1500) and Clercx et al.'s "
-            "(1999) pseudospectral ones. 'Not reached by t = …' means the run ended before the threshold was "
-            "crossed. " + decaying_reduction(ens))
+def _preset_sentence(ens):
+    a = ens.attrs
+    m = a.get("cfg_method", "?")
+    nr = int(a["n_runs"])
+    seeds = a.get("seeds")
+    return (f"Column ours_{m}: the {m} preset, {nr} seed{'s' if nr != 1 else ''}"
+            + (f" ({seeds})" if seeds not in (None, "") else "") + f": {preset_text(a)}")
+
+
+def decaying_comparison(ens, others=()):
+    """Caption of the comparison table: what each preset column is (wall treatment, kernel, anti-clumping,
+    viscosity form, seeds), read from the runs' resolved config (ensemble attributes cfg_*)."""
+    presets = [ens] + [o for o in others]
+    text = ("Chapter 5 at a glance: our ensembles beside the thesis' SPH runs (300², Re = 1500) and Clercx et al.'s "
+            "(1999) pseudospectral ones. " + "; ".join(_preset_sentence(e) for e in presets if "cfg_method" in
+                                                      e.attrs) + ". ")
+    if len(presets) > 1 and all("counts_strong" in e.attrs for e in presets):
+        text += ("Strong spin-up: " + ", ".join(f"{e.attrs.get('cfg_method', '?')} {int(e.attrs['counts_strong'])} "
+                                                f"of {int(e.attrs['n_runs'])}" for e in presets)
+                 + " (thesis 10 of 12, Clercx et al. 8 of 12); E/E(0) reaches the energy level at " +
+                 ", ".join(f"{e.attrs.get('cfg_method', '?')} {_t(e.attrs.get('t_E'), e.attrs['t_end_common'])}"
+                           for e in presets) + " (thesis and Clercx ≈ 60). ")
+    return (text + "The note column is about the first preset. 'Not reached by t = …' means the run ended before "
+            "the threshold was crossed. " + decaying_reduction(ens))
+
+
+# ----------------------------------------------------------------------------------------------- method presets
+def _num_text(v):
+    try:
+        return f"{float(v):g}"
+    except (TypeError, ValueError):
+        return str(v)
+
+
+def wall_text(wall_order):
+    try:
+        order = int(float(wall_order))
+    except (TypeError, ValueError):
+        return f"walls {wall_order}"
+    return ("zeroth-order walls (wall particles carry the wall velocity, Sec. 2.6)" if order == 0 else
+            "first-order walls (Morris et al. 1997 extrapolation, β = min(β_max, 1 + d_wall/d_fluid))")
+
+
+def anticlump_text(eps, form=None, tension=None, n=None):
+    eps = float(eps or 0.0)
+    tension = float(tension or 0.0) if form == "monaghan" else 0.0
+    if eps <= 0 and tension <= 0:
+        return "no anti-clumping"
+    text = f"anti-clumping ε = {eps:g}" + (f", n = {_num_text(n)}" if n is not None else "")
+    if form == "monaghan":
+        return text + f", Monaghan (2000) tension form (R = {tension:g}|P|/ρ² for P < 0)"
+    return text + " ((2.10.2) as printed)"
+
+
+def preset_text(a, prefix="cfg_"):
+    """The method settings of one preset in words, from a mapping with keys <prefix><key> (summary / ensemble
+    attrs: cfg_method, cfg_wall_order, ...) or plain keys (prefix '')."""
+    g = (lambda k, d=None: a.get(f"{prefix}{k}", d))
+    visc = str(g("viscosity", "?"))
+    extra = []
+    if g("viscosity_calibration"):
+        extra.append(f"{g('viscosity_calibration')} calibration of ν")
+    if visc == "monaghan_signal" and g("signal_velocity"):
+        extra.append("v_sig = 2(c + |w|)" if g("signal_velocity") == "thesis" else "linear v_sig = c_a + c_b")
+    parts = [wall_text(g("wall_order")), f"kernel {g('kernel', '?')}",
+             anticlump_text(g("anticlump"), g("anticlump_form"), g("anticlump_tension"), g("anticlump_n")),
+             f"viscosity {visc}" + (f" ({', '.join(extra)})" if extra else "")]
+    shift = g("shifting")
+    if shift is not None and float(shift) > 0:
+        parts.append(f"shifting A = {float(shift):g}")
+    return "; ".join(parts)
+
+
+def _variant_settings(errors, variant):
+    sub = errors[errors["variant"].astype(str) == str(variant)]
+    if sub.empty:
+        return {}
+    # the Taylor-Green row carries the shifting of the periodic scene; walls come from a walled scene
+    rows = sub.to_dict("records")
+    out = dict(rows[0])
+    walled = [r for r in rows if r.get("scene") != "taylor_green"]
+    if walled:
+        out["wall_order"] = walled[0].get("wall_order")
+    return out
+
+
+def validation_presets(table, errors, reference):
+    """Caption of the side-by-side table (tables.validation_presets_table)."""
+    from .tables import preset_columns
+
+    cols = preset_columns(errors, reference)
+    desc = []
+    for name, method in cols:
+        s = _variant_settings(errors, name)
+        desc.append(f"{name} = {method} preset ({s.get('kernel')}, {s.get('viscosity')}, "
+                    f"{wall_text(s.get('wall_order')) if s.get('wall_order') is not None else 'periodic'}, "
+                    f"{anticlump_text(s.get('anticlump'), s.get('anticlump_form'))})")
+    parts = ["The thesis' method and ours side by side: the validation error of every run (metric per scene as "
+             "in the figures: Taylor–Green |k/k_exact − 1|, channel profiles' largest RMS deviation over the peak "
+             "speed, cavity RMS deviation from Ghia et al. over the lid speed), one column per variant: "
+             + "; ".join(desc) + ". The thesis states this formulation but does not benchmark it on these flows; "
+             "the references are the exact Taylor–Green decay, the start-up series of Morris, Fox & Zhu (1997) and "
+             "the centrelines of Ghia, Ghia & Shin (1982)."]
+    thesis_cols = [(n, m) for n, m in cols if m == "thesis"]
+    ref_col = [(n, m) for n, m in cols if n == str(reference)]
+    if thesis_cols and ref_col:
+        from .tables import preset_label
+
+        rl = preset_label(*ref_col[0])
+        found = []
+        for scene, sub in table.groupby("scene", sort=False):
+            sub = sub.sort_values("resolution")
+            for tn, tm in thesis_cols:
+                tl = preset_label(tn, tm)
+                ok = sub[[rl, tl]].dropna()
+                if ok.empty:
+                    continue
+                last = ok.iloc[-1]
+                n = int(sub.loc[ok.index[-1], "resolution"])
+                found.append(f"{scene_title(scene)} at {RES_KEY.get(scene, 'n')} = {n}: {tn} {pct(last[tl])} "
+                             f"against {reference} {pct(last[rl])}")
+        if found:
+            parts.append("At the finest common resolution: " + "; ".join(found) + ".")
+    return " ".join(parts)
+
+
+def tg_budget(table):
+    """Caption of the Taylor-Green error budget (tables.tg_budget_table, values in percent)."""
+    parts = ["Taylor–Green error budget, in % of the exact decay rate 16π²ν (signed: + decays too fast). total: "
+             "the run's fitted decay-rate error; operator: the instantaneous viscous decay rate −2Σm v·a_visc/Σm v² "
+             "of the run's own initial particles (t = 0) against 16π²ν, split into its linear part (the same with "
+             "the linear signal velocity c_a + c_b) and the |w| part (the 2|w| of (2.5.18)); lattice floor: the "
+             "analytic linear part on a perfect square lattice (lattice sum of the form's shear moment at 45°, "
+             "Taylor–Green's orientation, over the continuum; divided by the orientation average when ν was "
+             "calibrated on the lattice); remainder = total − operator (time stepping, the disorder that develops, "
+             "shifting). The thesis maps the viscosity parameter to ν by the continuum integral, which predicts "
+             "no operator error at all."]
+    if table is None or table.empty:
+        return " ".join(parts)
+    for variant, sub in table.groupby("variant", sort=False):
+        sub = sub.sort_values("nx")
+        last = sub.iloc[-1]
+        s = (f"{variant} ({last.get('method')}, {last.get('viscosity')}): at nx = {int(last.nx)} total "
+             f"{float(last.total_error_pct):+.2f}%, operator {float(last.operator_error_pct):+.2f}% (linear "
+             f"{float(last.linear_part_pct):+.2f}% beside a lattice floor of {float(last.lattice_floor_pct):+.2f}%, "
+             f"|w| {float(last.w_part_pct):+.2f}%), remainder {float(last.remainder_pct):+.2f}%")
+        w = sub[np.abs(sub["w_part_pct"]) > 1e-9]
+        if len(w) > 1:
+            prod = (w["w_part_pct"] * w["nx"]).to_numpy(float)
+            s += (f"; |w|·nx = {prod.min():.3g}–{prod.max():.3g}%" +
+                  (", so the |w| part falls as 1/nx" if prod.max() <= 1.3 * prod.min() else
+                   ", not a clean 1/nx"))
+        tot = sub["total_error_pct"].abs().to_numpy(float)
+        if len(tot) > 1:
+            s += ("; |total| falls with nx" if np.all(np.diff(tot) < 0) else "; |total| does not fall monotonically")
+        parts.append(s + ".")
+    return " ".join(parts)
+
+
+# thresholds of the anti-clumping verdict (fractions of fluid particles with a neighbour closer than the close
+# distance): a method choice stated in the caption, not a result
+PREVENTS_BELOW = 0.01
+REDUCES_BY = 0.75
+VERDICT_PHRASE = {"prevents": "prevents clumping", "reduces": "reduces clumping", "worsens": "increases clumping",
+                  "leaves unchanged": "leaves clumping unchanged"}
+
+
+def anticlump_verdicts(summary):
+    """{case: verdict} against the reference case: 'prevents' (below PREVENTS_BELOW), 'reduces' (at most
+    REDUCES_BY of the reference), 'worsens' (above 1/REDUCES_BY of it) or 'leaves unchanged'."""
+    ref_name = str(summary["reference_case"].iloc[0])
+    ref = summary[summary["case"].astype(str) == ref_name]
+    f0 = float(ref["close_fraction"].iloc[0]) if len(ref) else math.nan
+    out = {}
+    for r in summary.itertuples():
+        if str(r.case) == ref_name:
+            continue
+        f = float(r.close_fraction)
+        if f < PREVENTS_BELOW and (not isfinite(f0) or f0 >= PREVENTS_BELOW):
+            out[str(r.case)] = "prevents"
+        elif isfinite(f0) and f <= REDUCES_BY * f0:
+            out[str(r.case)] = "reduces"
+        elif isfinite(f0) and f > f0 / REDUCES_BY:
+            out[str(r.case)] = "worsens"
+        else:
+            out[str(r.case)] = "leaves unchanged"
+    return out
+
+
+def anticlump(summary):
+    """Caption of the anti-clumping figure and table: settings, what the thesis found, ours, and which form
+    prevents clumping (from the data)."""
+    s = summary.iloc[0]
+    close = float(s.get("close_distance_dp", 0.5))
+    ref_name = str(s["reference_case"])
+    parts = [f"Anti-clumping (Sec. 2.10) on a Taylor–Green vortex, nx = {int(s.nx)}, to t = {_num_text(s.t_end)}: "
+             f"kernel {s.kernel}, h/Δp = {_num_text(s.h_over_dp)}, viscosity {s.viscosity}, method {s.method} "
+             f"(no shifting: shifting = {_num_text(s.shifting)}), ρ0 = {_num_text(s.rho0_ratio)} ρ (no background "
+             "pressure, so half the domain is under tension). The thesis adds (2.10.2) to every cubic-spline run "
+             "(Sec. 2.10) and reports (Sec. 7.2) that it lowers R_ρ over 0 < q < 0.25 but leaves the clumping peak "
+             "at q ≈ 1 in place; as printed the term strengthens the attraction where P < 0, which Monaghan (2000) "
+             "avoids with R = 0.2|P|/ρ² under tension. Clumped = nearest neighbour closer than "
+             f"{close:g} Δp (final snapshot); R_close = R_ρ of (7.1.1) over r < {close:g} Δp (0 on a lattice, 1 "
+             "for uncorrelated positions)."]
+    found = "; ".join(f"{r.case} ({anticlump_text(r.anticlump, r.anticlump_form, r.anticlump_tension)}): "
+                      f"{pct(r.close_fraction)} clumped, R_close = {float(r.R_close):.2f}, closest pair "
+                      f"{float(r.min_nn_dp):.2f} Δp, decay-rate error {float(r.decay_rate_error):+.1%}"
+                      for r in summary.itertuples())
+    parts.append(f"Ours: {found}.")
+    verdicts = anticlump_verdicts(summary)
+    prevents = [c for c, v in verdicts.items() if v == "prevents"]
+    if prevents:
+        verdict = (f"{' and '.join(prevents)} prevent{'s' if len(prevents) == 1 else ''} clumping (fewer than "
+                   f"{pct(PREVENTS_BELOW)} of the particles clumped)")
+    else:
+        verdict = f"no form prevents clumping here (none brings it below {pct(PREVENTS_BELOW)} of the particles)"
+    others = [f"{c} {VERDICT_PHRASE[v]}" for c, v in verdicts.items() if v != "prevents"]
+    text = f"Verdict, against {ref_name}: {verdict}"
+    if others:
+        text += "; " + ", ".join(others) + f" (reduces = at most {REDUCES_BY:g} of the {ref_name} fraction)"
+    parts.append(text + ".")
+    return " ".join(parts)
+
+
+def anticlump_table(summary):
+    """Short caption of the anti-clumping table (the figure caption has the settings and the thesis' findings)."""
+    verdicts = anticlump_verdicts(summary)
+    prevents = [c for c, v in verdicts.items() if v == "prevents"]
+    ref = str(summary["reference_case"].iloc[0])
+    return ("The anti-clumping cases of the figure above: settings, clumped fraction (nearest neighbour closer than "
+            f"{float(summary['close_distance_dp'].iloc[0]):g} Δp), R_close, nearest-neighbour distances in Δp, the "
+            "Taylor–Green decay-rate error (signed) and the energy-ledger residual. The thesis finds that (2.10.2) "
+            "lowers R_ρ at q < 0.25 without removing the clumping peak; here, against " + ref + ": "
+            + ", ".join(f"{c} {VERDICT_PHRASE[v]}" for c, v in verdicts.items())
+            + (f" ({' and '.join(prevents)} prevent{'s' if len(prevents) == 1 else ''} it)." if prevents
+               else " (no form prevents it)."))
+
+
+def energy_ledger(table, tolerance):
+    """Caption of the energy ledger table (tables.energy_ledger_table)."""
+    tol = float(tolerance)
+    parts = ["Energy ledger of every run (thesis Sec. 2.9: kinetic + elastic energy plus the viscous dissipation "
+             "(2.9.8) less the external work (2.9.9) is conserved up to the time discretisation; here the work of "
+             "moving walls and lids, anti-clumping, shifting and density re-initialisation is booked too). "
+             "residual_rel = max |E_total(t) − E_total(0)| / max KE; the booked terms are their cumulative values "
+             "at t_end over max KE."]
+    if table is None or table.empty:
+        return " ".join(parts)
+    res = pd.to_numeric(table["residual_rel"], errors="coerce")
+    bad = table[~(res <= tol)]
+    worst = table.loc[res.idxmax()] if res.notna().any() else None
+    parts.append(f"{len(table) - len(bad)} of {len(table)} runs stay below {tol:g}")
+    if worst is not None:
+        parts[-1] += (f"; the largest residual is {float(worst.residual_rel):.2e} ({worst.study} {worst.scene} "
+                      f"{worst.variant}, resolution {worst.resolution})")
+    if len(bad):
+        parts[-1] += (". ABOVE the tolerance: " + ", ".join(f"{r.study} {r.scene} {r.variant} {r.resolution}"
+                                                          for r in bad.itertuples()))
+    parts[-1] += "."
+    return " ".join(parts)

@@ -554,3 +554,54 @@ def decaying_convergence(runs, by="n"):
         ax.set_title(f"E/E(0), seed {a['seed']}, {what}", fontsize=9.5)
     ax.legend(loc="best")
     return fig
+
+
+# ----------------------------------------------------------------------------------------------- anti-clumping
+def anticlump_particles(maps, summary):
+    """Anti-clumping comparison (Sec. 2.10): one particle map per case (final snapshot; particles whose nearest
+    neighbour is closer than the close distance in red), and R_rho(q) of (7.1.1) of every case.
+
+    maps: Dataset with x, y, nn_dp on (case, particle) and R_rho on (case, q) (analysis.clumping.run_clumping);
+    summary: the per-case table (case, anticlump_form, close_fraction, ...)."""
+    cases = [str(c) for c in maps["case"].values]
+    close = float(maps.attrs.get("close_distance_dp", 0.5))
+    n = len(cases)
+    fig, axes = new_figure((3.0 * n + 3.6, 3.4), nrows=1, ncols=n + 1)
+    info = summary.set_index(summary["case"].astype(str))
+    styles = variant_styles(cases)
+    for i, case in enumerate(cases):
+        ax = axes[0, i]
+        m = maps.sel(case=case)
+        x, y, nn = (np.asarray(m[k].values, float) for k in ("x", "y", "nn_dp"))
+        ok = np.isfinite(x)
+        near = ok & (nn < close)
+        size = _marker_size(ok.sum(), ax_inches=2.6) * 0.35
+        ax.scatter(x[ok & ~near], y[ok & ~near], s=size, color="0.35", linewidths=0)
+        ax.scatter(x[near], y[near], s=size * 1.6, color="#D55E00", linewidths=0,
+                   label=f"nearest neighbour < {close:g} Δp")
+        ax.set_aspect("equal")
+        ax.grid(False)
+        ax.set_xticks([])
+        ax.set_yticks([])
+        frac = float(info.loc[case, "close_fraction"]) if case in info.index else math.nan
+        form = str(info.loc[case, "anticlump_form"]) if case in info.index else ""
+        ax.set_title(f"{case} ({form}): {100 * frac:.3g}% clumped", fontsize=8.5)
+        if i == 0:
+            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.02), fontsize=7)
+    ax = axes[0, n]
+    for case in cases:
+        r = maps.sel(case=case)
+        ax.plot(r["q"].values, r["R_rho"].values, label=case, color=styles[case]["color"])
+    h = float(summary["h"].iloc[0]) if "h" in summary else math.nan
+    dp = float(summary["dp"].iloc[0]) if "dp" in summary else math.nan
+    if np.isfinite(h) and np.isfinite(dp):
+        ax.axvline(close * dp / h, color="0.4", linestyle=":", linewidth=0.9)
+        ax.axvline(dp / h, color="0.7", linestyle="--", linewidth=0.8)
+    ax.axhline(1.0, color="0.7", linewidth=0.8)
+    ax.set_xlabel(r"$q = r/h$")
+    ax.set_ylabel(r"$R_\rho(q)$ (7.1.1)")
+    ax.set_xlim(0, 2)
+    ax.legend(loc="lower right", fontsize=7)
+    ax.set_title(r"radial particle density (dotted: $r = %g\,\Delta p$, dashed: $\Delta p$)" % close, fontsize=8)
+    fig.tight_layout()
+    return fig

@@ -144,6 +144,9 @@ def _validation_sections(p, index):
             t = _read_csv(tabs.get("taylor_green_decay", {}).get("csv"))
             if t is not None:
                 blocks.append(_table("taylor_green_decay", tabs, rtabs, index, captions.decay_table(t, targets)))
+            t = _read_csv(tabs.get("taylor_green_budget", {}).get("csv"))
+            if t is not None:
+                blocks.append(_table("taylor_green_budget", tabs, rtabs, index, captions.tg_budget(t)))
         if scene in ("couette", "poiseuille") and p["profiles"].get(scene):
             with xr.open_dataset(p["profiles"][scene]) as prof:
                 prof.load()
@@ -160,6 +163,15 @@ def _validation_sections(p, index):
                 blocks.append(_table("cavity_centreline", tabs, rtabs, index, captions.cavity_table(t, targets)))
         subs.append(Section(title, [b for b in blocks if b is not None], id=f"validation-{scene}"))
 
+    t = _read_csv(tabs.get("validation_presets", {}).get("csv"))
+    if t is not None:
+        subs.append(Section("Thesis preset against sphmix preset", [
+            Text("<p>Every scene is run with the thesis' own method (preset <code>thesis</code>) and with ours "
+                 "(preset <code>sphmix</code>, the reference variant); the two presets, key by key, are in the "
+                 "method section above.</p>"),
+            _table("validation_presets", tabs, rtabs, index, captions.validation_presets(t, errors, reference))],
+            id="validation-presets"))
+
     if scenes:
         blocks = [_figure("validation_error_vs_runtime_panel", figs, rfigs, index,
                           captions.runtime_panel(errors, scenes), "Error against run time, all scenes")]
@@ -175,6 +187,21 @@ def _validation_sections(p, index):
                                  captions.channel_errors_table(t, targets)))
         subs.append(Section("Accuracy against cost, all scenes", [b for b in blocks if b is not None],
                             id="validation-cost"))
+
+    ac = p.get("anticlump")
+    if ac is not None:
+        cap = captions.anticlump(ac)
+        blocks = [_figure("anticlump_particles", figs, rfigs, index, cap,
+                          "Particle maps of the anti-clumping cases and their radial particle density"),
+                  _table("anticlump", tabs, rtabs, index, captions.anticlump_table(ac))]
+        subs.append(Section("Anti-clumping (Section 2.10)", [b for b in blocks if b is not None],
+                            id="validation-anticlump"))
+
+    t = _read_csv(tabs.get("energy_ledger", {}).get("csv"))
+    if t is not None:
+        subs.append(Section("Energy ledger (Section 2.9)", [
+            _table("energy_ledger", tabs, rtabs, index, captions.energy_ledger(t, p["ledger_tolerance"]))],
+            id="validation-ledger"))
 
     rev, cons = p["reversibility"], p["conservation"]
     if rev or cons:
@@ -257,11 +284,17 @@ def _decaying_section(p, index):
     def fig(name, caption, alt):
         return _figure(name, figs, rfigs, index, caption, alt)
 
-    intro = [Text(f"<p>{html.escape(captions.decaying_reduction(ens))}</p>"),
-             _table("decaying_comparison", tabs, rtabs, index, captions.decaying_comparison(ens)),
+    others = [e for e in (_open_nc(x) for x in (d.get("ensembles") or [])[1:]) if e is not None]
+    intro = [Text(f"<p>{html.escape(captions.decaying_reduction(ens))} The figures below are the "
+                  f"{html.escape(str(ens.attrs.get('cfg_method', '')))} preset's ensemble"
+                  + (f"; the comparison table also shows the "
+                     f"{html.escape(', '.join(str(o.attrs.get('cfg_method', '?')) for o in others))} preset."
+                     if others else ".") + "</p>"),
+             _table("decaying_comparison", tabs, rtabs, index, captions.decaying_comparison(ens, others)),
              _table("decaying_runs", tabs, rtabs, index,
-                    "Every ensemble run: spin-up class in both normalisations, max and final L̃, crossing times "
-                    "(or 'not reached'), <k²> exponents of the run, steps and solver wall time.")]
+                    "Every ensemble run of every preset (column method): spin-up class in both normalisations, max "
+                    "and final L̃, crossing times (or 'not reached'), <k²> exponents of the run, steps and solver "
+                    "wall time. The thesis' 12 runs: 10 strong spin-up, 2 little or none (Clercx et al.: 8 / 2 / 2).")]
     subs = []
     if acc is not None:
         subs.append(Section("SPH Fourier transform (Section 4.5, Figs. 4.4–4.5)",
@@ -335,12 +368,15 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
                  report_tables, errors_csv=None, orders_csv=None, details_json=None, profiles=None,
                  centreline_csv=None, centreline_meta=None, reversibility_json=None, conservation_json=None,
                  benchmarks=(), repo=".", config=None, configfiles=(), scaling_runs_csv=None,
-                 scaling_model_csv=None, scaling_params_json=None, decaying=None):
+                 scaling_model_csv=None, scaling_params_json=None, decaying=None, anticlump_csv=None,
+                 ledger_tolerance=1e-3):
     """Write index.html (and copy its figures and CSVs beside it). Returns the index path.
 
     figures / report_figures: name -> source PNG / destination inside the report folder;
     tables_ / report_tables: name -> {csv, html} / destination of the CSV copy.
-    decaying: chapter 5 analysis files, keys ensemble, runs, fields, accuracy, summaries (list).
+    decaying: chapter 5 analysis files, keys ensemble, runs, fields, accuracy, summaries (list), ensembles (list:
+    every preset's ensemble, the main one first). anticlump_csv: analysis/anticlump.csv (the anti-clumping
+    caption); ledger_tolerance: the energy-residual tolerance the ledger caption checks against.
     """
     index = Path(index)
     errors = _read_csv(errors_csv)
@@ -360,6 +396,7 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
         "scaling_runs": _read_csv(scaling_runs_csv), "scaling_model": _read_csv(scaling_model_csv),
         "scaling_params": (_read_json(scaling_params_json) or {}).get("model"),
         "decaying": decaying or {},
+        "anticlump": _read_csv(anticlump_csv), "ledger_tolerance": float(ledger_tolerance),
     }
     if p["centreline"] is not None and p["centreline_meta"] is None:
         first = p["centreline"].iloc[0]

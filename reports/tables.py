@@ -51,16 +51,19 @@ def format_value(value, fmt=None):
     return str(value)
 
 
-def html_table(df, formats=None, caption=None, classes="data", status_column=None):
+def html_table(df, formats=None, caption=None, classes="data", status_column=None, headers=None):
     """An HTML <table> fragment of ``df`` (escaped; no inline styles, the report stylesheet styles it).
 
-    ``status_column``: a column of booleans; its rows get class "pass" / "fail".
+    ``status_column``: a column of booleans; its rows get class "pass" / "fail". ``headers``: display names of
+    some columns (the CSV keeps the column names).
     """
     formats = formats or {}
+    headers = headers or {}
     out = [f'<table class="{html.escape(classes)}">']
     if caption:
         out.append(f"<caption>{html.escape(caption)}</caption>")
-    out.append("<thead><tr>" + "".join(f"<th>{html.escape(str(c))}</th>" for c in df.columns) + "</tr></thead>")
+    out.append("<thead><tr>" + "".join(f"<th>{html.escape(str(headers.get(c, c)))}</th>" for c in df.columns)
+               + "</tr></thead>")
     out.append("<tbody>")
     for _, row in df.iterrows():
         cls = ""
@@ -72,11 +75,11 @@ def html_table(df, formats=None, caption=None, classes="data", status_column=Non
     return "\n".join(out) + "\n"
 
 
-def write_table(df, csv_path, html_path, formats=None, caption=None, status_column=None):
-    """Write the CSV (full precision) and the HTML fragment of one table."""
+def write_table(df, csv_path, html_path, formats=None, caption=None, status_column=None, headers=None):
+    """Write the CSV (full precision) and the HTML fragment of one table (``headers``: HTML column names)."""
     Path(csv_path).parent.mkdir(parents=True, exist_ok=True)
     df.to_csv(csv_path, index=False)
-    Path(html_path).write_text(html_table(df, formats, caption, status_column=status_column))
+    Path(html_path).write_text(html_table(df, formats, caption, status_column=status_column, headers=headers))
     return df
 
 
@@ -98,10 +101,49 @@ def _ordered(df, reference=None, by=("scene", "variant", "resolution")):
 def validation_errors_table(errors, reference=None):
     """Every validation run: scene, variant, settings, resolution, size, error, run time, and why a run that a
     guard stopped has no error (column `failure`, empty for runs that finished)."""
-    cols = ["scene", "variant", "kernel", "h_over_dp", "viscosity", "resolution", "n_particles", "n_steps",
-            "error", "wall_time_s", "loop_time_s", "failure"]
+    cols = ["scene", "variant", "method", "kernel", "h_over_dp", "viscosity", "wall_order", "resolution",
+            "n_particles", "n_steps", "error", "signed_error", "wall_time_s", "loop_time_s", "failure"]
     df = _ordered(errors, reference)
     return df[[c for c in cols if c in df.columns]]
+
+
+def preset_columns(errors, reference=None):
+    """Variant names in display order: the reference, then the variants run with method thesis, then the rest;
+    with each one's method preset (from the runs' resolved config, column `method`)."""
+    names = list(dict.fromkeys(errors["variant"].astype(str)))
+    method = {}
+    for name in names:
+        vals = errors.loc[errors["variant"].astype(str) == name, "method"] if "method" in errors else []
+        vals = [str(v) for v in vals if not _is_missing(v)]
+        method[name] = vals[0] if vals else "?"
+    rank = {n: (0 if n == str(reference) else (1 if method[n] == "thesis" else 2), i) for i, n in enumerate(names)}
+    ordered = sorted(names, key=rank.get)
+    return [(n, method[n]) for n in ordered]
+
+
+def preset_label(variant, method):
+    return f"{variant} ({method} preset)"
+
+
+def validation_presets_table(errors, reference=None):
+    """The validation error of every (scene, resolution) with one column per variant, the reference (sphmix
+    preset) first and the thesis-preset variants next to it: the two methods side by side. The metric is each
+    scene's (column `error` of the errors table); a variant not run at that resolution shows as missing."""
+    if errors.empty:
+        return pd.DataFrame(columns=["scene", "resolution"])
+    cols = preset_columns(errors, reference)
+    scenes = [s for s in ("taylor_green", "couette", "poiseuille", "lid_driven_cavity") if s in set(errors["scene"])]
+    scenes += [s for s in dict.fromkeys(errors["scene"]) if s not in scenes]
+    rows = []
+    for scene in scenes:
+        sub = errors[errors["scene"] == scene]
+        for n in sorted(set(sub["resolution"].astype(int))):
+            row = {"scene": scene, "resolution": n}
+            for name, method in cols:
+                hit = sub[(sub["variant"].astype(str) == name) & (sub["resolution"].astype(int) == n)]
+                row[preset_label(name, method)] = float(hit["error"].iloc[0]) if len(hit) else math.nan
+            rows.append(row)
+    return pd.DataFrame(rows, columns=["scene", "resolution"] + [preset_label(n, m) for n, m in cols])
 
 
 def orders_table(orders, reference=None):
@@ -136,10 +178,71 @@ def decay_table(errors, targets, reference=None):
     tg["target"] = np.where(at_target, float(targets["taylor_green_decay_rel"]), np.nan)
     tg["meets_target"] = [bool(e <= t) if at else None
                           for e, t, at in zip(tg["relative_error"], tg["target"], at_target)]
+    tg["signed_error"] = pd.to_numeric(tg["decay_rate"]) / pd.to_numeric(tg["decay_rate_exact"]) - 1.0
     tg = _ordered(tg, reference, by=("variant", "resolution"))
     out = tg.rename(columns={"resolution": "nx"})
-    return out[["variant", "nx", "re", "decay_rate", "decay_rate_exact", "relative_error", "target",
-                "meets_target"]]
+    cols = ["variant", "method", "nx", "re", "decay_rate", "decay_rate_exact", "relative_error", "signed_error",
+            "target", "meets_target"]
+    return out[[c for c in cols if c in out.columns]]
+
+
+BUDGET_COLUMNS = ["total_error", "operator_error", "linear_part", "lattice_floor", "linear_minus_floor", "w_part",
+                  "remainder"]
+
+
+def tg_budget_table(budget, reference=None):
+    """The Taylor-Green error budget (analysis.error_budget) in percent: per variant and nx the run's decay-rate
+    error, the t = 0 operator error split into its linear part (beside the analytic lattice floor) and the |w|
+    part, and the remainder (time stepping, disorder, shifting)."""
+    cols = ["variant", "method", "viscosity", "viscosity_calibration", "nx"]
+    df = _ordered(budget.rename(columns={"nx": "resolution"}), reference, by=("variant", "resolution"))
+    df = df.rename(columns={"resolution": "nx"})
+    out = df[[c for c in cols if c in df.columns]].copy()
+    for c in BUDGET_COLUMNS:
+        out[f"{c}_pct"] = 100.0 * pd.to_numeric(df[c], errors="coerce")
+    return out.reset_index(drop=True)
+
+
+def anticlump_table(summary):
+    """One row per anti-clumping case: its settings, the clumping of the final snapshot, the Taylor-Green
+    decay-rate error and the ledger residual (from analysis/anticlump.csv)."""
+    cols = ["case", "anticlump", "anticlump_form", "anticlump_tension", "close_fraction", "n_close", "R_close",
+            "min_nn_dp", "mean_nn_dp", "decay_rate_error", "residual_rel"]
+    return summary[[c for c in cols if c in summary.columns]].reset_index(drop=True)
+
+
+ANTICLUMP_HEADERS = {"anticlump": "ε", "anticlump_form": "form", "anticlump_tension": "tension",
+                     "close_fraction": "clumped", "n_close": "n clumped", "min_nn_dp": "min nn / Δp",
+                     "mean_nn_dp": "mean nn / Δp", "decay_rate_error": "decay-rate error",
+                     "residual_rel": "ledger residual"}
+ANTICLUMP_FORMATS = {"close_fraction": ".3f", "R_close": ".3f", "min_nn_dp": ".3f", "mean_nn_dp": ".3f",
+                     "decay_rate_error": "+.3f", "residual_rel": ".1e"}
+
+
+LEDGER_COLUMNS = ["residual_rel", "kinetic_energy_rel", "elastic_energy_rel", "viscous_energy_rel",
+                  "external_energy_rel", "wall_energy_rel", "anticlump_energy_rel", "shifting_energy_rel",
+                  "smoothing_energy_rel"]
+# short HTML headers of the ledger table (the CSV keeps the column names)
+LEDGER_HEADERS = {"residual_rel": "max |residual|", "kinetic_energy_rel": "kinetic", "elastic_energy_rel": "elastic",
+                  "viscous_energy_rel": "viscous", "external_energy_rel": "external", "wall_energy_rel": "wall",
+                  "anticlump_energy_rel": "anticlump", "shifting_energy_rel": "shifting",
+                  "smoothing_energy_rel": "smoothing", "within_tolerance": "ok", "resolution": "res"}
+BUDGET_HEADERS = {"viscosity_calibration": "calibration", "signal_velocity": "v_sig", "total_error_pct": "total %",
+                  "operator_error_pct": "operator %", "linear_part_pct": "linear %", "lattice_floor_pct": "floor %",
+                  "linear_minus_floor_pct": "linear − floor %", "w_part_pct": "|w| %", "remainder_pct": "remainder %"}
+
+
+def energy_ledger_table(ledger, tolerance):
+    """Every run's energy ledger (analysis.validation.energy_ledger) relative to its max kinetic energy, with
+    the check residual_rel <= tolerance (column within_tolerance)."""
+    cols = ["study", "scene", "variant", "method", "resolution"] + LEDGER_COLUMNS
+    df = ledger.copy()
+    df["tolerance"] = float(tolerance)
+    df["within_tolerance"] = pd.to_numeric(df["residual_rel"], errors="coerce") <= float(tolerance)
+    order = {"validation": 0, "conservation": 1, "anticlump": 2, "decaying": 3}
+    df["_o"] = df["study"].map(order).fillna(9)
+    df = df.sort_values(["_o", "scene", "variant", "resolution"], kind="stable").drop(columns="_o")
+    return df[[c for c in cols + ["within_tolerance", "failure"] if c in df.columns]].reset_index(drop=True)
 
 
 def channel_profile_errors_table(details, targets, reference=None):
@@ -273,94 +376,122 @@ def _median_time(runs, col):
     return (float(vals.median()), len(vals)) if len(vals) else (math.nan, 0)
 
 
-def decaying_comparison_table(ens, runs, acc=None):
+def ours_column(ens):
+    """Column name of one preset's results in the comparison table: ours_<method> (or ours without a method)."""
+    m = ens.attrs.get("cfg_method")
+    return f"ours_{m}" if m else "ours"
+
+
+def _ours_cells(ens, runs, acc=None):
+    """The 'ours' cell of every comparison row for one ensemble (keys as in decaying_comparison_table)."""
+    a = ens.attrs
+    nr, n, t_end = int(a["n_runs"]), int(a["n"]), float(a["t_end_common"])
+    cells = {"ensemble": f"{nr} run{'s' if nr != 1 else ''}, {n}², t_end = {t_end:g}",
+             "strong": f"{int(a['counts_strong'])} of {nr}", "weak": f"{int(a['counts_weak'])} of {nr}",
+             "none": f"{int(a['counts_none'])} of {nr}",
+             "thesis_counts": f"{int(a['counts_strong_thesis'])} / {int(a['counts_weak_thesis'])} / "
+                              f"{int(a['counts_none_thesis'])}"}
+    for col in ("t_L", "t_L_thesis"):
+        med, k = _median_time(runs, col)
+        cells[col] = (f"{med:.3g} (median of {k} runs that reach it)" if k else time_or_not_reached(math.nan, t_end))
+    cells["t_E"] = time_or_not_reached(float(a.get("t_E", math.nan)), t_end)
+    cells["p_clercx"] = exponent_or_reason(a, "clercx")
+    cells["p_late"] = exponent_or_reason(a, "late")
+    if acc is not None:
+        aa = acc.attrs
+        cells["fourier"] = (f"k = {int(aa['k_accurate'])} = {float(aa['k_accurate_over_n']):.2f} N (N = "
+                            f"{int(aa['n_per_side'])}, t = {float(aa['snapshot_time']):g})")
+    return cells
+
+
+def decaying_comparison_table(ens, runs, acc=None, others=None):
     """Ours beside the thesis' SPH ensemble and Clercx et al. (1999): spin-up counts, crossing times, <k^2>
-    exponents, spectrum accuracy; the note column says why ours differ where they do (from the data)."""
+    exponents, spectrum accuracy. ``ens``, ``runs``: the main ensemble (column ours_<method>); ``others``: a list
+    of (ensemble, runs) of other presets, one more column each. The note column says why the main ensemble
+    differs from the thesis where it does (from the data)."""
     a = ens.attrs
     nr, n, t_end = int(a["n_runs"]), int(a["n"]), float(a["t_end_common"])
     level, strong_by = float(a.get("strong_level", 0.6)), float(a.get("strong_by", 60.0))
     e_level = float(a.get("energy_level", 1e-3))
     short = t_end < strong_by
     coarse = n < THESIS_CH5["n"]
-    rows = [{"quantity": "ensemble", "thesis_sph": "12 runs, 300², t ≥ 60", "clercx_1999": "12 runs, spectral",
-             "ours": f"{nr} run{'s' if nr != 1 else ''}, {n}², t_end = {t_end:g}",
-             "note": "reduced from the thesis" if (coarse or short or nr < 12) else "the thesis' settings"}]
+    ours = {ours_column(ens): _ours_cells(ens, runs, acc)}
+    for o_ens, o_runs in others or []:
+        ours.setdefault(ours_column(o_ens), _ours_cells(o_ens, o_runs))
+    rows = []
+
+    def row(key, quantity, thesis, clercx, note=""):
+        r = {"quantity": quantity, "thesis_sph": thesis, "clercx_1999": clercx}
+        for col, cells in ours.items():
+            r[col] = cells.get(key, "–")
+        r["note"] = note
+        rows.append(r)
+
+    row("ensemble", "ensemble", "12 runs, 300², t ≥ 60", "12 runs, spectral",
+        "reduced from the thesis" if (coarse or short or nr < 12) else "the thesis' settings")
 
     def count_note(cls):
         if short and cls != "strong":
             return f"runs end at t = {t_end:g} < {strong_by:g}: a later spin-up is not seen and counts as weak/none"
         return ""
 
-    rows.append({"quantity": f"strong spin-up (|L̃| ≥ {level:g} by t = {strong_by:g})",
-                 "thesis_sph": f"{THESIS_CH5['strong']} of 12", "clercx_1999": f"{CLERCX_CH5['strong']} of 12",
-                 "ours": f"{int(a['counts_strong'])} of {nr}",
-                 "note": (f"runs end at t = {t_end:g} < {strong_by:g}" if short else "")})
-    rows.append({"quantity": "weak spin-up", "thesis_sph": "– (2 show little or no spin-up)",
-                 "clercx_1999": f"{CLERCX_CH5['weak']} of 12", "ours": f"{int(a['counts_weak'])} of {nr}",
-                 "note": count_note("weak")})
-    rows.append({"quantity": "no spin-up", "thesis_sph": f"{THESIS_CH5['none']} of 12",
-                 "clercx_1999": f"{CLERCX_CH5['none']} of 12", "ours": f"{int(a['counts_none'])} of {nr}",
-                 "note": count_note("none")})
-    rows.append({"quantity": "same counts with the thesis' L_n = √(4ρE)", "thesis_sph": "10 / – / 2",
-                 "clercx_1999": "8 / 2 / 2",
-                 "ours": f"{int(a['counts_strong_thesis'])} / {int(a['counts_weak_thesis'])} / "
-                         f"{int(a['counts_none_thesis'])}",
-                 "note": "√(4ρE) is √(4/3) smaller than the rigid-rotation √(16ρE/3), so |L̃| reads 15% higher"})
+    row("strong", f"strong spin-up (|L̃| ≥ {level:g} by t = {strong_by:g})", f"{THESIS_CH5['strong']} of 12",
+        f"{CLERCX_CH5['strong']} of 12", f"runs end at t = {t_end:g} < {strong_by:g}" if short else "")
+    row("weak", "weak spin-up", "– (2 show little or no spin-up)", f"{CLERCX_CH5['weak']} of 12", count_note("weak"))
+    row("none", "no spin-up", f"{THESIS_CH5['none']} of 12", f"{CLERCX_CH5['none']} of 12", count_note("none"))
+    row("thesis_counts", "same counts with the thesis' L_n = √(4ρE)", "10 / – / 2", "8 / 2 / 2",
+        "√(4ρE) is √(4/3) smaller than the rigid-rotation √(16ρE/3), so |L̃| reads 15% higher")
+    t_e = float(a.get("t_E", math.nan))
     for col, conv in (("t_L", "rigid rotation"), ("t_L_thesis", "thesis √(4ρE)")):
         med, k = _median_time(runs, col)
-        ours = (f"{med:.3g} (median of {k} runs that reach it)" if k else time_or_not_reached(math.nan, t_end))
-        t_e = float(a.get("t_E", math.nan))
         why = (f": our energy decays faster too (mean E/E(0) = {e_level:g} at t = {t_e:.3g}), the thesis' own "
                "'excess dissipation' explanation of its earlier spin-up" if np.isfinite(t_e) else "")
-        rows.append({"quantity": f"time for |L̃| to reach {level:g} ({conv})", "thesis_sph": "≈ 60",
-                     "clercx_1999": "≈ 100", "ours": ours,
-                     "note": (f"no run reaches it within t_end = {t_end:g}" if not k else
-                              ("earlier than the thesis" + why if med < 0.8 * THESIS_CH5["t_L"] else ""))})
-    t_e = float(a.get("t_E", math.nan))
+        row(col, f"time for |L̃| to reach {level:g} ({conv})", "≈ 60", "≈ 100",
+            f"no run reaches it within t_end = {t_end:g}" if not k else
+            ("earlier than the thesis" + why if med < 0.8 * THESIS_CH5["t_L"] else ""))
     note = ""
     if np.isfinite(t_e) and t_e < 0.8 * THESIS_CH5["t_E"]:
         note = (f"faster decay than the thesis: {n}² particles (h = {2 * 1.95 / n:.3g} vs 0.013) add numerical "
                 "dissipation (compare the resolution runs, Fig. 5.7)" if coarse else "faster decay than the thesis")
     elif not np.isfinite(t_e):
         note = f"the runs end at t = {t_end:g}"
-    rows.append({"quantity": f"time for mean E/E(0) to reach {e_level:g}", "thesis_sph": "≈ 60",
-                 "clercx_1999": "≈ 60 (Re 1500)", "ours": time_or_not_reached(t_e, t_end), "note": note})
+    row("t_E", f"time for mean E/E(0) to reach {e_level:g}", "≈ 60", "≈ 60 (Re 1500)", note)
     p_c = float(a.get("p_clercx", math.nan))
-    rows.append({"quantity": "<k²> ~ t^p, 0.7 < t < 10", "thesis_sph": "slightly shallower than −0.63",
-                 "clercx_1999": "−0.63", "ours": exponent_or_reason(a, "clercx"),
-                 "note": ("" if not np.isfinite(p_c) else
-                          ("<k²> grows: the large eddies are dissipated faster than the cascade moves energy up "
-                           "in scale, and the boundary layers keep the enstrophy" if p_c > 0 else
-                           ("shallower than Clercx: a weaker inverse cascade, as the thesis found" if p_c > -0.63
-                            else "steeper than Clercx")))})
-    rows.append({"quantity": "<k²> ~ t^p, t > 20", "thesis_sph": "≈ −0.5", "clercx_1999": "similar to the thesis",
-                 "ours": exponent_or_reason(a, "late"),
-                 "note": (f"needs samples over t = {float(a.get('p_late_lo', 20)):g}–"
-                          f"{1.5 * float(a.get('p_late_lo', 20)):g} at least (ours end at {t_end:g})"
-                          if not np.isfinite(float(a.get("p_late", math.nan))) else
-                          (f"flatter than the thesis' −0.5 (E/E(0) is below {e_level:g} by then: little flow "
-                           "is left to organise)" if float(a["p_late"]) > -0.3 and np.isfinite(t_e)
-                           and t_e < float(a.get("p_late_lo", 20)) else
-                           ("flatter than the thesis' −0.5" if float(a["p_late"]) > -0.3 else "")))})
+    row("p_clercx", "<k²> ~ t^p, 0.7 < t < 10", "slightly shallower than −0.63", "−0.63",
+        "" if not np.isfinite(p_c) else
+        ("<k²> grows: the large eddies are dissipated faster than the cascade moves energy up in scale, and the "
+         "boundary layers keep the enstrophy" if p_c > 0 else
+         ("shallower than Clercx: a weaker inverse cascade, as the thesis found" if p_c > -0.63
+          else "steeper than Clercx")))
+    p_l = float(a.get("p_late", math.nan))
+    row("p_late", "<k²> ~ t^p, t > 20", "≈ −0.5", "similar to the thesis",
+        (f"needs samples over t = {float(a.get('p_late_lo', 20)):g}–{1.5 * float(a.get('p_late_lo', 20)):g} at "
+         f"least (ours end at {t_end:g})" if not np.isfinite(p_l) else
+         (f"flatter than the thesis' −0.5 (E/E(0) is below {e_level:g} by then: little flow is left to organise)"
+          if p_l > -0.3 and np.isfinite(t_e) and t_e < float(a.get("p_late_lo", 20)) else
+          ("flatter than the thesis' −0.5" if p_l > -0.3 else ""))))
     if acc is not None:
         aa = acc.attrs
-        rows.append({"quantity": f"SPH Fourier transform within {100 * float(aa['tol']):g}% up to",
-                     "thesis_sph": "k ≈ 80 = 0.26 N (N = 300, forced run at t ≈ 31)", "clercx_1999": "–",
-                     "ours": f"k = {int(aa['k_accurate'])} = {float(aa['k_accurate_over_n']):.2f} N (N = "
-                             f"{int(aa['n_per_side'])}, t = {float(aa['snapshot_time']):g})",
-                     "note": ("lower: see the Fig. 4.5 caption" if float(aa["k_accurate_over_n"]) < 0.2 else "")})
-    return pd.DataFrame(rows, columns=["quantity", "thesis_sph", "clercx_1999", "ours", "note"])
+        row("fourier", f"SPH Fourier transform within {100 * float(aa['tol']):g}% up to",
+            "k ≈ 80 = 0.26 N (N = 300, forced run at t ≈ 31)", "–",
+            "lower: see the Fig. 4.5 caption" if float(aa["k_accurate_over_n"]) < 0.2 else "")
+    return pd.DataFrame(rows, columns=["quantity", "thesis_sph", "clercx_1999", *ours, "note"])
 
 
 def decaying_runs_table(runs):
     """One row per ensemble run: seed, class, crossing times (or not reached), exponents, cost."""
-    cols = ["seed", "n", "t_end", "spin_up", "spin_up_thesis", "max_abs_L", "final_L", "t_L", "t_L_thesis", "t_E",
-            "final_energy_norm", "p_clercx", "p_late", "n_steps", "wall_time_s", "failure"]
+    cols = ["method", "seed", "n", "t_end", "spin_up", "spin_up_thesis", "max_abs_L", "final_L", "t_L", "t_L_thesis",
+            "t_E", "final_energy_norm", "p_clercx", "p_late", "n_steps", "wall_time_s", "failure"]
     df = runs[[c for c in cols if c in runs.columns]].copy()
     for c in ("t_L", "t_L_thesis", "t_E"):
         if c in df:
             df[c] = [time_or_not_reached(v, t) for v, t in zip(df[c], df["t_end"])]
-    return df.sort_values("seed").reset_index(drop=True)
+    keys = [k for k in ("method", "seed") if k in df.columns]
+    if "method" in df.columns:  # the main preset (first rows of the input) first
+        first = list(dict.fromkeys(df["method"].astype(str)))
+        df["_m"] = df["method"].astype(str).map({m: i for i, m in enumerate(first)})
+        keys = ["_m", "seed"]
+    return df.sort_values(keys, kind="stable").drop(columns=[c for c in ("_m",) if c in df]).reset_index(drop=True)
 
 
 def decaying_convergence_table(summaries, figures=None):

@@ -158,3 +158,20 @@ def test_power_law_fit_recovers_both_regimes():
     assert p2 == pytest.approx(-0.5, abs=1e-10)
     with pytest.raises(ValueError):
         power_law_fit(t, y, 200, 300)
+
+
+def test_summaries_carry_the_method_preset_and_the_ensemble_joins_them():
+    from analysis.decaying import ensemble_summary, preset_attrs, series_summary
+
+    cfg = {"method": "thesis", "wall_order": 0, "kernel": "cubic_spline", "anticlump": 0.01, "anticlump_n": 4,
+           "anticlump_form": "thesis", "viscosity": "monaghan_signal", "nu": 1.0}
+    attrs = preset_attrs(cfg)
+    assert attrs["cfg_wall_order"] == 0 and attrs["cfg_method"] == "thesis" and "cfg_nu" not in attrs
+    t = np.linspace(0, 2, 21)
+    runs = [series_summary(t, np.exp(-t), 0 * t, 0 * t, [0.0, 1.0, 2.0], np.ones(3), seed=s, n=20, **attrs)
+            for s in (3, 5)]
+    ens = ensemble_summary(runs)
+    assert ens.attrs["cfg_kernel"] == "cubic_spline" and ens.attrs["seeds"] == "3,5"
+    mixed = ensemble_summary([runs[0], series_summary(t, np.exp(-t), 0 * t, 0 * t, [0.0, 1.0, 2.0], np.ones(3),
+                                                       seed=7, n=20, **preset_attrs({**cfg, "wall_order": 1}))])
+    assert mixed.attrs["cfg_wall_order"] == "0 / 1"

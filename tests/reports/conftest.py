@@ -30,6 +30,9 @@ def synthetic_errors():
             for n in RES[scene]:
                 err = scale * c * n ** (-p) / (10.0 if scene != "taylor_green" else 1.0)
                 row = {"scene": scene, "variant": variant, "resolution": n, "error": err,
+                       "method": "thesis" if variant == "cubic_spline" else "sphmix",
+                       "wall_order": 0 if variant == "cubic_spline" else 1,
+                       "anticlump": 0.01 if variant == "cubic_spline" else 0.0, "anticlump_form": "thesis",
                        "wall_time_s": 1e-4 * n ** 3 * (1.5 if variant == "cubic_spline" else 1.0),
                        "loop_time_s": 0.9e-4 * n ** 3, "n_particles": n * n, "n_steps": 10 * n,
                        "kernel": "cubic_spline" if variant == "cubic_spline" else "wendland_c2",
@@ -174,6 +177,65 @@ def stability_records():
     return [dict(r) for r in STABILITY]
 
 
+def synthetic_budget():
+    """A Taylor-Green budget table (analysis/taylor_green_budget.csv layout) with a |w| part exactly 0.8/nx."""
+    from analysis.error_budget import budget_row
+
+    rows = []
+    for variant, visc, method in (("baseline", "morris", "sphmix"), ("signal", "monaghan_signal", "sphmix"),
+                                  ("thesis", "monaghan_signal", "thesis")):
+        for nx in (20, 40, 80):
+            w = 0.0 if visc == "morris" else 0.8 / nx
+            floor = 0.0 if visc == "morris" else 0.014
+            lin = floor - 0.4 / nx ** 2
+            row = {"variant": variant, "nx": nx, "method": method, "viscosity": visc,
+                   "viscosity_calibration": "lattice" if method == "sphmix" else "continuum",
+                   "signal_velocity": "thesis"}
+            row.update(budget_row(lin + w + 0.3 / nx, 1.0 + lin + w, 1.0 + lin, 1.0, floor))
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def synthetic_anticlump():
+    """analysis/anticlump.csv layout: none 40% clumped, thesis 39%, monaghan 0.5%; and the maps dataset."""
+    rows = []
+    for case, form, eps, tension, frac in (("none", "off", 0.0, 0.0, 0.40), ("thesis", "thesis", 0.01, 0.0, 0.39),
+                                           ("monaghan", "monaghan", 0.01, 0.2, 0.005)):
+        rows.append({"case": case, "reference_case": "none", "nx": 20, "t_end": 1.0, "kernel": "cubic_spline",
+                     "h_over_dp": 1.95, "viscosity": "monaghan_signal", "method": "thesis", "shifting": 0.0,
+                     "rho0_ratio": 1.0, "anticlump": eps, "anticlump_n": 4, "anticlump_tension": tension,
+                     "anticlump_form": form, "decay_rate_error": 0.1, "residual_rel": 2e-4, "failure": "",
+                     "close_fraction": frac, "n_close": int(400 * frac), "n_particles": 400, "R_close": frac,
+                     "min_nn_dp": 0.2, "mean_nn_dp": 0.7, "close_distance_dp": 0.5, "time": 1.0, "dp": 0.05,
+                     "h": 0.0975})
+    summary = pd.DataFrame(rows)
+    rng = np.random.default_rng(2)
+    q = np.linspace(0.025, 1.975, 40)
+    maps = xr.Dataset({"x": (("case", "particle"), rng.uniform(0, 1, (3, 400))),
+                       "y": (("case", "particle"), rng.uniform(0, 1, (3, 400))),
+                       "nn_dp": (("case", "particle"), rng.uniform(0.1, 1.2, (3, 400))),
+                       "R_rho": (("case", "q"), np.tile(np.minimum(q, 1.0), (3, 1)))},
+                      coords={"case": ["none", "thesis", "monaghan"], "q": q},
+                      attrs={"reference_case": "none", "close_distance_dp": 0.5})
+    return summary, maps
+
+
+def synthetic_ledger():
+    """analysis/energy_ledger.csv layout: one run of each study, the decaying one above the 1e-3 tolerance."""
+    rows = []
+    for study, scene, variant, res, resid in (("validation", "taylor_green", "baseline", 50, 1e-5),
+                                              ("validation", "couette", "thesis", 40, 3e-13),
+                                              ("anticlump", "taylor_green", "monaghan", 40, 2e-4),
+                                              ("decaying", "decaying_box", "thesis/s0_hdp1.95_t30", 56, 2e-3)):
+        rows.append({"study": study, "scene": scene, "variant": variant, "resolution": res, "method": "sphmix",
+                     "t_end": 1.0, "max_kinetic_energy": 1.0, "residual_rel": resid, "final_residual_rel": -resid,
+                     "kinetic_energy_rel": 0.2, "elastic_energy_rel": 0.01, "viscous_energy_rel": 0.8,
+                     "external_energy_rel": 0.0, "wall_energy_rel": 0.0, "anticlump_energy_rel": 0.0,
+                     "shifting_energy_rel": 0.0, "smoothing_energy_rel": 0.0, "tolerance": 1e-3,
+                     "within_tolerance": resid <= 1e-3, "failure": ""})
+    return pd.DataFrame(rows)
+
+
 def write_synthetic_report(root):
     """Lay out results/ like the workflow does, from synthetic data, and build the report. Returns index path."""
     from analysis.validation import fit_order
@@ -220,6 +282,14 @@ def write_synthetic_report(root):
                 "profile_errors": [[0.0225, 0.01], [0.045, 0.03]]}]
     tab("channel_profile_errors", tables.channel_profile_errors_table(details, TARGETS), status_column="meets_target")
     tab("cavity_centreline", tables.cavity_centreline_table(cl, 0.05), status_column="meets_target")
+    tab("validation_presets", tables.validation_presets_table(errors, "baseline"))
+    tab("taylor_green_budget", tables.tg_budget_table(synthetic_budget()))
+    ac_summary, ac_maps = synthetic_anticlump()
+    ac_summary.to_csv(root / "analysis/anticlump.csv", index=False)
+    tab("anticlump", tables.anticlump_table(ac_summary))
+    figs["anticlump_particles"] = str(save_figure(figures.anticlump_particles(ac_maps, ac_summary),
+                                                  root / "figures/anticlump_particles.png"))
+    tab("energy_ledger", tables.energy_ledger_table(synthetic_ledger(), 1e-3), status_column="within_tolerance")
     rev = {"nx": 20, "dt": 0.001, "n_steps": 100, "max_distance_dp": 3e-13, "rms_distance_dp": 1e-13,
            "max_velocity_error": 1e-12}
     cons = {"nx": 20, "t_end": 0.5, "n_steps": 300, "momentum_x_drift": 1e-16, "momentum_y_drift": 2e-16,
@@ -254,6 +324,7 @@ def write_synthetic_report(root):
         scaling_runs_csv=str(root / "analysis/scaling_runs.csv"),
         scaling_model_csv=str(root / "analysis/scaling_model.csv"),
         scaling_params_json=str(root / "analysis/scaling_model.json"),
+        anticlump_csv=str(root / "analysis/anticlump.csv"), ledger_tolerance=1e-3,
     )
     return index
 

@@ -40,7 +40,7 @@ def test_static_checks(synthetic_report):
 
 def test_every_image_is_a_png_inside_the_report(synthetic_report):
     refs = references(synthetic_report)
-    assert len(refs.imgs) == 13  # 4 scenes x 2, run-time panel, 2 channel profiles, cavity centrelines, scaling
+    assert len(refs.imgs) == 14  # 4 scenes x 2, run-time panel, 2 channel profiles, cavity, anti-clumping, scaling
     for src in refs.imgs:
         path = synthetic_report.parent / src
         assert path.is_file() and path.parent.name == "figures", src
@@ -69,13 +69,16 @@ def test_no_network_references(synthetic_report):
 def test_report_sections_follow_the_thesis(synthetic_report):
     text = synthetic_report.read_text()
     for heading in ("The SPH method", "Validation", "Taylor–Green vortex", "Couette flow", "Poiseuille flow",
-                    "Lid-driven cavity", "Reversibility and conservation", "Stiff and extreme cases",
+                    "Lid-driven cavity", "Thesis preset against sphmix preset", "Anti-clumping (Section 2.10)",
+                    "Energy ledger (Section 2.9)", "Reversibility and conservation", "Stiff and extreme cases",
                     "Parallel scaling (Section 2.12, Fig. 2.5)", "Provenance"):
         assert heading in text, heading
     order = [text.index(f"{h}</h2>") for h in ("The SPH method", "Validation", "Parallel scaling (Section 2.12, Fig. 2.5)",
                                                "Provenance")]
     assert order == sorted(order)
-    assert text.count("<figcaption>") == 13
+    assert text.count("<figcaption>") == 14
+    assert "Taylor–Green error budget" in text and "ABOVE the tolerance: decaying decaying_box" in text
+    assert "monaghan prevents clumping" in text
     assert "FAILS" in text  # the synthetic cavity misses its target, and the report says so
     assert "git commit" in text and "numpy" in text
     assert '<details class="rows"><summary>show all 36 rows</summary>' in text  # long tables start folded

@@ -40,7 +40,43 @@ def _wrong_top_key(cfg):
 
 
 def _wrong_enum(cfg):
-    cfg["validation"]["variants"]["morris"]["viscosity"] = "moris"
+    cfg["validation"]["variants"]["signal"]["viscosity"] = "moris"
+
+
+def _wrong_method(cfg):
+    cfg["validation"]["variants"]["thesis"]["method"] = "robinson"
+
+
+def _variant_resolutions_unknown(cfg):
+    cfg["validation"]["scenes"]["couette"]["variant_resolutions"] = {"signal": [6]}  # couette runs baseline, thesis
+
+
+def _budget_unknown_variant(cfg):
+    cfg["validation"]["budget"]["variants"] = ["baseline", "nope"]
+
+
+def _anticlump_reference(cfg):
+    cfg["anticlump"]["reference_case"] = "off"
+
+
+def _anticlump_nx_in_case(cfg):
+    cfg["anticlump"]["cases"] = {"none": {"anticlump": 0.0, "nx": 30}}
+
+
+def _anticlump_bad_form(cfg):
+    cfg["anticlump"]["cases"] = {"none": {"anticlump_form": "robinson"}}
+
+
+def _decaying_same_methods(cfg):
+    cfg["decaying"]["compare"]["method"] = "thesis"
+
+
+def _decaying_method_in_params(cfg):
+    cfg["decaying"]["params"] = {"method": "sphmix"}
+
+
+def _ledger_tolerance(cfg):
+    cfg["targets"] = {"energy_residual_rel": 0}
 
 
 def _wrong_type(cfg):
@@ -140,7 +176,17 @@ CASES = {
     "scaling target": (_scaling_target, ["targets.scaling_speedup_2ranks", "> 0"]),
     "wrong key": (_wrong_key, ["validation.scenes.taylor_green.params.ree", "unknown key", "re,"]),
     "wrong top-level key": (_wrong_top_key, ["threads:", "unknown key", "threads_per_run"]),
-    "wrong value": (_wrong_enum, ["validation.variants.morris.viscosity", "'moris'", "morris"]),
+    "wrong value": (_wrong_enum, ["validation.variants.signal.viscosity", "'moris'", "morris"]),
+    "wrong method": (_wrong_method, ["validation.variants.thesis.method", "'robinson'", "sphmix, thesis"]),
+    "variant_resolutions of a variant not run": (_variant_resolutions_unknown, [
+        "validation.scenes.couette.variant_resolutions.signal", "baseline, thesis"]),
+    "budget variant": (_budget_unknown_variant, ["validation.budget.variants[1]", "'nope'", "Taylor-Green"]),
+    "anticlump reference case": (_anticlump_reference, ["anticlump.reference_case", "'off'", "none, thesis, monaghan"]),
+    "anticlump nx in a case": (_anticlump_nx_in_case, ["anticlump.cases.none.nx", "anticlump.nx"]),
+    "anticlump form": (_anticlump_bad_form, ["anticlump.cases.none.anticlump_form", "thesis, monaghan"]),
+    "decaying compare method": (_decaying_same_methods, ["decaying.compare.method", "must differ"]),
+    "decaying method in params": (_decaying_method_in_params, ["decaying.params.method", "set by the study"]),
+    "ledger tolerance": (_ledger_tolerance, ["targets.energy_residual_rel", "> 0"]),
     "wrong type": (_wrong_type, ["validation.scenes.couette.resolutions[1]", "expected integer", "'eight'"]),
     "out of range": (_wrong_range, ["threads_per_run", ">= 1", "0"]),
     "unknown variant": (_unknown_variant, ["validation.scenes.lid_driven_cavity.variants[1]", "'nope'",
@@ -184,9 +230,20 @@ def test_profile_dry_run(profile, snakemake_in):
 def test_default_profile_is_loaded_without_configfile(snakemake_in):
     res = snakemake_in("-n")
     assert res.returncode == 0, res.stderr[-3000:]
-    # the default profile runs the cavity with two variants only
-    assert re.search(r"results/runs/validation/lid_driven_cavity/morris/nx\d+\.nc", res.stdout)
+    # the default profile runs the cavity with the two presets only
+    assert re.search(r"results/runs/validation/lid_driven_cavity/thesis/nx\d+\.nc", res.stdout)
     assert "lid_driven_cavity/cubic_spline" not in res.stdout
+    # every validation scene runs both presets; Taylor-Green at nx 20, 30, 50, 80 for both
+    for scene in ("taylor_green", "couette", "poiseuille", "lid_driven_cavity"):
+        for variant in ("baseline", "thesis"):
+            assert f"results/runs/validation/{scene}/{variant}/" in res.stdout, (scene, variant)
+    for variant in ("baseline", "thesis"):
+        for nx in (20, 30, 50, 80):
+            assert f"results/runs/validation/taylor_green/{variant}/nx{nx}.nc" in res.stdout
+    # chapter 5: the thesis preset's ensemble and convergence runs, and the sphmix ensemble beside it
+    assert "results/runs/decaying/decaying_box/thesis/s11_hdp1.95_t30/n56.nc" in res.stdout
+    assert "results/runs/decaying/decaying_box/sphmix/s0_hdp1.95_t30/n56.nc" in res.stdout
+    assert "results/runs/decaying/decaying_box/sphmix/s0_hdp1.95_t15" not in res.stdout
 
 
 def test_configfile_replaces_the_default_profile(snakemake_in):
@@ -194,8 +251,10 @@ def test_configfile_replaces_the_default_profile(snakemake_in):
     default profile's variants)."""
     res = snakemake_in("-n", "--configfile", REPO / "config" / "smoke.yaml")
     assert res.returncode == 0, res.stderr[-3000:]
-    assert "validation/taylor_green/morris/nx12.nc" in res.stdout
-    assert "cubic_spline" not in res.stdout and "h1.3" not in res.stdout
+    assert "validation/taylor_green/thesis/nx12.nc" in res.stdout
+    assert "validation/taylor_green/signal/nx16.nc" in res.stdout  # variant_resolutions: signal runs nx 16 only
+    assert "validation/taylor_green/signal/nx12.nc" not in res.stdout
+    assert "validation/taylor_green/cubic_spline/" not in res.stdout and "h1.3" not in res.stdout
 
 
 def test_schema_defaults_fill_a_minimal_config(snakemake_in, tmp_path):
@@ -252,10 +311,14 @@ def test_decaying_defaults_and_dag(snakemake_in, tmp_path):
     res = snakemake_in("-n", "-p", "--configfile", write(tmp_path, cfg))
     assert res.returncode == 0, res.stderr[-3000:]
     out = res.stdout
-    for path in ("decaying_box/s3_hdp1.95_t2/n20.nc", "decaying_box/s4_hdp1.95_t2/n20.nc",
-                 "decaying_box/s0_hdp1.95_t1/n16.nc", "decaying_box/s0_hdp1.3_t1/n20.nc",
-                 "decaying_box/s0_hdp1.95_t1/n30.nc"):
+    for path in ("decaying_box/thesis/s3_hdp1.95_t2/n20.nc", "decaying_box/thesis/s4_hdp1.95_t2/n20.nc",
+                 "decaying_box/thesis/s0_hdp1.95_t1/n16.nc", "decaying_box/thesis/s0_hdp1.3_t1/n20.nc",
+                 "decaying_box/thesis/s0_hdp1.95_t1/n30.nc",
+                 # the schema's compare ensemble: the sphmix preset, seeds 0-3, ensemble runs only
+                 "decaying_box/sphmix/s0_hdp1.95_t2/n20.nc", "decaying_box/sphmix/s3_hdp1.95_t2/n20.nc"):
         assert path in out, path
+    assert "decaying_box/sphmix/s0_hdp1.95_t1/" not in out
+    assert "--set method=thesis" in out and "--set method=sphmix" in out
     for rule in ("simulate_decaying", "analyse_decaying_run", "analyse_decaying_ensemble", "extract_decaying_fields",
                  "decaying_spectrum_accuracy", "plot_decaying_fields", "plot_decaying_ensemble",
                  "plot_decaying_convergence", "tables_decaying"):

@@ -47,7 +47,8 @@ def test_report_is_produced(smoke):
     assert index.is_file()
     text = index.read_text()
     for heading in ("The SPH method", "Validation", "Taylor–Green vortex", "Couette flow", "Poiseuille flow",
-                    "Lid-driven cavity", "Reversibility and conservation", "Stiff and extreme cases",
+                    "Lid-driven cavity", "Thesis preset against sphmix preset", "Anti-clumping (Section 2.10)",
+                    "Energy ledger (Section 2.9)", "Reversibility and conservation", "Stiff and extreme cases",
                     "Parallel scaling (Section 2.12, Fig. 2.5)", "Decaying turbulence (Chapter 5)",
                     "SPH Fourier transform (Section 4.5, Figs. 4.4–4.5)", "Convergence study (Section 5.7, Figs. 5.7–5.8)",
                     "Provenance"):
@@ -59,7 +60,7 @@ def test_report_opens_offline(smoke):
     index = smoke["dir"] / "results" / "report" / "index.html"
     assert static_problems(index) == []
     imgs = references(index).imgs
-    assert len(imgs) == 13 + 10  # validation + scaling, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra)
+    assert len(imgs) == 13 + 1 + 10  # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra)
     for src in imgs:
         assert png_size(index.parent / src) is not None
 
@@ -91,7 +92,8 @@ def test_every_rule_has_log_and_benchmark(smoke):
                 "plot_scaling", "tables_scaling", "simulate_decaying", "analyse_decaying_run",
                 "analyse_decaying_ensemble", "extract_decaying_fields", "decaying_spectrum_accuracy",
                 "plot_decaying_fields", "plot_decaying_ensemble", "plot_decaying_convergence", "tables_decaying",
-                "build_report"}
+                "analyse_tg_budget", "table_tg_budget", "analyse_anticlump", "plot_anticlump", "table_anticlump",
+                "analyse_energy_ledger", "table_energy_ledger", "build_report"}
     assert expected <= logs, expected - logs
     assert expected <= benches, expected - benches
     assert not (work / "benchmarks").exists(), "benchmark records belong under results/benchmarks/"
@@ -100,22 +102,53 @@ def test_every_rule_has_log_and_benchmark(smoke):
 def test_layout_of_runs(smoke):
     runs = smoke["dir"] / "results" / "runs"
     assert (runs / "validation" / "taylor_green" / "baseline" / "nx16.nc").is_file()
-    assert (runs / "validation" / "couette" / "morris" / "ny8.nc").is_file()
+    assert (runs / "validation" / "couette" / "thesis" / "ny8.nc").is_file()
     assert (runs / "conservation" / "taylor_green" / "inviscid" / "nx12.nc").is_file()
+    assert sorted(p.name for p in (runs / "anticlump" / "taylor_green").iterdir()) == ["monaghan", "none", "thesis"]
     errors = pd.read_csv(smoke["dir"] / "results" / "analysis" / "validation_errors.csv")
     assert set(errors.scene) == {"taylor_green", "couette", "poiseuille", "lid_driven_cavity"}
-    assert set(errors.variant) == {"baseline", "morris"}
+    assert set(errors.variant) == {"baseline", "thesis", "signal"}
+    # the run files record the resolved presets
+    by = errors.set_index(["scene", "variant", "resolution"])
+    thesis, ours = by.loc[("couette", "thesis", 8)], by.loc[("couette", "baseline", 8)]
+    assert thesis["method"] == "thesis" and thesis["wall_order"] == 0
+    assert ours["method"] == "sphmix" and ours["wall_order"] == 1
     assert errors.wall_time_s.gt(0).all()
+
+
+def test_new_validation_tables(smoke):
+    tabs = smoke["dir"] / "results" / "tables"
+    presets = pd.read_csv(tabs / "validation_presets.csv")
+    assert list(presets.columns[:4]) == ["scene", "resolution", "baseline (sphmix preset)", "thesis (thesis preset)"]
+    budget = pd.read_csv(smoke["dir"] / "results" / "analysis" / "taylor_green_budget.csv")
+    assert set(budget.variant) == {"baseline", "signal", "thesis"}
+    # Morris has no signal velocity: no |w| part; the budget adds up
+    assert (budget[budget.viscosity == "morris"].w_part == 0).all()
+    assert ((budget.operator_error + budget.remainder - budget.total_error).abs() < 1e-12).all()
+    ledger = pd.read_csv(smoke["dir"] / "results" / "analysis" / "energy_ledger.csv")
+    assert set(ledger.study) == {"validation", "conservation", "anticlump", "decaying"}
+    assert len(ledger[ledger.study == "decaying"]) == 4  # 3 thesis runs (one shared by two roles), 1 sphmix
+    ac = pd.read_csv(tabs / "anticlump.csv")
+    assert list(ac.case) == ["none", "thesis", "monaghan"] and ac.close_fraction.between(0, 1).all()
 
 
 def test_decaying_runs_and_tables(smoke):
     runs = smoke["dir"] / "results" / "runs" / "decaying" / "decaying_box"
-    # the smoke ensemble run s0 at n = 20 to t = 0.5 is also the n = 20, h/dp = 1.95 convergence run
+    # the smoke ensemble run s0 at n = 20 to t = 0.5 is also the n = 20, h/dp = 1.95 convergence run; the sphmix
+    # preset has the ensemble run only
     assert sorted(p.relative_to(runs).as_posix() for p in runs.rglob("*.nc")) == [
-        "s0_hdp1.3_t0.5/n13.nc", "s0_hdp1.95_t0.5/n16.nc", "s0_hdp1.95_t0.5/n20.nc"]
+        "sphmix/s0_hdp1.95_t0.5/n20.nc", "thesis/s0_hdp1.3_t0.5/n13.nc", "thesis/s0_hdp1.95_t0.5/n16.nc",
+        "thesis/s0_hdp1.95_t0.5/n20.nc"]
     comp = pd.read_csv(smoke["dir"] / "results" / "tables" / "decaying_comparison.csv")
-    assert {"quantity", "thesis_sph", "clercx_1999", "ours", "note"} <= set(comp.columns)
-    assert comp["ours"].str.contains("not reached by t = 0.5").any()
+    assert list(comp.columns) == ["quantity", "thesis_sph", "clercx_1999", "ours_thesis", "ours_sphmix", "note"]
+    assert comp["ours_thesis"].str.contains("not reached by t = 0.5").any()
+    per_run = pd.read_csv(smoke["dir"] / "results" / "tables" / "decaying_runs.csv")
+    assert list(per_run.method) == ["thesis", "sphmix"]
+    index = (smoke["dir"] / "results" / "report" / "index.html").read_text()
+    # the comparison caption prints each preset's wall treatment, kernel, anti-clumping and viscosity
+    assert "Column ours_thesis: the thesis preset, 1 seed (0): zeroth-order walls" in index
+    assert "Column ours_sphmix: the sphmix preset, 1 seed (0): first-order walls" in index
+    assert "kernel cubic_spline; anti-clumping ε = 0.01, n = 4" in index
 
 
 def test_checks_recorded(smoke):

@@ -143,6 +143,29 @@ def _check_semantics(cfg):
             config_error(["validation", "scenes", scene, "params", key],
                          f"set the resolution through validation.scenes.{scene}.resolutions, not params")
         spec["resolutions"] = sorted(spec["resolutions"])
+        for name, ladder in spec["variant_resolutions"].items():
+            if name not in spec["variants"]:
+                config_error(["validation", "scenes", scene, "variant_resolutions", name],
+                             f"{name!r} is not a variant of this scene; its variants: {', '.join(spec['variants'])}")
+            spec["variant_resolutions"][name] = sorted(ladder)
+    budget = val["budget"]
+    if budget["enabled"] and "taylor_green" in val["scenes"]:
+        tg_variants = val["scenes"]["taylor_green"]["variants"]
+        if budget["variants"] is None:
+            budget["variants"] = list(tg_variants)
+        for i, name in enumerate(budget["variants"]):
+            if name not in tg_variants:
+                config_error(["validation", "budget", "variants", i],
+                             f"{name!r} is not a Taylor-Green variant; Taylor-Green variants: {', '.join(tg_variants)}")
+    ac = cfg["anticlump"]
+    if "nx" in ac["params"]:
+        config_error(["anticlump", "params", "nx"], "set by anticlump.nx")
+    for case, keys in ac["cases"].items():
+        if "nx" in keys:
+            config_error(["anticlump", "cases", case, "nx"], "set by anticlump.nx")
+    if ac["enabled"] and ac["reference_case"] not in ac["cases"]:
+        config_error(["anticlump", "reference_case"],
+                     f"{ac['reference_case']!r} is not a case; cases: {', '.join(ac['cases'])}")
     for case, spec in cfg["stability"]["cases"].items():
         if "dt_over_cfl" in spec and "dt" in spec["overrides"]:
             config_error(["stability", "cases", case], "give either dt_over_cfl or overrides.dt, not both")
@@ -160,10 +183,14 @@ def _check_semantics(cfg):
     sc["weak"]["ranks"] = sorted(sc["weak"]["ranks"])
     sc["extrapolate_ranks"] = sorted(sc["extrapolate_ranks"])
     dec = cfg["decaying"]
-    for key in ("n", "seed", "t_end", "h_over_dp", "snapshot_times", "n_snapshots"):
+    for key in ("n", "seed", "t_end", "h_over_dp", "snapshot_times", "n_snapshots", "method"):
         if key in dec["params"]:
             config_error(["decaying", "params", key],
-                         "set by the study (decaying.n, seeds, t_end, snapshot_every / snapshot_extra, convergence)")
+                         "set by the study (decaying.n, seeds, t_end, snapshot_every / snapshot_extra, convergence, "
+                         "method, compare)")
+    if dec["compare"]["enabled"] and dec["compare"]["method"] == dec["method"]:
+        config_error(["decaying", "compare", "method"],
+                     f"must differ from decaying.method ({dec['method']!r}): it is the preset shown beside it")
     conv = dec["convergence"]
     conv["resolutions"] = sorted(conv["resolutions"])
     for i, hdp in enumerate(conv["h_over_dp"]):
@@ -271,12 +298,13 @@ def table_files(name):
 
 
 def validation_runs(scene=None, variant=None):
-    """Every validation run as a list of dicts: scene, variant, resolution, res (wildcard), path."""
+    """Every validation run as a list of dicts: scene, variant, resolution, res (wildcard), path; a variant runs
+    the scene's `resolutions` unless `variant_resolutions` gives it its own ladder."""
     out = []
     for sc in SCENES if scene is None else [scene]:
         spec = VALIDATION["scenes"][sc]
         for var in spec["variants"] if variant is None else [variant]:
-            for n in spec["resolutions"]:
+            for n in spec["variant_resolutions"].get(var, spec["resolutions"]):
                 res = res_name(sc, n)
                 out.append({"scene": sc, "variant": var, "resolution": n, "res": res,
                             "path": run_nc("validation", sc, var, res)})
@@ -321,6 +349,32 @@ if CHANNEL_SCENES:
     VALIDATION_TABLES["channel_profile_errors"] = table_files("channel_profile_errors")
 if "lid_driven_cavity" in SCENES:
     VALIDATION_TABLES["cavity_centreline"] = table_files("cavity_centreline")
+if SCENES:
+    VALIDATION_TABLES["validation_presets"] = table_files("validation_presets")
+
+# ---- Taylor-Green error budget: the t = 0 operator error (linear and |w| parts), lattice floor, remainder
+BUDGET = VALIDATION["budget"]
+BUDGET_ON = BUDGET["enabled"] and "taylor_green" in SCENES
+BUDGET_VARIANTS = BUDGET["variants"] if BUDGET_ON else []
+TG_BUDGET_CSV = analysis_file("taylor_green_budget.csv")
+BUDGET_TABLES = {"taylor_green_budget": table_files("taylor_green_budget")} if BUDGET_ON else {}
+
+# ---- anti-clumping comparison (Sec. 2.10): one Taylor-Green run per case, clumping of the final snapshot
+ANTICLUMP = config["anticlump"]
+ANTICLUMP_ON = ANTICLUMP["enabled"]
+ANTICLUMP_CASES = list(ANTICLUMP["cases"]) if ANTICLUMP_ON else []
+ANTICLUMP_CSV = analysis_file("anticlump.csv")
+ANTICLUMP_NC = analysis_file("anticlump.nc")
+
+
+def anticlump_runs():
+    """Every anti-clumping run: dicts case, path (results/runs/anticlump/taylor_green/<case>/nx<N>.nc)."""
+    res = res_name("taylor_green", ANTICLUMP["nx"])
+    return [{"case": c, "res": res, "path": run_nc("anticlump", "taylor_green", c, res)} for c in ANTICLUMP_CASES]
+
+
+ANTICLUMP_FIGURES = {"anticlump_particles": figure_file("anticlump_particles")} if ANTICLUMP_ON else {}
+ANTICLUMP_TABLES = {"anticlump": table_files("anticlump")} if ANTICLUMP_ON else {}
 
 
 # ---- method checks: reversibility, conservation, stability cases
@@ -394,15 +448,24 @@ SCALING_TABLES = ({"scaling_runs": table_files("scaling_runs"), "scaling_model":
                   if SCALING_ON else {})
 
 
-# ---- decaying turbulence (thesis Ch. 5): a run is (seed, n, h/dp, t_end), named s<seed>_hdp<h/dp>_t<t_end>/n<n>
+# ---- decaying turbulence (thesis Ch. 5): a run is (method, seed, n, h/dp, t_end), named
+# <method>/s<seed>_hdp<h/dp>_t<t_end>/n<n>. decaying.method (thesis by default) runs the ensemble, its figures and
+# the convergence runs; decaying.compare runs an ensemble of the other preset for the comparison table.
 DECAYING = config["decaying"]
 DECAYING_ON = DECAYING["enabled"]
 DECAYING_CONV = DECAYING["convergence"]
 DECAYING_CONV_ON = DECAYING_ON and DECAYING_CONV["enabled"]
-DECAYING_NC = "results/runs/decaying/decaying_box/{dvariant}/n{n}.nc"
-DECAYING_SUMMARY = "results/analysis/decaying/{dvariant}/n{n}.nc"
-DECAYING_ENSEMBLE_NC = analysis_file("decaying_ensemble.nc")
-DECAYING_RUNS_CSV = analysis_file("decaying_runs.csv")
+DECAYING_METHOD = DECAYING["method"]
+DECAYING_COMPARE = DECAYING["compare"]
+DECAYING_COMPARE_ON = DECAYING_ON and DECAYING_COMPARE["enabled"]
+DECAYING_METHODS = ([DECAYING_METHOD] + ([DECAYING_COMPARE["method"]] if DECAYING_COMPARE_ON else [])
+                    if DECAYING_ON else [])
+DECAYING_NC = "results/runs/decaying/decaying_box/{method}/{dvariant}/n{n}.nc"
+DECAYING_SUMMARY = "results/analysis/decaying/{method}/{dvariant}/n{n}.nc"
+DECAYING_ENSEMBLE = "results/analysis/decaying_ensemble_{method}.nc"
+DECAYING_RUNS = "results/analysis/decaying_runs_{method}.csv"
+DECAYING_ENSEMBLE_NC = DECAYING_ENSEMBLE.format(method=DECAYING_METHOD)
+DECAYING_RUNS_CSV = DECAYING_RUNS.format(method=DECAYING_METHOD)
 DECAYING_CONVERGENCE_CSV = analysis_file("decaying_convergence.csv")
 DECAYING_FIELDS_NC = analysis_file("decaying_fields.nc")
 DECAYING_ACCURACY_NC = analysis_file("decaying_spectrum_accuracy.nc")
@@ -412,11 +475,13 @@ def _num(x):
     return f"{float(x):g}"
 
 
-def decaying_run(seed, n, h_over_dp, t_end, role):
-    variant = f"s{int(seed)}_hdp{_num(h_over_dp)}_t{_num(t_end)}"
+def decaying_run(seed, n, h_over_dp, t_end, role, method=None, cfl=0):
+    method = method or DECAYING_METHOD
+    variant = f"s{int(seed)}_hdp{_num(h_over_dp)}_t{_num(t_end)}" + (f"_cfl{_num(cfl)}" if cfl else "")
     return {"seed": int(seed), "n": int(n), "h_over_dp": float(h_over_dp), "t_end": float(t_end), "role": role,
-            "variant": variant, "path": DECAYING_NC.format(dvariant=variant, n=int(n)),
-            "summary": DECAYING_SUMMARY.format(dvariant=variant, n=int(n))}
+            "method": method, "variant": variant,
+            "path": DECAYING_NC.format(method=method, dvariant=variant, n=int(n)),
+            "summary": DECAYING_SUMMARY.format(method=method, dvariant=variant, n=int(n))}
 
 
 def fixed_h_n(h_over_dp, h):
@@ -424,23 +489,31 @@ def fixed_h_n(h_over_dp, h):
     return int(round(2.0 * float(h_over_dp) / float(h)))
 
 
-def decaying_runs(role=None):
-    """Every chapter 5 run as dicts (seed, n, h_over_dp, t_end, role, variant, path, summary); role is
-    ensemble, resolution (Fig. 5.7) or h_over_dp (Fig. 5.8). A run two roles share appears in both lists."""
+def decaying_runs(role=None, method=None):
+    """Chapter 5 runs of one preset (default decaying.method; "all" = both) as dicts (seed, n, h_over_dp, t_end,
+    role, method, variant, path, summary); role is ensemble, resolution (Fig. 5.7) or h_over_dp (Fig. 5.8). The
+    compare preset has ensemble runs only. A run two roles share appears in both lists."""
     if not DECAYING_ON:
         return []
+    method = method or DECAYING_METHOD
     hdp0 = DECAYING["params"].get("h_over_dp", 1.95)
-    runs = [decaying_run(s, DECAYING["n"], hdp0, DECAYING["t_end"], "ensemble") for s in DECAYING["seeds"]]
-    if DECAYING_CONV_ON:
-        c = DECAYING_CONV
-        runs += [decaying_run(c["seed"], n, hdp0, c["t_end"], "resolution") for n in c["resolutions"]]
-        runs += [decaying_run(c["seed"], fixed_h_n(hdp, c["h"]), hdp, c["t_end"], "h_over_dp")
-                 for hdp in c["h_over_dp"]]
+    runs = []
+    if method in (DECAYING_METHOD, "all"):
+        runs += [decaying_run(s, DECAYING["n"], hdp0, DECAYING["t_end"], "ensemble") for s in DECAYING["seeds"]]
+        if DECAYING_CONV_ON:
+            c = DECAYING_CONV
+            runs += [decaying_run(c["seed"], n, hdp0, c["t_end"], "resolution", cfl=c["cfl"])
+                     for n in c["resolutions"]]
+            runs += [decaying_run(c["seed"], fixed_h_n(hdp, c["h"]), hdp, c["t_end"], "h_over_dp", cfl=c["cfl"])
+                     for hdp in c["h_over_dp"]]
+    if DECAYING_COMPARE_ON and method in (DECAYING_COMPARE["method"], "all"):
+        runs += [decaying_run(s, DECAYING["n"], hdp0, DECAYING["t_end"], "ensemble", DECAYING_COMPARE["method"])
+                 for s in DECAYING_COMPARE["seeds"]]
     return [r for r in runs if role is None or r["role"] == role]
 
 
 def decaying_unique_runs():
-    return list({r["path"]: r for r in decaying_runs()}.values())
+    return list({r["path"]: r for r in decaying_runs(method="all")}.values())
 
 
 def decaying_snapshot_times(t_end):
@@ -450,13 +523,16 @@ def decaying_snapshot_times(t_end):
     return sorted({float(t) for t in grid + list(DECAYING["snapshot_extra"]) if 0 < t <= t_end} | {float(t_end)})
 
 
-def decaying_overrides(dvariant, n):
-    m = re.fullmatch(r"s(\d+)_hdp([0-9.]+)_t([0-9.e+-]+)", dvariant)
+def decaying_overrides(method, dvariant, n):
+    m = re.fullmatch(r"s(\d+)_hdp([0-9.]+)_t([0-9.e+-]+?)(?:_cfl([0-9.]+))?", dvariant)
     if m is None:
-        raise ValueError(f"decaying run name {dvariant!r} is not s<seed>_hdp<h/dp>_t<t_end>")
+        raise ValueError(f"decaying run name {dvariant!r} is not s<seed>_hdp<h/dp>_t<t_end>[_cfl<cfl>]")
     t_end = float(m.group(3))
-    return {**DECAYING["params"], "seed": int(m.group(1)), "h_over_dp": float(m.group(2)), "t_end": t_end,
-            "n": int(n), "snapshot_times": decaying_snapshot_times(t_end)}
+    out = {**DECAYING["params"], "method": method, "seed": int(m.group(1)), "h_over_dp": float(m.group(2)),
+           "t_end": t_end, "n": int(n), "snapshot_times": decaying_snapshot_times(t_end)}
+    if m.group(4):
+        out["cfl"] = float(m.group(4))
+    return out
 
 
 DECAYING_FIGURE_NAMES = (
@@ -472,10 +548,33 @@ if DECAYING_CONV_ON:
     DECAYING_TABLES["decaying_convergence"] = table_files("decaying_convergence")
 
 
+# ---- energy ledger (Sec. 2.9): every validation, conservation, anti-clumping and chapter 5 run
+ENERGY_LEDGER_CSV = analysis_file("energy_ledger.csv")
+
+
+def ledger_runs():
+    """Every run whose ledger is tabled: dicts study, scene, variant, resolution, path."""
+    out = [{"study": "validation", "scene": r["scene"], "variant": r["variant"], "resolution": r["resolution"],
+            "path": r["path"]} for r in validation_runs()]
+    if config["conservation"]["enabled"]:
+        out.append({"study": "conservation", "scene": "taylor_green", "variant": "inviscid",
+                    "resolution": int(config["conservation"]["params"].get("nx", 50)), "path": CONSERVATION_NC})
+    out += [{"study": "anticlump", "scene": "taylor_green", "variant": r["case"], "resolution": int(ANTICLUMP["nx"]),
+             "path": r["path"]} for r in anticlump_runs()]
+    out += [{"study": "decaying", "scene": "decaying_box", "variant": f"{r['method']}/{r['variant']}",
+             "resolution": r["n"], "path": r["path"]} for r in decaying_unique_runs()]
+    return out
+
+
+LEDGER_ON = bool(SCENES) or ANTICLUMP_ON or DECAYING_ON
+LEDGER_TABLES = {"energy_ledger": table_files("energy_ledger")} if LEDGER_ON else {}
+
+
 # ---- the report folder: copies of the figures and CSV tables it shows, and the benchmark records it reads
-ALL_FIGURES = {**VALIDATION_FIGURES, **SCALING_FIGURES, **DECAYING_FIGURES}
+ALL_FIGURES = {**VALIDATION_FIGURES, **ANTICLUMP_FIGURES, **SCALING_FIGURES, **DECAYING_FIGURES}
 REPORT_FIGURES = {name: f"{REPORT_DIR}/figures/{Path(path).name}" for name, path in ALL_FIGURES.items()}
-ALL_TABLES = {**VALIDATION_TABLES, **CHECK_TABLES, **SCALING_TABLES, **DECAYING_TABLES}
+ALL_TABLES = {**VALIDATION_TABLES, **BUDGET_TABLES, **ANTICLUMP_TABLES, **LEDGER_TABLES, **CHECK_TABLES,
+              **SCALING_TABLES, **DECAYING_TABLES}
 REPORT_TABLES = {name: f"{REPORT_DIR}/tables/{Path(files['csv']).name}" for name, files in ALL_TABLES.items()}
 
 # Snakemake benchmark records of the jobs that run the solver: the per-run wall times of the provenance table
@@ -484,10 +583,11 @@ RUN_BENCHMARKS = (
     + ([bench_file("simulate", f"conservation/taylor_green/inviscid/{Path(CONSERVATION_NC).stem}")]
        if config["conservation"]["enabled"] else [])
     + ([bench_file("reversibility")] if config["reversibility"]["enabled"] else [])
+    + [bench_file("simulate", f"anticlump/taylor_green/{r['case']}/{r['res']}") for r in anticlump_runs()]
     + [bench_file("stability_case", c) for c in STABILITY_CASES]
     + [scaling_bench(r) for r in scaling_runs()]
     + ([bench_file("mpi_pingpong")] if SCALING_ON and SCALING["pingpong"]["enabled"] else [])
-    + [bench_file("simulate_decaying", f"{r['variant']}/n{r['n']}") for r in decaying_unique_runs()]
+    + [bench_file("simulate_decaying", f"{r['method']}/{r['variant']}/n{r['n']}") for r in decaying_unique_runs()]
 )
 
 
@@ -503,6 +603,13 @@ def run_overrides(study, scene, variant, res):
         out.update(spec["params"])
         out.update(VARIANTS[variant])
         out[key] = int(res[len(key):])
+        return out
+    if study == "anticlump":
+        if variant not in ANTICLUMP["cases"]:
+            raise ValueError(f"{variant!r} is not an anti-clumping case")
+        out = dict(ANTICLUMP["params"])
+        out.update(ANTICLUMP["cases"][variant])
+        out["nx"] = int(res[2:])
         return out
     if study == "conservation":
         # the thesis' method without extras: no particle shifting (it moves particles outside the Hamiltonian
@@ -555,9 +662,11 @@ def cli_sets(overrides):
 
 
 wildcard_constraints:
-    study="validation|conservation",
+    study="validation|conservation|anticlump",
     scene="|".join(RESOLUTION_KEY),
-    variant="|".join(re.escape(v) for v in sorted(set(VARIANTS) | {"inviscid"}, key=len, reverse=True)),
+    variant="|".join(re.escape(v) for v in sorted(set(VARIANTS) | {"inviscid"} | set(ANTICLUMP_CASES), key=len,
+                                                  reverse=True)),
+    method="thesis|sphmix",
     res=r"n[xy]\d+",
     case="|".join(re.escape(c) for c in STABILITY_CASES) or "NO_CASES",
     ranks=r"\d+",

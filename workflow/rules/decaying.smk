@@ -1,7 +1,8 @@
-# decaying.smk: chapter 5, decaying turbulence in the no-slip box. Every (seed, n, h/dp, t_end) is one
+# decaying.smk: chapter 5, decaying turbulence in the no-slip box. Every (method, seed, n, h/dp, t_end) is one
 # `simulate_decaying` job; each run is summarised on its own (E/E(0), L~ in both conventions, <k^2>, spectra,
-# spin-up class, crossing times, fits), then the ensemble; figures and tables are built from those files only.
-# Runs with decaying.ranks > 1 go through the `mpi` resource like the other MPI rules.
+# spin-up class, crossing times, fits), then each preset's ensemble; figures come from the decaying.method
+# (thesis) ensemble, the comparison table puts both presets side by side. Runs with decaying.ranks > 1 go
+# through the `mpi` resource like the other MPI rules.
 
 DECAYING_MPI = DECAYING["ranks"] > 1
 _DEC_SPIN = DECAYING["spin_up"]
@@ -12,22 +13,22 @@ DECAYING_ANALYSIS_PARAMS = {
 }
 
 
-def decaying_summaries(role):
-    return [r["summary"] for r in decaying_runs(role)]
+def decaying_summaries(role, method=None):
+    return [r["summary"] for r in decaying_runs(role, method)]
 
 
 rule simulate_decaying:
     output:
         DECAYING_NC,
     log:
-        log_file("simulate_decaying", "{dvariant}/n{n}"),
+        log_file("simulate_decaying", "{method}/{dvariant}/n{n}"),
     benchmark:
-        bench_file("simulate_decaying", "{dvariant}/n{n}")
+        bench_file("simulate_decaying", "{method}/{dvariant}/n{n}")
     threads: DECAYING["ranks"] * DECAYING["threads"]
     resources:
         **(mpi_resources(DECAYING["ranks"], DECAYING["threads"]) if DECAYING_MPI else {}),
     params:
-        sets=lambda w: cli_sets(decaying_overrides(w.dvariant, w.n)),
+        sets=lambda w: cli_sets(decaying_overrides(w.method, w.dvariant, w.n)),
         failed=lambda w, output: output[0][: -len(".nc")] + ".failed.nc",
         threads_per_rank=DECAYING["threads"],
     # as in simulate: a run a guard stopped (exit 3) keeps its last good state and the report says so
@@ -45,9 +46,9 @@ rule analyse_decaying_run:
     output:
         DECAYING_SUMMARY,
     log:
-        log_file("analyse_decaying_run", "{dvariant}/n{n}"),
+        log_file("analyse_decaying_run", "{method}/{dvariant}/n{n}"),
     benchmark:
-        bench_file("analyse_decaying_run", "{dvariant}/n{n}")
+        bench_file("analyse_decaying_run", "{method}/{dvariant}/n{n}")
     params:
         **DECAYING_ANALYSIS_PARAMS,
     script:
@@ -56,15 +57,15 @@ rule analyse_decaying_run:
 
 rule analyse_decaying_ensemble:
     input:
-        summaries=decaying_summaries("ensemble"),
+        summaries=lambda w: decaying_summaries("ensemble", w.method),
         code=ANALYSIS_CODE,
     output:
-        ensemble=DECAYING_ENSEMBLE_NC,
-        runs=DECAYING_RUNS_CSV,
+        ensemble=DECAYING_ENSEMBLE,
+        runs=DECAYING_RUNS,
     log:
-        log_file("analyse_decaying_ensemble"),
+        log_file("analyse_decaying_ensemble", "{method}"),
     benchmark:
-        bench_file("analyse_decaying_ensemble")
+        bench_file("analyse_decaying_ensemble", "{method}")
     script:
         "../scripts/analyse_decaying_ensemble.py"
 
@@ -168,8 +169,8 @@ rule plot_decaying_convergence:
 
 rule tables_decaying:
     input:
-        ensemble=DECAYING_ENSEMBLE_NC,
-        runs=DECAYING_RUNS_CSV,
+        ensembles=[DECAYING_ENSEMBLE.format(method=m) for m in DECAYING_METHODS],
+        runs=[DECAYING_RUNS.format(method=m) for m in DECAYING_METHODS],
         accuracy=DECAYING_ACCURACY_NC,
         resolution=decaying_summaries("resolution"),
         h_over_dp=decaying_summaries("h_over_dp"),
@@ -187,7 +188,6 @@ rule tables_decaying:
     benchmark:
         bench_file("tables_decaying")
     params:
-        t_end=DECAYING["t_end"],
-        seeds=DECAYING["seeds"],
+        methods=DECAYING_METHODS,
     script:
         "../scripts/tables_decaying.py"

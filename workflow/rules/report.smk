@@ -22,6 +22,8 @@ rule build_report:
         decaying_fields=DECAYING_FIELDS_NC if DECAYING_ON else [],
         decaying_accuracy=DECAYING_ACCURACY_NC if DECAYING_ON else [],
         decaying_summaries=[r["summary"] for r in decaying_runs("ensemble")],
+        decaying_ensembles=[DECAYING_ENSEMBLE.format(method=m) for m in DECAYING_METHODS],
+        anticlump=ANTICLUMP_CSV if ANTICLUMP_ON else [],
         benchmarks=RUN_BENCHMARKS,
         code=REPORTS_CODE,
     output:

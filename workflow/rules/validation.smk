@@ -187,3 +187,124 @@ rule table_cavity_centreline:
         targets=TARGETS,
     script:
         "../scripts/table_cavity_centreline.py"
+
+
+
+# ---- Taylor-Green error budget: each budget variant's runs rebuilt at t = 0 (solver.build with the run's
+# resolved config) for the instantaneous viscous decay rate, full and with the linear signal velocity
+rule analyse_tg_budget:
+    input:
+        runs=[r["path"] for v in BUDGET_VARIANTS for r in validation_runs("taylor_green", v)],
+        code=ANALYSIS_CODE,
+    output:
+        TG_BUDGET_CSV,
+    log:
+        log_file("analyse_tg_budget"),
+    benchmark:
+        bench_file("analyse_tg_budget")
+    threads: THREADS
+    params:
+        runs=[r for v in BUDGET_VARIANTS for r in validation_runs("taylor_green", v)],
+    script:
+        "../scripts/analyse_tg_budget.py"
+
+
+rule table_tg_budget:
+    input:
+        budget=TG_BUDGET_CSV,
+        code=REPORTS_CODE,
+    output:
+        csv=report(table_files("taylor_green_budget")["csv"], caption="../report/validation_table.rst",
+                   category="Tables"),
+        html=table_files("taylor_green_budget")["html"],
+    log:
+        log_file("table_tg_budget"),
+    benchmark:
+        bench_file("table_tg_budget")
+    script:
+        "../scripts/table_tg_budget.py"
+
+
+# ---- anti-clumping comparison (Sec. 2.10): clumping of the final snapshot of each case
+rule analyse_anticlump:
+    input:
+        runs=[r["path"] for r in anticlump_runs()],
+        code=ANALYSIS_CODE,
+    output:
+        csv=ANTICLUMP_CSV,
+        nc=ANTICLUMP_NC,
+    log:
+        log_file("analyse_anticlump"),
+    benchmark:
+        bench_file("analyse_anticlump")
+    params:
+        cases=ANTICLUMP_CASES,
+        reference_case=ANTICLUMP["reference_case"],
+        close_distance=ANTICLUMP["close_distance"],
+    script:
+        "../scripts/analyse_anticlump.py"
+
+
+rule plot_anticlump:
+    input:
+        nc=ANTICLUMP_NC,
+        csv=ANTICLUMP_CSV,
+        code=REPORTS_CODE,
+    output:
+        report(figure_file("anticlump_particles"), caption="../report/anticlump.rst", category="Validation",
+               subcategory="anti-clumping"),
+    log:
+        log_file("plot_anticlump"),
+    benchmark:
+        bench_file("plot_anticlump")
+    script:
+        "../scripts/plot_anticlump.py"
+
+
+rule table_anticlump:
+    input:
+        csv=ANTICLUMP_CSV,
+        code=REPORTS_CODE,
+    output:
+        csv=report(table_files("anticlump")["csv"], caption="../report/anticlump.rst", category="Tables"),
+        html=table_files("anticlump")["html"],
+    log:
+        log_file("table_anticlump"),
+    benchmark:
+        bench_file("table_anticlump")
+    script:
+        "../scripts/table_anticlump.py"
+
+
+# ---- energy ledger (Sec. 2.9) of every run: validation, conservation, anti-clumping and chapter 5
+rule analyse_energy_ledger:
+    input:
+        runs=[r["path"] for r in ledger_runs()],
+        code=ANALYSIS_CODE,
+    output:
+        ENERGY_LEDGER_CSV,
+    log:
+        log_file("analyse_energy_ledger"),
+    benchmark:
+        bench_file("analyse_energy_ledger")
+    params:
+        runs=ledger_runs(),
+    script:
+        "../scripts/analyse_energy_ledger.py"
+
+
+rule table_energy_ledger:
+    input:
+        ledger=ENERGY_LEDGER_CSV,
+        code=REPORTS_CODE,
+    output:
+        csv=report(table_files("energy_ledger")["csv"], caption="../report/energy_ledger.rst", category="Tables"),
+        html=table_files("energy_ledger")["html"],
+    log:
+        log_file("table_energy_ledger"),
+    benchmark:
+        bench_file("table_energy_ledger")
+    params:
+        tolerance=TARGETS["energy_residual_rel"],
+    script:
+        "../scripts/table_energy_ledger.py"

@@ -12,16 +12,21 @@ additionalProperties: false
 definitions:
   # ---- keys every scene takes (docs/interfaces.md "Keys every scene takes") ----
   common_keys: &common
+    method: {type: string, enum: [sphmix, thesis]}
     kernel: {type: string, enum: [cubic_spline, wendland_c2, generalised_cubic]}
     q0: {type: number, exclusiveMinimum: 0, maximum: 2}
     h_over_dp: {type: number, minimum: 0.5}
-    viscosity: {type: string, enum: [monaghan_signal, monaghan_gingold, cleary, morris, none]}
+    viscosity: {type: string, enum: [monaghan_signal, monaghan_gingold, cleary, cleary_literal, morris, none]}
+    signal_velocity: {type: string, enum: [thesis, linear]}
+    viscosity_calibration: {type: string, enum: [continuum, lattice]}
     sound_speed: {type: number, exclusiveMinimum: 0}
     density: {type: string, enum: [continuity, summation]}
     reinit_every: {type: integer, minimum: 0}
     rho0_ratio: {type: number, exclusiveMinimum: 0}
     anticlump: {type: number, minimum: 0}
     anticlump_n: {type: integer, minimum: 1}
+    anticlump_form: {type: string, enum: [thesis, monaghan]}
+    anticlump_tension: {type: number, minimum: 0}
     shifting: {type: number, minimum: 0}
     t_end: {type: number, exclusiveMinimum: 0}
     seed: {type: integer, minimum: 0}
@@ -104,6 +109,15 @@ definitions:
     uniqueItems: true
     items: {type: integer, minimum: 4}
 
+  variant_resolutions:
+    description: >-
+      another resolution ladder for some of this scene's variants (variant -> list), e.g. fewer resolutions for
+      a variant that is not a method preset; the others run `resolutions`
+    type: object
+    propertyNames: {$ref: "#/definitions/name_map_key"}
+    additionalProperties: {$ref: "#/definitions/resolutions"}
+    default: {}
+
   variant_list:
     description: names of validation.variants to run for this scene (default all)
     type: array
@@ -164,12 +178,12 @@ properties:
         description: relative error allowed in the Taylor-Green kinetic-energy decay rate
         type: number
         exclusiveMinimum: 0
-        default: 0.05
+        default: 0.03
       taylor_green_nx:
-        description: resolution at which the decay-rate target applies
+        description: resolution at which the decay-rate target applies (issue 8 - below 3% at nx = 80)
         type: integer
         minimum: 4
-        default: 50
+        default: 80
       taylor_green_re:
         type: number
         exclusiveMinimum: 0
@@ -203,6 +217,13 @@ properties:
         type: integer
         minimum: 4
         default: 700
+      energy_residual_rel:
+        description: >-
+          energy ledger (thesis Sec. 2.9): max |energy_residual| / max kinetic energy allowed in every run (the
+          ledger table flags a run above it)
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e-3
 
   validation:
     description: "chapter 2 validation study: every (scene, variant, resolution) is one run"
@@ -236,6 +257,22 @@ properties:
           h_over_dp: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/definitions/common_keys/h_over_dp"}}
           viscosity: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/definitions/common_keys/viscosity"}}
           density: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/definitions/common_keys/density"}}
+      budget:
+        description: >-
+          Taylor-Green error budget: per variant and nx, the decay-rate error split into the t = 0 viscous operator
+          error (its linear part and the |w| part of the signal velocity), the analytic lattice floor
+          (solver.viscosity.lattice_ratio at 45 degrees) and the remainder (time stepping, disorder, shifting)
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled: {type: boolean, default: true}
+          variants:
+            description: Taylor-Green variants to analyse (null = every Taylor-Green variant)
+            oneOf:
+              - {type: "null"}
+              - {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+            default: null
       scenes:
         description: scenes of the validation study; a scene left out is not run
         type: object
@@ -250,6 +287,7 @@ properties:
               resolution_key: {type: string, enum: [nx], default: nx}
               resolutions: {$ref: "#/definitions/resolutions"}
               variants: {$ref: "#/definitions/variant_list"}
+              variant_resolutions: {$ref: "#/definitions/variant_resolutions", default: {}}
               params: {$ref: "#/definitions/taylor_green_params", default: {}}
           couette:
             type: object
@@ -259,6 +297,7 @@ properties:
               resolution_key: {type: string, enum: [ny], default: ny}
               resolutions: {$ref: "#/definitions/resolutions"}
               variants: {$ref: "#/definitions/variant_list"}
+              variant_resolutions: {$ref: "#/definitions/variant_resolutions", default: {}}
               params: {$ref: "#/definitions/couette_params", default: {}}
           poiseuille:
             type: object
@@ -268,6 +307,7 @@ properties:
               resolution_key: {type: string, enum: [ny], default: ny}
               resolutions: {$ref: "#/definitions/resolutions"}
               variants: {$ref: "#/definitions/variant_list"}
+              variant_resolutions: {$ref: "#/definitions/variant_resolutions", default: {}}
               params: {$ref: "#/definitions/poiseuille_params", default: {}}
           lid_driven_cavity:
             type: object
@@ -277,7 +317,41 @@ properties:
               resolution_key: {type: string, enum: [nx], default: nx}
               resolutions: {$ref: "#/definitions/resolutions"}
               variants: {$ref: "#/definitions/variant_list"}
+              variant_resolutions: {$ref: "#/definitions/variant_resolutions", default: {}}
               params: {$ref: "#/definitions/lid_driven_cavity_params", default: {}}
+
+  anticlump:
+    description: >-
+      anti-clumping comparison (thesis Sec. 2.10, Monaghan 2000): one Taylor-Green run per case (params, then the
+      case's keys) at nx; the final snapshot's clumping (fraction of fluid particles with a neighbour closer than
+      close_distance dp, and the radial particle density R_rho of thesis (7.1.1)) against reference_case
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled: {type: boolean, default: true}
+      nx: {description: particles per side, type: integer, minimum: 4, default: 40}
+      params:
+        description: Taylor-Green keys of every case (nx is set by anticlump.nx)
+        $ref: "#/definitions/taylor_green_params"
+        default: {method: thesis, kernel: cubic_spline, h_over_dp: 1.95, viscosity: monaghan_signal, re: 100,
+                  t_end: 1.0, rho0_ratio: 1.0}
+      cases:
+        description: case name -> anti-clumping keys (anticlump, anticlump_form, anticlump_tension, anticlump_n)
+        type: object
+        minProperties: 1
+        propertyNames: {$ref: "#/definitions/name_map_key"}
+        additionalProperties: {$ref: "#/definitions/taylor_green_params"}
+        default:
+          none: {anticlump: 0.0}
+          thesis: {anticlump: 0.01, anticlump_form: thesis}
+          monaghan: {anticlump: 0.01, anticlump_form: monaghan, anticlump_tension: 0.2}
+      reference_case: {description: the case without anti-clumping the others are compared with, type: string, default: none}
+      close_distance:
+        description: a fluid particle is clumped when its nearest neighbour is closer than this many dp
+        type: number
+        exclusiveMinimum: 0
+        default: 0.5
 
   reversibility:
     description: >-
@@ -460,8 +534,30 @@ properties:
     default: {}
     properties:
       enabled: {type: boolean, default: true}
+      method:
+        description: >-
+          method preset of the ensemble, its figures and the convergence runs (thesis reproduces the thesis:
+          zeroth-order walls, anti-clumping with the cubic spline, continuum viscosity mapping)
+        type: string
+        enum: [thesis, sphmix]
+        default: thesis
+      compare:
+        description: a second ensemble with the other preset, shown beside the first in the comparison table
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled: {type: boolean, default: true}
+          method: {type: string, enum: [thesis, sphmix], default: sphmix}
+          seeds:
+            description: seeds of its ensemble runs (fewer than the main ensemble keeps the budget)
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: integer, minimum: 0}
+            default: [0, 1, 2, 3]
       params:
-        description: decaying_box overrides of every run (n, seed, t_end, h_over_dp and snapshot_times are set by the study)
+        description: decaying_box overrides of every run (n, seed, t_end, h_over_dp, snapshot_times and method are set by the study)
         $ref: "#/definitions/decaying_box_params"
         default: {}
       n: {description: fluid particles per side of the ensemble runs (thesis 300), type: integer, minimum: 8, default: 40}
@@ -522,6 +618,12 @@ properties:
           enabled: {type: boolean, default: true}
           seed: {type: integer, minimum: 0, default: 0}
           t_end: {type: number, exclusiveMinimum: 0, default: 30}
+          cfl:
+            type: number
+            minimum: 0
+            default: 0
+            description: Courant factor of the convergence runs (0 = the scene's 0.8); the coarse runs need a
+              smaller step to keep the energy residual (second order in dt) below 1e-3 of their kinetic energy
           resolutions:
             description: n of the Fig. 5.7 runs, all at h/dp = 1.95
             $ref: "#/definitions/resolutions"

@@ -28,6 +28,9 @@ build_report(
     decaying={"ensemble": one(inp.decaying_ensemble), "runs": one(inp.decaying_runs),
               "fields": one(inp.decaying_fields), "accuracy": one(inp.decaying_accuracy),
               "summaries": [inp.decaying_summaries] if isinstance(inp.decaying_summaries, str)
-              else list(inp.decaying_summaries)},
+              else list(inp.decaying_summaries),
+              "ensembles": [inp.decaying_ensembles] if isinstance(inp.decaying_ensembles, str)
+              else list(inp.decaying_ensembles)},
+    anticlump_csv=one(inp.anticlump), ledger_tolerance=p.targets["energy_residual_rel"],
 )
 print("report written:", snakemake.output.index)  # noqa: F821

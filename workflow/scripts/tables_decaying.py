@@ -1,5 +1,5 @@
-"""tables_decaying: the chapter 5 comparison table (ours beside the thesis and Clercx et al.), the per-run table
-and the convergence runs (CSV + HTML fragment)."""
+"""tables_decaying: the chapter 5 comparison table (each preset's ensemble beside the thesis and Clercx et al.),
+the per-run table of every preset and the convergence runs (CSV + HTML fragment)."""
 import sys
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
@@ -16,11 +16,15 @@ def load(path):
 
 
 inp, out = snakemake.input, snakemake.output  # noqa: F821
-ens, acc = load(inp.ensemble), load(inp.accuracy)
-runs = pd.read_csv(inp.runs)
-tables.write_table(tables.decaying_comparison_table(ens, runs, acc), out.decaying_comparison_csv,
-                   out.decaying_comparison_html)
-tables.write_table(tables.decaying_runs_table(runs), out.decaying_runs_csv, out.decaying_runs_html)
+# decaying.method first, then the compare preset (common.smk DECAYING_METHODS)
+ensembles = [load(p) for p in inp.ensembles]
+runs = [pd.read_csv(p) for p in inp.runs]
+acc = load(inp.accuracy)
+tables.write_table(tables.decaying_comparison_table(ensembles[0], runs[0], acc,
+                                                    others=list(zip(ensembles[1:], runs[1:]))),
+                   out.decaying_comparison_csv, out.decaying_comparison_html)
+tables.write_table(tables.decaying_runs_table(pd.concat(runs, ignore_index=True)), out.decaying_runs_csv,
+                   out.decaying_runs_html)
 if hasattr(out, "decaying_convergence_csv"):
     conv = [load(p) for p in list(inp.resolution) + list(inp.h_over_dp)]
     figs = ["5.7"] * len(inp.resolution) + ["5.8"] * len(inp.h_over_dp)

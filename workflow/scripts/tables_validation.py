@@ -26,3 +26,6 @@ if hasattr(out, "taylor_green_decay_csv"):
 if hasattr(out, "channel_profile_errors_csv"):
     tables.write_table(tables.channel_profile_errors_table(details, targets, ref), out.channel_profile_errors_csv,
                        out.channel_profile_errors_html, status_column="meets_target")
+if hasattr(out, "validation_presets_csv"):
+    tables.write_table(tables.validation_presets_table(errors, ref), out.validation_presets_csv,
+                       out.validation_presets_html)

@@ -1,0 +1,83 @@
+"""Clumping measures (analysis.clumping) on particle sets with known answers: a lattice has no close pairs and
+no pairs below one spacing, pairs planted 0.1 dp apart give exactly their share, uncorrelated positions have
+R_rho ~ 1."""
+import numpy as np
+import pytest
+
+from analysis.clumping import clumping_measure, nearest_neighbour_distances, radial_density
+
+
+def square_lattice(n, dp=None):
+    dp = 1.0 / n if dp is None else dp
+    g = (np.arange(n) + 0.5) * dp
+    X, Y = np.meshgrid(g, g, indexing="ij")
+    return X.ravel(), Y.ravel(), dp
+
+
+def test_lattice_is_not_clumped():
+    x, y, dp = square_lattice(20)
+    m = clumping_measure(x, y, dp, 1.95 * dp, box=(1.0, 1.0))
+    assert m["close_fraction"] == 0.0 and m["n_close"] == 0
+    assert m["min_nn_dp"] == pytest.approx(1.0) and m["mean_nn_dp"] == pytest.approx(1.0)
+    assert m["R_close"] == 0.0
+    # periodic: the particles on the edges have their nearest neighbour across the boundary, one dp away
+    np.testing.assert_allclose(nearest_neighbour_distances(x, y, box=(1.0, 1.0)), dp)
+
+
+def test_pairs_at_a_tenth_of_a_spacing_are_counted():
+    x, y, dp = square_lattice(20)
+    k = 37  # plant a partner 0.1 dp to the right of every 10th particle
+    idx = np.arange(0, x.size, 10)[:k]
+    xs = np.concatenate([x, x[idx] + 0.1 * dp])
+    ys = np.concatenate([y, y[idx]])
+    m = clumping_measure(xs, ys, dp, 1.95 * dp, close=0.5, box=(1.0, 1.0))
+    assert m["n_close"] == 2 * k and m["n_particles"] == x.size + k
+    assert m["close_fraction"] == pytest.approx(2 * k / (x.size + k))
+    assert m["min_nn_dp"] == pytest.approx(0.1)
+    assert m["R_close"] > 0
+    # a larger close distance than the lattice spacing counts everyone
+    assert clumping_measure(xs, ys, dp, 1.95 * dp, close=1.01, box=(1.0, 1.0))["close_fraction"] == 1.0
+
+
+def test_box_with_an_offset_origin():
+    x, y, dp = square_lattice(10)
+    m = clumping_measure(x - 1.0, y + 3.0, dp, 1.95 * dp, box=(1.0, 1.0), origin=(-1.0, 3.0))
+    assert m["close_fraction"] == 0.0 and m["min_nn_dp"] == pytest.approx(1.0)
+
+
+def test_radial_density_of_a_lattice_and_of_random_points():
+    x, y, dp = square_lattice(30)
+    h = 1.95 * dp
+    edges, R = radial_density(x, y, h, bins=20, box=(1.0, 1.0))
+    q = 0.5 * (edges[1:] + edges[:-1])
+    assert np.all(R[q * h < 0.9 * dp] == 0.0)  # nothing closer than one spacing
+    assert R.max() > 1.5  # the first shell is a spike
+    rng = np.random.default_rng(3)
+    xr, yr = rng.uniform(0, 1, 20000), rng.uniform(0, 1, 20000)
+    edges, R = radial_density(xr, yr, 0.02, bins=10, box=(1.0, 1.0))
+    np.testing.assert_allclose(R, 1.0, atol=0.15)
+    m = clumping_measure(xr, yr, 1 / np.sqrt(20000), 0.02, box=(1.0, 1.0))
+    assert m["R_close"] == pytest.approx(1.0, abs=0.15)
+    # Poisson points: P(nearest neighbour < r) = 1 - exp(-pi n r^2), r = 0.5 dp, n dp^2 = 1
+    assert m["close_fraction"] == pytest.approx(1 - np.exp(-np.pi * 0.25), abs=0.02)
+
+
+def test_run_clumping_reads_the_final_snapshot_of_a_periodic_run(make_ds):
+    n = 10
+    g = (np.arange(n) + 0.5) / n
+    X, Y = np.meshgrid(g, g, indexing="ij")
+    x0, y0 = X.ravel(), Y.ravel()
+    x1 = x0.copy()
+    moved = ((np.arange(x0.size) // n) % 2 == 0) & ((np.arange(x0.size) % n) % 2 == 0) & (np.arange(x0.size) % n < 8)
+    x1[moved] += 0.08  # 20 particles moved to 0.2 dp from their +x neighbour (which stays)
+    ds = make_ds("taylor_green", {"nx": n}, np.stack([x0, x1]), np.stack([y0, y0]), 0 * x0, 0 * x0,
+                 np.zeros(x0.size), [0.0, 1.0],
+                 attrs={"dp": 0.1, "h": 0.195, "periodic_x": 1, "periodic_y": 1})
+    from analysis.clumping import run_clumping
+
+    summary, fields = run_clumping(ds)
+    assert summary["time"] == 1.0 and summary["n_close"] == 2 * 20 and summary["close_fraction"] == pytest.approx(0.4)
+    assert summary["min_nn_dp"] == pytest.approx(0.2)
+    assert fields["nn_dp"].shape == (100,) and fields["R_rho"].dims == ("q",)
+    first, _ = run_clumping(ds, snapshot=0)
+    assert first["close_fraction"] == 0.0

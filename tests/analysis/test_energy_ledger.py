@@ -1,0 +1,45 @@
+"""The energy ledger of a run (analysis.validation.energy_ledger): residual and booked terms relative to the
+largest kinetic energy, the tolerance check, and the fallback for files without energy_residual."""
+import math
+
+import numpy as np
+import pytest
+
+from analysis.validation import energy_ledger
+
+
+def run(make_ds, series, time=None):
+    x = np.array([0.25, 0.75])
+    return make_ds("taylor_green", {"nx": 2}, x, x, 0 * x, 0 * x, [0, 0], [1.0], series=series, time=time)
+
+
+def test_residual_and_booked_terms_relative_to_max_kinetic_energy(make_ds):
+    t = np.linspace(0, 1, 11)
+    ke = 2.0 * np.exp(-t)
+    visc = 2.0 - ke - 0.001 * t  # dissipation books all but 1e-3 t of the loss
+    total = ke + visc
+    ds = run(make_ds, {"kinetic_energy": ke, "viscous_energy": visc, "total_energy": total}, time=t)
+    ds["energy_residual"] = ("time", total - total[0])
+    ds["wall_energy"] = ("time", 0.5 * t)
+    led = energy_ledger(ds, tolerance=1e-3)
+    assert led["max_kinetic_energy"] == pytest.approx(2.0)
+    assert led["residual_rel"] == pytest.approx(0.001 / 2.0)
+    assert led["within_tolerance"] is True
+    assert led["viscous_energy_rel"] == pytest.approx(visc[-1] / 2.0)
+    assert led["wall_energy_rel"] == pytest.approx(0.25)
+    assert math.isnan(led["shifting_energy_rel"])  # not in this file
+    assert energy_ledger(ds, tolerance=1e-4)["within_tolerance"] is False
+
+
+def test_without_energy_residual_the_total_energy_change_is_used(make_ds):
+    t = np.linspace(0, 1, 5)
+    ds = run(make_ds, {"kinetic_energy": np.full(5, 4.0), "total_energy": np.array([1.0, 1.0, 1.2, 0.9, 1.0])},
+             time=t)
+    led = energy_ledger(ds)
+    assert led["residual_rel"] == pytest.approx(0.2 / 4.0) and led["final_residual_rel"] == pytest.approx(0.0)
+
+
+def test_no_kinetic_energy_gives_nan_not_a_pass(make_ds):
+    ds = run(make_ds, {"kinetic_energy": np.zeros(11), "total_energy": np.zeros(11)})
+    led = energy_ledger(ds)
+    assert math.isnan(led["residual_rel"]) and led["within_tolerance"] is False

@@ -1,0 +1,34 @@
+"""analyse_tg_budget: the Taylor-Green error budget of every budget variant's run (analysis.error_budget): the
+run's decay-rate error, the t = 0 viscous operator error (the run's initial state rebuilt with solver.build and
+its resolved config), its linear and |w| parts, the analytic lattice floor and the remainder."""
+import os
+import sys
+
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+# the solver (imported lazily by analysis.error_budget) gets the job's threads, like a simulate job
+os.environ.setdefault("NUMBA_NUM_THREADS", str(snakemake.threads))  # noqa: F821
+
+import pandas as pd  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from analysis.error_budget import budget_row, exact_decay_rate, initial_decay_rates, lattice_floor  # noqa: E402
+from analysis.validation import run_error, scene_config  # noqa: E402
+
+rows = []
+for r in snakemake.params.runs:  # noqa: F821
+    with xr.open_dataset(r["path"]) as ds:
+        ds.load()
+    cfg = scene_config(ds)
+    err = run_error(ds)
+    full, linear, nu = initial_decay_rates(cfg)
+    floor = lattice_floor(cfg.get("viscosity"), cfg.get("kernel"), cfg.get("q0", 1.0), cfg.get("h_over_dp"),
+                          cfg.get("viscosity_calibration", "continuum"))
+    row = {"variant": r["variant"], "nx": int(r["resolution"]), "method": cfg.get("method"),
+           "kernel": cfg.get("kernel"), "h_over_dp": cfg.get("h_over_dp"), "viscosity": cfg.get("viscosity"),
+           "viscosity_calibration": cfg.get("viscosity_calibration"), "signal_velocity": cfg.get("signal_velocity"),
+           "jitter": cfg.get("jitter"), "shifting": cfg.get("shifting"), "decay_rate_exact": exact_decay_rate(nu),
+           "initial_rate": full, "initial_rate_linear": linear, "failure": err.get("failure", "")}
+    row.update(budget_row(err.get("signed_error", float("nan")), full, linear, exact_decay_rate(nu), floor))
+    rows.append(row)
+    print(row)
+pd.DataFrame(rows).to_csv(snakemake.output[0], index=False)  # noqa: F821
