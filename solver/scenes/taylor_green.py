@@ -3,6 +3,8 @@
 u = -cos(2 pi x) sin(2 pi y), v = sin(2 pi x) cos(2 pi y); the steady Euler pressure
 p = -(rho/4)(cos 4 pi x + cos 4 pi y) sets the initial density through the inverse of (2.5.6).
 Velocities decay as exp(-8 pi^2 nu t), the kinetic energy as exp(-16 pi^2 nu t).
+With `density: summation` the initial density is the lattice sum (uniform), so such a run starts without the
+Euler pressure field (an acoustic transient follows).
 """
 import numpy as np
 
