@@ -672,4 +672,4 @@ wildcard_constraints:
     ranks=r"\d+",
     rank_threads=r"\d+",
     n=r"\d+",
-    dvariant=r"s\d+_hdp[0-9.]+_t[0-9.e+-]+",
+    dvariant=r"s\d+_hdp[0-9.]+_t[0-9.e+-]+?(_cfl[0-9.]+)?",
