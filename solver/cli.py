@@ -1,6 +1,9 @@
 """Command line: `sphmix scenes [NAME]`, `sphmix run SCENE [--set k=v ...] --out FILE.nc [--quiet] [--resume]`.
 
-Exit codes: 0 done, 2 bad input (one line, nothing on disk touched), 3 numerical failure.
+Exit codes: 0 done; 2 bad input or an output that cannot be written, found before the run (one line, nothing
+on disk touched); 3 numerical failure, or a write of the output or a checkpoint failed (one line
+`sphmix: cannot write PATH: reason`, no partial file); 130 / 143 stopped by SIGINT / SIGTERM (a checkpoint
+beside the output, no file at --out; `--resume` continues).
 """
 import argparse
 import os
@@ -55,15 +58,16 @@ def _scenes(name):
 
 
 def _run(a):
-    from .errors import InputError, NumericalFailure
+    from .errors import InputError, Interrupted, NumericalFailure, OutputError
+    from .output import output_problem
 
     out = a.out
     if not out.endswith(".nc"):
         print(f"sphmix: --out {out}: the output must be a .nc file", file=sys.stderr)
         return 2
-    d = os.path.dirname(os.path.abspath(out))
-    if os.path.exists(d) and not os.path.isdir(d):
-        print(f"sphmix: --out {out}: {d} is not a directory", file=sys.stderr)
+    problem = output_problem(out)  # without touching the disk; the runner probes the folder before the run
+    if problem is not None:
+        print(f"sphmix: cannot write {out}: {problem}", file=sys.stderr)
         return 2
     root = True
     try:
@@ -84,11 +88,23 @@ def _run(a):
         return 2
     except NumericalFailure as e:
         if root:
-            print(f"sphmix: {e}; last good state written to {os.path.splitext(out)[0]}.failed.nc",
-                  file=sys.stderr)
+            if e.unwritten:
+                print(f"sphmix: {e}; the last good state was not saved: {e.unwritten}", file=sys.stderr)
+            else:
+                print(f"sphmix: {e}; last good state written to {os.path.splitext(out)[0]}.failed.nc",
+                      file=sys.stderr)
         return 3
-    except KeyboardInterrupt:
-        print("sphmix: interrupted; rerun with --resume to continue from the last checkpoint", file=sys.stderr)
+    except OutputError as e:
+        if root:
+            print(f"sphmix: {e}", file=sys.stderr)
+        return e.exit_code
+    except Interrupted as e:
+        if root:
+            print(f"sphmix: {e}", file=sys.stderr)
+        return e.exit_code
+    except KeyboardInterrupt:  # SIGINT before the run started (while building the scene): nothing written
+        if root:
+            print("sphmix: interrupted by SIGINT before the run started; nothing was written", file=sys.stderr)
         return 130
     if not a.quiet and root:
         print(f"wrote {out}: {sim.n_steps} steps, t = {sim.time:.6g}, loop {runner.loop_time:.1f} s",

@@ -1,5 +1,13 @@
 """netCDF output (xarray + netCDF4): diagnostics on `time`, snapshots on (`snapshot`, `particle`).
-Writes are atomic: a temporary file beside the target, then os.replace."""
+
+Writes are atomic: a temporary `.NAME.tmpPID` beside the target, then os.replace; a failed write removes its
+temporary and raises OutputError (`cannot write PATH: reason`), so there is never a partial file at the target.
+A process killed by SIGKILL leaves its temporary behind: remove_stale_temporaries(target) deletes those whose
+writer (PID) no longer runs. solver_hash() identifies the solver sources a run came from."""
+import contextlib
+import errno
+import functools
+import hashlib
 import os
 import subprocess
 from pathlib import Path
@@ -7,6 +15,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 import yaml
+
+from .errors import OutputError
 
 DIAG_META = {
     "kinetic_energy": ("energy", "kinetic energy of the fluid, sum m |v|^2 / 2"),
@@ -32,6 +42,25 @@ SNAP_META = {
     "u": ("velocity", "x velocity"), "v": ("velocity", "y velocity"),
     "rho": ("density", "density"), "p": ("pressure", "pressure (2.5.6)"),
 }
+
+
+SOLVER_DIR = Path(__file__).resolve().parent
+SOLVER_HASH_DIGITS = 12
+
+
+@functools.lru_cache(maxsize=None)
+def solver_hash():
+    """The solver a run came from: the first 12 hex digits of a sha256 over every .py file under solver/
+    (subfolders included, __pycache__ left out), in the order of their POSIX paths relative to solver/; each
+    file adds its relative path (UTF-8), a NUL byte, its content bytes and a NUL byte. Computed once per process
+    (the Runner calls it when it is created, before the run, so an edit during a run does not change it)."""
+    files = sorted((p.relative_to(SOLVER_DIR).as_posix(), p) for p in SOLVER_DIR.rglob("*.py")
+                   if "__pycache__" not in p.relative_to(SOLVER_DIR).parts)
+    h = hashlib.sha256()
+    for rel, p in files:
+        h.update(rel.encode("utf-8") + b"\0")
+        h.update(p.read_bytes() + b"\0")
+    return h.hexdigest()[:SOLVER_HASH_DIGITS]
 
 
 def git_commit():
@@ -73,16 +102,148 @@ def build_dataset(diag_rows, snapshots, attrs, units):
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
-def write_atomic(ds, path):
+# ------------------------------------------------------------------------------------------ atomic writes
+def temporary_path(path):
+    """Where this process writes `path` before renaming it into place: `.NAME.tmpPID` in the same folder."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    return path.with_name(f".{path.name}.tmp{os.getpid()}")
+
+
+def pid_alive(pid):
+    """Whether a process with this id runs on this host (a zombie counts as running)."""
+    if pid <= 0:
+        return False
     try:
-        ds.to_netcdf(tmp, engine="netcdf4")
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    except OSError:
+        return False
+    return True
+
+
+def _temporary_pid(name, target):
+    """PID of a temporary of `target` named `name`, or None: `.TARGET.tmpPID`, and the older checkpoint form
+    `TARGET.tmpPID.npz`."""
+    for prefix, suffix in ((f".{target}.tmp", ""), (f"{target}.tmp", ".npz")):
+        if name.startswith(prefix) and name.endswith(suffix):
+            pid = name[len(prefix):len(name) - len(suffix)]
+            if pid.isdigit():
+                return int(pid)
+    return None
+
+
+def remove_stale_temporaries(*targets):
+    """Delete the temporaries of these targets whose writer no longer runs (left by a SIGKILL or a crash);
+    returns the removed paths. A temporary of a running process (another run writing the same file) stays."""
+    removed = []
+    for target in map(Path, targets):
+        try:
+            entries = list(os.scandir(target.parent))
+        except OSError:
+            continue
+        for entry in entries:
+            pid = _temporary_pid(entry.name, target.name)
+            if pid is None or pid_alive(pid):
+                continue
+            try:
+                os.unlink(entry.path)
+            except OSError:
+                continue
+            removed.append(Path(entry.path))
+    return removed
+
+
+def _nearest_existing(path):
+    p = Path(os.path.abspath(path))
+    while not p.exists() and p != p.parent:
+        p = p.parent
+    return p
+
+
+def output_problem(path):
+    """Why `path` cannot be written, found without touching the disk (None if nothing is seen): the target is a
+    directory, or its nearest existing ancestor is not a directory or not writable."""
+    path = Path(path)
+    if path.is_dir():
+        return os.strerror(errno.EISDIR)
+    anc = _nearest_existing(path.parent)
+    if not anc.is_dir():
+        return os.strerror(errno.ENOTDIR)
+    if not os.access(anc, os.W_OK | os.X_OK):
+        return os.strerror(errno.EACCES)
+    return None
+
+
+def check_writable(path):
+    """Before a run: make the folder of `path` and create (then remove) a temporary in it, so that an
+    unwritable output stops the run before it starts. Raises OutputError with exit code 2."""
+    path = Path(path)
+    problem = output_problem(path)
+    if problem is None:
+        tmp = temporary_path(path)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644))
+            os.unlink(tmp)
+        except OSError as e:
+            problem = e.strerror or str(e)
+    if problem is not None:
+        raise OutputError(path, problem, exit_code=2)
+
+
+def _write_failure_reason(exc, folder, need):
+    """The strerror of a failed write. netCDF/HDF5 report their own codes ("NetCDF: HDF error") without the
+    errno: then a full file system is named as such when less than `need` bytes are free."""
+    if isinstance(exc, OSError) and exc.errno and exc.errno > 0:
+        return exc.strerror or os.strerror(exc.errno)
+    text = str(exc) or type(exc).__name__
+    try:
+        st = os.statvfs(folder)
+    except OSError:
+        return text
+    free = (st.f_bfree if os.geteuid() == 0 else st.f_bavail) * st.f_frsize
+    return os.strerror(errno.ENOSPC) if free < need else text
+
+
+@contextlib.contextmanager
+def _atomic(path):
+    """Yield the temporary to write; rename it onto `path` on success; never leave it behind."""
+    path = Path(path)
+    tmp = temporary_path(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        yield tmp
         os.replace(tmp, path)
     finally:
-        if tmp.exists():
-            tmp.unlink()
+        with contextlib.suppress(OSError):
+            tmp.unlink(missing_ok=True)
+
+
+def write_atomic(ds, path):
+    """Write a dataset to `path` atomically; OutputError (exit code 3) on any write failure."""
+    path = Path(path)
+    try:
+        with _atomic(path) as tmp:
+            try:
+                ds.to_netcdf(tmp, engine="netcdf4")
+            except (OSError, RuntimeError) as e:  # netCDF4 raises RuntimeError for library (HDF5) errors
+                raise OutputError(path, _write_failure_reason(e, path.parent, ds.nbytes)) from None
+    except OSError as e:  # the folder or the rename
+        raise OutputError(path, _write_failure_reason(e, path.parent, ds.nbytes)) from None
+
+
+def write_npz_atomic(path, arrays):
+    """np.savez to `path` atomically (a checkpoint); OutputError (exit code 3) on any write failure."""
+    path = Path(path)
+    try:
+        with _atomic(path) as tmp:
+            with open(tmp, "wb") as f:
+                np.savez(f, **arrays)
+    except OSError as e:
+        raise OutputError(path, e.strerror or str(e)) from None
 
 
 def config_yaml(params):

@@ -1,18 +1,27 @@
 """Run a simulation to t_end: advance, maybe diagnose, maybe snapshot, maybe checkpoint, report progress.
 
 Under MPI every rank runs the loop (the simulation's methods are collective); rank 0 alone prints, decides
-when to checkpoint (and tells the others) and writes files."""
-import os
+when to checkpoint (and tells the others) and writes files.
+
+SIGTERM and SIGINT during run() only note the signal; after the step in progress the ranks agree (one
+collective per step, which also carries rank 0's checkpoint decision) and stop together: a checkpoint, then
+Interrupted (exit 128 + signal). A second signal stops at once, without a new checkpoint. Every file is written
+atomically (solver.output); temporaries that a killed run left behind are removed by the next run of the same
+output."""
+import signal
 import sys
+import threading
 import time
+import zipfile
 from pathlib import Path
 
 import numba
 import numpy as np
 
 from . import __version__
-from .errors import InputError, NumericalFailure
-from .output import build_dataset, config_yaml, git_commit, write_atomic
+from .errors import InputError, Interrupted, NumericalFailure, OutputError
+from .output import (build_dataset, check_writable, config_yaml, git_commit, remove_stale_temporaries,
+                     solver_hash, write_atomic, write_npz_atomic)
 
 TIME_EPS = 1e-12
 # attributes that describe this process's run (clock, traffic), not the result: they differ between a resumed
@@ -55,6 +64,40 @@ def same_config(saved_yaml, params):
     return saved == now
 
 
+class StopRequests:
+    """While active (a context manager, main thread only), SIGTERM and SIGINT (unless ignored by the parent)
+    set `pending` to the signal number instead of ending the process; a second one raises Interrupted at once
+    (`where` gives its step and time, `kept` the checkpoint that remains). The previous handlers come back on
+    exit."""
+
+    SIGNALS = (signal.SIGTERM, signal.SIGINT)
+
+    def __init__(self, where=lambda: (0, 0.0), kept=lambda: None):
+        self.pending = 0
+        self.where = where
+        self.kept = kept
+        self._previous = {}
+
+    def _note(self, signum, frame):
+        if self.pending:
+            step, t = self.where()
+            raise Interrupted(signum, step, t, checkpoint=None, kept=self.kept())
+        self.pending = int(signum)
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            for sig in self.SIGNALS:
+                if signal.getsignal(sig) != signal.SIG_IGN:  # an ignored signal (nohup, `&`) stays ignored
+                    self._previous[sig] = signal.signal(sig, self._note)
+        return self
+
+    def __exit__(self, *exc):
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+        self._previous = {}
+        return False
+
+
 class Runner:
     def __init__(self, sim, out, quiet=False, progress_every=2.0):
         self.sim = sim
@@ -70,6 +113,8 @@ class Runner:
         self.step_times = []
         self.checkpoint_path = self.out.with_name(self.out.name + ".ckpt.npz")
         self.failed_path = self.out.with_name(self.out.stem + ".failed.nc")
+        self.solver_hash = solver_hash()  # the sources as they are now, before the run
+        self.stops = StopRequests()
 
     # ---------------------------------------------------------- records
     def _record_diag(self):
@@ -103,7 +148,8 @@ class Runner:
         s = self.sim
         return stats | {
             "scene": s.params["scene"], "config": config_yaml(s.params), "sphmix_version": __version__,
-            "git_commit": git_commit(), "n_fluid": s.n_fluid, "n_boundary": s.n_boundary, "n_steps": s.n_steps,
+            "git_commit": git_commit(), "solver_hash": self.solver_hash, "n_fluid": s.n_fluid,
+            "n_boundary": s.n_boundary, "n_steps": s.n_steps,
             "wall_time_s": wall_time, "loop_time_s": self.loop_time, "threads": numba.get_num_threads(),
             "seed": s.params["seed"], "nu": s.setup.nu, "dp": s.dp, "h": s.h,
             "rho_ref": s.rho_fluid, "velocity_scale": s.U, "sound_speed": s.c_fluid,
@@ -116,26 +162,43 @@ class Runner:
 
     # ---------------------------------------------------------- checkpoint
     def save_checkpoint(self):
+        """Collective: rank 0 writes the whole state atomically. A failed write raises OutputError on every
+        rank (exit 3); the previous checkpoint, if any, stays as it was."""
         d = self.sim.state_dict()  # collective; None except on rank 0
-        if d is None:
-            return
-        d["runner"] = np.array([self.next_target, self.loop_time])
-        d["config"] = np.array(config_yaml(self.sim.params))
-        d["diag_keys"] = np.array(list(self.diag[0].keys()))
-        d["diag"] = np.array([[r[k] for k in self.diag[0]] for r in self.diag])
-        for i, sn in enumerate(self.snaps):
-            for k, v in sn.items():
-                d[f"snap{i}_{k}"] = np.asarray(v)
-        d["n_snaps"] = np.array(len(self.snaps))
-        tmp = self.checkpoint_path.with_name(self.checkpoint_path.name + f".tmp{os.getpid()}.npz")
-        np.savez(tmp, **d)
-        os.replace(tmp, self.checkpoint_path)
+        failure = None
+        if d is not None:
+            d["runner"] = np.array([self.next_target, self.loop_time])
+            d["config"] = np.array(config_yaml(self.sim.params))
+            d["solver_hash"] = np.array(self.solver_hash)
+            d["diag_keys"] = np.array(list(self.diag[0].keys()))
+            d["diag"] = np.array([[r[k] for k in self.diag[0]] for r in self.diag])
+            for i, sn in enumerate(self.snaps):
+                for k, v in sn.items():
+                    d[f"snap{i}_{k}"] = np.asarray(v)
+            d["n_snaps"] = np.array(len(self.snaps))
+            try:
+                write_npz_atomic(self.checkpoint_path, d)
+            except OutputError as e:
+                failure = e.reason
+        if self.comm.size > 1:
+            failure = self.comm.bcast(failure)
+        if failure is not None:
+            raise OutputError(self.checkpoint_path, failure)
 
     def load_checkpoint(self):
-        with np.load(self.checkpoint_path, allow_pickle=False) as z:
-            if not same_config(str(z["config"]), self.sim.params):
-                raise InputError(f"checkpoint {self.checkpoint_path} was written for a different configuration")
-            d = {k: z[k] for k in z.files}
+        path = self.checkpoint_path
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                if not same_config(str(z["config"]), self.sim.params):
+                    raise InputError(f"checkpoint {path} was written for a different configuration")
+                saved = str(z["solver_hash"]) if "solver_hash" in z.files else "unknown"
+                if saved != self.solver_hash:
+                    raise InputError(f"checkpoint {path} was written by another solver (solver_hash {saved}, "
+                                     f"now {self.solver_hash}); delete it or run without --resume")
+                d = {k: z[k] for k in z.files}
+        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as e:
+            raise InputError(f"checkpoint {path} cannot be read ({e}); delete it or run without --resume") \
+                from None
         self.sim.load_state_dict(d)
         self.next_target = int(d["runner"][0])
         self.loop_time = float(d["runner"][1])
@@ -158,7 +221,46 @@ class Runner:
               f"dt = {s.last_dt:.3g} ({s.dt_limiter})  {rate:.1f} steps/s  ETA {eta:.0f} s",
               file=sys.stderr, flush=True)
 
+    def _prepare_output(self):
+        """Rank 0 removes the temporaries a killed run left beside the output and checks that the output can be
+        written (OutputError, exit 2, on every rank if not)."""
+        failure = None
+        if self.comm.is_root:
+            removed = remove_stale_temporaries(self.out, self.checkpoint_path, self.failed_path)
+            if removed and not self.quiet:
+                print(f"removed {len(removed)} temporary file(s) left by an earlier run that no longer runs: "
+                      f"{', '.join(r.name for r in removed)}", file=sys.stderr)
+            try:
+                check_writable(self.out)
+            except OutputError as e:
+                failure = e.reason
+        if self.comm.size > 1:
+            failure = self.comm.bcast(failure)
+        if failure is not None:
+            raise OutputError(self.out, failure, exit_code=2)
+
+    def _agree(self, due, pending):
+        """(checkpoint due by rank 0's clock, a signal pending on any rank): one collective per step."""
+        if self.comm.size == 1:
+            return due, pending
+        v = self.comm.max(np.array([float(due) if self.comm.is_root else 0.0, float(pending)]))
+        return bool(v[0]), int(v[1])
+
+    def _stop(self, signum):
+        """End the run on a signal, on every rank at the same step: checkpoint, then Interrupted."""
+        self.save_checkpoint()
+        raise Interrupted(signum, self.sim.n_steps, self.sim.time, self.checkpoint_path)
+
     def run(self, resume=False):
+        """Run to t_end and write the output (rank 0; returns the dataset there, None elsewhere).
+        SIGTERM / SIGINT stop it with a checkpoint (Interrupted); see the module docstring."""
+        s = self.sim
+        self.stops = StopRequests(where=lambda: (s.n_steps, s.time),
+                                  kept=lambda: self.checkpoint_path if self.checkpoint_path.exists() else None)
+        with self.stops:
+            return self._run(resume)
+
+    def _run(self, resume):
         wall0 = time.perf_counter()
         s = self.sim
         p = s.params
@@ -170,6 +272,7 @@ class Runner:
             check_stiffness(s)
             self._record_diag()
             self._record_snapshot()
+        self._prepare_output()
         last_good = s.local_state()
         last_good_t = (s.n_steps, s.time)
         self.steps_at_start = s.n_steps
@@ -203,8 +306,10 @@ class Runner:
                     self._progress(loop0, steps0, tsim0)
                     last_print = now
                 due = p["checkpoint_interval"] > 0 and now - last_ckpt > p["checkpoint_interval"]
-                if self.comm.size > 1:
-                    due = self.comm.bcast(due)  # rank 0's clock decides for everyone
+                due, stop = self._agree(due, self.stops.pending)  # rank 0's clock decides for everyone
+                if stop:
+                    self.loop_time += now - loop0
+                    self._stop(stop)
                 if due:
                     self.loop_time += now - loop0
                     loop0 = now
@@ -213,9 +318,15 @@ class Runner:
                     loop0 = last_ckpt
         except NumericalFailure as e:
             self.loop_time += time.perf_counter() - loop0
-            self._write_failed(last_good, last_good_t, wall0, str(e))
+            try:
+                self._write_failed(last_good, last_good_t, wall0, str(e))
+            except OutputError as oe:
+                e.unwritten = str(oe)
             raise
         self.loop_time += time.perf_counter() - loop0
+        stop = self._agree(False, self.stops.pending)[1]
+        if stop:  # arrived during the last step: the output is not written yet, so stop as anywhere else
+            self._stop(stop)
         if self.diag[-1]["time"] != s.time:
             self._record_diag()
         stats = self.comm_stats()
