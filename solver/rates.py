@@ -82,6 +82,20 @@ def anticlump_coefficient(form, pa, pb, eps, tension):
 
 
 @njit(inline="always", cache=True)
+def add_shift_gradients(acc, row, vol, csign, du, dv, dr, gx, gy):
+    """One pair's share of grad C (sign csign) and of the first-order gradients (f_b - f_a) grad_a W of u, v,
+    rho into fields 9-16 of `row`, weighted by the partner's volume."""
+    acc[row, 9] += csign * vol * gx
+    acc[row, 10] += csign * vol * gy
+    acc[row, 11] += vol * du * gx
+    acc[row, 12] += vol * du * gy
+    acc[row, 13] += vol * dv * gx
+    acc[row, 14] += vol * dv * gy
+    acc[row, 15] += vol * dr * gx
+    acc[row, 16] += vol * dr * gy
+
+
+@njit(inline="always", cache=True)
 def zero_window(acc, ch_lo, ch_top, ch_off, c):
     for i in range(ch_off[c], ch_off[c] + ch_top[c] - ch_lo[c]):
         for f in range(acc.shape[1]):
@@ -269,25 +283,9 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
                     dub = ub - ua
                     dvb = vb - va
                     drb = rhob - rhoa
-                    ia = off + a  # a's own row (chunk-private)
-                    acc[ia, 9] += wb * gx
-                    acc[ia, 10] += wb * gy
-                    acc[ia, 11] += wb * dub * gx
-                    acc[ia, 12] += wb * dub * gy
-                    acc[ia, 13] += wb * dvb * gx
-                    acc[ia, 14] += wb * dvb * gy
-                    acc[ia, 15] += wb * drb * gx
-                    acc[ia, 16] += wb * drb * gy
-                    if own_b:
-                        wa = ma / rhoa
-                        acc[j, 9] -= wa * gx
-                        acc[j, 10] -= wa * gy
-                        acc[j, 11] += wa * dub * gx
-                        acc[j, 12] += wa * dub * gy
-                        acc[j, 13] += wa * dvb * gx
-                        acc[j, 14] += wa * dvb * gy
-                        acc[j, 15] += wa * drb * gx
-                        acc[j, 16] += wa * drb * gy
+                    add_shift_gradients(acc, off + a, wb, 1.0, dub, dvb, drb, gx, gy)  # a's row
+                    if own_b:  # grad_b W_ba = -grad_a W_ab: C flips, (f_a - f_b) grad_b W_ba does not
+                        add_shift_gradients(acc, j, ma / rhoa, -1.0, dub, dvb, drb, gx, gy)
                 cnt += 2 if own_b else 1
             i = off + a
             acc[i, 0] += sd
