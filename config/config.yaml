@@ -45,7 +45,9 @@ validation:
     lid_driven_cavity:
       resolutions: [20, 30, 50]
       variants: [baseline, thesis]
-      params: {re: 100, t_end: 10.0}   # the scene default t_end = 20 is closer to steady; 10 keeps the budget
+      # t_end 10 keeps the budget (the scene default 20 is closer to steady); cfl 0.4 (half the default step) keeps
+      # the energy residual of this driven flow, second order in dt and growing with t, below 1e-3 of its KE
+      params: {re: 100, t_end: 10.0, cfl: 0.4}
 
 anticlump:   # Sec. 2.10: which anti-clumping form prevents clumping (Taylor-Green, half the domain under tension)
   nx: 40

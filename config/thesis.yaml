@@ -32,7 +32,7 @@ validation:
       params: {t_end: 0.5}
     lid_driven_cavity:
       resolutions: [25, 50, 100, 200]
-      params: {re: 100, t_end: 20.0}
+      params: {re: 100, t_end: 20.0, cfl: 0.4}   # cfl 0.4: the energy residual below 1e-3 of KE
 
 anticlump:   # Sec. 2.10 at a finer lattice
   nx: 100
