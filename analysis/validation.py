@@ -27,6 +27,8 @@ __all__ = [
     "LEDGER_TERMS",
     "validation_table",
     "scene_config",
+    "is_stopped",
+    "stop_status",
 ]
 
 GHIA_CSV = Path(__file__).resolve().parent / "data" / "ghia1982_cavity.csv"
@@ -345,6 +347,45 @@ def _cavity_error(ds, cfg):
     }
 
 
+def is_stopped(failure):
+    """True when ``failure`` (a run's ``failure`` attribute / column) names why a guard stopped the run.
+
+    Missing values (NaN, None, the empty string a finished run carries or a CSV round trip makes of it) are not."""
+    if failure is None:
+        return False
+    if isinstance(failure, float) and math.isnan(failure):
+        return False
+    try:
+        if pd.isna(failure):
+            return False
+    except (TypeError, ValueError):
+        pass
+    return bool(str(failure).strip()) and str(failure).strip().lower() != "nan"
+
+
+def stop_status(failure, stopped_at=None):
+    """'stopped at t = T: cause' for a guard-stopped run (``failure`` is the cause), '' for a finished one.
+
+    This text stands in every table and caption in place of a stopped run's number and verdict."""
+    if not is_stopped(failure):
+        return ""
+    try:
+        t = float(stopped_at)
+    except (TypeError, ValueError):
+        t = float("nan")
+    when = f"{t:.4g}" if math.isfinite(t) else "?"
+    return f"stopped at t = {when}: {str(failure).strip()}"
+
+
+def _stopped_at(ds):
+    for name in ("failed_time",):
+        if name in ds.attrs:
+            return float(ds.attrs[name])
+    times = [float(np.asarray(ds[v].values, float)[-1]) for v in ("snapshot_time", "time")
+             if v in ds and np.asarray(ds[v].values).size]
+    return max(times) if times else float("nan")
+
+
 def run_error(ds):
     """Validation error of one run (dict), dispatching on ds.attrs['scene'].
 
@@ -355,11 +396,12 @@ def run_error(ds):
     cfg = scene_config(ds)
     scene = _scene(ds)
     out = _common(ds, cfg)
-    if "failure" in ds.attrs:  # stopped by a guard: the file holds the last good state, there is no error
-        out.update(error=float("nan"), failure=str(ds.attrs["failure"]),
-                   stopped_at=float(ds["snapshot_time"].values[-1]), error_metric="run stopped by a guard")
+    if is_stopped(ds.attrs.get("failure")):  # stopped by a guard: the file holds the last good state, no error
+        at = _stopped_at(ds)
+        out.update(error=float("nan"), failure=str(ds.attrs["failure"]), stopped=True, stopped_at=at,
+                   status=stop_status(ds.attrs["failure"], at), error_metric="run stopped by a guard")
         return out
-    out["failure"] = ""
+    out.update(failure="", stopped=False, stopped_at=float("nan"), status="")
     if scene == "taylor_green":
         out.update(_taylor_green_error(ds, cfg))
     elif scene in ("couette", "poiseuille"):
@@ -456,6 +498,11 @@ def energy_ledger(ds, tolerance=1e-3):
     out["tolerance"] = float(tolerance)
     out["within_tolerance"] = bool(out["residual_rel"] <= tolerance) if np.isfinite(out["residual_rel"]) else False
     out["failure"] = str(ds.attrs.get("failure", ""))
+    out["stopped"] = is_stopped(out["failure"])
+    out["stopped_at"] = _stopped_at(ds) if out["stopped"] else float("nan")
+    out["status"] = stop_status(out["failure"], out["stopped_at"])
+    if out["stopped"]:  # a stopped run never passes: its ledger ends where the guard stopped it
+        out["within_tolerance"] = False
     return out
 
 

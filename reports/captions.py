@@ -13,6 +13,7 @@ import pandas as pd
 
 from .style import scene_title
 from .tables import format_value as fv
+from .tables import is_met, run_status, stopped_mask
 
 REFERENCE = {
     "taylor_green": "the exact Navier–Stokes solution, whose kinetic energy decays as exp(−16π²νt) "
@@ -74,18 +75,29 @@ def target_sentence(errors, scene, targets, reference):
                     f"that case (finest nx = {int(finest['resolution'])}, Re = {fv(finest.get('re'))}); at its "
                     f"finest resolution the {reference} error is {pct(finest['error'])}, which "
                     f"{'would meet' if finest['error'] <= tol else 'would not meet'} the target.")
+        if run_status(hit.iloc[0]):
+            return (f"Target: decay rate within {pct(tol)} at nx = {n_t}, Re = {re_t:g}: the {reference} run "
+                    f"{run_status(hit.iloc[0])}, so it does NOT meet the target (no error to check).")
         e = float(hit["error"].iloc[0])
         return (f"Target: decay rate within {pct(tol)} at nx = {n_t}, Re = {re_t:g}: {reference} is off by "
                 f"{pct(e)}, so it {_verdict(e, tol)}." + _falls_with_resolution(ref, reference))
     if scene in ("couette", "poiseuille"):
         tol = float(targets["profile_rel"])
         f = _finest(ref)
+        if run_status(f):
+            return (f"Target: transient profiles within {pct(tol)} (L2, relative to the peak speed). The finest "
+                    f"{reference} run ({key} = {int(f['resolution'])}) {run_status(f)}, so it does NOT meet the "
+                    f"target (no error to check).")
         return (f"Target: transient profiles within {pct(tol)} (L2, relative to the peak speed). The finest "
                 f"{reference} run ({key} = {int(f['resolution'])}) has a largest profile error of "
                 f"{pct(f['error'])}: it {_verdict(float(f['error']), tol)}.")
     if scene == "lid_driven_cavity":
         tol = float(targets["cavity_rel"])
         f = _finest(ref)
+        if run_status(f):
+            return (f"Target: centrelines within {pct(tol)} of Ghia et al. (relative to the lid speed). The finest "
+                    f"{reference} run ({key} = {int(f['resolution'])}) {run_status(f)}, so it does NOT meet the "
+                    f"target (no error to check).")
         rms, mx = float(f["error"]), float(f.get("max_error", np.nan))
         text = (f"Target: centrelines within {pct(tol)} of Ghia et al. (relative to the lid speed). The finest "
                 f"{reference} run ({key} = {int(f['resolution'])}) deviates by {pct(rms)} RMS and {pct(mx)} at "
@@ -120,8 +132,13 @@ def error_vs_resolution(errors, orders, scene, targets, reference):
     found = []
     for _, row in orders[orders["scene"] == scene].iterrows():
         p = row["order"]
+        fin = row.get("finest_status")
+        fin = fin if isinstance(fin, str) and fin.startswith("stopped at") else pct(row["error_at_finest"])
         found.append(f"{row['variant']}: p = {fv(p, '.2f') if np.isfinite(p) else 'n/a'}, "
-                     f"{pct(row['error_at_finest'])} at {key} = {int(row['resolution_max'])}")
+                     f"{fin} at {key} = {int(row['resolution_max'])}")
+        st = row.get("stopped")
+        if isinstance(st, str) and st:
+            found[-1] += f" (left out of the fit: {st})"
     if found:
         parts.append("We find " + "; ".join(found) + ".")
     sub = orders[orders["scene"] == scene]
@@ -131,8 +148,9 @@ def error_vs_resolution(errors, orders, scene, targets, reference):
                      f"{'it does' if len(diverging) == 1 else 'they do'} not converge on this ladder.")
     if len(df):
         finest = df[df["resolution"] == df["resolution"].max()]
-        if len(finest) > 1 and finest["error"].notna().any():
-            best = finest.loc[finest["error"].idxmin()]
+        fe = pd.to_numeric(finest["error"], errors="coerce")
+        if len(finest) > 1 and fe.notna().any():
+            best = finest.loc[fe.idxmin()]
             parts.append(f"Most accurate at the finest resolution: {best['variant']}.")
     parts.append("SPH's integral interpolant is second-order accurate, but the summation over disordered "
                  "particles adds an error that does not vanish with resolution alone (thesis Sec. 2.1), so an "
@@ -212,18 +230,22 @@ def decay_table(table, targets):
             f"Re = {float(targets['taylor_green_re']):g}.")
     if checked.empty:
         return text + " No run of this profile is at the target resolution and Reynolds number."
-    fails = checked[~checked["meets_target"].astype(bool)]
-    text += f" {len(checked) - len(fails)} of {len(checked)} variants at the target resolution meet it"
-    text += (f"; failing: {', '.join(f'{r.variant} ({pct(r.relative_error)})' for r in fails.itertuples())}."
-             if len(fails) else ".")
-    return text
+    met = checked["meets_target"].map(is_met).astype(bool)
+    stopped = checked["meets_target"].map(lambda v: isinstance(v, str) and v.startswith("stopped at")).astype(bool)
+    fails = checked[~met & ~stopped]
+    text += f" {int(met.sum())} of {len(checked)} variants at the target resolution meet it"
+    text += (f"; failing: {', '.join(f'{r.variant} ({pct(r.relative_error)})' for r in fails.itertuples())}"
+             if len(fails) else "")
+    text += (f"; stopped (not met): {'; '.join(f'{r.variant} {r.meets_target}' for r in checked[stopped].itertuples())}"
+             if stopped.any() else "")
+    return text + "."
 
 
 def channel_errors_table(table, targets):
     if table.empty:
         return "Couette / Poiseuille profile errors: no runs."
     tol = float(targets["profile_rel"])
-    fails = table[~table["meets_target"].astype(bool)]
+    fails = table[~table["meets_target"].map(is_met).astype(bool)]
     return (f"Couette and Poiseuille profile error at every snapshot time of every run (RMS over fluid particles, "
             f"relative to the peak speed), against the {pct(tol)} target: {len(table) - len(fails)} of "
             f"{len(table)} (run, time) pairs meet it.")
@@ -231,7 +253,7 @@ def channel_errors_table(table, targets):
 
 def cavity_table(table, targets):
     tol = float(targets["cavity_rel"])
-    n_ok = int(table["meets_target"].sum())
+    n_ok = int(table["meets_target"].map(is_met).sum())
     return (f"SPH centreline velocities at the points tabulated by Ghia et al. (1982), beside their values; "
             f"{n_ok} of {len(table)} points lie within {pct(tol)} of the lid speed.")
 
@@ -769,7 +791,7 @@ def validation_presets(table, errors, reference):
             sub = sub.sort_values("resolution")
             for tn, tm in thesis_cols:
                 tl = preset_label(tn, tm)
-                ok = sub[[rl, tl]].dropna()
+                ok = sub[[rl, tl]].apply(pd.to_numeric, errors="coerce").dropna()
                 if ok.empty:
                     continue
                 last = ok.iloc[-1]
@@ -904,14 +926,20 @@ def energy_ledger(table, tolerance):
     if table is None or table.empty:
         return " ".join(parts)
     res = pd.to_numeric(table["residual_rel"], errors="coerce")
-    bad = table[~(res <= tol)]
+    stop = stopped_mask(table)
+    bad = table[~(res <= tol) & ~stop]
+    res = res.where(~stop)
     worst = table.loc[res.idxmax()] if res.notna().any() else None
-    parts.append(f"{len(table) - len(bad)} of {len(table)} runs stay below {tol:g}")
+    parts.append(f"{len(table) - len(bad) - int(stop.sum())} of {len(table)} runs stay below {tol:g}")
     if worst is not None:
         parts[-1] += (f"; the largest residual is {float(worst.residual_rel):.2e} ({worst.study} {worst.scene} "
                       f"{worst.variant}, resolution {worst.resolution})")
     if len(bad):
         parts[-1] += (". ABOVE the tolerance: " + ", ".join(f"{r.study} {r.scene} {r.variant} {r.resolution}"
                                                           for r in bad.itertuples()))
+    if stop.any():
+        parts[-1] += ("; STOPPED by a guard (not counted as below): "
+                      + "; ".join(f"{r['study'] if 'study' in r else ''} {r['scene']} {r['variant']} "
+                                  f"{r['resolution']} {run_status(r)}" for _, r in table[stop].iterrows()))
     parts[-1] += "."
     return " ".join(parts)

@@ -16,7 +16,6 @@ import shutil
 from importlib import resources
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 import xarray as xr
 import yaml
@@ -74,33 +73,9 @@ def _table(name, table_files, report_tables, index, caption):
 
 
 def targets_summary(errors, targets, reference):
-    """One row per scene: the target, our number, and whether it is met (the report's at-a-glance table)."""
-    rows = []
-    for scene in [s for s in SCENE_ORDER if s in set(errors["scene"])]:
-        sentence = captions.target_sentence(errors, scene, targets, reference)
-        ref = errors[(errors["scene"] == scene) & (errors["variant"].astype(str) == str(reference))]
-        value, met, where, tol = np.nan, None, "", captions._scene_target(scene, targets)
-        if not ref.empty:
-            if scene == "taylor_green":
-                hit = ref[(ref["resolution"].astype(int) == int(targets["taylor_green_nx"]))
-                          & np.isclose(pd.to_numeric(ref.get("re"), errors="coerce"), float(targets["taylor_green_re"]))]
-                tol = float(targets["taylor_green_decay_rel"])
-                if not hit.empty:
-                    value, where = float(hit["error"].iloc[0]), f"nx = {int(hit['resolution'].iloc[0])}"
-                    met = bool(value <= tol)
-                else:
-                    where = "target resolution not run"
-            else:
-                f = ref.sort_values("resolution").iloc[-1]
-                tol = float(targets["profile_rel"] if scene != "lid_driven_cavity" else targets["cavity_rel"])
-                value = float(f.get("max_error", f["error"]) if scene == "lid_driven_cavity" else f["error"])
-                if not np.isfinite(value):
-                    value = float(f["error"])
-                where = f"{captions.RES_KEY[scene]} = {int(f['resolution'])}"
-                met = bool(value <= tol) if np.isfinite(value) else False
-        rows.append({"scene": scene_title(scene), "target": captions.pct(tol), "ours": captions.pct(value),
-                     "run": f"{reference}, {where}", "meets_target": met, "note": sentence})
-    return pd.DataFrame(rows, columns=["scene", "target", "ours", "run", "meets_target", "note"])
+    """One row per scene: the target, our number, and whether it is met (the report's at-a-glance table); a
+    guard-stopped run shows "stopped at t = T: cause" instead (reports.tables.targets_table)."""
+    return tables.targets_table(errors, targets, reference)
 
 
 def design_table(config):

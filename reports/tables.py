@@ -12,6 +12,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from analysis.validation import is_stopped, stop_status
+
 # ----------------------------------------------------------------------------------------------- formatting
 
 
@@ -68,7 +70,13 @@ def html_table(df, formats=None, caption=None, classes="data", status_column=Non
     for _, row in df.iterrows():
         cls = ""
         if status_column is not None and status_column in df.columns and not _is_missing(row[status_column]):
-            cls = ' class="pass"' if bool(row[status_column]) else ' class="fail"'
+            v = row[status_column]
+            if is_met(v):
+                cls = ' class="pass"'
+            elif isinstance(v, str) and v.startswith("stopped at"):
+                cls = ' class="fail stopped"'
+            else:
+                cls = ' class="fail"'
         cells = "".join(f"<td>{html.escape(format_value(row[c], formats.get(c)))}</td>" for c in df.columns)
         out.append(f"<tr{cls}>{cells}</tr>")
     out.append("</tbody></table>")
@@ -84,6 +92,31 @@ def write_table(df, csv_path, html_path, formats=None, caption=None, status_colu
 
 
 # ----------------------------------------------------------------------------------------------- validation
+
+
+def is_met(value):
+    """True only for a real 'met' verdict (True, or 'True' after a CSV round trip); a stopped run's
+    'stopped at t = …' text, False, missing values are not."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    return isinstance(value, str) and value.strip() == "True"
+
+
+def run_status(row):
+    """'stopped at t = T: cause' for a row of a guard-stopped run (columns failure, stopped_at), else ''."""
+    get = row.get if hasattr(row, "get") else (lambda k, d=None: d)
+    return stop_status(get("failure"), get("stopped_at"))
+
+
+def stopped_mask(df):
+    """Boolean Series: which rows of an errors / ledger table are runs a guard stopped."""
+    if "failure" not in df.columns:
+        return pd.Series(False, index=df.index)
+    return df["failure"].map(is_stopped).astype(bool)
+
+
+def _statuses(df):
+    return [run_status(r) for _, r in df.iterrows()]
 
 
 def _ordered(df, reference=None, by=("scene", "variant", "resolution")):
@@ -102,8 +135,14 @@ def validation_errors_table(errors, reference=None):
     """Every validation run: scene, variant, settings, resolution, size, error, run time, and why a run that a
     guard stopped has no error (column `failure`, empty for runs that finished)."""
     cols = ["scene", "variant", "method", "kernel", "h_over_dp", "viscosity", "wall_order", "resolution",
-            "n_particles", "n_steps", "error", "signed_error", "wall_time_s", "loop_time_s", "failure"]
+            "n_particles", "n_steps", "error", "signed_error", "wall_time_s", "loop_time_s", "status", "failure"]
     df = _ordered(errors, reference)
+    if not df.empty:
+        df["status"] = [s or "finished" for s in _statuses(df)]
+        stop = stopped_mask(df)
+        if stop.any():  # the stop in place of the number
+            df["error"] = df["error"].astype(object)
+            df.loc[stop, "error"] = df.loc[stop, "status"]
     return df[[c for c in cols if c in df.columns]]
 
 
@@ -141,28 +180,42 @@ def validation_presets_table(errors, reference=None):
             row = {"scene": scene, "resolution": n}
             for name, method in cols:
                 hit = sub[(sub["variant"].astype(str) == name) & (sub["resolution"].astype(int) == n)]
-                row[preset_label(name, method)] = float(hit["error"].iloc[0]) if len(hit) else math.nan
+                if len(hit) and run_status(hit.iloc[0]):
+                    row[preset_label(name, method)] = run_status(hit.iloc[0])
+                else:
+                    row[preset_label(name, method)] = float(hit["error"].iloc[0]) if len(hit) else math.nan
             rows.append(row)
     return pd.DataFrame(rows, columns=["scene", "resolution"] + [preset_label(n, m) for n, m in cols])
 
 
 def orders_table(orders, reference=None):
-    cols = ["scene", "variant", "order", "C", "n_runs", "resolution_min", "resolution_max", "error_at_finest"]
+    cols = ["scene", "variant", "order", "C", "n_runs", "resolution_min", "resolution_max", "error_at_finest",
+            "stopped"]
     df = _ordered(orders, reference, by=("scene", "variant"))
+    if "finest_status" in df.columns:  # the finest run stopped: its stop in place of the number
+        st = [v if isinstance(v, str) and v.startswith("stopped at") else "" for v in df["finest_status"]]
+        df["error_at_finest"] = [v or e for v, e in zip(st, df["error_at_finest"].astype(object))]
     return df[[c for c in cols if c in df.columns]]
 
 
 def fit_orders(errors, fit_order):
-    """Per (scene, variant) convergence order p of error ~ C n^-p with ``fit_order`` (analysis.validation)."""
+    """Per (scene, variant) convergence order p of error ~ C n^-p with ``fit_order`` (analysis.validation).
+
+    Runs a guard stopped have no error and are left out of the fit; column ``stopped`` lists them
+    ("n = 50 stopped at t = …: cause"), ``finest_status`` is the stop of the finest run ('' if it finished)."""
     rows = []
     for (scene, variant), sub in errors.groupby(["scene", "variant"], sort=False):
         sub = sub.sort_values("resolution")
-        p, c = fit_order(sub["resolution"].to_numpy(float), sub["error"].to_numpy(float))
+        stop = stopped_mask(sub)
+        ok = sub[~stop]
+        p, c = fit_order(ok["resolution"].to_numpy(float), pd.to_numeric(ok["error"], errors="coerce").to_numpy(float))
+        stopped = "; ".join(f"n = {int(r['resolution'])} {run_status(r)}" for _, r in sub[stop].iterrows())
         rows.append({"scene": scene, "variant": variant, "order": p, "C": c, "n_runs": len(sub),
                      "resolution_min": int(sub["resolution"].min()), "resolution_max": int(sub["resolution"].max()),
-                     "error_at_finest": float(sub["error"].iloc[-1])})
+                     "error_at_finest": float(pd.to_numeric(sub["error"], errors="coerce").iloc[-1]),
+                     "stopped": stopped, "finest_status": run_status(sub.iloc[-1])})
     return pd.DataFrame(rows, columns=["scene", "variant", "order", "C", "n_runs", "resolution_min",
-                                       "resolution_max", "error_at_finest"])
+                                       "resolution_max", "error_at_finest", "stopped", "finest_status"])
 
 
 def decay_table(errors, targets, reference=None):
@@ -176,14 +229,66 @@ def decay_table(errors, targets, reference=None):
     at_target = (tg["resolution"].astype(int) == int(targets["taylor_green_nx"])) & np.isclose(
         pd.to_numeric(tg.get("re", np.nan), errors="coerce"), float(targets["taylor_green_re"]))
     tg["target"] = np.where(at_target, float(targets["taylor_green_decay_rel"]), np.nan)
-    tg["meets_target"] = [bool(e <= t) if at else None
-                          for e, t, at in zip(tg["relative_error"], tg["target"], at_target)]
+    status = _statuses(tg)
+    tg["meets_target"] = [(st if st else bool(e <= t)) if at else (st or None)
+                          for e, t, at, st in zip(tg["relative_error"], tg["target"], at_target, status)]
+    tg["status"] = [st or "finished" for st in status]
     tg["signed_error"] = pd.to_numeric(tg["decay_rate"]) / pd.to_numeric(tg["decay_rate_exact"]) - 1.0
     tg = _ordered(tg, reference, by=("variant", "resolution"))
     out = tg.rename(columns={"resolution": "nx"})
     cols = ["variant", "method", "nx", "re", "decay_rate", "decay_rate_exact", "relative_error", "signed_error",
-            "target", "meets_target"]
+            "target", "meets_target", "status"]
     return out[[c for c in cols if c in out.columns]]
+
+
+TARGET_SCENES = ("taylor_green", "couette", "poiseuille", "lid_driven_cavity")
+
+
+def targets_table(errors, targets, reference):
+    """The at-a-glance target table (report section `table-targets`): one row per scene with the target, our
+    number and the verdict (met True / False). When the run the target is checked on was stopped by a guard,
+    "stopped at t = T: cause" stands in place of both the number and the verdict: it never meets a target.
+    (Same rows as reports.report.targets_summary, which should delegate here.)"""
+    from . import captions
+    from .style import scene_title
+
+    rows = []
+    for scene in [s for s in TARGET_SCENES if s in set(errors["scene"])]:
+        sentence = captions.target_sentence(errors, scene, targets, reference)
+        ref = errors[(errors["scene"] == scene) & (errors["variant"].astype(str) == str(reference))]
+        value, met, where, tol = np.nan, None, "", captions._scene_target(scene, targets)
+        row = None
+        if not ref.empty:
+            if scene == "taylor_green":
+                tol = float(targets["taylor_green_decay_rel"])
+                hit = ref[(ref["resolution"].astype(int) == int(targets["taylor_green_nx"]))
+                          & np.isclose(pd.to_numeric(ref.get("re"), errors="coerce"),
+                                       float(targets["taylor_green_re"]))]
+                if not hit.empty:
+                    row = hit.iloc[0]
+                    where = f"nx = {int(row['resolution'])}"
+                else:
+                    where = "target resolution not run"
+            else:
+                row = ref.sort_values("resolution").iloc[-1]
+                tol = float(targets["profile_rel"] if scene != "lid_driven_cavity" else targets["cavity_rel"])
+                where = f"{captions.RES_KEY[scene]} = {int(row['resolution'])}"
+        ours = captions.pct(value)
+        if row is not None:
+            status = run_status(row)
+            if status:
+                ours = met = status
+            else:
+                value = float(pd.to_numeric(pd.Series([row.get("max_error", np.nan)
+                                                       if scene == "lid_driven_cavity" else row["error"]]),
+                                            errors="coerce").iloc[0])
+                if not np.isfinite(value):
+                    value = float(pd.to_numeric(pd.Series([row["error"]]), errors="coerce").iloc[0])
+                met = bool(value <= tol) if np.isfinite(value) else False
+                ours = captions.pct(value)
+        rows.append({"scene": scene_title(scene), "target": captions.pct(tol), "ours": ours,
+                     "run": f"{reference}, {where}", "meets_target": met, "note": sentence})
+    return pd.DataFrame(rows, columns=["scene", "target", "ours", "run", "meets_target", "note"])
 
 
 BUDGET_COLUMNS = ["total_error", "operator_error", "linear_part", "lattice_floor", "linear_minus_floor", "w_part",
@@ -238,7 +343,10 @@ def energy_ledger_table(ledger, tolerance):
     cols = ["study", "scene", "variant", "method", "resolution"] + LEDGER_COLUMNS
     df = ledger.copy()
     df["tolerance"] = float(tolerance)
-    df["within_tolerance"] = pd.to_numeric(df["residual_rel"], errors="coerce") <= float(tolerance)
+    df["within_tolerance"] = (pd.to_numeric(df["residual_rel"], errors="coerce") <= float(tolerance)).astype(object)
+    stop = stopped_mask(df)
+    if stop.any():  # a stopped run's ledger is never "ok": the stop in place of the verdict
+        df.loc[stop, "within_tolerance"] = [run_status(r) for _, r in df[stop].iterrows()]
     order = {"validation": 0, "conservation": 1, "anticlump": 2, "decaying": 3}
     df["_o"] = df["study"].map(order).fillna(9)
     df = df.sort_values(["_o", "scene", "variant", "resolution"], kind="stable").drop(columns="_o")
