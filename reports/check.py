@@ -1,16 +1,22 @@
 """Checks that a written report opens offline: every image and link resolves inside the report folder, every image
-is a valid PNG, and nothing is fetched from the network. Optionally renders the page in headless Chromium.
+is a valid PNG, and nothing is fetched from the network; and, with ``--browser``, that the page really works in
+headless Chromium (``browser_check``): every <img> loaded, no console error or uncaught exception, every internal
+link resolves.
 
-    python -m reports.check results/report/index.html      # prints problems, exit 1 if any
+    python -m reports.check results/report/index.html              # offline checks; exit 1 if any problem
+    python -m reports.check --browser results/report/index.html    # also the headless Chromium check
 """
 from __future__ import annotations
 
+import json
 import os
+import re
 import shutil
 import subprocess
 import sys
 import tempfile
 from html.parser import HTMLParser
+from uuid import uuid4
 from pathlib import Path
 from urllib.parse import unquote, urlparse
 
@@ -85,6 +91,11 @@ def static_problems(index):
     return problems
 
 
+def browser_required():
+    """True when SPHMIX_REQUIRE_BROWSER is set (CI): a missing Chromium must fail the browser tests, not skip them."""
+    return bool(os.environ.get("SPHMIX_REQUIRE_BROWSER"))
+
+
 def find_chromium():
     for name in ("chromium", "chromium-browser", "google-chrome", "chrome"):
         path = shutil.which(name)
@@ -106,10 +117,131 @@ def chromium(index, *args, timeout=120):
                               env=dict(os.environ, HOME=profile))
 
 
+# Injected as the first element of <head>, so it runs before any script of the report: it records console.error
+# calls, uncaught exceptions, unhandled promise rejections and failed resource loads; after `load` (and a moment
+# for late images) it writes a JSON verdict into the DOM as the <html> attribute data-sphmix-verdict.
+_PROBE = r"""<script>(function () {
+  var errors = [], failed = [];
+  function text(a) { try { return a instanceof Error ? String(a.stack || a) : typeof a === 'string' ? a : JSON.stringify(a); }
+                     catch (e) { return String(a); } }
+  var origError = console.error;
+  console.error = function () {
+    errors.push('console.error: ' + Array.prototype.map.call(arguments, text).join(' '));
+    return origError.apply(console, arguments);
+  };
+  window.addEventListener('error', function (ev) {
+    var t = ev.target;
+    if (t && t !== window && t.tagName) {  // a resource (img, link, script) failed to load
+      failed.push('<' + t.tagName.toLowerCase() + '> ' + (t.getAttribute('src') || t.getAttribute('href') || ''));
+    } else {
+      errors.push('uncaught: ' + (ev.message || text(ev.error)) + (ev.filename ? ' at ' + ev.filename.split('/').pop() + ':' + ev.lineno : ''));
+    }
+  }, true);
+  window.addEventListener('unhandledrejection', function (ev) { errors.push('unhandled rejection: ' + text(ev.reason)); });
+  function verdict() {
+    var images = [], brokenImages = [], links = [], brokenAnchors = [];
+    Array.prototype.forEach.call(document.images, function (img) {
+      var src = img.getAttribute('src') || '';
+      images.push(src);
+      if (!img.complete || !(img.naturalWidth > 0)) brokenImages.push(src);
+    });
+    Array.prototype.forEach.call(document.querySelectorAll('a[href], area[href]'), function (a) {
+      var href = a.getAttribute('href');
+      if (href.charAt(0) === '#') {
+        var id = decodeURIComponent(href.slice(1));
+        if (id && id !== 'top' && !document.getElementById(id) && !document.getElementsByName(id).length) brokenAnchors.push(href);
+      } else {
+        links.push(href);
+      }
+    });
+    document.documentElement.setAttribute('data-sphmix-verdict', JSON.stringify({
+      images: images, broken_images: brokenImages, console_errors: errors, failed_resources: failed,
+      broken_anchors: brokenAnchors, links: links}));
+  }
+  window.addEventListener('load', function () {
+    Array.prototype.forEach.call(document.images, function (img) { if (img.loading === 'lazy') img.loading = 'eager'; });
+    setTimeout(verdict, 500);
+  });
+})();</script>"""
+
+
+def _inject(html, snippet):
+    """``html`` with ``snippet`` as the first thing inside <head> (or <html>, or after the doctype)."""
+    for pattern in (r"<head\b[^>]*>", r"<html\b[^>]*>", r"<!doctype[^>]*>"):
+        m = re.search(pattern, html, flags=re.IGNORECASE)
+        if m:
+            return html[:m.end()] + snippet + html[m.end():]
+    return snippet + html
+
+
+def _broken_file_links(index, links):
+    """Relative links (not network, not data:/mailto:) whose target file does not exist."""
+    broken = []
+    for href in links:
+        url = urlparse(href)
+        if url.scheme in ("data", "mailto", "javascript") or url.scheme in ("http", "https", "ftp") \
+                or href.startswith("//"):
+            continue  # the offline check (static_problems) rejects network links
+        if url.scheme or href.startswith("/"):
+            broken.append(href)
+            continue
+        if url.path and not (Path(index).parent / unquote(url.path)).exists():
+            broken.append(href)
+    return broken
+
+
+def browser_check(index, timeout=120):
+    """Open ``index`` in headless Chromium and report what does not work there.
+
+    Returns a dict: ``images`` (every <img> src), ``broken_images`` (not loaded: naturalWidth 0), ``console_errors``
+    (console.error calls, uncaught exceptions, unhandled rejections), ``failed_resources`` (any element whose
+    resource failed to load), ``broken_links`` ("#id" with no such id, relative files that do not exist) and
+    ``ok`` (all of those empty). A copy of the page with a probe script is written beside it (so relative paths
+    resolve the same) and removed afterwards. Raises FileNotFoundError without Chromium, RuntimeError if
+    Chromium fails or the page never finishes loading.
+    """
+    index = Path(index)
+    probe = index.with_name(f".sphmix-probe-{uuid4().hex[:8]}.html")
+    probe.write_text(_inject(index.read_text(encoding="utf-8"), _PROBE), encoding="utf-8")
+    try:
+        res = chromium(probe, "--dump-dom", "--virtual-time-budget=10000", "--run-all-compositor-stages-before-draw",
+                       "--allow-file-access-from-files", "--window-size=1280,1600", timeout=timeout)
+    finally:
+        probe.unlink(missing_ok=True)
+    m = re.search(r'data-sphmix-verdict="([^"]*)"', res.stdout)
+    if m is None:
+        raise RuntimeError(f"chromium gave no verdict for {index} (exit {res.returncode}): the load event never "
+                           f"fired or the page did not render\n{res.stderr[-2000:]}")
+    from html import unescape
+    verdict = json.loads(unescape(m.group(1)))
+    shift = _PROBE.count("\n")  # the probe's extra lines come before the report's own scripts
+    verdict["console_errors"] = [
+        re.sub(rf"{re.escape(probe.name)}:(\d+)", lambda g: f"{index.name}:{int(g.group(1)) - shift}", e)
+        for e in verdict["console_errors"]]
+    broken_links = verdict.pop("broken_anchors") + _broken_file_links(index, verdict.pop("links"))
+    verdict["broken_links"] = broken_links
+    verdict["ok"] = not (verdict["broken_images"] or verdict["console_errors"] or verdict["failed_resources"]
+                         or broken_links)
+    return verdict
+
+
+def browser_problems(index, timeout=120):
+    """``browser_check`` as a list of readable problems (empty = fine)."""
+    v = browser_check(index, timeout=timeout)
+    return ([f"<img src={s!r}> did not load in Chromium" for s in v["broken_images"]]
+            + [f"console: {e}" for e in v["console_errors"]]
+            + [f"failed to load: {r}" for r in v["failed_resources"]]
+            + [f"link {h!r} does not resolve" for h in v["broken_links"]])
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
+    browser = "--browser" in argv
+    argv = [a for a in argv if a != "--browser"]
     index = argv[0] if argv else "results/report/index.html"
     problems = static_problems(index)
+    if browser:
+        problems += browser_problems(index)
     for p in problems:
         print(p)
     print(f"{index}: {'OK' if not problems else f'{len(problems)} problem(s)'}")

@@ -8,11 +8,25 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import pytest
 
-from reports.check import chromium, find_chromium, png_size, references, static_problems
+from reports.check import (browser_check, browser_required, chromium, find_chromium, png_size, references,
+                           static_problems)
 
-needs_chromium = pytest.mark.skipif(
-    find_chromium() is None and not __import__("os").environ.get("SPHMIX_REQUIRE_BROWSER"),
-    reason="headless chromium not installed (.ci/setup installs it)")
+# SPHMIX_REQUIRE_BROWSER=1 (set by .ci/run) turns a missing Chromium into a failure instead of a skip
+needs_chromium = pytest.mark.skipif(find_chromium() is None and not browser_required(),
+                                    reason="headless chromium not installed (.ci/setup installs it)")
+
+BROKEN_REPORT = """<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>broken</title></head>
+<body>
+<h1 id="top-section">A report with faults</h1>
+<nav><a href="#top-section">fine</a> <a href="#no-such-section">broken anchor</a>
+<a href="data.csv">fine file</a> <a href="tables/missing.csv">missing file</a></nav>
+<figure><img src="figures/good.png" alt="good"></figure>
+<figure><img src="figures/missing.png" alt="missing"></figure>
+<script>thisFunctionDoesNotExist();</script>
+<script>console.error("logged failure");</script>
+</body></html>
+"""
 
 IMG_PROBE = """<script>
 window.addEventListener('load', function () {
@@ -90,6 +104,54 @@ def test_report_folder_is_self_contained(synthetic_report, tmp_path):
     assert static_problems(moved / "index.html") == []
 
 
+def _broken_report(root):
+    (root / "figures").mkdir(parents=True)
+    fig, ax = plt.subplots(figsize=(2, 2))
+    ax.plot([0, 1])
+    fig.savefig(root / "figures" / "good.png")
+    plt.close(fig)
+    (root / "data.csv").write_text("a\n1\n")
+    index = root / "index.html"
+    index.write_text(BROKEN_REPORT)
+    return index
+
+
+@pytest.mark.browser
+@needs_chromium
+def test_browser_check_finds_each_fault(tmp_path):
+    """The browser check can fail: a missing image, a broken #link, a missing file link and script errors."""
+    index = _broken_report(tmp_path)
+    v = browser_check(index)
+    assert not v["ok"]
+    assert v["images"] == ["figures/good.png", "figures/missing.png"]
+    assert v["broken_images"] == ["figures/missing.png"]
+    assert v["broken_links"] == ["#no-such-section", "tables/missing.csv"]
+    assert len(v["console_errors"]) == 2, v["console_errors"]
+    assert "thisFunctionDoesNotExist" in v["console_errors"][0] and "index.html:9" in v["console_errors"][0]
+    assert "logged failure" in v["console_errors"][1]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["data.csv", "figures", "index.html"]  # probe removed
+
+
+@pytest.mark.browser
+@needs_chromium
+def test_browser_check_passes_a_sound_page(tmp_path):
+    index = _broken_report(tmp_path)
+    index.write_text(BROKEN_REPORT.replace('<a href="#no-such-section">broken anchor</a>', "")
+                     .replace("tables/missing.csv", "data.csv").replace("figures/missing.png", "figures/good.png")
+                     .replace("thisFunctionDoesNotExist();", "").replace('console.error("logged failure");', ""))
+    v = browser_check(index)
+    assert v["ok"], v
+    assert v["broken_images"] == v["console_errors"] == v["failed_resources"] == v["broken_links"] == []
+
+
+@pytest.mark.browser
+@needs_chromium
+def test_synthetic_report_passes_browser_check(synthetic_report):
+    v = browser_check(synthetic_report)
+    assert v["ok"], v
+    assert v["images"] == references(synthetic_report).imgs
+
+
 @pytest.mark.browser
 @needs_chromium
 def test_chromium_renders_and_loads_every_image(synthetic_report):
@@ -113,11 +175,8 @@ def test_chromium_renders_and_loads_every_image(synthetic_report):
 
 @pytest.mark.browser
 @needs_chromium
-def test_chromium_dump_dom_and_screenshot(synthetic_report, tmp_path):
-    res = chromium(synthetic_report, "--dump-dom")
-    assert res.returncode == 0, res.stderr[-2000:]
-    for src in references(synthetic_report).imgs:
-        assert f'src="{src}"' in res.stdout
+def test_chromium_screenshot_is_not_blank(synthetic_report, tmp_path):
+    # (images loading, links and console errors: test_synthetic_report_passes_browser_check)
     shot = tmp_path / "shot.png"
     res = chromium(synthetic_report, f"--screenshot={shot}", "--window-size=1280,1600", "--hide-scrollbars")
     assert res.returncode == 0 and shot.exists(), res.stderr[-2000:]

@@ -14,7 +14,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from reports.check import chromium, find_chromium, png_size, references, static_problems
+from reports.check import browser_check, browser_required, find_chromium, png_size, references, static_problems
 
 REPO = Path(__file__).resolve().parents[2]
 SNAKEMAKE = Path(sys.executable).with_name("snakemake")
@@ -71,13 +71,20 @@ def test_report_folder_works_when_moved(smoke, tmp_path):
     assert static_problems(moved / "index.html") == []
 
 
-@pytest.mark.skipif(find_chromium() is None, reason="headless chromium not installed")
-def test_report_renders_in_chromium(smoke):
+@pytest.mark.skipif(find_chromium() is None and not browser_required(),  # SPHMIX_REQUIRE_BROWSER=1: fail, not skip
+                    reason="headless chromium not installed (.ci/setup installs it)")
+def test_report_works_in_chromium(smoke):
+    """The whole smoke report opened in headless Chromium: every <img> loaded (naturalWidth > 0), no console error
+    or uncaught exception, no failed resource, every internal link (#id or relative file) resolves. That the
+    check can fail is shown in tests/reports/test_report_html.py::test_browser_check_finds_each_fault."""
     index = smoke["dir"] / "results" / "report" / "index.html"
-    res = chromium(index, "--dump-dom")
-    assert res.returncode == 0, res.stderr[-2000:]
-    for src in references(index).imgs:
-        assert f'src="{src}"' in res.stdout
+    v = browser_check(index)
+    assert v["broken_images"] == [], v["broken_images"]
+    assert v["console_errors"] == [], v["console_errors"]
+    assert v["failed_resources"] == [], v["failed_resources"]
+    assert v["broken_links"] == [], v["broken_links"]
+    assert v["images"] == references(index).imgs and len(v["images"]) == 13 + 1 + 10
+    assert v["ok"]
 
 
 def test_every_rule_has_log_and_benchmark(smoke):
