@@ -6,7 +6,7 @@ import sys
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
 # the solver (imported lazily by analysis.error_budget) gets the job's threads, like a simulate job
-os.environ.setdefault("NUMBA_NUM_THREADS", str(snakemake.threads))  # noqa: F821
+os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # noqa: F821  (the job's threads, not the caller's)
 
 import pandas as pd  # noqa: E402
 import xarray as xr  # noqa: E402
