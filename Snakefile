@@ -33,3 +33,29 @@ rule all:
     default_target: True
     input:
         REPORT_INDEX,
+
+
+# After a solver edit, say in one line which existing run files came from another solver and how to rerun them.
+# The solver sources are deliberately not rule inputs (an edit must not silently rerun hours of simulations), so
+# this is a warning, never a failure; it reads only the solver_hash attribute of each file.
+def _warn_stale_runs():
+    import glob
+    import sys
+
+    try:
+        paths = sorted(p for p in glob.glob("results/runs/**/*.nc", recursive=True)
+                       if not p.endswith(".failed.nc") and not os.path.basename(p).startswith("."))
+        if not paths:
+            return
+        from reports.provenance import stale_runs, stale_warning
+
+        stale = stale_runs(paths)
+        if stale:
+            print(stale_warning(stale), file=sys.stderr)
+    except Exception as exc:  # a check that cannot run must not stop the workflow
+        print(f"sphmix: could not check the run files' solver_hash ({type(exc).__name__}: {exc})",
+              file=sys.stderr)
+
+
+onstart:
+    _warn_stale_runs()

@@ -1,12 +1,13 @@
-"""Provenance of a report: git commit, package versions, and per-job wall times from Snakemake benchmark files."""
+"""Provenance of a report: git commit, package versions, per-job wall times from Snakemake benchmark files, and
+the run files made by another solver than the current one (stale runs: their `solver_hash` attribute differs)."""
 from __future__ import annotations
 
 import platform
+import shlex
 import subprocess
 from importlib import metadata
 from pathlib import Path
 
-import pandas as pd
 
 PACKAGES = ["sphmix", "numpy", "numba", "llvmlite", "scipy", "xarray", "netCDF4", "pandas", "matplotlib",
             "PyYAML", "jsonschema", "snakemake"]
@@ -44,6 +45,8 @@ def package_versions(packages=PACKAGES):
 def read_benchmarks(paths):
     """Snakemake benchmark TSVs (.../benchmarks/<rule>/<job>.tsv) -> DataFrame: rule, job (the wildcard part of
     the path), s (wall seconds), max_rss_mb."""
+    import pandas as pd  # here, not at the top: `snakemake` imports this module at every start
+
     rows = []
     for p in paths:
         p = Path(p)
@@ -62,3 +65,93 @@ def read_benchmarks(paths):
         rss = pd.to_numeric(df["max_rss"], errors="coerce").iloc[-1] if "max_rss" in df.columns else float("nan")
         rows.append({"rule": rule, "job": job, "s": float(df["s"].iloc[-1]), "max_rss_mb": rss})
     return pd.DataFrame(rows, columns=["rule", "job", "s", "max_rss_mb"])
+
+
+RERUN_RULES = ("simulate", "simulate_decaying")
+
+
+def current_solver_hash():
+    """solver.output.solver_hash() of the solver as it is now, without importing xarray (a third of a second at
+    every `snakemake` start): when solver.output is not imported yet, its solver_hash function alone is compiled
+    from its source with the names it uses; if that ever fails, solver.output is imported after all."""
+    import sys
+
+    if "solver.output" not in sys.modules:
+        try:
+            import ast
+            import functools
+            import hashlib
+            from importlib.util import find_spec
+
+            src = Path(find_spec("solver").origin).parent / "output.py"
+            tree = ast.parse(src.read_text())
+            keep = [n for n in tree.body if (isinstance(n, ast.FunctionDef) and n.name == "solver_hash")
+                    or (isinstance(n, ast.Assign) and any(getattr(t, "id", "") in ("SOLVER_DIR", "SOLVER_HASH_DIGITS")
+                                                           for t in n.targets))]
+            ns = {"__file__": str(src), "functools": functools, "hashlib": hashlib, "Path": Path}
+            exec(compile(ast.Module(body=keep, type_ignores=[]), str(src), "exec"), ns)
+            return ns["solver_hash"]()
+        except Exception:
+            pass
+    from solver.output import solver_hash
+
+    return solver_hash()
+
+
+def read_solver_hash(path):
+    """The `solver_hash` global attribute of one run file, or None when it has none (made before the hash
+    existed). Reads the attribute only (netCDF4 opens the header, no variable is read)."""
+    import netCDF4
+
+    with netCDF4.Dataset(path) as ds:
+        return str(ds.getncattr("solver_hash")) if "solver_hash" in ds.ncattrs() else None
+
+
+def stale_runs(paths, current=None):
+    """The run files among ``paths`` made by another solver than ``current`` (default: the solver as it is now,
+    solver.output.solver_hash()): a list of {path, solver_hash, current}, in the order given. solver_hash is
+    None when the file has no such attribute and "unreadable" when it cannot be opened; files that do not exist
+    are left out (they are not runs yet)."""
+    if current is None:
+        current = current_solver_hash()
+    out = []
+    for path in paths:
+        path = str(path)
+        if not Path(path).exists():
+            continue
+        try:
+            h = read_solver_hash(path)
+        except (OSError, RuntimeError, ValueError):
+            h = "unreadable"
+        if h != current:
+            out.append({"path": path, "solver_hash": h, "current": current})
+    return out
+
+
+def rerun_rules(stale):
+    """The rules that made the stale files: simulate and simulate_decaying, plus simulate_scaling when a scaling
+    run (results/runs/scaling/...) is among them."""
+    rules = list(RERUN_RULES)
+    if any("/runs/scaling/" in "/" + Path(r["path"]).as_posix() for r in stale):
+        rules.append("simulate_scaling")
+    return rules
+
+
+def rerun_commands(stale):
+    """(every job of the rules that made them, exactly these files) as two shell commands."""
+    rules = " ".join(rerun_rules(stale))
+    files = " ".join(shlex.quote(r["path"]) for r in stale)
+    return (f"snakemake --cores 2 --forcerun {rules}", f"snakemake --cores 2 --force {files}")
+
+
+def stale_hashes(stale):
+    """The distinct solver hashes of the stale files, 'none' for files without one, sorted."""
+    return sorted({r["solver_hash"] or "none" for r in stale})
+
+
+def stale_warning(stale):
+    """The one line `snakemake` prints at start when existing run files were made by another solver."""
+    n = len(stale)
+    return (f"sphmix: {n} run file{'s' if n != 1 else ''} {'were' if n != 1 else 'was'} made by another solver "
+            f"version (solver_hash {', '.join(stale_hashes(stale))}; now {stale[0]['current']}); rerun "
+            f"{'them' if n != 1 else 'it'} with: {rerun_commands(stale)[0]}")

@@ -24,7 +24,7 @@ from analysis.scaling import scaling_targets
 
 from . import captions, tables
 from .html import Figure, Section, Table, Text, write
-from .provenance import git_info, package_versions, read_benchmarks
+from .provenance import git_info, package_versions, read_benchmarks, rerun_commands, stale_hashes, stale_runs
 from .style import scene_title
 
 SCENE_ORDER = ["taylor_green", "couette", "poiseuille", "lid_driven_cavity"]
@@ -315,6 +315,37 @@ def _decaying_section(p, index):
                    id="decaying")
 
 
+def stale_warning_html(stale):
+    """The one-line warning at the top of the report when some of its run files were made by another solver."""
+    n = len(stale)
+    return (f'<p class="verdict-fail" id="stale-warning"><strong>Warning:</strong> {n} run file'
+            f'{"s" if n != 1 else ""} behind this report {"were" if n != 1 else "was"} made by another solver '
+            f'version than the current one (solver_hash {html.escape(", ".join(stale_hashes(stale)))}, now '
+            f'{html.escape(str(stale[0]["current"]))}); their numbers may be out of date. The files and how to '
+            f'rerun them: <a href="#stale-runs">Provenance, stale runs</a>.</p>')
+
+
+def stale_runs_html(stale, n_runs, current):
+    """The provenance block on stale runs: how many of the report's run files came from another solver, which
+    (path, their hash against the current one), and the commands that rerun them."""
+    cur = html.escape(str(current))
+    if not stale:
+        return (f'<p id="stale-runs">Stale runs: 0 of {n_runs} run files; every run file was made by the current '
+                f'solver (solver_hash <code>{cur}</code>).</p>')
+    n = len(stale)
+    rows = "".join(f"<tr><td><code>{html.escape(r['path'])}</code></td>"
+                   f"<td><code>{html.escape(r['solver_hash'] or 'none (made before the hash existed)')}</code></td>"
+                   f"<td><code>{html.escape(str(r['current']))}</code></td></tr>" for r in stale)
+    every, exact = rerun_commands(stale)
+    return (f'<p id="stale-runs" class="verdict-fail">Stale runs: {n} of {n_runs} run files were made by another '
+            f'solver version than the current one (solver_hash <code>{cur}</code>); every number computed from '
+            f'them may be out of date.</p>'
+            f'<table class="stale-runs"><thead><tr><th>run file</th><th>its solver_hash</th>'
+            f'<th>current solver_hash</th></tr></thead><tbody>{rows}</tbody></table>'
+            f'<p>Rerun every simulation with <code>{html.escape(every)}</code>, or exactly these files with '
+            f'<code>{html.escape(exact)}</code>.</p>')
+
+
 def _provenance_section(p):
     git = git_info(p["repo"])
     versions = package_versions()
@@ -329,6 +360,8 @@ def _provenance_section(p):
     dl = "<dl class=\"kv\">" + "".join(f"<dt>{html.escape(k)}</dt><dd>{html.escape(str(v))}</dd>"
                                      for k, v in kv.items()) + "</dl>"
     blocks = [Text(dl)]
+    if p["run_files"]:
+        blocks.append(Text(stale_runs_html(p["stale"], len(p["run_files"]), p["solver_hash"])))
     if not bench.empty:
         shown = bench.sort_values(["rule", "job"]).rename(columns={"s": "wall_time_s"})
         blocks.append(Table(fragment=tables.html_table(shown), caption=captions.runtime_total(bench),
@@ -344,7 +377,7 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
                  centreline_csv=None, centreline_meta=None, reversibility_json=None, conservation_json=None,
                  benchmarks=(), repo=".", config=None, configfiles=(), scaling_runs_csv=None,
                  scaling_model_csv=None, scaling_params_json=None, decaying=None, anticlump_csv=None,
-                 ledger_tolerance=1e-3):
+                 ledger_tolerance=1e-3, run_files=(), solver_hash=None):
     """Write index.html (and copy its figures and CSVs beside it). Returns the index path.
 
     figures / report_figures: name -> source PNG / destination inside the report folder;
@@ -352,6 +385,9 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
     decaying: chapter 5 analysis files, keys ensemble, runs, fields, accuracy, summaries (list), ensembles (list:
     every preset's ensemble, the main one first). anticlump_csv: analysis/anticlump.csv (the anti-clumping
     caption); ledger_tolerance: the energy-residual tolerance the ledger caption checks against.
+    run_files: the run netCDFs behind the report; those whose solver_hash attribute is not ``solver_hash``
+    (default: the current solver's) are counted and listed in the provenance section, and a one-line warning
+    heads the validation section.
     """
     index = Path(index)
     errors = _read_csv(errors_csv)
@@ -372,7 +408,13 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
         "scaling_params": (_read_json(scaling_params_json) or {}).get("model"),
         "decaying": decaying or {},
         "anticlump": _read_csv(anticlump_csv), "ledger_tolerance": float(ledger_tolerance),
+        "run_files": [str(f) for f in run_files],
     }
+    if p["run_files"] and solver_hash is None:
+        from solver.output import solver_hash as current_solver_hash
+        solver_hash = current_solver_hash()
+    p["solver_hash"] = solver_hash
+    p["stale"] = stale_runs(p["run_files"], solver_hash) if p["run_files"] else []
     if p["centreline"] is not None and p["centreline_meta"] is None:
         first = p["centreline"].iloc[0]
         p["centreline_meta"] = {k: first[k] for k in ("re", "time", "variant", "resolution") if k in first}
@@ -381,7 +423,8 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
              "scenes below check it against exact or published solutions, with a ladder of resolutions per "
              "numerical variant, so that accuracy, order of convergence and cost can be compared. Targets and "
              "whether we meet them:</p>")
-    blocks = [Text(intro)]
+    blocks = [Text(stale_warning_html(p["stale"]))] if p["stale"] else []
+    blocks.append(Text(intro))
     if not errors.empty:
         summary = targets_summary(errors, targets, reference)
         blocks.append(Table(fragment=tables.html_table(summary.drop(columns="note"), status_column="meets_target"),

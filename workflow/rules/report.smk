@@ -48,5 +48,9 @@ rule build_report:
         scenes=SCENES,
         reference_variant=REFERENCE_VARIANT,
         profiles={s: channel_profiles_nc(s) for s in CHANNEL_SCENES},
+        # the run files behind the report (simulate, simulate_decaying, simulate_scaling outputs): the provenance
+        # section counts those made by another solver (their solver_hash attribute). A param, not an input: the
+        # report already depends on them through the analysis files.
+        run_files=[r["path"] for r in ledger_runs()] + [r["path"] for r in scaling_runs()],
     script:
         "../scripts/build_report.py"

@@ -32,5 +32,6 @@ build_report(
               "ensembles": [inp.decaying_ensembles] if isinstance(inp.decaying_ensembles, str)
               else list(inp.decaying_ensembles)},
     anticlump_csv=one(inp.anticlump), ledger_tolerance=p.targets["energy_residual_rel"],
+    run_files=list(p.run_files),
 )
 print("report written:", snakemake.output.index)  # noqa: F821
