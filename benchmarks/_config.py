@@ -1,0 +1,24 @@
+"""What the step benchmark measures against: the scene, the yardstick and the targets (the one place they are set).
+
+The benchmarks/ folder is not a package: bench_step.py and its helpers import each other by module name, with
+this folder on sys.path (it is when a script here is run; the tests add it).
+"""
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+
+# the yardstick, relative to the repository root: run as a subprocess, never imported or copied
+DEFAULT_REF = "../shared/bench/reference_rates.py"
+# the scene: the yardstick's kernel, smoothing length and periodicity
+PARAMS = {"kernel": "wendland_c2", "h_over_dp": 1.95, "viscosity": "monaghan_signal", "shifting": 0}
+
+# targets, both for the whole step at TARGET_N^2 particles
+TARGET_N = 300
+TARGET_STEP_RATIO = 0.6  # 1 thread: at most 0.6x the yardstick's ns per particle (1 thread)
+TARGET_SPEEDUP = 1.8  # 2 threads at least 1.8x faster than 1
+
+
+def log(*a):
+    print(*a, file=sys.stderr, flush=True)
