@@ -165,6 +165,36 @@ _PROBE = r"""<script>(function () {
 })();</script>"""
 
 
+def _geometry_probe(selectors):
+    """A script that, after `load` and document.fonts.ready, writes the <html> attribute data-sphmix-geometry: JSON
+    {selector: [box, ...]} with, for every element matching each selector (document order), its tag (localName),
+    namespace, computed display, text (first 80 characters), getBoundingClientRect() x, y, width, height, and the
+    same box for each of its element children (``children``), e.g. the numerator and denominator of an mfrac."""
+    return ("<script>(function () {\n  var selectors = " + json.dumps(list(selectors)).replace("</", "<\\/") + ";\n"
+            + r"""  function box(el) {
+    var r = el.getBoundingClientRect();
+    return {tag: el.localName, ns: el.namespaceURI, x: r.x, y: r.y, width: r.width, height: r.height};
+  }
+  function record() {
+    var out = {};
+    selectors.forEach(function (sel) {
+      out[sel] = Array.prototype.map.call(document.querySelectorAll(sel), function (el) {
+        var b = box(el);
+        b.display = getComputedStyle(el).display;
+        b.text = (el.textContent || '').slice(0, 80);
+        b.children = Array.prototype.map.call(el.children, box);
+        return b;
+      });
+    });
+    document.documentElement.setAttribute('data-sphmix-geometry', JSON.stringify(out));
+  }
+  window.addEventListener('load', function () {
+    var ready = document.fonts && document.fonts.ready ? document.fonts.ready : Promise.resolve();
+    ready.then(function () { setTimeout(record, 300); });
+  });
+})();</script>""")
+
+
 def _inject(html, snippet):
     """``html`` with ``snippet`` as the first thing inside <head> (or <html>, or after the doctype)."""
     for pattern in (r"<head\b[^>]*>", r"<html\b[^>]*>", r"<!doctype[^>]*>"):
@@ -190,7 +220,7 @@ def _broken_file_links(index, links):
     return broken
 
 
-def browser_check(index, timeout=120):
+def browser_check(index, timeout=120, geometry=None):
     """Open ``index`` in headless Chromium and report what does not work there.
 
     Returns a dict: ``images`` (every <img> src), ``broken_images`` (not loaded: naturalWidth 0), ``console_errors``
@@ -199,10 +229,15 @@ def browser_check(index, timeout=120):
     ``ok`` (all of those empty). A copy of the page with a probe script is written beside it (so relative paths
     resolve the same) and removed afterwards. Raises FileNotFoundError without Chromium, RuntimeError if
     Chromium fails or the page never finishes loading.
+
+    ``geometry``: optional CSS selectors (e.g. ``["#method math", "#method mfrac"]``); the result then also has
+    ``geometry``, for each selector the laid-out boxes of its elements in document order (``_geometry_probe``),
+    measured in the 1280 px wide window once the page and its fonts have loaded. It does not affect ``ok``.
     """
     index = Path(index)
+    snippet = _PROBE + (_geometry_probe(geometry) if geometry else "")
     probe = index.with_name(f".sphmix-probe-{uuid4().hex[:8]}.html")
-    probe.write_text(_inject(index.read_text(encoding="utf-8"), _PROBE), encoding="utf-8")
+    probe.write_text(_inject(index.read_text(encoding="utf-8"), snippet), encoding="utf-8")
     try:
         res = chromium(probe, "--dump-dom", "--virtual-time-budget=10000", "--run-all-compositor-stages-before-draw",
                        "--allow-file-access-from-files", "--window-size=1280,1600", timeout=timeout)
@@ -214,7 +249,7 @@ def browser_check(index, timeout=120):
                            f"fired or the page did not render\n{res.stderr[-2000:]}")
     from html import unescape
     verdict = json.loads(unescape(m.group(1)))
-    shift = _PROBE.count("\n")  # the probe's extra lines come before the report's own scripts
+    shift = snippet.count("\n")  # the probe's extra lines come before the report's own scripts
     verdict["console_errors"] = [
         re.sub(rf"{re.escape(probe.name)}:(\d+)", lambda g: f"{index.name}:{int(g.group(1)) - shift}", e)
         for e in verdict["console_errors"]]
@@ -222,6 +257,11 @@ def browser_check(index, timeout=120):
     verdict["broken_links"] = broken_links
     verdict["ok"] = not (verdict["broken_images"] or verdict["console_errors"] or verdict["failed_resources"]
                          or broken_links)
+    if geometry:
+        g = re.search(r'data-sphmix-geometry="([^"]*)"', res.stdout)
+        if g is None:
+            raise RuntimeError(f"chromium recorded no element geometry for {index}\n{res.stderr[-2000:]}")
+        verdict["geometry"] = json.loads(unescape(g.group(1)))
     return verdict
 
 
