@@ -288,20 +288,62 @@ def _taylor_green_error(ds, cfg):
     }
 
 
-def _channel_error(ds, cfg, scene):
+def channel_reference(ds, cfg=None):
+    """The exact start-up solution a Couette / Poiseuille run is compared with: (exact(y, t) with y from the
+    lower wall, the peak speed the errors are relative to, its name, the channel width, the lower wall's y)."""
+    cfg = scene_config(ds) if cfg is None else cfg
+    scene = _scene(ds)
     nu = float(ds.attrs["nu"])
     width = float(cfg.get("width") or (ds.attrs["domain_ymax"] - ds.attrs["domain_ymin"]))
     y0 = float(ds.attrs.get("domain_ymin", 0.0))  # lower wall
     if scene == "couette":
         speed = float(cfg["wall_speed"])
-        peak = speed
-        exact = lambda y, t: analytic_couette(y, t, nu, width, speed)  # noqa: E731
-        what = "wall speed"
-    else:
+        return (lambda y, t: analytic_couette(y, t, nu, width, speed)), speed, "wall speed", width, y0
+    if scene == "poiseuille":
         force = float(cfg["body_force"])
-        peak = force * width ** 2 / (8.0 * nu)
-        exact = lambda y, t: analytic_poiseuille(y, t, nu, width, force)  # noqa: E731
-        what = "steady peak speed F L^2/(8 nu)"
+        peak = force * width ** 2 / (8.0 * nu)  # steady centre-line speed
+        return ((lambda y, t: analytic_poiseuille(y, t, nu, width, force)), peak, "steady peak speed F L^2/(8 nu)",
+                width, y0)
+    raise ValueError(f"channel_reference: {scene!r} is not a channel scene")
+
+
+def channel_profiles(ds, variant, n_line=201):
+    """Particle and analytic u profiles of a channel run at each snapshot t > 0, normalised by the channel width
+    and the peak speed, with the profile error of each snapshot (for the profile figure), as an xr.Dataset."""
+    import xarray as xr
+
+    cfg = scene_config(ds)
+    err = run_error(ds)
+    exact, peak, label, width, y0 = channel_reference(ds, cfg)
+    label = label.split(" F ")[0]
+    times = np.asarray(ds["snapshot_time"].values, float)
+    keep = np.flatnonzero(times > 0)
+    fluid = np.asarray(ds["kind"].values).astype(int) == 0
+    y_line = np.linspace(0.0, 1.0, n_line)
+    y_sph = np.stack([(np.asarray(ds["y"].isel(snapshot=k).values, float)[fluid] - y0) / width for k in keep])
+    u_sph = np.stack([np.asarray(ds["u"].isel(snapshot=k).values, float)[fluid] / peak for k in keep])
+    u_exact = np.stack([exact(y_line * width, times[k]) / peak for k in keep])
+    by_time = {round(float(t), 12): float(e) for t, e in (err.get("profile_errors") or [])}
+    profile_error = [by_time.get(round(float(times[k]), 12), np.nan) for k in keep]
+    return xr.Dataset(
+        {
+            "y_sph": (("snapshot", "particle"), y_sph, {"long_name": "particle height / channel width", "units": "1"}),
+            "u_sph": (("snapshot", "particle"), u_sph, {"long_name": f"particle u / {label}", "units": "1"}),
+            "u_exact": (("snapshot", "y_line"), u_exact, {"long_name": f"analytic u / {label}", "units": "1"}),
+            "profile_error": (("snapshot",), np.asarray(profile_error, float),
+                              {"long_name": "RMS deviation of u from the analytic profile / peak speed",
+                               "units": "1"}),
+        },
+        coords={"snapshot_time": (("snapshot",), times[keep], {"units": "s", "long_name": "time"}),
+                "y_line": (("y_line",), y_line, {"units": "1", "long_name": "height / channel width"})},
+        attrs={"scene": _scene(ds), "variant": variant, "resolution": int(err["resolution"]),
+               "resolution_key": "ny", "peak_speed": peak, "peak_label": label, "nu": float(ds.attrs["nu"]),
+               "width": width, "error_metric": err["error_metric"], "status": err.get("status", "")},
+    )
+
+
+def _channel_error(ds, cfg, scene):
+    exact, peak, what, width, y0 = channel_reference(ds, cfg)
     profile, vertical = [], []
     times = np.asarray(ds["snapshot_time"].values, float)
     for k in np.flatnonzero(times > 0):
@@ -345,6 +387,34 @@ def _cavity_error(ds, cfg):
         "error_metric": f"RMS deviation from Ghia et al. (1982) Re={re} centreline velocities "
                         f"(u on x=0.5, v on y=0.5, final snapshot), relative to the lid speed",
     }
+
+
+def cavity_centreline(ds, variant, n_line=101):
+    """SPH centreline velocities of a cavity run over the lid speed: a dense line (kind "dense") and the points
+    Ghia et al. (1982) tabulate, beside their values (kind "ghia"), as one DataFrame (line u_vertical: u on
+    x = 1/2 against s = y; v_horizontal: v on y = 1/2 against s = x), for the figure and the table."""
+    err = run_error(ds)
+    xmin, xmax = float(ds.attrs["domain_xmin"]), float(ds.attrs["domain_xmax"])
+    ymin, ymax = float(ds.attrs["domain_ymin"]), float(ds.attrs["domain_ymax"])
+    s = np.linspace(0.0, 1.0, n_line)
+    u_line, _ = sph_interpolate(ds, -1, np.full_like(s, 0.5 * (xmin + xmax)), ymin + s * (ymax - ymin))
+    _, v_line = sph_interpolate(ds, -1, xmin + s * (xmax - xmin), np.full_like(s, 0.5 * (ymin + ymax)))
+    rows = []
+    for si, ui, vi in zip(s, u_line / LID_SPEED, v_line / LID_SPEED):
+        rows.append({"line": "u_vertical", "kind": "dense", "s": si, "sph": ui, "ghia": np.nan})
+        rows.append({"line": "v_horizontal", "kind": "dense", "s": si, "sph": vi, "ghia": np.nan})
+    if "u_profile" in err:  # a stopped run has no comparison
+        for si, a, b in zip(err["u_profile"]["y"], err["u_profile"]["u_sph"], err["u_profile"]["u_ghia"]):
+            rows.append({"line": "u_vertical", "kind": "ghia", "s": si, "sph": a, "ghia": b})
+        for si, a, b in zip(err["v_profile"]["x"], err["v_profile"]["v_sph"], err["v_profile"]["v_ghia"]):
+            rows.append({"line": "v_horizontal", "kind": "ghia", "s": si, "sph": a, "ghia": b})
+    df = pd.DataFrame(rows)
+    df["re"] = float(scene_config(ds)["re"])
+    df["time"] = float(ds["snapshot_time"].values[-1])
+    df["variant"] = variant
+    df["resolution"] = int(err["resolution"])
+    df["status"] = err.get("status", "")
+    return df
 
 
 def is_stopped(failure):
@@ -431,6 +501,35 @@ def fit_order(resolution, error):
     return float(-slope), float(math.exp(intercept))
 
 
+def _stopped_rows(df):
+    if "failure" not in df.columns:
+        return pd.Series(False, index=df.index)
+    return df["failure"].map(is_stopped).astype(bool)
+
+
+def fit_orders(errors):
+    """Per (scene, variant) of the error table: convergence order p of error ~ C n^-p (fit_order).
+
+    Runs a guard stopped have no error and are left out of the fit; column ``stopped`` lists them
+    ("n = 50 stopped at t = …: cause"), ``finest_status`` is the stop of the finest run ('' if it finished)."""
+    def status(r):
+        return stop_status(r.get("failure"), r.get("stopped_at"))
+
+    rows = []
+    for (scene, variant), sub in errors.groupby(["scene", "variant"], sort=False):
+        sub = sub.sort_values("resolution")
+        stop = _stopped_rows(sub)
+        ok = sub[~stop]
+        p, c = fit_order(ok["resolution"].to_numpy(float), pd.to_numeric(ok["error"], errors="coerce").to_numpy(float))
+        stopped = "; ".join(f"n = {int(r['resolution'])} {status(r)}" for _, r in sub[stop].iterrows())
+        rows.append({"scene": scene, "variant": variant, "order": p, "C": c, "n_runs": len(sub),
+                     "resolution_min": int(sub["resolution"].min()), "resolution_max": int(sub["resolution"].max()),
+                     "error_at_finest": float(pd.to_numeric(sub["error"], errors="coerce").iloc[-1]),
+                     "stopped": stopped, "finest_status": status(sub.iloc[-1])})
+    return pd.DataFrame(rows, columns=["scene", "variant", "order", "C", "n_runs", "resolution_min",
+                                       "resolution_max", "error_at_finest", "stopped", "finest_status"])
+
+
 def _drift(series, reference):
     series = np.asarray(series, float)
     if series.size == 0:
@@ -504,6 +603,39 @@ def energy_ledger(ds, tolerance=1e-3):
     if out["stopped"]:  # a stopped run never passes: its ledger ends where the guard stopped it
         out["within_tolerance"] = False
     return out
+
+
+def plain(value):
+    """numpy scalars and nested lists / dicts of them as plain Python, for JSON."""
+    if isinstance(value, (np.floating, np.integer)):
+        return value.item()
+    if isinstance(value, (list, tuple)):
+        return [plain(x) for x in value]
+    if isinstance(value, dict):
+        return {k: plain(x) for k, x in value.items()}
+    return value
+
+
+DETAIL_KEYS = ("path", "scene", "variant", "resolution", "status", "stopped_at")
+
+
+def split_details(table):
+    """The validation table split into its scalar columns (a DataFrame for the CSV, the columns everyone reads
+    first) and the per-run extras that are lists or dicts (profile errors, centreline samples), one dict per run
+    with DETAIL_KEYS, for the JSON. Returns (scalar, details, extra_column_names)."""
+    extras = [c for c in table.columns if table[c].map(lambda v: isinstance(v, (list, tuple, dict))).any()]
+    details = []
+    for _, row in table.iterrows():
+        d = {k: row[k] for k in DETAIL_KEYS if k in table.columns}
+        d["resolution"] = int(row["resolution"])
+        for c in extras:
+            v = row[c]
+            d[c] = v if isinstance(v, (list, tuple, dict)) else None
+        details.append(plain(d))
+    scalar = table.drop(columns=extras)
+    front = ["scene", "variant", "resolution", "error", "wall_time_s"]
+    scalar = scalar[front + [c for c in scalar.columns if c not in front]]
+    return scalar, details, extras
 
 
 _SORT = ["scene", "kernel", "q0", "h_over_dp", "viscosity", "density", "variant", "re", "resolution"]

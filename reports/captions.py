@@ -11,9 +11,12 @@ import math
 import numpy as np
 import pandas as pd
 
+from analysis.literature import LITERATURE as L
+from analysis.targets import RESOLUTION_KEY, check_target, meets, scene_tolerance
+
 from .style import scene_title
 from .tables import format_value as fv
-from .tables import is_met, run_status, stopped_mask
+from .tables import decaying_h, is_met, run_status, stopped_mask
 
 REFERENCE = {
     "taylor_green": "the exact Navier–Stokes solution, whose kinetic energy decays as exp(−16π²νt) "
@@ -22,7 +25,7 @@ REFERENCE = {
     "poiseuille": "the analytic start-up series solution (Morris, Fox & Zhu 1997)",
     "lid_driven_cavity": "the centreline velocities of Ghia, Ghia & Shin (1982)",
 }
-RES_KEY = {"taylor_green": "nx", "couette": "ny", "poiseuille": "ny", "lid_driven_cavity": "nx"}
+RES_KEY = RESOLUTION_KEY
 METRIC = {
     "taylor_green": "the relative error of the fitted kinetic-energy decay rate",
     "couette": "the largest (over snapshot times) RMS deviation of the particle velocities from the analytic "
@@ -48,66 +51,44 @@ def _finest(df):
 def _verdict(value, target):
     if value is None or not np.isfinite(value):
         return "could not be evaluated (no finite error)"
-    return (f"meets the {pct(target)} target" if value <= target
+    return (f"meets the {pct(target)} target" if meets(value, target)
             else f"FAILS the {pct(target)} target")
 
 
-def _scene_target(scene, targets):
-    return {"taylor_green": targets.get("taylor_green_decay_rel"), "couette": targets.get("profile_rel"),
-            "poiseuille": targets.get("profile_rel"), "lid_driven_cavity": targets.get("cavity_rel")}.get(scene)
-
-
 def target_sentence(errors, scene, targets, reference):
-    """One sentence: is the scene's target met by the reference variant (or why it is not checked)."""
-    df = errors[(errors["scene"] == scene)]
-    ref = df[df["variant"].astype(str) == str(reference)]
-    key = RES_KEY[scene]
-    if ref.empty:
+    """One sentence: is the scene's target met by the reference variant (or why it is not checked); the verdict
+    is analysis.targets.check_target's."""
+    c = check_target(errors, scene, targets, reference)
+    key = RES_KEY.get(scene, "n")
+    if c.tolerance is None:
+        return ""
+    if c.reason.startswith("the reference variant"):
         return f"The reference variant {reference} was not run for this scene, so the target is not checked."
+    tol = c.tolerance
+    ref = errors[(errors["scene"] == scene) & (errors["variant"].astype(str) == str(reference))]
     if scene == "taylor_green":
-        n_t, re_t, tol = int(targets["taylor_green_nx"]), float(targets["taylor_green_re"]), \
-            float(targets["taylor_green_decay_rel"])
-        hit = ref[(ref["resolution"].astype(int) == n_t)
-                  & np.isclose(pd.to_numeric(ref.get("re"), errors="coerce"), re_t)]
-        if hit.empty:
+        n_t, re_t = int(targets["taylor_green_nx"]), float(targets["taylor_green_re"])
+        head = f"Target: decay rate within {pct(tol)} at nx = {n_t}, Re = {re_t:g}"
+        if not c.row:
             finest = _finest(ref)
-            return (f"Target: decay rate within {pct(tol)} at nx = {n_t}, Re = {re_t:g}. This profile did not run "
-                    f"that case (finest nx = {int(finest['resolution'])}, Re = {fv(finest.get('re'))}); at its "
-                    f"finest resolution the {reference} error is {pct(finest['error'])}, which "
-                    f"{'would meet' if finest['error'] <= tol else 'would not meet'} the target.")
-        if run_status(hit.iloc[0]):
-            return (f"Target: decay rate within {pct(tol)} at nx = {n_t}, Re = {re_t:g}: the {reference} run "
-                    f"{run_status(hit.iloc[0])}, so it does NOT meet the target (no error to check).")
-        e = float(hit["error"].iloc[0])
-        return (f"Target: decay rate within {pct(tol)} at nx = {n_t}, Re = {re_t:g}: {reference} is off by "
-                f"{pct(e)}, so it {_verdict(e, tol)}." + _falls_with_resolution(ref, reference))
-    if scene in ("couette", "poiseuille"):
-        tol = float(targets["profile_rel"])
-        f = _finest(ref)
-        if run_status(f):
-            return (f"Target: transient profiles within {pct(tol)} (L2, relative to the peak speed). The finest "
-                    f"{reference} run ({key} = {int(f['resolution'])}) {run_status(f)}, so it does NOT meet the "
-                    f"target (no error to check).")
-        return (f"Target: transient profiles within {pct(tol)} (L2, relative to the peak speed). The finest "
-                f"{reference} run ({key} = {int(f['resolution'])}) has a largest profile error of "
-                f"{pct(f['error'])}: it {_verdict(float(f['error']), tol)}.")
-    if scene == "lid_driven_cavity":
-        tol = float(targets["cavity_rel"])
-        f = _finest(ref)
-        if run_status(f):
-            return (f"Target: centrelines within {pct(tol)} of Ghia et al. (relative to the lid speed). The finest "
-                    f"{reference} run ({key} = {int(f['resolution'])}) {run_status(f)}, so it does NOT meet the "
-                    f"target (no error to check).")
-        rms, mx = float(f["error"]), float(f.get("max_error", np.nan))
-        text = (f"Target: centrelines within {pct(tol)} of Ghia et al. (relative to the lid speed). The finest "
-                f"{reference} run ({key} = {int(f['resolution'])}) deviates by {pct(rms)} RMS and {pct(mx)} at "
-                f"worst: in RMS it {_verdict(rms, tol)}")
-        if np.isfinite(mx):
-            text += f", point by point it {_verdict(mx, tol)}."
-        else:
-            text += "."
-        return text
-    return ""
+            return (f"{head}. This profile did not run that case (finest nx = {int(finest['resolution'])}, Re = "
+                    f"{fv(finest.get('re'))}); at its finest resolution the {reference} error is "
+                    f"{pct(finest['error'])}, which "
+                    f"{'would meet' if meets(finest['error'], tol) else 'would not meet'} the target.")
+        if c.status:
+            return (f"{head}: the {reference} run {c.status}, so it does NOT meet the target (no error to check).")
+        return (f"{head}: {reference} is off by {pct(c.value)}, so it {_verdict(c.value, tol)}."
+                + _falls_with_resolution(ref, reference))
+    what = ("transient profiles within {} (L2, relative to the peak speed)" if scene != "lid_driven_cavity"
+            else "centrelines within {} of Ghia et al. (relative to the lid speed)").format(pct(tol))
+    run = f"The finest {reference} run ({key} = {int(c.row['resolution'])})"
+    if c.status:
+        return f"Target: {what}. {run} {c.status}, so it does NOT meet the target (no error to check)."
+    if scene != "lid_driven_cavity":
+        return f"Target: {what}. {run} has a largest profile error of {pct(c.value)}: it {_verdict(c.value, tol)}."
+    rms = float(c.row["error"])
+    return (f"Target: {what}. {run} deviates by {pct(rms)} RMS and {pct(c.value)} at worst: point by point (the "
+            f"target's measure) it {_verdict(c.value, tol)}; in RMS it {_verdict(rms, tol)}.")
 
 
 def _falls_with_resolution(ref, reference):
@@ -263,7 +244,7 @@ def errors_table(table):
             f"figures, against the exact Taylor–Green decay, Morris et al.'s start-up series and Ghia et al.'s "
             f"centrelines; signed_error = k/k_exact − 1 for Taylor–Green) and the solver's own wall time "
             f"(wall_time_s, whole run; loop_time_s, time stepping only).")
-    if "failure" in table and table["failure"].fillna("").astype(str).str.len().gt(0).any():
+    if stopped_mask(table).any():
         text += " Runs a guard stopped have no error; column failure says why."
     return text
 
@@ -348,10 +329,11 @@ def isfinite(x):
 
 
 # ----------------------------------------------------------------------------------------------- scaling
-THESIS_SCALING = ("The thesis (Sec. 2.12, Fig. 2.5) decomposes the periodic 700 × 700 lattice into square blocks, one "
-                  "per CPU, exchanges particles within 2h_max of a neighbour's block and migrates leavers; it reports "
-                  "a speed-up T(1)/T(n) close to linear up to 36 CPUs (about 13,600 particles per CPU). It gives no "
-                  "table of times, so the comparison is with that statement and the ideal line.")
+THESIS_SCALING = (f"The thesis (Sec. 2.12, Fig. 2.5) decomposes the periodic {L['scaling_n']} lattice into square "
+                  "blocks, one per CPU, exchanges particles within 2h_max of a neighbour's block and migrates "
+                  f"leavers; it reports a speed-up T(1)/T(n) close to linear up to {L['scaling_cpus']} CPUs (about "
+                  f"{L['scaling_per_cpu']} particles per CPU). It gives no table of times, so the comparison is with "
+                  "that statement and the ideal line.")
 
 
 def _x(v, digits=3):
@@ -494,11 +476,11 @@ def decaying_reduction(ens):
     a = ens.attrs
     n, t_end, nr = int(a["n"]), float(a["t_end_common"]), int(a["n_runs"])
     parts = []
-    if n < 300:
-        parts.append(f"{n}² fluid particles instead of 300² (h = {2 * float(a.get('h_over_dp', 1.95)) / n:.3g} "
-                     f"instead of 0.013)")
-    if t_end < 60:
-        parts.append(f"runs end at t = {t_end:g} instead of t ≥ 60")
+    if n < L["ch5_n"].value:
+        parts.append(f"{n}² fluid particles instead of {L['ch5_n']} (h = {decaying_h(a):.3g} instead of "
+                     f"{L['ch5_h']})")
+    if t_end < L["ch5_t_L"].value:
+        parts.append(f"runs end at t = {t_end:g} instead of t ≥ {L['ch5_t_L'].value:g}")
     if nr < 12:
         parts.append(f"{nr} seed{'s' if nr != 1 else ''} instead of 12")
     method = a.get("cfg_method")
@@ -565,8 +547,10 @@ def decaying_angular_momentum(ens, runs_table):
             "which is √(4/3) = 1.155 times smaller, so the same run reads 15% higher. Thick lines: runs with no "
             f"or weak spin-up (colours: the class from the left-hand, rigid-rotation L̃, in both panels). Classes (|L̃| ≥ {level:g} by t = {by:g} strong, max |L̃| < "
             f"{0.3:g} none, weak between): {int(a['counts_strong'])} strong, {int(a['counts_weak'])} weak, "
-            f"{int(a['counts_none'])} none; the thesis found 10 of 12 strong, 2 little or none, Clercx et al. "
-            f"(1999) 8 strong, 2 weak, 2 none. The thesis' strong runs reach {level:g} by t ≈ 60 (Clercx ≈ 100); "
+            f"{int(a['counts_none'])} none; the thesis found {L['ch5_strong']} strong, {L['ch5_none'].value} "
+            f"little or none, Clercx et al. (1999) {L['clercx_strong'].value} strong, {L['clercx_weak'].value} "
+            f"weak, {L['clercx_none'].value} none. The thesis' strong runs reach {L['ch5_L_level']} by "
+            f"t {L['ch5_t_L']} (Clercx {L['clercx_t_L']}); "
             f"here {when}.{short} {decaying_reduction(ens)}")
 
 
@@ -576,13 +560,13 @@ def decaying_energy(ens, conv_table=None):
     t_e = float(a.get("t_E", math.nan))
     e_end = float(ens["energy_norm_mean"].values[-1])
     text = (f"Ensemble mean of E(t)/E(0) over {_runs(a['n_runs'])} (thick; each run thin), E(0) = 2000 (thesis "
-            f"Fig. 5.5). The thesis and Clercx et al. (1999) decay from 1 to {level:g} over about 60 time units at "
-            f"Re = 1500. " + (f"Ours reaches {level:g} at t = {t_e:.3g}" if isfinite(t_e) else
+            f"Fig. 5.5). The thesis and Clercx et al. (1999) decay from 1 to {L['ch5_E_level']} over about "
+            f"{L['clercx_t_E'].value:g} time units at Re = {L['ch5_re']}. " + (f"Ours reaches {level:g} at t = {t_e:.3g}" if isfinite(t_e) else
                                f"Ours does not reach {level:g}: not reached by t = {t_end:g}")
             + f"; E/E(0) = {e_end:.3g} at t = {t_end:g}.")
-    if isfinite(t_e) and t_e < 45 and int(a["n"]) < 300:
+    if isfinite(t_e) and t_e < 0.75 * L["ch5_t_E"].value and int(a["n"]) < L["ch5_n"].value:
         text += (f" The decay is much faster than the thesis': at {int(a['n'])}² the smoothing length is "
-                 f"{2 * float(a.get('h_over_dp', 1.95)) / int(a['n']):.3g} (thesis 0.013), so the energetic "
+                 f"{decaying_h(a):.3g} (thesis {L['ch5_h']}), so the energetic "
                  "Chebyshev modes of order ~8 (wavelength ~0.5) span only a few h and are dissipated numerically "
                  "within a few time units; see the resolution runs (Fig. 5.7) for how this changes with n.")
     return text + " " + decaying_reduction(ens)
@@ -591,8 +575,9 @@ def decaying_energy(ens, conv_table=None):
 def decaying_k2(ens):
     a = ens.attrs
     parts = [f"Ensemble mean of <k²> = Ω/E (5.6.2) in integer wavenumbers (λ = 2L/k), from the snapshots "
-             f"(thesis Fig. 5.6; thin: each run). Dashed: Clercx et al.'s t^−0.63 over 0.7 < t < 10 and the "
-             "thesis' t^−0.5 after t ≈ 20; dotted: our least-squares fits over the same windows."]
+             f"(thesis Fig. 5.6; thin: each run). Dashed: Clercx et al.'s t^{L['clercx_p']} over 0.7 < t < 10 "
+             f"and the thesis' t^{L['ch5_p_late'].value:g} after t ≈ 20; dotted: our least-squares fits over the "
+             "same windows."]
     for name, who in (("clercx", "0.7 < t < 10"), ("late", "t > 20")):
         p = a.get(f"p_{name}")
         if p is not None and isfinite(p):
@@ -665,7 +650,7 @@ def decaying_convergence(table, by):
     each = "; ".join(f"h/Δp = {float(r.h_over_dp):g} (n = {int(r.n)}): E/E(0) = {float(r.final_energy_norm):.3g}"
                      for r in df.sort_values("h_over_dp").itertuples())
     text = ("Fig. 5.8: E(t)/E(0) of one initial field for several h/Δp, n chosen so that h = h/Δp · 2/n stays "
-            f"(to rounding) fixed. The thesis (h = 0.013) finds h/Δp = 1.3 markedly more dissipative and "
+            f"(to rounding) fixed. The thesis (h = {L['ch5_h']}) finds h/Δp = 1.3 markedly more dissipative and "
             f"h/Δp ≥ 1.4 close to the spectral decay. Ours at the end of the runs: {each}.")
     if len(df) > 1:
         low = df.loc[df["final_energy_norm"].idxmin()]
@@ -690,15 +675,16 @@ def decaying_comparison(ens, others=()):
     """Caption of the comparison table: what each preset column is (wall treatment, kernel, anti-clumping,
     viscosity form, seeds), read from the runs' resolved config (ensemble attributes cfg_*)."""
     presets = [ens] + [o for o in others]
-    text = ("Chapter 5 at a glance: our ensembles beside the thesis' SPH runs (300², Re = 1500) and Clercx et al.'s "
-            "(1999) pseudospectral ones. " + "; ".join(_preset_sentence(e) for e in presets if "cfg_method" in
+    text = (f"Chapter 5 at a glance: our ensembles beside the thesis' SPH runs ({L['ch5_n']}, Re = {L['ch5_re']}) "
+            "and Clercx et al.'s (1999) pseudospectral ones. " + "; ".join(_preset_sentence(e) for e in presets if "cfg_method" in
                                                       e.attrs) + ". ")
     if len(presets) > 1 and all("counts_strong" in e.attrs for e in presets):
         text += ("Strong spin-up: " + ", ".join(f"{e.attrs.get('cfg_method', '?')} {int(e.attrs['counts_strong'])} "
                                                 f"of {int(e.attrs['n_runs'])}" for e in presets)
-                 + " (thesis 10 of 12, Clercx et al. 8 of 12); E/E(0) reaches the energy level at " +
+                 + f" (thesis {L['ch5_strong']}, Clercx et al. {L['clercx_strong']}); E/E(0) reaches the energy "
+                 "level at " +
                  ", ".join(f"{e.attrs.get('cfg_method', '?')} {_t(e.attrs.get('t_E'), e.attrs['t_end_common'])}"
-                           for e in presets) + " (thesis and Clercx ≈ 60). ")
+                           for e in presets) + f" (thesis and Clercx {L['ch5_t_E']}). ")
     return (text + "The note column is about the first preset. 'Not reached by t = …' means the run ended before "
             "the threshold was crossed. " + decaying_reduction(ens))
 

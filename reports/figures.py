@@ -22,6 +22,8 @@ import numpy as np
 import pandas as pd
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter, NullLocator, ScalarFormatter
 
+from analysis.literature import LITERATURE
+
 from .style import PANEL_2x2, SINGLE, WIDE, new_figure, scene_title, variant_styles
 
 RESOLUTION_LABEL = {"taylor_green": "$n_x$", "couette": "$n_y$", "poiseuille": "$n_y$",
@@ -450,7 +452,8 @@ def decaying_k2(ens):
         ax.plot(t[ok], row[ok], color="0.75", linewidth=0.6)
     ax.plot(t[ok], k2[ok], color="#D55E00", linewidth=2.0, marker=".", label=r"ensemble mean $\langle k^2\rangle$")
     a = ens.attrs
-    for name, p_ref, colour, who in (("clercx", -0.63, "#7B3294", "Clercx et al."), ("late", -0.5, "#009E73", "thesis SPH")):
+    for name, p_ref, colour, who in (("clercx", LITERATURE["clercx_p"].value, "#7B3294", "Clercx et al."),
+                                     ("late", LITERATURE["ch5_p_late"].value, "#009E73", "thesis SPH")):
         lo, hi = float(a.get(f"p_{name}_lo")), float(a.get(f"p_{name}_hi"))
         t_last = float(t[ok].max()) if ok.any() else hi
         hi_drawn = min(hi, t_last) if name == "clercx" else max(min(hi, t_last), lo * 1.5)

@@ -22,7 +22,7 @@ import yaml
 
 from analysis.scaling import scaling_targets
 
-from . import captions, tables
+from . import captions, glance, tables
 from .html import Figure, Section, Table, Text, write
 from .provenance import git_info, package_versions, read_benchmarks, rerun_commands, stale_hashes, stale_runs
 from .style import scene_title
@@ -372,6 +372,29 @@ def _provenance_section(p):
     return Section("Provenance", blocks, id="provenance")
 
 
+def _table_csv(p, name):
+    files = p["tables"].get(name)
+    return _read_csv(files["csv"]) if files else None
+
+
+def _glance_section(p):
+    """The first section: every target and published number beside ours (reports.glance)."""
+    rows = []
+    if not p["errors"].empty:
+        rows += glance.validation_rows(p["errors"], p["targets"], p["reference"])
+    rows += glance.ledger_row(_table_csv(p, "energy_ledger"), p["ledger_tolerance"], p["run_files"])
+    if p["scaling_runs"] is not None:
+        rows += glance.scaling_rows(scaling_targets(p["scaling_runs"], p["targets"]), p["run_files"])
+    rows += glance.decaying_rows(_table_csv(p, "decaying_comparison"), p["run_files"])
+    blocks = [Text(stale_warning_html(p["stale"]))] if p["stale"] else []
+    if rows:
+        table = glance.glance_table(rows, p["stale"])
+        blocks.append(Table(fragment=glance.glance_html(table), caption=glance.caption(table), id="table-glance"))
+    if not blocks:
+        return None
+    return Section("At a glance", blocks, id="at-a-glance")
+
+
 def build_report(index, *, title, profile, targets, reference, scenes, figures, report_figures, tables_,
                  report_tables, errors_csv=None, orders_csv=None, details_json=None, profiles=None,
                  centreline_csv=None, centreline_meta=None, reversibility_json=None, conservation_json=None,
@@ -418,18 +441,15 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
     if p["centreline"] is not None and p["centreline_meta"] is None:
         first = p["centreline"].iloc[0]
         p["centreline_meta"] = {k: first[k] for k in ("re", "time", "variant", "resolution") if k in first}
+    glance_section = _glance_section(p)
     method = Section("The SPH method", [Text(method_html())], id="method")
     intro = ("<p>The thesis (chapter 2) states the formulation but does not benchmark it on these flows; the four "
              "scenes below check it against exact or published solutions, with a ladder of resolutions per "
              "numerical variant, so that accuracy, order of convergence and cost can be compared. Targets and "
-             "whether we meet them:</p>")
-    blocks = [Text(stale_warning_html(p["stale"]))] if p["stale"] else []
-    blocks.append(Text(intro))
-    if not errors.empty:
-        summary = targets_summary(errors, targets, reference)
-        blocks.append(Table(fragment=tables.html_table(summary.drop(columns="note"), status_column="meets_target"),
-                            caption="Validation targets at a glance (reference variant; details in each "
-                                    "subsection).", id="table-targets"))
+             "whether we meet them are in each subsection.</p>")
+    blocks = [Text(intro)]
+    blocks.append(Text('<p>The verdict on each target is in the <a href="#at-a-glance">at-a-glance table</a> '
+                       "at the top; each scene's subsection below says how it was measured.</p>"))
     if p["config"].get("validation"):
         blocks.append(Table(fragment=tables.html_table(design_table(p["config"])),
                             caption="The study as configured in this profile: resolution ladders and scene "
@@ -440,5 +460,8 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
     decaying_ = _decaying_section(p, index)
     provenance = _provenance_section(p)
     subtitle = f"Profile {profile}. Thesis: M. Robinson, Turbulence and Viscous Mixing using SPH (Monash 2009)."
-    write(index, title, [s for s in (method, validation, scaling, decaying_, provenance) if s is not None], subtitle)
+    write(index, title, [s for s in (glance_section, method, validation, scaling, decaying_, provenance)
+                         if s is not None], subtitle)
+    if p["stale"]:  # every table row that came from a stale run file says so (rows carry data-run)
+        index.write_text(tables.mark_stale_rows(index.read_text(), p["stale"]))
     return index

@@ -12,6 +12,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from analysis.targets import TARGET_SCENES, check_target, meets, row_status, scene_tolerance
+from analysis.literature import LITERATURE
 from analysis.validation import is_stopped, stop_status
 
 # ----------------------------------------------------------------------------------------------- formatting
@@ -53,18 +55,23 @@ def format_value(value, fmt=None):
     return str(value)
 
 
+RUN_COLUMN = "path"  # the run file a row came from: not shown, carried as the row's data-run attribute
+
+
 def html_table(df, formats=None, caption=None, classes="data", status_column=None, headers=None):
     """An HTML <table> fragment of ``df`` (escaped; no inline styles, the report stylesheet styles it).
 
     ``status_column``: a column of booleans; its rows get class "pass" / "fail". ``headers``: display names of
-    some columns (the CSV keeps the column names).
+    some columns (the CSV keeps the column names). A ``path`` column (the run file of the row) is not shown: it
+    becomes the row's ``data-run`` attribute, by which the report marks rows that come from stale runs.
     """
     formats = formats or {}
     headers = headers or {}
+    shown = [c for c in df.columns if c != RUN_COLUMN]
     out = [f'<table class="{html.escape(classes)}">']
     if caption:
         out.append(f"<caption>{html.escape(caption)}</caption>")
-    out.append("<thead><tr>" + "".join(f"<th>{html.escape(str(headers.get(c, c)))}</th>" for c in df.columns)
+    out.append("<thead><tr>" + "".join(f"<th>{html.escape(str(headers.get(c, c)))}</th>" for c in shown)
                + "</tr></thead>")
     out.append("<tbody>")
     for _, row in df.iterrows():
@@ -77,10 +84,37 @@ def html_table(df, formats=None, caption=None, classes="data", status_column=Non
                 cls = ' class="fail stopped"'
             else:
                 cls = ' class="fail"'
-        cells = "".join(f"<td>{html.escape(format_value(row[c], formats.get(c)))}</td>" for c in df.columns)
-        out.append(f"<tr{cls}>{cells}</tr>")
+        run = row.get(RUN_COLUMN) if RUN_COLUMN in df.columns else None
+        attr = f' data-run="{html.escape(str(run), quote=True)}"' if isinstance(run, str) and run else ""
+        cells = "".join(f"<td>{html.escape(format_value(row[c], formats.get(c)))}</td>" for c in shown)
+        out.append(f"<tr{cls}{attr}>{cells}</tr>")
     out.append("</tbody></table>")
     return "\n".join(out) + "\n"
+
+
+def mark_stale_rows(fragment, stale):
+    """The fragment with every row whose data-run is a stale run file (reports.provenance.stale_runs entries)
+    marked: class "stale" and a leading "stale" label naming the solver that made it. Paths compare resolved."""
+    import re
+
+    bad = {str(Path(r["path"]).resolve()): r for r in stale}
+    if not bad:
+        return fragment
+
+    def one(m):
+        attrs, run = m.group(1), html.unescape(m.group(2))
+        r = bad.get(str(Path(run).resolve()))
+        if r is None:
+            return m.group(0)
+        if 'class="' in attrs:
+            attrs = attrs.replace('class="', 'class="stale ', 1)
+        else:
+            attrs += ' class="stale"'
+        label = (f'<span class="stale-mark" title="made by solver {html.escape(str(r["solver_hash"]))}, now '
+                 f'{html.escape(str(r["current"]))}">stale</span> ')
+        return f'<tr{attrs} data-run="{m.group(2)}"><td>{label}'
+
+    return re.sub(r'<tr((?: class="[^"]*")?) data-run="([^"]*)"><td>', one, fragment)
 
 
 def write_table(df, csv_path, html_path, formats=None, caption=None, status_column=None, headers=None):
@@ -104,8 +138,7 @@ def is_met(value):
 
 def run_status(row):
     """'stopped at t = T: cause' for a row of a guard-stopped run (columns failure, stopped_at), else ''."""
-    get = row.get if hasattr(row, "get") else (lambda k, d=None: d)
-    return stop_status(get("failure"), get("stopped_at"))
+    return row_status(row) if hasattr(row, "get") else ""
 
 
 def stopped_mask(df):
@@ -135,7 +168,8 @@ def validation_errors_table(errors, reference=None):
     """Every validation run: scene, variant, settings, resolution, size, error, run time, and why a run that a
     guard stopped has no error (column `failure`, empty for runs that finished)."""
     cols = ["scene", "variant", "method", "kernel", "h_over_dp", "viscosity", "wall_order", "resolution",
-            "n_particles", "n_steps", "error", "signed_error", "wall_time_s", "loop_time_s", "status", "failure"]
+            "n_particles", "n_steps", "error", "signed_error", "wall_time_s", "loop_time_s", "status", "failure",
+            "path"]
     df = _ordered(errors, reference)
     if not df.empty:
         df["status"] = [s or "finished" for s in _statuses(df)]
@@ -198,26 +232,6 @@ def orders_table(orders, reference=None):
     return df[[c for c in cols if c in df.columns]]
 
 
-def fit_orders(errors, fit_order):
-    """Per (scene, variant) convergence order p of error ~ C n^-p with ``fit_order`` (analysis.validation).
-
-    Runs a guard stopped have no error and are left out of the fit; column ``stopped`` lists them
-    ("n = 50 stopped at t = …: cause"), ``finest_status`` is the stop of the finest run ('' if it finished)."""
-    rows = []
-    for (scene, variant), sub in errors.groupby(["scene", "variant"], sort=False):
-        sub = sub.sort_values("resolution")
-        stop = stopped_mask(sub)
-        ok = sub[~stop]
-        p, c = fit_order(ok["resolution"].to_numpy(float), pd.to_numeric(ok["error"], errors="coerce").to_numpy(float))
-        stopped = "; ".join(f"n = {int(r['resolution'])} {run_status(r)}" for _, r in sub[stop].iterrows())
-        rows.append({"scene": scene, "variant": variant, "order": p, "C": c, "n_runs": len(sub),
-                     "resolution_min": int(sub["resolution"].min()), "resolution_max": int(sub["resolution"].max()),
-                     "error_at_finest": float(pd.to_numeric(sub["error"], errors="coerce").iloc[-1]),
-                     "stopped": stopped, "finest_status": run_status(sub.iloc[-1])})
-    return pd.DataFrame(rows, columns=["scene", "variant", "order", "C", "n_runs", "resolution_min",
-                                       "resolution_max", "error_at_finest", "stopped", "finest_status"])
-
-
 def decay_table(errors, targets, reference=None):
     """Taylor-Green kinetic-energy decay rate, measured against exact 16 pi^2 nu, with the target check at the
     target resolution and Reynolds number."""
@@ -230,65 +244,35 @@ def decay_table(errors, targets, reference=None):
         pd.to_numeric(tg.get("re", np.nan), errors="coerce"), float(targets["taylor_green_re"]))
     tg["target"] = np.where(at_target, float(targets["taylor_green_decay_rel"]), np.nan)
     status = _statuses(tg)
-    tg["meets_target"] = [(st if st else bool(e <= t)) if at else (st or None)
+    tg["meets_target"] = [(st if st else meets(e, t)) if at else (st or None)
                           for e, t, at, st in zip(tg["relative_error"], tg["target"], at_target, status)]
     tg["status"] = [st or "finished" for st in status]
     tg["signed_error"] = pd.to_numeric(tg["decay_rate"]) / pd.to_numeric(tg["decay_rate_exact"]) - 1.0
     tg = _ordered(tg, reference, by=("variant", "resolution"))
     out = tg.rename(columns={"resolution": "nx"})
     cols = ["variant", "method", "nx", "re", "decay_rate", "decay_rate_exact", "relative_error", "signed_error",
-            "target", "meets_target", "status"]
+            "target", "meets_target", "status", "path"]
     return out[[c for c in cols if c in out.columns]]
 
 
-TARGET_SCENES = ("taylor_green", "couette", "poiseuille", "lid_driven_cavity")
 
 
 def targets_table(errors, targets, reference):
-    """The at-a-glance target table (report section `table-targets`): one row per scene with the target, our
-    number and the verdict (met True / False). When the run the target is checked on was stopped by a guard,
-    "stopped at t = T: cause" stands in place of both the number and the verdict: it never meets a target.
-    (Same rows as reports.report.targets_summary, which should delegate here.)"""
+    """The validation rows of the at-a-glance table: one per scene with the target, our number and the verdict
+    (analysis.targets.check_target: met True / False; a stopped run's "stopped at t = T: cause" stands in place
+    of both the number and the verdict), the run file it came from (path) and the caption's sentence (note)."""
     from . import captions
     from .style import scene_title
 
     rows = []
     for scene in [s for s in TARGET_SCENES if s in set(errors["scene"])]:
-        sentence = captions.target_sentence(errors, scene, targets, reference)
-        ref = errors[(errors["scene"] == scene) & (errors["variant"].astype(str) == str(reference))]
-        value, met, where, tol = np.nan, None, "", captions._scene_target(scene, targets)
-        row = None
-        if not ref.empty:
-            if scene == "taylor_green":
-                tol = float(targets["taylor_green_decay_rel"])
-                hit = ref[(ref["resolution"].astype(int) == int(targets["taylor_green_nx"]))
-                          & np.isclose(pd.to_numeric(ref.get("re"), errors="coerce"),
-                                       float(targets["taylor_green_re"]))]
-                if not hit.empty:
-                    row = hit.iloc[0]
-                    where = f"nx = {int(row['resolution'])}"
-                else:
-                    where = "target resolution not run"
-            else:
-                row = ref.sort_values("resolution").iloc[-1]
-                tol = float(targets["profile_rel"] if scene != "lid_driven_cavity" else targets["cavity_rel"])
-                where = f"{captions.RES_KEY[scene]} = {int(row['resolution'])}"
-        ours = captions.pct(value)
-        if row is not None:
-            status = run_status(row)
-            if status:
-                ours = met = status
-            else:
-                value = float(pd.to_numeric(pd.Series([row.get("max_error", np.nan)
-                                                       if scene == "lid_driven_cavity" else row["error"]]),
-                                            errors="coerce").iloc[0])
-                if not np.isfinite(value):
-                    value = float(pd.to_numeric(pd.Series([row["error"]]), errors="coerce").iloc[0])
-                met = bool(value <= tol) if np.isfinite(value) else False
-                ours = captions.pct(value)
-        rows.append({"scene": scene_title(scene), "target": captions.pct(tol), "ours": ours,
-                     "run": f"{reference}, {where}", "meets_target": met, "note": sentence})
-    return pd.DataFrame(rows, columns=["scene", "target", "ours", "run", "meets_target", "note"])
+        c = check_target(errors, scene, targets, reference)
+        ours = c.status or captions.pct(c.value)
+        met = c.status or c.met
+        rows.append({"scene": scene_title(scene), "target": captions.pct(c.tolerance), "ours": ours,
+                     "run": f"{reference}, {c.where}", "meets_target": met, "path": c.path or "",
+                     "note": captions.target_sentence(errors, scene, targets, reference)})
+    return pd.DataFrame(rows, columns=["scene", "target", "ours", "run", "meets_target", "path", "note"])
 
 
 BUDGET_COLUMNS = ["total_error", "operator_error", "linear_part", "lattice_floor", "linear_minus_floor", "w_part",
@@ -350,22 +334,29 @@ def energy_ledger_table(ledger, tolerance):
     order = {"validation": 0, "conservation": 1, "anticlump": 2, "decaying": 3}
     df["_o"] = df["study"].map(order).fillna(9)
     df = df.sort_values(["_o", "scene", "variant", "resolution"], kind="stable").drop(columns="_o")
-    return df[[c for c in cols + ["within_tolerance", "failure"] if c in df.columns]].reset_index(drop=True)
+    return df[[c for c in cols + ["within_tolerance", "failure", "path"] if c in df.columns]].reset_index(drop=True)
 
 
 def channel_profile_errors_table(details, targets, reference=None):
     """Couette / Poiseuille profile error at every snapshot time, for every run (from run_error's
-    profile_errors), with the target check."""
+    profile_errors), with the target check. A stopped run gets one row: its stop time, and "stopped at t = T:
+    cause" in place of the error and the verdict."""
+    tol = scene_tolerance("couette", targets)
     rows = []
     for d in details:
         if d.get("scene") not in ("couette", "poiseuille"):
             continue
-        for t, err in d.get("profile_errors") or []:
-            rows.append({"scene": d["scene"], "variant": d["variant"], "resolution": d["resolution"],
-                         "time": float(t), "error": float(err), "target": float(targets["profile_rel"]),
-                         "meets_target": bool(float(err) <= float(targets["profile_rel"]))})
+        base = {"scene": d["scene"], "variant": d["variant"], "resolution": d["resolution"], "target": tol,
+                "path": d.get("path", "")}
+        status = d.get("status") or ""
+        if isinstance(status, str) and status.startswith("stopped at"):
+            rows.append({**base, "time": d.get("stopped_at", np.nan), "error": status, "meets_target": status})
+            continue
+        profile = d.get("profile_errors")
+        for t, err in (profile if isinstance(profile, (list, tuple)) else []):
+            rows.append({**base, "time": float(t), "error": float(err), "meets_target": meets(err, tol)})
     df = pd.DataFrame(rows, columns=["scene", "variant", "resolution", "time", "error", "target",
-                                     "meets_target"])
+                                     "meets_target", "path"])
     if df.empty:
         return df
     return _ordered(df, reference, by=("scene", "variant", "resolution", "time"))
@@ -376,7 +367,7 @@ def cavity_centreline_table(centreline, target):
     g = centreline[centreline["kind"] == "ghia"].copy()
     g["deviation"] = (g["sph"] - g["ghia"]).abs()
     g["target"] = float(target)
-    g["meets_target"] = g["deviation"] <= float(target)
+    g["meets_target"] = [meets(d, target) for d in g["deviation"]]
     g = g.rename(columns={"s": "position"})
     return g[["line", "position", "sph", "ghia", "deviation", "target", "meets_target"]].reset_index(drop=True)
 
@@ -460,10 +451,16 @@ def scaling_model_table(model):
 
 # ----------------------------------------------------------------------------------------------- chapter 5
 
-THESIS_CH5 = {"n": 300, "t_end": 60.0, "seeds": 12, "h": 0.013, "strong": 10, "weak": 0, "none": 2,
-              "t_L": 60.0, "t_E": 60.0, "p_late": -0.5, "k_accurate_over_n": 0.26}
-CLERCX_CH5 = {"runs": 12, "strong": 8, "weak": 2, "none": 2, "t_L": 100.0, "t_E": 60.0, "p_clercx": -0.63}
+L = LITERATURE  # the published numbers (analysis.literature), each with its source
 
+
+def decaying_h(attrs):
+    """The smoothing length of a decaying-box ensemble: h/dp * dp with dp = 2/n on [-1, 1]^2 (nan if unknown)."""
+    if "h" in attrs:
+        return float(attrs["h"])
+    if "h_over_dp" in attrs and "n" in attrs:
+        return float(attrs["h_over_dp"]) * 2.0 / int(attrs["n"])
+    return math.nan
 
 def time_or_not_reached(value, t_end, fmt=".3g"):
     """A crossing time as text, or "not reached by t = ..." when the run ended first (nan)."""
@@ -522,7 +519,7 @@ def decaying_comparison_table(ens, runs, acc=None, others=None):
     level, strong_by = float(a.get("strong_level", 0.6)), float(a.get("strong_by", 60.0))
     e_level = float(a.get("energy_level", 1e-3))
     short = t_end < strong_by
-    coarse = n < THESIS_CH5["n"]
+    coarse = n < L["ch5_n"].value
     ours = {ours_column(ens): _ours_cells(ens, runs, acc)}
     for o_ens, o_runs in others or []:
         ours.setdefault(ours_column(o_ens), _ours_cells(o_ens, o_runs))
@@ -535,53 +532,63 @@ def decaying_comparison_table(ens, runs, acc=None, others=None):
         r["note"] = note
         rows.append(r)
 
-    row("ensemble", "ensemble", "12 runs, 300², t ≥ 60", "12 runs, spectral",
-        "reduced from the thesis" if (coarse or short or nr < 12) else "the thesis' settings")
+    runs12 = int(L["ch5_runs"].value)
+    row("ensemble", "ensemble", f"{runs12} runs, {L['ch5_n']}, t ≥ {L['ch5_t_L'].value:g}",
+        f"{runs12} runs, spectral",
+        "reduced from the thesis" if (coarse or short or nr < runs12) else "the thesis' settings")
 
     def count_note(cls):
         if short and cls != "strong":
             return f"runs end at t = {t_end:g} < {strong_by:g}: a later spin-up is not seen and counts as weak/none"
         return ""
 
-    row("strong", f"strong spin-up (|L̃| ≥ {level:g} by t = {strong_by:g})", f"{THESIS_CH5['strong']} of 12",
-        f"{CLERCX_CH5['strong']} of 12", f"runs end at t = {t_end:g} < {strong_by:g}" if short else "")
-    row("weak", "weak spin-up", "– (2 show little or no spin-up)", f"{CLERCX_CH5['weak']} of 12", count_note("weak"))
-    row("none", "no spin-up", f"{THESIS_CH5['none']} of 12", f"{CLERCX_CH5['none']} of 12", count_note("none"))
-    row("thesis_counts", "same counts with the thesis' L_n = √(4ρE)", "10 / – / 2", "8 / 2 / 2",
+    row("strong", f"strong spin-up (|L̃| ≥ {level:g} by t = {strong_by:g})", str(L["ch5_strong"]),
+        str(L["clercx_strong"]), f"runs end at t = {t_end:g} < {strong_by:g}" if short else "")
+    row("weak", "weak spin-up", f"– ({L['ch5_none'].value} show little or no spin-up)", str(L["clercx_weak"]),
+        count_note("weak"))
+    row("none", "no spin-up", str(L["ch5_none"]), str(L["clercx_none"]), count_note("none"))
+    row("thesis_counts", "same counts with the thesis' L_n = √(4ρE)",
+        f"{L['ch5_strong'].value} / – / {L['ch5_none'].value}",
+        f"{L['clercx_strong'].value} / {L['clercx_weak'].value} / {L['clercx_none'].value}",
         "√(4ρE) is √(4/3) smaller than the rigid-rotation √(16ρE/3), so |L̃| reads 15% higher")
     t_e = float(a.get("t_E", math.nan))
     for col, conv in (("t_L", "rigid rotation"), ("t_L_thesis", "thesis √(4ρE)")):
         med, k = _median_time(runs, col)
         why = (f": our energy decays faster too (mean E/E(0) = {e_level:g} at t = {t_e:.3g}), the thesis' own "
                "'excess dissipation' explanation of its earlier spin-up" if np.isfinite(t_e) else "")
-        row(col, f"time for |L̃| to reach {level:g} ({conv})", "≈ 60", "≈ 100",
+        row(col, f"time for |L̃| to reach {level:g} ({conv})", str(L["ch5_t_L"]), str(L["clercx_t_L"]),
             f"no run reaches it within t_end = {t_end:g}" if not k else
-            ("earlier than the thesis" + why if med < 0.8 * THESIS_CH5["t_L"] else ""))
+            ("earlier than the thesis" + why if med < 0.8 * L["ch5_t_L"].value else ""))
     note = ""
-    if np.isfinite(t_e) and t_e < 0.8 * THESIS_CH5["t_E"]:
-        note = (f"faster decay than the thesis: {n}² particles (h = {2 * 1.95 / n:.3g} vs 0.013) add numerical "
+    if np.isfinite(t_e) and t_e < 0.8 * L["ch5_t_E"].value:
+        h_ours = decaying_h(a)
+        h_text = f"h = {h_ours:.3g} vs {L['ch5_h']}" if np.isfinite(h_ours) else f"the thesis' h = {L['ch5_h']}"
+        note = (f"faster decay than the thesis: {n}² particles ({h_text}) add numerical "
                 "dissipation (compare the resolution runs, Fig. 5.7)" if coarse else "faster decay than the thesis")
     elif not np.isfinite(t_e):
         note = f"the runs end at t = {t_end:g}"
-    row("t_E", f"time for mean E/E(0) to reach {e_level:g}", "≈ 60", "≈ 60 (Re 1500)", note)
+    row("t_E", f"time for mean E/E(0) to reach {e_level:g}", str(L["ch5_t_E"]),
+        f"{L['clercx_t_E']} (Re {L['ch5_re']})", note)
     p_c = float(a.get("p_clercx", math.nan))
-    row("p_clercx", "<k²> ~ t^p, 0.7 < t < 10", "slightly shallower than −0.63", "−0.63",
+    p_ref = float(L["clercx_p"].value)
+    row("p_clercx", "<k²> ~ t^p, 0.7 < t < 10", str(L["ch5_p_early"]), str(L["clercx_p"]),
         "" if not np.isfinite(p_c) else
         ("<k²> grows: the large eddies are dissipated faster than the cascade moves energy up in scale, and the "
          "boundary layers keep the enstrophy" if p_c > 0 else
-         ("shallower than Clercx: a weaker inverse cascade, as the thesis found" if p_c > -0.63
+         ("shallower than Clercx: a weaker inverse cascade, as the thesis found" if p_c > p_ref
           else "steeper than Clercx")))
     p_l = float(a.get("p_late", math.nan))
-    row("p_late", "<k²> ~ t^p, t > 20", "≈ −0.5", "similar to the thesis",
+    row("p_late", "<k²> ~ t^p, t > 20", str(L["ch5_p_late"]), "similar to the thesis",
         (f"needs samples over t = {float(a.get('p_late_lo', 20)):g}–{1.5 * float(a.get('p_late_lo', 20)):g} at "
          f"least (ours end at {t_end:g})" if not np.isfinite(p_l) else
-         (f"flatter than the thesis' −0.5 (E/E(0) is below {e_level:g} by then: little flow is left to organise)"
+         (f"flatter than the thesis' {L['ch5_p_late'].value:g} (E/E(0) is below {e_level:g} by then: little flow "
+          "is left to organise)"
           if p_l > -0.3 and np.isfinite(t_e) and t_e < float(a.get("p_late_lo", 20)) else
-          ("flatter than the thesis' −0.5" if p_l > -0.3 else ""))))
+          (f"flatter than the thesis' {L['ch5_p_late'].value:g}" if p_l > -0.3 else ""))))
     if acc is not None:
         aa = acc.attrs
         row("fourier", f"SPH Fourier transform within {100 * float(aa['tol']):g}% up to",
-            "k ≈ 80 = 0.26 N (N = 300, forced run at t ≈ 31)", "–",
+            str(L["ch4_k_accurate"]), "–",
             "lower: see the Fig. 4.5 caption" if float(aa["k_accurate_over_n"]) < 0.2 else "")
     return pd.DataFrame(rows, columns=["quantity", "thesis_sph", "clercx_1999", *ours, "note"])
 
@@ -589,7 +596,7 @@ def decaying_comparison_table(ens, runs, acc=None, others=None):
 def decaying_runs_table(runs):
     """One row per ensemble run: seed, class, crossing times (or not reached), exponents, cost."""
     cols = ["method", "seed", "n", "t_end", "spin_up", "spin_up_thesis", "max_abs_L", "final_L", "t_L", "t_L_thesis",
-            "t_E", "final_energy_norm", "p_clercx", "p_late", "n_steps", "wall_time_s", "failure"]
+            "t_E", "final_energy_norm", "p_clercx", "p_late", "n_steps", "wall_time_s", "failure", "path"]
     df = runs[[c for c in cols if c in runs.columns]].copy()
     for c in ("t_L", "t_L_thesis", "t_E"):
         if c in df:

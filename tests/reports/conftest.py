@@ -59,10 +59,9 @@ def errors():
 
 @pytest.fixture
 def orders(errors):
-    from analysis.validation import fit_order
-    from reports.tables import fit_orders
+    from analysis.validation import fit_orders
 
-    return fit_orders(errors, fit_order)
+    return fit_orders(errors)
 
 
 @pytest.fixture
@@ -238,7 +237,7 @@ def synthetic_ledger():
 
 def write_synthetic_report(root):
     """Lay out results/ like the workflow does, from synthetic data, and build the report. Returns index path."""
-    from analysis.validation import fit_order
+    from analysis.validation import fit_orders
     from reports import figures, tables
     from reports.report import build_report
     from reports.style import save_figure
@@ -247,7 +246,7 @@ def write_synthetic_report(root):
     for d in ("analysis", "figures", "tables", "benchmarks/simulate/validation/taylor_green/baseline"):
         (root / d).mkdir(parents=True, exist_ok=True)
     errors = synthetic_errors()
-    orders = tables.fit_orders(errors, fit_order)
+    orders = fit_orders(errors)
     errors.to_csv(root / "analysis/validation_errors.csv", index=False)
     orders.to_csv(root / "analysis/validation_orders.csv", index=False)
     figs = {}

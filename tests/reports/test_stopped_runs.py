@@ -9,7 +9,7 @@ import pytest
 import xarray as xr
 
 import solver
-from analysis.validation import energy_ledger, fit_order, validation_table
+from analysis.validation import energy_ledger, fit_orders, validation_table
 from reports import captions, tables
 from solver.errors import NumericalFailure
 from solver.runner import Runner
@@ -132,7 +132,7 @@ def test_tables_show_the_stop_in_place_of_number_and_verdict(source, request, ta
     captions.validation_presets(p, err, "ref")  # does not choke on the text cell
 
     # convergence orders: the stopped run is left out of the fit and named; finest shows the stop
-    o = tables.fit_orders(err, fit_order)
+    o = fit_orders(err)
     ref = o[o["variant"] == "ref"].iloc[0]
     assert ref["finest_status"] == text and text in ref["stopped"]
     ot = tables.orders_table(o, "ref")

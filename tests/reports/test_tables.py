@@ -5,12 +5,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis.validation import fit_order
+from analysis.validation import fit_orders
 from reports import tables
 
 
 def test_fit_orders_recovers_power_laws(errors):
-    orders = tables.fit_orders(errors, fit_order)
+    orders = fit_orders(errors)
     assert len(orders) == 4 * 3
     base = orders[(orders.scene == "couette") & (orders.variant == "baseline")].iloc[0]
     assert base.order == pytest.approx(1.5)

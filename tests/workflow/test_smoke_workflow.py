@@ -204,3 +204,170 @@ def test_snakemake_html_report(smoke):
     res = snakemake(smoke["dir"], "--report", "snakemake-report.html", timeout=600)
     assert res.returncode == 0, res.stderr[-3000:]
     assert (smoke["dir"] / "snakemake-report.html").stat().st_size > 10_000
+
+
+# ------------------------------------------------------------------ the report's numbers, recomputed from the runs
+class _Tables(__import__("html.parser").parser.HTMLParser):
+    """The cell texts of every <table> inside <div class="table" id=...>, by that id: list of rows (lists)."""
+
+    def __init__(self):
+        super().__init__()
+        self.tables, self._id, self._row, self._cell, self._depth = {}, None, None, None, 0
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "div" and "table" in (a.get("class") or "").split() and a.get("id"):
+            self._id = a["id"]
+            self.tables[self._id] = []
+        elif self._id and tag == "tr":
+            self._row = []
+        elif self._id and tag in ("td", "th") and self._row is not None:
+            self._cell = ""
+
+    def handle_endtag(self, tag):
+        if self._id and tag in ("td", "th") and self._cell is not None:
+            self._row.append(self._cell.strip())
+            self._cell = None
+        elif self._id and tag == "tr" and self._row is not None:
+            self.tables[self._id].append(self._row)
+            self._row = None
+        elif self._id and tag == "table":
+            self._id = None
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell += data
+
+
+def _report_tables(smoke):
+    p = _Tables()
+    p.feed((smoke["dir"] / "results" / "report" / "index.html").read_text())
+    return p.tables
+
+
+def _number(text):
+    """The first number of a cell ('1.23%' -> 0.0123, '0.00123' -> 0.00123, '3 of 12' -> 3)."""
+    import re
+
+    m = re.search(r"[-−]?\d+(?:\.\d+)?(?:e[-+]?\d+)?", text)
+    assert m, f"no number in {text!r}"
+    v = float(m.group(0).replace("−", "-"))
+    return v / 100.0 if text[m.end():m.end() + 1] == "%" else v
+
+
+def _close(shown, exact, digits):
+    """``shown`` is ``exact`` rounded to ``digits`` significant digits."""
+    return abs(shown - float(f"{exact:.{digits}g}")) <= 1e-12 * max(1.0, abs(exact))
+
+
+def _resolved_config(smoke):
+    """The configuration the workflow ran with, after defaults, as the report prints it (Provenance)."""
+    import html as _html
+    import re
+
+    import yaml
+
+    page = (smoke["dir"] / "results" / "report" / "index.html").read_text()
+    m = re.search(r"<summary>Resolved configuration \(after defaults\)</summary><pre>(.*?)</pre>", page, re.S)
+    assert m, "the report prints its resolved configuration"
+    return yaml.safe_load(_html.unescape(m.group(1)))
+
+
+def _validation_errors_from_runs(smoke):
+    """run_error of every validation run file, with the variant from its path runs/validation/SCENE/VARIANT/."""
+    from analysis.validation import validation_table
+
+    runs = sorted((smoke["dir"] / "results" / "runs" / "validation").rglob("*.nc"))
+    df = validation_table(runs)
+    df["variant"] = [Path(p).parent.name for p in df["path"]]
+    return df
+
+
+def test_report_numbers_equal_what_analysis_computes_from_the_runs(smoke):
+    """Every number of the at-a-glance validation rows, the ledger row and the thesis-vs-sphmix comparison table
+    in the smoke report equals analysis recomputed here from the run files (independently of the workflow's
+    CSVs), to the digits shown."""
+    import yaml
+
+    from analysis.targets import TARGET_SCENES, check_target
+    from analysis.validation import energy_ledger, run_error
+    from reports.style import scene_title
+
+    tables = _report_tables(smoke)
+    errors = _validation_errors_from_runs(smoke)
+    cfg = _resolved_config(smoke)
+    reference = cfg["validation"]["reference_variant"]
+    glance = {row[0]: row for row in tables["table-glance"][1:]}
+    checked = 0
+    for scene in TARGET_SCENES:
+        c = check_target(errors, scene, cfg["targets"], reference)
+        row = next(r for q, r in glance.items() if q.startswith(scene_title(scene) + ":"))
+        if not c.row:  # the run the target is checked on is not in this profile
+            assert row[3] == "n/a" and row[4].startswith("not checked"), (scene, row)
+        elif c.status:
+            assert row[3].startswith("stopped at") and row[4].startswith("stopped")
+        else:
+            assert _close(_number(row[3]), c.value * 100, 3) or _close(_number(row[3]), c.value, 3), (scene, row)
+            assert row[4].startswith("met" if c.met else "missed"), (scene, row)
+        checked += 1
+    # the ledger row: the largest residual over every run file of the report
+    import xarray as xr
+
+    worst = 0.0
+    all_runs = [p for study in ("validation", "conservation", "anticlump", "decaying")
+                for p in (smoke["dir"] / "results" / "runs" / study).rglob("*.nc")]
+    for p in all_runs:
+        with xr.open_dataset(p) as ds:
+            worst = max(worst, energy_ledger(ds.load())["residual_rel"])
+    row = next(r for q, r in glance.items() if q.startswith("energy ledger"))
+    assert _close(_number(row[3]), worst, 3), (row, worst)
+    assert f"(max of {len(all_runs)} runs)" in row[3]
+    # the thesis-vs-sphmix table: one cell per (scene, resolution, variant)
+    presets = tables["table-validation_presets"]
+    head = presets[0]
+    for cells in presets[1:]:
+        scene, n = cells[0], int(cells[1])
+        for col, text in zip(head[2:], cells[2:]):
+            variant = col.split(" (")[0]
+            hit = errors[(errors.scene == scene) & (errors.variant == variant) & (errors.resolution == n)]
+            if text == "–":
+                assert hit.empty, (scene, n, variant)
+                continue
+            assert len(hit) == 1
+            r = hit.iloc[0]
+            if r["status"]:
+                assert text.startswith("stopped at")
+            else:
+                assert _close(_number(text), float(r["error"]), 4), (scene, n, variant, text, r["error"])
+            checked += 1
+    assert checked > 10
+    # a control: the same check catches a number off in the third digit
+    assert not _close(_number("1.24%"), 0.0123, 3)
+    _ = run_error  # the recomputation above goes through validation_table -> run_error
+
+
+def test_decaying_counts_equal_what_analysis_computes_from_the_runs(smoke):
+    """The chapter-5 comparison table's spin-up counts (ours), recomputed from the decaying run files."""
+    import xarray as xr
+
+    from analysis.decaying import run_summary
+
+    tables = _report_tables(smoke)
+    comp = tables["table-decaying_comparison"]
+    head = comp[0]
+    ana = smoke["dir"] / "results" / "analysis"
+    for method in ("thesis", "sphmix"):
+        with xr.open_dataset(ana / f"decaying_ensemble_{method}.nc") as ens:
+            a = dict(ens.attrs)
+        seeds = [int(s) for s in str(a["seeds"]).split(",")]
+        counts = {"strong": 0, "weak": 0, "none": 0}
+        for seed in seeds:
+            f = (smoke["dir"] / "results" / "runs" / "decaying" / "decaying_box" / method /
+                 f"s{seed}_hdp{float(a['h_over_dp']):g}_t{float(a['t_end_common']):g}" / f"n{int(a['n'])}.nc")
+            with xr.open_dataset(f) as ds:
+                s = run_summary(ds.load(), strong_level=float(a["strong_level"]), strong_by=float(a["strong_by"]))
+            counts[str(s.attrs["spin_up"])] += 1
+        col = head.index(f"ours_{method}")
+        for cls, label in (("strong", "strong spin-up"), ("weak", "weak spin-up"), ("none", "no spin-up")):
+            row = next(r for r in comp[1:] if r[0].startswith(label))
+            assert row[col] == f"{counts[cls]} of {len(seeds)}", (method, cls, row[col], counts)

@@ -48,7 +48,7 @@ rule stability_case:
         overrides=lambda w: stability_overrides(w.case),
         sets=lambda w: shlex.split(cli_sets(stability_overrides(w.case))),
         spec=lambda w: STABILITY["cases"][w.case],
-        out=lambda w: run_nc("stability", "taylor_green", w.case, res_name("taylor_green", stability_overrides(w.case).get("nx", 50))),
+        out=lambda w: run_nc("stability", "taylor_green", w.case, res_name("taylor_green", stability_overrides(w.case)["nx"])),
     script:
         "../scripts/stability_case.py"
 

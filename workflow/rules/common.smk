@@ -118,7 +118,7 @@ def _factorial_variants(factorial, variants):
     return out
 
 
-RESOLUTION_KEY = {"taylor_green": "nx", "couette": "ny", "poiseuille": "ny", "lid_driven_cavity": "nx"}
+from analysis.targets import RESOLUTION_KEY, TARGET_SCENES  # scene -> resolution key, defined once
 
 
 def _check_semantics(cfg):
@@ -622,21 +622,12 @@ def run_overrides(study, scene, variant, res):
 
 
 def stability_overrides(case):
-    """Overrides of one stability case: base, then the case's own keys; dt from dt_over_cfl if given."""
+    """Overrides of one stability case: base, then the case's own keys. A case's dt_over_cfl is applied by the
+    job itself (workflow/scripts/stability_case.py), from the solver's own Courant limit of the built scene."""
     spec = STABILITY["cases"][case]
     out = dict(STABILITY["base"])
     out.update(spec["overrides"])
-    if "dt_over_cfl" in spec:
-        out["dt"] = spec["dt_over_cfl"] * courant_dt(out)
     return out
-
-
-def courant_dt(overrides):
-    """0.4 h/c for a Taylor-Green run: the 0.8 h/(c_a + c_b) bound of (2.7.12), unit square, U = 1."""
-    nx = overrides.get("nx", 50)
-    h = overrides.get("h_over_dp", 1.95) / nx
-    c = overrides.get("sound_speed", 10.0)
-    return 0.4 * h / c
 
 
 def _yaml_value(value):
@@ -663,7 +654,7 @@ def cli_sets(overrides):
 
 wildcard_constraints:
     study="validation|conservation|anticlump",
-    scene="|".join(RESOLUTION_KEY),
+    scene="|".join(TARGET_SCENES),
     variant="|".join(re.escape(v) for v in sorted(set(VARIANTS) | {"inviscid"} | set(ANTICLUMP_CASES), key=len,
                                                   reverse=True)),
     method="thesis|sphmix",

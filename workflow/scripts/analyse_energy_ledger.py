@@ -16,7 +16,7 @@ for r in snakemake.params.runs:  # noqa: F821
         keep = [v for v in SERIES if v in ds]
         sub = ds[keep].load()
         sub.attrs = dict(ds.attrs)
-    row = {k: r[k] for k in ("study", "scene", "variant", "resolution")}
+    row = {k: r[k] for k in ("study", "scene", "variant", "resolution", "path")}
     row["method"] = scene_config(sub).get("method")
     row.update(energy_ledger(sub))
     rows.append(row)

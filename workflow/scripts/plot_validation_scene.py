@@ -5,6 +5,7 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
 
 import pandas as pd  # noqa: E402
 
+from analysis.targets import scene_tolerance  # noqa: E402
 from reports import figures  # noqa: E402
 from reports.style import save_figure  # noqa: E402
 
@@ -12,9 +13,7 @@ scene = snakemake.wildcards.scene  # noqa: F821
 errors = pd.read_csv(snakemake.input.errors)  # noqa: F821
 orders = pd.read_csv(snakemake.input.orders)  # noqa: F821
 ref = snakemake.config["validation"]["reference_variant"]  # noqa: F821
-t = snakemake.config["targets"]  # noqa: F821
-target = {"taylor_green": t["taylor_green_decay_rel"], "couette": t["profile_rel"], "poiseuille": t["profile_rel"],
-          "lid_driven_cavity": t["cavity_rel"]}[scene]
+target = scene_tolerance(scene, snakemake.config["targets"])  # noqa: F821
 save_figure(figures.error_vs_resolution(errors, orders, scene, reference=ref, target=target),
             snakemake.output.resolution)  # noqa: F821
 save_figure(figures.error_vs_runtime(errors, scene, reference=ref, target=target),

@@ -16,7 +16,16 @@ out = Path(p.out)
 out.parent.mkdir(parents=True, exist_ok=True)
 for stale in (out, out.with_name(out.stem + ".failed.nc")):
     stale.unlink(missing_ok=True)
-cmd = [p.sphmix, "run", p.scene, *p.sets, "--out", str(out), "--quiet"]
+overrides = dict(p.overrides)
+sets = list(p.sets)
+if "dt_over_cfl" in spec:  # a fixed dt that many times the solver's own Courant limit (2.7.12) at t = 0
+    from solver import build
+
+    courant = build(p.scene, overrides).timestep_limits()["courant (2.7.12)"]
+    overrides["dt"] = float(spec["dt_over_cfl"]) * courant
+    sets += ["--set", f"dt={overrides['dt']!r}"]
+    print(f"dt = {spec['dt_over_cfl']} x the Courant limit {courant:.6g} = {overrides['dt']:.6g}", flush=True)
+cmd = [p.sphmix, "run", p.scene, *sets, "--out", str(out), "--quiet"]
 env = dict(os.environ, NUMBA_NUM_THREADS=str(snakemake.threads), OPENBLAS_NUM_THREADS="1",  # noqa: F821
            OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
 print("$", " ".join(cmd), flush=True)
@@ -43,7 +52,7 @@ record = {
     "case": snakemake.wildcards.case,  # noqa: F821
     "description": spec.get("description", ""),
     "scene": p.scene,
-    "overrides": dict(p.overrides),
+    "overrides": overrides,
     "expect": spec["expect"],
     "exit_code": code,
     "outcome": outcome,
