@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 
 from .spectra import energy_spectrum, spectrum_accuracy
-from .turbulence import (classify_spin_up, normalised_angular_momentum, power_law_fit, snapshot_integrals,
+from .turbulence import (box_geometry, classify_spin_up, normalised_angular_momentum, power_law_fit, snapshot_integrals,
                          square_moment_of_inertia, time_to_reach, vorticity)
 
 __all__ = ["K2_WINDOWS", "PRESET_KEYS", "preset_attrs", "fit_window", "series_summary", "run_summary",
@@ -66,14 +66,6 @@ def fit_window(t, y, lo, hi, min_points=MIN_FIT_POINTS, min_span=1.5):
         return math.nan, t0, t1, f"samples span only {t0:g}-{t1:g} (less than a factor {min_span:g})"
     p, _ = power_law_fit(t[sel], y[sel], lo, hi)
     return p, t0, t1, ""
-
-
-def _geometry(ds):
-    a = ds.attrs
-    xc = 0.5 * (float(a["domain_xmin"]) + float(a["domain_xmax"]))
-    yc = 0.5 * (float(a["domain_ymin"]) + float(a["domain_ymax"]))
-    half = 0.5 * (float(a["domain_xmax"]) - float(a["domain_xmin"]))
-    return (xc, yc), half, float(a["rho_ref"]), float(a["h"]), float(a["dp"])
 
 
 def nearest_snapshots(snapshot_times, wanted):
@@ -138,7 +130,7 @@ def run_summary(ds, spectrum_times=(), kmax=None, strong_level=0.6, strong_by=60
     Attributes: those of ``series_summary`` plus seed, n, h_over_dp, h, re, t_end_requested, n_steps,
     wall_time_s, failure (empty unless a guard stopped the run).
     """
-    centre, half, rho, h, dp = _geometry(ds)
+    centre, half, rho, h, dp = box_geometry(ds)
     cfg = _config(ds)
     t = np.asarray(ds["time"].values, float)
     E = np.asarray(ds["kinetic_energy"].values, float)
@@ -268,7 +260,7 @@ def vorticity_fields(ds, times, radius_factor=2.0, velocities=False):
     """
     import xarray as xr
 
-    centre, half, rho, h, dp = _geometry(ds)
+    centre, half, rho, h, dp = box_geometry(ds)
     st = np.asarray(ds["snapshot_time"].values, float)
     idx = nearest_snapshots(st, times)
     fields = {"x": [], "y": [], "omega": [], "u": [], "v": []}
@@ -292,7 +284,7 @@ def vorticity_fields(ds, times, radius_factor=2.0, velocities=False):
 def accuracy_on_snapshot(ds, time, tol=0.1, kmax_field=None):
     """Spectrum accuracy test of Figs. 4.4-4.5 (analysis.spectra.spectrum_accuracy) on the fluid particle
     positions and volumes of the snapshot nearest ``time``; kmax_field default n/2 (the thesis' 150 of 300)."""
-    centre, half, rho, h, dp = _geometry(ds)
+    centre, half, rho, h, dp = box_geometry(ds)
     n = int(_config(ds).get("n", round(2 * half / dp)))
     i = nearest_snapshots(ds["snapshot_time"].values, [time])[0]
     s = ds.isel(snapshot=i)

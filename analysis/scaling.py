@@ -28,8 +28,8 @@ import pandas as pd
 
 __all__ = [
     "run_record",
-    "blocks",
-    "parse_decomposition",
+    "square_blocks",
+    "decomposition_of_record",
     "ghost_counts",
     "scaling_table",
     "fit_model",
@@ -102,22 +102,25 @@ def cores_used(benchmark_tsv):
     return cpu / wall if wall > 0 else math.nan
 
 
-def blocks(ranks):
-    """The most nearly square px x py = ranks (px >= py)."""
+def square_blocks(ranks):
+    """The most nearly square px x py = ranks (px >= py): the grid the solver chooses on a square domain
+    (solver.parallel.choose_blocks(ranks, 1, 1); tests/analysis/test_scaling_decomposition.py checks they agree)."""
     ranks = int(ranks)
     py = max(d for d in range(1, int(math.isqrt(ranks)) + 1) if ranks % d == 0)
     return ranks // py, py
 
 
-def parse_decomposition(text, ranks=None):
-    """'2x1' -> (2, 1); empty or malformed -> blocks(ranks) (or None without ranks)."""
+def decomposition_of_record(text, ranks=None):
+    """The block grid a scaling run recorded ('2x1' -> (2, 1)); when it recorded none, or one inconsistent with
+    its rank count, the grid the solver would have chosen, square_blocks(ranks) (None without ranks). Unlike
+    solver.parallel.parse_decomposition, which validates user input, this reads records and never raises."""
     try:
         px, py = (int(v) for v in str(text).lower().split("x"))
         if px >= 1 and py >= 1 and (ranks is None or px * py == int(ranks)):
             return px, py
     except ValueError:
         pass
-    return blocks(ranks) if ranks is not None else None
+    return square_blocks(ranks) if ranks is not None else None
 
 
 def ghost_counts(nx, px, py, layers):
@@ -199,7 +202,7 @@ def fit_model(table, latency_s, bandwidth_bytes_per_s, h_over_dp=1.95):
                    & np.isfinite(strong["comm_bytes_per_rank_per_step"])]
     if len(multi):
         m = multi.sort_values("ranks").iloc[-1]
-        px, py = parse_decomposition(m["decomposition"], m["ranks"])
+        px, py = decomposition_of_record(m["decomposition"], m["ranks"])
         _, remote, neighbours = ghost_counts(nx0, px, py, layers)
         if remote > 0 and neighbours > 0:
             params["bytes_per_remote_ghost"] = float(m["comm_bytes_per_rank_per_step"]) / remote
@@ -216,7 +219,7 @@ def fit_model(table, latency_s, bandwidth_bytes_per_s, h_over_dp=1.95):
 
 def model_parts(params, ranks, nx, decomposition=None):
     """(compute, ghost building, wire) seconds per step of the model, without the calibration offset."""
-    px, py = decomposition or blocks(ranks)
+    px, py = decomposition or square_blocks(ranks)
     ghosts, remote, neighbours = ghost_counts(nx, px, py, params["layers"])
     compute = params["compute_s"] * (nx / params["nx0"]) ** 2 / (px * py)
     local = params["ghost_cost_s_per_particle"] * ghosts
@@ -244,7 +247,7 @@ def model_table(params, table, extrapolate_ranks, weak_n1):
         for p in ranks:
             nx = nx_of(p)
             hit = measured[measured["ranks"] == p]
-            dec = parse_decomposition(hit["decomposition"].iloc[0], p) if len(hit) else blocks(p)
+            dec = decomposition_of_record(hit["decomposition"].iloc[0], p) if len(hit) else square_blocks(p)
             compute, local, wire = model_parts(params, p, nx, dec)
             t_model = compute + local + wire
             t_cal = model_step_time(params, p, nx, dec, calibrated=True)

@@ -206,6 +206,15 @@ def mean_squared_wavenumber(omega, u, v, m, rho, kind=None, half_width=None):
     return k2 if half_width is None else k2 * float(half_width) ** 2 / math.pi ** 2
 
 
+def box_geometry(ds):
+    """((x_c, y_c), half width L, rho_ref, h, dp) of a square-box run from its attributes."""
+    a = ds.attrs
+    xc = 0.5 * (float(a["domain_xmin"]) + float(a["domain_xmax"]))
+    yc = 0.5 * (float(a["domain_ymin"]) + float(a["domain_ymax"]))
+    half = 0.5 * (float(a["domain_xmax"]) - float(a["domain_xmin"]))
+    return (xc, yc), half, float(a["rho_ref"]), float(a["h"]), float(a["dp"])
+
+
 def snapshot_integrals(ds, radius_factor=2.0):
     """Per-snapshot integrals of one run (netCDF layout of docs/interfaces.md) as an xarray.Dataset.
 
@@ -217,11 +226,8 @@ def snapshot_integrals(ds, radius_factor=2.0):
     import xarray as xr
 
     a = ds.attrs
-    xc = 0.5 * (float(a["domain_xmin"]) + float(a["domain_xmax"]))
-    yc = 0.5 * (float(a["domain_ymin"]) + float(a["domain_ymax"]))
-    half = 0.5 * (float(a["domain_xmax"]) - float(a["domain_xmin"]))
-    rho_ref, h = float(a["rho_ref"]), float(a["h"])
-    m = rho_ref * float(a["dp"]) ** 2
+    (xc, yc), half, rho_ref, h, dp = box_geometry(ds)
+    m = rho_ref * dp ** 2
     kind = np.asarray(ds["kind"].values).astype(int)
     period = None
     if int(a.get("periodic_x", 0)) and int(a.get("periodic_y", 0)):

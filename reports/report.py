@@ -1,9 +1,9 @@
 """Assemble results/report/index.html from the analysis files, figures and tables the workflow produced.
 
-Sections follow the thesis: "The SPH method" (chapter 2's formulation), "Validation" (benchmarks of that
-formulation, reversibility and conservation checks, stiff and extreme cases) and "Parallel scaling" (Sec. 2.12),
-then provenance. Captions are
-computed from the data (reports.captions). The report folder is self-contained: figures and CSV tables are
+Sections: "At a glance" (every target and published number beside ours, reports.glance), then in the thesis'
+order "The SPH method" (chapter 2's formulation), "Validation" (benchmarks of that formulation, reversibility and
+conservation checks, stiff and extreme cases, the energy ledger), "Parallel scaling" (Sec. 2.12), "Decaying
+turbulence" (chapter 5), then provenance. Captions are computed from the data (reports.captions). The report folder is self-contained: figures and CSV tables are
 copied next to index.html and referenced by relative paths.
 """
 from __future__ import annotations

@@ -513,83 +513,44 @@ def decaying_comparison_table(ens, runs, acc=None, others=None):
     """Ours beside the thesis' SPH ensemble and Clercx et al. (1999): spin-up counts, crossing times, <k^2>
     exponents, spectrum accuracy. ``ens``, ``runs``: the main ensemble (column ours_<method>); ``others``: a list
     of (ensemble, runs) of other presets, one more column each. The note column says why the main ensemble
-    differs from the thesis where it does (from the data)."""
+    differs from the thesis where it does (from the data; the wording is captions.decaying.comparison_notes)."""
+    from .captions.decaying import comparison_notes
+
     a = ens.attrs
-    nr, n, t_end = int(a["n_runs"]), int(a["n"]), float(a["t_end_common"])
     level, strong_by = float(a.get("strong_level", 0.6)), float(a.get("strong_by", 60.0))
     e_level = float(a.get("energy_level", 1e-3))
-    short = t_end < strong_by
-    coarse = n < L["ch5_n"].value
     ours = {ours_column(ens): _ours_cells(ens, runs, acc)}
     for o_ens, o_runs in others or []:
         ours.setdefault(ours_column(o_ens), _ours_cells(o_ens, o_runs))
+    notes = comparison_notes(a, {col: _median_time(runs, col) for col in ("t_L", "t_L_thesis")},
+                             None if acc is None else acc.attrs["k_accurate_over_n"])
     rows = []
 
-    def row(key, quantity, thesis, clercx, note=""):
+    def row(key, quantity, thesis, clercx):
         r = {"quantity": quantity, "thesis_sph": thesis, "clercx_1999": clercx}
         for col, cells in ours.items():
             r[col] = cells.get(key, "–")
-        r["note"] = note
+        r["note"] = notes.get(key, "")
         rows.append(r)
 
     runs12 = int(L["ch5_runs"].value)
-    row("ensemble", "ensemble", f"{runs12} runs, {L['ch5_n']}, t ≥ {L['ch5_t_L'].value:g}",
-        f"{runs12} runs, spectral",
-        "reduced from the thesis" if (coarse or short or nr < runs12) else "the thesis' settings")
-
-    def count_note(cls):
-        if short and cls != "strong":
-            return f"runs end at t = {t_end:g} < {strong_by:g}: a later spin-up is not seen and counts as weak/none"
-        return ""
-
+    row("ensemble", "ensemble", f"{runs12} runs, {L['ch5_n']}, t ≥ {L['ch5_t_L'].value:g}", f"{runs12} runs, spectral")
     row("strong", f"strong spin-up (|L̃| ≥ {level:g} by t = {strong_by:g})", str(L["ch5_strong"]),
-        str(L["clercx_strong"]), f"runs end at t = {t_end:g} < {strong_by:g}" if short else "")
-    row("weak", "weak spin-up", f"– ({L['ch5_none'].value} show little or no spin-up)", str(L["clercx_weak"]),
-        count_note("weak"))
-    row("none", "no spin-up", str(L["ch5_none"]), str(L["clercx_none"]), count_note("none"))
+        str(L["clercx_strong"]))
+    row("weak", "weak spin-up", f"– ({L['ch5_none'].value} show little or no spin-up)", str(L["clercx_weak"]))
+    row("none", "no spin-up", str(L["ch5_none"]), str(L["clercx_none"]))
     row("thesis_counts", "same counts with the thesis' L_n = √(4ρE)",
         f"{L['ch5_strong'].value} / – / {L['ch5_none'].value}",
-        f"{L['clercx_strong'].value} / {L['clercx_weak'].value} / {L['clercx_none'].value}",
-        "√(4ρE) is √(4/3) smaller than the rigid-rotation √(16ρE/3), so |L̃| reads 15% higher")
-    t_e = float(a.get("t_E", math.nan))
+        f"{L['clercx_strong'].value} / {L['clercx_weak'].value} / {L['clercx_none'].value}")
     for col, conv in (("t_L", "rigid rotation"), ("t_L_thesis", "thesis √(4ρE)")):
-        med, k = _median_time(runs, col)
-        why = (f": our energy decays faster too (mean E/E(0) = {e_level:g} at t = {t_e:.3g}), the thesis' own "
-               "'excess dissipation' explanation of its earlier spin-up" if np.isfinite(t_e) else "")
-        row(col, f"time for |L̃| to reach {level:g} ({conv})", str(L["ch5_t_L"]), str(L["clercx_t_L"]),
-            f"no run reaches it within t_end = {t_end:g}" if not k else
-            ("earlier than the thesis" + why if med < 0.8 * L["ch5_t_L"].value else ""))
-    note = ""
-    if np.isfinite(t_e) and t_e < 0.8 * L["ch5_t_E"].value:
-        h_ours = decaying_h(a)
-        h_text = f"h = {h_ours:.3g} vs {L['ch5_h']}" if np.isfinite(h_ours) else f"the thesis' h = {L['ch5_h']}"
-        note = (f"faster decay than the thesis: {n}² particles ({h_text}) add numerical "
-                "dissipation (compare the resolution runs, Fig. 5.7)" if coarse else "faster decay than the thesis")
-    elif not np.isfinite(t_e):
-        note = f"the runs end at t = {t_end:g}"
+        row(col, f"time for |L̃| to reach {level:g} ({conv})", str(L["ch5_t_L"]), str(L["clercx_t_L"]))
     row("t_E", f"time for mean E/E(0) to reach {e_level:g}", str(L["ch5_t_E"]),
-        f"{L['clercx_t_E']} (Re {L['ch5_re']})", note)
-    p_c = float(a.get("p_clercx", math.nan))
-    p_ref = float(L["clercx_p"].value)
-    row("p_clercx", "<k²> ~ t^p, 0.7 < t < 10", str(L["ch5_p_early"]), str(L["clercx_p"]),
-        "" if not np.isfinite(p_c) else
-        ("<k²> grows: the large eddies are dissipated faster than the cascade moves energy up in scale, and the "
-         "boundary layers keep the enstrophy" if p_c > 0 else
-         ("shallower than Clercx: a weaker inverse cascade, as the thesis found" if p_c > p_ref
-          else "steeper than Clercx")))
-    p_l = float(a.get("p_late", math.nan))
-    row("p_late", "<k²> ~ t^p, t > 20", str(L["ch5_p_late"]), "similar to the thesis",
-        (f"needs samples over t = {float(a.get('p_late_lo', 20)):g}–{1.5 * float(a.get('p_late_lo', 20)):g} at "
-         f"least (ours end at {t_end:g})" if not np.isfinite(p_l) else
-         (f"flatter than the thesis' {L['ch5_p_late'].value:g} (E/E(0) is below {e_level:g} by then: little flow "
-          "is left to organise)"
-          if p_l > -0.3 and np.isfinite(t_e) and t_e < float(a.get("p_late_lo", 20)) else
-          (f"flatter than the thesis' {L['ch5_p_late'].value:g}" if p_l > -0.3 else ""))))
+        f"{L['clercx_t_E']} (Re {L['ch5_re']})")
+    row("p_clercx", "<k²> ~ t^p, 0.7 < t < 10", str(L["ch5_p_early"]), str(L["clercx_p"]))
+    row("p_late", "<k²> ~ t^p, t > 20", str(L["ch5_p_late"]), "similar to the thesis")
     if acc is not None:
-        aa = acc.attrs
-        row("fourier", f"SPH Fourier transform within {100 * float(aa['tol']):g}% up to",
-            str(L["ch4_k_accurate"]), "–",
-            "lower: see the Fig. 4.5 caption" if float(aa["k_accurate_over_n"]) < 0.2 else "")
+        row("fourier", f"SPH Fourier transform within {100 * float(acc.attrs['tol']):g}% up to",
+            str(L["ch4_k_accurate"]), "–")
     return pd.DataFrame(rows, columns=["quantity", "thesis_sph", "clercx_1999", *ours, "note"])
 
 

@@ -154,6 +154,12 @@ STATE_FIELDS = SHARED_FLOAT[:6] + REAL_FLOAT + INT_FIELDS  # what a particle car
 GHOST_INT = ("id", "kind_all", "bplane")  # integer fields the pair loops read for ghosts too
 
 
+
+def _capacity(n):
+    """Array capacity for n particles (real + ghost): 30 % headroom plus a fixed slack, so that ghost counts and
+    migration can grow between rebuilds without a resize every step."""
+    return int(1.3 * n) + 256
+
 class Simulation:
     """State + physics + time stepping. Build it with solver.build(scene, overrides).
 
@@ -273,7 +279,7 @@ class Simulation:
         n = int(np.count_nonzero(mine))
         self.n_real = n
         self.n_ghost = 0
-        self._resize(int(1.3 * n) + 256)
+        self._resize(_capacity(n))
         for name, src in (("x", s.x), ("y", s.y), ("u", s.u), ("v", s.v), ("rho", s.rho), ("m", s.m),
                           ("xw0", s.x), ("yw0", s.y), ("kind", s.kind), ("group", s.group),
                           ("id", np.arange(s.x.shape[0], dtype=np.int64))):
@@ -318,7 +324,7 @@ class Simulation:
         keep, recv = self.domain.migrate(arrays, n)
         nk, m = keep.shape[0], recv.shape[0]
         if nk + m > self.cap:
-            self._resize(int(1.3 * (nk + m)) + 256)
+            self._resize(_capacity(nk + m))
         for r, name in enumerate(STATE_FIELDS):
             arr = getattr(self, name)
             arr[:nk] = arr[keep]
@@ -345,7 +351,7 @@ class Simulation:
         self.kind_all[:n] = self.loop_kind_of_group[self.group[:n]]
         g = self.domain.build_halo(self.x, self.y, n)
         if n + g > self.cap:
-            self._resize(int(1.3 * (n + g)) + 256)
+            self._resize(_capacity(n + g))
         self.n_ghost = g
         self.domain.update(n, [self.x, self.y, self.u, self.v, self.rho, self.m, self.id, self.kind_all, self.bplane],
                            shifted=("x", "y"))
@@ -690,7 +696,7 @@ class Simulation:
     def _load_fields(self, d):
         n = self.n_real
         if n + 64 > self.cap:
-            self._resize(int(1.3 * n) + 256)
+            self._resize(_capacity(n))
         for name in STATE_FIELDS:
             getattr(self, name)[:n] = d[name]
         s = d["scalars"]

@@ -119,8 +119,11 @@ def _continuum_parameter(form, nu, h, c, kernel, q0):
     if form == "monaghan_signal":
         return 8.0 * nu / (3.0 * c * first_moment(kernel, q0) * h)
     if form == "cleary":
-        # rates.artificial_viscosity uses Pi = -visc_a v.r / ((rho_a + rho_b)(r^2 + eps h^2)) with visc_a = C nu_c
-        return CLEARY_C * (16.0 * nu / CLEARY_C)
+        # the particle viscosity of (2.5.17) (mu = rho nu_c) that gives nu: nu = C nu_c / 16. The pair loop takes
+        # the product C nu_c (Pi = -C nu_c v.r / ((rho_a + rho_b)(r^2 + eps h^2))), so C cancels: this is 16 nu
+        # (to rounding; computed through nu_c as before, so results are bit for bit unchanged)
+        nu_c = 16.0 * nu / CLEARY_C
+        return CLEARY_C * nu_c
     if form == "cleary_literal":
         return CLEARY_C * nu  # nu_c = nu as printed
     if form == "morris":

@@ -6,6 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
+# sph_interpolate uses the solver's kernels; the solver is part of this repo, so a broken import fails (no skip)
+import solver.kernels  # noqa: F401
 from analysis import validation as val
 
 NU, L, V0, F = 1e-6, 1e-3, 1.25e-5, 1e-4
@@ -124,7 +126,6 @@ def test_interpolation_linear_field_on_lattice_point_local_kernel(make_ds, make_
 
 @pytest.mark.parametrize("kernel,q0", [("cubic_spline", 1.0), ("wendland_c2", 1.0), ("generalised_cubic", 0.8)])
 def test_interpolation_linear_field_with_solver_kernels(make_ds, make_lattice, kernel, q0):
-    pytest.importorskip("solver.kernels")
     ds = _uniform_box(make_ds, make_lattice, 20, lambda x, y: 2 + 3 * x - 5 * y, lambda x, y: 1 - 4 * x + 0.5 * y,
                       kernel=kernel, q0=q0)
     u, v = val.sph_interpolate(ds, 0, [0.325, 0.575], [0.475, 0.225])
@@ -148,7 +149,6 @@ GHIA = Path(val.__file__).parent / "data" / "ghia1982_cavity.csv"
 
 
 def test_cavity_error_of_a_uniform_field(make_ds, make_lattice):
-    pytest.importorskip("solver.kernels")
     c_u, c_v = 0.1, -0.05
     ds = _uniform_box(make_ds, make_lattice, 20, lambda x, y: 0 * x + c_u, lambda x, y: 0 * x + c_v)
     raw = np.loadtxt(GHIA, delimiter=",", comments="#", skiprows=4)  # y,u100,u1000,x,v100,v1000

@@ -33,8 +33,10 @@ def _norm(s):
 
 @pytest.fixture(scope="module")
 def thesis_text():
-    if not THESIS_TXT.exists():
-        pytest.fail(f"the thesis text is needed for this check: {THESIS_TXT}")
+    if not THESIS_TXT.exists():  # CI (CI=true) must have it; a user's clone without ../shared skips, named in README
+        if os.environ.get("CI"):
+            pytest.fail(f"the thesis text is needed for this check: {THESIS_TXT} (or set SPHMIX_THESIS_TEXT)")
+        pytest.skip(f"the thesis text is not beside this clone ({THESIS_TXT}); set SPHMIX_THESIS_TEXT")
     return _norm(THESIS_TXT.read_text())
 
 

@@ -3,13 +3,15 @@ times and <k^2> exponents built into the series must come out in the comparison 
 crossed within the run prints "not reached by t = ..."."""
 import math
 
+import matplotlib.pyplot as plt
 import numpy as np
-import pandas as pd
 import pytest
 import xarray as xr
 
 from analysis.decaying import ensemble_summary, fit_window, runs_table, series_summary
+from analysis.literature import LITERATURE
 from reports import captions, figures, tables
+from reports.check import png_size
 from reports.style import save_figure
 
 
@@ -22,6 +24,13 @@ def synthetic_run(seed, L_final, t_end=60.0, tau=8.0, p_early=-0.63, p_late=-0.5
     k2 = np.where(st <= 15, np.maximum(st, 1e-3) ** p_early, 15 ** (p_early - p_late) * np.maximum(st, 1e-3) ** p_late)
     return series_summary(t, e, lr, lr * math.sqrt(4 / 3), st, k2, seed=seed, n=n, h_over_dp=1.95, h=2 * 1.95 / n,
                           re=1500.0, n_steps=1000, wall_time_s=1.0, failure="")
+
+
+@pytest.fixture(autouse=True)
+def close_figures():
+    """The figure tests inspect Figures without saving them (save_figure closes): close them after each test."""
+    yield
+    plt.close("all")
 
 
 @pytest.fixture
@@ -107,25 +116,50 @@ def synthetic_fields(groups=("initial", "strong", "other"), n=12):
     return ds
 
 
-def test_figures_and_captions_on_synthetic_data(ensemble, tmp_path):
-    runs, ens, table = ensemble
-    for r in runs:  # spectra as run_summary writes them
+def with_spectra(runs):
+    """Spectra as run_summary writes them: E(k) = k^-3 (k = 1..5) at t = 1 and t = 5, the same in every run."""
+    for r in runs:
         r.coords["k"] = np.arange(6)
         r.coords["spectrum_time"] = ("spectrum", [1.0, 5.0])
         r["energy_spectrum"] = (("spectrum", "k"), np.tile(np.r_[0, np.arange(1, 6.0) ** -3], (2, 1)))
-    fields = synthetic_fields()
+    return runs
+
+
+def synthetic_accuracy():
+    """F_sph 2 % above F_exact = 4 k^-3 at every k = 1..20, so the transform is accurate to k = 20 = 0.5 N."""
     acc = xr.Dataset({"F_sph": ("k", np.r_[0, 4 * np.arange(1, 21.0) ** -3 * 1.02]),
                       "F_exact": ("k", np.r_[0, 4 * np.arange(1, 21.0) ** -3]),
                       "rel_error": ("k", np.r_[np.nan, np.full(20, 0.02)])}, coords={"k": np.arange(21)})
     acc.attrs.update(k_accurate=20, k_accurate_over_n=0.5, tol=0.1, n_per_side=40, kmax_field=20, snapshot_time=30.0,
                      seed=0)
-    made = [figures.decaying_initial_field(fields), figures.decaying_vorticity(fields, "strong"),
-            figures.decaying_vorticity(fields, "other"), figures.decaying_angular_momentum(runs),
-            figures.decaying_energy(ens), figures.decaying_k2(ens), figures.decaying_spectra(runs),
-            figures.decaying_spectrum_accuracy(acc), figures.decaying_convergence(runs[:3], by="n")]
-    for i, fig in enumerate(made):
-        save_figure(fig, tmp_path / f"f{i}.png")
-        assert (tmp_path / f"f{i}.png").stat().st_size > 5000
+    return acc
+
+
+def plot_axes(fig):
+    """The visible data axes of a figure (colour bars left out)."""
+    return [ax for ax in fig.axes if ax.get_label() != "<colorbar>" and ax.get_visible()]
+
+
+def line(ax, label):
+    found = [ln for ln in ax.get_lines() if ln.get_label() == label]
+    assert len(found) == 1, (label, [ln.get_label() for ln in ax.get_lines()])
+    return found[0]
+
+
+def loglog_slope(ln):
+    x, y = np.asarray(ln.get_xdata(), float), np.asarray(ln.get_ydata(), float)
+    return np.polyfit(np.log(x), np.log(y), 1)[0]
+
+
+def k2_input(t, p_early=-0.63, p_late=-0.5):
+    """<k^2>(t) that synthetic_run builds, written out again."""
+    t = np.maximum(t, 1e-3)
+    return np.where(t <= 15, t ** p_early, 15 ** (p_early - p_late) * t ** p_late)
+
+
+def test_captions_on_synthetic_data(ensemble):
+    runs, ens, table = ensemble
+    acc = synthetic_accuracy()
     assert "0.50 N" in captions.decaying_spectrum_accuracy(acc) or "0.5 N" in captions.decaying_spectrum_accuracy(acc)
     assert "3 strong, 1 weak, 2 none" in captions.decaying_angular_momentum(ens, table)
     assert "p = -0.63" in captions.decaying_k2(ens)
@@ -133,12 +167,167 @@ def test_figures_and_captions_on_synthetic_data(ensemble, tmp_path):
     assert row["ours"].startswith("k = 20 = 0.50 N") and "0.26 N" in row["thesis_sph"]
 
 
-def test_missing_class_is_said_in_the_caption_and_the_figure_still_renders(tmp_path):
+def test_energy_figure_shows_the_ensemble_mean_on_a_log_axis(ensemble, tmp_path):
+    """Fig. 5.5: six faint runs, the mean E/E(0) = exp(-t/8) fed in, the 1e-3 level of the table; log y."""
+    _, ens, _ = ensemble
+    fig = figures.decaying_energy(ens)
+    (ax,) = plot_axes(fig)
+    assert len(ax.get_lines()) == 6 + 1 + 1
+    mean = line(ax, "ensemble mean (6 runs)")
+    t = np.asarray(mean.get_xdata())
+    np.testing.assert_allclose(t, np.linspace(0.0, 60.0, 601))
+    np.testing.assert_allclose(mean.get_ydata(), np.exp(-t / 8.0), rtol=1e-12)
+    np.testing.assert_allclose(mean.get_ydata(), ens["energy_norm_mean"].values, rtol=0, atol=0)
+    for ln in ax.get_lines()[:6]:
+        np.testing.assert_allclose(ln.get_ydata(), np.exp(-t / 8.0), rtol=1e-12)
+    level = line(ax, f"E/E(0) = {LITERATURE['ch5_E_level'].value:g}")
+    np.testing.assert_allclose(level.get_ydata(), LITERATURE["ch5_E_level"].value)
+    assert ax.get_yscale() == "log" and ax.get_xscale() == "linear"
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("t", "$E(t)/E(0)$")
+    assert "n = 40" in ax.get_title() and "Re = 1500" in ax.get_title()
+    # the one check of the written file: a PNG with a size
+    size = png_size(save_figure(fig, tmp_path / "energy.png"))
+    assert size is not None and min(size) > 0, size
+
+
+def test_k2_figure_has_the_mean_and_the_literature_exponents(ensemble):
+    """Fig. 5.6: the mean <k^2> built into the runs, Clercx's t^-0.63 over 0.7-10 and the thesis' t^-0.5 over
+    20-60 (dashed, exponents from analysis.literature), our fits over the same windows (dotted); log-log."""
+    _, ens, _ = ensemble
+    fig = figures.decaying_k2(ens)
+    (ax,) = plot_axes(fig)
+    assert len(ax.get_lines()) == 6 + 1 + 2 + 2
+    mean = line(ax, r"ensemble mean $\langle k^2\rangle$")
+    t = np.asarray(mean.get_xdata())
+    assert t.min() > 0 and t.max() == 60.0 and len(t) == len(ens["k2_time"]) - 1  # t = 0 left out of a log axis
+    np.testing.assert_allclose(mean.get_ydata(), k2_input(t), rtol=1e-12)
+    p_clercx, p_late = LITERATURE["clercx_p"].value, LITERATURE["ch5_p_late"].value
+    assert (p_clercx, p_late) == (-0.63, -0.5)
+    for label, p, (t0, t1), style in (
+            (f"Clercx et al.: $t^{{{p_clercx:g}}}$", p_clercx, (0.7, 10.0), "--"),
+            (f"thesis SPH: $t^{{{p_late:g}}}$", p_late, (20.0, 60.0), "--"),
+            ("ours 0.7–10: $t^{-0.63}$", ens.attrs["p_clercx"], (0.7, 10.0), ":"),
+            ("ours 20–60: $t^{-0.50}$", ens.attrs["p_late"], (20.0, 60.0), ":")):
+        ref = line(ax, label)
+        assert ref.get_linestyle() == style, label
+        assert loglog_slope(ref) == pytest.approx(p, abs=1e-9), label
+        assert (ref.get_xdata()[0], ref.get_xdata()[-1]) == pytest.approx((t0, t1)), label
+    assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
+    assert ax.get_xlabel() == "t" and r"\langle k^2\rangle" in ax.get_ylabel()
+
+
+def test_angular_momentum_figure_has_every_run_and_the_spin_up_level(ensemble):
+    """Fig. 5.3: both normalisations, one line per run (L_final tanh(t/15), and sqrt(4/3) of it as the thesis
+    prints it), the +-0.6 level of the thesis, one legend entry per class."""
+    runs, _, _ = ensemble
+    fig = figures.decaying_angular_momentum(runs)
+    axes = plot_axes(fig)
+    assert len(axes) == 2
+    finals = sorted([0.8, -0.8, 0.8, 0.45, 0.1, -0.1])
+    level = LITERATURE["ch5_L_level"].value
+    for ax, factor in zip(axes, (1.0, np.sqrt(4 / 3))):
+        runs_drawn = [ln for ln in ax.get_lines() if len(ln.get_xdata()) > 2]
+        levels = [ln for ln in ax.get_lines() if len(ln.get_xdata()) == 2]
+        assert len(runs_drawn) == 6 and len(levels) == 2
+        for ln in runs_drawn:
+            t = np.asarray(ln.get_xdata())
+            np.testing.assert_allclose(t, np.linspace(0.0, 60.0, 1201))
+        got = sorted(float(ln.get_ydata()[-1]) for ln in runs_drawn)
+        np.testing.assert_allclose(got, np.array(finals) * factor * np.tanh(4.0), rtol=1e-12)
+        assert sorted(float(ln.get_ydata()[0]) for ln in levels) == pytest.approx([-level, level])
+        assert ax.get_xlabel() == "t" and ax.get_ylim() == pytest.approx((-1.05, 1.05))
+    assert axes[0].get_ylabel() == r"$\tilde L(t)$"
+    assert [t.get_text() for t in axes[0].get_legend().get_texts()] == ["strong spin-up", "weak spin-up",
+                                                                        "no spin-up"]
+
+
+def test_spectra_figure_is_the_ensemble_mean_spectrum(ensemble):
+    runs, _, _ = ensemble
+    fig = figures.decaying_spectra(with_spectra(runs))
+    (ax,) = plot_axes(fig)
+    assert len(ax.get_lines()) == 2 + 1
+    for t in ("t = 1", "t = 5"):
+        ln = line(ax, t)
+        np.testing.assert_allclose(ln.get_xdata(), np.arange(1, 6.0))
+        np.testing.assert_allclose(ln.get_ydata(), np.arange(1, 6.0) ** -3, rtol=1e-12)
+    assert loglog_slope(line(ax, "$k^{-3}$")) == pytest.approx(-3.0)
+    assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
+    assert ax.get_xlabel().startswith("k") and ax.get_ylabel() == "$E(k)/E(0)$"
+    assert "mean of 6 runs" in ax.get_title()
+
+
+def test_spectrum_accuracy_figure_has_both_transforms_and_both_limits():
+    """Figs. 4.4-4.5: F_sph and F_exact as fed in (log-log), the 2 % error inside the +-10 % band, our k = 20 and
+    the thesis' 0.26 N (analysis.literature) as vertical lines."""
+    acc = synthetic_accuracy()
+    fig = figures.decaying_spectrum_accuracy(acc)
+    left, right = plot_axes(fig)
+    k = np.arange(1, 21.0)
+    np.testing.assert_allclose(line(left, "SPH Fourier transform (4.5.2)").get_ydata(), 4 * k ** -3 * 1.02)
+    np.testing.assert_allclose(line(left, "exact (4.5.3)").get_ydata(), 4 * k ** -3)
+    np.testing.assert_allclose(line(left, "exact (4.5.3)").get_xdata(), k)
+    assert left.get_xscale() == "log" and left.get_yscale() == "log"
+    assert (left.get_xlabel(), left.get_ylabel()) == ("k", "F(k) (shell mean of |F|)")
+    err = right.get_lines()[0]
+    np.testing.assert_allclose(err.get_xdata(), k)
+    np.testing.assert_allclose(err.get_ydata(), 2.0)  # percent
+    band = sorted(float(ln.get_ydata()[0]) for ln in right.get_lines()[1:3])
+    assert band == pytest.approx([-10.0, 10.0])
+    assert line(right, "ours: k = 20 = 0.50 N").get_xdata() == pytest.approx([20, 20])
+    thesis = LITERATURE["ch4_k_accurate"].value
+    assert line(right, f"thesis: {thesis:g} N = {thesis * 40:.3g}").get_xdata() == pytest.approx([thesis * 40] * 2)
+    assert (right.get_xlabel(), right.get_ylabel()) == ("k", "error [%]")
+    assert "N = 40" in fig._suptitle.get_text()
+
+
+def test_convergence_figure_has_one_line_per_resolution():
+    runs = [synthetic_run(0, 0.8, n=n, tau=2.0 * n) for n in (40, 24, 32)]
+    fig = figures.decaying_convergence(runs, by="n")
+    (ax,) = plot_axes(fig)
+    assert [ln.get_label() for ln in ax.get_lines()] == ["n = 24", "n = 32", "n = 40"]  # sorted by n
+    for ln, n in zip(ax.get_lines(), (24, 32, 40)):
+        t = np.asarray(ln.get_xdata())
+        np.testing.assert_allclose(ln.get_ydata(), np.exp(-t / (2.0 * n)), rtol=1e-12)
+    assert ax.get_yscale() == "log" and (ax.get_xlabel(), ax.get_ylabel()) == ("t", "$E(t)/E(0)$")
+    assert "h/Δp = 1.95" in ax.get_title()
+
+
+def test_field_figures_draw_every_fluid_particle():
+    """Fig. 5.1: one arrow per fluid particle (12^2 < 40^2: no thinning) with the u, v fed in, the wall particles
+    as dots; Figs. 5.2/5.4: one panel per time, every fluid particle coloured by its vorticity clipped to +-5."""
+    fields = synthetic_fields()
+    kind = fields["initial_kind"].values
+    fluid = kind == 0
+    x, y = fields["initial_x"].values[0], fields["initial_y"].values[0]
+    fig = figures.decaying_initial_field(fields)
+    (ax,) = plot_axes(fig)
+    quiver, walls = ax.collections
+    np.testing.assert_allclose(quiver.get_offsets(), np.c_[x[fluid], y[fluid]])
+    np.testing.assert_allclose(quiver.U, -y[fluid])
+    np.testing.assert_allclose(quiver.V, x[fluid])
+    np.testing.assert_allclose(walls.get_offsets(), np.c_[x[~fluid], y[~fluid]])
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("x", "y") and "12² fluid particles" in ax.get_title()
+    assert [c.get_ylabel() for c in fig.axes if c.get_label() == "<colorbar>"] == [r"vorticity $\omega$"]
+    for group, cls in (("strong", "(strong spin-up)"), ("other", "(no spin-up)")):
+        fig = figures.decaying_vorticity(fields, group)
+        panels = plot_axes(fig)
+        assert [a.get_title().split()[2] for a in panels] == ["0", "1", "2"]  # "t = 0 ..."
+        for a in panels:
+            (sc,) = a.collections
+            np.testing.assert_allclose(sc.get_offsets(), np.c_[x[fluid], y[fluid]])
+            np.testing.assert_allclose(sc.get_array(), np.clip(10 * np.sin(3 * x[fluid]), -5, 5))
+        assert cls in fig._suptitle.get_text() and "seed 0" in fig._suptitle.get_text()
+
+
+def test_missing_class_is_said_in_the_caption_and_the_figure_still_renders():
     fields = synthetic_fields(groups=("initial", "strong"))
     cap = captions.decaying_vorticity(fields, "other")
     assert "none of our 3 ensemble runs is in that class" in cap
-    save_figure(figures.decaying_vorticity(fields, "other"), tmp_path / "none.png")
-    assert (tmp_path / "none.png").stat().st_size > 1000
+    fig = figures.decaying_vorticity(fields, "other")
+    (ax,) = fig.axes
+    assert not ax.axison and not ax.collections
+    assert [t.get_text() for t in ax.texts] == ["No run of the ensemble shows no or weak spin-up\n"
+                                               "(3 strong, 0 weak, 0 none)"]
 
 
 def test_convergence_table_and_captions():
@@ -183,7 +372,6 @@ def test_report_section_in_thesis_order(ensemble, tmp_path):
              "decaying_spectra", "decaying_convergence_resolution", "decaying_convergence_h_over_dp"]
     figs, rfigs = {}, {}
     for name in names:
-        import matplotlib.pyplot as plt
         fig = plt.figure(figsize=(1, 1))
         figs[name] = str(tmp_path / f"{name}.png")
         save_figure(fig, figs[name])

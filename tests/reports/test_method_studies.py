@@ -12,14 +12,7 @@ import pytest
 from reports import captions, figures, tables
 from reports.style import save_figure
 
-# this folder's conftest by path (a plain `from conftest import` may pick up another folder's conftest.py)
-import importlib.util as _ilu  # noqa: E402
-
-_spec = _ilu.spec_from_file_location("reports_conftest_studies", Path(__file__).with_name("conftest.py"))
-_conf = _ilu.module_from_spec(_spec)
-_spec.loader.exec_module(_conf)
-synthetic_anticlump, synthetic_budget, synthetic_ledger = (_conf.synthetic_anticlump, _conf.synthetic_budget,
-                                                           _conf.synthetic_ledger)
+from report_helpers import synthetic_anticlump, synthetic_budget, synthetic_ledger
 
 REPO = Path(__file__).resolve().parents[2]
 

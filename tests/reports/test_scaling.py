@@ -8,15 +8,8 @@ import pytest
 from analysis import scaling
 from reports import captions, figures, tables
 
-# the constants of this folder's conftest, by path: `from conftest import` picks up whichever conftest.py
-# (tests/analysis, tests/workflow) was imported first when several test folders run in one pytest call
-import importlib.util as _ilu  # noqa: E402
-from pathlib import Path as _Path  # noqa: E402
-
-_spec = _ilu.spec_from_file_location("reports_conftest_constants", _Path(__file__).with_name("conftest.py"))
-_conf = _ilu.module_from_spec(_spec)
-_spec.loader.exec_module(_conf)
-SCALING_T, TARGETS_SCALING = _conf.SCALING_T, _conf.TARGETS_SCALING
+# plain helper module of this folder (not conftest: `from conftest import` may resolve to another folder's)
+from report_helpers import SCALING_T, TARGETS_SCALING
 
 
 def test_speedup_and_efficiency_from_known_times(scaling_data):
@@ -48,7 +41,7 @@ def test_step_time_falls_back_to_the_loop_mean():
 @pytest.mark.parametrize("ranks,expected", [(1, (1, 1)), (2, (2, 1)), (4, (2, 2)), (6, (3, 2)), (7, (7, 1)),
                                             (36, (6, 6)), (64, (8, 8))])
 def test_blocks_are_as_square_as_possible(ranks, expected):
-    assert scaling.blocks(ranks) == expected
+    assert scaling.square_blocks(ranks) == expected
 
 
 def test_ghost_counts_follow_the_block_perimeter():
@@ -58,8 +51,8 @@ def test_ghost_counts_follow_the_block_perimeter():
     assert k2 == 2 and r2 == pytest.approx(2 * 4 * 700)  # the two x edges are remote, the y edges periodic
     _, r4, k4 = scaling.ghost_counts(700, 2, 2, 4)
     assert k4 == 8 and r4 == pytest.approx(2 * 4 * 350 * 2 + 4 * 16)
-    assert scaling.parse_decomposition("2x1", 2) == (2, 1) and scaling.parse_decomposition("", 4) == (2, 2)
-    assert scaling.parse_decomposition("3x1", 2) == (2, 1)  # inconsistent with the ranks: fall back
+    assert scaling.decomposition_of_record("2x1", 2) == (2, 1) and scaling.decomposition_of_record("", 4) == (2, 2)
+    assert scaling.decomposition_of_record("3x1", 2) == (2, 1)  # inconsistent with the ranks: fall back
 
 
 def test_model_reproduces_its_inputs(scaling_data):

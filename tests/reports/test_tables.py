@@ -63,12 +63,60 @@ def test_stability_table_flags_unexpected(stability_records):
     assert t.loc[1, "overrides"] == "dt=0.02"
 
 
-def test_method_checks_table(tmp_path):
-    t = tables.method_checks_table({"max_distance_dp": 1e-13, "rms_distance_dp": 1e-14, "max_velocity_error": 0,
-                                    "n_steps": 10, "dt": 1e-3, "nx": 20},
-                                   {"momentum_x_drift": 0.0, "momentum_y_drift": 1e-17,
-                                    "mechanical_energy_drift": 1e-5, "total_energy_drift": 1e-5})
-    assert len(t) == 7 and set(t.check) == {"reversibility", "conservation"}
+# reversibility / conservation inputs with a different number in every field, so a swapped or dropped field shows
+REV = {"max_distance_dp": 3e-13, "rms_distance_dp": 1e-14, "max_velocity_error": 2e-12, "n_steps": 10, "dt": 1e-3,
+       "nx": 20}
+CONS = {"momentum_x_drift": 4e-16, "momentum_y_drift": 1e-17, "mechanical_energy_drift": 1e-5,
+        "total_energy_drift": 2e-5, "nx": 24, "t_end": 0.5, "n_steps": 300}
+TRIP = "N steps forward, velocities reversed, N steps back (dt = 0.001, nx = 20, viscosity none)"
+TG = "inviscid periodic Taylor–Green, nx = 24, t_end = 0.5, 300 steps"
+
+
+def test_method_checks_table():
+    """Every row: which check, the quantity (with N), the value fed in and what it means (the run it came from).
+    The table has no target or pass/fail column (the values are shown as measured, the prose says what they
+    should be): a column added later must be checked here too."""
+    t = tables.method_checks_table(REV, CONS)
+    assert list(t.columns) == ["check", "quantity", "value", "meaning"]
+    assert t.to_dict("records") == [
+        {"check": "reversibility", "quantity": "max |x1 - x0| / dp, N = 10", "value": 3e-13, "meaning": TRIP},
+        {"check": "reversibility", "quantity": "RMS |x1 - x0| / dp, N = 10", "value": 1e-14,
+         "meaning": "RMS over all particles of the distance from the starting position"},
+        {"check": "reversibility", "quantity": "max |v1 + v0| / U, N = 10", "value": 2e-12,
+         "meaning": "velocity mismatch after the round trip (sign flipped back), relative to U = 1"},
+        {"check": "conservation", "quantity": "momentum_x_drift", "value": 4e-16,
+         "meaning": f"max |P_x(t) - P_x(0)| / (M U); {TG}"},
+        {"check": "conservation", "quantity": "momentum_y_drift", "value": 1e-17,
+         "meaning": f"max |P_y(t) - P_y(0)| / (M U); {TG}"},
+        {"check": "conservation", "quantity": "mechanical_energy_drift", "value": 1e-5,
+         "meaning": f"max |E(t) - E(0)| / E(0), E = kinetic + elastic; {TG}"},
+        {"check": "conservation", "quantity": "total_energy_drift", "value": 2e-5,
+         "meaning": f"max |E_tot(t) - E_tot(0)| / E_tot(0); {TG}"},
+    ]
+
+
+def test_method_checks_table_ladder_missing_keys_and_no_input():
+    # a reversibility ladder: one max-distance row per round trip (in the order given), RMS and velocity of the
+    # top-level (longest) trip; a conservation key that was not measured gives no row
+    ladder = dict(REV, n_steps=40, rms_distance_dp=5e-14,
+                  ladder=[{"n_steps": 10, "max_distance_dp": 1e-13}, {"n_steps": 40, "max_distance_dp": 4e-13}])
+    cons = {k: v for k, v in CONS.items() if k != "momentum_y_drift"}
+    t = tables.method_checks_table(ladder, cons)
+    assert list(zip(t.check, t.quantity, t.value)) == [
+        ("reversibility", "max |x1 - x0| / dp, N = 10", 1e-13),
+        ("reversibility", "max |x1 - x0| / dp, N = 40", 4e-13),
+        ("reversibility", "RMS |x1 - x0| / dp, N = 40", 5e-14),
+        ("reversibility", "max |v1 + v0| / U, N = 40", 2e-12),
+        ("conservation", "momentum_x_drift", 4e-16),
+        ("conservation", "mechanical_energy_drift", 1e-5),
+        ("conservation", "total_energy_drift", 2e-5),
+    ]
+    assert list(t.meaning[:2]) == [TRIP, TRIP]
+    # only one of the two inputs, or neither: the other check has no rows, the columns stay
+    assert set(tables.method_checks_table(REV, None).check) == {"reversibility"}
+    assert list(tables.method_checks_table(None, CONS).value) == [4e-16, 1e-17, 1e-5, 2e-5]
+    empty = tables.method_checks_table()
+    assert empty.empty and list(empty.columns) == ["check", "quantity", "value", "meaning"]
 
 
 def test_html_table_escapes_and_marks_rows(tmp_path):

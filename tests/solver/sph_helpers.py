@@ -1,5 +1,12 @@
 """Helpers of the solver tests (imported by the tests as a plain module): CLI runner, minimum image, and kernels written independently of
-solver.kernels straight from the thesis formulas (2.4.5) and (2.4.6)."""
+solver.kernels straight from the thesis formulas (2.4.5) and (2.4.6).
+
+The reference gather loops below (gather_full_rates, gather_density_rate, gather_density_sum) are the solver
+before the half-pair form, NOT an independent oracle: they use the solver's own kernel functions
+(solver.kernels.kernel_gradient_factor / kernel_value) and are called with the solver's constants (the softening,
+the mapped viscosity parameter). test_solver_pair_loops.py uses them for EQUIVALENCE tests (the refactored
+half-pair loops equal the old loops to rounding). The physics oracle of the rates is test_solver_rates.py: numpy
+sums from the thesis formulas with the numpy kernels here and constants taken from the thesis."""
 import math
 import os
 import subprocess
@@ -109,7 +116,8 @@ def pair_geometry(x, y, lx=None, ly=None):
 # The gather form of the rate loops (as the solver had it before the half-pair form, commit acb5700, brought up to
 # the present equations): every owned particle a sums over all its neighbours b through the cell list, one
 # particle per prange iteration, each output written straight from its equation. Kept solely as the reference
-# of tests/solver/test_solver_pair_loops.py; it shares nothing with solver.rates but the kernel functions.
+# of tests/solver/test_solver_pair_loops.py; it shares nothing with solver.rates but the kernel functions (and the
+# constants its callers pass in), so it proves the refactoring, not the physics (test_solver_rates.py does that).
 
 @njit(inline="always", cache=True)
 def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_eps, vsig_w):

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import solver
+from solver.checks import reversibility
 
 from sph_helpers import min_image
 
@@ -80,29 +81,36 @@ def _positions_close(p_now, p_start, dp):
 
 
 def test_reversibility_inviscid():
-    """(2.7.6)-(2.7.11) are time reversible without viscosity: forward N steps, v -> -v, N steps back."""
-    sim = solver.build("taylor_green", dict(TG, nx=20, viscosity="none", dt=0.002))
-    start = sim.particles()
-    sim.advance(100)
-    mid = sim.particles()
-    assert np.array_equal(mid["id"], start["id"])
-    assert _positions_close(mid, start, sim.dp) > 1.0  # the particles really moved
-    sim.reverse_velocities()
-    sim.advance(100)
-    end = sim.particles()
-    assert np.array_equal(end["id"], start["id"])
-    assert _positions_close(end, start, sim.dp) < 1e-8
+    """(2.7.6)-(2.7.11) are time reversible without viscosity: forward N steps, v -> -v, N steps back. Through
+    solver.checks.reversibility, the experiment the workflow runs (workflow/scripts/reversibility.py)."""
+    rec = reversibility(dict(TG, nx=20, viscosity="none"), 100, dt=0.002, ladder=[100], keep_states=True)
+    assert rec["dt"] == 0.002 and rec["n_steps"] == 100 and [t["n_steps"] for t in rec["ladder"]] == [100]
+    st = rec["states"]
+    start, mid, end = st["start"], st["mid"], st["end"]
+    assert np.array_equal(mid["id"], start["id"]) and np.array_equal(end["id"], start["id"])
+    # the record's distances against the test's own minimum image (unit periodic square, dp = 1/20)
+    assert rec["max_excursion_dp"] == pytest.approx(_positions_close(mid, start, 1 / 20), rel=1e-12)
+    assert rec["max_excursion_dp"] > 1.0  # the particles really moved
+    assert rec["max_distance_dp"] < 1e-8
+    assert _positions_close(end, start, 1 / 20) < 1e-8
     umax = float(np.max(np.abs(start["u"])))
+    assert rec["max_velocity_error"] < 1e-8 * umax
     assert np.max(np.abs(end["u"] + start["u"])) < 1e-8 * umax
     assert np.max(np.abs(end["v"] + start["v"])) < 1e-8 * umax
-    assert np.max(np.abs(end["rho"] - start["rho"])) < 1e-10 * sim.rho_fluid
+    assert np.max(np.abs(end["rho"] - start["rho"])) < 1e-10 * st["rho_fluid"]
+
+
+def test_reversibility_default_dt_and_ladder():
+    """The workflow's defaults: dt = 0.2 h / c from the simulation (h = 1.95 / nx, c = 10 U here: half the
+    Courant step 0.8 h / (2 c) of (2.7.12)) and the ladder N/16, N/4, N."""
+    rec = reversibility({"shifting": 0.0, "nx": 12, "viscosity": "none"}, 32)
+    assert rec["dt"] == pytest.approx(0.2 * (1.95 / 12) / 10.0, rel=1e-12)
+    assert [t["n_steps"] for t in rec["ladder"]] == [2, 8, 32]
+    assert rec["n_steps"] == 32 and rec["nx"] == 12 and rec["dp"] == pytest.approx(1 / 12)
+    assert all(t["max_distance_dp"] < 1e-8 for t in rec["ladder"])
 
 
 def test_viscosity_breaks_reversibility():
     """Control: the same procedure with a dissipative term does not return (so the check above can fail)."""
-    sim = solver.build("taylor_green", dict(TG, nx=20, viscosity="monaghan_signal", re=100, dt=0.002))
-    start = sim.particles()
-    sim.advance(100)
-    sim.reverse_velocities()
-    sim.advance(100)
-    assert _positions_close(sim.particles(), start, sim.dp) > 1e-3
+    rec = reversibility(dict(TG, nx=20, viscosity="monaghan_signal", re=100), 100, dt=0.002, ladder=[100])
+    assert rec["max_distance_dp"] > 1e-3

@@ -1,10 +1,26 @@
-"""Guards: numerical failure (exit 3, last good state beside the output) and the stiffness refusal (exit 2)."""
+"""Guards: numerical failure (exit 3, last good state beside the output) and the stiffness refusal (exit 2);
+the time-step conditions against the thesis' formulas."""
 import numpy as np
 import pytest
 import xarray as xr
 
 import solver
 from solver.runner import Runner, check_stiffness
+
+# time-step factors as the thesis prints them (Section 2.7), not the solver's parameter defaults
+COURANT = 0.8  # (2.7.12): dt1 = min_a 0.8 h_a / v_sig, v_sig = c_a + c_b
+VISCOUS = 0.125  # (2.7.13): dt2 = min_a 0.125 h_a^2 / nu (Morris et al. 1997)
+FORCE = 0.25  # not in the thesis (its (2.7.14) is for boundary-force particles): Monaghan (1992), Morris et al.
+#               (1997) dt3 = 0.25 min_a sqrt(h / |f_a|)
+# The artificial-viscosity forms (2.5.14), (2.5.17), (2.5.18) expand to nu lap(v) + 2 nu grad(div v)
+# (solver/viscosity.py): compressive modes diffuse at 3 nu, and (2.7.13) must hold for that diffusivity; so
+# must the extrapolated first-order wall (its beta stiffens the wall rows). Morris' (2.5.19) in a periodic box: nu.
+BULK = 3.0
+
+
+def _tait_sound_speed(rho, c0, rho0):
+    """(2.5.6)-(2.5.7): P = B ((rho/rho0)^7 - 1), B = rho0 c0^2 / 7, so c^2 = dP/drho = c0^2 (rho/rho0)^6."""
+    return c0 * (rho / rho0) ** 3
 
 
 def _cfl_dt(nx):
@@ -57,10 +73,12 @@ def test_stiffness_estimate_api():
     sim = solver.build("taylor_green", {"re": 0.01})
     with pytest.raises(solver.InputError, match="stiff"):
         check_stiffness(sim)
-    # the estimate is t_end / dt with the viscous limit (2.7.13) (nu = 100, h = 1.95/50)
+    # the estimate is t_end / dt with the viscous limit (2.7.13) (nu = 1/re = 100, h = 1.95/50; the default
+    # signal form diffuses compressive modes at 3 nu)
     lim = sim.timestep_limits()
     assert min(lim, key=lim.get).startswith("viscous")
-    assert lim["viscous (2.7.13)"] <= 0.125 * sim.h ** 2 / 100.0 * (1 + 1e-12)
+    assert sim.params["viscosity"] == "monaghan_signal"
+    assert lim["viscous (2.7.13)"] == pytest.approx(VISCOUS * (1.95 / 50) ** 2 / (BULK * 100.0), rel=1e-12)
 
 
 def test_stiff_case_runs_when_allowed(cli, tmp_path):
@@ -83,19 +101,28 @@ def test_density_bound_guard(tmp_path):
     assert (tmp_path / "tg.failed.nc").exists()
 
 
-@pytest.mark.parametrize("overrides", [{"nx": 16}, {"nx": 16, "re": 0.5}, {"nx": 16, "viscosity": "morris", "re": 0.5}])
-def test_adaptive_dt_is_the_smallest_limit(overrides):
-    """(2.7.12) Courant cfl h / (2 c_max), (2.7.13) viscous visc_factor h^2 / nu_eff, and the force condition;
-    the adaptive step is their minimum and names its limiter."""
-    sim = solver.build("taylor_green", overrides)
+@pytest.mark.parametrize("scene,overrides,bulk", [
+    ("taylor_green", {"nx": 16}, BULK), ("taylor_green", {"nx": 16, "re": 0.5}, BULK),
+    ("taylor_green", {"nx": 16, "viscosity": "morris", "re": 0.5}, 1.0),
+    ("poiseuille", {"ny": 10, "viscosity": "morris"}, BULK)], ids=["signal", "signal-re0.5", "morris", "walled-morris"])
+def test_adaptive_dt_is_the_smallest_limit(scene, overrides, bulk):
+    """(2.7.12) Courant 0.8 h / (c_a + c_b) at the largest sound speed, (2.7.13) viscous 0.125 h^2 / (bulk nu)
+    and the force condition 0.25 sqrt(h / max|a|): each exactly, and the adaptive step is their minimum and
+    names its limiter."""
+    sim = solver.build(scene, overrides)
+    n = sim.n_real
+    if scene == "taylor_green":  # U = L = 1, nu = 1/re, h = h_over_dp dp, c0 = sound_speed U
+        assert sim.nu == 1.0 / overrides.get("re", 100.0) and sim.h == pytest.approx(1.95 / 16, rel=1e-14)
+        assert sim.eos.c0 == 10.0
     lim = sim.timestep_limits()
-    c_max = float(sim.eos.sound_speed(max(float(sim.rho[:sim.n_real].max()), sim.rho_fluid)))
-    assert lim["courant (2.7.12)"] == pytest.approx(0.8 * sim.h / (2 * c_max), rel=1e-12)
-    visc = lim["viscous (2.7.13)"]
-    # between the plain (2.7.13) and a bulk-viscosity-aware 1/3 of it
-    assert 0.125 * sim.h ** 2 / sim.nu / 3 * (1 - 1e-12) <= visc <= 0.125 * sim.h ** 2 / sim.nu * (1 + 1e-12)
-    amax = float(np.max(np.hypot(sim.ax[:sim.n_real], sim.ay[:sim.n_real])))
-    assert lim["force"] == pytest.approx(0.25 * np.sqrt(sim.h / amax), rel=1e-9)
+    c_max = _tait_sound_speed(max(float(sim.rho[:n].max()), sim.rho_fluid), sim.eos.c0, sim.eos.rho0)
+    assert lim["courant (2.7.12)"] == pytest.approx(COURANT * sim.h / (2 * c_max), rel=1e-12)
+    assert lim["viscous (2.7.13)"] == pytest.approx(VISCOUS * sim.h ** 2 / (bulk * sim.nu), rel=1e-12)
+    amax = float(np.max(np.hypot(sim.ax[:n], sim.ay[:n])))
+    if scene == "taylor_green":
+        assert lim["force"] == pytest.approx(FORCE * np.sqrt(sim.h / amax), rel=1e-9)
+    else:  # the channel starts at rest and uniform: no acceleration but the body force, no force condition
+        assert amax == 0.0 and "force" not in lim
     dt = sim.next_dt()
     assert dt == min(lim.values())
     assert sim.dt_limiter == min(lim, key=lim.get)

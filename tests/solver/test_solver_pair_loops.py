@@ -4,7 +4,13 @@ accelerations, the wall power of moving walls and lids, and the eight shifting g
 periodic cases, walled cases with first-order wall extrapolation, a sliding lid and translating / rotating walls,
 every viscosity code (the signal form with both signal velocities), both anti-clumping forms, shifting, and the
 summation density with and without Shepard (and fluid rows only); the half list against brute force; and results
-that do not depend on the thread count."""
+that do not depend on the thread count.
+
+These are EQUIVALENCE tests: the reference is the solver before the half-pair form (sph_helpers.py), called with
+the solver's own kernel functions, softening (solver.viscosity.SOFTENING) and viscosity parameter. They prove that
+the refactoring equals the old loops, not that either is the thesis' physics: a wrong constant shared by both
+would pass here. The physics oracle is test_solver_rates.py (thesis formulas, independent kernels, the thesis'
+constants and the derived nu -> parameter mapping)."""
 import numba
 import numpy as np
 import pytest

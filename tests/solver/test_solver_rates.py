@@ -5,21 +5,38 @@ the anti-clumping term (2.10.1) in the form (2.10.2) and Monaghan (2000)'s, the 
 channel with a sliding wall the power the wall feeds into the fluid.
 
 (2.5.12) as printed reads (P_b/rho_b^2 + P_b/rho_b^2), a typo: the symmetric form of (2.5.11) and (2.10.1)
-is (P_a/rho_a^2 + P_b/rho_b^2), which is what the reference below uses."""
+is (P_a/rho_a^2 + P_b/rho_b^2), which is what the reference below uses.
+
+This is the PHYSICS oracle of the rate loops: its kernels (sph_helpers.KERNELS_NP), its constants and the
+mapping of nu onto each viscosity form's parameter come from the thesis and the continuum derivation, not from
+the solver (test_solver_pair_loops.py, in contrast, is an equivalence test against the solver's older loops).
+A wrong softening, a wrong C or a wrong nu -> parameter mapping in the solver fails test_viscous_terms_brute_force."""
+import math
+
 import numpy as np
 import pytest
+from scipy.integrate import quad
 
 import solver
-from solver.viscosity import CLEARY_C, SOFTENING
 
 from sph_helpers import KERNELS_NP, pair_geometry
 
 REL = 1e-10
 
+# the oracle's constants, typed from the thesis (not imported from solver.viscosity)
+EPS = 0.01  # beta of (2.5.14)/(2.5.17): "a small constant" in the thesis; 0.01 as in Monaghan (1992), eta^2 = 0.01 h^2
+CLEARY_C = 19.8  # (2.5.17): "the constant C = 19.8"
+# the Taylor-Green case of _state, set explicitly: unit periodic square, U = 1, nu = U L / re,
+# dp = 1 / nx, h = h_over_dp dp, c0 = sound_speed U (= c at the fluid density since rho0_ratio = 1)
+NX, RE, H_OVER_DP, C0 = 20, 50.0, 1.95, 10.0
+NU, H = 1.0 / RE, H_OVER_DP / NX
+
 
 def _state(kernel, viscosity, steps=3, **over):
-    sim = solver.build("taylor_green", dict({"nx": 20, "jitter": 0.4, "shifting": 0.0, "kernel": kernel,
-                                             "viscosity": viscosity, "re": 50, "seed": 3}, **over))
+    sim = solver.build("taylor_green", dict({"nx": NX, "jitter": 0.4, "shifting": 0.0, "kernel": kernel,
+                                             "viscosity": viscosity, "re": RE, "seed": 3, "h_over_dp": H_OVER_DP,
+                                             "sound_speed": C0, "rho0_ratio": 1.0}, **over))
+    assert sim.h == pytest.approx(H, rel=1e-14)
     sim.advance(steps)
     sim._refresh_ghosts()
     sim._evaluate_full(initial=True)
@@ -113,59 +130,121 @@ def test_anticlumping_term_brute_force(n_exp, form):
     _close(sim.drho[:n], drho)
 
 
-def _viscous_pairs(form, sim, st, geo):
-    """Per pair (a, b): the viscous acceleration of a due to b (x, y) and a bound of its |terms|."""
+def _viscous_pairs(form, st, geo, param, h, vsig_w):
+    """Per pair (a, b): the viscous acceleration of a due to b (x, y) and a bound of its |terms|.
+
+    param is the form's own parameter as the thesis writes the term: alpha of (2.5.14)/(2.5.18), the particle
+    viscosity nu_c (mu = rho nu_c) of (2.5.17), nu (mu = rho nu) of (2.5.19); vsig_w the weight of |w| in the
+    signal velocity of (2.5.18) (2 as printed, 0 linear)."""
     rho, m = st["rho"], st["m"]
     dx, dy, r, near, gx, gy = (geo[k] for k in ("dx", "dy", "r", "near", "gx", "gy"))
     dvx, dvy, c = geo["dvx"], geo["dvy"], geo["c"]
-    h, a = sim.h, sim.visc_a
     vdr = dvx * dx + dvy * dy
     rbar = 0.5 * (rho[:, None] + rho[None, :])
     with np.errstate(invalid="ignore", divide="ignore"):
         if form == "morris":
-            # (2.5.19)/(2.5.20) with mu = rho nu: dv_a/dt = sum m_b (mu_a+mu_b)/(rho_a rho_b) (1/r dW/dr) v_ab,
-            # nu being the parameter the form gets (nu itself, or its lattice calibration)
-            mu = rho * sim.visc_a
+            # (2.5.19)/(2.5.20) with mu = rho nu: dv_a/dt = sum m_b (mu_a+mu_b)/(rho_a rho_b) (1/r dW/dr) v_ab
+            mu = rho * param
             f = np.where(near, m[None, :] * (mu[:, None] + mu[None, :]) / (rho[:, None] * rho[None, :])
                          * geo["dwdr"] / r, 0.0)
             return f * dvx, f * dvy, np.abs(f) * (np.abs(dvx) + np.abs(dvy))
         if form == "monaghan_signal":
             # (2.5.18), v_sig = c_a + c_b + 2 |v_ab . r_ab| / |r_ab| (thesis) or c_a + c_b (linear)
             w = np.where(near, vdr / r, 0.0)
-            vsig = c[:, None] + c[None, :] + (2.0 if sim.params["signal_velocity"] == "thesis" else 0.0) * np.abs(w)
-            pi = -a * vsig * w / rbar
+            vsig = c[:, None] + c[None, :] + vsig_w * np.abs(w)
+            pi = -param * vsig * w / rbar
         elif form == "monaghan_gingold":  # (2.5.14)
             cbar = 0.5 * (c[:, None] + c[None, :])
-            pi = -a * h * cbar / rbar * vdr / (r ** 2 + SOFTENING * h ** 2)
-        elif form == "cleary":  # (2.5.17) with mu = rho nu_c and C nu_c = visc_a
-            nu_c = a / CLEARY_C
-            mu = rho * nu_c
+            pi = -param * h * cbar / rbar * vdr / (r ** 2 + EPS * h ** 2)
+        elif form == "cleary":  # (2.5.17) with mu = rho nu_c
+            mu = rho * param
             pi = (-CLEARY_C * mu[:, None] * mu[None, :]
                   / (rho[:, None] * rho[None, :] * (mu[:, None] + mu[None, :]))
-                  * vdr / (r ** 2 + SOFTENING * h ** 2))
+                  * vdr / (r ** 2 + EPS * h ** 2))
         pi = np.where(near, pi, 0.0)
     return -m[None, :] * pi * gx, -m[None, :] * pi * gy, m[None, :] * np.abs(pi) * (np.abs(gx) + np.abs(gy))
 
 
-def _viscous_brute(form, sim, st, geo):
+def _viscous_brute(form, st, geo, param, h, vsig_w):
     """The viscous acceleration (x, y) and the sum of its |terms| per particle."""
-    return tuple(np.sum(t, axis=1) for t in _viscous_pairs(form, sim, st, geo))
+    return tuple(np.sum(t, axis=1) for t in _viscous_pairs(form, st, geo, param, h, vsig_w))
+
+
+def _nu_per_unit_parameter(k_over_r2, kernel):
+    """The shear viscosity per unit parameter of a pair term Pi = -K(r) (v_ab . r_ab) / (rho_bar r^2), K the
+    parameter's coefficient: expanding v_ab to second order and replacing the sum by the integral over the
+    (2D-normalised) kernel, nu = -(1/2) int x^2 y^2 (K/r^2) F dA = -(pi/8) int_0^2h r^5 (K/r^2) F dr,
+    F = (1/r) dW/dr. Quadrature of the test's own kernel at the test's h."""
+    dw = KERNELS_NP[kernel][1]
+    val, _ = quad(lambda r: r ** 5 * k_over_r2(r) * float(dw(r, H)) / r, 0.0, 2.0 * H, points=[H], epsabs=0,
+                  epsrel=1e-13, limit=200)
+    return -math.pi / 8.0 * val
+
+
+def _first_moment(kernel):
+    """M = int |q| W(q) dA in units of h (the kernel's first radial moment), by quadrature."""
+    w = KERNELS_NP[kernel][0]
+    val, _ = quad(lambda q: 2.0 * math.pi * q * q * float(w(q, 1.0)), 0.0, 2.0, points=[1.0], epsabs=0,
+                  epsrel=1e-13, limit=200)
+    return val
+
+
+def _lattice_ratio_morris(kernel):
+    """(2.5.19) on the square lattice of spacing dp = 1/NX: a shear flow u(y) sees nu S2 / I2 instead of nu, with
+    S2 = sum_b dp^2 y_b^2 F(r_b) over the lattice and I2 = int y^2 F dA (= -1 for a normalised kernel, by parts)."""
+    dw = KERNELS_NP[kernel][1]
+    dp = 1.0 / NX
+    n = int(math.ceil(2.0 * H / dp)) + 1
+    i, j = np.meshgrid(np.arange(-n, n + 1) * dp, np.arange(-n, n + 1) * dp, indexing="ij")
+    r = np.hypot(i, j)
+    ok = (r > 0) & (r < 2.0 * H)
+    s2 = float(np.sum(dp * dp * j[ok] ** 2 * dw(r[ok], H) / r[ok]))
+    i2, _ = quad(lambda r: math.pi * r ** 3 * float(dw(r, H)) / r, 0.0, 2.0 * H, points=[H], epsabs=0,
+                 epsrel=1e-13)
+    assert i2 == pytest.approx(-1.0, rel=1e-10)
+    return s2 / i2
+
+
+def _expected_parameter(form, calibration, kernel="wendland_c2"):
+    """The parameter the form must get for the physical nu = NU, from the derivation above (not from the solver):
+    monaghan_gingold (2.5.14), K = alpha h c: nu = alpha h c / 8 (S = 8 of (2.5.15));
+    monaghan_signal (2.5.18), K = alpha v_sig r with v_sig -> 2c: nu = (3/8) alpha c M h;
+    cleary (2.5.17) with mu = rho nu_c, K = C nu_c / 2: nu = C nu_c / 16;
+    morris (2.5.19): nu itself, or on the lattice nu / (S2 / I2)."""
+    if form == "monaghan_gingold":
+        per_alpha = _nu_per_unit_parameter(lambda r: H * C0 / r ** 2, kernel)
+        assert per_alpha == pytest.approx(H * C0 / 8.0, rel=1e-10)  # (2.5.15) with S = 8
+        return NU / per_alpha
+    if form == "monaghan_signal":
+        per_alpha = _nu_per_unit_parameter(lambda r: 2.0 * C0 / r, kernel)
+        assert per_alpha == pytest.approx(3.0 / 8.0 * C0 * _first_moment(kernel) * H, rel=1e-10)
+        return NU / per_alpha
+    if form == "cleary":
+        per_nu_c = _nu_per_unit_parameter(lambda r: 0.5 * CLEARY_C / r ** 2, kernel)
+        assert per_nu_c == pytest.approx(CLEARY_C / 16.0, rel=1e-10)
+        return NU / per_nu_c
+    if form == "morris":
+        return NU if calibration == "continuum" else NU / _lattice_ratio_morris(kernel)
+    raise ValueError(form)
 
 
 @pytest.mark.parametrize("form,over", [
     ("monaghan_signal", {"signal_velocity": "thesis"}), ("monaghan_signal", {"signal_velocity": "linear"}),
-    ("monaghan_gingold", {}), ("cleary", {}), ("morris", {"viscosity_calibration": "continuum"}),
-    ("morris", {"viscosity_calibration": "lattice"})], ids=lambda v: v if isinstance(v, str) else
-    "-".join(str(t) for t in v.values()) or "default")
+    ("monaghan_gingold", {}), ("cleary", {}), ("morris", {}), ("morris", {"viscosity_calibration": "lattice"})],
+    ids=lambda v: v if isinstance(v, str) else "-".join(str(t) for t in v.values()) or "default")
 def test_viscous_terms_brute_force(form, over):
+    """The four viscous terms with the thesis' constants (EPS, C) and the parameter the derivation gives for
+    nu = 1/re; the artificial forms with the continuum mapping (viscosity_calibration: continuum), Morris' form
+    with both mappings (the lattice one computed here by its own lattice sum)."""
+    over = dict({"viscosity_calibration": "continuum", "signal_velocity": "thesis"}, **over)
     sim, st = _state("wendland_c2", form, **over)
-    if form == "morris" and over["viscosity_calibration"] == "lattice":
-        assert abs(sim.visc_a / sim.nu - 1.0) > 1e-3  # the calibrated parameter differs from nu
-    if "signal_velocity" in over:
-        assert sim.vsig_w == (2.0 if over["signal_velocity"] == "thesis" else 0.0)
+    param = _expected_parameter(form, over["viscosity_calibration"])
+    if over["viscosity_calibration"] == "lattice":
+        assert abs(param / NU - 1.0) > 1e-3  # the calibrated parameter differs from nu
+    vsig_w = 2.0 if over["signal_velocity"] == "thesis" else 0.0  # (2.5.18): v_sig = 2 (c + |w|) as printed
     drho, apx, apy, geo = _brute(sim, st, "wendland_c2")
     n = sim.n_real
-    vx, vy, _ = _viscous_brute(form, sim, st, geo)
+    vx, vy, _ = _viscous_brute(form, st, geo, param, H, vsig_w)
     _close(sim.drho[:n], drho)
     _close(sim.avx[:n], vx)
     _close(sim.avy[:n], vy)
@@ -221,16 +300,9 @@ def test_rates_vanish_for_uniform_lattice_at_rest():
     assert np.max(np.abs(sim.ax[:n])) < 1e-10 * p / (sim.rho_fluid * sim.h)
 
 
-def _beta_cases():
-    from solver.scenes.params import COMMON
-
-    cases = [{}]
-    if any(p.name == "wall_beta_max" for p in COMMON):
-        cases.append({"wall_beta_max": 1.5})  # the cap of Morris et al. (1997)
-    return cases
-
-
-@pytest.mark.parametrize("extra", _beta_cases(), ids=lambda e: "-".join(f"{k}={v}" for k, v in e.items()) or "default")
+# the default cap and Morris et al. (1997)'s 1.5: both always run (a renamed key fails the build, not the coverage)
+@pytest.mark.parametrize("extra", [{}, {"wall_beta_max": 1.5}],
+                         ids=lambda e: "-".join(f"{k}={v}" for k, v in e.items()) or "default")
 @pytest.mark.parametrize("scene,form", [("poiseuille", "morris"), ("poiseuille", "monaghan_signal"),
                                         ("couette", "morris")])
 def test_channel_rates_with_first_order_walls_brute_force(scene, form, extra):
@@ -243,7 +315,7 @@ def test_channel_rates_with_first_order_walls_brute_force(scene, form, extra):
     Wall particles: their density rate sums over fluid neighbours only, with their own velocity of motion
     (zero: belt particles do not move)."""
     sim = solver.build(scene, dict({"ny": 10, "viscosity": form, "kernel": "wendland_c2"}, **extra))
-    beta_max = float(sim.params.get("wall_beta_max", 1.5))
+    beta_max = float(extra["wall_beta_max"] if extra else sim.params["wall_beta_max"])
     sim.advance(5)
     sim._refresh_ghosts()
     sim._evaluate_full(initial=True)
@@ -292,17 +364,19 @@ def test_channel_rates_with_first_order_walls_brute_force(scene, form, extra):
     pair_fw = fl[:, None] & wl[None, :]
     beta[pair_fw] = b[pair_fw]
     assert np.any(pair_fw & near & (beta > 1.0))
-    if beta_max < 2.0:
-        assert np.any(pair_fw & near & (beta == beta_max))  # the cap is exercised
+    assert np.any(pair_fw & near & (beta == beta_max))  # the cap is exercised
     geo = dict(dx=dx, dy=dy, r=r, near=near, gx=gx, gy=gy, dwdr=dwdr, dvx=beta * dvx, dvy=beta * dvy, P=P,
                c=e.c0 * (rho / e.rho0) ** 3)
-    pvx, pvy, pvt = _viscous_pairs(form, sim, st, geo)
+    # the form's parameter is the solver's here: its mapping from nu is checked by test_viscous_terms_brute_force,
+    # this test checks the wall extrapolation, the wall rows and the wall power
+    vargs = (sim.visc_a, sim.h, 2.0 if sim.params["signal_velocity"] == "thesis" else 0.0)
+    pvx, pvy, pvt = _viscous_pairs(form, st, geo, *vargs)
     vx, vy, vterms = pvx.sum(1), pvy.sum(1), pvt.sum(1)
     _close(sim.avx[:n][fl], vx[fl], vterms[fl])
     assert np.max(np.abs(sim.avy[:n][fl] - vy[fl])) < 1e-13 * np.max(vterms[fl])
     # the extrapolation matters: without it (beta = 1) the wall-adjacent viscous force is clearly different
     geo0 = dict(geo, dvx=dvx, dvy=dvy)
-    vx0, _, _ = _viscous_brute(form, sim, st, geo0)
+    vx0, _, _ = _viscous_brute(form, st, geo0, *vargs)
     assert np.max(np.abs(vx0[fl] - vx[fl])) > 0.05 * np.max(np.abs(vx[fl]))
     # a sliding belt feeds power into the fluid (per fluid particle f, from its wall neighbours w):
     # pressure -m_f m_w (P_f/rho_f^2 v_w + P_w/rho_w^2 v^m_w) . grad_f W (v^m_w = 0: the belt particles stay put),

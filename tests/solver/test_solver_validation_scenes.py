@@ -1,16 +1,28 @@
 """Validation scenes at small size against their analytic solutions (Morris, Fox & Zhu 1997 start-up
 Couette and Poiseuille flows), and the lid-driven cavity as a behaviour check."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
+import yaml
 
 import solver
 from analysis.validation import analytic_couette, analytic_poiseuille, run_error
 from solver.runner import Runner
 
-CHANNEL = {"t_end": 0.1, "snapshot_times": [0.05]}
+REPO = Path(__file__).resolve().parents[2]
+# the deliverable: transient profiles within targets.profile_rel (2 %) of the peak speed
+PROFILE_REL = float(yaml.safe_load((REPO / "config" / "config.yaml").read_text())["targets"]["profile_rel"])
+# the validation baseline's method (config validation.baseline: sphmix, wendland_c2, h/dp = 1.95, Morris' viscosity)
+CHANNEL = {"t_end": 0.1, "snapshot_times": [0.05], "method": "sphmix", "kernel": "wendland_c2", "h_over_dp": 1.95,
+           "viscosity": "morris"}
+# Observed profile errors (t = 0.05, 0.1), first-order walls: ny 10: couette 1.47 %, 1.02 %, poiseuille 1.40 %, 1.94 %;
+# ny 20: 0.50 %, 0.37 % and 0.48 %, 0.68 %; ny 40: 0.19 %, 0.15 % and 0.17 %, 0.26 %. So the halving ratio is
+# 2.45-2.95 (order 1.3-1.6) over ny 10-40; zeroth-order walls converge at first order (ratio 1.83-1.99).
+# A ratio above 2^1.25 is what a scheme of order > 1 must show and a first-order error fails.
+MIN_RATIO = 2.0 ** 1.25
 
 
 def _run(scene, overrides, path):
@@ -39,7 +51,9 @@ def _check_profile_against_own_analytic(ds, scene):
 
 
 @pytest.mark.parametrize("scene", ["couette", "poiseuille"])
-def test_channel_start_up_profile_within_5_percent(scene, tmp_path):
+def test_channel_start_up_profile_within_target(scene, tmp_path):
+    """At ny = 20 the baseline meets the deliverable's 2 % with room (measured max 0.50 % couette, 0.68 %
+    poiseuille), so the target itself is the band."""
     sim, ds = _run(scene, dict(CHANNEL, ny=20), tmp_path / f"{scene}.nc")
     assert np.allclose(ds["snapshot_time"].values, [0.0, 0.05, 0.1], rtol=0, atol=1e-12)
     err = run_error(ds)
@@ -49,24 +63,25 @@ def test_channel_start_up_profile_within_5_percent(scene, tmp_path):
     # the flow is a shear flow: no vertical velocity to speak of
     assert err["vertical_velocity_rms"] < 1e-3
     for t, e in err["profile_errors"]:
-        assert e < 0.05, (t, e)
+        assert e < PROFILE_REL, (t, e)
 
 
 @pytest.mark.parametrize("scene", ["couette", "poiseuille"])
 def test_channel_error_converges(scene, tmp_path):
-    """Halving dp at least about halves the profile error at every snapshot (the SPH solution converges to
-    the analytic start-up profile), and the first-order wall treatment (wall_order=1, Morris et al. 1997)
-    beats the zeroth-order one (wall particles simply carry the wall velocity) at the same resolution."""
-    errs = {}
+    """Halving dp (ny 10 -> 20) divides the profile error at every snapshot by more than 2^1.25, i.e. the
+    observed order is above 1 (measured 1.47-1.56: ratios 2.77-2.95), so a first-order error fails. Control:
+    zeroth-order walls (wall particles simply carry the wall velocity) converge at first order and fail the same
+    bound; at ny = 20 the first-order wall treatment (wall_order=1, Morris et al. 1997) beats them."""
+    errs, zeroth = {}, {}
     for ny in (10, 20):
         _, ds = _run(scene, dict(CHANNEL, ny=ny), tmp_path / f"{scene}{ny}.nc")
         errs[ny] = dict(run_error(ds)["profile_errors"])
+        _, ds = _run(scene, dict(CHANNEL, ny=ny, wall_order=0), tmp_path / f"{scene}{ny}_w0.nc")
+        zeroth[ny] = dict(run_error(ds)["profile_errors"])
     for t in (0.05, 0.1):
-        assert errs[10][t] / errs[20][t] > 1.7, (t, errs)
-    _, ds = _run(scene, dict(CHANNEL, ny=20, wall_order=0), tmp_path / f"{scene}_w0.nc")
-    zeroth = dict(run_error(ds)["profile_errors"])
-    for t in (0.05, 0.1):
-        assert errs[20][t] < zeroth[t], (t, errs[20], zeroth)
+        assert errs[10][t] / errs[20][t] > MIN_RATIO, (t, errs)
+        assert zeroth[10][t] / zeroth[20][t] < MIN_RATIO, (t, zeroth)  # first order: the bound can fail
+        assert errs[20][t] < zeroth[20][t], (t, errs[20], zeroth[20])
 
 
 def test_channel_flow_direction_and_symmetry(tmp_path):

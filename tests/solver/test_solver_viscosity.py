@@ -1,10 +1,12 @@
 """Mapping of the physical nu onto each viscosity form (solver/viscosity.py): Taylor-Green vortices must
 lose kinetic energy at the Navier-Stokes rate 16 pi^2 nu whatever form carries the viscosity."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
+import yaml
 
 import solver
 from analysis.validation import run_error
@@ -12,25 +14,36 @@ from solver.runner import Runner
 from solver.viscosity import first_moment, viscosity_parameter
 
 FORMS = ["monaghan_signal", "monaghan_gingold", "cleary", "morris"]
+REPO = Path(__file__).resolve().parents[2]
+
+
+# The project's target for the decay rate (config/config.yaml targets.taylor_green_decay_rel: 3 %, stated at nx = 80
+# for the baseline). Measured at the run below (nx = 50, jitter 0.2 as the validation runs, t_end = 0.5,
+# continuum mapping), run_error / whole-record polyfit: monaghan_signal (v_sig as printed) +1.9 % / +2.0 %,
+# monaghan_gingold -1.7 % / -1.4 %, cleary -2.65 % / -2.35 %, morris -1.0 % / -1.0 %, the same to 0.02 % for
+# seeds 1-3 and for t_end = 1. A shorter window is not enough: at t_end = 0.15 the fitted rate still carries
+# the early transient (+7 to +10 % for the artificial forms at nx 32-80 without jitter); on the unjittered
+# lattice the artificial forms stay 2-8 % fast at nx = 50 (the collapse of the perfect lattice, not the mapping).
+TG_TARGET = float(yaml.safe_load((REPO / "config" / "config.yaml").read_text())["targets"]["taylor_green_decay_rel"])
+TG_RUN = {"nx": 50, "re": 100.0, "t_end": 0.5, "jitter": 0.2, "seed": 1, "diag_every": 2,
+          "viscosity_calibration": "continuum"}  # the continuum mapping itself
 
 
 @pytest.mark.parametrize("form", FORMS)
 def test_taylor_green_decay_rate_matches_nu(form, tmp_path):
-    re = 100.0
-    sim = solver.build("taylor_green", {"nx": 32, "re": re, "t_end": 0.15, "viscosity": form, "diag_every": 2,
-                                        "viscosity_calibration": "continuum"})  # the continuum mapping itself
+    sim = solver.build("taylor_green", dict(TG_RUN, viscosity=form))
     out = tmp_path / "tg.nc"
     Runner(sim, out, quiet=True).run()
     with xr.open_dataset(out) as ds:
         ds.load()
     err = run_error(ds)
-    exact = 16.0 * math.pi ** 2 / re
+    exact = 16.0 * math.pi ** 2 / TG_RUN["re"]
     assert err["decay_rate_exact"] == pytest.approx(exact, rel=1e-12)
-    assert err["decay_rate"] == pytest.approx(exact, rel=0.10)
+    assert err["decay_rate"] == pytest.approx(exact, rel=TG_TARGET)
     # an independent fit over the whole record agrees
     t, ke = ds["time"].values, ds["kinetic_energy"].values
     rate = -np.polyfit(t, np.log(ke), 1)[0]
-    assert rate == pytest.approx(exact, rel=0.10)
+    assert rate == pytest.approx(exact, rel=TG_TARGET)
 
 
 def test_inviscid_taylor_green_barely_decays():

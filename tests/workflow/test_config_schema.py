@@ -1,5 +1,6 @@
 """The config is validated before anything runs: a wrong key or value stops Snakemake with exit status 2 and ONE
 line naming the key and what is allowed (no traceback); every profile dry-runs."""
+import functools
 import re
 from pathlib import Path
 
@@ -21,14 +22,26 @@ def write(tmp_path, cfg):
     return path
 
 
+# What Snakemake 9 itself prints when common.smk stops on a config error (measured with 9.27.1 for every case
+# below): NOTHING on stderr, since the workflow exits while the Snakefile is parsed, before Snakemake logs anything.
+# On stdout it prints one line, and only with --config: "Config file <path> is extended by additional config
+# specified via the command line." That exact line is the only one tolerated besides ours; stderr is not filtered.
+SNAKEMAKE_STDOUT = [re.compile(r"Config file .+ is extended by additional config specified via the command line\.")]
+
+
 def assert_one_line_error(res, *needles):
+    """Exit status 2, and the WHOLE stderr is one line, ours ("sphmix: config error in <files>: <key>: ..."),
+    containing every needle; stdout holds nothing but Snakemake's own known lines."""
     assert res.returncode == 2, (res.returncode, res.stderr[-3000:])
-    err_lines = [ln for ln in res.stderr.splitlines() if "config error" in ln]
-    assert len(err_lines) == 1, res.stderr
-    assert "Traceback" not in res.stderr and "Traceback" not in res.stdout
+    lines = res.stderr.splitlines()
+    assert len(lines) == 1 and res.stderr == lines[0] + "\n", res.stderr
+    line = lines[0]
+    assert line.startswith("sphmix: config error in "), line
+    other = [ln for ln in res.stdout.splitlines() if ln.strip() and not any(p.fullmatch(ln) for p in SNAKEMAKE_STDOUT)]
+    assert other == [], res.stdout
     for needle in needles:
-        assert needle in err_lines[0], (needle, err_lines[0])
-    return err_lines[0]
+        assert needle in line, (needle, line)
+    return line
 
 
 def _wrong_key(cfg):
@@ -269,7 +282,7 @@ def test_schema_defaults_fill_a_minimal_config(snakemake_in, tmp_path):
 def test_schema_matches_the_solver_keys():
     """Every key a scene takes is allowed in that scene's params, and the schema allows nothing else."""
     from solver.scenes import SCENES
-    from solver.scenes.params import specs_for
+    from solver.scenes.params import COMMON, specs_for
 
     schema = yaml.safe_load((REPO / "workflow" / "schemas" / "config.schema.yaml").read_text())
     defs = schema["definitions"]
@@ -278,6 +291,8 @@ def test_schema_matches_the_solver_keys():
         schema_keys = set(defs[f"{name}_params"]["properties"])
         assert schema_keys == solver_keys, (name, "schema only:", schema_keys - solver_keys,
                                             "solver only:", solver_keys - schema_keys)
+    # the numerical settings a variant may set (solver_overrides) are exactly the keys every scene takes
+    assert set(defs["solver_overrides"]["properties"]) == {p.name for p in COMMON}
 
 
 def test_schema_fills_scaling_defaults(snakemake_in, tmp_path):
@@ -334,3 +349,85 @@ def test_decaying_disabled_leaves_no_rule(snakemake_in, tmp_path):
     assert res.returncode == 0, res.stderr[-3000:]
     assert "rule simulate_decaying" not in res.stdout and "decaying_box/" not in res.stdout
     assert "rule tables_decaying" not in res.stdout
+
+
+# ------------------------------------------------------------------ schema bounds vs the solver's Param fields
+# workflow/schemas/config.schema.yaml repeats the type, choices and bounds of every solver key (so a bad value
+# stops Snakemake before any job); solver/scenes/params.py `Param` is the solver's own check. They must agree.
+SCHEMA_TYPE = {float: "number", int: "integer", bool: "boolean", str: "string", list: "array of number"}
+BOUND_KEYS = ("enum", "minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum")
+# where the workflow deliberately allows less than the solver, and why; checked: every value the schema allows
+# the solver accepts too
+WORKFLOW_NARROWER = {
+    ("lid_driven_cavity_params", "re"): "Ghia et al. (1982) tabulate Re 100 and 1000 only; the solver runs any Re > 0",
+}
+# drift found when this test was written: the schema lets through what the solver refuses (every such job would
+# stop with exit 2 after the DAG was built, instead of Snakemake saying so in one line at the start)
+KNOWN_DRIFT = {}  # (definition, key) -> why the schema and the solver differ; none today
+
+
+@functools.lru_cache(maxsize=1)
+def config_schema():
+    return yaml.safe_load((REPO / "workflow" / "schemas" / "config.schema.yaml").read_text())
+
+
+def solver_constraints(p):
+    """Type, nullability, choices and bounds of one solver Param, in the schema's words."""
+    out = {"type": SCHEMA_TYPE[p.kind], "nullable": p.nullable}
+    if p.choices:
+        out["enum"] = sorted(p.choices, key=str)
+    if p.minimum is not None:  # for a list: every entry (Param.check)
+        out["exclusiveMinimum" if p.exclusive_minimum else "minimum"] = p.minimum
+    if p.maximum is not None:
+        out["maximum"] = p.maximum
+    return out
+
+
+def schema_constraints(prop):
+    """The same from one schema property ({type: null} in a oneOf = nullable; an array's bounds are its items')."""
+    alts = prop.get("oneOf", [prop])
+    nullable = any(a.get("type") == "null" for a in alts)
+    (value,) = [a for a in alts if a.get("type") != "null"]
+    kind = value.get("type")
+    if kind == "array":
+        value = value.get("items", {})
+        kind = f"array of {value.get('type')}"
+    out = {"type": kind, "nullable": nullable}
+    for key in BOUND_KEYS:
+        if key in value:
+            out[key] = sorted(value[key], key=str) if key == "enum" else value[key]
+    return out
+
+
+def _solver_param_cases():
+    """(schema definition, Param) for every key of every scene's params, and the common keys (solver_overrides)."""
+    from solver.scenes import SCENES
+    from solver.scenes.params import COMMON, specs_for
+
+    cases = [("solver_overrides", p) for p in COMMON]
+    for name, scene in SCENES.items():
+        cases += [(f"{name}_params", p) for p in specs_for(scene.params)]
+    return [pytest.param(d, p, id=f"{d}.{p.name}",
+                         marks=[pytest.mark.xfail(strict=True, raises=AssertionError,
+                                                   reason=f"schema/solver drift: {KNOWN_DRIFT[(d, p.name)]}")]
+                         if (d, p.name) in KNOWN_DRIFT else [])
+            for d, p in cases]
+
+
+@pytest.mark.parametrize("definition,param", _solver_param_cases())
+def test_schema_bounds_match_the_solver_params(definition, param):
+    """For every solver key the schema lists: the schema's type, enum, minimum / exclusiveMinimum / maximum equal
+    the solver Param's (kind, choices, minimum with exclusive_minimum, maximum, nullable), and the solver's default
+    passes the schema. (The schema's `pattern` of decomposition has no Param field to compare with.)"""
+    import jsonschema
+
+    prop = config_schema()["definitions"][definition]["properties"][param.name]
+    ours, theirs = schema_constraints(prop), solver_constraints(param)
+    if (definition, param.name) in WORKFLOW_NARROWER:
+        assert ours["type"] == theirs["type"] and "enum" in ours and "enum" not in theirs, (ours, theirs)
+        for value in prop["enum"]:
+            assert param.check(value) == value  # the solver accepts every value the schema allows
+    else:
+        assert ours == theirs, (f"{definition}.{param.name}", "schema:", ours, "solver:", theirs)
+    if param.default is not None or param.nullable:
+        jsonschema.validate(param.default, prop)

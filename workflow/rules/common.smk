@@ -222,6 +222,18 @@ SIM_ENV = "NUMBA_NUM_THREADS={threads} OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 
 MPI_SIM_ENV = SIM_ENV.replace("{threads}", "{params.threads_per_rank}")
 
 
+def sphmix_run_shell(mpi, scene):
+    """The shell of a simulation rule: `sphmix run SCENE` (under the `mpi` resource when ``mpi``). A run a guard
+    stopped (exit 3) is a result of the study, not a broken DAG: its last good state (attribute `failure` names
+    the cause) becomes the output, and the report shows it as stopped. ``scene``: shell text (may be a
+    {wildcards...} placeholder)."""
+    launch = "{resources.mpi} -n {resources.tasks} " if mpi else ""
+    return (f"{MPI_SIM_ENV} {launch}{shlex.quote(SPHMIX)} run {scene} {{params.sets}} --out {{output}} --quiet"
+            " > {log} 2>&1 || {{ rc=$?; if [ $rc -eq 3 ] && [ -f {params.failed} ]; then"
+            " mv {params.failed} {output}; else exit $rc; fi; }}")
+
+
+
 def mpi_launcher(text):
     """config `mpiexec` with a leading `mpiexec` resolved to the pinned install's (.venv/bin/mpiexec)."""
     words = shlex.split(text)
@@ -243,14 +255,16 @@ def mpi_resources(ranks, threads_per_rank):
 
 # Package code as rule input: editing reports/ or analysis/ reruns the figures, tables and analyses that use it
 # (Snakemake's code trigger only sees the rule's own script). The solver is deliberately not listed: rerun
-# simulations after a solver change with `--forcerun simulate` (every run file records the solver's git commit).
+# simulations after a solver change with `--forcerun simulate` (every run file records its solver_hash, and the
+# report marks what comes from a stale run). reports imports analysis (targets, literature), so REPORTS_CODE
+# includes the analysis package.
 def package_files(package, patterns=("*.py",)):
     root = REPO / package
     return sorted(str(p) for pat in patterns for p in root.rglob(pat) if "__pycache__" not in p.parts)
 
 
-REPORTS_CODE = package_files("reports", ("*.py", "*.css", "*.html"))
 ANALYSIS_CODE = package_files("analysis", ("*.py", "*.csv"))
+REPORTS_CODE = package_files("reports", ("*.py", "*.css", "*.html")) + ANALYSIS_CODE
 
 
 # ------------------------------------------------------------------------------------------------ paths

@@ -33,10 +33,7 @@ rule simulate_decaying:
         threads_per_rank=DECAYING["threads"],
     # as in simulate: a run a guard stopped (exit 3) keeps its last good state and the report says so
     shell:
-        f"{MPI_SIM_ENV} {'{resources.mpi} -n {resources.tasks} ' if DECAYING_MPI else ''}"
-        f"{shlex.quote(SPHMIX)} run decaying_box {{params.sets}} --out {{output}} --quiet"
-        " > {log} 2>&1 || {{ rc=$?; if [ $rc -eq 3 ] && [ -f {params.failed} ]; then"
-        " mv {params.failed} {output}; else exit $rc; fi; }}"
+        sphmix_run_shell(DECAYING_MPI, "decaying_box")
 
 
 rule analyse_decaying_run:

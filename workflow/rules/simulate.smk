@@ -20,10 +20,6 @@ rule simulate:
         sets=lambda w: cli_sets(run_overrides(w.study, w.scene, w.variant, w.res)),
         failed=lambda w, output: output[0][: -len(".nc")] + ".failed.nc",
         threads_per_rank=THREADS,
-    # A run stopped by a guard (exit 3) is a result of the study, not a broken DAG: its last good state
-    # (attribute `failure` names the cause) becomes the output and the report shows it as stopped.
+    # a run a guard stopped (exit 3) keeps its last good state as the output (common.smk: sphmix_run_shell)
     shell:
-        f"{MPI_SIM_ENV} {'{resources.mpi} -n {resources.tasks} ' if SIM_MPI else ''}"
-        f"{shlex.quote(SPHMIX)} run {{wildcards.scene}} {{params.sets}} --out {{output}} --quiet"
-        " > {log} 2>&1 || {{ rc=$?; if [ $rc -eq 3 ] && [ -f {params.failed} ]; then"
-        " mv {params.failed} {output}; else exit $rc; fi; }}"
+        sphmix_run_shell(SIM_MPI, "{wildcards.scene}")

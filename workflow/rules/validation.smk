@@ -6,7 +6,7 @@
 rule analyse_validation:
     input:
         runs=[r["path"] for r in validation_runs()],
-        code=ANALYSIS_CODE + REPORTS_CODE,
+        code=ANALYSIS_CODE,
     output:
         errors=VALIDATION_ERRORS,
         orders=VALIDATION_ORDERS,

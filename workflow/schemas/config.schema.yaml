@@ -75,14 +75,14 @@ definitions:
     additionalProperties: false
     properties:
       <<: [*common, *channel]
-      wall_speed: {type: number}
+      wall_speed: {type: number, exclusiveMinimum: 0}
 
   poiseuille_params:
     type: object
     additionalProperties: false
     properties:
       <<: [*common, *channel]
-      body_force: {type: number}
+      body_force: {type: number, exclusiveMinimum: 0}
 
   lid_driven_cavity_params:
     type: object
@@ -516,7 +516,7 @@ properties:
             minimum: 5
             default: 500
       network:
-        description: latency and bandwidth the model uses when the ping-pong is disabled (PERFORMANCE.md values)
+        description: latency and bandwidth the model uses when the ping-pong is disabled (measured on the development machine, see benchmarks/README.md)
         type: object
         additionalProperties: false
         default: {}

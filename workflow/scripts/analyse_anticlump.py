@@ -1,19 +1,21 @@
 """analyse_anticlump: clumping of the final snapshot of every anti-clumping case (analysis.clumping.run_clumping),
 with the case's settings, its Taylor-Green decay-rate error and its energy-ledger residual: a CSV summary and a
 netCDF of the particle maps and R_rho curves (dimension `case`)."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-import pandas as pd  # noqa: E402
-import xarray as xr  # noqa: E402
+import pandas as pd
+import xarray as xr
 
-from analysis.clumping import run_clumping  # noqa: E402
-from analysis.validation import energy_ledger, run_error, scene_config  # noqa: E402
+from analysis.clumping import run_clumping
+from analysis.validation import energy_ledger, run_error, scene_config
 
-p = snakemake.params  # noqa: F821
+p = snakemake.params
 rows, maps = [], []
-for case, path in zip(p.cases, snakemake.input.runs):  # noqa: F821
+for case, path in zip(p.cases, snakemake.input.runs):
     with xr.open_dataset(path) as ds:
         ds.load()
     cfg = scene_config(ds)
@@ -33,7 +35,7 @@ for case, path in zip(p.cases, snakemake.input.runs):  # noqa: F821
     fields.attrs = {}
     maps.append(fields.expand_dims(case=[case]))
     print(row)
-pd.DataFrame(rows).to_csv(snakemake.output.csv, index=False)  # noqa: F821
+pd.DataFrame(rows).to_csv(snakemake.output.csv, index=False)
 out = xr.concat(maps, dim="case", join="outer", combine_attrs="drop")
 out.attrs.update(reference_case=p.reference_case, close_distance_dp=float(p.close_distance))
-out.to_netcdf(snakemake.output.nc)  # noqa: F821
+out.to_netcdf(snakemake.output.nc)

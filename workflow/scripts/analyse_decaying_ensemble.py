@@ -1,17 +1,19 @@
 """analyse_decaying_ensemble: the ensemble runs' summaries -> ensemble means (Figs. 5.5, 5.6) and a per-run table."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-import xarray as xr  # noqa: E402
+import xarray as xr
 
-from analysis.decaying import ensemble_summary, runs_table  # noqa: E402
+from analysis.decaying import ensemble_summary, runs_table
 
 summaries = []
-for path in snakemake.input.summaries:  # noqa: F821
+for path in snakemake.input.summaries:
     with xr.open_dataset(path) as s:
         summaries.append(s.load())
 ens = ensemble_summary(summaries)
-ens.to_netcdf(snakemake.output.ensemble)  # noqa: F821
-runs_table(summaries).to_csv(snakemake.output.runs, index=False)  # noqa: F821
+ens.to_netcdf(snakemake.output.ensemble)
+runs_table(summaries).to_csv(snakemake.output.runs, index=False)
 print(ens.attrs)

@@ -1,17 +1,19 @@
 """analyse_energy_ledger: the energy ledger of every run (analysis.validation.energy_ledger): max |energy_residual|
 and each booked term at t_end, relative to the run's max kinetic energy."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-import pandas as pd  # noqa: E402
-import xarray as xr  # noqa: E402
+import pandas as pd
+import xarray as xr
 
-from analysis.validation import LEDGER_TERMS, energy_ledger, scene_config  # noqa: E402
+from analysis.validation import LEDGER_TERMS, energy_ledger, scene_config
 
 SERIES = ("kinetic_energy", "elastic_energy", "total_energy", "energy_residual") + LEDGER_TERMS
 rows = []
-for r in snakemake.params.runs:  # noqa: F821
+for r in snakemake.params.runs:
     with xr.open_dataset(r["path"]) as ds:
         keep = [v for v in SERIES if v in ds]
         sub = ds[keep].load()
@@ -21,5 +23,5 @@ for r in snakemake.params.runs:  # noqa: F821
     row.update(energy_ledger(sub))
     rows.append(row)
 df = pd.DataFrame(rows)
-df.to_csv(snakemake.output[0], index=False)  # noqa: F821
+df.to_csv(snakemake.output[0], index=False)
 print(df[["study", "scene", "variant", "resolution", "residual_rel"]].to_string())

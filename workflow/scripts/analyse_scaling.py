@@ -1,14 +1,16 @@
 """analyse_scaling: scaling runs (+ ping-pong) -> per-run table, cost model and its extrapolation."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import json
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-import xarray as xr  # noqa: E402
+import xarray as xr
 
-from analysis import scaling  # noqa: E402
+from analysis import scaling
 
-inp, out, p = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
+inp, out, p = snakemake.input, snakemake.output, snakemake.params
 records = []
 for run in p.runs:
     with xr.open_dataset(run["path"]) as ds:

@@ -1,21 +1,23 @@
 """analyse_tg_budget: the Taylor-Green error budget of every budget variant's run (analysis.error_budget): the
 run's decay-rate error, the t = 0 viscous operator error (the run's initial state rebuilt with solver.build and
 its resolved config), its linear and |w| parts, the analytic lattice floor and the remainder."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import os
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 # the solver (imported lazily by analysis.error_budget) gets the job's threads, like a simulate job
-os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # noqa: F821  (the job's threads, not the caller's)
+os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # the job's threads, not the caller's
 
-import pandas as pd  # noqa: E402
-import xarray as xr  # noqa: E402
+import pandas as pd
+import xarray as xr
 
-from analysis.error_budget import budget_row, exact_decay_rate, initial_decay_rates, lattice_floor  # noqa: E402
-from analysis.validation import run_error, scene_config  # noqa: E402
+from analysis.error_budget import budget_row, exact_decay_rate, initial_decay_rates, lattice_floor
+from analysis.validation import run_error, scene_config
 
 rows = []
-for r in snakemake.params.runs:  # noqa: F821
+for r in snakemake.params.runs:
     with xr.open_dataset(r["path"]) as ds:
         ds.load()
     cfg = scene_config(ds)
@@ -31,4 +33,4 @@ for r in snakemake.params.runs:  # noqa: F821
     row.update(budget_row(err.get("signed_error", float("nan")), full, linear, exact_decay_rate(nu), floor))
     rows.append(row)
     print(row)
-pd.DataFrame(rows).to_csv(snakemake.output[0], index=False)  # noqa: F821
+pd.DataFrame(rows).to_csv(snakemake.output[0], index=False)

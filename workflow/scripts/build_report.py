@@ -1,9 +1,11 @@
 """build_report: everything -> results/report/index.html (reports.report.build_report)."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-from reports.report import build_report  # noqa: E402
+from reports.report import build_report
 
 
 def one(x):
@@ -13,9 +15,9 @@ def one(x):
     return x[0] if x else None
 
 
-inp, p = snakemake.input, snakemake.params  # noqa: F821
+inp, p = snakemake.input, snakemake.params
 build_report(
-    snakemake.output.index,  # noqa: F821
+    snakemake.output.index,
     title=p.title, profile=p.profile, targets=p.targets, reference=p.reference_variant, scenes=p.scenes,
     figures=p.figures, report_figures=p.report_figures, tables_=p.tables, report_tables=p.report_tables,
     errors_csv=one(inp.errors), orders_csv=one(inp.orders), details_json=one(inp.details),
@@ -34,4 +36,4 @@ build_report(
     anticlump_csv=one(inp.anticlump), ledger_tolerance=p.targets["energy_residual_rel"],
     run_files=list(p.run_files),
 )
-print("report written:", snakemake.output.index)  # noqa: F821
+print("report written:", snakemake.output.index)

@@ -1,16 +1,18 @@
 """extract_decaying_fields: vorticity snapshots of one strong and one no/weak spin-up run (chosen by the
 classification in the runs table) and the initial field of the first run (Figs. 5.1, 5.2, 5.4)."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-import pandas as pd  # noqa: E402
-import xarray as xr  # noqa: E402
+import pandas as pd
+import xarray as xr
 
-from analysis.decaying import example_runs, vorticity_fields  # noqa: E402
+from analysis.decaying import example_runs, vorticity_fields
 
 
-inp, p = snakemake.input, snakemake.params  # noqa: F821
+inp, p = snakemake.input, snakemake.params
 table = pd.read_csv(inp.runs_csv)
 paths = dict(zip([int(x) for x in p.seeds], list(inp.runs)))
 strong, other, other_class = example_runs(table)
@@ -30,5 +32,5 @@ for name, g in groups.items():
 out.attrs.update(attrs)
 out.attrs.update(other_class=other_class or "", n=int(table["n"].iloc[0]), n_runs=len(table),
                  classes=", ".join(f"{int((table['spin_up'] == c).sum())} {c}" for c in ("strong", "weak", "none")))
-out.to_netcdf(snakemake.output[0])  # noqa: F821
+out.to_netcdf(snakemake.output[0])
 print(out)

@@ -1,13 +1,15 @@
 """plot_channel_profiles: SPH particles against the analytic start-up profile at each snapshot time."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-import xarray as xr  # noqa: E402
+import xarray as xr
 
-from reports import figures  # noqa: E402
-from reports.style import save_figure  # noqa: E402
+from reports import figures
+from reports.style import save_figure
 
-with xr.open_dataset(snakemake.input.profiles) as prof:  # noqa: F821
+with xr.open_dataset(snakemake.input.profiles) as prof:
     prof.load()
-save_figure(figures.channel_profiles(prof), snakemake.output[0])  # noqa: F821
+save_figure(figures.channel_profiles(prof), snakemake.output[0])

@@ -1,12 +1,14 @@
 """plot_decaying_convergence: Fig. 5.7 (E/E(0) at several n, h/dp fixed) and Fig. 5.8 (several h/dp, h fixed)."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-import xarray as xr  # noqa: E402
+import xarray as xr
 
-from reports import figures  # noqa: E402
-from reports.style import save_figure  # noqa: E402
+from reports import figures
+from reports.style import save_figure
 
 
 def load(path):
@@ -14,6 +16,6 @@ def load(path):
         return d.load()
 
 
-inp, out = snakemake.input, snakemake.output  # noqa: F821
+inp, out = snakemake.input, snakemake.output
 save_figure(figures.decaying_convergence([load(p) for p in inp.resolution], by="n"), out.resolution)
 save_figure(figures.decaying_convergence([load(p) for p in inp.h_over_dp], by="h_over_dp"), out.h_over_dp)

@@ -1,12 +1,14 @@
 """plot_decaying_ensemble: Figs. 5.3, 5.5, 5.6, the energy spectra and the spectrum accuracy test (4.4-4.5)."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-import xarray as xr  # noqa: E402
+import xarray as xr
 
-from reports import figures  # noqa: E402
-from reports.style import save_figure  # noqa: E402
+from reports import figures
+from reports.style import save_figure
 
 
 def load(path):
@@ -14,7 +16,7 @@ def load(path):
         return d.load()
 
 
-inp, out = snakemake.input, snakemake.output  # noqa: F821
+inp, out = snakemake.input, snakemake.output
 runs = [load(p) for p in inp.summaries]
 ens, acc = load(inp.ensemble), load(inp.accuracy)
 save_figure(figures.decaying_angular_momentum(runs), out.angular_momentum)

@@ -1,16 +1,18 @@
 """plot_decaying_fields: Fig. 5.1 (initial field) and Figs. 5.2 / 5.4 (vorticity of a strong and a no/weak
 spin-up run)."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-import xarray as xr  # noqa: E402
+import xarray as xr
 
-from reports import figures  # noqa: E402
-from reports.style import save_figure  # noqa: E402
+from reports import figures
+from reports.style import save_figure
 
-out = snakemake.output  # noqa: F821
-with xr.open_dataset(snakemake.input.fields) as f:  # noqa: F821
+out = snakemake.output
+with xr.open_dataset(snakemake.input.fields) as f:
     f.load()
 save_figure(figures.decaying_initial_field(f), out.initial)
 save_figure(figures.decaying_vorticity(f, "strong"), out.strong)

@@ -1,20 +1,22 @@
 """plot_validation_scene: error vs resolution and error vs run time for one scene."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-from analysis.targets import scene_tolerance  # noqa: E402
-from reports import figures  # noqa: E402
-from reports.style import save_figure  # noqa: E402
+from analysis.targets import scene_tolerance
+from reports import figures
+from reports.style import save_figure
 
-scene = snakemake.wildcards.scene  # noqa: F821
-errors = pd.read_csv(snakemake.input.errors)  # noqa: F821
-orders = pd.read_csv(snakemake.input.orders)  # noqa: F821
-ref = snakemake.config["validation"]["reference_variant"]  # noqa: F821
-target = scene_tolerance(scene, snakemake.config["targets"])  # noqa: F821
+scene = snakemake.wildcards.scene
+errors = pd.read_csv(snakemake.input.errors)
+orders = pd.read_csv(snakemake.input.orders)
+ref = snakemake.config["validation"]["reference_variant"]
+target = scene_tolerance(scene, snakemake.config["targets"])
 save_figure(figures.error_vs_resolution(errors, orders, scene, reference=ref, target=target),
-            snakemake.output.resolution)  # noqa: F821
+            snakemake.output.resolution)
 save_figure(figures.error_vs_runtime(errors, scene, reference=ref, target=target),
-            snakemake.output.runtime)  # noqa: F821
+            snakemake.output.runtime)

@@ -1,5 +1,7 @@
 """stability_case: run one stiff or extreme case with `sphmix run` and record what happened. An expected non-zero
 exit (2 refused, 3 stopped by a guard) is a result, not a failure: this job always succeeds if it could run."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import json
 import os
 import subprocess
@@ -7,10 +9,10 @@ import sys
 import time
 from pathlib import Path
 
-log = open(snakemake.log[0], "w")  # noqa: F821
+log = open(snakemake.log[0], "w")
 sys.stderr = sys.stdout = log
 
-p = snakemake.params  # noqa: F821
+p = snakemake.params
 spec = dict(p.spec)
 out = Path(p.out)
 out.parent.mkdir(parents=True, exist_ok=True)
@@ -26,7 +28,7 @@ if "dt_over_cfl" in spec:  # a fixed dt that many times the solver's own Courant
     sets += ["--set", f"dt={overrides['dt']!r}"]
     print(f"dt = {spec['dt_over_cfl']} x the Courant limit {courant:.6g} = {overrides['dt']:.6g}", flush=True)
 cmd = [p.sphmix, "run", p.scene, *sets, "--out", str(out), "--quiet"]
-env = dict(os.environ, NUMBA_NUM_THREADS=str(snakemake.threads), OPENBLAS_NUM_THREADS="1",  # noqa: F821
+env = dict(os.environ, NUMBA_NUM_THREADS=str(snakemake.threads), OPENBLAS_NUM_THREADS="1",
            OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
 print("$", " ".join(cmd), flush=True)
 t0 = time.perf_counter()
@@ -49,7 +51,7 @@ if code == 0 and out.exists():
         t_end = float(ds["time"].values[-1]) if "time" in ds else float("nan")
     message = message or f"finished: t = {t_end:.4g} in {steps} steps, max |rho/rho0 - 1| = {drho:.3g}"
 record = {
-    "case": snakemake.wildcards.case,  # noqa: F821
+    "case": snakemake.wildcards.case,
     "description": spec.get("description", ""),
     "scene": p.scene,
     "overrides": overrides,
@@ -60,6 +62,6 @@ record = {
     "wall_time": wall,
     "failed_state_written": out.with_name(out.stem + ".failed.nc").exists(),
 }
-with open(snakemake.output[0], "w") as fh:  # noqa: F821
+with open(snakemake.output[0], "w") as fh:
     json.dump(record, fh, indent=1)
 print(json.dumps(record, indent=1))

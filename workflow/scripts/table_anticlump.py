@@ -1,12 +1,14 @@
 """table_anticlump: the anti-clumping comparison table (one row per case)."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-from reports import tables  # noqa: E402
+from reports import tables
 
-out = snakemake.output  # noqa: F821
-tables.write_table(tables.anticlump_table(pd.read_csv(snakemake.input.csv)), out.csv, out.html,  # noqa: F821
+out = snakemake.output
+tables.write_table(tables.anticlump_table(pd.read_csv(snakemake.input.csv)), out.csv, out.html,
                    formats=tables.ANTICLUMP_FORMATS, headers=tables.ANTICLUMP_HEADERS)

@@ -1,10 +1,12 @@
 """tables_checks: reversibility + conservation numbers, and the stability cases, as tables."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import json
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-from reports import tables  # noqa: E402
+from reports import tables
 
 
 def load(paths):
@@ -16,7 +18,7 @@ def load(paths):
     return out
 
 
-inp, out = snakemake.input, snakemake.output  # noqa: F821
+inp, out = snakemake.input, snakemake.output
 rev = load(inp.reversibility)
 cons = load(inp.conservation)
 if hasattr(out, "method_checks_csv"):

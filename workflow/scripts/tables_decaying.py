@@ -1,13 +1,15 @@
 """tables_decaying: the chapter 5 comparison table (each preset's ensemble beside the thesis and Clercx et al.),
 the per-run table of every preset and the convergence runs (CSV + HTML fragment)."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-import pandas as pd  # noqa: E402
-import xarray as xr  # noqa: E402
+import pandas as pd
+import xarray as xr
 
-from reports import tables  # noqa: E402
+from reports import tables
 
 
 def load(path):
@@ -15,7 +17,7 @@ def load(path):
         return d.load()
 
 
-inp, out = snakemake.input, snakemake.output  # noqa: F821
+inp, out = snakemake.input, snakemake.output
 # decaying.method first, then the compare preset (common.smk DECAYING_METHODS)
 ensembles = [load(p) for p in inp.ensembles]
 runs = [pd.read_csv(p) for p in inp.runs]

@@ -1,19 +1,21 @@
 """tables_validation: the validation tables (CSV + HTML fragment) from the analysis files."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
 import json
 import sys
 
-sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-from reports import tables  # noqa: E402
+from reports import tables
 
-out = snakemake.output  # noqa: F821
-targets = snakemake.params.targets  # noqa: F821
-ref = snakemake.params.reference_variant  # noqa: F821
-errors = pd.read_csv(snakemake.input.errors)  # noqa: F821
-orders = pd.read_csv(snakemake.input.orders)  # noqa: F821
-with open(snakemake.input.details) as fh:  # noqa: F821
+out = snakemake.output
+targets = snakemake.params.targets
+ref = snakemake.params.reference_variant
+errors = pd.read_csv(snakemake.input.errors)
+orders = pd.read_csv(snakemake.input.orders)
+with open(snakemake.input.details) as fh:
     details = json.load(fh)
 
 tables.write_table(tables.validation_errors_table(errors, ref), out.validation_errors_csv,

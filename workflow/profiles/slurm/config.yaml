@@ -13,7 +13,7 @@ latency-wait: 60
 printshellcmds: true
 show-failed-logs: true
 rerun-incomplete: true
-rerun-triggers: [mtime, params, input, software-env, code]
+rerun-triggers: [mtime, params, input, code]  # no software-env: a pinned venv, no conda/container
 retries: 1
 default-resources:
   slurm_account: "<your_account>"
