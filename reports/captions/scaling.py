@@ -119,8 +119,8 @@ def scaling_runs_table(runs):
     if runs is None or runs.empty:
         return "No scaling runs in this profile."
     return ("Every scaling run: time per step (median after the first two steps; 'loop mean' = loop time / steps "
-            "where the run has no median), core-ns per particle-step = T × cores / particles (1,290 ns is the "
-            "1-thread yardstick of PERFORMANCE.md for one rate evaluation at 300²), speed-up and efficiency (strong: "
+            "where the run has no median), core-ns per particle-step = T × cores / particles (the step's cost "
+            "against the yardstick is measured in benchmarks/, not here), speed-up and efficiency (strong: "
             "T(1)/T and speed-up / cores; weak: efficiency T(1)/T(P) and scaled speed-up P × efficiency), ghost "
             "fraction (ghost exchange + migration over the loop time, slowest rank) and the bytes and messages each "
             "rank sends per step; cpu_cores_used = cpu time / wall time of the job (Snakemake's benchmark), the "

@@ -180,7 +180,7 @@ properties:
         exclusiveMinimum: 0
         default: 0.03
       taylor_green_nx:
-        description: resolution at which the decay-rate target applies (issue 8 - below 3% at nx = 80)
+        description: resolution at which the decay-rate target applies (the default profile asks for 3% at nx = 80)
         type: integer
         minimum: 4
         default: 80
