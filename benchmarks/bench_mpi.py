@@ -34,9 +34,12 @@ PARAMS = {"kernel": "wendland_c2", "h_over_dp": 1.95, "viscosity": "monaghan_sig
 
 
 def step_dt(n):
-    """A stable fixed step for Taylor-Green at Re 100: below the viscous bound 0.125 h^2 / (3 nu)."""
-    h = 1.95 / n
-    return 0.8 * 0.125 * h * h / (3 * 0.01)
+    """A stable fixed step: 0.8 x the smallest of the solver's own time-step limits for this scene at t = 0
+    (solver.Simulation.timestep_limits: Courant (2.7.12), viscous (2.7.13), force)."""
+    import solver
+
+    scene = {k: v for k, v in PARAMS.items() if k not in ("diag_every", "n_snapshots", "checkpoint_interval")}
+    return 0.8 * min(solver.build("taylor_green", dict(scene, nx=n)).timestep_limits().values())
 
 
 def run_once(n, steps, ranks, threads, workdir, mpiexec, max_wait=0.0):
