@@ -53,15 +53,37 @@ def check_stiffness(sim):
     return steps, dt, sim.dt_limiter
 
 
-def same_config(saved_yaml, params):
-    """A checkpoint resumes the same run: every key equal except the block grid (any rank count resumes)."""
+MISSING = object()
+
+
+def config_differences(saved_yaml, params):
+    """The keys whose values differ between a checkpoint's configuration and this run's, as (key, saved, now)
+    in key order (MISSING for a key that one side lacks); the block grid does not count (any rank count
+    resumes)."""
     import yaml
 
     saved = yaml.safe_load(saved_yaml)
-    saved.pop("decomposition", None)
+    if not isinstance(saved, dict):
+        raise ValueError("its configuration is not a mapping")
     now = yaml.safe_load(config_yaml(params))
-    now.pop("decomposition", None)
-    return saved == now
+    keys = (set(saved) | set(now)) - {"decomposition"}
+    return [(k, saved.get(k, MISSING), now.get(k, MISSING)) for k in sorted(keys)
+            if saved.get(k, MISSING) != now.get(k, MISSING)]
+
+
+def same_config(saved_yaml, params):
+    """A checkpoint resumes the same run: every key equal except the block grid (any rank count resumes)."""
+    return not config_differences(saved_yaml, params)
+
+
+def _mismatch(path, diffs):
+    """One line: the checkpoint and each key that differs, with both values."""
+    def show(v):
+        return "(no such key)" if v is MISSING else repr(v)
+
+    keys = "; ".join(f"{k} = {show(a)} in the checkpoint, {show(b)} now" for k, a, b in diffs)
+    return (f"checkpoint {path} was written for a different configuration ({keys}); rerun with the checkpoint's "
+            f"values to resume it, or without --resume to start afresh")
 
 
 class StopRequests:
@@ -186,29 +208,50 @@ class Runner:
             raise OutputError(self.checkpoint_path, failure)
 
     def load_checkpoint(self):
+        """Every rank reads the checkpoint. Anything wrong with it is InputError (exit 2, one line) before the
+        output or the checkpoint is touched: unreadable (damaged, truncated, not a checkpoint), written for
+        another configuration (the keys are named) or by another solver."""
+        import yaml
+
         path = self.checkpoint_path
+
+        def unreadable(why):
+            if isinstance(why, KeyError):  # np.load: "x is not a file in the archive"; a dict: the bare key
+                why = str(why.args[0]) if " " in str(why.args[0]) else f"{why.args[0]} is missing"
+            why = str(why) or type(why).__name__
+            return InputError(f"checkpoint {path} cannot be read ({why}); delete it or run without --resume")
+
         try:
+            if not zipfile.is_zipfile(path):  # np.load would take such bytes for a pickle and say so
+                size = path.stat().st_size
+                raise unreadable("empty file" if size == 0 else f"not a checkpoint: {size} bytes that are not an "
+                                 f"npz archive, truncated or damaged")
             with np.load(path, allow_pickle=False) as z:
-                if not same_config(str(z["config"]), self.sim.params):
-                    raise InputError(f"checkpoint {path} was written for a different configuration")
+                diffs = config_differences(str(z["config"]), self.sim.params)
+                if diffs:
+                    raise InputError(_mismatch(path, diffs))
                 saved = str(z["solver_hash"]) if "solver_hash" in z.files else "unknown"
                 if saved != self.solver_hash:
                     raise InputError(f"checkpoint {path} was written by another solver (solver_hash {saved}, "
                                      f"now {self.solver_hash}); delete it or run without --resume")
                 d = {k: z[k] for k in z.files}
-        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as e:
-            raise InputError(f"checkpoint {path} cannot be read ({e}); delete it or run without --resume") \
-                from None
-        self.sim.load_state_dict(d)
-        self.next_target = int(d["runner"][0])
-        self.loop_time = float(d["runner"][1])
-        keys = [str(k) for k in d["diag_keys"]]
-        self.diag = [dict(zip(keys, map(float, row))) for row in d["diag"]]
-        self.snaps = []
-        for i in range(int(d["n_snaps"])):
-            sn = {k[len(f"snap{i}_"):]: d[k] for k in d if k.startswith(f"snap{i}_")}
-            sn["time"] = float(sn["time"])
-            self.snaps.append(sn)
+            runner = (int(d["runner"][0]), float(d["runner"][1]))
+            keys = [str(k) for k in d["diag_keys"]]
+            diag = [dict(zip(keys, map(float, row))) for row in d["diag"]]
+            snaps = []
+            for i in range(int(d["n_snaps"])):
+                sn = {k[len(f"snap{i}_"):]: d[k] for k in d if k.startswith(f"snap{i}_")}
+                sn["time"] = float(sn["time"])
+                snaps.append(sn)
+        except (OSError, ValueError, KeyError, IndexError, EOFError, zipfile.BadZipFile, yaml.YAMLError) as e:
+            raise unreadable(e) from None
+        try:
+            self.sim.load_state_dict(d)
+        except (ValueError, KeyError, IndexError) as e:  # a member missing or of the wrong shape
+            raise unreadable(e) from None
+        self.next_target, self.loop_time = runner
+        self.diag = diag
+        self.snaps = snaps
 
     # ---------------------------------------------------------- loop
     def _progress(self, t0_wall, steps0, t_sim0):

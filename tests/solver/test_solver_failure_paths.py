@@ -8,8 +8,9 @@
 * ENOSPC (simulated in-process, and real: a 16 KiB tmpfs, a file-size limit) while writing the output or a
   checkpoint, and an output folder that cannot exist: one line `sphmix: cannot write PATH: reason`, exit 3
   (during or after the run) or 2 (found before the first step), never a partial file, never a traceback.
-* Each run file records solver_hash, a checkpoint of another solver is refused, a damaged checkpoint is one
-  line and exit 2.
+* Each run file records solver_hash, a checkpoint of another solver is refused, a damaged checkpoint
+  (truncated, garbage, empty, a flipped byte; also under mpiexec) is one line and exit 2, and a checkpoint of
+  another configuration is one line naming each key that differs; neither touches the checkpoint or --out.
 """
 import errno
 import os
@@ -656,3 +657,92 @@ def test_damaged_checkpoint_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys
     assert len(lines) == 1 and lines[0].startswith("sphmix: checkpoint run.nc.ckpt.npz cannot be read ("), err
     assert lines[0].endswith("); delete it or run without --resume")
     assert not (tmp_path / "run.nc").exists()
+
+
+# ------------------------------------------------------------------------------------------ --resume refusals
+def _digests(folder):
+    """name -> (sha256, mtime_ns) of every file in folder."""
+    import hashlib
+
+    return {q.name: (hashlib.sha256(q.read_bytes()).hexdigest(), q.stat().st_mtime_ns)
+            for q in sorted(folder.iterdir())}
+
+
+def _damage(path, how):
+    """Damage a real checkpoint as a killed copy, a bad disk or a wrong file would; returns the expected reason
+    (a regular expression) of the one-line message."""
+    good = path.read_bytes()
+    if how == "truncated":  # the first half: the zip directory at the end is gone
+        path.write_bytes(good[:len(good) // 2])
+        return re.escape(f"not a checkpoint: {len(good) // 2} bytes that are not an npz archive, truncated or "
+                         f"damaged")
+    if how == "garbage":  # starts like a .npy file, which np.load would try to parse
+        junk = b"\x93NUMPY" + bytes(range(256)) * 3
+        path.write_bytes(junk)
+        return re.escape(f"not a checkpoint: {len(junk)} bytes that are not an npz archive, truncated or damaged")
+    if how == "empty":
+        path.write_bytes(b"")
+        return re.escape("empty file")
+    assert how == "bit_flip"  # the zip directory intact, one member's data changed
+    b = bytearray(good)
+    b[len(b) // 2] ^= 0xFF
+    path.write_bytes(bytes(b))
+    return r"Bad CRC-32 for file '\w+\.npy'"
+
+
+@pytest.mark.parametrize("how", ["truncated", "garbage", "empty", "bit_flip"])
+def test_cli_resume_from_a_damaged_checkpoint_is_one_line_exit_2_and_touches_nothing(tmp_path, how):
+    """A real `sphmix run --resume` process: exit 2, one line naming the checkpoint and that it cannot be read,
+    no traceback, nothing on stdout; the checkpoint and an earlier file at --out stay byte for byte (and by
+    mtime) as they were, and no other file appears. (Before: random bytes gave numpy's advice to load them
+    with allow_pickle.)"""
+    sets = _checkpoint(tmp_path)
+    (tmp_path / "run.nc").write_bytes(b"an older result")
+    reason = _damage(tmp_path / "run.nc.ckpt.npz", how)
+    before = _digests(tmp_path)
+    r = _run(sphmix_cmd() + ["run", "taylor_green", *sets, "--resume", "--out", "run.nc"], tmp_path, _env())
+    assert r.returncode == 2, r.stderr
+    assert "Traceback" not in r.stderr and r.stdout == ""
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1, r.stderr
+    assert re.fullmatch(rf"sphmix: checkpoint run\.nc\.ckpt\.npz cannot be read \({reason}\); delete it or run "
+                        rf"without --resume", lines[0]), lines[0]
+    assert _digests(tmp_path) == before
+
+
+def test_damaged_checkpoint_under_mpiexec_is_one_line_from_rank_0(tmp_path, mpi2):
+    sets = _checkpoint(tmp_path)
+    reason = _damage(tmp_path / "run.nc.ckpt.npz", "truncated")
+    before = _digests(tmp_path)
+    r = _run(mpi2 + sphmix_cmd() + ["run", "taylor_green", *sets, "--resume", "--out", "run.nc"], tmp_path,
+             mpi_env())
+    assert r.returncode == 2, r.stderr
+    assert "Traceback" not in r.stderr
+    lines = _sphmix_lines(r.stderr)
+    assert len(lines) == 1, r.stderr
+    assert re.fullmatch(rf"sphmix: checkpoint run\.nc\.ckpt\.npz cannot be read \({reason}\); delete it or run "
+                        rf"without --resume", lines[0]), lines[0]
+    assert _digests(tmp_path) == before
+
+
+@pytest.mark.parametrize("change,named", [
+    (["nx=14"], "nx = 12 in the checkpoint, 14 now"),
+    (["nx=14", "t_end=0.2"], "nx = 12 in the checkpoint, 14 now; t_end = 0.1 in the checkpoint, 0.2 now"),
+    (["snapshot_times=[0.05]"], "snapshot_times = None in the checkpoint, [0.05] now"),
+])
+def test_cli_resume_with_another_configuration_names_the_keys(tmp_path, change, named):
+    """The checkpoint of nx = 12, t_end = 0.1 resumed by a real `sphmix run --resume` with other values: exit 2
+    and one line naming each key that differs with both values; the block grid is not one of them (any rank
+    count resumes), and nothing on disk changes. (Before: "was written for a different configuration", no
+    key.)"""
+    sets = _checkpoint(tmp_path)
+    (tmp_path / "run.nc").write_bytes(b"an older result")
+    before = _digests(tmp_path)
+    args = sets + [a for kv in change for a in ("--set", kv)] + ["--set", "decomposition=1x1"]  # the last wins
+    r = _run(sphmix_cmd() + ["run", "taylor_green", *args, "--quiet", "--resume", "--out", "run.nc"], tmp_path,
+             _env())
+    assert r.returncode == 2, r.stderr
+    assert "Traceback" not in r.stderr and r.stdout == ""
+    _one_line(r.stderr, f"sphmix: checkpoint run.nc.ckpt.npz was written for a different configuration ({named}); "
+                        f"rerun with the checkpoint's values to resume it, or without --resume to start afresh")
+    assert _digests(tmp_path) == before

@@ -3,8 +3,11 @@
 For a periodic Taylor-Green run and a walled (lid-driven cavity) run, 2 ranks give diagnostics equal to
 1e-10 relative and particle positions equal to 1e-9 of the box size after 200 steps (the neighbour sums run
 in an order that does not depend on the cut, so in practice the particle data agree bit for bit; only
-global sums of the diagnostics may differ in the last bits). Checkpoints written by 2 ranks resume on 1
+global sums of the diagnostics may differ in the last bits). The same holds, after ~100 steps, for the channel
+flows (a sliding belt across a cut, the body-force power), the decaying box, density by summation, the
+Shepard re-initialisation, anti-clumping and shifting. Checkpoints written by 2 ranks resume on 1
 and the other way round. The launcher is the venv's Open MPI (bash .ci/setup installs it)."""
+import os
 import sys
 from pathlib import Path
 
@@ -16,11 +19,20 @@ import yaml
 from solver.parallel import Domain, SerialComm, choose_blocks, parse_decomposition
 from solver.errors import InputError
 from solver.runner import PROCESS_ATTRS, same_config
+from solver.scenes import parse_set
 
 from sph_helpers import mpiexec, run_cli, run_mpi, sphmix_cmd
 
 HERE = Path(__file__).resolve().parent
-needs_mpi = pytest.mark.skipif(mpiexec() is None, reason="no mpiexec: run bash .ci/setup")
+# without mpiexec these tests skip, unless SPHMIX_REQUIRE_MPI is set (CI): then they run and fail (test_mpiexec_found)
+needs_mpi = pytest.mark.skipif(mpiexec() is None and not os.environ.get("SPHMIX_REQUIRE_MPI"),
+                               reason="no mpiexec: run bash .ci/setup (SPHMIX_REQUIRE_MPI=1 makes this a failure)")
+
+
+@needs_mpi
+def test_mpiexec_found():
+    """With SPHMIX_REQUIRE_MPI set, a missing mpiexec is one clear failure here (the other tests fail too)."""
+    assert mpiexec() is not None, "no mpiexec although SPHMIX_REQUIRE_MPI is set: run bash .ci/setup"
 
 TG = ["--set", "nx=30", "--set", "jitter=0.3", "--set", "dt=0.002", "--set", "t_end=0.4",  # 200 steps
       "--set", "diag_every=10", "--set", "checkpoint_interval=0", "--quiet"]
@@ -148,6 +160,51 @@ def test_walled_cavity_p_ranks_equal_one(tmp_path, decomposition):
     assert r2.returncode == 0, r2.stderr
     a, b = _open(tmp_path / "one.nc"), _open(tmp_path / "two.nc")
     assert a.attrs["n_steps"] == 200 and b.attrs["decomposition"] == decomposition
+    assert_same_run(a, b)
+
+
+# the other scenes and options, ~100 steps each on small lattices: (scene, --set keys of both runs, block grid of
+# the 2-rank run, a diagnostic that must be non-zero to show the option acted in this run, or None)
+CHANNEL = ["ny=10", "dt=0.001", "t_end=0.1"]  # 100 steps (+2 that land on snapshot times), 12 columns of 0.1 mm
+SMALL_TG = ["nx=20", "jitter=0.3", "dt=0.002", "t_end=0.2"]  # 100 steps
+SMALL_CAVITY = ["nx=16", "dt=0.0045", "t_end=0.45"]  # 100 steps
+OPTIONS = {
+    # the sliding upper wall is cut across its length: its particles migrate between the ranks
+    "couette_belt_across_cut": ("couette", CHANNEL, "2x1", "wall_energy"),
+    # the body-force power (external_energy) is a sum over the ranks
+    "poiseuille_body_force": ("poiseuille", CHANNEL, "2x1", "external_energy"),
+    "decaying_box": ("decaying_box", ["n=20", "t_end=0.27"], "2x1", None),  # 102 adaptive steps
+    # the density sum (2.5.3) over fluid and wall ghosts, the cut between the lid and the bottom wall
+    "density_summation": ("lid_driven_cavity", SMALL_CAVITY + ["density=summation"], "1x2", None),
+    # the Shepard re-initialisation (6.3.4) every 5 steps, the cut across the lid
+    "reinit_every": ("lid_driven_cavity", SMALL_CAVITY + ["reinit_every=5"], "2x1", "smoothing_energy"),
+    "anticlump_thesis": ("taylor_green", SMALL_TG + ["method=thesis", "kernel=cubic_spline", "anticlump=0.01"],
+                         "2x1", "anticlump_energy"),
+    # 20 is also the scene's default (so the TG runs above shift too); set here so that this case keeps it
+    "shifting": ("taylor_green", SMALL_TG + ["shifting=20"], "1x2", "shifting_energy"),
+}
+
+
+@needs_mpi
+@pytest.mark.parametrize("case", list(OPTIONS))
+def test_scenes_and_options_p_ranks_equal_one(tmp_path, case):
+    """Each scene and option that has its own parallel path (ghosts of walls and belts, global sums,
+    re-initialisation, pair forces of anti-clumping, the shifting gradient): 2 ranks equal 1 to the tolerances
+    above, and the option did act (its energy account is non-zero)."""
+    scene, sets, decomposition, acted = OPTIONS[case]
+    args = ["run", scene, *[a for kv in sets + ["diag_every=10", "checkpoint_interval=0"] for a in ("--set", kv)],
+            "--quiet"]
+    r1 = run_cli(args + ["--out", "one.nc"], tmp_path)
+    assert r1.returncode == 0, r1.stderr
+    r2 = run_mpi(2, sphmix_cmd() + args + ["--set", f"decomposition={decomposition}", "--out", "two.nc"], tmp_path)
+    assert r2.returncode == 0, r2.stderr
+    a, b = _open(tmp_path / "one.nc"), _open(tmp_path / "two.nc")
+    assert a.attrs["n_steps"] >= 100 and b.attrs["ranks"] == 2 and b.attrs["decomposition"] == decomposition
+    config = yaml.safe_load(a.attrs["config"])
+    for k, v in parse_set(sets).items():
+        assert config[k] == v, k
+    if acted is not None:
+        assert float(np.abs(a[acted]).max()) > 0 and float(np.abs(b[acted]).max()) > 0, acted
     assert_same_run(a, b)
 
 
