@@ -113,8 +113,9 @@ def decaying_energy(ens, conv_table=None):
     e_end = float(ens["energy_norm_mean"].values[-1])
     text = (f"Ensemble mean of E(t)/E(0) over {_runs(a['n_runs'])} (thick; each run thin), E(0) = 2000 (thesis "
             f"Fig. 5.5). The thesis and Clercx et al. (1999) decay from 1 to {L['ch5_E_level']} over about "
-            f"{L['clercx_t_E'].value:g} time units at Re = {L['ch5_re']}. " + (f"Ours reaches {level:g} at t = {t_e:.3g}" if isfinite(t_e) else
-                               f"Ours does not reach {level:g}: not reached by t = {t_end:g}")
+            f"{L['clercx_t_E'].value:g} time units at Re = {L['ch5_re']}. "
+            + (f"Ours reaches {level:g} at t = {t_e:.3g}" if isfinite(t_e)
+               else f"Ours does not reach {level:g}: not reached by t = {t_end:g}")
             + f"; E/E(0) = {e_end:.3g} at t = {t_end:g}.")
     if isfinite(t_e) and t_e < 0.75 * L["ch5_t_E"].value and int(a["n"]) < L["ch5_n"].value:
         text += (f" The decay is much faster than the thesis'. At {int(a['n'])}² the smoothing length is "
