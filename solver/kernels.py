@@ -84,10 +84,6 @@ def kernel_gradient_factor(code, q, q0):
     return beta * (-3.0 * t * t / q)
 
 
-def kernel_code(name):
-    return KERNEL_CODES[name]
-
-
 def kernel_w(name, r, h, q0=1.0):
     """Numpy-vectorised W(r, h) normalised in 2D (for analysis and tests)."""
     code = KERNEL_CODES[name]

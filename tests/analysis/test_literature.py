@@ -14,9 +14,12 @@ SEED = Path("shared") / "seed" / "000_c6c7214fcc735127.txt"
 
 
 def _thesis_path():
-    """SPHMIX_THESIS_TEXT, else ../shared/seed next to the clone (or next to any parent), else /work/shared."""
+    """SPHMIX_THESIS_TEXT (or SPHMIX_SHARED/seed/...), else ../shared/seed next to the clone (or next to any
+    parent), else /work/shared."""
     if os.environ.get("SPHMIX_THESIS_TEXT"):
         return Path(os.environ["SPHMIX_THESIS_TEXT"])
+    if os.environ.get("SPHMIX_SHARED"):
+        return Path(os.environ["SPHMIX_SHARED"]) / SEED.relative_to("shared")
     here = Path(__file__).resolve()
     for parent in list(here.parents) + [Path("/work")]:
         if (parent / SEED).exists():

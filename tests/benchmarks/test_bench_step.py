@@ -14,7 +14,20 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 BENCH = ROOT / "benchmarks"
-REF = (ROOT / ".." / "shared" / "bench" / "reference_rates.py").resolve()  # the yardstick, as in CI
+
+
+def _yardstick():
+    """../shared/bench/reference_rates.py beside the clone (as in CI), or beside any parent, or SPHMIX_SHARED."""
+    rel = Path("bench") / "reference_rates.py"
+    if os.environ.get("SPHMIX_SHARED"):
+        return Path(os.environ["SPHMIX_SHARED"]) / rel
+    for parent in [*ROOT.parents, Path("/work")]:
+        if (parent / "shared" / rel).is_file():
+            return parent / "shared" / rel
+    return (ROOT / ".." / "shared" / rel).resolve()
+
+
+REF = _yardstick()  # the yardstick
 sys.path.insert(0, str(BENCH))  # benchmarks/ is no package: its helpers import each other by module name
 
 import _config  # noqa: E402

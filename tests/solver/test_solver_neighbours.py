@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 import solver
-from solver.neighbours import CellList, brute_force_pairs, cell_list_pairs
+from neighbour_oracles import brute_force_pairs, cell_list_pairs
+from solver.neighbours import CellList
 from solver.parallel import Domain, SerialComm
 
 from sph_helpers import min_image

@@ -19,7 +19,7 @@ import solver
 from solver import rates
 from solver.eos import eos_fields
 from solver.kernels import KERNEL_CODES, kernel_dwdr, kernel_value
-from solver.neighbours import brute_force_pairs
+from neighbour_oracles import brute_force_pairs
 from solver.scenes import SCENES
 from solver.scenes.base import FLUID, WALL, SceneSetup, WallMotion, lattice
 from solver.scenes.params import resolve

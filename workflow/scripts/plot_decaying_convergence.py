@@ -5,16 +5,9 @@ import sys
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-import xarray as xr
-
+from analysis.io import load_nc as load
 from reports import figures
 from reports.style import save_figure
-
-
-def load(path):
-    with xr.open_dataset(path) as d:
-        return d.load()
-
 
 inp, out = snakemake.input, snakemake.output
 save_figure(figures.decaying_convergence([load(p) for p in inp.resolution], by="n"), out.resolution)

@@ -7,15 +7,9 @@ import sys
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 import pandas as pd
-import xarray as xr
 
+from analysis.io import load_nc as load
 from reports import tables
-
-
-def load(path):
-    with xr.open_dataset(path) as d:
-        return d.load()
-
 
 inp, out = snakemake.input, snakemake.output
 # decaying.method first, then the compare preset (common.smk DECAYING_METHODS)
