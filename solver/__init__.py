@@ -1,6 +1,15 @@
 """sphmix solver: 2D weakly-compressible SPH (Robinson 2009, chapter 2), numba-compiled."""
 __version__ = "0.1.0"
 
+import os as _os
+
+# numba's parallel loops run on OpenMP threads, which spin GOMP_SPINCOUNT times after each parallel region before
+# they sleep (libgomp's default 300,000). Beside other busy processes that spinning takes the CPU from the thread
+# still working: a 2-thread Taylor-Green run at 50^2 beside two CPU burners took 4.5-21 us per particle-step
+# against 2.5 us on 1 thread. A short spin keeps it at 0.9x the 1-thread time there and costs a few per cent on
+# a quiet machine (benchmarks/bench_load.py). Set before numba starts its OpenMP pool; the user's value wins.
+_os.environ.setdefault("GOMP_SPINCOUNT", "10000")
+
 from .errors import InputError, NumericalFailure  # noqa: E402
 
 

@@ -1,0 +1,113 @@
+#!/usr/bin/env python
+"""A run beside busy processes: ns per particle-step of `sphmix run taylor_green` on 1 and 2 numba threads, on a
+quiet machine and beside N processes that burn a CPU each, for several OpenMP spin counts.
+
+    python benchmarks/bench_load.py [--sizes 50 300] [--burners 0 2] [--spins 300000 10000 1000]
+                                    [--repeats 3] [--out benchmarks/results/load.json]
+
+numba's parallel loops run on OpenMP threads (GNU libgomp). After a parallel region a thread spins
+GOMP_SPINCOUNT times (libgomp's default: 300,000) before it sleeps. Beside other busy processes the spinning
+thread takes the CPU from the one still working, so a 2-thread run can be several times slower than a 1-thread
+run. The solver sets a shorter spin (solver/__init__.py) unless GOMP_SPINCOUNT is set; this benchmark measures
+the trade-off. Each figure is the median of --repeats runs of the solver's loop time / (steps x particles).
+"""
+import argparse
+import datetime
+import json
+import multiprocessing as mp
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _machine import machine_info  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+SPHMIX = ROOT / ".venv" / "bin" / "sphmix"
+T_END = {50: 0.1, 100: 0.05, 300: 0.04}  # about 100-300 steps each
+
+
+def _burn(stop):
+    x = 0
+    while not stop.is_set():
+        x += 1
+
+
+class Burners:
+    """N processes that each keep a CPU busy while the block runs."""
+
+    def __init__(self, n):
+        self.n = n
+
+    def __enter__(self):
+        self.stop = mp.Event()
+        self.procs = [mp.Process(target=_burn, args=(self.stop,), daemon=True) for _ in range(self.n)]
+        for p in self.procs:
+            p.start()
+        time.sleep(0.5 if self.n else 0.0)
+        return self
+
+    def __exit__(self, *exc):
+        self.stop.set()
+        for p in self.procs:
+            p.join()
+
+
+def ns_per_particle_step(nx, threads, spin, workdir):
+    """One run; its loop time over steps x fluid particles, in ns."""
+    import netCDF4
+
+    out = Path(workdir) / f"tg{nx}_{threads}_{spin}.nc"
+    out.unlink(missing_ok=True)
+    env = dict(os.environ, NUMBA_NUM_THREADS=str(threads), OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1",
+               GOMP_SPINCOUNT=str(spin))
+    t_end = T_END.get(nx, 0.04)
+    subprocess.run([str(SPHMIX), "run", "taylor_green", "--set", f"nx={nx}", "--set", f"t_end={t_end}",
+                    "--set", "checkpoint_interval=0", "--set", "n_snapshots=1", "--quiet", "--out", str(out)],
+                   env=env, check=True)
+    with netCDF4.Dataset(out) as ds:
+        return 1e9 * float(ds.loop_time_s) / (int(ds.n_steps) * int(ds.n_fluid))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[50, 300])
+    ap.add_argument("--burners", type=int, nargs="+", default=[0, 2])
+    ap.add_argument("--spins", type=int, nargs="+", default=[300000, 10000, 1000])
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--out", default="benchmarks/results/load.json")
+    args = ap.parse_args(argv)
+    rows = []
+    with tempfile.TemporaryDirectory() as work:
+        for burners in args.burners:
+            with Burners(burners):
+                for nx in args.sizes:
+                    for threads, spins in ((1, args.spins[:1]), (2, args.spins)):
+                        for spin in spins:
+                            runs = [ns_per_particle_step(nx, threads, spin, work) for _ in range(args.repeats)]
+                            rows.append({"burners": burners, "nx": nx, "threads": threads, "spin": spin,
+                                         "runs_ns": runs, "median_ns": statistics.median(runs)})
+                            print(f"burners {burners} nx {nx} threads {threads} spin {spin}: "
+                                  f"{rows[-1]['median_ns']:.0f} ns/particle-step", file=sys.stderr, flush=True)
+    one = {(r["burners"], r["nx"]): r["median_ns"] for r in rows if r["threads"] == 1}
+    for r in rows:
+        r["over_1_thread"] = r["median_ns"] / one[(r["burners"], r["nx"])]
+    result = {"when": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+              "machine": machine_info(str(ROOT / ".venv" / "bin" / "python")), "args": vars(args), "rows": rows}
+    out = ROOT / args.out
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(result, indent=1))
+    print("| burners | N | threads | GOMP_SPINCOUNT | ns/particle-step (median) | runs | / 1 thread |")
+    print("|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['burners']} | {r['nx']}² | {r['threads']} | {r['spin']} | {r['median_ns']:.0f} | "
+              f"{', '.join(f'{v:.0f}' for v in r['runs_ns'])} | {r['over_1_thread']:.2f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
