@@ -361,9 +361,8 @@ BOUND_KEYS = ("enum", "minimum", "exclusiveMinimum", "maximum", "exclusiveMaximu
 WORKFLOW_NARROWER = {
     ("lid_driven_cavity_params", "re"): "Ghia et al. (1982) tabulate Re 100 and 1000 only; the solver runs any Re > 0",
 }
-# drift found when this test was written: the schema lets through what the solver refuses (every such job would
-# stop with exit 2 after the DAG was built, instead of Snakemake saying so in one line at the start)
-KNOWN_DRIFT = {}  # (definition, key) -> why the schema and the solver differ; none today
+# (a drift, the schema letting through what the solver refuses, would stop every such job with exit 2 after the DAG
+# was built instead of Snakemake saying so in one line at the start; wall_speed and body_force were, and are fixed)
 
 
 @functools.lru_cache(maxsize=1)
@@ -407,11 +406,7 @@ def _solver_param_cases():
     cases = [("solver_overrides", p) for p in COMMON]
     for name, scene in SCENES.items():
         cases += [(f"{name}_params", p) for p in specs_for(scene.params)]
-    return [pytest.param(d, p, id=f"{d}.{p.name}",
-                         marks=[pytest.mark.xfail(strict=True, raises=AssertionError,
-                                                   reason=f"schema/solver drift: {KNOWN_DRIFT[(d, p.name)]}")]
-                         if (d, p.name) in KNOWN_DRIFT else [])
-            for d, p in cases]
+    return [pytest.param(d, p, id=f"{d}.{p.name}") for d, p in cases]
 
 
 @pytest.mark.parametrize("definition,param", _solver_param_cases())
