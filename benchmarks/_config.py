@@ -20,5 +20,10 @@ TARGET_STEP_RATIO = 0.6  # 1 thread: at most 0.6x the yardstick's ns per particl
 TARGET_SPEEDUP = 1.8  # 2 threads at least 1.8x faster than 1
 
 
+# the split of a step: category -> column label (benchmarks/_step_worker.py's _category assigns call paths)
+SPLIT = {"full_rates_eval": "full rate eval", "density_rate_pass": "density-rate pass", "rebuild": "rebuild",
+         "filter": "list filtering", "integrator": "integrator", "guards": "guards", "other": "other"}
+
+
 def log(*a):
     print(*a, file=sys.stderr, flush=True)

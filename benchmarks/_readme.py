@@ -5,7 +5,7 @@ README_template.md (targets and defaults filled in from _config) followed by the
 import statistics
 import string
 
-from _config import DEFAULT_REF, HERE, TARGET_N, TARGET_SPEEDUP, TARGET_STEP_RATIO
+from _config import DEFAULT_REF, HERE, SPLIT, TARGET_N, TARGET_SPEEDUP, TARGET_STEP_RATIO
 
 README_BEGIN = "<!-- BEGIN MEASURED (written by bench_step.py; edits between these markers are lost) -->"
 README_END = "<!-- END MEASURED -->"
@@ -90,14 +90,12 @@ def measured_section(result):
                 L.append(f"| {sz['n']}² | {t} | {', '.join(f'{v:.0f}' for v in steps)} | "
                          f"{', '.join(f'{v:.0f}' for v in evals)} | {sp} |")
     L += ["", "Split of the step (ns per particle-step; share of the profiled step in brackets):", "",
-          "| N | threads | full rate eval | density-rate pass | rebuild | integrator | guards | other "
-          "| rebuilds per step |",
-          "|---|---|---|---|---|---|---|---|---|"]
+          "| N | threads | " + " | ".join(SPLIT.values()) + " | rebuilds per step |",
+          "|---|---|" + "---|" * (len(SPLIT) + 1)]
     for r in result["table"]:
         ns, fr = r["split_ns_per_particle"], r["split_fraction"]
         L.append(f"| {r['n']}² | {r['threads']} | " + " | ".join(
-            f"{ns[k]:.0f} ({100 * fr[k]:.0f}%)" for k in ("full_rates_eval", "density_rate_pass", "rebuild",
-                                                          "integrator", "guards", "other"))
+            f"{ns[k]:.0f} ({100 * fr[k]:.0f}%)" if k in ns else "–" for k in SPLIT)
             + f" | {_f(r.get('rebuilds_per_step'), '{:.3f}')} |")
     L += ["", "Unused features (step time over the plain periodic step, same simulation, interleaved):", "",
           "| N | threads | no-op forcing hook | zero-motion wall config | both | plain again (control) |",

@@ -15,7 +15,7 @@ import statistics
 import sys
 import time
 
-from _config import PARAMS, ROOT, log
+from _config import PARAMS, ROOT, SPLIT, log
 from _machine import OtherLoad, solver_source_hash, wait_idle
 
 
@@ -56,7 +56,9 @@ GUARDS = ("guard_scan", "check_guards")
 def _category(path):
     parts = path.split("/")
     if "_rebuild" in parts:
-        return "rebuild"
+        return "rebuild"  # with the filtering that follows every rebuild
+    if "_filter_pairs" in parts:
+        return "filter"
     if "_evaluate_full" in parts:
         return "full_rates_eval"
     if "_evaluate_density_rate" in parts:
@@ -79,7 +81,7 @@ def _profile_steps(sim, n_steps):
     module_patches += [(R, "full_rates"), (R, "density_rate")]
     saved = [(mod, name, getattr(mod, name)) for mod, name in module_patches]
     inst = [(sim, m) for m in ("step", "next_dt", "_evaluate_full", "_evaluate_density_rate", "_rebuild",
-                               "_reorder", "_refresh_ghosts", "_needs_rebuild", "check_guards")]
+                               "_reorder", "_refresh_ghosts", "_filter_pairs", "check_guards")]
     inst += [(sim.cells, "sort_order"), (sim.cells, "build"), (sim.nlist, "build"), (sim.domain, "build_halo"),
              (sim.domain, "update")]
     try:
@@ -101,7 +103,7 @@ def _profile_steps(sim, n_steps):
             except AttributeError:
                 pass
     paths = {k: v / n_steps for k, v in sorted(prof.excl.items(), key=lambda kv: -kv[1])}
-    cats = {c: 0.0 for c in ("full_rates_eval", "density_rate_pass", "rebuild", "integrator", "guards", "other")}
+    cats = {c: 0.0 for c in SPLIT}
     for k, v in paths.items():
         cats[_category(k)] += v
     return {"seconds_per_step": cats, "total_seconds_per_step": sum(cats.values()), "paths_seconds_per_step": paths,

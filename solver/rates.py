@@ -1,6 +1,7 @@
 """SPH rates: small inline pair terms and fused neighbour loops in symmetric (half-pair) form.
 
-The loops walk the half Verlet list of solver.neighbours.NeighbourList: each pair a < b once, its terms added
+The loops walk the half Verlet list of solver.neighbours.NeighbourList, a's partners being
+nbr_index[nbr_start[a]:nbr_end[a]] (NeighbourList.pairs()): each pair a < b once, its terms added
 to a and, with grad_b W_ba = -grad_a W_ab, to b (ghost partners b >= n_real get nothing: their owner meets
 the image of a itself). Threads take chunks of owned particles; the partner's share goes into chunk-private
 rows of `acc`, summed in a fixed chunk order afterwards, so results do not depend on the thread count.
@@ -112,9 +113,21 @@ def gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, f):
     return s
 
 
-@njit(parallel=True, fastmath=False, cache=True)
-def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc,
-               h, kcode, q0, vcode, visc_a, visc_eps, vsig_w, nu, ac_eps, ac_n, ac_winv, ac_form, ac_tension, shift,
+def specialised(make):
+    """Memoise make(*flags) -> a loop compiled with the flags as compile-time constants, so that a scene runs no
+    code (and no branch) for a feature it does not use. Each variant compiles on first use (cached on disk)."""
+    variants = {}
+
+    def get(*flags):
+        key = tuple(bool(f) for f in flags)
+        if key not in variants:
+            variants[key] = make(*key)
+        return variants[key]
+    return get
+
+
+def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_end, nbr_index, ch_lo, ch_top, ch_off, ch_first,
+               acc, h, kcode, q0, vcode, visc_a, visc_eps, vsig_w, ac_eps, ac_n, ac_winv, ac_form, ac_tension, shift,
                walls, kind, bplane, plane_nx, plane_ny, plane_c, beta_max, wallpow,
                drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad):
     """Continuity (2.5.5), pressure (2.5.12) with optional anti-clumping (2.10.1-2.10.2) and viscosity.
@@ -139,186 +152,201 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
     viscous term sees plain v_ab. Continuity and pressure use the wall velocity itself.
     Returns the number of interacting ordered pairs (a, b), a owned.
     """
-    r2max = 4.0 * h * h
-    invh = 1.0 / h
-    fscale = 1.0 / (h * h * h * h)  # kernel_gradient_factor returns h^4 F
-    visc = vcode != VISC_NONE
-    morris = vcode == VISC_MORRIS
     ac = ac_eps > 0.0 or (ac_form == 1 and ac_tension > 0.0)
-    nch = ch_lo.shape[0] - 1
-    npairs = 0
-    for c in prange(nch):
-        zero_window(acc, ch_lo, ch_top, ch_off, c)
-        off = ch_off[c] - ch_lo[c]  # row of particle i in this chunk's window: off + i
-        cnt = 0
-        for a in range(ch_lo[c], ch_lo[c + 1]):
-            xa = x[a]
-            ya = y[a]
-            ua = u[a]
-            va = v[a]
-            rhoa = rho[a]
-            ma = m[a]
-            pa = pr2[a]
-            ca = cs[a]
-            ka = kind[a] if walls else 0
-            # a sliding wall (kind 2, a belt: velocity set, particles fixed) does not move, so its own
-            # continuity sees zero velocity; its neighbours still see the belt velocity
-            ua_c = 0.0 if ka == 2 else ua
-            va_c = 0.0 if ka == 2 else va
-            sd = 0.0
-            sx = 0.0
-            sy = 0.0
-            svx = 0.0
-            svy = 0.0
-            sacx = 0.0
-            sacy = 0.0
-            swp = 0.0
-            swv = 0.0
-            for k in range(nbr_start[a], nbr_start[a + 1]):
-                b = nbr_index[k]
-                dx = xa - x[b]
-                dy = ya - y[b]
-                r2 = dx * dx + dy * dy
-                if r2 >= r2max:
-                    continue
-                kb = kind[b] if walls else 0
-                if ka != 0 and kb != 0:
-                    continue  # wall-wall pairs carry nothing (a sliding lid would corrupt corner densities)
-                own_b = b < n_real
-                j = off + b
-                r = math.sqrt(r2)
-                q = r * invh
-                F = kernel_gradient_factor(kcode, q, q0) * fscale
-                gx = F * dx  # grad_a W_ab; grad_b W_ba = -grad_a W_ab
-                gy = F * dy
-                ub = u[b]
-                vb = v[b]
-                mb = m[b]
-                rhob = rho[b]
-                dvx = ua - ub
-                dvy = va - vb
-                # (2.5.5) for a and for b: v_ab . grad_a W_ab = v_ba . grad_b W_ba, but for a sliding wall
-                dda = dvx * gx + dvy * gy
-                ddb = dda
-                if walls:
-                    dda = (ua_c - ub) * gx + (va_c - vb) * gy
-                    ddb = (ua - (0.0 if kb == 2 else ub)) * gx + (va - (0.0 if kb == 2 else vb)) * gy
-                sd += mb * dda
-                # (2.5.12) with the anti-clumping f_ab of (2.10.1)
-                pb = pr2[b]
-                coef = pa + pb
-                if ac:
-                    fac = anticlump_coefficient(ac_form, pa, pb, ac_eps, ac_tension) * \
-                        int_power(kernel_value(kcode, q, q0) * ac_winv, ac_n)
-                    coef += fac
-                    sacx -= mb * fac * gx
-                    sacy -= mb * fac * gy
-                    if own_b:
-                        acc[j, 7] += ma * fac * gx
-                        acc[j, 8] += ma * fac * gy
-                sx -= mb * coef * gx
-                sy -= mb * coef * gy
-                if own_b:
-                    acc[j, 0] += ma * ddb
-                    acc[j, 1] += ma * coef * gx
-                    acc[j, 2] += ma * coef * gy
-                # moving walls and lids: power fed into the fluid (k = kinematic velocity, m = motion velocity:
-                # a lid's particles stay put) -m_f m_w (P_f/rho_f^2 v^k_w + P_w/rho_w^2 v^m_w) . grad_f W
-                fluid_a = wallpow and ka == 0 and kb != 0
-                fluid_b = wallpow and kb == 0 and ka != 0 and own_b
-                if fluid_a:
-                    mwx = 0.0 if kb == 2 else ub
-                    mwy = 0.0 if kb == 2 else vb
-                    swp -= ma * mb * ((pa * ub + pb * mwx) * gx + (pa * vb + pb * mwy) * gy)
-                elif fluid_b:
-                    mwx = 0.0 if ka == 2 else ua
-                    mwy = 0.0 if ka == 2 else va
-                    acc[j, 5] += ma * mb * ((pb * ua + pa * mwx) * gx + (pb * va + pa * mwy) * gy)
-                if visc:
-                    beta_a = 1.0
-                    beta_b = 1.0
+    return full_rates_loop(walls, ac, shift, wallpow)(
+        n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_end, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h,
+        kcode, q0, vcode, visc_a, visc_eps, vsig_w, ac_eps, ac_n, ac_winv, ac_form, ac_tension, kind, bplane, plane_nx,
+        plane_ny, plane_c, beta_max, drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad)
+
+
+@specialised
+def full_rates_loop(walls, ac, shift, wallpow):
+    """The compiled loop of full_rates for one set of features (walls, anti-clumping, shifting, wall power)."""
+    @njit(parallel=True, fastmath=False, cache=True)
+    def full_rates_variant(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_end, nbr_index, ch_lo, ch_top,
+                           ch_off, ch_first, acc, h, kcode, q0, vcode, visc_a, visc_eps, vsig_w, ac_eps, ac_n, ac_winv,
+                           ac_form, ac_tension, kind, bplane, plane_nx, plane_ny, plane_c, beta_max,
+                           drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad):
+        r2max = 4.0 * h * h
+        invh = 1.0 / h
+        fscale = 1.0 / (h * h * h * h)  # kernel_gradient_factor returns h^4 F
+        visc = vcode != VISC_NONE
+        morris = vcode == VISC_MORRIS
+        nch = ch_lo.shape[0] - 1
+        npairs = 0
+        for c in prange(nch):
+            zero_window(acc, ch_lo, ch_top, ch_off, c)
+            off = ch_off[c] - ch_lo[c]  # row of particle i in this chunk's window: off + i
+            cnt = 0
+            for a in range(ch_lo[c], ch_lo[c + 1]):
+                xa = x[a]
+                ya = y[a]
+                ua = u[a]
+                va = v[a]
+                rhoa = rho[a]
+                ma = m[a]
+                pa = pr2[a]
+                ca = cs[a]
+                ka = kind[a] if walls else 0
+                # a sliding wall (kind 2, a belt: velocity set, particles fixed) does not move, so its own
+                # continuity sees zero velocity; its neighbours still see the belt velocity
+                ua_c = 0.0 if ka == 2 else ua
+                va_c = 0.0 if ka == 2 else va
+                sd = 0.0
+                sx = 0.0
+                sy = 0.0
+                svx = 0.0
+                svy = 0.0
+                sacx = 0.0
+                sacy = 0.0
+                swp = 0.0
+                swv = 0.0
+                for k in range(nbr_start[a], nbr_end[a]):
+                    b = nbr_index[k]
+                    dx = xa - x[b]
+                    dy = ya - y[b]
+                    r2 = dx * dx + dy * dy
+                    if r2 >= r2max:
+                        continue
+                    kb = kind[b] if walls else 0
+                    if ka != 0 and kb != 0:
+                        continue  # wall-wall pairs carry nothing (a sliding lid would corrupt corner densities)
+                    own_b = b < n_real
+                    j = off + b
+                    r = math.sqrt(r2)
+                    q = r * invh
+                    F = kernel_gradient_factor(kcode, q, q0) * fscale
+                    gx = F * dx  # grad_a W_ab; grad_b W_ba = -grad_a W_ab
+                    gy = F * dy
+                    ub = u[b]
+                    vb = v[b]
+                    mb = m[b]
+                    rhob = rho[b]
+                    dvx = ua - ub
+                    dvy = va - vb
+                    # (2.5.5) for a and for b: v_ab . grad_a W_ab = v_ba . grad_b W_ba, but for a sliding wall
+                    dda = dvx * gx + dvy * gy
+                    ddb = dda
                     if walls:
-                        if ka == 0 and bplane[b] >= 0:
-                            g = bplane[b]
-                            beta_a = wall_beta(plane_nx[g], plane_ny[g], plane_c[g], xa, ya, x[b], y[b], beta_max)
-                        elif kb == 0 and bplane[a] >= 0:
-                            g = bplane[a]
-                            beta_b = wall_beta(plane_nx[g], plane_ny[g], plane_c[g], x[b], y[b], xa, ya, beta_max)
-                    if morris:
-                        # (2.5.19) with mu = rho nu
-                        f = visc_a * (rhoa + rhob) * F / (rhoa * rhob)  # visc_a = nu (or its lattice calibration)
-                        fa = mb * f * beta_a
-                        svx += fa * dvx
-                        svy += fa * dvy
+                        dda = (ua_c - ub) * gx + (va_c - vb) * gy
+                        ddb = (ua - (0.0 if kb == 2 else ub)) * gx + (va - (0.0 if kb == 2 else vb)) * gy
+                    sd += mb * dda
+                    # (2.5.12) with the anti-clumping f_ab of (2.10.1)
+                    pb = pr2[b]
+                    coef = pa + pb
+                    if ac:
+                        fac = anticlump_coefficient(ac_form, pa, pb, ac_eps, ac_tension) * \
+                            int_power(kernel_value(kcode, q, q0) * ac_winv, ac_n)
+                        coef += fac
+                        sacx -= mb * fac * gx
+                        sacy -= mb * fac * gy
                         if own_b:
-                            fb = ma * f * beta_b
-                            acc[j, 3] -= fb * dvx
-                            acc[j, 4] -= fb * dvy
-                        # wall work: m_f m_w f beta v_w . (v_f - v_w)
-                        if fluid_a:
-                            swv += ma * fa * (ub * dvx + vb * dvy)
-                        elif fluid_b:
-                            acc[j, 6] -= mb * ma * f * beta_b * (ua * dvx + va * dvy)
-                    else:
-                        vdr = dvx * dx + dvy * dy  # v_ba . r_ba = v_ab . r_ab
-                        pi_a = artificial_viscosity(vcode, beta_a * vdr, r, r2, rhoa, rhob, ca, cs[b], h,
-                                                    visc_a, visc_eps, vsig_w)
-                        svx -= mb * pi_a * gx
-                        svy -= mb * pi_a * gy
-                        if own_b:
-                            pi_b = pi_a
-                            if beta_b != beta_a:
-                                pi_b = artificial_viscosity(vcode, beta_b * vdr, r, r2, rhoa, rhob, ca, cs[b], h,
-                                                            visc_a, visc_eps, vsig_w)
-                            acc[j, 3] += ma * pi_b * gx
-                            acc[j, 4] += ma * pi_b * gy
-                            if fluid_b:  # wall work -m_f m_w Pi_f v_w . grad_f W
-                                acc[j, 6] += mb * ma * pi_b * (ua * gx + va * gy)
-                        if fluid_a:
-                            swv -= ma * mb * pi_a * (ub * gx + vb * gy)
+                            acc[j, 7] += ma * fac * gx
+                            acc[j, 8] += ma * fac * gy
+                    sx -= mb * coef * gx
+                    sy -= mb * coef * gy
+                    if own_b:
+                        acc[j, 0] += ma * ddb
+                        acc[j, 1] += ma * coef * gx
+                        acc[j, 2] += ma * coef * gy
+                    # moving walls and lids: power fed into the fluid (k = kinematic velocity, m = motion velocity:
+                    # a lid's particles stay put) -m_f m_w (P_f/rho_f^2 v^k_w + P_w/rho_w^2 v^m_w) . grad_f W
+                    fluid_a = wallpow and ka == 0 and kb != 0
+                    fluid_b = wallpow and kb == 0 and ka != 0 and own_b
+                    if fluid_a:
+                        mwx = 0.0 if kb == 2 else ub
+                        mwy = 0.0 if kb == 2 else vb
+                        swp -= ma * mb * ((pa * ub + pb * mwx) * gx + (pa * vb + pb * mwy) * gy)
+                    elif fluid_b:
+                        mwx = 0.0 if ka == 2 else ua
+                        mwy = 0.0 if ka == 2 else va
+                        acc[j, 5] += ma * mb * ((pb * ua + pa * mwx) * gx + (pb * va + pa * mwy) * gy)
+                    if visc:
+                        beta_a = 1.0
+                        beta_b = 1.0
+                        if walls:
+                            if ka == 0 and bplane[b] >= 0:
+                                g = bplane[b]
+                                beta_a = wall_beta(plane_nx[g], plane_ny[g], plane_c[g], xa, ya, x[b], y[b], beta_max)
+                            elif kb == 0 and bplane[a] >= 0:
+                                g = bplane[a]
+                                beta_b = wall_beta(plane_nx[g], plane_ny[g], plane_c[g], x[b], y[b], xa, ya, beta_max)
+                        if morris:
+                            # (2.5.19) with mu = rho nu
+                            f = visc_a * (rhoa + rhob) * F / (rhoa * rhob)  # visc_a = nu (or its lattice calibration)
+                            fa = mb * f * beta_a
+                            svx += fa * dvx
+                            svy += fa * dvy
+                            if own_b:
+                                fb = ma * f * beta_b
+                                acc[j, 3] -= fb * dvx
+                                acc[j, 4] -= fb * dvy
+                            # wall work: m_f m_w f beta v_w . (v_f - v_w)
+                            if fluid_a:
+                                swv += ma * fa * (ub * dvx + vb * dvy)
+                            elif fluid_b:
+                                acc[j, 6] -= mb * ma * f * beta_b * (ua * dvx + va * dvy)
+                        else:
+                            vdr = dvx * dx + dvy * dy  # v_ba . r_ba = v_ab . r_ab
+                            pi_a = artificial_viscosity(vcode, beta_a * vdr, r, r2, rhoa, rhob, ca, cs[b], h,
+                                                        visc_a, visc_eps, vsig_w)
+                            svx -= mb * pi_a * gx
+                            svy -= mb * pi_a * gy
+                            if own_b:
+                                pi_b = pi_a
+                                if beta_b != beta_a:
+                                    pi_b = artificial_viscosity(vcode, beta_b * vdr, r, r2, rhoa, rhob, ca, cs[b], h,
+                                                                visc_a, visc_eps, vsig_w)
+                                acc[j, 3] += ma * pi_b * gx
+                                acc[j, 4] += ma * pi_b * gy
+                                if fluid_b:  # wall work -m_f m_w Pi_f v_w . grad_f W
+                                    acc[j, 6] += mb * ma * pi_b * (ua * gx + va * gy)
+                            if fluid_a:
+                                swv -= ma * mb * pi_a * (ub * gx + vb * gy)
+                    if shift:
+                        # grad C and the first-order gradients of u, v, rho: both particles get (f_b - f_a) grad_a W
+                        # times the partner's volume
+                        wb = mb / rhob
+                        dub = ub - ua
+                        dvb = vb - va
+                        drb = rhob - rhoa
+                        add_shift_gradients(acc, off + a, wb, 1.0, dub, dvb, drb, gx, gy)  # a's row
+                        if own_b:  # grad_b W_ba = -grad_a W_ab: C flips, (f_a - f_b) grad_b W_ba does not
+                            add_shift_gradients(acc, j, ma / rhoa, -1.0, dub, dvb, drb, gx, gy)
+                    cnt += 2 if own_b else 1
+                i = off + a
+                acc[i, 0] += sd
+                acc[i, 1] += sx
+                acc[i, 2] += sy
+                acc[i, 3] += svx
+                acc[i, 4] += svy
+                if wallpow:
+                    acc[i, 5] += swp
+                    acc[i, 6] += swv
+                if ac:
+                    acc[i, 7] += sacx
+                    acc[i, 8] += sacy
+            npairs += cnt
+        for c in prange(nch):
+            for a in range(ch_lo[c], ch_lo[c + 1]):
+                drho[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 0)
+                tvx = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 3)
+                tvy = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 4)
+                ax[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 1) + tvx
+                ay[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 2) + tvy
+                avx[a] = tvx
+                avy[a] = tvy
+                if wallpow:
+                    wpp[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 5)
+                    wpv[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 6)
+                if ac:
+                    acx[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 7)
+                    acy[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 8)
                 if shift:
-                    # grad C and the first-order gradients of u, v, rho: both particles get (f_b - f_a) grad_a W
-                    # times the partner's volume
-                    wb = mb / rhob
-                    dub = ub - ua
-                    dvb = vb - va
-                    drb = rhob - rhoa
-                    add_shift_gradients(acc, off + a, wb, 1.0, dub, dvb, drb, gx, gy)  # a's row
-                    if own_b:  # grad_b W_ba = -grad_a W_ab: C flips, (f_a - f_b) grad_b W_ba does not
-                        add_shift_gradients(acc, j, ma / rhoa, -1.0, dub, dvb, drb, gx, gy)
-                cnt += 2 if own_b else 1
-            i = off + a
-            acc[i, 0] += sd
-            acc[i, 1] += sx
-            acc[i, 2] += sy
-            acc[i, 3] += svx
-            acc[i, 4] += svy
-            if wallpow:
-                acc[i, 5] += swp
-                acc[i, 6] += swv
-            if ac:
-                acc[i, 7] += sacx
-                acc[i, 8] += sacy
-        npairs += cnt
-    for c in prange(nch):
-        for a in range(ch_lo[c], ch_lo[c + 1]):
-            drho[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 0)
-            tvx = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 3)
-            tvy = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 4)
-            ax[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 1) + tvx
-            ay[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 2) + tvy
-            avx[a] = tvx
-            avy[a] = tvy
-            if wallpow:
-                wpp[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 5)
-                wpv[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 6)
-            if ac:
-                acx[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 7)
-                acy[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 8)
-            if shift:
-                for f in range(8):
-                    grad[f, a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 9 + f)
-    return npairs
+                    for f in range(8):
+                        grad[f, a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 9 + f)
+        return npairs
+    return full_rates_variant
 
 
 def full_rates_fields(shift, anticlump):
@@ -326,59 +354,67 @@ def full_rates_fields(shift, anticlump):
     return 17 if shift else (9 if anticlump else 8)
 
 
-@njit(parallel=True, fastmath=False, cache=True)
-def density_rate(n_real, x, y, u, v, m, walls, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc,
-                 h, kcode, q0, drho):
+def density_rate(n_real, x, y, u, v, m, walls, kind, nbr_start, nbr_end, nbr_index, ch_lo, ch_top, ch_off, ch_first,
+                 acc, h, kcode, q0, drho):
     """Continuity equation (2.5.5) alone: the end-of-step D(r^1, v^1) of (2.7.11). Wall particles sum over
     fluid neighbours only; a sliding wall's own continuity sees zero velocity. acc has 1 field."""
-    r2max = 4.0 * h * h
-    invh = 1.0 / h
-    fscale = 1.0 / (h * h * h * h)
-    nch = ch_lo.shape[0] - 1
-    for c in prange(nch):
-        zero_window(acc, ch_lo, ch_top, ch_off, c)
-        off = ch_off[c] - ch_lo[c]
-        for a in range(ch_lo[c], ch_lo[c + 1]):
-            xa = x[a]
-            ya = y[a]
-            ua = u[a]
-            va = v[a]
-            ma = m[a]
-            ka = kind[a] if walls else 0
-            ua_c = 0.0 if ka == 2 else ua
-            va_c = 0.0 if ka == 2 else va
-            sd = 0.0
-            for k in range(nbr_start[a], nbr_start[a + 1]):
-                b = nbr_index[k]
-                dx = xa - x[b]
-                dy = ya - y[b]
-                r2 = dx * dx + dy * dy
-                if r2 >= r2max:
-                    continue
-                kb = kind[b] if walls else 0
-                if ka != 0 and kb != 0:
-                    continue
-                F = kernel_gradient_factor(kcode, math.sqrt(r2) * invh, q0) * fscale
-                gx = F * dx
-                gy = F * dy
-                ub = u[b]
-                vb = v[b]
-                dda = (ua - ub) * gx + (va - vb) * gy
-                ddb = dda
-                if walls:
-                    dda = (ua_c - ub) * gx + (va_c - vb) * gy
-                    ddb = (ua - (0.0 if kb == 2 else ub)) * gx + (va - (0.0 if kb == 2 else vb)) * gy
-                sd += m[b] * dda
-                if b < n_real:
-                    acc[off + b, 0] += ma * ddb
-            acc[off + a, 0] += sd
-    for c in prange(nch):
-        for a in range(ch_lo[c], ch_lo[c + 1]):
-            drho[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 0)
+    density_rate_loop(walls)(n_real, x, y, u, v, m, kind, nbr_start, nbr_end, nbr_index, ch_lo, ch_top, ch_off,
+                             ch_first, acc, h, kcode, q0, drho)
+
+
+@specialised
+def density_rate_loop(walls):
+    """The compiled loop of density_rate with or without wall particles."""
+    @njit(parallel=True, fastmath=False, cache=True)
+    def density_rate_variant(n_real, x, y, u, v, m, kind, nbr_start, nbr_end, nbr_index, ch_lo, ch_top, ch_off,
+                             ch_first, acc, h, kcode, q0, drho):
+        r2max = 4.0 * h * h
+        invh = 1.0 / h
+        fscale = 1.0 / (h * h * h * h)
+        nch = ch_lo.shape[0] - 1
+        for c in prange(nch):
+            zero_window(acc, ch_lo, ch_top, ch_off, c)
+            off = ch_off[c] - ch_lo[c]
+            for a in range(ch_lo[c], ch_lo[c + 1]):
+                xa = x[a]
+                ya = y[a]
+                ua = u[a]
+                va = v[a]
+                ma = m[a]
+                ka = kind[a] if walls else 0
+                ua_c = 0.0 if ka == 2 else ua
+                va_c = 0.0 if ka == 2 else va
+                sd = 0.0
+                for k in range(nbr_start[a], nbr_end[a]):
+                    b = nbr_index[k]
+                    dx = xa - x[b]
+                    dy = ya - y[b]
+                    r2 = dx * dx + dy * dy
+                    if r2 >= r2max:
+                        continue
+                    kb = kind[b] if walls else 0
+                    if ka != 0 and kb != 0:
+                        continue
+                    F = kernel_gradient_factor(kcode, math.sqrt(r2) * invh, q0) * fscale
+                    ub = u[b]
+                    vb = v[b]
+                    dda = ((ua - ub) * dx + (va - vb) * dy) * F  # v_ab . grad_a W_ab
+                    ddb = dda
+                    if walls:
+                        dda = ((ua_c - ub) * dx + (va_c - vb) * dy) * F
+                        ddb = ((ua - (0.0 if kb == 2 else ub)) * dx + (va - (0.0 if kb == 2 else vb)) * dy) * F
+                    sd += m[b] * dda
+                    if b < n_real:
+                        acc[off + b, 0] += ma * ddb
+                acc[off + a, 0] += sd
+        for c in prange(nch):
+            for a in range(ch_lo[c], ch_lo[c + 1]):
+                drho[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 0)
+    return density_rate_variant
 
 
 @njit(parallel=True, fastmath=False, cache=True)
-def density_sum(n_real, x, y, m, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h, kcode, q0,
+def density_sum(n_real, x, y, m, nbr_start, nbr_end, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h, kcode, q0,
                 shepard, fluid_only, kind, rho):
     """rho_a = sum_b m_b W_ab (2.5.3 / 6.3.3), or its Shepard-corrected form (6.3.4) divided by
     sum_b (m_b/rho_b) W_ab -- with the old rho_b as the volume estimate, which is what makes the
@@ -400,7 +436,7 @@ def density_sum(n_real, x, y, m, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch
             va = ma / rho[a]
             s = ma * w0
             sw = va * w0
-            for k in range(nbr_start[a], nbr_start[a + 1]):
+            for k in range(nbr_start[a], nbr_end[a]):
                 b = nbr_index[k]
                 dx = xa - x[b]
                 dy = ya - y[b]

@@ -9,9 +9,11 @@ One step is the reversible leapfrog (2.7.6)-(2.7.11):
     r^1     = r^1/2 + dt/2 v^1                    (2.7.10)
     rho^1   = rho^1/2 + dt/2 D(r^1, v^1)          (2.7.11)
 
-so each step costs one full rate evaluation and one continuity-only pass. Both walk a half Verlet list of
-radius 2h (1 + skin), rebuilt (with the cell sort and the ghosts) only when two particles may have approached
-by more than the skin since the last rebuild (_needs_rebuild); in between only the ghosts are refreshed. Wall
+so each step costs one full rate evaluation and one continuity-only pass. Both walk the pairs within
+2h (1 + INNER_SKIN) filtered from a half Verlet list of radius 2h (1 + skin) (_prepare_pairs): the list is
+rebuilt (with the cell sort and the ghosts) only when two particles may have approached by more than the skin
+since the last rebuild, and filtered again when they may have approached by more than the inner skin since the
+last filtering; in between only the ghosts are refreshed. Wall
 particles keep their prescribed velocity and evolve their density by continuity like the fluid (also with
 summation density: their kernel sums are truncated). Plane walls that do not move use Morris et al.'s
 first-order extrapolation in the viscous term (wall_order 1, the sphmix method) or the thesis' zeroth-order
@@ -147,7 +149,8 @@ REAL_FLOAT = ("u0", "v0", "ax", "ay", "drho", "xw0", "yw0",
               "xb", "yb",  # xb, yb: positions at the last rebuild (the neighbour-list schedule)
               "sdx", "sdy", "sdu", "sdv", "sdr")  # this step's shifting increments (carried through a rebuild)
 SHIFT_SAFETY = 0.9  # shifting's kappa at most this fraction of the stability bound 2 / max (kh)^2 W^(kh)
-TEMP_FLOAT = ("avx", "avy", "acx", "acy", "wpp", "wpv")  # parts of one step's rates (not migrated)
+TEMP_FLOAT = ("avx", "avy", "acx", "acy", "wpp", "wpv",  # parts of one step's rates (not migrated)
+              "xf", "yf")  # positions at the last filtering of the pair list (every rebuild filters)
 SHARED_FLOAT = ("x", "y", "u", "v", "rho", "m", "p", "pr2", "cs")  # arrays that also hold ghosts
 INT_FIELDS = ("kind", "id", "group")
 STATE_FIELDS = SHARED_FLOAT[:6] + REAL_FLOAT + INT_FIELDS  # what a particle carries when it migrates
@@ -364,6 +367,14 @@ class Simulation:
         if record:
             self.xb[:n] = self.x[:n]
             self.yb[:n] = self.y[:n]
+        self._filter_pairs()
+
+    def _filter_pairs(self):
+        """The pair loops' list, filtered from the Verlet list at the current positions (ghosts fresh)."""
+        n = self.n_real
+        self.nlist.filter(self.x, self.y)
+        self.xf[:n] = self.x[:n]
+        self.yf[:n] = self.y[:n]
 
     def _refresh_ghosts(self, positions=True):
         """Ghost copies of the current owned values (positions too, unless they have not moved since)."""
@@ -372,12 +383,30 @@ class Simulation:
         else:
             self.domain.update(self.n_real, [self.u, self.v, self.rho])
 
+    def _approach(self):
+        """Twice the largest displacement over all ranks since the last rebuild and since the last filtering: the
+        most by which two particles may have approached since then."""
+        n = self.n_real
+        d2 = np.array([max_displacement2(self.x, self.y, self.xb, self.yb, n),
+                       max_displacement2(self.x, self.y, self.xf, self.yf, n)])
+        return 2.0 * np.sqrt(self.comm.max(d2))
+
     def _needs_rebuild(self):
-        """True when two particles may have approached by more than the skin since the last rebuild (twice the
-        largest displacement, over all ranks): the neighbour list and the ghosts no longer hold every pair closer
-        than 2h."""
-        d2 = max_displacement2(self.x, self.y, self.xb, self.yb, self.n_real)
-        return 2.0 * math.sqrt(self.comm.max(d2)) > self.cells.skin_length
+        """True when two particles may have approached by more than the skin since the last rebuild: the
+        neighbour list and the ghosts no longer hold every pair closer than 2h."""
+        return bool(self._approach()[0] > self.cells.skin_length)
+
+    def _prepare_pairs(self, rebuild_check=True):
+        """Ghosts and lists for a pair loop at the current positions: a rebuild when due (see _needs_rebuild),
+        else fresh ghosts and, when two particles may have approached by more than the filtered list's skin
+        since its filtering, a new filtering."""
+        outer, inner = self._approach()
+        if rebuild_check and outer > self.cells.skin_length:
+            self._rebuild()  # may migrate particles: n_real changes
+            return
+        self._refresh_ghosts()
+        if inner > self.nlist.inner - self.nlist.core:
+            self._filter_pairs()
 
     def _global_scan(self):
         """guard_scan over the owned particles of every rank: (bad, out, derr, vmax, amax, rmax)."""
@@ -395,17 +424,14 @@ class Simulation:
         """(2.5.3) for the fluid (wall particles keep their continuity density: their sums are truncated), or
         the Shepard re-initialisation (6.3.4) of every particle."""
         nl = self.nlist
-        rates.density_sum(self.n_real, self.x, self.y, self.m, nl.nbr_start, nl.nbr_index, *nl.chunks(), nl.acc(2),
+        rates.density_sum(self.n_real, self.x, self.y, self.m, *nl.pairs(), *nl.chunks(), nl.acc(2),
                           self.h, self.kcode, self.q0, shepard, not shepard and self.n_boundary > 0,
                           self.kind, self.rho)
 
     def _evaluate_full(self, initial=False):
         """F and D at the current (half-step) state; returns the (pressure, viscous) power walls feed into the
         fluid (zero without moving walls or lids)."""
-        if not initial and self._needs_rebuild():
-            self._rebuild()  # may migrate particles: n_real changes
-        else:
-            self._refresh_ghosts()
+        self._prepare_pairs(rebuild_check=not initial)
         n = self.n_real
         if self.summation:
             self._summation_density(False)
@@ -416,9 +442,9 @@ class Simulation:
         nl = self.nlist
         shift = self.shift_A > 0
         self.n_pairs = rates.full_rates(
-            n, self.x, self.y, self.u, self.v, self.rho, self.m, self.pr2, self.cs, nl.nbr_start, nl.nbr_index,
+            n, self.x, self.y, self.u, self.v, self.rho, self.m, self.pr2, self.cs, *nl.pairs(),
             *nl.chunks(), nl.acc(rates.full_rates_fields(shift, self.anticlump)), self.h, self.kcode, self.q0,
-            self.vcode, self.visc_a, SOFTENING, self.vsig_w, self.nu, self.ac_eps, self.ac_n, self.ac_winv, self.ac_form,
+            self.vcode, self.visc_a, SOFTENING, self.vsig_w, self.ac_eps, self.ac_n, self.ac_winv, self.ac_form,
             self.ac_tension, shift, self.n_boundary > 0, self.kind_all, self.bplane, self.plane_nx, self.plane_ny,
             self.plane_c, self.params["wall_beta_max"], self.wallpow, self.drho, self.ax, self.ay,
             self.avx, self.avy, self.acx, self.acy, self.wpp, self.wpv, self.grad)
@@ -432,7 +458,7 @@ class Simulation:
         """D(r^1, v^1) of (2.7.11); the ghosts are fresh (the step has just rebuilt or refreshed them)."""
         nl = self.nlist
         rates.density_rate(self.n_real, self.x, self.y, self.u, self.v, self.m, self.n_boundary > 0, self.kind_all,
-                           nl.nbr_start, nl.nbr_index, *nl.chunks(), nl.acc(1), self.h, self.kcode, self.q0,
+                           *nl.pairs(), *nl.chunks(), nl.acc(1), self.h, self.kcode, self.q0,
                            self.drho)
 
     # -------------------------------------------------------------- walls
@@ -544,10 +570,7 @@ class Simulation:
     def _end_of_step_density(self, dt):
         """Ghosts (rebuilt if due), then (2.7.11) with D(r^1, v^1) (walls keep continuity under summation
         density), or the summation density (2.5.3)."""
-        if self._needs_rebuild():
-            self._rebuild()  # particles may migrate: n_real changes
-        else:
-            self._refresh_ghosts()
+        self._prepare_pairs()
         if not self.summation or self.n_boundary:
             self._evaluate_density_rate()
             if dt:

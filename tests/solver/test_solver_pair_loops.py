@@ -92,9 +92,9 @@ def _new_full(sim):
     out = {k: np.full(n, np.nan) for k in BASE + AC + WP}
     grad = np.full((8, n), np.nan) if shift else np.zeros((8, 1))
     pairs = rates.full_rates(
-        n, sim.x, sim.y, sim.u, sim.v, sim.rho, sim.m, sim.pr2, sim.cs, nl.nbr_start, nl.nbr_index, *nl.chunks(),
+        n, sim.x, sim.y, sim.u, sim.v, sim.rho, sim.m, sim.pr2, sim.cs, *nl.pairs(), *nl.chunks(),
         nl.acc(rates.full_rates_fields(shift, sim.anticlump)), sim.h, sim.kcode, sim.q0, sim.vcode, sim.visc_a,
-        SOFTENING, sim.vsig_w, sim.nu, sim.ac_eps, sim.ac_n, sim.ac_winv, sim.ac_form, sim.ac_tension, shift,
+        SOFTENING, sim.vsig_w, sim.ac_eps, sim.ac_n, sim.ac_winv, sim.ac_form, sim.ac_tension, shift,
         sim.n_boundary > 0, sim.kind_all, sim.bplane, sim.plane_nx, sim.plane_ny, sim.plane_c,
         sim.params["wall_beta_max"], sim.wallpow, *(out[k] for k in BASE + AC + WP), grad)
     if shift:
@@ -198,8 +198,8 @@ def _compare_density(sim):
     gather_density_rate(n, sim.x, sim.y, sim.u, sim.v, sim.m, sim.kind_all, c.cell_of, c.cell_start, c.cell_order,
                         c.ncx, c.ncy, sim.h, sim.kcode, sim.q0, ref)
     got = np.full(n, np.nan)
-    rates.density_rate(n, sim.x, sim.y, sim.u, sim.v, sim.m, sim.n_boundary > 0, sim.kind_all, nl.nbr_start,
-                       nl.nbr_index, *nl.chunks(), nl.acc(1), sim.h, sim.kcode, sim.q0, got)
+    rates.density_rate(n, sim.x, sim.y, sim.u, sim.v, sim.m, sim.n_boundary > 0, sim.kind_all, *nl.pairs(),
+                       *nl.chunks(), nl.acc(1), sim.h, sim.kcode, sim.q0, got)
     _agree(got, ref, "density rate", _term_sums(sim)["drho"])
     walls = sim.kind[:n] != 0
     for shepard in (False, True):
@@ -208,7 +208,7 @@ def _compare_density(sim):
             gather_density_sum(n, sim.x, sim.y, sim.m, c.cell_of, c.cell_start, c.cell_order, c.ncx, c.ncy, sim.h,
                                sim.kcode, sim.q0, shepard, fluid_only, sim.kind, r_ref)
             r_got = sim.rho.copy()
-            rates.density_sum(n, sim.x, sim.y, sim.m, nl.nbr_start, nl.nbr_index, *nl.chunks(), nl.acc(2), sim.h,
+            rates.density_sum(n, sim.x, sim.y, sim.m, *nl.pairs(), *nl.chunks(), nl.acc(2), sim.h,
                               sim.kcode, sim.q0, shepard, fluid_only, sim.kind, r_got)
             what = f"density sum shepard={shepard} fluid_only={fluid_only}"
             _agree(r_got[:n], r_ref[:n], what)
@@ -346,7 +346,7 @@ def test_results_do_not_depend_on_the_thread_count():
             got, _ = _new_full(sim)
             r = sim.rho.copy()
             nl = sim.nlist
-            rates.density_sum(sim.n_real, sim.x, sim.y, sim.m, nl.nbr_start, nl.nbr_index, *nl.chunks(), nl.acc(2),
+            rates.density_sum(sim.n_real, sim.x, sim.y, sim.m, *nl.pairs(), *nl.chunks(), nl.acc(2),
                               sim.h, sim.kcode, sim.q0, True, False, sim.kind, r)
             res.append((got, r))
     finally:
@@ -369,3 +369,78 @@ def test_list_reused_between_rebuilds():
     sim._rebuild = counting
     sim.advance(30)
     assert 0 < calls["n"] < 30
+
+
+def _verlet_pairs(nl):
+    """The whole Verlet list in the (start, end, index) form of NeighbourList.pairs()."""
+    return nl.nbr_start, nl.nbr_start[1:], nl.nbr_index
+
+
+@pytest.mark.parametrize("scene,over", [("taylor_green", {"nx": 20, "jitter": 0.6}),
+                                        ("lid_driven_cavity", {"nx": 16, "viscosity": "morris"})])
+def test_filtered_list_holds_every_interacting_pair_at_every_pass(scene, over):
+    """Before each pair loop of 40 steps, the filtered list (re-filtered only when particles may have approached by
+    more than its skin) holds every pair closer than 2h, and far fewer entries than the Verlet list."""
+    sim = solver.build(scene, over)
+    seen = {"checks": 0, "filters": 0}
+    prepare, filt = sim._prepare_pairs, sim._filter_pairs
+
+    def checked(*a, **k):
+        prepare(*a, **k)
+        n, nl = sim.n_real, sim.nlist
+        start, end, index = nl.pairs()
+        got = {(a, int(b)) for a in range(n) for b in index[start[a]:end[a]]}
+        need = {(a, b) for a, b in brute_force_pairs(sim.x, sim.y, n, n + sim.n_ghost, 2.0 * sim.h) if b > a}
+        assert need <= got, f"pairs within 2h missing from the filtered list: {sorted(need - got)[:5]}"
+        assert len(got) < 0.9 * int(nl.nbr_start[n])
+        seen["checks"] += 1
+
+    def counted():
+        seen["filters"] += 1
+        filt()
+
+    sim._prepare_pairs, sim._filter_pairs = checked, counted
+    sim.advance(40)
+    assert seen["checks"] >= 80  # two loops a step, three with shifting
+    assert 0 < seen["filters"] < seen["checks"] / 2  # filtered again only now and then, not before every loop
+
+
+@pytest.mark.parametrize("scene,over", [
+    ("taylor_green", {"nx": 24, "jitter": 0.6, "anticlump": 0.01, "anticlump_form": "monaghan", "shifting": 1.0}),
+    ("lid_driven_cavity", {"nx": 24, "viscosity": "monaghan_signal", "shifting": 1.0})])
+def test_filtered_list_gives_the_verlet_lists_sums_bit_for_bit(scene, over):
+    """The pairs the filtered list leaves out are beyond 2h: every loop gives the same bits on either list (the
+    fluid jittered by up to 0.3 dp, so that many pairs lie just inside and just outside 2h)."""
+    sim = solver.build(scene, over)
+    n = sim.n_real
+    rng = np.random.default_rng(4)
+    fluid = sim.kind[:n] == FLUID
+    for c in (sim.x, sim.y):
+        c[:n][fluid] += 0.3 * sim.dp * rng.uniform(-1.0, 1.0, int(fluid.sum()))
+    sim._rebuild()
+    sim = _prepare(sim, 0)
+    nl = sim.nlist
+    r = np.hypot(*(c[:n, None] - c[None, :n + sim.n_ghost] for c in (sim.x, sim.y))) / sim.h
+    assert np.count_nonzero((r > 1.99) & (r < 2.0)) > 20  # the test has pairs at the edge of the support
+    nl = sim.nlist
+    assert (nl.inner_end[:sim.n_real] - nl.nbr_start[:sim.n_real]).sum() < 0.9 * nl.nbr_start[sim.n_real]
+    filtered, _ = _new_full(sim)
+    pairs = nl.pairs
+    nl.pairs = lambda: _verlet_pairs(nl)
+    try:
+        verlet, _ = _new_full(sim)
+    finally:
+        nl.pairs = pairs
+    for k in _compared(sim):
+        assert np.array_equal(filtered[k], verlet[k]), k
+    n = sim.n_real
+    out = []
+    for lists in (nl.pairs(), _verlet_pairs(nl)):
+        drho = np.full(n, np.nan)
+        rates.density_rate(n, sim.x, sim.y, sim.u, sim.v, sim.m, True, sim.kind_all, *lists, *nl.chunks(),
+                           nl.acc(1), sim.h, sim.kcode, sim.q0, drho)
+        rho = sim.rho.copy()
+        rates.density_sum(n, sim.x, sim.y, sim.m, *lists, *nl.chunks(), nl.acc(2), sim.h, sim.kcode, sim.q0, True,
+                          False, sim.kind, rho)
+        out.append((drho, rho))
+    assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
