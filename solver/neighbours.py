@@ -88,6 +88,15 @@ def counting_sort(cell_of, n, ncell, cell_start, order):
 
 
 @njit(cache=True)
+def count_from(cell_of, lo, hi, ncell, count):
+    """count[c] = the number of particles lo..hi-1 in cell c."""
+    for c in range(ncell):
+        count[c] = 0
+    for i in range(lo, hi):
+        count[cell_of[i]] += 1
+
+
+@njit(cache=True)
 def permute(src, order, n, dst):
     for p in range(n):
         dst[p] = src[order[p]]
@@ -139,6 +148,7 @@ class CellList:
         self.cell_start = np.zeros(1, np.int64)
         self.cell_order = np.zeros(0, np.int64)
         self.cell_of = np.zeros(0, np.int64)
+        self.ghosts_in_cell = np.zeros(1, np.int64)
         self.n_total = 0
 
     def _grid(self, x, y, n):
@@ -152,12 +162,14 @@ class CellList:
             raise RuntimeError("particles are spread over far too many cells (a particle has escaped)")
         return ix0, iy0, ncx, ncy
 
-    def build(self, x, y, ids, n_total):
-        """Cell list over particles 0..n_total-1 (owned and ghosts)."""
+    def build(self, x, y, ids, n_total, n_owned=0):
+        """Cell list over particles 0..n_total-1 (owned and ghosts); ghosts_in_cell counts the particles from
+        n_owned on (the ghosts) in each cell."""
         ix0, iy0, ncx, ncy = self._grid(x, y, n_total)
         self.ncx, self.ncy = ncx, ncy
         if self.cell_start.shape[0] < ncx * ncy + 1:
             self.cell_start = np.zeros(ncx * ncy + 1, np.int64)
+            self.ghosts_in_cell = np.zeros(ncx * ncy, np.int64)
         if self.cell_of.shape[0] < n_total:
             self.cell_of = np.zeros(int(n_total * 1.2) + 16, np.int64)
             self.cell_order = np.zeros_like(self.cell_of)
@@ -165,6 +177,7 @@ class CellList:
                      self.cell_of)
         counting_sort(self.cell_of, n_total, ncx * ncy, self.cell_start, self.cell_order)
         sort_cells_by_key(self.cell_start, self.cell_order, ncx * ncy, ids)
+        count_from(self.cell_of, n_owned, n_total, ncx * ncy, self.ghosts_in_cell)
         self.n_total = n_total
 
     def sort_order(self, x, y, ids, n):
@@ -181,13 +194,15 @@ class CellList:
 
 
 @njit(parallel=True, cache=True)
-def scan_half_pairs(x, y, n_real, cell_of, cell_start, cell_order, ncx, ncy, r2list, r2core, ch_lo, scr_off, scratch,
-                    local_start, ch_count, top):
+def scan_half_pairs(x, y, n_real, cell_of, cell_start, cell_order, ghosts_in_cell, ncx, ncy, r2list, r2core, ch_lo,
+                    scr_off, scratch, local_start, ch_count, top):
     """One pass over the cell stencils, chunk by chunk: the partners b > a (owned or ghost) of each owned a with
     |r_ab|^2 < r2list, those closer than sqrt(r2core) (the interaction radius) first and the skin ones after
     them (so the pair loops' distance test is well predicted), appended to the chunk's scratch region
     scr_off[c]..scr_off[c+1]-1 from local_start[a]; top[a] = 1 + the largest owned partner (at least a + 1).
-    ch_count[c] = the entries written, or -1 when the region could be too small (then nothing is usable)."""
+    ch_count[c] = the entries written, or -1 when the region could be too small (then nothing is usable).
+    The owned particles are in cell order (row by row), so those in the stencil rows below a's and left of a's
+    cell come before a: such cells are not scanned unless they hold ghosts (which come after every owned one)."""
     nch = ch_lo.shape[0] - 1
     for c in prange(nch):
         p = scr_off[c]
@@ -218,7 +233,15 @@ def scan_half_pairs(x, y, n_real, cell_of, cell_start, cell_order, ncx, ncy, r2l
             t = a + 1
             for yy in range(y0, y1):
                 # the stencil cells of one row are consecutive in cell_order: one loop per row
-                for k in range(cell_start[yy * ncx + x0], cell_start[yy * ncx + x1]):
+                lo = cell_start[yy * ncx + x0]
+                if yy <= cy:
+                    xe = x1 if yy < cy else cx  # the cells of this row whose owned particles come before a
+                    g = 0
+                    for xx in range(x0, xe):
+                        g += ghosts_in_cell[yy * ncx + xx]
+                    if g == 0:
+                        lo = cell_start[yy * ncx + xe]
+                for k in range(lo, cell_start[yy * ncx + x1]):
                     b = cell_order[k]
                     if b <= a:
                         continue
@@ -339,6 +362,7 @@ class NeighbourList:
         self.n_real = n_real
 
     def build(self, x, y, n_real, cells):
+        """The list from `cells` (built with n_owned = n_real), the owned particles being in cell order."""
         if n_real != self.n_real:
             self._resize(n_real)
         while True:
@@ -346,9 +370,9 @@ class NeighbourList:
             np.cumsum(self._cap, out=scr_off[1:])
             if self._scratch.shape[0] < scr_off[-1]:
                 self._scratch = np.zeros(int(scr_off[-1]), np.int32)
-            scan_half_pairs(x, y, n_real, cells.cell_of, cells.cell_start, cells.cell_order, cells.ncx, cells.ncy,
-                            self.radius ** 2, self.core ** 2, self.ch_lo, scr_off, self._scratch, self._local,
-                            self._ch_count, self._top)
+            scan_half_pairs(x, y, n_real, cells.cell_of, cells.cell_start, cells.cell_order, cells.ghosts_in_cell,
+                            cells.ncx, cells.ncy, self.radius ** 2, self.core ** 2, self.ch_lo, scr_off,
+                            self._scratch, self._local, self._ch_count, self._top)
             short = self._ch_count < 0
             if not short.any():
                 break

@@ -359,7 +359,7 @@ class Simulation:
         self.domain.update(n, [self.x, self.y, self.u, self.v, self.rho, self.m, self.id, self.kind_all, self.bplane],
                            shifted=("x", "y"))
         try:
-            self.cells.build(self.x, self.y, self.id, n + g)
+            self.cells.build(self.x, self.y, self.id, n + g, n_owned=n)
         except RuntimeError as e:
             message = str(e)
         self._collective_failure(message)
