@@ -123,15 +123,27 @@ def wrap_periodic(x, y, n, periodic_x, periodic_y, xlo, xhi, ylo, yhi):
                 y[i] -= ly
 
 
-@njit(cache=True)
-def max_displacement2(x, y, x0, y0, n):
-    """max_i |r_i - r0_i|^2 over owned particles."""
-    d = 0.0
-    for i in range(n):
-        dx = x[i] - x0[i]
-        dy = y[i] - y0[i]
-        d = max(d, dx * dx + dy * dy)
-    return d
+BLOCK = 4096  # particles per block of the per-particle reductions (fixed, so their results do not depend on threads)
+
+
+@njit(parallel=True, cache=True)
+def max_displacements2(x, y, xb, yb, xf, yf, n):
+    """(max_i |r_i - rb_i|^2, max_i |r_i - rf_i|^2) over owned particles, by blocks (a max is exact in any order)."""
+    nblk = (n + BLOCK - 1) // BLOCK
+    part = np.zeros((max(nblk, 1), 2))
+    for c in prange(nblk):
+        d1 = 0.0
+        d2 = 0.0
+        for i in range(c * BLOCK, min(n, (c + 1) * BLOCK)):
+            dx = x[i] - xb[i]
+            dy = y[i] - yb[i]
+            d1 = max(d1, dx * dx + dy * dy)
+            dx = x[i] - xf[i]
+            dy = y[i] - yf[i]
+            d2 = max(d2, dx * dx + dy * dy)
+        part[c, 0] = d1
+        part[c, 1] = d2
+    return part[:, 0].max(), part[:, 1].max()
 
 
 class CellList:
