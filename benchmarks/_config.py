@@ -16,8 +16,14 @@ PARAMS = {"kernel": "wendland_c2", "h_over_dp": 1.95, "viscosity": "monaghan_sig
 
 # targets, both for the whole step at TARGET_N^2 particles
 TARGET_N = 300
-TARGET_STEP_RATIO = 0.6  # 1 thread: at most 0.6x the yardstick's ns per particle (1 thread)
-TARGET_SPEEDUP = 1.8  # 2 threads at least 1.8x faster than 1
+TARGET_STEP_RATIO = 0.35  # 1 thread: at most 0.35x the yardstick's ns per particle (1 thread)
+TARGET_SPEEDUP = 1.85  # 2 threads at least 1.85x faster than 1
+# cost against size (1 thread): flat within +-15 % of the TARGET_N^2 figure from 100^2 to 1000^2, 50^2 at most 1.5x
+# the TARGET_N^2 figure, and 1000^2 in at most 1.5 GB (peak resident memory of the timing process)
+TARGET_FLAT = 0.15
+TARGET_FLAT_SIZES = (100, 1000)
+TARGET_SMALL_N, TARGET_SMALL_RATIO = 50, 1.5
+TARGET_MEMORY_N, TARGET_MEMORY_GB = 1000, 1.5
 
 
 # the split of a step: category -> column label (benchmarks/_step_worker.py's _category assigns call paths)

@@ -124,4 +124,30 @@ def measured_section(result):
           + status(t1, "the step would have to be that much faster"),
           f"* 2 threads ≥ {TARGET_SPEEDUP}× faster than 1 (whole step at {TARGET_N}²): "
           + status(t2, "the speed-up would have to be that much larger")]
-    return "\n".join(L)
+    return "\n".join(L + size_lines(result))
+
+
+def size_lines(result):
+    """The cost-against-size table and its targets (only when this run measured several sizes on 1 thread)."""
+    one = [r for r in result["table"] if r["threads"] == 1]
+    if len(one) < 2:
+        return []
+    L = ["", "Cost against size (1 thread; bytes per particle: every array the simulation holds; peak resident "
+         "memory of the timing process after that size, the sizes run smallest first; plot: "
+         "`results/sizes.png`):", "",
+         "| N | particles | step ns/particle-step | / 300² | array bytes per particle | peak resident memory |",
+         "|---|---|---|---|---|---|"]
+    ref = next((r for r in one if r["n"] == TARGET_N), None)
+    for r in one:
+        rel = f"{r['step_ns_per_particle_step'] / ref['step_ns_per_particle_step']:.2f}" if ref else "–"
+        rss = f"{r['peak_rss_bytes'] / 1e6:.0f} MB" if r.get("peak_rss_bytes") else "–"
+        L.append(f"| {r['n']}² | {r['N']} | {r['step_ns_per_particle_step']:.0f} | {rel} | "
+                 f"{_f(r.get('array_bytes_per_particle'))} | {rss} |")
+    tg = result["targets"]
+    for key, what in (("flat_cost", "flat cost"), ("small_scene", "small scene"), ("memory", "memory")):
+        if key in tg:
+            t = tg[key]
+            v = f"{t['measured']:+.1%}" if key == "flat_cost" else (
+                f"{t['measured']:.2f}×" if key == "small_scene" else f"{t['measured']:.2f} GB")
+            L.append(f"* {what}: {t['target'].replace('^2', '²')}: {v} — {'met' if t['met'] else 'MISSED'}")
+    return L

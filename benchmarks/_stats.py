@@ -6,7 +6,8 @@ Both work on the JSON-able dicts the workers return (see _step_worker.py); nothi
 import json
 import statistics
 
-from _config import TARGET_N, TARGET_SPEEDUP, TARGET_STEP_RATIO
+from _config import (TARGET_FLAT, TARGET_FLAT_SIZES, TARGET_MEMORY_GB, TARGET_MEMORY_N, TARGET_N, TARGET_SMALL_N,
+                     TARGET_SMALL_RATIO, TARGET_SPEEDUP, TARGET_STEP_RATIO)
 
 
 def combine_rounds(ws):
@@ -66,7 +67,9 @@ def derive(result):
                    "step_cpu_per_wall": s["step"]["cpu_per_wall"],
                    "rebuilds_per_step": s["step"].get("rebuilds_per_step"),
                    "eval_initial_ns_per_particle": s["eval_initial_lattice"]["ns_per_particle"],
-                   "steps_timed": [s["first_step_number"], s["last_step_number"]]}
+                   "steps_timed": [s["first_step_number"], s["last_step_number"]],
+                   "array_bytes_per_particle": s.get("array_bytes_per_particle"),
+                   "peak_rss_bytes": s.get("peak_rss_bytes")}
             for key in ("eval_ns_per_particle", "step_ns_per_particle_step"):
                 if str(t) in ref:
                     row[key + "_over_ref_same_threads"] = row[key] / ref[str(t)]
@@ -97,7 +100,32 @@ def derive(result):
                                        "missed_by_factor": TARGET_SPEEDUP / v}
     else:
         tg["step_2_thread_speedup"] = {"target": f">= {TARGET_SPEEDUP}", "measured": None, "met": None}
+    tg.update(size_targets(rows))
     result["targets"] = tg
+
+
+def size_targets(rows):
+    """The cost-against-size targets from the 1-thread rows (those whose sizes this run measured)."""
+    one = {r["n"]: r for r in rows if r["threads"] == 1}
+    tg = {}
+    ref = one.get(TARGET_N)
+    flat = [n for n in one if TARGET_FLAT_SIZES[0] <= n <= TARGET_FLAT_SIZES[1]]
+    if ref and len(flat) > 1 and TARGET_FLAT_SIZES[1] in one:
+        dev = {n: one[n]["step_ns_per_particle_step"] / ref["step_ns_per_particle_step"] - 1.0 for n in sorted(flat)}
+        worst = max(dev.values(), key=abs)
+        tg["flat_cost"] = {"target": f"within +-{TARGET_FLAT:.0%} of {TARGET_N}^2, {TARGET_FLAT_SIZES[0]}^2 to "
+                                     f"{TARGET_FLAT_SIZES[1]}^2", "deviation_by_n": dev, "measured": worst,
+                           "met": abs(worst) <= TARGET_FLAT}
+    if ref and TARGET_SMALL_N in one:
+        v = one[TARGET_SMALL_N]["step_ns_per_particle_step"] / ref["step_ns_per_particle_step"]
+        tg["small_scene"] = {"target": f"{TARGET_SMALL_N}^2 <= {TARGET_SMALL_RATIO}x {TARGET_N}^2", "measured": v,
+                             "met": v <= TARGET_SMALL_RATIO}
+    big = one.get(TARGET_MEMORY_N)
+    if big and big.get("peak_rss_bytes"):
+        v = big["peak_rss_bytes"] / 1e9
+        tg["memory"] = {"target": f"{TARGET_MEMORY_N}^2 peak resident memory <= {TARGET_MEMORY_GB} GB",
+                        "measured": v, "met": v <= TARGET_MEMORY_GB}
+    return tg
 
 
 def reference_summary(runs, n):

@@ -328,6 +328,24 @@ def _eval_initial(sim, repeats, min_time=0.5):
     return {"seconds": t, "ns_per_particle": 1e9 * t / sim.n_real, "pairs_per_particle": ts[0][1] / sim.n_real}
 
 
+def array_bytes(sim):
+    """Bytes of the numpy arrays a simulation holds (its own, its cell list, neighbour list and domain)."""
+    import numpy as np
+    seen, total = set(), 0
+    for obj in (sim, sim.cells, sim.nlist, sim.domain):
+        for v in vars(obj).values():
+            for a in (v.values() if isinstance(v, dict) else [v]):
+                if isinstance(a, np.ndarray) and id(a) not in seen and a.base is None:
+                    seen.add(id(a))
+                    total += a.nbytes
+    return total
+
+
+def peak_rss_bytes():
+    import resource
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # Linux reports KiB
+
+
 def worker(cfg):
     import numba
     import numpy as np
@@ -367,7 +385,11 @@ def worker(cfg):
                                        cfg)
         res["steps_taken"] = sim.n_steps
         res["time_reached"] = sim.time
+        res["array_bytes"] = array_bytes(sim)
+        res["array_bytes_per_particle"] = res["array_bytes"] / N
+        res["peak_rss_bytes"] = peak_rss_bytes()  # of the process so far (the sizes run smallest first)
         out["sizes"].append(res)
+        del sim
     out["threading_layer"] = numba.threading_layer()
     return out
 
