@@ -206,6 +206,9 @@ def _measured(label, fn, cfg):
     return res
 
 
+MIN_SAMPLE_STEPS = 16  # steps per step sample and per profiled split, at least: two rebuild periods or more
+
+
 def _calls_per_sample(fn, min_sample):
     """How many calls of fn make a sample of at least min_sample seconds (from the fastest of 3 calls)."""
     best = float("inf")
@@ -255,10 +258,10 @@ class _EvalTimer:
         return dt / k, pairs
 
 
-def _time_step_and_eval(sim, repeats, min_sample=0.05, step_sample=1.0):
+def _time_step_and_eval(sim, repeats, min_sample=0.05, step_sample=1.0, min_steps=MIN_SAMPLE_STEPS):
     """Interleaved samples of the whole step and of the rate evaluation alone at the state the step left
-    (median of `repeats` each). A step sample lasts >= step_sample seconds, so that it spans several
-    neighbour-list rebuilds (one every few steps) and gives their amortised cost."""
+    (median of `repeats` each). A step sample lasts >= step_sample seconds and >= min_steps steps, so that it
+    spans several neighbour-list rebuilds (one every few steps) and gives their amortised cost at any N."""
     N = sim.n_real
     ev = _EvalTimer(sim)
     rebuilds = {"n": 0}
@@ -271,7 +274,7 @@ def _time_step_and_eval(sim, repeats, min_sample=0.05, step_sample=1.0):
     def one_step():
         sim.step(sim.next_dt())
 
-    k_step = _calls_per_sample(one_step, step_sample)
+    k_step = max(_calls_per_sample(one_step, step_sample), min_steps)
     sim.nlist.build = counting_build
     k_eval = max(1, int(math.ceil(min_sample / max(min(ev.block(1)[0] for _ in range(3)), 1e-6))))
     s_step, s_eval, p_step, p_eval = [], [], [], []
@@ -362,6 +365,7 @@ def worker(cfg):
     scale = cfg.get("sample_scale", 1.0)
     t_initial, t_eval, t_step, t_split, t_feature = (scale * s for s in (0.5, 0.05, 1.0, 2.0, 0.2))
     tag = f"[worker t={out['numba_threads']}]"
+    min_steps = cfg.get("min_sample_steps", MIN_SAMPLE_STEPS)
     for n in cfg["sizes"]:
         log(f"{tag} n={n}: build, {cfg['warmup_steps']} warm-up steps")
         sim = solver.build("taylor_green", dict(PARAMS, nx=n))
@@ -375,9 +379,10 @@ def worker(cfg):
             sim.step(sim.next_dt())
 
         log(f"{tag} n={n}: step and rate evaluation")
-        res.update(_measured(f"n={n} step/eval", lambda: _time_step_and_eval(sim, repeats, t_eval, t_step), cfg))
+        res.update(_measured(f"n={n} step/eval", lambda: _time_step_and_eval(sim, repeats, t_eval, t_step, min_steps),
+                             cfg))
         log(f"{tag} n={n}: split")
-        n_prof = max(repeats, 5, int(math.ceil(t_split / res["step"]["seconds"])))  # several rebuild periods
+        n_prof = max(repeats, 5, min_steps, int(math.ceil(t_split / res["step"]["seconds"])))
         res["split"] = _measured(f"n={n} split", lambda: _profile_steps(sim, n_prof), cfg)
         if cfg.get("features", True):
             log(f"{tag} n={n}: unused features")

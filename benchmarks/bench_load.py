@@ -9,7 +9,8 @@ numba's parallel loops run on OpenMP threads (GNU libgomp). After a parallel reg
 GOMP_SPINCOUNT times (libgomp's default: 300,000) before it sleeps. Beside other busy processes the spinning
 thread takes the CPU from the one still working, so a 2-thread run can be several times slower than a 1-thread
 run. The solver sets a shorter spin (solver/__init__.py) unless GOMP_SPINCOUNT is set; this benchmark measures
-the trade-off. Each figure is the median of --repeats runs of the solver's loop time / (steps x particles).
+the trade-off. Each figure is the median of --repeats runs of the solver's loop time / (steps x particles); the runs
+are interleaved (each round runs every thread count and spin once), so a slow spell of the machine hits all alike.
 """
 import argparse
 import datetime
@@ -86,13 +87,16 @@ def main(argv=None):
         for burners in args.burners:
             with Burners(burners):
                 for nx in args.sizes:
-                    for threads, spins in ((1, args.spins[:1]), (2, args.spins)):
-                        for spin in spins:
-                            runs = [ns_per_particle_step(nx, threads, spin, work) for _ in range(args.repeats)]
-                            rows.append({"burners": burners, "nx": nx, "threads": threads, "spin": spin,
-                                         "runs_ns": runs, "median_ns": statistics.median(runs)})
-                            print(f"burners {burners} nx {nx} threads {threads} spin {spin}: "
-                                  f"{rows[-1]['median_ns']:.0f} ns/particle-step", file=sys.stderr, flush=True)
+                    configs = [(1, args.spins[0])] + [(2, spin) for spin in args.spins]
+                    runs = {c: [] for c in configs}
+                    for _ in range(args.repeats):  # interleaved rounds: every configuration once per round
+                        for threads, spin in configs:
+                            runs[(threads, spin)].append(ns_per_particle_step(nx, threads, spin, work))
+                    for (threads, spin), r in runs.items():
+                        rows.append({"burners": burners, "nx": nx, "threads": threads, "spin": spin,
+                                     "runs_ns": r, "median_ns": statistics.median(r)})
+                        print(f"burners {burners} nx {nx} threads {threads} spin {spin}: "
+                              f"{rows[-1]['median_ns']:.0f} ns/particle-step", file=sys.stderr, flush=True)
     one = {(r["burners"], r["nx"]): r["median_ns"] for r in rows if r["threads"] == 1}
     for r in rows:
         r["over_1_thread"] = r["median_ns"] / one[(r["burners"], r["nx"])]

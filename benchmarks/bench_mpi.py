@@ -27,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))  # the helpers beside t
 from _machine import IDLE_THRESHOLD, OtherLoad, cpu_busy, loadavg, machine_info, wait_idle  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
-TARGET_SPEEDUP = 1.7   # target: 2 ranks at least 1.7x faster than 1 rank at 700^2
+TARGET_SPEEDUP = 1.8   # target: 2 ranks at least 1.8x faster than 1 rank at 700^2
 TARGET_GHOST = 0.15    # target: ghost exchange under 15% of the step time at 700^2 on 2 ranks
 PARAMS = {"kernel": "wendland_c2", "h_over_dp": 1.95, "viscosity": "monaghan_signal", "shifting": 0,
           "jitter": 0.3, "seed": 1, "diag_every": 1000, "n_snapshots": 1, "checkpoint_interval": 0}

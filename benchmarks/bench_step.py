@@ -206,7 +206,8 @@ def main(argv=None):
             log(f"round {rd + 1} of {a.rounds}: worker, {t} thread(s), sizes {a.sizes}")
             cfg = json.dumps({"sizes": a.sizes, "repeats": a.repeats, "warmup_steps": a.warmup_steps,
                               "wait_idle": a.wait_idle, "max_other": a.max_other, "retries": a.retries,
-                              "features": rd == 0, "sample_scale": 0.1 if a._smoke else 1.0})
+                              "features": rd == 0, "sample_scale": 0.1 if a._smoke else 1.0,
+                              "min_sample_steps": 1 if a._smoke else 16})
             w, wall = run_json([python, me, "--_worker", cfg], thread_env(t, cache_dir), timeout=7200,
                                show_stderr=True)
             w["process_wall_seconds"] = wall

@@ -370,7 +370,8 @@ class NeighbourList:
         self.ch_off = np.zeros(nch + 1, np.int64)
         self.ch_first = np.zeros(nch, np.int64)
         self._ch_count = np.zeros(nch, np.int64)
-        self._cap = 64 * np.diff(self.ch_lo) + 1024  # scratch entries per chunk, adapted to what the builds need
+        # scratch entries per chunk, grown to 1.3x what the builds need (doubled for a chunk a build overflows)
+        self._cap = 40 * np.diff(self.ch_lo) + 1024
         self.n_real = n_real
 
     def build(self, x, y, n_real, cells):
@@ -391,7 +392,7 @@ class NeighbourList:
             self._cap[short] *= 2
         total = int(self._ch_count.sum())
         if self.nbr_index.shape[0] < total:
-            self.nbr_index = np.zeros(int(total * 1.2) + 64, np.int32)
+            self.nbr_index = np.zeros(int(total * 1.1) + 64, np.int32)
             self.inner_index = np.zeros_like(self.nbr_index)
         compact_half_pairs(n_real, self.ch_lo, scr_off, self._scratch, self._local, self._ch_count, self.nbr_start,
                            self.nbr_index)

@@ -185,9 +185,10 @@ GHOST_INT = ("id", "kind_all", "bplane")  # integer fields the pair loops read f
 
 
 def _capacity(n):
-    """Array capacity for n particles (real + ghost): 30 % headroom plus a fixed slack, so that ghost counts and
-    migration can grow between rebuilds without a resize every step."""
-    return int(1.3 * n) + 256
+    """Array capacity for n particles (real + ghost): 10 % headroom plus a fixed slack, so that ghost counts and
+    migration can grow between rebuilds without a resize every step (a resize copies every array, at a rebuild)."""
+    return int(1.1 * n) + 1024
+
 
 class Simulation:
     """State + physics + time stepping. Build it with solver.build(scene, overrides).
