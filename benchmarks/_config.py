@@ -28,7 +28,7 @@ TARGET_MEMORY_N, TARGET_MEMORY_GB = 1000, 1.5
 
 # the split of a step: category -> column label (benchmarks/_step_worker.py's _category assigns call paths)
 SPLIT = {"full_rates_eval": "full rate eval", "density_rate_pass": "density-rate pass", "rebuild": "rebuild",
-         "filter": "list filtering", "integrator": "integrator", "guards": "guards", "other": "other"}
+         "integrator": "integrator", "guards": "guards", "other": "other"}
 
 
 def log(*a):

@@ -56,9 +56,7 @@ GUARDS = ("guard_scan", "check_guards")
 def _category(path):
     parts = path.split("/")
     if "_rebuild" in parts:
-        return "rebuild"  # with the filtering that follows every rebuild
-    if "_filter_pairs" in parts:
-        return "filter"
+        return "rebuild"
     if "_evaluate_full" in parts:
         return "full_rates_eval"
     if "_evaluate_density_rate" in parts:
@@ -81,7 +79,7 @@ def _profile_steps(sim, n_steps):
     module_patches += [(R, "full_rates"), (R, "density_rate")]
     saved = [(mod, name, getattr(mod, name)) for mod, name in module_patches]
     inst = [(sim, m) for m in ("step", "next_dt", "_evaluate_full", "_evaluate_density_rate", "_rebuild",
-                               "_reorder", "_refresh_ghosts", "_filter_pairs", "check_guards")]
+                               "_reorder", "_refresh_ghosts", "_needs_rebuild", "check_guards")]
     inst += [(sim.cells, "sort_order"), (sim.cells, "build"), (sim.nlist, "build"), (sim.domain, "build_halo"),
              (sim.domain, "update")]
     try:

@@ -12,10 +12,8 @@ owned and ghost particles through ``cell_order``.
 The pair loops walk a half Verlet list (NeighbourList) built from the cell list with the same radius
 2h (1 + skin): each owned pair once, each owned-ghost pair once from the owned side. It is built in one pass
 (scan_half_pairs, into chunk regions of a scratch sized from the previous build) and compacted to CSR.
-The loops walk a second, tighter list filtered from it (filter_pairs): the pairs within 2h (1 + INNER_SKIN), in the
-same order, valid until two particles may have approached by more than 2h INNER_SKIN since the filtering; a
-third of the Verlet list's entries are farther than 2h, and the filtered list drops most of them. Walking it
-gives the same sums, bit for bit, as walking the Verlet list: the pairs it leaves out are beyond 2h.
+(A second list filtered from it at 2h x 1.05 and refiltered when particles may have approached by 0.1h was
+tried: the filtering cost what the shorter loops saved; benchmarks/README.md.)
 """
 import math
 
@@ -24,7 +22,6 @@ from numba import njit, prange
 
 REACH = 2  # cells per interaction radius
 SKIN = 0.2  # neighbour-list skin: cells of side h (1 + SKIN), list radius 2h (1 + SKIN)
-INNER_SKIN = 0.05  # the filtered list's radius: 2h (1 + INNER_SKIN)
 
 
 @njit(cache=True)
@@ -127,23 +124,18 @@ BLOCK = 4096  # particles per block of the per-particle reductions (fixed, so th
 
 
 @njit(parallel=True, cache=True)
-def max_displacements2(x, y, xb, yb, xf, yf, n):
-    """(max_i |r_i - rb_i|^2, max_i |r_i - rf_i|^2) over owned particles, by blocks (a max is exact in any order)."""
+def max_displacement2(x, y, x0, y0, n):
+    """max_i |r_i - r0_i|^2 over owned particles, by blocks (a max is exact in any order)."""
     nblk = (n + BLOCK - 1) // BLOCK
-    part = np.zeros((max(nblk, 1), 2))
+    part = np.zeros(max(nblk, 1))
     for c in prange(nblk):
-        d1 = 0.0
-        d2 = 0.0
+        d = 0.0
         for i in range(c * BLOCK, min(n, (c + 1) * BLOCK)):
-            dx = x[i] - xb[i]
-            dy = y[i] - yb[i]
-            d1 = max(d1, dx * dx + dy * dy)
-            dx = x[i] - xf[i]
-            dy = y[i] - yf[i]
-            d2 = max(d2, dx * dx + dy * dy)
-        part[c, 0] = d1
-        part[c, 1] = d2
-    return part[:, 0].max(), part[:, 1].max()
+            dx = x[i] - x0[i]
+            dy = y[i] - y0[i]
+            d = max(d, dx * dx + dy * dy)
+        part[c] = d
+    return part.max()
 
 
 class CellList:
@@ -292,23 +284,6 @@ def compact_half_pairs(n_real, ch_lo, scr_off, scratch, local_start, ch_count, n
             nbr_index[base[c] + k] = scratch[scr_off[c] + k]
 
 
-@njit(parallel=True, cache=True)
-def filter_pairs(x, y, n_real, nbr_start, nbr_index, r2, inner_end, inner_index):
-    """The partners b of each owned a in its Verlet list with |r_ab|^2 < r2 at the current positions, in list order,
-    into inner_index[nbr_start[a]:inner_end[a]] (a's region of the Verlet list's layout)."""
-    for a in prange(n_real):
-        xa = x[a]
-        ya = y[a]
-        p = nbr_start[a]
-        for k in range(nbr_start[a], nbr_start[a + 1]):
-            b = nbr_index[k]
-            dx = xa - x[b]
-            dy = ya - y[b]
-            inner_index[p] = b  # written always, kept only when inside (no branch)
-            p += dx * dx + dy * dy < r2
-        inner_end[a] = p
-
-
 @njit(cache=True)
 def chunk_table(top, ch_lo, ch_top, ch_off, ch_first):
     """Chunk c owns particles ch_lo[c]..ch_lo[c+1]-1 and accumulates into rows ch_off[c].. of the shared buffer
@@ -351,18 +326,15 @@ class NeighbourList:
     def __init__(self, radius, core):
         self.radius = radius
         self.core = core
-        self.inner = core * (1.0 + INNER_SKIN)
         self.n_real = -1
         self.rows = 0
         self._acc = np.zeros(0)
         self.nbr_index = np.zeros(0, np.int32)
-        self.inner_index = np.zeros(0, np.int32)
         self._scratch = np.zeros(0, np.int32)
 
     def _resize(self, n_real):
         nch = n_chunks(n_real)
         self.nbr_start = np.zeros(n_real + 1, np.int64)
-        self.inner_end = np.zeros(n_real, np.int64)
         self._local = np.zeros(n_real, np.int64)
         self._top = np.zeros(n_real, np.int64)
         self.ch_lo = np.array([(c * n_real) // nch for c in range(nch + 1)], np.int64)
@@ -393,7 +365,6 @@ class NeighbourList:
         total = int(self._ch_count.sum())
         if self.nbr_index.shape[0] < total:
             self.nbr_index = np.zeros(int(total * 1.1) + 64, np.int32)
-            self.inner_index = np.zeros_like(self.nbr_index)
         compact_half_pairs(n_real, self.ch_lo, scr_off, self._scratch, self._local, self._ch_count, self.nbr_start,
                            self.nbr_index)
         # room for the next build: 30% more than this one needed, plus one candidate scan
@@ -402,15 +373,9 @@ class NeighbourList:
         if self._acc.shape[0] < 8 * self.rows:
             self._acc = np.zeros(8 * (int(self.rows * 1.2) + 64))
 
-    def filter(self, x, y):
-        """The filtered list at the current positions (owned and ghost): call after every build, and again before
-        two particles may have approached by more than inner - core since the last call."""
-        filter_pairs(x, y, self.n_real, self.nbr_start, self.nbr_index, self.inner ** 2, self.inner_end,
-                     self.inner_index)
-
     def pairs(self):
-        """(start, end, index) of the filtered list, as the pair loops take it."""
-        return self.nbr_start, self.inner_end, self.inner_index
+        """(start, end, index) as the pair loops take the list: a's partners are index[start[a]:end[a]]."""
+        return self.nbr_start, self.nbr_start[1:], self.nbr_index
 
     def acc(self, fields):
         """The accumulation buffer viewed as (rows, fields) (a view; allocated once for the widest request)."""

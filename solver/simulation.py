@@ -9,11 +9,9 @@ One step is the reversible leapfrog (2.7.6)-(2.7.11):
     r^1     = r^1/2 + dt/2 v^1                    (2.7.10)
     rho^1   = rho^1/2 + dt/2 D(r^1, v^1)          (2.7.11)
 
-so each step costs one full rate evaluation and one continuity-only pass. Both walk the pairs within
-2h (1 + INNER_SKIN) filtered from a half Verlet list of radius 2h (1 + skin) (_prepare_pairs): the list is
-rebuilt (with the cell sort and the ghosts) only when two particles may have approached by more than the skin
-since the last rebuild, and filtered again when they may have approached by more than the inner skin since the
-last filtering; in between only the ghosts are refreshed. Wall
+so each step costs one full rate evaluation and one continuity-only pass. Both walk a half Verlet list of
+radius 2h (1 + skin), rebuilt (with the cell sort and the ghosts) only when two particles may have approached
+by more than the skin since the last rebuild (_prepare_pairs); in between only the ghosts are refreshed. Wall
 particles keep their prescribed velocity and evolve their density by continuity like the fluid (also with
 summation density: their kernel sums are truncated). Plane walls that do not move use Morris et al.'s
 first-order extrapolation in the viscous term (wall_order 1, the sphmix method) or the thesis' zeroth-order
@@ -36,7 +34,7 @@ from .errors import InputError, NumericalFailure
 from .kernels import KERNEL_CODES, kernel_value
 from . import parallel
 from .kernels import shift_peak
-from .neighbours import BLOCK, SKIN, CellList, NeighbourList, max_displacements2, permute, wrap_periodic
+from .neighbours import BLOCK, SKIN, CellList, NeighbourList, max_displacement2, permute, wrap_periodic
 from .scenes.base import FLUID
 from .viscosity import SOFTENING, VISCOSITY_CODES, viscosity_parameter
 
@@ -175,8 +173,7 @@ REAL_FLOAT = ("u0", "v0", "ax", "ay", "drho", "xw0", "yw0",
               "xb", "yb",  # xb, yb: positions at the last rebuild (the neighbour-list schedule)
               "sdx", "sdy", "sdu", "sdv", "sdr")  # this step's shifting increments (carried through a rebuild)
 SHIFT_SAFETY = 0.9  # shifting's kappa at most this fraction of the stability bound 2 / max (kh)^2 W^(kh)
-TEMP_FLOAT = ("avx", "avy", "acx", "acy", "wpp", "wpv",  # parts of one step's rates (not migrated)
-              "xf", "yf")  # positions at the last filtering of the pair list (every rebuild filters)
+TEMP_FLOAT = ("avx", "avy", "acx", "acy", "wpp", "wpv")  # parts of one step's rates (not migrated)
 SHARED_FLOAT = ("x", "y", "u", "v", "rho", "m", "p", "pr2", "cs")  # arrays that also hold ghosts
 INT_FIELDS = ("kind", "id", "group")
 STATE_FIELDS = SHARED_FLOAT[:6] + REAL_FLOAT + INT_FIELDS  # what a particle carries when it migrates
@@ -394,14 +391,6 @@ class Simulation:
         if record:
             self.xb[:n] = self.x[:n]
             self.yb[:n] = self.y[:n]
-        self._filter_pairs()
-
-    def _filter_pairs(self):
-        """The pair loops' list, filtered from the Verlet list at the current positions (ghosts fresh)."""
-        n = self.n_real
-        self.nlist.filter(self.x, self.y)
-        self.xf[:n] = self.x[:n]
-        self.yf[:n] = self.y[:n]
 
     def _refresh_ghosts(self, positions=True):
         """Ghost copies of the current owned values (positions too, unless they have not moved since)."""
@@ -410,29 +399,19 @@ class Simulation:
         else:
             self.domain.update(self.n_real, [self.u, self.v, self.rho])
 
-    def _approach(self):
-        """Twice the largest displacement over all ranks since the last rebuild and since the last filtering: the
-        most by which two particles may have approached since then."""
-        n = self.n_real
-        d2 = np.array(max_displacements2(self.x, self.y, self.xb, self.yb, self.xf, self.yf, n))
-        return 2.0 * np.sqrt(self.comm.max(d2))
-
     def _needs_rebuild(self):
-        """True when two particles may have approached by more than the skin since the last rebuild: the
-        neighbour list and the ghosts no longer hold every pair closer than 2h."""
-        return bool(self._approach()[0] > self.cells.skin_length)
+        """True when two particles may have approached by more than the skin since the last rebuild (twice the
+        largest displacement, over all ranks): the neighbour list and the ghosts no longer hold every pair closer
+        than 2h."""
+        d2 = max_displacement2(self.x, self.y, self.xb, self.yb, self.n_real)
+        return 2.0 * math.sqrt(self.comm.max(d2)) > self.cells.skin_length
 
     def _prepare_pairs(self, rebuild_check=True):
-        """Ghosts and lists for a pair loop at the current positions: a rebuild when due (see _needs_rebuild),
-        else fresh ghosts and, when two particles may have approached by more than the filtered list's skin
-        since its filtering, a new filtering."""
-        outer, inner = self._approach()
-        if rebuild_check and outer > self.cells.skin_length:
+        """Ghosts and list for a pair loop at the current positions: a rebuild when due, else fresh ghosts."""
+        if rebuild_check and self._needs_rebuild():
             self._rebuild()  # may migrate particles: n_real changes
-            return
-        self._refresh_ghosts()
-        if inner > self.nlist.inner - self.nlist.core:
-            self._filter_pairs()
+        else:
+            self._refresh_ghosts()
 
     def _global_scan(self):
         """guard_scan over the owned particles of every rank: (bad, out, derr, vmax, amax, rmax)."""

@@ -90,7 +90,7 @@ def test_smoke_run_json(smoke_run):
     assert s["step"]["rebuilds_per_step"] >= 0
     assert _finite_positive(s["eval_initial_lattice"]["ns_per_particle"])
     cats = s["split"]["seconds_per_step"]
-    assert set(cats) == {"full_rates_eval", "density_rate_pass", "rebuild", "filter", "integrator", "guards", "other"}
+    assert set(cats) == {"full_rates_eval", "density_rate_pass", "rebuild", "integrator", "guards", "other"}
     assert all(v >= 0 for v in cats.values()) and cats["full_rates_eval"] > 0
     assert s["split"]["total_seconds_per_step"] == pytest.approx(sum(cats.values()))
     ratios = s["features"]["ratio_to_plain"]
@@ -146,7 +146,7 @@ def test_from_json_rewrites_only_the_measured_section(smoke_run):
 def _round(t, eval_s, step_s, pairs, other, features=None, N=100, n=10, split_scale=1.0):
     """One worker's output (one size) as the worker returns it, with the fields the statistics read."""
     split = {"full_rates_eval": 4e-3 * split_scale, "density_rate_pass": 2e-3 * split_scale,
-             "rebuild": 1e-3 * split_scale, "filter": 2e-4, "integrator": 5e-4, "guards": 2.5e-4, "other": 2.5e-4}
+             "rebuild": 1e-3 * split_scale, "integrator": 5e-4, "guards": 2.5e-4, "other": 2.5e-4}
     return {"numba_threads": t, "process_wall_seconds": 10.0, "solver_source_sha256": "abc",
             "sizes": [{"n": n, "N": N, "eval_initial_lattice": {"ns_per_particle": 500.0},
                        "eval": {"seconds": eval_s, "pairs": pairs, "cpu_per_wall": 1.0 * t, "samples": [eval_s],
@@ -178,7 +178,7 @@ def test_combine_rounds_medians():
     assert s["step"]["samples"] == [[9e-3], [7e-3], [8e-3]]
     assert s["split"]["seconds_per_step"]["full_rates_eval"] == pytest.approx(8e-3)  # median of 4, 12, 8 ms
     assert s["split"]["seconds_per_step"]["integrator"] == pytest.approx(5e-4)
-    assert s["split"]["total_seconds_per_step"] == pytest.approx(8e-3 + 4e-3 + 2e-3 + 1e-3 + 2e-4)
+    assert s["split"]["total_seconds_per_step"] == pytest.approx(8e-3 + 4e-3 + 2e-3 + 1e-3)
     assert s["other_cpu_fraction"] == pytest.approx(0.05)  # the worst known round
     assert s["features"]["ratio_to_plain"] == {"plain": 1.0, "first": 1.0}  # the first round's
     assert [r["step_ns_per_particle_step"] for r in s["rounds"]] == pytest.approx([9e4, 7e4, 8e4])
