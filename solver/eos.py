@@ -6,7 +6,7 @@ rho0 may be set below the fluid density (rho0_ratio < 1) to add a background pre
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 GAMMA = 7.0
 
@@ -38,10 +38,10 @@ class Tait:
         return prim(rho) - prim(rho_fluid)
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def eos_fields(n, rho, rho0, B, c0, pr2, cs, p):
     """For particles 0..n-1: P/rho^2, sound speed and pressure (gamma = 7)."""
-    for i in prange(n):
+    for i in range(n):
         r = rho[i] / rho0
         r3 = r * r * r
         P = B * (r3 * r3 * r - 1.0)

@@ -120,22 +120,15 @@ def wrap_periodic(x, y, n, periodic_x, periodic_y, xlo, xhi, ylo, yhi):
                 y[i] -= ly
 
 
-BLOCK = 4096  # particles per block of the per-particle reductions (fixed, so their results do not depend on threads)
-
-
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def max_displacement2(x, y, x0, y0, n):
-    """max_i |r_i - r0_i|^2 over owned particles, by blocks (a max is exact in any order)."""
-    nblk = (n + BLOCK - 1) // BLOCK
-    part = np.zeros(max(nblk, 1))
-    for c in prange(nblk):
-        d = 0.0
-        for i in range(c * BLOCK, min(n, (c + 1) * BLOCK)):
-            dx = x[i] - x0[i]
-            dy = y[i] - y0[i]
-            d = max(d, dx * dx + dy * dy)
-        part[c] = d
-    return part.max()
+    """max_i |r_i - r0_i|^2 over owned particles."""
+    d = 0.0
+    for i in range(n):
+        dx = x[i] - x0[i]
+        dy = y[i] - y0[i]
+        d = max(d, dx * dx + dy * dy)
+    return d
 
 
 class CellList:

@@ -26,7 +26,7 @@ among them exactly. docs/energy.md derives the wall terms.
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from . import rates
 from .eos import Tait, eos_fields
@@ -34,18 +34,18 @@ from .errors import InputError, NumericalFailure
 from .kernels import KERNEL_CODES, kernel_value
 from . import parallel
 from .kernels import shift_peak
-from .neighbours import BLOCK, SKIN, CellList, NeighbourList, max_displacement2, permute, wrap_periodic
+from .neighbours import SKIN, CellList, NeighbourList, max_displacement2, permute, wrap_periodic
 from .scenes.base import FLUID
 from .viscosity import SOFTENING, VISCOSITY_CODES, viscosity_parameter
 
 
 # ------------------------------------------------------------------ integrator pieces (2.7.6)-(2.7.11)
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def first_half(n, kind, x, y, u, v, rho, u0, v0, ax, ay, drho, fx, fy, dt):
     """(2.7.6)-(2.7.8) with the body force (fx, fy) in the predictor; walls keep their velocity and position
     (moving walls are placed separately)."""
     hdt = 0.5 * dt
-    for i in prange(n):
+    for i in range(n):
         rho[i] += hdt * drho[i]
         if kind[i] == 0:
             u0[i] = u[i]
@@ -56,11 +56,11 @@ def first_half(n, kind, x, y, u, v, rho, u0, v0, ax, ay, drho, fx, fy, dt):
             v[i] += hdt * (ay[i] + fy)
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def second_half(n, kind, x, y, u, v, u0, v0, ax, ay, fx, fy, dt):
     """(2.7.9)-(2.7.10), with a uniform body force (fx, fy) on the fluid."""
     hdt = 0.5 * dt
-    for i in prange(n):
+    for i in range(n):
         if kind[i] == 0:
             u[i] = u0[i] + dt * (ax[i] + fx)
             v[i] = v0[i] + dt * (ay[i] + fy)
@@ -90,83 +90,57 @@ def shift_increments(n, kind, grad, coef, cap, sdx, sdy, sdu, sdv, sdr):
         sdr[i] = dx * grad[6, i] + dy * grad[7, i]
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def add_half_rate(n, rho, drho, dt):
-    for i in prange(n):
+    for i in range(n):
         rho[i] += 0.5 * dt * drho[i]  # (2.7.11)
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def step_powers(n, kind, m, u0, v0, u, v, avx, avy, acx, acy, anticlump, fx, fy):
     """(viscous, anti-clumping, body-force) power on the fluid, sum m a . (v^0 + v^1)/2 (2.9.8, 2.9.9): with
-    the time-centred velocity the kinetic energy change of a step splits exactly among the terms. Summed by
-    blocks of BLOCK particles, the block sums in block order: the same bits for any thread count."""
-    nblk = max((n + BLOCK - 1) // BLOCK, 1)
-    part = np.zeros((nblk, 3))
-    for c in prange(nblk):
-        pv = 0.0
-        pa = 0.0
-        pf = 0.0
-        for i in range(c * BLOCK, min(n, (c + 1) * BLOCK)):
-            if kind[i] == 0:
-                ub = 0.5 * (u0[i] + u[i])
-                vb = 0.5 * (v0[i] + v[i])
-                pv += m[i] * (ub * avx[i] + vb * avy[i])
-                pf += m[i] * (ub * fx + vb * fy)
-                if anticlump:
-                    pa += m[i] * (ub * acx[i] + vb * acy[i])
-        part[c, 0] = pv
-        part[c, 1] = pa
-        part[c, 2] = pf
+    the time-centred velocity the kinetic energy change of a step splits exactly among the terms."""
     pv = 0.0
     pa = 0.0
     pf = 0.0
-    for c in range(nblk):
-        pv += part[c, 0]
-        pa += part[c, 1]
-        pf += part[c, 2]
+    for i in range(n):
+        if kind[i] == 0:
+            ub = 0.5 * (u0[i] + u[i])
+            vb = 0.5 * (v0[i] + v[i])
+            pv += m[i] * (ub * avx[i] + vb * avy[i])
+            pf += m[i] * (ub * fx + vb * fy)
+            if anticlump:
+                pa += m[i] * (ub * acx[i] + vb * acy[i])
     return pv, pa, pf
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def guard_scan(n, kind, x, y, u, v, rho, ax, ay, rho_ref, walled_x, walled_y, xlo, xhi, ylo, yhi):
     """One pass over the owned particles: counts of non-finite values and of escaped fluid particles,
-    max |rho/rho_ref - 1| (fluid), max speed, max |a| and max density (for the sound speed); by blocks (counts
-    and maxima are exact in any order)."""
-    nblk = max((n + BLOCK - 1) // BLOCK, 1)
-    counts = np.zeros((nblk, 2), np.int64)
-    peaks = np.zeros((nblk, 4))
-    for c in prange(nblk):
-        bad = 0
-        out = 0
-        derr = 0.0
-        v2 = 0.0
-        a2 = 0.0
-        rmax = 0.0
-        for i in range(c * BLOCK, min(n, (c + 1) * BLOCK)):
-            s = x[i] + y[i] + u[i] + v[i] + rho[i]
-            if not math.isfinite(s):
+    max |rho/rho_ref - 1| (fluid), max speed, max |a| and max density (for the sound speed)."""
+    bad = 0
+    out = 0
+    derr = 0.0
+    v2 = 0.0
+    a2 = 0.0
+    rmax = 0.0
+    for i in range(n):
+        s = x[i] + y[i] + u[i] + v[i] + rho[i]
+        if not math.isfinite(s):
+            bad += 1
+            continue
+        rmax = max(rmax, rho[i])
+        if kind[i] == 0:
+            derr = max(derr, abs(rho[i] / rho_ref - 1.0))
+            v2 = max(v2, u[i] * u[i] + v[i] * v[i])
+            aa = ax[i] * ax[i] + ay[i] * ay[i]
+            if math.isfinite(aa):
+                a2 = max(a2, aa)
+            else:
                 bad += 1
-                continue
-            rmax = max(rmax, rho[i])
-            if kind[i] == 0:
-                derr = max(derr, abs(rho[i] / rho_ref - 1.0))
-                v2 = max(v2, u[i] * u[i] + v[i] * v[i])
-                aa = ax[i] * ax[i] + ay[i] * ay[i]
-                if math.isfinite(aa):
-                    a2 = max(a2, aa)
-                else:
-                    bad += 1
-                if (walled_x and (x[i] < xlo or x[i] > xhi)) or (walled_y and (y[i] < ylo or y[i] > yhi)):
-                    out += 1
-        counts[c, 0] = bad
-        counts[c, 1] = out
-        peaks[c, 0] = derr
-        peaks[c, 1] = v2
-        peaks[c, 2] = a2
-        peaks[c, 3] = rmax
-    return (counts[:, 0].sum(), counts[:, 1].sum(), peaks[:, 0].max(), math.sqrt(peaks[:, 1].max()),
-            math.sqrt(peaks[:, 2].max()), peaks[:, 3].max())
+            if (walled_x and (x[i] < xlo or x[i] > xhi)) or (walled_y and (y[i] < ylo or y[i] > yhi)):
+                out += 1
+    return bad, out, derr, math.sqrt(v2), math.sqrt(a2), rmax
 
 
 REAL_FLOAT = ("u0", "v0", "ax", "ay", "drho", "xw0", "yw0",
