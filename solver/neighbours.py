@@ -367,8 +367,8 @@ class NeighbourList:
             self._acc = np.zeros(8 * (int(self.rows * 1.2) + 64))
 
     def pairs(self):
-        """(start, end, index) as the pair loops take the list: a's partners are index[start[a]:end[a]]."""
-        return self.nbr_start, self.nbr_start[1:], self.nbr_index
+        """(start, index) as the pair loops take the list: a's partners are index[start[a]:start[a + 1]]."""
+        return self.nbr_start, self.nbr_index
 
     def acc(self, fields):
         """The accumulation buffer viewed as (rows, fields) (a view; allocated once for the widest request)."""

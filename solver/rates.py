@@ -1,7 +1,7 @@
 """SPH rates: small inline pair terms and fused neighbour loops in symmetric (half-pair) form.
 
 The loops walk the half Verlet list of solver.neighbours.NeighbourList, a's partners being
-nbr_index[nbr_start[a]:nbr_end[a]] (NeighbourList.pairs()): each pair a < b once, its terms added
+nbr_index[nbr_start[a]:nbr_start[a + 1]] (NeighbourList.pairs()): each pair a < b once, its terms added
 to a and, with grad_b W_ba = -grad_a W_ab, to b (ghost partners b >= n_real get nothing: their owner meets
 the image of a itself). Threads take chunks of owned particles; the partner's share goes into chunk-private
 rows of `acc`, summed in a fixed chunk order afterwards, so results do not depend on the thread count.
@@ -49,6 +49,15 @@ def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_e
         # with mu = rho nu_c:  mu_a mu_b / (rho_a rho_b (mu_a + mu_b)) = nu_c / (rho_a + rho_b)
         return -visc_a * vdr / ((rhoa + rhob) * (r2 + visc_eps * h * h))
     return 0.0
+
+
+@njit(inline="always", cache=True)
+def motion_velocity(k, u, v):
+    """The velocity with which a particle moves: zero for a sliding wall (kind 2, a belt whose velocity is set but
+    whose particles stay put), else its velocity. A particle's own continuity and the walls' work use it."""
+    if k == 2:
+        return 0.0, 0.0
+    return u, v
 
 
 @njit(inline="always", cache=True)
@@ -126,7 +135,7 @@ def specialised(make):
     return get
 
 
-def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_end, nbr_index, ch_lo, ch_top, ch_off, ch_first,
+def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first,
                acc, h, kcode, q0, vcode, visc_a, visc_eps, vsig_w, ac_eps, ac_n, ac_winv, ac_form, ac_tension, shift,
                walls, kind, bplane, plane_nx, plane_ny, plane_c, beta_max, wallpow,
                drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad):
@@ -154,7 +163,7 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_end, nbr_inde
     """
     ac = ac_eps > 0.0 or (ac_form == 1 and ac_tension > 0.0)
     return full_rates_loop(walls, ac, shift, wallpow)(
-        n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_end, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h,
+        n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h,
         kcode, q0, vcode, visc_a, visc_eps, vsig_w, ac_eps, ac_n, ac_winv, ac_form, ac_tension, kind, bplane, plane_nx,
         plane_ny, plane_c, beta_max, drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad)
 
@@ -163,7 +172,7 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_end, nbr_inde
 def full_rates_loop(walls, ac, shift, wallpow):
     """The compiled loop of full_rates for one set of features (walls, anti-clumping, shifting, wall power)."""
     @njit(parallel=True, fastmath=False, cache=True)
-    def full_rates_variant(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_end, nbr_index, ch_lo, ch_top,
+    def full_rates_variant(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo, ch_top,
                            ch_off, ch_first, acc, h, kcode, q0, vcode, visc_a, visc_eps, vsig_w, ac_eps, ac_n, ac_winv,
                            ac_form, ac_tension, kind, bplane, plane_nx, plane_ny, plane_c, beta_max,
                            drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad):
@@ -190,8 +199,7 @@ def full_rates_loop(walls, ac, shift, wallpow):
                 ka = kind[a] if walls else 0
                 # a sliding wall (kind 2, a belt: velocity set, particles fixed) does not move, so its own
                 # continuity sees zero velocity; its neighbours still see the belt velocity
-                ua_c = 0.0 if ka == 2 else ua
-                va_c = 0.0 if ka == 2 else va
+                ua_c, va_c = motion_velocity(ka, ua, va)
                 sd = 0.0
                 sx = 0.0
                 sy = 0.0
@@ -201,7 +209,7 @@ def full_rates_loop(walls, ac, shift, wallpow):
                 sacy = 0.0
                 swp = 0.0
                 swv = 0.0
-                for k in range(nbr_start[a], nbr_end[a]):
+                for k in range(nbr_start[a], nbr_start[a + 1]):
                     b = nbr_index[k]
                     dx = xa - x[b]
                     dy = ya - y[b]
@@ -229,7 +237,8 @@ def full_rates_loop(walls, ac, shift, wallpow):
                     ddb = dda
                     if walls:
                         dda = (ua_c - ub) * gx + (va_c - vb) * gy
-                        ddb = (ua - (0.0 if kb == 2 else ub)) * gx + (va - (0.0 if kb == 2 else vb)) * gy
+                        ub_m, vb_m = motion_velocity(kb, ub, vb)
+                        ddb = (ua - ub_m) * gx + (va - vb_m) * gy
                     sd += mb * dda
                     # (2.5.12) with the anti-clumping f_ab of (2.10.1)
                     pb = pr2[b]
@@ -254,12 +263,10 @@ def full_rates_loop(walls, ac, shift, wallpow):
                     fluid_a = wallpow and ka == 0 and kb != 0
                     fluid_b = wallpow and kb == 0 and ka != 0 and own_b
                     if fluid_a:
-                        mwx = 0.0 if kb == 2 else ub
-                        mwy = 0.0 if kb == 2 else vb
+                        mwx, mwy = motion_velocity(kb, ub, vb)
                         swp -= ma * mb * ((pa * ub + pb * mwx) * gx + (pa * vb + pb * mwy) * gy)
                     elif fluid_b:
-                        mwx = 0.0 if ka == 2 else ua
-                        mwy = 0.0 if ka == 2 else va
+                        mwx, mwy = ua_c, va_c
                         acc[j, 5] += ma * mb * ((pb * ua + pa * mwx) * gx + (pb * va + pa * mwy) * gy)
                     if visc:
                         beta_a = 1.0
@@ -354,11 +361,11 @@ def full_rates_fields(shift, anticlump):
     return 17 if shift else (9 if anticlump else 8)
 
 
-def density_rate(n_real, x, y, u, v, m, walls, kind, nbr_start, nbr_end, nbr_index, ch_lo, ch_top, ch_off, ch_first,
+def density_rate(n_real, x, y, u, v, m, walls, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first,
                  acc, h, kcode, q0, drho):
     """Continuity equation (2.5.5) alone: the end-of-step D(r^1, v^1) of (2.7.11). Wall particles sum over
     fluid neighbours only; a sliding wall's own continuity sees zero velocity. acc has 1 field."""
-    density_rate_loop(walls)(n_real, x, y, u, v, m, kind, nbr_start, nbr_end, nbr_index, ch_lo, ch_top, ch_off,
+    density_rate_loop(walls)(n_real, x, y, u, v, m, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off,
                              ch_first, acc, h, kcode, q0, drho)
 
 
@@ -366,7 +373,7 @@ def density_rate(n_real, x, y, u, v, m, walls, kind, nbr_start, nbr_end, nbr_ind
 def density_rate_loop(walls):
     """The compiled loop of density_rate with or without wall particles."""
     @njit(parallel=True, fastmath=False, cache=True)
-    def density_rate_variant(n_real, x, y, u, v, m, kind, nbr_start, nbr_end, nbr_index, ch_lo, ch_top, ch_off,
+    def density_rate_variant(n_real, x, y, u, v, m, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off,
                              ch_first, acc, h, kcode, q0, drho):
         r2max = 4.0 * h * h
         invh = 1.0 / h
@@ -382,10 +389,9 @@ def density_rate_loop(walls):
                 va = v[a]
                 ma = m[a]
                 ka = kind[a] if walls else 0
-                ua_c = 0.0 if ka == 2 else ua
-                va_c = 0.0 if ka == 2 else va
+                ua_c, va_c = motion_velocity(ka, ua, va)
                 sd = 0.0
-                for k in range(nbr_start[a], nbr_end[a]):
+                for k in range(nbr_start[a], nbr_start[a + 1]):
                     b = nbr_index[k]
                     dx = xa - x[b]
                     dy = ya - y[b]
@@ -402,7 +408,8 @@ def density_rate_loop(walls):
                     ddb = dda
                     if walls:
                         dda = ((ua_c - ub) * dx + (va_c - vb) * dy) * F
-                        ddb = ((ua - (0.0 if kb == 2 else ub)) * dx + (va - (0.0 if kb == 2 else vb)) * dy) * F
+                        ub_m, vb_m = motion_velocity(kb, ub, vb)
+                        ddb = ((ua - ub_m) * dx + (va - vb_m) * dy) * F
                     sd += m[b] * dda
                     if b < n_real:
                         acc[off + b, 0] += ma * ddb
@@ -414,7 +421,7 @@ def density_rate_loop(walls):
 
 
 @njit(parallel=True, fastmath=False, cache=True)
-def density_sum(n_real, x, y, m, nbr_start, nbr_end, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h, kcode, q0,
+def density_sum(n_real, x, y, m, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h, kcode, q0,
                 shepard, fluid_only, kind, rho):
     """rho_a = sum_b m_b W_ab (2.5.3 / 6.3.3), or its Shepard-corrected form (6.3.4) divided by
     sum_b (m_b/rho_b) W_ab -- with the old rho_b as the volume estimate, which is what makes the
@@ -436,7 +443,7 @@ def density_sum(n_real, x, y, m, nbr_start, nbr_end, nbr_index, ch_lo, ch_top, c
             va = ma / rho[a]
             s = ma * w0
             sw = va * w0
-            for k in range(nbr_start[a], nbr_end[a]):
+            for k in range(nbr_start[a], nbr_start[a + 1]):
                 b = nbr_index[k]
                 dx = xa - x[b]
                 dy = ya - y[b]
