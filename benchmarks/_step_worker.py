@@ -119,8 +119,14 @@ def _feature_overhead(sim, rounds, cfg, min_sample=0.2):
     plain_groups = list(sim.moving_groups)
     n_motions = len(sim.setup.wall_motions)
 
-    def noop(s):
-        return 0.0
+    class NoForcing:  # the forcing interface of solver/forcing.py, doing nothing
+        def advance(self, dt):
+            pass
+
+        def evaluate(self, n, x, y, kind, fx, fy):
+            pass
+
+    noop = NoForcing()
 
     def configure(name):
         sim.forcing = noop if name in ("forcing_noop", "forcing_and_zero_motion") else plain_forcing

@@ -4,13 +4,15 @@
     python benchmarks/bench_projection.py [--threads 1 2] [--rounds 3] [--repeats 5]
                                           [--out benchmarks/results/projection.json]
 
-The main run (thesis Ch. 6, Section 6.3; benchmarks/README.md): 300² fluid particles in the box [-1, 1]² inside
-4 layers of wall particles (308² = 94,864 particles), Wendland C2, h = 1.95 dp, Monaghan's signal viscosity
-(2.5.18) with nu = 5e-4, v_m = 2, the fixed step dt = h / (25 v_m) = 2.60e-4, to t = 375: 1.44 million steps.
-The forcing does not exist yet (the forced-turbulence issue adds it); until then the scene timed is the
-decaying no-slip box of Ch. 5 at those settings (`decaying_box`, n = 300, re = 1/nu = 2000, method thesis, the
-same fixed dt): the same particles, walls, kernel, viscosity and pair counts, with a turbulent velocity field
-from the start. Projected hours = steps x particles x (ns per particle-step) / 3.6e12, per thread count.
+The main run (thesis Ch. 6; benchmarks/README.md): the `forced_box` scene, 300² fluid particles in the box
+[-1, 1]² inside 4 layers of wall particles (308² = 94,864 particles), method thesis, Wendland C2, h = 1.95 dp,
+Monaghan's signal viscosity (2.5.18) with nu = 5e-4, v_m = 2, the fixed step dt = h / (25 v_m) = 2.60e-4, Lilly's
+forcing (A = 6, tau = 0.01683, 7 <= |k| <= 9, 108 modes), to t = 375: 1.44 million steps. The run starts from
+rest; the timed state is given the velocity the thesis' steady state has (the divergence-free Chebyshev field of
+Ch. 5 scaled to the RMS speed U = 0.79 of Section 6.1.2), so the neighbour-list rebuilds come as often as they
+will in the long run. Samples alternate between the forced step and the same step with the forcing switched off
+(in the same process), which gives the forcing's share. Projected hours = steps x particles x (ns per
+particle-step, forced) / 3.6e12, per thread count.
 
 Each thread count runs in a fresh process (NUMBA_NUM_THREADS set, OPENBLAS/OMP threads 1); after --warmup steps,
 --repeats samples of >= --sample-seconds each are timed; the rounds alternate the thread counts and the figure is
@@ -33,8 +35,10 @@ from _machine import machine_info, solver_source_hash  # noqa: E402
 ROOT = HERE.parent
 N_SIDE = 300
 H_OVER_DP = 1.95
-V_M = 2.0  # the forcing's velocity scale (Table in Section 6.3)
+V_M = 2.0  # the forcing's velocity scale (Section 6.1.3)
+U_STEADY = 0.79  # RMS speed of the thesis' statistically steady state (Section 6.1.2)
 T_END = 375.0
+FORCING_TARGET = 1.15  # the forcing adds at most 15 % to a step at 300^2
 TARGET_HOURS = 12.0  # with 2 threads
 
 
@@ -45,7 +49,21 @@ def main_run_dt(n=N_SIDE):
 
 def scene_overrides(n=N_SIDE):
     return {"n": n, "method": "thesis", "kernel": "wendland_c2", "h_over_dp": H_OVER_DP,
-            "viscosity": "monaghan_signal", "re": 2000.0, "dt": main_run_dt(n)}
+            "viscosity": "monaghan_signal", "nu": 5e-4, "dt_factor": 25.0, "boundary": "walls"}
+
+
+def steady_velocity(sim, n):
+    """The Ch. 5 divergence-free field at RMS speed U_STEADY on the fluid (ids 0..n^2-1 are the lattice)."""
+    import numpy as np
+    from solver.scenes.decaying_box import initial_velocity
+
+    _, _, u, v = initial_velocity(n, 65, 0)
+    k = sim.n_real
+    fluid = sim.kind[:k] == 0
+    ids = sim.id[:k][fluid]
+    sim.u[:k][fluid] = U_STEADY * u[ids]
+    sim.v[:k][fluid] = U_STEADY * v[ids]
+    assert np.isclose(np.sqrt(np.mean(sim.u[:k][fluid] ** 2 + sim.v[:k][fluid] ** 2)), U_STEADY)
 
 
 def worker(cfg):
@@ -53,25 +71,34 @@ def worker(cfg):
     import numba
     import solver
 
-    sim = solver.build("decaying_box", scene_overrides(cfg["n"]))
+    sim = solver.build("forced_box", scene_overrides(cfg["n"]))
+    steady_velocity(sim, cfg["n"])
+    forcing = sim.forcing
     N = sim.n_real
     for _ in range(cfg["warmup"]):
         sim.step(sim.next_dt())
-    samples = []
-    for _ in range(cfg["repeats"]):
-        k, t0 = 0, time.perf_counter()
-        while True:
-            sim.step(sim.next_dt())
-            k += 1
-            t = time.perf_counter() - t0
-            if t >= cfg["sample_seconds"]:
-                break
-        samples.append(1e9 * t / (k * N))
+    samples = {"forced": [], "unforced": []}
+    for r in range(cfg["repeats"]):
+        for name in (("forced", "unforced") if r % 2 == 0 else ("unforced", "forced")):
+            sim.forcing = forcing if name == "forced" else None
+            k, t0 = 0, time.perf_counter()
+            while True:
+                sim.step(sim.next_dt())
+                k += 1
+                t = time.perf_counter() - t0
+                if t >= cfg["sample_seconds"]:
+                    break
+            samples[name].append(1e9 * t / (k * N))
+    sim.forcing = forcing
+    d = sim.diagnostics()
+    ratios = [a / b for a, b in zip(samples["forced"], samples["unforced"])]
     return {"numba_threads": numba.get_num_threads(), "particles": N, "fluid": sim.n_fluid,
             "pairs_per_particle": sim.n_pairs / N, "dt": sim.last_dt, "steps_taken": sim.n_steps,
-            "energy_residual_over_kinetic": sim.diagnostics()["energy_residual"] /
-            max(sim.diagnostics()["kinetic_energy"], 1e-300),
-            "ns_per_particle_step_samples": samples, "ns_per_particle_step": statistics.median(samples)}
+            "energy_residual_over_kinetic": d["energy_residual"] / max(d["kinetic_energy"], 1e-300),
+            "ns_per_particle_step_samples": samples["forced"], "ns_per_particle_step": statistics.median(samples["forced"]),
+            "unforced_ns_per_particle_step_samples": samples["unforced"],
+            "unforced_ns_per_particle_step": statistics.median(samples["unforced"]),
+            "forcing_ratio_samples": ratios, "forcing_ratio": statistics.median(ratios)}
 
 
 def run_worker(python, threads, cfg):
@@ -90,11 +117,17 @@ def summarise(rounds, threads, n):
         N = runs[0]["particles"]
         hours = steps * N * ns * 1e-9 / 3600.0
         res["by_threads"][str(t)] = {"ns_per_particle_step": ns, "by_round": [r["ns_per_particle_step"] for r in runs],
+                                     "unforced_ns_per_particle_step": statistics.median(
+                                         r["unforced_ns_per_particle_step"] for r in runs),
+                                     "forcing_ratio": statistics.median(r["forcing_ratio"] for r in runs),
                                      "particles": N, "projected_hours": hours}
     two = res["by_threads"].get("2")
     res["target"] = {"target": f"<= {TARGET_HOURS} h with 2 threads",
                      "measured": two["projected_hours"] if two else None,
                      "met": (two["projected_hours"] <= TARGET_HOURS) if two else None}
+    worst = max(r["forcing_ratio"] for r in res["by_threads"].values())
+    res["forcing_target"] = {"target": f"forced / unforced step <= {FORCING_TARGET}", "measured": worst,
+                             "met": worst <= FORCING_TARGET}
     return res
 
 
@@ -103,15 +136,20 @@ def markdown(result):
     L = [f"Projected main run (t = {m['t_end']:g}, dt = {m['dt']:.3g}, {m['steps'] / 1e6:.2f} million steps; "
          f"scene and settings in `bench_projection.py`; {result['machine'].get('cpu_model', '?')}, "
          f"{result['when']}):", "",
-         "| threads | particles | ns/particle-step (median of rounds) | by round | projected wall time |",
-         "|---|---|---|---|---|"]
+         "| threads | particles | ns/particle-step, forced (median of rounds) | by round | unforced | "
+         "forced / unforced | projected wall time |",
+         "|---|---|---|---|---|---|---|"]
     for t, r in result["by_threads"].items():
         L.append(f"| {t} | {r['particles']} | {r['ns_per_particle_step']:.0f} | "
-                 f"{', '.join(f'{v:.0f}' for v in r['by_round'])} | {r['projected_hours']:.1f} h |")
+                 f"{', '.join(f'{v:.0f}' for v in r['by_round'])} | {r['unforced_ns_per_particle_step']:.0f} | "
+                 f"{r['forcing_ratio']:.3f} | {r['projected_hours']:.1f} h |")
     tg = result["target"]
     if tg["met"] is not None:
         L += ["", f"Target ≤ {TARGET_HOURS:g} h with 2 threads: {tg['measured']:.1f} h — "
-                  f"{'met' if tg['met'] else 'MISSED'} (without the forcing, which does not exist yet)."]
+                  f"{'met' if tg['met'] else 'MISSED'}."]
+    ft = result.get("forcing_target")
+    if ft:
+        L += ["", f"Forcing cost target {ft['target']}: {ft['measured']:.3f} — {'met' if ft['met'] else 'MISSED'}."]
     return "\n".join(L)
 
 

@@ -36,11 +36,24 @@ DIAG_META = {
     "mean_density": ("density", "mean fluid density"),
     "max_density_error": ("1", "max |rho/rho_fluid - 1| over the fluid"),
     "dt": ("time", "time step of the last step"),
+    "pressure_power": ("power", "power of the pressure (and wall) forces on the fluid in the last step, sum m a_p . v "
+                                "with v = (v^0 + v^1)/2: the exchange with the elastic energy"),
+    "viscous_power": ("power", "power of the viscous forces on the fluid in the last step, sum m a_v . v (2.9.8)"),
+    "forcing_power": ("power", "power of the forcing on the fluid in the last step, sum m F . v (Fig. 6.3a; forced "
+                               "scenes only)"),
+    "forcing_energy": ("energy", "cumulative work of the forcing on the fluid, E_F (Fig. 6.3b; forced scenes only)"),
 }
 SNAP_META = {
     "x": ("length", "x position"), "y": ("length", "y position"),
     "u": ("velocity", "x velocity"), "v": ("velocity", "y velocity"),
     "rho": ("density", "density"), "p": ("pressure", "pressure (2.5.6)"),
+    # with snapshot_accelerations: the accelerations of the last step's rate evaluation (at its half step)
+    "ax": ("acceleration", "x acceleration, total (pressure + viscous + forcing + anti-clumping), last half step"),
+    "ay": ("acceleration", "y acceleration, total, last half step"),
+    "avx": ("acceleration", "x viscous acceleration, last half step"),
+    "avy": ("acceleration", "y viscous acceleration, last half step"),
+    "afx": ("acceleration", "x forcing acceleration F (6.1.7), last half step"),
+    "afy": ("acceleration", "y forcing acceleration F (6.1.7), last half step"),
 }
 
 
@@ -78,17 +91,22 @@ def _unit(kind, units):
         return "1 (scene units)"
     return {"energy": "J m-1 (per unit depth)", "momentum": "kg m-1 s-1 (per unit depth)",
             "angular momentum": "kg s-1 (per unit depth)", "density": R, "time": T, "length": L,
-            "velocity": V, "pressure": "Pa", "1": "1"}[kind]
+            "velocity": V, "pressure": "Pa", "power": "W m-1 (per unit depth)", "acceleration": "m s-2",
+            "1": "1"}[kind]
 
 
 def build_dataset(diag_rows, snapshots, attrs, units):
     times = np.array([r["time"] for r in diag_rows])
     data = {}
     for k, (kind, long) in DIAG_META.items():
+        if k not in diag_rows[0]:  # a scene's optional diagnostics (the forcing's)
+            continue
         data[k] = xr.Variable("time", np.array([r[k] for r in diag_rows]),
                               {"units": _unit(kind, units), "long_name": long})
     snap_t = np.array([s["time"] for s in snapshots])
     for k, (kind, long) in SNAP_META.items():
+        if k not in snapshots[0]:
+            continue
         data[k] = xr.Variable(("snapshot", "particle"), np.stack([s[k] for s in snapshots]),
                               {"units": _unit(kind, units), "long_name": long})
     ids = snapshots[0]["id"]

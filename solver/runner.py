@@ -180,7 +180,15 @@ class Runner:
             "numba_version": numba.__version__, "numpy_version": np.__version__,
             "python_version": sys.version.split()[0],
             "units_length": s.setup.units["length"], "units_time": s.setup.units["time"],
-        }
+            "fluid_mass": s.fluid_mass,
+        } | self.forcing_attrs()
+
+    def forcing_attrs(self):
+        f = self.sim.forcing
+        if f is None or not hasattr(f, "power_bound"):
+            return {}
+        return {"forcing": f.describe(), "forcing_power_bound": f.power_bound(),
+                "forcing_mean_square": f.mean_square_force(), "forcing_modes_count": f.n_modes}
 
     # ---------------------------------------------------------- checkpoint
     def save_checkpoint(self):
@@ -313,6 +321,8 @@ class Runner:
                 print(f"resumed from {self.checkpoint_path} at t = {s.time:.6g}, step {s.n_steps}", file=sys.stderr)
         else:
             check_stiffness(s)
+            if not self.quiet and self.comm.is_root and self.forcing_attrs():
+                print(f"[{p['scene']}] {self.forcing_attrs()['forcing']}", file=sys.stderr, flush=True)
             self._record_diag()
             self._record_snapshot()
         self._prepare_output()

@@ -21,7 +21,10 @@ Energy ledger (2.9): kinetic + elastic + dissipated (viscous, density smoothing)
 forcing, moving walls and lids, anti-clumping, shifting) is `total_energy`; `energy_residual` is its change
 since t = 0, which only the time discretisation of the pressure / continuity pair leaves (second order in dt).
 The work terms use the time-centred velocity (v^0 + v^1)/2, so the kinetic energy change of a step is split
-among them exactly. docs/energy.md derives the wall terms.
+among them exactly; `pressure_power`, `viscous_power` and `forcing_power` are that split for the last step.
+
+A forcing (solver/forcing.py, Section 6.1.1) advances its amplitudes once per step with the step's dt and adds
+F(r^1/2) to the half-step accelerations (6.1.6); its work is `forcing_energy` (part of `external_energy`). docs/energy.md derives the wall terms.
 """
 import math
 
@@ -97,21 +100,36 @@ def add_half_rate(n, rho, drho, dt):
 
 
 @njit(cache=True)
-def step_powers(n, kind, m, u0, v0, u, v, avx, avy, acx, acy, anticlump, fx, fy):
-    """(viscous, anti-clumping, body-force) power on the fluid, sum m a . (v^0 + v^1)/2 (2.9.8, 2.9.9): with
-    the time-centred velocity the kinetic energy change of a step splits exactly among the terms."""
+def step_powers(n, kind, m, u0, v0, u, v, ax, ay, avx, avy, acx, acy, anticlump, afx, afy, forced, fx, fy):
+    """(total, viscous, anti-clumping, body-force, forcing) power on the fluid, sum m a . (v^0 + v^1)/2 (2.9.8,
+    2.9.9): with the time-centred velocity the kinetic energy change of a step, dt times the total, splits
+    exactly among the terms (the rest is the pressure's, the elastic exchange)."""
+    pt = 0.0
     pv = 0.0
     pa = 0.0
     pf = 0.0
+    pF = 0.0
     for i in range(n):
         if kind[i] == 0:
             ub = 0.5 * (u0[i] + u[i])
             vb = 0.5 * (v0[i] + v[i])
+            pt += m[i] * (ub * (ax[i] + fx) + vb * (ay[i] + fy))
             pv += m[i] * (ub * avx[i] + vb * avy[i])
             pf += m[i] * (ub * fx + vb * fy)
             if anticlump:
                 pa += m[i] * (ub * acx[i] + vb * acy[i])
-    return pv, pa, pf
+            if forced:
+                pF += m[i] * (ub * afx[i] + vb * afy[i])
+    return pt, pv, pa, pf, pF
+
+
+@njit(cache=True)
+def add_forcing(n, kind, ax, ay, afx, afy):
+    """(6.1.6): the forcing acceleration joins the SPH one on the fluid."""
+    for i in range(n):
+        if kind[i] == 0:
+            ax[i] += afx[i]
+            ay[i] += afy[i]
 
 
 @njit(cache=True)
@@ -148,9 +166,13 @@ REAL_FLOAT = ("u0", "v0", "ax", "ay", "drho", "xw0", "yw0",
               "sdx", "sdy", "sdu", "sdv", "sdr")  # this step's shifting increments (carried through a rebuild)
 SHIFT_SAFETY = 0.9  # shifting's kappa at most this fraction of the stability bound 2 / max (kh)^2 W^(kh)
 TEMP_FLOAT = ("avx", "avy", "acx", "acy", "wpp", "wpv")  # parts of one step's rates (not migrated)
+FORCING_FLOAT = ("afx", "afy")  # the forcing acceleration of this step
 SHARED_FLOAT = ("x", "y", "u", "v", "rho", "m", "p", "pr2", "cs")  # arrays that also hold ghosts
 INT_FIELDS = ("kind", "id", "group")
 STATE_FIELDS = SHARED_FLOAT[:6] + REAL_FLOAT + INT_FIELDS  # what a particle carries when it migrates
+SNAPSHOT_ACCELERATIONS = ("ax", "ay", "avx", "avy", "afx", "afy")  # optional snapshot fields
+# the rate parts that must then follow their particle through a rebuild (sort and migration)
+CARRIED_FOR_SNAPSHOTS = ("avx", "avy", "afx", "afy")
 GHOST_INT = ("id", "kind_all", "bplane")  # integer fields the pair loops read for ghosts too
 
 
@@ -200,7 +222,8 @@ class Simulation:
         self.shift_kappa_max = SHIFT_SAFETY * 2.0 / shift_peak(p["kernel"], self.q0) if self.shift_A > 0 else 0.0
         self.shift_kappa = 0.0  # of the last step
         self.body_force = tuple(float(f) for f in setup.body_force)
-        self.forcing = setup.forcing
+        self.forcing = setup.forcing  # an object like forcing.LillyForcing, or None
+        self.fixed_dt = float(setup.fixed_dt)
         self.xlo, self.xhi, self.ylo, self.yhi = (float(t) for t in setup.domain)
         self.periodic_x, self.periodic_y = (bool(t) for t in setup.periodic)
         self.moving_groups = [g for g, w in enumerate(setup.wall_motions) if w.moves]
@@ -216,9 +239,12 @@ class Simulation:
         self.loop_kind_of_group = np.array([2 if w.kind == "slide" else 1 for w in setup.wall_motions] + [0], np.int8)
         pad = p["wall_layers"] * dp
         self.escape_box = (self.xlo - pad, self.xhi + pad, self.ylo - pad, self.yhi + pad)
+        self.snapshot_accelerations = bool(p.get("snapshot_accelerations", False))
+        self.carried = STATE_FIELDS + (CARRIED_FOR_SNAPSHOTS if self.snapshot_accelerations else ())
 
         self.n_fluid = int(np.count_nonzero(setup.kind == FLUID))  # global counts
         self.n_boundary = setup.x.shape[0] - self.n_fluid
+        self.fluid_mass = float(np.sum(setup.m[setup.kind == FLUID]))
         need = math.ceil(2.0 * p["h_over_dp"] - 1e-9)
         if self.n_boundary and p["wall_layers"] < need:
             raise InputError(f"wall_layers: {p['wall_layers']} layers are thinner than the kernel support 2h = "
@@ -243,12 +269,15 @@ class Simulation:
         self.wall_energy = 0.0
         self.anticlump_energy = 0.0
         self.shifting_energy = 0.0
+        self.forcing_energy = 0.0
+        self.powers = np.zeros(3)  # (pressure, viscous, forcing) power of the last step
         self.last_dt = 0.0
         self.dt_limiter = ""
         self.n_pairs = 0
         self._wall_angle = {}
         self._rebuild()
         self._evaluate_full(initial=True)  # F(r^0) stands in for F^(-1/2) in the first step
+        self._apply_forcing()
         self._place_moving_walls(0.0)
         self._scan = self._global_scan()
         self.energy0 = 0.0
@@ -292,7 +321,7 @@ class Simulation:
         owned particles."""
         n = getattr(self, "n_real", 0)
         old = getattr(self, "cap", 0)
-        spec = [(f, np.float64) for f in SHARED_FLOAT + REAL_FLOAT + TEMP_FLOAT] + \
+        spec = [(f, np.float64) for f in SHARED_FLOAT + REAL_FLOAT + TEMP_FLOAT + FORCING_FLOAT] + \
             [("kind", np.int8), ("id", np.int64), ("group", np.int16), ("kind_all", np.int8), ("bplane", np.int64)]
         for name, dt in spec:
             new = np.zeros(cap, dt)
@@ -306,7 +335,7 @@ class Simulation:
 
     def _reorder(self, order):
         n = self.n_real
-        for name in STATE_FIELDS:
+        for name in self.carried:
             arr = getattr(self, name)
             tmp = self._tmp_f if arr.dtype == np.float64 else self._tmp_i[arr.dtype]
             permute(arr, order, n, tmp)
@@ -321,12 +350,12 @@ class Simulation:
 
     def _migrate(self):
         n = self.n_real
-        arrays = [getattr(self, name) for name in STATE_FIELDS]
+        arrays = [getattr(self, name) for name in self.carried]
         keep, recv = self.domain.migrate(arrays, n)
         nk, m = keep.shape[0], recv.shape[0]
         if nk + m > self.cap:
             self._resize(_capacity(nk + m))
-        for r, name in enumerate(STATE_FIELDS):
+        for r, name in enumerate(self.carried):
             arr = getattr(self, name)
             arr[:nk] = arr[keep]
             arr[nk:nk + m] = recv[:, r]
@@ -494,6 +523,9 @@ class Simulation:
         if self.params["dt"] > 0:
             self.dt_limiter = "fixed"
             return self.params["dt"]
+        if self.fixed_dt > 0:
+            self.dt_limiter = "fixed by the scene"
+            return self.fixed_dt
         lim = self.timestep_limits()
         self.dt_limiter = min(lim, key=lim.get)
         return lim[self.dt_limiter]
@@ -508,15 +540,18 @@ class Simulation:
         if self.moving_groups:
             self._advance_wall_angles(t, 0.5 * dt)
             self._place_moving_walls(t + 0.5 * dt)
-        p_wall_pressure, p_wall_viscous = self._evaluate_full()
-        p_forcing = 0.0
         if self.forcing is not None:
-            p_forcing = self.comm.sum(self.forcing(self))  # the hook returns this rank's power
+            self.forcing.advance(dt)  # (6.1.1) with sigma of this step (6.1.5); the same on every rank
+        p_wall_pressure, p_wall_viscous = self._evaluate_full()
+        self._apply_forcing()
         n = self.n_real  # a rebuild in _evaluate_full may have migrated particles
         second_half(n, self.kind, self.x, self.y, self.u, self.v, self.u0, self.v0, self.ax, self.ay, fx, fy, dt)
-        pv, pa, pf = step_powers(n, self.kind, self.m, self.u0, self.v0, self.u, self.v, self.avx, self.avy,
-                                 self.acx, self.acy, self.anticlump, fx, fy)
-        pv, pa, pf = (float(t_) for t_ in self.comm.sum(np.array([pv, pa, pf])))
+        pt, pv, pa, pf, p_forcing = step_powers(
+            n, self.kind, self.m, self.u0, self.v0, self.u, self.v, self.ax, self.ay, self.avx, self.avy,
+            self.acx, self.acy, self.anticlump, self.afx, self.afy, self.forcing is not None, fx, fy)
+        pt, pv, pa, pf, p_forcing = (float(t_) for t_ in self.comm.sum(np.array([pt, pv, pa, pf, p_forcing])))
+        self.powers = np.array([pt - pv - pa - pf - p_forcing, pv, p_forcing])
+        self.forcing_energy += dt * p_forcing
         # (2.9.8): the fluid's viscous power less what moving walls and lids feed in through the viscous terms
         self.viscous_energy += dt * (p_wall_viscous - pv)
         self.wall_energy += dt * (p_wall_pressure + p_wall_viscous)
@@ -545,6 +580,14 @@ class Simulation:
             self.smoothing_energy += before - self.elastic_energy()
         self._scan = self._global_scan()
         self.check_guards()
+
+    def _apply_forcing(self):
+        """F(r) of the forcing (6.1.7) at the current positions into afx, afy, added to the accelerations."""
+        if self.forcing is None:
+            return
+        n = self.n_real
+        self.forcing.evaluate(n, self.x, self.y, self.kind, self.afx, self.afy)
+        add_forcing(n, self.kind, self.ax, self.ay, self.afx, self.afy)
 
     def _end_of_step_density(self, dt):
         """Ghosts (rebuilt if due), then (2.7.11) with D(r^1, v^1) (walls keep continuity under summation
@@ -636,7 +679,10 @@ class Simulation:
             "mean_density": rsum / count,
             "max_density_error": derr,
             "dt": self.last_dt,
-        }
+            "pressure_power": float(self.powers[0]),
+            "viscous_power": float(self.powers[1]),
+        } | ({"forcing_power": float(self.powers[2]), "forcing_energy": self.forcing_energy}
+             if self.forcing is not None else {})
 
     def _gather_sorted(self, names):
         """The owned values of `names` from every rank, concatenated on rank 0 and sorted by id (None on the
@@ -652,7 +698,8 @@ class Simulation:
 
     def particles(self):
         """All particles sorted by id (copies) on rank 0; None on the other ranks."""
-        out = self._gather_sorted(("x", "y", "u", "v", "rho", "kind"))
+        extra = SNAPSHOT_ACCELERATIONS if self.snapshot_accelerations else ()
+        out = self._gather_sorted(("x", "y", "u", "v", "rho", "kind") + extra)
         if out is not None:
             out["p"] = self.eos.pressure(out["rho"])
         return out
@@ -661,7 +708,7 @@ class Simulation:
     def _scalars(self):
         return np.array([self.time, self.n_steps, self.viscous_energy, self.external_energy,
                          self.smoothing_energy, self.last_dt, self.wall_energy, self.anticlump_energy,
-                         self.shifting_energy, self.energy0])
+                         self.shifting_energy, self.energy0, self.forcing_energy, *self.powers])
 
     def _wall_angles(self):
         return np.array([self._wall_angle.get(g, 0.0) for g in range(len(self.setup.wall_motions))])
@@ -672,6 +719,8 @@ class Simulation:
         d = {name: getattr(self, name)[:n].copy() for name in STATE_FIELDS}
         d["scalars"] = self._scalars()
         d["wall_angles"] = self._wall_angles()
+        if self.forcing is not None:
+            d.update(self.forcing.state())
         return d
 
     def restore_local(self, d):
@@ -686,6 +735,8 @@ class Simulation:
         if d is not None:
             d["scalars"] = self._scalars()
             d["wall_angles"] = self._wall_angles()
+            if self.forcing is not None:
+                d.update(self.forcing.state())  # the amplitudes and the random generator
         return d
 
     def load_state_dict(self, d):
@@ -704,7 +755,10 @@ class Simulation:
         s = d["scalars"]
         self.time, self.n_steps = float(s[0]), int(s[1])
         (self.viscous_energy, self.external_energy, self.smoothing_energy, self.last_dt, self.wall_energy,
-         self.anticlump_energy, self.shifting_energy, self.energy0) = map(float, s[2:10])
+         self.anticlump_energy, self.shifting_energy, self.energy0, self.forcing_energy) = map(float, s[2:11])
+        self.powers = np.array(s[11:14], dtype=np.float64)
+        if self.forcing is not None and "forcing_a" in d:
+            self.forcing.load_state(d)
         self._wall_angle = {g: float(a) for g, a in enumerate(d["wall_angles"])}
         self._rebuild_at_built_positions()
         self._scan = self._global_scan()

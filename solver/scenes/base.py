@@ -49,7 +49,10 @@ class SceneSetup:
     group: np.ndarray = None  # wall group index per particle (-1 for fluid)
     wall_motions: list = field(default_factory=list)
     body_force: tuple = (0.0, 0.0)
-    forcing: object = None  # callable(sim) -> power, adds to the accelerations; None when unused
+    # a forcing field (solver/forcing.py: advance(dt) once per step, evaluate(n, x, y, kind, fx, fy), state(),
+    # load_state(d)), or None
+    forcing: object = None
+    fixed_dt: float = 0.0  # a time step the scene prescribes (0 = adaptive); the `dt` key overrides it
     units: dict = field(default_factory=lambda: {"length": "1", "time": "1", "velocity": "1", "density": "1"})
 
     def __post_init__(self):
@@ -71,6 +74,25 @@ def lattice(nx, ny, dp, x0=0.0, y0=0.0):
     """Cell-centred square lattice of nx * ny points with spacing dp, lower-left corner (x0, y0)."""
     i, j = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
     return x0 + (i.ravel() + 0.5) * dp, y0 + (j.ravel() + 0.5) * dp
+
+
+def walled_box(xf, yf, uf, vf, dp, layers, half=1.0):
+    """The fluid (xf, yf, uf, vf) inside [-half, half]^2 plus `layers` layers of wall particles at rest on the
+    same lattice, as four plane wall groups (bottom with the corners, left, right, top; the plane n.r = c with n
+    into the fluid, for first-order no-slip). Returns (x, y, u, v, kind, group, motions)."""
+    n = int(round(2.0 * half / dp))
+    xa, ya = lattice(n + 2 * layers, n + 2 * layers, dp, -half - layers * dp, -half - layers * dp)
+    out = (np.abs(xa) > half) | (np.abs(ya) > half)
+    xw, yw = xa[out], ya[out]
+    gw = np.where(yw < -half, 0, np.where(yw > half, 3, np.where(xw < -half, 1, 2))).astype(np.int16)
+    order = np.argsort(gw, kind="stable")
+    xw, yw, gw = xw[order], yw[order], gw[order]
+    group = np.concatenate([np.full(xf.size, -1, np.int16), gw])
+    kind = np.where(group < 0, FLUID, WALL).astype(np.int8)
+    motions = [WallMotion("rest", plane=(0.0, 1.0, -half)), WallMotion("rest", plane=(1.0, 0.0, -half)),
+               WallMotion("rest", plane=(-1.0, 0.0, -half)), WallMotion("rest", plane=(0.0, -1.0, -half))]
+    return (np.concatenate([xf, xw]), np.concatenate([yf, yw]), np.concatenate([uf, np.zeros(xw.size)]),
+            np.concatenate([vf, np.zeros(xw.size)]), kind, group, motions)
 
 
 def periodic_columns(params, dp_min_columns=12):

@@ -46,7 +46,7 @@ import scipy.sparse.linalg as spla
 from numpy.polynomial import chebyshev
 
 from ..errors import InputError
-from .base import FLUID, WALL, SceneSetup, WallMotion, lattice
+from .base import SceneSetup, lattice, walled_box
 from .params import Param
 
 NAME = "decaying_box"
@@ -183,21 +183,7 @@ def build(p):
     dp = 2.0 / n
     nl = p["wall_layers"]
     xf, yf, uf, vf = initial_velocity(n, p["modes"], p["seed"], p["projection"])
-    xa, ya = lattice(n + 2 * nl, n + 2 * nl, dp, -1.0 - nl * dp, -1.0 - nl * dp)
-    out = (np.abs(xa) > 1.0) | (np.abs(ya) > 1.0)
-    xw, yw = xa[out], ya[out]
-    # wall groups with their planes n.r = c (n into the fluid): bottom (corners included), left, right, top
-    gw = np.where(yw < -1.0, 0, np.where(yw > 1.0, 3, np.where(xw < -1.0, 1, 2))).astype(np.int16)
-    order = np.argsort(gw, kind="stable")
-    xw, yw, gw = xw[order], yw[order], gw[order]
-    x = np.concatenate([xf, xw])
-    y = np.concatenate([yf, yw])
-    group = np.concatenate([np.full(xf.size, -1, np.int16), gw])
-    kind = np.where(group < 0, FLUID, WALL).astype(np.int8)
-    u = np.concatenate([uf, np.zeros(xw.size)])
-    v = np.concatenate([vf, np.zeros(xw.size)])
-    motions = [WallMotion("rest", plane=(0.0, 1.0, -1.0)), WallMotion("rest", plane=(1.0, 0.0, -1.0)),
-               WallMotion("rest", plane=(-1.0, 0.0, -1.0)), WallMotion("rest", plane=(0.0, -1.0, -1.0))]
+    x, y, u, v, kind, group, motions = walled_box(xf, yf, uf, vf, dp, nl)
     vmax = float(np.sqrt(np.max(uf * uf + vf * vf)))
     return SceneSetup(x=x, y=y, u=u, v=v, rho=np.full(x.size, RHO), m=np.full(x.size, RHO * dp * dp), kind=kind,
                       group=group, wall_motions=motions, dp=dp, rho_fluid=RHO, velocity_scale=vmax,

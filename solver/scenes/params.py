@@ -135,6 +135,9 @@ COMMON = [
        "stored and the final state is always the last)", int, minimum=1),
     _p("snapshot_times", None, "time", "explicit snapshot times (overrides n_snapshots)", list, minimum=0.0,
        nullable=True),
+    _p("snapshot_accelerations", False, "-", "also store in every snapshot the accelerations of the last step's "
+       "rate evaluation (its half step): total ax, ay, viscous avx, avy and forcing afx, afy (for power spectra)",
+       bool),
     _p("diag_every", 10, "steps", "steps between diagnostics", int, minimum=1),
     _p("checkpoint_interval", 600.0, "s (wall clock)", "wall-clock seconds between checkpoints (0 = never)",
        float, minimum=0.0),

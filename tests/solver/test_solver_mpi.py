@@ -65,6 +65,8 @@ def assert_same_run(a, b, diag_rel=1e-10, pos_rel=1e-9):
             scale = mass_u
         elif k == "energy_residual" or k.endswith("_energy"):  # near-zero series: on the energy scale
             scale = max(float(np.abs(a[k]).max()), float(np.abs(a["kinetic_energy"]).max()))
+        elif k.endswith("_power"):  # the pressure's share can be round-off: on the scale of every power
+            scale = max(float(np.abs(a[j]).max()) for j in a.data_vars if j.endswith("_power"))
         else:
             scale = float(np.abs(a[k]).max())
         diff = float(np.abs(a[k] - b[k]).max())
@@ -182,6 +184,9 @@ OPTIONS = {
                          "2x1", "anticlump_energy"),
     # 20 is also the scene's default (so the TG runs above shift too); set here so that this case keeps it
     "shifting": ("taylor_green", SMALL_TG + ["shifting=20"], "1x2", "shifting_energy"),
+    # the random walk is drawn on every rank from the same seed; the forcing power is a sum over the ranks
+    "forced_box_walls": ("forced_box", ["n=20", "t_end=0.39"], "2x1", "forcing_energy"),  # 100 fixed steps
+    "forced_box_periodic": ("forced_box", ["n=20", "t_end=0.39", "boundary=periodic"], "1x2", "forcing_energy"),
 }
 
 

@@ -39,6 +39,7 @@ definitions:
       oneOf:
         - {type: "null"}
         - {type: array, minItems: 1, items: {type: number, minimum: 0}}
+    snapshot_accelerations: {type: boolean}
     diag_every: {type: integer, minimum: 1}
     checkpoint_interval: {type: number, minimum: 0}
     max_steps: {type: integer, minimum: 1}
@@ -101,6 +102,23 @@ definitions:
       re: {type: number, exclusiveMinimum: 0}
       modes: {type: integer, minimum: 1}
       projection: {type: string, enum: [taper, neumann]}
+
+  forced_box_params:
+    type: object
+    additionalProperties: false
+    properties:
+      <<: *common
+      n: {type: integer, minimum: 8}
+      boundary: {type: string, enum: [walls, periodic]}
+      nu: {type: number, exclusiveMinimum: 0}
+      v_m: {type: number, exclusiveMinimum: 0}
+      dt_factor: {type: number, minimum: 0}
+      forcing_amplitude: {type: number, minimum: 0}
+      forcing_tau: {type: number, exclusiveMinimum: 0}
+      forcing_kmin: {type: integer, minimum: 1}
+      forcing_kmax: {type: integer, minimum: 1}
+      forcing_modes: {type: string, enum: [full, half_plane]}
+      forcing_factor: {type: number, minimum: 0}
 
   resolutions:
     description: resolution ladder (particles across the domain), strictly increasing
