@@ -26,6 +26,7 @@ include: "workflow/rules/validation.smk"
 include: "workflow/rules/checks.smk"
 include: "workflow/rules/scaling.smk"
 include: "workflow/rules/decaying.smk"
+include: "workflow/rules/forced.smk"
 include: "workflow/rules/report.smk"
 
 

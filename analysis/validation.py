@@ -567,9 +567,12 @@ LEDGER_TERMS = ("viscous_energy", "external_energy", "wall_energy", "anticlump_e
 
 
 def energy_ledger(ds, tolerance=1e-3):
-    """The energy ledger of one run (thesis Sec. 2.9) relative to its largest kinetic energy.
+    """The energy ledger of one run (thesis Sec. 2.9) relative to its energy scale.
 
-    residual_rel = max_t |energy_residual(t)| / max_t KE(t), where energy_residual = total_energy(t) -
+    The scale is the largest kinetic energy, or for a forced run (a `forcing_energy` series) the larger of that and
+    the forcing's input E_F(t_end): the energy that passed through the run, whose time-discretisation error the
+    residual is (the thesis' own criterion for its forced runs: under 0.1 % of the forcing input, Fig. 6.5).
+    residual_rel = max_t |energy_residual(t)| / scale, where energy_residual = total_energy(t) -
     total_energy(0) and total_energy = kinetic + elastic + viscous + smoothing - external - wall - anticlump -
     shifting (runs without the variable: total_energy - total_energy(0)); final_residual_rel is its value at
     t_end. Each booked term (LEDGER_TERMS, cumulative work) and the kinetic and elastic energies are given at t_end
@@ -584,8 +587,11 @@ def energy_ledger(ds, tolerance=1e-3):
     else:
         tot = np.asarray(ds["total_energy"].values, float)
         res = tot - tot[0]
+    if "forcing_energy" in ds and ds["forcing_energy"].size:
+        ke_max = max(ke_max, float(np.asarray(ds["forcing_energy"].values, float)[-1]))
     scale = ke_max if np.isfinite(ke_max) and ke_max > 0 else float("nan")
-    out = {"t_end": float(time[-1]) if time.size else float("nan"), "max_kinetic_energy": ke_max,
+    out = {"t_end": float(time[-1]) if time.size else float("nan"), "max_kinetic_energy": float(np.nanmax(ke)),
+           "energy_scale": scale,
            "residual_rel": float(np.nanmax(np.abs(res)) / scale) if res.size else float("nan"),
            "final_residual_rel": float(res[-1] / scale) if res.size else float("nan"),
            "kinetic_energy_rel": float(ke[-1] / scale) if ke.size else float("nan"),

@@ -136,3 +136,34 @@ decaying:   # thesis Ch. 5 at laptop scale (18 minutes with --cores 2 on a share
     resolutions: [24, 32, 40, 56, 80]   # Fig. 5.7 at h/dp = 1.95
     h_over_dp: [1.3, 1.4, 1.5, 1.95]    # Fig. 5.8 at h = 0.0696 (= 1.95 x 2 / 56): n = 37, 40, 43, 56
     h: 0.069643
+
+forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instead of 375 (periodic 50 instead of ~210)
+  method: thesis
+  runs:
+    main: {role: main, n: 96, t_end: 60, sweeps: [resolution], label: "96²"}   # Figs. 6.3-6.11, Table 6.1
+    main_sphmix: {role: compare, n: 96, t_end: 60, method: sphmix}
+    periodic: {role: periodic, n: 96, t_end: 50, overrides: {boundary: periodic}}   # Sec. 6.5, Table 6.1
+    # Sec. 6.3 sweeps at 64^2 (thesis 300^2); the base point serves three of them
+    base64: {role: sweep, n: 64, t_end: 30, sweeps: [resolution, h_over_dp, viscosity],
+             label: "64², h/Δp 1.95, Monaghan"}
+    res48: {role: sweep, n: 48, t_end: 15, sweeps: [resolution], label: "48²"}
+    res128: {role: sweep, n: 128, t_end: 15, sweeps: [resolution], label: "128²"}
+    hdp13: {role: sweep, n: 64, t_end: 30, sweeps: [h_over_dp], label: "h/Δp 1.3", overrides: {h_over_dp: 1.3}}
+    hdp4: {role: sweep, n: 64, t_end: 30, sweeps: [h_over_dp], label: "h/Δp 4.0",
+           overrides: {h_over_dp: 4.0, wall_layers: 8}}
+    cleary: {role: sweep, n: 64, t_end: 30, sweeps: [viscosity], label: "Cleary (literal)",
+             overrides: {viscosity: cleary_literal}}
+    morris: {role: sweep, n: 64, t_end: 30, sweeps: [viscosity], label: "Morris", overrides: {viscosity: morris}}
+    c10: {role: sweep, n: 64, t_end: 15, sweeps: [sound_speed], label: "c = 10 v_m", overrides: {dt_factor: 100}}
+    c20: {role: sweep, n: 64, t_end: 15, sweeps: [sound_speed], label: "c = 20 v_m",
+          overrides: {dt_factor: 100, sound_speed: 20}}
+    c40: {role: sweep, n: 64, t_end: 15, sweeps: [sound_speed], label: "c = 40 v_m",
+          overrides: {dt_factor: 100, sound_speed: 40}}
+  snapshot_every: 1.0
+  snapshot_extra: [0.2, 3.3]
+  window: [20, 50]          # Table 6.1's window
+  cascade_window: [10, 30]
+  spectrum_times: [0.2, 3.3, 47.3]
+  spectrum_average: 8.0     # 6.3 turnover times of T = 1.27
+  structure_time: 47.3
+  figure_times: [0.5, 3, 15, 30, 60]

@@ -100,3 +100,23 @@ decaying:   # toy size: one seed at 20^2 to t = 0.5 per preset, two resolutions 
     resolutions: [16, 20]
     h_over_dp: [1.3, 1.95]
     h: 0.195          # n = 13 and 20 (the n = 20 run is the ensemble run itself)
+
+forced:   # toy size: 16^2 to t = 0.6 (walls, the other preset, periodic)
+  method: thesis
+  runs:
+    main: {role: main, n: 16, t_end: 0.6}
+    main_sphmix: {role: compare, n: 16, t_end: 0.6, method: sphmix}
+    periodic: {role: periodic, n: 16, t_end: 0.6, overrides: {boundary: periodic}}
+    base: {role: sweep, n: 12, t_end: 0.3, sweeps: [resolution, h_over_dp, viscosity, sound_speed]}
+    res16: {role: sweep, n: 16, t_end: 0.3, sweeps: [resolution]}
+    hdp4: {role: sweep, n: 12, t_end: 0.3, sweeps: [h_over_dp], overrides: {h_over_dp: 4.0, wall_layers: 8}}
+    morris: {role: sweep, n: 12, t_end: 0.3, sweeps: [viscosity], overrides: {viscosity: morris}}
+    c20: {role: sweep, n: 12, t_end: 0.3, sweeps: [sound_speed], overrides: {sound_speed: 20, dt_factor: 100}}
+  snapshot_every: 0.2
+  snapshot_extra: []
+  window: [0.2, 0.6]
+  cascade_window: [0.2, 0.6]
+  spectrum_times: [0.2, 0.6]
+  spectrum_average: 0.2
+  structure_time: 0.6
+  figure_times: [0.2, 0.6]

@@ -110,3 +110,33 @@ decaying:   # thesis Ch. 5: 300^2, Re 1500, 12 seeds to t = 60; Fig. 5.7 ladder 
     resolutions: [100, 150, 200, 300, 400]
     h_over_dp: [1.3, 1.4, 1.5, 1.95]    # n = 200, 215, 231, 300
     h: 0.013
+
+forced:   # thesis Ch. 6: 300^2 to t = 375 walled (1.44 million steps, ~17 h on 2 threads here), periodic to 210
+  method: thesis
+  runs:
+    main: {role: main, n: 300, t_end: 375}
+    main_sphmix: {role: compare, n: 300, t_end: 375, method: sphmix}
+    periodic: {role: periodic, n: 300, t_end: 210, overrides: {boundary: periodic}}
+    # Sec. 6.3 at 300^2 (the main run is the base point; sweeps compare at their common end time)
+    res1000: {role: sweep, n: 1000, t_end: 19.2, sweeps: [resolution], label: "1000²"}
+    res300: {role: sweep, n: 300, t_end: 19.2, sweeps: [resolution], label: "300²"}
+    hdp195: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp, viscosity], label: "h/Δp 1.95, Monaghan"}
+    hdp13: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp], label: "h/Δp 1.3", overrides: {h_over_dp: 1.3}}
+    hdp4: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp], label: "h/Δp 4.0",
+           overrides: {h_over_dp: 4.0, wall_layers: 8}}
+    cleary: {role: sweep, n: 300, t_end: 60, sweeps: [viscosity], label: "Cleary (literal)",
+             overrides: {viscosity: cleary_literal}}
+    morris: {role: sweep, n: 300, t_end: 60, sweeps: [viscosity], label: "Morris", overrides: {viscosity: morris}}
+    c10: {role: sweep, n: 300, t_end: 60, sweeps: [sound_speed], label: "c = 10 v_m", overrides: {dt_factor: 100}}
+    c20: {role: sweep, n: 300, t_end: 60, sweeps: [sound_speed], label: "c = 20 v_m",
+          overrides: {dt_factor: 100, sound_speed: 20}}
+    c40: {role: sweep, n: 300, t_end: 60, sweeps: [sound_speed], label: "c = 40 v_m",
+          overrides: {dt_factor: 100, sound_speed: 40}}
+  snapshot_every: 2.0       # snapshots are held in memory until the end of the run: 190 of 94,864 particles ~ 0.9 GB
+  snapshot_extra: [0.2, 3.3, 47.3, 125.6]
+  window: [20, 50]
+  cascade_window: [10, 30]
+  spectrum_times: [0.2, 3.3, 47.3, 125.6]
+  spectrum_average: 8.0
+  structure_time: 47.3
+  figure_times: [0.5, 3, 15, 30, 70, 100, 375]

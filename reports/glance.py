@@ -89,7 +89,7 @@ def ledger_row(ledger, tolerance, run_files):
     met = bool(math.isfinite(worst) and worst <= float(tolerance))
     ours = f"{worst:.3g} (max of {len(ledger)} runs)"
     status = f"{n_stop} run{'s' if n_stop != 1 else ''} stopped" if n_stop else ""
-    return [{"quantity": "energy ledger: max |energy_residual| / max KE, every run",
+    return [{"quantity": "energy ledger: max |energy_residual| / max KE (forced: / max(KE, E_F)), every run",
              "reference": "closed ledger (thesis Sec. 2.9)", "target": f"≤ {float(tolerance):g}", "ours": ours,
              "verdict": _verdict(met and not n_stop, status), "section": "table-energy_ledger",
              "runs": list(run_files)}]

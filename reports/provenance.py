@@ -129,11 +129,12 @@ def stale_runs(paths, current=None):
 
 
 def rerun_rules(stale):
-    """The rules that made the stale files: simulate and simulate_decaying, plus simulate_scaling when a scaling
-    run (results/runs/scaling/...) is among them."""
+    """The rules that made the stale files: simulate and simulate_decaying, plus simulate_scaling / simulate_forced
+    when a scaling (results/runs/scaling/...) / chapter 6 (results/runs/forced/...) run is among them."""
     rules = list(RERUN_RULES)
-    if any("/runs/scaling/" in "/" + Path(r["path"]).as_posix() for r in stale):
-        rules.append("simulate_scaling")
+    for study, rule in (("scaling", "simulate_scaling"), ("forced", "simulate_forced")):
+        if any(f"/runs/{study}/" in "/" + Path(r["path"]).as_posix() for r in stale):
+            rules.append(rule)
     return rules
 
 

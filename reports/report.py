@@ -315,6 +315,66 @@ def _decaying_section(p, index):
                    id="decaying")
 
 
+SWEEP_SECTIONS = {"sound_speed": "sound speed (Section 6.3.1, Figs. 6.13–6.15)",
+                  "resolution": "resolution (Section 6.3.2, Fig. 6.16)",
+                  "h_over_dp": "h/Δp (Section 6.3.3, Figs. 6.17–6.19)",
+                  "viscosity": "viscosity form (Section 6.3.4, Fig. 6.20)"}
+
+
+def _forced_section(p, index):
+    """Chapter 6: the main run's figures, the other runs beside it where a figure overlays them, Table 6.1."""
+    from .captions import forced as fc
+
+    f = p.get("forced") or {}
+    runs = [(n, s) for n, s in zip(f.get("names") or [], (_open_nc(x) for x in f.get("summaries") or []))
+            if s is not None]
+    if not runs:
+        return None
+    main = runs[0][1]
+    figs, rfigs, tabs, rtabs = p["figures"], p["report_figures"], p["tables"], p["report_tables"]
+    by_name = dict(runs)
+    sweeps = {sw: [(label, by_name[n]) for n, label in members if n in by_name]
+              for sw, members in (f.get("sweeps") or {}).items()}
+
+    def fig(name, caption, alt):
+        return _figure(name, figs, rfigs, index, caption, alt)
+
+    intro = [Text(f"<p>{html.escape(fc.forced_reduction(main))} Runs: "
+                  + html.escape(", ".join(f"{n} ({s.attrs.get('method', '?')}, {s.attrs.get('n_side', '?')}², "
+                                          f"{'periodic' if int(s.attrs.get('periodic', 0)) else 'walls'})"
+                                          for n, s in runs)) + ".</p>"),
+             Text(f"<p>{html.escape(fc.forcing_power_bound_text(main))}</p>")]
+    subs = [
+        Section("Forcing (Section 6.1.1, Fig. 6.3)",
+                [b for b in (fig("forced_power", fc.forced_power(runs), "Forcing power and energy"),) if b],
+                id="forced-forcing"),
+        Section("Vorticity (Section 6.2.1, Fig. 6.4)",
+                [b for b in (fig("forced_vorticity", fc.forced_vorticity(main), "Vorticity of the main run"),) if b],
+                id="forced-vorticity"),
+        Section("Energy budget (Section 6.2.2, Fig. 6.5)",
+                [b for b in (fig("forced_energy", fc.forced_energy(runs), "Energy budget"),) if b],
+                id="forced-energy"),
+        Section("Angular momentum (Section 6.2.3, Fig. 6.6)",
+                [b for b in (fig("forced_angular_momentum", fc.forced_angular_momentum(runs),
+                                 "Normalised angular momentum"),) if b], id="forced-angular-momentum"),
+        Section("Kinetic-energy spectra (Section 6.2.4, Fig. 6.7)",
+                [b for b in (fig("forced_spectra", fc.forced_spectra(main), "Kinetic energy spectra"),) if b],
+                id="forced-spectra"),
+        Section("Structure function (Section 6.2.5, Fig. 6.11)",
+                [b for b in (fig("forced_structure", fc.forced_structure(main), "Structure function"),) if b],
+                id="forced-structure"),
+        *[Section(f"Sweep: {SWEEP_SECTIONS[sw]}",
+                  [b for b in (fig(f"forced_sweep_{sw}", fc.forced_sweep(sw, sweep_runs),
+                                   f"Sweep over {sw.replace('_', ' ')}"),) if b], id=f"forced-sweep-{sw}")
+          for sw, sweep_runs in sweeps.items()],
+        Section("Effective viscosity (Section 6.4, Table 6.1)",
+                [b for b in (_table("forced_table", tabs, rtabs, index, fc.forced_table(runs)),) if b],
+                id="forced-table"),
+    ]
+    return Section("Forced turbulence (Chapter 6)", intro, subsections=[s_ for s_ in subs if s_.blocks],
+                   id="forced")
+
+
 def stale_warning_html(stale):
     """The one-line warning at the top of the report when some of its run files were made by another solver."""
     n = len(stale)
@@ -400,7 +460,7 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
                  centreline_csv=None, centreline_meta=None, reversibility_json=None, conservation_json=None,
                  benchmarks=(), repo=".", config=None, configfiles=(), scaling_runs_csv=None,
                  scaling_model_csv=None, scaling_params_json=None, decaying=None, anticlump_csv=None,
-                 ledger_tolerance=1e-3, run_files=(), solver_hash=None):
+                 ledger_tolerance=1e-3, run_files=(), solver_hash=None, forced=None):
     """Write index.html (and copy its figures and CSVs beside it). Returns the index path.
 
     figures / report_figures: name -> source PNG / destination inside the report folder;
@@ -430,6 +490,7 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
         "scaling_runs": _read_csv(scaling_runs_csv), "scaling_model": _read_csv(scaling_model_csv),
         "scaling_params": (_read_json(scaling_params_json) or {}).get("model"),
         "decaying": decaying or {},
+        "forced": forced or {},
         "anticlump": _read_csv(anticlump_csv), "ledger_tolerance": float(ledger_tolerance),
         "run_files": [str(f) for f in run_files],
     }
@@ -458,9 +519,10 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
     validation = Section("Validation", blocks, subsections=_validation_sections(p, index), id="validation")
     scaling = _scaling_section(p, index)
     decaying_ = _decaying_section(p, index)
+    forced_ = _forced_section(p, index)
     provenance = _provenance_section(p)
     subtitle = f"Profile {profile}. Thesis: M. Robinson, Turbulence and Viscous Mixing using SPH (Monash 2009)."
-    write(index, title, [s for s in (glance_section, method, validation, scaling, decaying_, provenance)
+    write(index, title, [s for s in (glance_section, method, validation, scaling, decaying_, forced_, provenance)
                          if s is not None], subtitle)
     if p["stale"]:  # every table row that came from a stale run file says so (rows carry data-run)
         index.write_text(tables.mark_stale_rows(index.read_text(), p["stale"]))

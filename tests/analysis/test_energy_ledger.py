@@ -43,3 +43,20 @@ def test_no_kinetic_energy_gives_nan_not_a_pass(make_ds):
     ds = run(make_ds, {"kinetic_energy": np.zeros(11), "total_energy": np.zeros(11)})
     led = energy_ledger(ds)
     assert math.isnan(led["residual_rel"]) and led["within_tolerance"] is False
+
+
+def test_a_forced_run_is_measured_against_its_forcing_input(make_ds):
+    """The forcing puts in 50 while the kinetic energy stays at 2 (the rest is dissipated): the residual of 0.04
+    is 0.08 % of the energy that passed through (the thesis' '< 0.1 % of the forcing input'), not 2 % of max KE."""
+    t = np.linspace(0, 1, 11)
+    ke = np.minimum(2.0, 10 * t)
+    ef = 50.0 * t
+    res = 0.04 * t
+    ds = run(make_ds, {"kinetic_energy": ke}, time=t)
+    ds["energy_residual"] = ("time", res)
+    ds_unforced = ds.copy()
+    ds["forcing_energy"] = ("time", ef)
+    led = energy_ledger(ds, tolerance=1e-3)
+    assert led["energy_scale"] == pytest.approx(50.0) and led["max_kinetic_energy"] == pytest.approx(2.0)
+    assert led["residual_rel"] == pytest.approx(0.04 / 50.0) and led["within_tolerance"] is True
+    assert energy_ledger(ds_unforced)["residual_rel"] == pytest.approx(0.02)

@@ -44,23 +44,27 @@ def thesis_text():
 
 
 def _number_forms(v):
-    """How the thesis may write the number: 0.6, 60, -0.63 as −0.63 or t^{-0.63}, 13600 as 13,600."""
+    """How the thesis may write the number: 0.6, 60, -0.63 as −0.63 or t^{-0.63}, 13600 as 13,600, 5e-4 as
+    5 \\times 10^{-4}, 1e-3 as 0.1%."""
     if isinstance(v, bool) or v is None:
         return []
     if isinstance(v, int) or float(v).is_integer():
         i = int(v)
         return [str(i), f"{i:,}"]
     f = float(v)
-    return [repr(f), f"{f:g}", repr(abs(f)), f"{abs(f):g}"]
+    mantissa, exponent = f"{abs(f):e}".split("e")
+    sci = f"{float(mantissa):g} \\times 10^{{{int(exponent)}}}"
+    return [repr(f), f"{f:g}", repr(abs(f)), f"{abs(f):g}", sci, f"{100 * f:g}%"]
 
 
 @pytest.mark.parametrize("key", sorted(k for k, r in LITERATURE.items() if r.quote))
 def test_quote_is_in_the_source_and_states_the_value(key, thesis_text):
     r = LITERATURE[key]
     assert _norm(r.quote) in thesis_text, f"{key}: quote not found in the thesis"
-    forms = _number_forms(r.value)
-    if forms and r.value is not None:
-        assert any(f in r.quote for f in forms), f"{key}: {r.value!r} does not appear in its quote"
+    for value in (r.value if isinstance(r.value, tuple) else (r.value,)):
+        forms = _number_forms(value)
+        if forms:
+            assert any(f in r.quote for f in forms), f"{key}: {value!r} does not appear in its quote"
 
 
 def test_every_entry_names_its_source():

@@ -81,3 +81,14 @@ def test_the_cheap_current_hash_is_the_solvers():
     from reports.provenance import current_solver_hash
 
     assert current_solver_hash() == solver_hash()
+
+
+def test_a_stale_chapter_6_or_scaling_run_adds_its_simulate_rule():
+    from reports.provenance import rerun_rules
+
+    def stale(path):
+        return [{"path": path, "solver_hash": "0123456789ab", "current": solver_hash()}]
+
+    assert rerun_rules(stale("results/runs/forced/forced_box/main/n96.nc"))[-1] == "simulate_forced"
+    assert rerun_rules(stale("results/runs/scaling/taylor_green/strong/r1t1.nc"))[-1] == "simulate_scaling"
+    assert rerun_rules(stale("results/runs/validation/couette/baseline/ny20.nc")) == ["simulate", "simulate_decaying"]

@@ -176,7 +176,39 @@ def _decaying_tiny_fixed_h(cfg):
     cfg["decaying"]["convergence"]["h"] = 1.0
 
 
+def _forced_n_in_params(cfg):
+    cfg["forced"]["params"] = {"n": 30}
+
+
+def _forced_t_end_in_overrides(cfg):
+    cfg["forced"]["runs"]["periodic"]["overrides"]["t_end"] = 3
+
+
+def _forced_without_main(cfg):
+    del cfg["forced"]["runs"]["main"]
+
+
+def _forced_window_reversed(cfg):
+    cfg["forced"]["window"] = [0.6, 0.2]
+
+
+def _forced_bad_role(cfg):
+    cfg["forced"]["runs"]["main"]["role"] = "primary"
+
+
+def _forced_bad_key(cfg):
+    cfg["forced"]["runs"]["main"]["overrides"] = {"forcing_mode": "full"}
+
+
 CASES = {
+    "forced n in params": (_forced_n_in_params, ["forced.params.n", "set per run"]),
+    "forced t_end in a run's overrides": (_forced_t_end_in_overrides, ["forced.runs.periodic.overrides.t_end",
+                                                                      "set by the run's own keys"]),
+    "forced without a main run": (_forced_without_main, ["forced.runs", "role main"]),
+    "forced window reversed": (_forced_window_reversed, ["forced.window", "start < end"]),
+    "forced role": (_forced_bad_role, ["forced.runs.main.role", "'primary'", "main, compare, periodic"]),
+    "forced unknown scene key": (_forced_bad_key, ["forced.runs.main.overrides.forcing_mode", "unknown key",
+                                                   "forcing_modes"]),
     "scaling unknown key": (_scaling_unknown_key, ["scaling.strong.nxx", "unknown key", "nx, runs"]),
     "scaling ranks 0": (_scaling_ranks_zero, ["scaling.strong.runs[1].ranks", ">= 1"]),
     "scaling without baseline": (_scaling_no_baseline, ["scaling.strong.runs", "ranks: 1, threads: 1"]),
@@ -349,6 +381,35 @@ def test_decaying_disabled_leaves_no_rule(snakemake_in, tmp_path):
     assert res.returncode == 0, res.stderr[-3000:]
     assert "rule simulate_decaying" not in res.stdout and "decaying_box/" not in res.stdout
     assert "rule tables_decaying" not in res.stdout
+
+
+def test_forced_runs_and_dag(snakemake_in, tmp_path):
+    """Each forced run is results/runs/forced/forced_box/NAME/n<n>.nc with the study's keys (n, t_end, method,
+    snapshot times) and its overrides; the DAG holds every chapter 6 rule."""
+    cfg = {"validation": {"scenes": {}}, "stability": {"enabled": False}, "reversibility": {"enabled": False},
+           "conservation": {"enabled": False}, "scaling": {"enabled": False}, "decaying": {"enabled": False},
+           "forced": {"runs": {"main": {"role": "main", "n": 20, "t_end": 2},
+                               "flat": {"role": "periodic", "n": 24, "t_end": 1.5, "method": "sphmix",
+                                        "overrides": {"boundary": "periodic", "forcing_modes": "half_plane"}}},
+                      "snapshot_extra": [0.2]}}
+    res = snakemake_in("-n", "-p", "--configfile", write(tmp_path, cfg))
+    assert res.returncode == 0, res.stderr[-3000:]
+    out = res.stdout
+    assert "results/runs/forced/forced_box/main/n20.nc" in out and "results/runs/forced/forced_box/flat/n24.nc" in out
+    assert "--set n=20" in out and "--set t_end=2.0" in out and "--set method=thesis" in out
+    assert "--set method=sphmix" in out and "--set boundary=periodic" in out and "--set forcing_modes=half_plane" in out
+    assert "snapshot_times=[0.2, 1.0, 2.0]" in out and "snapshot_times=[0.2, 1.0, 1.5]" in out
+    for rule in ("simulate_forced", "analyse_forced_run", "table_forced", "plot_forced"):
+        assert f"rule {rule}:" in out, rule
+
+
+def test_forced_disabled_leaves_no_rule(snakemake_in, tmp_path):
+    cfg = load()
+    cfg["forced"]["enabled"] = False
+    res = snakemake_in("-n", "--configfile", write(tmp_path, cfg))
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert "rule simulate_forced" not in res.stdout and "forced_box/" not in res.stdout
+    assert "rule plot_forced" not in res.stdout
 
 
 # ------------------------------------------------------------------ schema bounds vs the solver's Param fields

@@ -4,7 +4,7 @@ import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-SOLVER_RULES = {"simulate", "simulate_decaying", "simulate_scaling", "stability_case", "reversibility",
+SOLVER_RULES = {"simulate", "simulate_decaying", "simulate_forced", "simulate_scaling", "stability_case", "reversibility",
                 "mpi_pingpong", "analyse_tg_budget"}
 
 

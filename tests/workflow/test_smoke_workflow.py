@@ -51,6 +51,8 @@ def test_report_is_produced(smoke):
                     "Energy ledger (Section 2.9)", "Reversibility and conservation", "Stiff and extreme cases",
                     "Parallel scaling (Section 2.12, Fig. 2.5)", "Decaying turbulence (Chapter 5)",
                     "SPH Fourier transform (Section 4.5, Figs. 4.4–4.5)", "Convergence study (Section 5.7, Figs. 5.7–5.8)",
+                    "Forced turbulence (Chapter 6)", "Effective viscosity (Section 6.4, Table 6.1)",
+                    "Sweep: h/Δp (Section 6.3.3, Figs. 6.17–6.19)",
                     "Provenance"):
         assert heading in text, heading
     assert "Profile smoke" in text
@@ -60,7 +62,8 @@ def test_report_opens_offline(smoke):
     index = smoke["dir"] / "results" / "report" / "index.html"
     assert static_problems(index) == []
     imgs = references(index).imgs
-    assert len(imgs) == 13 + 1 + 10  # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra)
+    # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (6 + 4 sweeps)
+    assert len(imgs) == 13 + 1 + 10 + 10
     for src in imgs:
         assert png_size(index.parent / src) is not None
 
@@ -83,7 +86,7 @@ def test_report_works_in_chromium(smoke):
     assert v["console_errors"] == [], v["console_errors"]
     assert v["failed_resources"] == [], v["failed_resources"]
     assert v["broken_links"] == [], v["broken_links"]
-    assert v["images"] == references(index).imgs and len(v["images"]) == 13 + 1 + 10
+    assert v["images"] == references(index).imgs and len(v["images"]) == 13 + 1 + 10 + 10
     assert v["ok"]
 
 
@@ -98,6 +101,7 @@ def test_every_rule_has_log_and_benchmark(smoke):
                 "stability_case", "tables_checks", "simulate_scaling", "mpi_pingpong", "analyse_scaling",
                 "plot_scaling", "tables_scaling", "simulate_decaying", "analyse_decaying_run",
                 "analyse_decaying_ensemble", "extract_decaying_fields", "decaying_spectrum_accuracy",
+                "simulate_forced", "analyse_forced_run", "table_forced", "plot_forced", "plot_forced_sweep",
                 "plot_decaying_fields", "plot_decaying_ensemble", "plot_decaying_convergence", "tables_decaying",
                 "analyse_tg_budget", "table_tg_budget", "analyse_anticlump", "plot_anticlump", "table_anticlump",
                 "analyse_energy_ledger", "table_energy_ledger", "build_report"}
@@ -133,7 +137,7 @@ def test_new_validation_tables(smoke):
     assert (budget[budget.viscosity == "morris"].w_part == 0).all()
     assert ((budget.operator_error + budget.remainder - budget.total_error).abs() < 1e-12).all()
     ledger = pd.read_csv(smoke["dir"] / "results" / "analysis" / "energy_ledger.csv")
-    assert set(ledger.study) == {"validation", "conservation", "anticlump", "decaying"}
+    assert set(ledger.study) == {"validation", "conservation", "anticlump", "decaying", "forced"}
     assert len(ledger[ledger.study == "decaying"]) == 4  # 3 thesis runs (one shared by two roles), 1 sphmix
     ac = pd.read_csv(tabs / "anticlump.csv")
     assert list(ac.case) == ["none", "thesis", "monaghan"] and ac.close_fraction.between(0, 1).all()
@@ -314,7 +318,7 @@ def test_report_numbers_equal_what_analysis_computes_from_the_runs(smoke):
     import xarray as xr
 
     worst = 0.0
-    all_runs = [p for study in ("validation", "conservation", "anticlump", "decaying")
+    all_runs = [p for study in ("validation", "conservation", "anticlump", "decaying", "forced")
                 for p in (smoke["dir"] / "results" / "runs" / study).rglob("*.nc")]
     for p in all_runs:
         with xr.open_dataset(p) as ds:

@@ -191,6 +191,21 @@ def _check_semantics(cfg):
     if dec["compare"]["enabled"] and dec["compare"]["method"] == dec["method"]:
         config_error(["decaying", "compare", "method"],
                      f"must differ from decaying.method ({dec['method']!r}): it is the preset shown beside it")
+    fo = cfg["forced"]
+    study_keys = ("n", "t_end", "snapshot_times", "n_snapshots", "method")
+    for key in study_keys:
+        if key in fo["params"]:
+            config_error(["forced", "params", key], "set per run (forced.runs.NAME: n, t_end, method) or by the "
+                         "study (snapshot_every / snapshot_extra)")
+    for name, run in fo["runs"].items():
+        for key in study_keys:
+            if key in run.get("overrides", {}):
+                config_error(["forced", "runs", name, "overrides", key], "set by the run's own keys or the study")
+    if fo["enabled"] and not any(r["role"] == "main" for r in fo["runs"].values()):
+        config_error(["forced", "runs"], "needs a run with role main (the figures of Sections 6.2-6.4)")
+    for key in ("window", "cascade_window"):
+        if fo[key][0] >= fo[key][1]:
+            config_error(["forced", key], f"must be [start, end] with start < end, got {fo[key]}")
     conv = dec["convergence"]
     conv["resolutions"] = sorted(conv["resolutions"])
     for i, hdp in enumerate(conv["h_over_dp"]):
@@ -530,11 +545,15 @@ def decaying_unique_runs():
     return list({r["path"]: r for r in decaying_runs(method="all")}.values())
 
 
+def snapshot_grid(every, extra, t_end):
+    """Snapshot times every `every` plus `extra`, up to and including t_end (t = 0 is always stored by the
+    solver; the final state is always the last snapshot)."""
+    grid = [round(i * float(every), 9) for i in range(int(math.floor(t_end / float(every) + 1e-9)) + 1)]
+    return sorted({float(t) for t in grid + list(extra) if 0 < t <= t_end} | {float(t_end)})
+
+
 def decaying_snapshot_times(t_end):
-    every = float(DECAYING["snapshot_every"])
-    grid = [round(i * every, 9) for i in range(int(math.floor(t_end / every + 1e-9)) + 1)]
-    # t = 0 is always stored by the solver; the final state is always the last snapshot
-    return sorted({float(t) for t in grid + list(DECAYING["snapshot_extra"]) if 0 < t <= t_end} | {float(t_end)})
+    return snapshot_grid(DECAYING["snapshot_every"], DECAYING["snapshot_extra"], t_end)
 
 
 def decaying_overrides(method, dvariant, n):
@@ -562,7 +581,75 @@ if DECAYING_CONV_ON:
     DECAYING_TABLES["decaying_convergence"] = table_files("decaying_convergence")
 
 
-# ---- energy ledger (Sec. 2.9): every validation, conservation, anti-clumping and chapter 5 run
+# ---- chapter 6: forced turbulence, named runs (config forced.runs), each summarised on its own
+FORCED = config["forced"]
+FORCED_ON = FORCED["enabled"]
+FORCED_NC = "results/runs/forced/forced_box/{frun}/n{n}.nc"
+FORCED_SUMMARY = "results/analysis/forced/{frun}.nc"
+FORCED_TABLE_CSV = table_files("forced_table")["csv"]
+
+
+def forced_runs(role=None):
+    """The chapter-6 runs as dicts: name, role, n, t_end, method, path, summary (config order)."""
+    if not FORCED_ON:
+        return []
+    out = []
+    for name, r in FORCED["runs"].items():
+        if role is not None and r["role"] != role:
+            continue
+        out.append({"name": name, "role": r["role"], "n": int(r["n"]), "t_end": float(r["t_end"]),
+                    "method": r.get("method", FORCED["method"]), "sweeps": list(r.get("sweeps", [])),
+                    "label": r.get("label", name),
+                    "path": FORCED_NC.format(frun=name, n=int(r["n"])), "summary": FORCED_SUMMARY.format(frun=name)})
+    return out
+
+
+def forced_runs_main_first():
+    """The runs in the order the figures and the report use: the main run first."""
+    return forced_runs("main") + [r for r in forced_runs() if r["role"] != "main"]
+
+
+def forced_run(name):
+    return next(r for r in forced_runs() if r["name"] == name)
+
+
+def forced_snapshot_times(t_end):
+    return snapshot_grid(FORCED["snapshot_every"], FORCED["snapshot_extra"], t_end)
+
+
+def forced_sweep_runs(sweep):
+    return [r for r in forced_runs() if sweep in r["sweeps"]]
+
+
+FORCED_SWEEPS = sorted({s_ for r in forced_runs() for s_ in r["sweeps"]
+                        if len(forced_sweep_runs(s_)) >= FORCED["sweep_min_runs"]})
+
+
+def forced_spectrum_times(name):
+    """The configured spectrum times, plus every run's end time (the sweep figures compare spectra at the
+    common end time of their runs) and this run's own end."""
+    ends = [r["t_end"] for r in forced_runs()]
+    t_end = float(FORCED["runs"][name]["t_end"])
+    return sorted({float(t) for t in list(FORCED["spectrum_times"]) + ends if t <= t_end} | {t_end})
+
+
+def forced_overrides(name):
+    r = FORCED["runs"][name]
+    t_end = float(r["t_end"])
+    return {**FORCED["params"], **r.get("overrides", {}), "n": int(r["n"]), "t_end": t_end,
+            "method": r.get("method", FORCED["method"]), "snapshot_times": forced_snapshot_times(t_end)}
+
+
+# the figures of the main runs (rule plot_forced writes them all), and one per sweep (plot_forced_sweep)
+FORCED_MAIN_FIGURES = {name: figure_file(name) for name in (
+    "forced_power", "forced_energy", "forced_angular_momentum", "forced_vorticity", "forced_spectra",
+    "forced_structure")}
+FORCED_FIGURES = ({**FORCED_MAIN_FIGURES, **{f"forced_sweep_{s_}": figure_file(f"forced_sweep_{s_}")
+                                           for s_ in FORCED_SWEEPS}} if FORCED_ON else {})
+FORCED_TABLES = {"forced_table": table_files("forced_table")} if FORCED_ON else {}
+
+
+# ---- energy ledger (Sec. 2.9): every validation, conservation, anti-clumping and chapter 5 and 6 run
 ENERGY_LEDGER_CSV = analysis_file("energy_ledger.csv")
 
 
@@ -577,18 +664,20 @@ def ledger_runs():
              "path": r["path"]} for r in anticlump_runs()]
     out += [{"study": "decaying", "scene": "decaying_box", "variant": f"{r['method']}/{r['variant']}",
              "resolution": r["n"], "path": r["path"]} for r in decaying_unique_runs()]
+    out += [{"study": "forced", "scene": "forced_box", "variant": r["name"], "resolution": r["n"], "path": r["path"]}
+            for r in forced_runs()]
     return out
 
 
-LEDGER_ON = bool(SCENES) or ANTICLUMP_ON or DECAYING_ON
+LEDGER_ON = bool(SCENES) or ANTICLUMP_ON or DECAYING_ON or FORCED_ON
 LEDGER_TABLES = {"energy_ledger": table_files("energy_ledger")} if LEDGER_ON else {}
 
 
 # ---- the report folder: copies of the figures and CSV tables it shows, and the benchmark records it reads
-ALL_FIGURES = {**VALIDATION_FIGURES, **ANTICLUMP_FIGURES, **SCALING_FIGURES, **DECAYING_FIGURES}
+ALL_FIGURES = {**VALIDATION_FIGURES, **ANTICLUMP_FIGURES, **SCALING_FIGURES, **DECAYING_FIGURES, **FORCED_FIGURES}
 REPORT_FIGURES = {name: f"{REPORT_DIR}/figures/{Path(path).name}" for name, path in ALL_FIGURES.items()}
 ALL_TABLES = {**VALIDATION_TABLES, **BUDGET_TABLES, **ANTICLUMP_TABLES, **LEDGER_TABLES, **CHECK_TABLES,
-              **SCALING_TABLES, **DECAYING_TABLES}
+              **SCALING_TABLES, **DECAYING_TABLES, **FORCED_TABLES}
 REPORT_TABLES = {name: f"{REPORT_DIR}/tables/{Path(files['csv']).name}" for name, files in ALL_TABLES.items()}
 
 # Snakemake benchmark records of the jobs that run the solver: the per-run wall times of the provenance table
@@ -602,6 +691,7 @@ RUN_BENCHMARKS = (
     + [scaling_bench(r) for r in scaling_runs()]
     + ([bench_file("mpi_pingpong")] if SCALING_ON and SCALING["pingpong"]["enabled"] else [])
     + [bench_file("simulate_decaying", f"{r['method']}/{r['variant']}/n{r['n']}") for r in decaying_unique_runs()]
+    + [bench_file("simulate_forced", f"{r['name']}/n{r['n']}") for r in forced_runs()]
 )
 
 
@@ -678,6 +768,8 @@ wildcard_constraints:
     rank_threads=r"\d+",
     n=r"\d+",
     dvariant=r"s\d+_hdp[0-9.]+_t[0-9.e+-]+?(_cfl[0-9.]+)?",
+    frun="|".join(re.escape(r) for r in sorted(FORCED["runs"], key=len, reverse=True)) or "NO_RUNS",
+    sweep="sound_speed|resolution|h_over_dp|viscosity",
 
 
 # Small analysis, plot, table and report jobs run on the submitting node (a cluster profile submits only the
@@ -702,6 +794,10 @@ localrules:
     plot_decaying_convergence,
     plot_decaying_ensemble,
     plot_decaying_fields,
+    plot_forced,
+    plot_forced_sweep,
+    analyse_forced_run,
+    table_forced,
     plot_runtime_panel,
     plot_scaling,
     plot_validation_scene,

@@ -24,6 +24,7 @@ rule build_report:
         decaying_summaries=[r["summary"] for r in decaying_runs("ensemble")],
         decaying_ensembles=[DECAYING_ENSEMBLE.format(method=m) for m in DECAYING_METHODS],
         anticlump=ANTICLUMP_CSV if ANTICLUMP_ON else [],
+        forced_summaries=[r["summary"] for r in forced_runs_main_first()],
         benchmarks=RUN_BENCHMARKS,
         code=REPORTS_CODE,
     output:
@@ -46,6 +47,8 @@ rule build_report:
         tables=ALL_TABLES,
         report_tables=REPORT_TABLES,
         scenes=SCENES,
+        forced_names=[r["name"] for r in forced_runs_main_first()],
+        forced_sweeps={sw: [[r["name"], r["label"]] for r in forced_sweep_runs(sw)] for sw in FORCED_SWEEPS},
         reference_variant=REFERENCE_VARIANT,
         profiles={s: channel_profiles_nc(s) for s in CHANNEL_SCENES},
         # the run files behind the report (simulate, simulate_decaying, simulate_scaling outputs): the provenance

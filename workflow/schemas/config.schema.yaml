@@ -659,6 +659,98 @@ properties:
             exclusiveMinimum: 0
             default: 0.0975
 
+  forced:
+    description: >-
+      chapter 6 forced turbulence (scene forced_box): named runs, each with a role (main = the thesis' main
+      walled run, shown in Figs. 6.3-6.11; compare = the same with the other method beside it; periodic =
+      Section 6.5), summarised one by one (energies, powers, nu_eff, L~, spectra, S2) into Table 6.1 and the figures
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled: {type: boolean, default: true}
+      method:
+        description: method preset of every run that does not name its own (thesis reproduces the thesis)
+        type: string
+        enum: [thesis, sphmix]
+        default: thesis
+      params:
+        description: forced_box keys every run shares (n, t_end, snapshot_times and method are set per run)
+        $ref: "#/definitions/forced_box_params"
+        default: {}
+      runs:
+        description: the runs by name (a name is a path component of results/runs/forced/forced_box/NAME/n<n>.nc)
+        type: object
+        minProperties: 1
+        propertyNames: {pattern: '^[a-z][a-z0-9_]*$'}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [role, n, t_end]
+          properties:
+            role: {type: string, enum: [main, compare, periodic, sweep]}
+            sweeps:
+              description: >-
+                the Section 6.3 sweeps this run is a point of (each sweep is one figure of its runs):
+                sound_speed (Figs. 6.13-6.15), resolution (6.16), h_over_dp (6.17-6.19), viscosity (6.20)
+              type: array
+              uniqueItems: true
+              items: {type: string, enum: [sound_speed, resolution, h_over_dp, viscosity]}
+              default: []
+            label: {description: the run's name in a sweep figure (default the run name), type: string}
+            n: {description: fluid particles per side (thesis 300), type: integer, minimum: 8}
+            t_end: {description: end time (thesis 375 walled, about 210 periodic), type: number, exclusiveMinimum: 0}
+            method: {type: string, enum: [thesis, sphmix]}
+            overrides:
+              description: forced_box keys of this run only
+              $ref: "#/definitions/forced_box_params"
+              default: {}
+        default:
+          main: {role: main, n: 96, t_end: 60}
+          main_sphmix: {role: compare, n: 96, t_end: 60, method: sphmix}
+          periodic: {role: periodic, n: 96, t_end: 50, overrides: {boundary: periodic}}
+      snapshot_every: {description: snapshot spacing in time, type: number, exclusiveMinimum: 0, default: 1.0}
+      snapshot_extra:
+        description: extra snapshot times (the early spectra of Fig. 6.7 at t = 0.2 and 3.3)
+        type: array
+        items: {type: number, minimum: 0}
+        default: [0.2, 3.3]
+      window:
+        description: time window of Table 6.1 and nu_eff (thesis 20 < t < 50)
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: number, minimum: 0}
+        default: [20, 50]
+      cascade_window:
+        description: time window of the inverse-cascade fraction r (thesis 10 < t < 30, periodic run)
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: number, minimum: 0}
+        default: [10, 30]
+      spectrum_times:
+        description: times of the kinetic-energy spectra of Fig. 6.7 (the nearest snapshots)
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0}
+        default: [0.2, 3.3, 47.3]
+      spectrum_average:
+        description: time units around each spectrum time that the averaged spectra use (thesis 6.3 turnover times = 8.0)
+        type: number
+        minimum: 0
+        default: 8.0
+      structure_time: {description: time of the structure function S2 (Fig. 6.11; thesis 47.3), type: number, minimum: 0, default: 47.3}
+      sweep_min_runs: {description: a sweep figure needs at least this many runs, type: integer, minimum: 1, default: 2}
+      figure_times:
+        description: times of the vorticity panels (Fig. 6.4; the nearest snapshots)
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0}
+        default: [0.5, 3, 15, 30, 60]
+      ranks: {type: integer, minimum: 1, default: 1}
+      threads: {type: integer, minimum: 1, default: 1}
+
   report:
     type: object
     additionalProperties: false

@@ -1,0 +1,348 @@
+"""Forced 2D turbulence diagnostics (thesis Chapter 6): power budget, effective viscosity, inverse-cascade
+fraction, structure function and the two readings of the kinetic-energy spectrum.
+
+Pure functions on numpy arrays and on the run layout of docs/interfaces.md. No solver import.
+
+* Power per unit mass (Section 6.4): the run files hold the last step's split of sum m a.v into
+  `pressure_power`, `viscous_power`, `forcing_power`; divided by the fluid mass they are <f_p.v>, <f_v.v>,
+  <f_F.v> of (6.4.1)-(6.4.5), and <f.v> is their sum (the rate of change of the kinetic energy per unit mass).
+* Effective viscosity (6.4.5): <f.v> = -nu_eff <omega^2> + <f_F.v>, so nu_eff = (<f_F.v> - <f.v>) / <omega^2> =
+  -(<f_v.v> + <f_p.v>) / <omega^2>, with <omega^2> the mass-weighted mean of the least-squares vorticity (5.3.1)
+  over the fluid. Reported as mean +- std over the snapshots of a time window (Table 6.1 uses 20 < t < 50).
+  A Newtonian fluid in a periodic box has <f_v.v> = -nu <omega^2> exactly; the SPH estimate of omega is smoothed,
+  which biases <omega^2> low and nu_eff high.
+* Inverse-cascade fraction (Tran & Bowman 2004): the share of the injected energy that escapes dissipation,
+  r = <f.v> / <f_F.v> = dE_kin / dE_F over a window (the thesis gives no formula; this is the reading the
+  inventory of the chapter proposes).
+* Second-order structure function S2(r) = <|v_a - v_b|^2> over every fluid pair in bins of separation, exactly
+  and without a pair loop: sum_pairs |v_a - v_b|^2 = sum_pairs (|v_a|^2 + |v_b|^2) - 2 sum_pairs v_a.v_b, each a
+  weighted pair count of a dual-tree traversal (scipy cKDTree.count_neighbors with weights).
+* Kinetic-energy spectra: the Parseval E(k) (analysis.spectra.energy_spectrum) and the literal transform of the
+  scalar 1/2 m v^2 that Section 6.2.4 describes (mean removed, Hann window for walled boxes, shell mean of |F|).
+  The thesis' t = 0.2 spectrum "is dominated by a peak at k~ = 2" while the forcing sits at k~ = 1 (k~ = k/8): a
+  velocity field of modes at |k| ~ 8 puts E(k) at k ~ 8 and nothing above the shell, while |v|^2 holds every sum
+  k1 + k2 of two shell vectors, whose density (a ring convolved with itself) is largest near |q| -> 0 and at the
+  edge |q| = 2|k| ~ 16. So above the forcing scale the literal spectrum peaks at k~ ~ 2 and E(k) at k~ = 1: the
+  summary records both peaks of the first spectrum (for k~ >= 1).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .spectra import energy_spectrum, hann_window, shell_average, sph_fourier_transform
+from .turbulence import box_geometry, vorticity
+
+__all__ = [
+    "powers_per_mass",
+    "window_mask",
+    "mean_std",
+    "effective_viscosity",
+    "inverse_cascade_fraction",
+    "mean_square_vorticity",
+    "structure_function",
+    "literal_energy_spectrum",
+    "peak_wavenumber",
+    "departure_wavenumber",
+    "run_summary",
+]
+
+
+def powers_per_mass(ds):
+    """{name: series on `time`} of <f_p.v>, <f_v.v>, <f_F.v> and <f.v> (per unit mass) of one run."""
+    M = float(ds.attrs["fluid_mass"])
+    out = {k: np.asarray(ds[f"{k}_power"].values, float) / M for k in ("pressure", "viscous")}
+    out["forcing"] = np.asarray(ds["forcing_power"].values, float) / M if "forcing_power" in ds else \
+        np.zeros_like(out["viscous"])
+    out["total"] = out["pressure"] + out["viscous"] + out["forcing"]
+    return out
+
+
+def window_mask(t, lo, hi):
+    t = np.asarray(t, float)
+    return (t >= lo) & (t <= hi)
+
+
+def mean_std(values):
+    v = np.asarray(values, float)
+    if v.size == 0:
+        return float("nan"), float("nan")
+    return float(np.mean(v)), float(np.std(v))
+
+
+def mean_square_vorticity(omega, kind=None):
+    """<omega^2> over the fluid (equal masses: the plain mean)."""
+    omega = np.asarray(omega, float).ravel()
+    f = np.ones(omega.size, bool) if kind is None else np.asarray(kind).ravel() == 0
+    return float(np.mean(omega[f] ** 2))
+
+
+def effective_viscosity(forcing, total, omega2):
+    """(6.4.5) nu_eff = (<f_F.v> - <f.v>) / <omega^2>, elementwise (scalars or matched series)."""
+    return (np.asarray(forcing, float) - np.asarray(total, float)) / np.asarray(omega2, float)
+
+
+def inverse_cascade_fraction(total, forcing):
+    """r = <f.v> / <f_F.v>: the share of the forcing's input kept by the flow (mean powers over a window)."""
+    f = float(np.mean(forcing))
+    return float(np.mean(total)) / f if f != 0 else float("nan")
+
+
+def structure_function(x, y, u, v, r_edges, period=None):
+    """S2 in each bin r_edges[i] < r <= r_edges[i+1] over all pairs of the given points: (S2, pair counts).
+    Exact weighted dual-tree counts (module docstring); `period` (Lx, Ly) for a periodic box (minimum image)."""
+    x, y, u, v = (np.asarray(a, float).ravel() for a in (x, y, u, v))
+    pts = np.column_stack([x, y])
+    if period is not None:
+        lo = np.array([x.min(), y.min()])
+        pts = np.mod(pts - lo, period)
+    tree = cKDTree(pts, boxsize=period)
+    r = np.asarray(r_edges, float)
+    ones = np.ones(x.size)
+    q = u * u + v * v
+
+    def pair_sum(wa, wb):
+        # count_neighbors over ordered pairs (a, b) and (b, a): halve; bins with cumulative=False
+        c = tree.count_neighbors(tree, r, weights=(wa, wb), cumulative=False)
+        return 0.5 * np.asarray(c, float)[1:]
+
+    n = pair_sum(ones, ones)
+    s = 2.0 * pair_sum(q, ones) - 2.0 * (pair_sum(u, u) + pair_sum(v, v))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        s2 = np.where(n > 0, s / n, np.nan)
+    return s2, n
+
+
+def literal_energy_spectrum(x, y, u, v, m, rho, kmax, half_width=1.0, centre=(0.0, 0.0), window=False,
+                            kind=None):
+    """(k, shell mean of |F[1/2 m v^2 - mean]|) (4.5.2), (4.5.4), (4.5.5): the transform Section 6.2.4 describes."""
+    x, y, u, v, m, rho = (np.asarray(a, float).ravel() for a in (x, y, u, v, m, rho))
+    if kind is not None:
+        f = np.asarray(kind).ravel() == 0
+        x, y, u, v, m, rho = (a[f] for a in (x, y, u, v, m, rho))
+    e = 0.5 * m * (u * u + v * v)
+    if window:
+        e = hann_window(x, y, e, m, rho, half_width=half_width, centre=centre)
+    else:
+        e = e - np.sum(e * m / rho) / np.sum(m / rho)
+    F = sph_fourier_transform(x, y, e, m, rho, kmax, half_width=half_width, centre=centre)
+    k, s, _ = shell_average(np.abs(F), reduce="mean")
+    return k, s
+
+
+def departure_wavenumber(spectrum, k_lo=8, k_hi=16, slope=-3.0, factor=2.0):
+    """The first shell above k_hi where E(k) exceeds `factor` times the k^slope line through its mean level over
+    k_lo..k_hi (where the direct-cascade range ends, Fig. 6.16), or nan if it never does."""
+    e = np.asarray(spectrum, float)
+    k = np.arange(e.size, dtype=float)
+    if e.size <= k_hi + 1:
+        return float("nan")
+    ref = k[k_lo:k_hi + 1] ** slope
+    level = np.exp(np.mean(np.log(np.maximum(e[k_lo:k_hi + 1], 1e-300) / ref)))
+    above = np.flatnonzero(e[k_hi + 1:] > factor * level * k[k_hi + 1:] ** slope)
+    return float(k_hi + 1 + above[0]) if above.size else float("nan")
+
+
+def peak_wavenumber(spectrum, kmin=1):
+    """The shell k >= kmin with the largest value."""
+    s = np.asarray(spectrum, float)
+    return int(kmin + np.argmax(s[kmin:]))
+
+
+# ----------------------------------------------------------------------------------------------------------
+# One run (netCDF layout of docs/interfaces.md) -> its chapter-6 summary
+# ----------------------------------------------------------------------------------------------------------
+FORCING_K = 8  # the forcing shell's centre: k~ = k / 8 (the thesis' normalised wavenumber)
+
+
+def nearest_index(times, wanted):
+    """Index of the entry of `times` nearest to `wanted`."""
+    return int(np.argmin(np.abs(np.asarray(times, float) - float(wanted))))
+
+
+def window_means(ds, lo, hi):
+    """Exact time averages over lo <= t <= hi (the nearest diagnostic rows) per unit mass, from the cumulative
+    terms: <f.v> = dE_kin/dt, <f_F.v> = dE_F/dt, <f_v.v> = -dD/dt (D the viscous dissipation; walls at rest), and
+    <f_p.v> the rest, which is the elastic exchange plus the ledger's residual. Also the window's (t0, t1)."""
+    t = np.asarray(ds["time"].values, float)
+    i0, i1 = nearest_index(t, lo), nearest_index(t, hi)
+    span = t[i1] - t[i0]
+    M = float(ds.attrs["fluid_mass"])
+
+    def rate(name, sign=1.0):
+        v = np.asarray(ds[name].values, float)
+        return sign * (v[i1] - v[i0]) / (M * span) if span > 0 else float("nan")
+
+    total = rate("kinetic_energy")
+    forcing = rate("forcing_energy") if "forcing_energy" in ds else 0.0
+    viscous = rate("viscous_energy", -1.0)
+    return {"total": total, "forcing": forcing, "viscous": viscous, "pressure": total - forcing - viscous,
+            "t0": float(t[i0]), "t1": float(t[i1])}
+
+
+def structure_fit(r_tilde, s2, lo, hi):
+    """Least-squares slope of log S2 against log r~ over lo <= r~ <= hi (nan with fewer than 3 bins)."""
+    r, s = np.asarray(r_tilde, float), np.asarray(s2, float)
+    sel = (r >= lo) & (r <= hi) & np.isfinite(s) & (s > 0)
+    if np.count_nonzero(sel) < 3:
+        return float("nan")
+    return float(np.polyfit(np.log(r[sel]), np.log(s[sel]), 1)[0])
+
+
+def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_times=(), spectrum_average=0.0,
+                structure_time=None, figure_times=(), radius_factor=2.0):
+    """Chapter-6 summary of one forced run as an xarray.Dataset (see the module docstring for the quantities):
+    series on `time` (energies, powers per unit mass), on `snapshot` (<omega^2>, L~ in both conventions, nu_eff),
+    spectra on (`spectrum`, `k`) for the nearest snapshots to `spectrum_times` (instantaneous and averaged over
+    `spectrum_average` time units around each), S2 on `r_bin` at `structure_time`, vorticity fields at
+    `figure_times` (fluid only) and the window statistics of Table 6.1 as attributes."""
+    import xarray as xr
+
+    from .turbulence import (angular_momentum, kinetic_energy, moment_of_inertia, normalised_angular_momentum)
+
+    a = ds.attrs
+    (xc, yc), half, rho_ref, h, dp = box_geometry(ds)
+    m = rho_ref * dp ** 2
+    kind = np.asarray(ds["kind"].values).astype(int)
+    fluid = kind == 0
+    periodic = bool(int(a.get("periodic_x", 0))) and bool(int(a.get("periodic_y", 0)))
+    period = (2 * half, float(a["domain_ymax"]) - float(a["domain_ymin"])) if periodic else None
+    origin = (float(a["domain_xmin"]), float(a["domain_ymin"]))
+    ts = np.asarray(ds["snapshot_time"].values, float)
+    t = np.asarray(ds["time"].values, float)
+    pw = powers_per_mass(ds)
+
+    def snap(i):
+        s = ds.isel(snapshot=i)
+        return tuple(np.asarray(s[k].values, float) for k in ("x", "y", "u", "v", "rho"))
+
+    omega2, L_thesis, L_rigid, nu_eff, energy = [], [], [], [], []
+    omega_fields = {}
+    fig_idx = sorted({nearest_index(ts, ft) for ft in figure_times if ft <= ts[-1] + 1e-9})
+    for i in range(ts.size):
+        x, y, u, v, rho = snap(i)
+        w = vorticity(x, y, u, v, h, radius_factor=radius_factor, period=period, origin=origin)
+        w2 = mean_square_vorticity(w, kind)
+        E = kinetic_energy(m, u, v, kind)
+        L = angular_momentum(x, y, u, v, m, (xc, yc), kind)
+        omega2.append(w2)
+        energy.append(E)
+        L_thesis.append(normalised_angular_momentum(L, E, convention="thesis", density=rho_ref))
+        L_rigid.append(normalised_angular_momentum(L, E, moment_of_inertia(x, y, m, (xc, yc), kind)))
+        j = nearest_index(t, ts[i])
+        nu_eff.append(effective_viscosity(pw["forcing"][j], pw["total"][j], w2) if w2 > 0 else np.nan)
+        if i in fig_idx:
+            omega_fields[i] = (x[fluid], y[fluid], w[fluid], np.hypot(u[fluid], v[fluid]))
+    omega2, nu_eff = np.asarray(omega2), np.asarray(nu_eff)
+
+    data = {
+        "kinetic_energy": ("time", np.asarray(ds["kinetic_energy"].values, float)),
+        "elastic_energy": ("time", np.asarray(ds["elastic_energy"].values, float)),
+        "viscous_energy": ("time", np.asarray(ds["viscous_energy"].values, float)),
+        "smoothing_energy": ("time", np.asarray(ds["smoothing_energy"].values, float)),
+        "energy_residual": ("time", np.asarray(ds["energy_residual"].values, float)),
+        "forcing_energy": ("time", np.asarray(ds["forcing_energy"].values, float) if "forcing_energy" in ds
+                           else np.zeros(t.size)),
+        **{f"{k}_power": ("time", v) for k, v in pw.items()},
+        "snapshot_energy": ("snapshot", np.asarray(energy)),
+        "omega2": ("snapshot", omega2),
+        "L_tilde_thesis": ("snapshot", np.asarray(L_thesis)),
+        "L_tilde": ("snapshot", np.asarray(L_rigid)),
+        "nu_eff": ("snapshot", nu_eff),
+    }
+    coords = {"time": t, "snapshot_time": ("snapshot", ts)}
+    attrs = {k: a[k] for k in ("scene", "config", "solver_hash", "git_commit", "n_fluid", "n_boundary", "n_steps",
+                               "wall_time_s", "nu", "dp", "h", "fluid_mass", "rho_ref", "sound_speed",
+                               "forcing_power_bound", "forcing", "failure") if k in a}
+    import yaml
+
+    cfg = yaml.safe_load(a.get("config", "")) or {}
+    attrs["method"] = str(cfg.get("method", "?"))
+    attrs["periodic"] = int(periodic)
+    attrs["n_side"] = int(round(2 * half / dp))
+    attrs["t_end"] = float(t[-1])
+
+    # Table 6.1: window means (exact, from the cumulative terms), stds over the samples in the window
+    wm = window_means(ds, *window)
+    in_t = window_mask(t, wm["t0"], wm["t1"])
+    in_s = window_mask(ts, wm["t0"], wm["t1"])
+    w2_mean = float(np.mean(omega2[in_s])) if np.any(in_s) else float("nan")
+    nu_w = (wm["forcing"] - wm["total"]) / w2_mean if w2_mean > 0 else float("nan")
+    attrs.update({"window_t0": wm["t0"], "window_t1": wm["t1"], "window_snapshots": int(np.count_nonzero(in_s)),
+                  "fv_mean": wm["total"], "fFv_mean": wm["forcing"], "fvv_mean": wm["viscous"],
+                  "fpv_mean": wm["pressure"], "omega2_mean": w2_mean, "nu_eff_mean": nu_w,
+                  "fv_std": mean_std(pw["total"][in_t])[1], "fFv_std": mean_std(pw["forcing"][in_t])[1],
+                  "fpv_std": mean_std(pw["pressure"][in_t])[1], "omega2_std": mean_std(omega2[in_s])[1],
+                  "nu_eff_std": mean_std(nu_eff[in_s])[1]})
+    attrs["nu_eff_over_nu"] = nu_w / float(a["nu"])
+    attrs["nu_eff_over_nu_std"] = attrs["nu_eff_std"] / float(a["nu"])
+    cw = window_means(ds, *cascade_window)
+    attrs.update({"cascade_t0": cw["t0"], "cascade_t1": cw["t1"],
+                  "cascade_r": cw["total"] / cw["forcing"] if cw["forcing"] else float("nan")})
+    ef = float(data["forcing_energy"][1][-1])
+    attrs["residual_over_forcing"] = float(data["energy_residual"][1][-1]) / ef if ef else float("nan")
+    attrs["mean_forcing_power"] = ef / (float(a["fluid_mass"]) * float(t[-1])) if t[-1] > 0 else float("nan")
+    attrs["kinetic_energy_end"] = float(data["kinetic_energy"][1][-1])
+    attrs["elastic_energy_mean"] = float(np.mean(data["elastic_energy"][1][t >= 0.5 * t[-1]]))
+
+    # spectra (Hann window in a walled box), k = 0..n/2
+    n_side = attrs["n_side"]
+    kmax = max(n_side // 2, FORCING_K + 1)
+    spec_idx = [nearest_index(ts, st) for st in spectrum_times if st <= ts[-1] + 1e-9]
+    if spec_idx:
+        rows = {"E": [], "E_avg": [], "literal": [], "literal_avg": []}
+        for i in spec_idx:
+            group = [i] if spectrum_average <= 0 else \
+                [j for j in range(ts.size) if abs(ts[j] - ts[i]) <= 0.5 * spectrum_average + 1e-9]
+            es, ls = [], []
+            for j in group:
+                x, y, u, v, rho = snap(j)
+                kk, e = energy_spectrum(x, y, u, v, m, rho, kmax, half, (xc, yc), kind, window=not periodic)
+                _, lit = literal_energy_spectrum(x, y, u, v, np.full(x.size, m), rho, kmax, half, (xc, yc),
+                                                 window=not periodic, kind=kind)
+                es.append(e)
+                ls.append(lit)
+                if j == i:
+                    rows["E"].append(e)
+                    rows["literal"].append(lit)
+            rows["E_avg"].append(np.mean(es, axis=0))
+            rows["literal_avg"].append(np.mean(ls, axis=0))
+        for k_, v_ in rows.items():
+            data[f"spectrum_{k_}"] = (("spectrum", "k"), np.asarray(v_))
+        coords["k"] = np.arange(kmax + 1)
+        coords["spectrum_time"] = ("spectrum", ts[spec_idx])
+        attrs["spectrum_average"] = float(spectrum_average)
+        first = np.asarray(rows["E"][0])
+        # the thesis' test of which spectrum it plotted: where the first one peaks at or above the forcing scale
+        attrs["first_spectrum_peak_E"] = peak_wavenumber(first, FORCING_K) / FORCING_K
+        attrs["first_spectrum_peak_literal"] = peak_wavenumber(np.asarray(rows["literal"][0]), FORCING_K) / FORCING_K
+        attrs["final_departure_k_tilde"] = departure_wavenumber(np.asarray(rows["E"][-1])) / FORCING_K
+
+    # S2 over every fluid pair at the snapshot nearest structure_time
+    if structure_time is not None and structure_time <= ts[-1] + 1e-9:
+        i = nearest_index(ts, structure_time)
+        x, y, u, v, rho = snap(i)
+        edges = dp * np.geomspace(0.5, 2 * half / dp, 41)
+        s2, npairs = structure_function(x[fluid], y[fluid], u[fluid], v[fluid], edges, period=period)
+        r_tilde = np.sqrt(edges[1:] * edges[:-1]) / dp
+        data["S2"] = ("r_bin", s2)
+        data["S2_pairs"] = ("r_bin", npairs)
+        coords["r_tilde"] = ("r_bin", r_tilde)
+        r_f = 2 * half / FORCING_K / dp  # the forcing wavelength 2L/8 in particle spacings
+        attrs.update({"structure_time": float(ts[i]), "r_tilde_forcing": r_f,
+                      "S2_slope_small": structure_fit(r_tilde, s2, 2.0, r_f),
+                      "S2_slope_large": structure_fit(r_tilde, s2, r_f, min(4 * r_f, 0.5 * n_side))})
+
+    out = xr.Dataset(data, coords=coords, attrs=attrs)
+    if omega_fields:
+        n_max = max(f[0].size for f in omega_fields.values())
+        order = sorted(omega_fields)
+        for name, col in (("field_x", 0), ("field_y", 1), ("field_omega", 2), ("field_speed", 3)):
+            arr = np.full((len(order), n_max), np.nan)
+            for r_, i in enumerate(order):
+                arr[r_, :omega_fields[i][col].size] = omega_fields[i][col]
+            out[name] = (("field", "field_particle"), arr)
+        out = out.assign_coords(field_time=("field", ts[order]))
+    return out

@@ -1,0 +1,161 @@
+"""Chapter 6 captions (forced turbulence): what this profile reduced, and each figure's thesis numbers beside ours,
+computed from the run summaries (analysis.forced.run_summary). ``runs``: list of (name, summary), main first."""
+from __future__ import annotations
+
+import math
+
+from analysis.literature import LITERATURE as L
+
+from .common import isfinite
+
+
+def _f(v, fmt=".3g"):
+    return format(float(v), fmt) if v is not None and isfinite(float(v)) else "–"
+
+
+def forced_reduction(main):
+    """What the main run reduced against the thesis' (300², t = 375)."""
+    a = main.attrs
+    n, t_end = int(a["n_side"]), float(a["t_end"])
+    parts = []
+    if n < L["ch6_n"].value:
+        parts.append(f"{n}² fluid particles instead of {L['ch6_n']} (h = {float(a['h']):.3g} instead of 0.013; the "
+                     f"forcing wavelength 2L/8 is {0.25 / float(a['dp']):.3g} particle spacings instead of 37.5)")
+    if t_end < 375:
+        parts.append(f"the walled run ends at t = {t_end:g} instead of 375 (the thesis' kinetic energy levels off "
+                     f"only after t ≈ 180 and L̃ reaches {L['ch6_L_late']})")
+    if not parts:
+        return "The main run has the thesis' resolution and length."
+    return "Reduced for this profile: " + "; ".join(parts) + "."
+
+
+def forcing_power_bound_text(main):
+    a = main.attrs
+    bound, mean = float(a.get("forcing_power_bound", math.nan)), float(a.get("mean_forcing_power", math.nan))
+    thesis = L["t61_fFv_walls"].value
+    text = (f"With A = {L['ch6_A']}, τ = {L['ch6_tau']} and the 108 integer vectors 7 ≤ |k| ≤ 9 the forcing can "
+            f"give at most ⟨|F|²⟩τ = {bound:.3g} per unit mass (a fluid at rest, no dissipation); our main run took "
+            f"{mean:.3g} on average, the thesis measured ⟨f_F·v⟩ = {thesis:g} (Table 6.1), "
+            f"{thesis / bound:.1f} times the bound. ")
+    if isfinite(mean) and mean <= 1.05 * bound:
+        text += ("The thesis' forcing power cannot come from the forcing as the text states it; its amplitudes, mode "
+                 "set or normalisation must have differed (the keys forcing_modes and forcing_factor, power ∝ "
+                 "factor², let a profile try: a factor √(0.185/bound) would match the power).")
+    return text
+
+
+def forced_power(runs):
+    main = runs[0][1]
+    return ("Forcing power per unit mass ⟨f_F·v⟩(t) (the last step's Σ m F·v over the fluid mass, every diagnostic "
+            "step) and the cumulative forcing energy E_F (cf. thesis Fig. 6.3: 'the variance of this term is quite "
+            "significant', with a steady mean). " + forcing_power_bound_text(main))
+
+
+def forced_energy(runs):
+    main = runs[0][1].attrs
+    parts = [f"Energy budget (cf. Fig. 6.5). The thesis' main run has E(60) {L['ch6_E_t60']}, levels off at E "
+             f"{L['ch6_E_steady']} (Molenaar et al.'s pseudo-spectral runs: E = {L['molenaar_E']}), an elastic energy "
+             f"{L['ch6_elastic']} and loses {L['ch6_energy_loss']}."]
+    for name, s in runs:
+        a = s.attrs
+        parts.append(f"{name}: E({float(a['t_end']):g}) = {_f(a['kinetic_energy_end'])}, mean elastic energy over the "
+                     f"second half {_f(a['elastic_energy_mean'])}, ledger residual / E_F = "
+                     f"{_f(a['residual_over_forcing'], '.2e')}.")
+    e_end = float(main["kinetic_energy_end"])
+    if float(main["t_end"]) >= 60 and isfinite(e_end):
+        ratio = e_end / L["ch6_E_t60"].value
+        parts.append(f"At t = 60 our main run holds {ratio:.2g} times the thesis' kinetic energy.")
+    return " ".join(parts)
+
+
+def forced_angular_momentum(runs):
+    a = runs[0][1]
+    late = float(a["L_tilde_thesis"].values[-1])
+    return (f"Normalised angular momentum L̃ = L/√(4ρE) as the thesis defines it (solid) and by the rigid rotation of "
+            f"the same mass and energy, √(16ρE/3) on the square (dashed; the thesis' normalisation is √(4/3) times "
+            f"smaller, so its L̃ is larger). Thesis: rises to 0.1 at t ≈ 40, then {L['ch6_L_late']}; Molenaar et al. "
+            f"{L['molenaar_L']}. Ours at t = {float(a.attrs['t_end']):g}: L̃ = {late:.2f} (thesis normalisation).")
+
+
+def forced_vorticity(main):
+    return ("Vorticity of the main run, clipped at ±10 as the thesis' Fig. 6.4, at the snapshot nearest each figure "
+            "time. Thesis: eddies grow over 0–30 and level off; three to four rotating sections over 30–70; one large "
+            "velocity structure from t ≈ 65–70; no monopole (Molenaar et al.: a monopole by t ≈ 10). "
+            + forced_reduction(main))
+
+
+def forced_spectra(main):
+    a = main.attrs
+    pE, pL = a.get("first_spectrum_peak_E"), a.get("first_spectrum_peak_literal")
+    t0 = float(main["spectrum_time"].values[0])
+    which = ("the literal transform of ½mv² (its peak is at k̃ = 2, E(k)'s at the forcing)"
+             if pL is not None and abs(float(pL) - 2) <= 0.5 and abs(float(pE) - 1) <= 0.25
+             else "neither reading clearly")
+    return (f"Kinetic-energy spectra against k̃ = k/8 (forcing at k̃ = 1), Hann-windowed in the walled box (4.5.5): "
+            f"(a) the standard E(k) whose shells sum to E, (b) the shell mean of |F[½mv² − mean]|, the transform "
+            f"Section 6.2.4 describes. The thesis' earliest spectrum 'is dominated by a peak at "
+            f"{L['ch6_peak_t02']}'. At t = {t0:g} ours peaks (for k̃ ≥ 1) at k̃ = {_f(pE, '.3g')} in E(k) and at "
+            f"k̃ = {_f(pL, '.3g')} in (b): the thesis' figure matches {which}. The thesis finds "
+            f"{L['ch6_spectrum_slope']} at t = 47.3 and a flattening above k̃ = 4.5 (8.3 Δp); at {int(a['n_side'])}² "
+            f"8.3 Δp is k̃ = {int(a['n_side']) / 8.3 / 8:.2g}.")
+
+
+def forced_structure(main):
+    a = main.attrs
+    return (f"Second-order structure function ⟨|v_a − v_b|²⟩ over every fluid pair (exact weighted dual-tree pair "
+            f"counts), against r̃ = r/Δp, at t = {_f(a.get('structure_time'), 'g')}; r̃_f = "
+            f"{_f(a.get('r_tilde_forcing'))} is the forcing wavelength. Theory: r² below r_f, r^(2/3) above. Thesis "
+            f"(Fig. 6.11): slopes {L['ch6_S2_small']} and {L['ch6_S2_large']}. Ours (fits over 2 ≤ r̃ ≤ r̃_f and "
+            f"r̃_f ≤ r̃ ≤ 4 r̃_f): {_f(a.get('S2_slope_small'), '.2f')} and {_f(a.get('S2_slope_large'), '.2f')}.")
+
+
+def forced_table(runs):
+    return ("Table 6.1: effective viscosity ν_eff = (⟨f_F·v⟩ − ⟨f·v⟩)/⟨ω²⟩ (6.4.5) and the spatial averages per unit "
+            "mass. Window means are exact time averages from the cumulative energies (⟨f·v⟩ = ΔE/Δt, ⟨f_F·v⟩ = ΔE_F/Δt,"
+            " ⟨f_v·v⟩ from the dissipation, ⟨f_p·v⟩ the rest, which is the elastic exchange); ± is the standard "
+            "deviation of the samples in the window (diagnostic steps for the powers, snapshots for ⟨ω²⟩ and ν_eff). "
+            "⟨ω²⟩ is the least-squares vorticity (5.3.1), smoothed over 2h, which biases it low and ν_eff high. The "
+            "thesis' rows are its Wendland runs (walls, periodic). Its cubic-spline rows only add up with ν = 3e-4, "
+            "not the 5e-4 the text states, so ν_eff is shown absolute too. The power bound ⟨|F|²⟩τ of the forcing as "
+            "stated is beside the measured mean power; r = ΔE/ΔE_F over the cascade window (thesis periodic: "
+            f"{L['ch6_r_periodic']}; Tran & Bowman {L['tran_bowman_r']}).")
+
+
+def _energy_at(summary, t):
+    import numpy as np
+
+    return float(np.interp(t, summary["time"].values, summary["kinetic_energy"].values))
+
+
+SWEEP_THESIS = {
+    "sound_speed": lambda: (f"Thesis (300², Δt = h/(100 v_m) for every c): a higher sound speed weakens the inverse "
+                            f"cascade, {L['ch6_cs_none']}; E(60) {L['ch6_cs_E60']}, against {L['ch6_E_t60']} in the "
+                            f"main run at Δt = h/(25 v_m)."),
+    "resolution": lambda: (f"Thesis (spectra at t = 19.2 scaled to overlap): the spectrum leaves k⁻³ at "
+                           f"{L['ch6_res_dev_300']} and {L['ch6_res_dev_1000']}."),
+    "h_over_dp": lambda: (f"Thesis (300², to t = 60): {L['ch6_hdp4_gain']}; {L['ch6_hdp13_E']}."),
+    "viscosity": lambda: (f"Thesis: {L['ch6_visc_monaghan']}; {L['ch6_visc_cleary']} (Cleary taken literally, which "
+                          f"is 1.24 times as viscous as its calibration to ν: the run here uses cleary_literal)."),
+}
+
+
+def forced_sweep(sweep, runs):
+    """Caption of one sweep figure: the thesis' finding, then ours at the runs' common end time."""
+    from analysis.forced import departure_wavenumber
+
+    tc = min(float(s.attrs["t_end"]) for _, s in runs)
+    ours = []
+    for name, s in runs:
+        text = f"{name}: E({tc:g}) = {_energy_at(s, tc):.3g}"
+        if sweep == "resolution":
+            import numpy as np
+
+            times = np.asarray(s["spectrum_time"].values, float)
+            i = int(np.argmin(np.abs(times - tc)))
+            kd = departure_wavenumber(np.asarray(s["spectrum_E"].values[i], float)) / 8
+            n = int(s.attrs["n_side"])
+            text += (f", leaves k⁻³ at k̃ = {kd:.3g} ({n / (8 * kd):.3g} Δp)" if isfinite(kd)
+                     else ", does not leave k⁻³ by a factor 2 within its range")
+        ours.append(text)
+    return (f"{SWEEP_THESIS[sweep]()} Ours, each run to its own end, compared at t = {tc:g}: " + "; ".join(ours)
+            + ". The spectra (c) are the Parseval E(k) at the snapshot nearest that time.")

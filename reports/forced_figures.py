@@ -1,0 +1,252 @@
+"""Chapter-6 figure builders: run summaries of analysis.forced.run_summary in, matplotlib Figures out.
+
+``runs`` is a list of (name, summary Dataset) with the main run first. Every figure draws the thesis' numbers
+(analysis.literature) beside ours: reference lines or markers labelled "thesis".
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from analysis.forced import FORCING_K
+from analysis.literature import LITERATURE as L
+
+from .style import PANEL_2x2, SINGLE, WIDE, new_figure, variant_styles
+
+
+def _styles(runs):
+    return variant_styles([name for name, _ in runs])
+
+
+def _label(name, s):
+    return f"{name} ({s.attrs.get('n_side', '?')}², {s.attrs.get('method', '?')})"
+
+
+def _t(s):
+    return np.asarray(s["time"].values, float)
+
+
+def forced_power(runs):
+    """Fig. 6.3: (a) forcing power per unit mass <f_F.v>(t) with the run's bound <|F|^2> tau and Table 6.1's
+    mean; (b) cumulative forcing energy E_F(t)."""
+    fig, ax = new_figure(WIDE, 1, 2)
+    st = _styles(runs)
+    for name, s in runs:
+        t = _t(s)
+        ax[0, 0].plot(t, s["forcing_power"].values, lw=0.5, alpha=0.7, color=st[name]["color"], label=_label(name, s))
+        ax[0, 1].plot(t, s["forcing_energy"].values, color=st[name]["color"], label=_label(name, s))
+    s0 = runs[0][1]
+    bound = float(s0.attrs.get("forcing_power_bound", np.nan))
+    ax[0, 0].axhline(bound, color="k", ls="--", lw=1, label=f"bound ⟨|F|²⟩τ = {bound:.3f}")
+    thesis = L["t61_fFv_walls"].value
+    ax[0, 0].axhline(thesis, color="0.4", ls=":", lw=1.2, label=f"thesis ⟨f_F·v⟩ = {thesis:g} (Table 6.1)")
+    ax[0, 0].set(xlabel="t", ylabel="⟨f_F · v⟩ per unit mass", title="(a) forcing power")
+    lo, hi = ax[0, 0].get_ylim()
+    ax[0, 0].set_ylim(lo, hi + 0.45 * (hi - lo))  # room for the legend above the series
+    t_end = float(_t(s0)[-1])
+    tt = np.array([0.0, t_end])
+    ax[0, 1].plot(tt, thesis * float(s0.attrs["fluid_mass"]) * tt, color="0.4", ls=":", lw=1.2,
+                  label="thesis mean power × M t")
+    ax[0, 1].set(xlabel="t", ylabel="E_F", title="(b) cumulative forcing energy")
+    for a in ax[0]:
+        a.legend(loc="best")
+    return fig
+
+
+def forced_energy(runs):
+    """Fig. 6.5: kinetic, elastic, forcing and viscous energies and the ledger's residual."""
+    fig, ax = new_figure(WIDE, 1, 2)
+    st = _styles(runs)
+    for name, s in runs:
+        t, c = _t(s), st[name]["color"]
+        ax[0, 0].plot(t, s["kinetic_energy"].values, color=c, label=f"{_label(name, s)}: kinetic")
+        ax[0, 0].plot(t, s["elastic_energy"].values, color=c, ls="--", lw=1, label="elastic")
+        ax[0, 1].plot(t, s["forcing_energy"].values, color=c, label=f"{name}: forcing E_F")
+        ax[0, 1].plot(t, s["viscous_energy"].values, color=c, ls="--", label=f"{name}: viscous D")
+        ax[0, 1].plot(t, 100 * np.asarray(s["energy_residual"].values), color=c, ls=":", label=f"{name}: residual × 100")
+    ax[0, 0].axhline(L["ch6_E_steady"].value, color="0.4", ls=":", label=f"thesis E {L['ch6_E_steady']}")
+    ax[0, 0].plot([60.0], [L["ch6_E_t60"].value], "k*", ms=9, label=f"thesis E(60) {L['ch6_E_t60']}")
+    ax[0, 0].set(xlabel="t", ylabel="energy", title="(a) kinetic and elastic energy (cf. Fig. 6.5c)")
+    ax[0, 1].set(xlabel="t", ylabel="energy", title="(b) forcing in, viscous out (cf. Fig. 6.5b)")
+    lo, hi = ax[0, 0].get_ylim()
+    ax[0, 0].set_ylim(lo, hi + 0.6 * (hi - lo))  # room for the legend above the thesis' line
+    for a in ax[0]:
+        a.legend(loc="upper left", fontsize=7)
+    return fig
+
+
+def forced_angular_momentum(runs):
+    """Fig. 6.6: L~(t) in the thesis' normalisation sqrt(4 rho E) (solid) and the rigid rotation's (dashed), for
+    the walled runs (a periodic box has no centre to turn about)."""
+    fig, ax = new_figure(SINGLE)
+    a = ax[0, 0]
+    st = _styles(runs)
+    for name, s in runs:
+        if int(s.attrs.get("periodic", 0)):
+            continue
+        t = np.asarray(s["snapshot_time"].values, float)
+        a.plot(t, s["L_tilde_thesis"].values, color=st[name]["color"], label=f"{_label(name, s)}, L/√(4ρE)")
+        a.plot(t, s["L_tilde"].values, color=st[name]["color"], ls="--", lw=1, label="rigid-rotation normalisation")
+    a.axhline(L["ch6_L_late"].value, color="0.4", ls=":", label=f"thesis {L['ch6_L_late']}")
+    for sign in (1, -1):
+        a.axhline(sign * L["molenaar_L"].value, color="0.7", ls="-.", lw=1,
+                  label=f"Molenaar et al. {L['molenaar_L']}" if sign > 0 else None)
+    a.set(xlabel="t", ylabel="L̃", ylim=(-1, 1), title="normalised angular momentum (cf. Fig. 6.6)")
+    a.legend(loc="best", fontsize=7)
+    return fig
+
+
+def forced_vorticity(summary, clip=10.0):
+    """Fig. 6.4: vorticity (clipped at +-clip as the thesis) of the main run at the field times."""
+    times = np.asarray(summary["field_time"].values, float)
+    n = times.size
+    ncols = min(n, 3)
+    nrows = int(np.ceil(n / ncols))
+    fig, ax = new_figure((3.2 * ncols, 3.0 * nrows), nrows, ncols)
+    npart = int(summary.attrs.get("n_side", 100)) ** 2
+    size = max(0.3, 4000.0 / npart)
+    for i in range(nrows * ncols):
+        a = ax[i // ncols, i % ncols]
+        a.set_aspect("equal")
+        if i >= n:
+            a.axis("off")
+            continue
+        x, y, w = (np.asarray(summary[k].values[i], float) for k in ("field_x", "field_y", "field_omega"))
+        ok = np.isfinite(x)
+        sc = a.scatter(x[ok], y[ok], c=np.clip(w[ok], -clip, clip), s=size, cmap="RdBu_r", vmin=-clip, vmax=clip,
+                       linewidths=0, rasterized=True)
+        a.set(xlim=(-1, 1), ylim=(-1, 1), title=f"t = {times[i]:.3g}", xticks=[], yticks=[])
+        a.grid(False)
+    fig.colorbar(sc, ax=ax.ravel().tolist(), shrink=0.8, label=f"ω (clipped at ±{clip:g})")
+    return fig
+
+
+def _power_line(ax, k0, k1, y0, p, kmax=np.inf, **kw):
+    """y0 (k/k0)^p over k0..k1, cut at kmax (the data's range); nothing if the cut leaves no range."""
+    k1 = min(k1, kmax)
+    if k1 <= k0:
+        return
+    k = np.array([k0, k1])
+    ax.plot(k, y0 * (k / k0) ** p, **kw)
+
+
+def _k_ticks(ax, kmax):
+    from matplotlib.ticker import FixedLocator, NullFormatter, NullLocator
+
+    ticks = [t for t in (0.125, 0.25, 0.5, 1, 2, 4, 8) if t <= kmax * 1.01]
+    ax.xaxis.set_major_locator(FixedLocator(ticks))
+    ax.xaxis.set_major_formatter(lambda v, _: f"{v:g}")
+    ax.xaxis.set_minor_locator(NullLocator())
+    ax.xaxis.set_minor_formatter(NullFormatter())
+
+
+def forced_spectra(summary):
+    """Fig. 6.7: the two readings of the 'kinetic energy spectrum' against k~ = k/8 at the spectrum times: the
+    Parseval E(k) (left) and the literal shell mean of |F[1/2 m v^2]| that Section 6.2.4 describes (right), the
+    late ones averaged over the summary's spectrum_average, with k^-5/3 and k^-3 lines."""
+    fig, ax = new_figure(WIDE, 1, 2)
+    k = np.asarray(summary["k"].values, float)
+    kt = k / FORCING_K
+    times = np.asarray(summary["spectrum_time"].values, float)
+    avg = float(summary.attrs.get("spectrum_average", 0.0))
+    st = variant_styles([f"{t:g}" for t in times])
+    for j, (var, title) in enumerate((("E", "(a) E(k), Parseval"), ("literal", "(b) |F[½mv²]|, the thesis' text"))):
+        a = ax[0, j]
+        for i, t in enumerate(times):
+            late = i == times.size - 1 and avg > 0
+            y = np.asarray(summary[f"spectrum_{var}{'_avg' if late else ''}"].values[i], float)
+            lab = f"t = {t:g}" + (f" (mean over {avg:g})" if late else "")
+            a.loglog(kt[1:], y[1:], color=st[f"{t:g}"]["color"], label=lab)
+        ref = np.asarray(summary[f"spectrum_{var}"].values[-1], float)
+        y1 = ref[FORCING_K] if ref[FORCING_K] > 0 else np.nanmax(ref)
+        top = kt[-1]
+        _power_line(a, 1.0, 4.5, y1, -3.0, top, color="k", ls="--", lw=1, label="k⁻³")
+        _power_line(a, 1.0, 4.5, y1, L["ch6_spectrum_slope"].value, top, color="0.5", ls=":", lw=1.2,
+                    label=f"thesis {L['ch6_spectrum_slope']}")
+        _power_line(a, 0.2, 1.0, y1 * 5 ** (5 / 3), -5 / 3, top, color="k", ls="-.", lw=1, label="k⁻⁵ᐟ³")
+        if top >= 2.0:
+            a.axvline(2.0, color="0.7", lw=0.8)
+        _k_ticks(a, top)
+        a.set(xlabel="k̃ = k/8", ylabel=var, title=title)
+        a.legend(loc="lower left", fontsize=7)
+    return fig
+
+
+def forced_structure(summary):
+    """Fig. 6.11: S2(r~) with the theory's r^2 and r^(2/3), the thesis' fitted 1.7 and 1.0, and our fits."""
+    fig, ax = new_figure(SINGLE)
+    a = ax[0, 0]
+    r = np.asarray(summary["r_tilde"].values, float)
+    s2 = np.asarray(summary["S2"].values, float)
+    ok = np.isfinite(s2) & (s2 > 0)
+    a.loglog(r[ok], s2[ok], "o-", ms=3, label=f"S2 at t = {summary.attrs.get('structure_time', float('nan')):g}")
+    rf = float(summary.attrs["r_tilde_forcing"])
+    a.axvline(rf, color="0.6", lw=0.8, label=f"r̃_f = {rf:.3g} (thesis 37.5 at 300²)")
+    y_f = np.interp(rf, r[ok], s2[ok]) if np.any(ok) else 1.0
+    for p0, p1, slope, style, label in (
+            (2.0, rf, 2.0, "--", "r² (theory)"), (rf, 4 * rf, 2 / 3, "-.", "r^2/3 (theory)"),
+            (2.0, rf, L["ch6_S2_small"].value, ":", f"thesis slope {L['ch6_S2_small']}"),
+            (rf, 4 * rf, L["ch6_S2_large"].value, ":", f"thesis slope {L['ch6_S2_large']}")):
+        rr = np.array([p0, p1])
+        a.plot(rr, y_f * (rr / rf) ** slope, ls=style, color="0.3" if "theory" in label else "0.6", lw=1, label=label)
+    ours = (summary.attrs.get("S2_slope_small"), summary.attrs.get("S2_slope_large"))
+    a.set(xlabel="r̃ = r/Δp", ylabel="⟨|δv|²⟩",
+          title=f"structure function (cf. Fig. 6.11); our slopes {ours[0]:.2f} / {ours[1]:.2f}")
+    a.legend(loc="lower right", fontsize=7)
+    return fig
+
+
+SWEEP_TITLES = {"sound_speed": "sound speed (cf. Figs. 6.13, 6.15)", "resolution": "resolution (cf. Fig. 6.16)",
+                "h_over_dp": "h/Δp (cf. Figs. 6.17, 6.19)", "viscosity": "viscosity form (cf. Fig. 6.20)"}
+
+
+def common_time(runs):
+    """The latest time every run of a sweep reached."""
+    return min(float(s.attrs["t_end"]) for _, s in runs)
+
+
+def spectrum_at(summary, t):
+    """(k~, E(k)) of the summary's spectrum nearest time t."""
+    times = np.asarray(summary["spectrum_time"].values, float)
+    i = int(np.argmin(np.abs(times - t)))
+    return (np.asarray(summary["k"].values, float) / FORCING_K,
+            np.asarray(summary["spectrum_E"].values[i], float), float(times[i]))
+
+
+def forced_sweep(sweep, runs):
+    """One Section 6.3 sweep: (a) E(t), (b) E_F(t), (c) E(k) at the runs' common end time (scaled to meet at the
+    forcing scale for the resolution sweep, as the thesis' Fig. 6.16), with the thesis' numbers."""
+    fig, ax = new_figure((13.0, 4.0), 1, 3)
+    st = variant_styles([name for name, _ in runs])
+    tc = common_time(runs)
+    for name, s in runs:
+        c = st[name]["color"]
+        t = np.asarray(s["time"].values, float)
+        ax[0, 0].plot(t, s["kinetic_energy"].values, color=c, label=name)
+        ax[0, 1].plot(t, s["forcing_energy"].values, color=c, label=name)
+        kt, e, ts = spectrum_at(s, tc)
+        if sweep == "resolution" and e[FORCING_K] > 0:
+            e = e / e[FORCING_K]
+        ax[0, 2].loglog(kt[1:], e[1:], color=c, label=f"{name} (t = {ts:g})")
+    if sweep == "viscosity":
+        for key in ("ch6_visc_monaghan", "ch6_visc_cleary"):
+            ax[0, 0].axhline(L[key].value, color="0.5", ls=":", lw=1)
+            ax[0, 0].annotate(f"thesis {L[key]}", (0.02, L[key].value), xycoords=("axes fraction", "data"),
+                              fontsize=7, va="bottom")
+    if sweep == "h_over_dp":
+        ax[0, 0].axhline(L["ch6_hdp13_E"].value, color="0.5", ls=":", lw=1, label=f"thesis: {L['ch6_hdp13_E']}")
+    if sweep == "sound_speed" and tc >= 60:
+        ax[0, 0].plot([60.0], [L["ch6_cs_E60"].value], "k*", ms=9, label=f"thesis {L['ch6_cs_E60']}")
+    if sweep == "resolution":
+        for key in ("ch6_res_dev_300", "ch6_res_dev_1000"):
+            ax[0, 2].axvline(L[key].value, color="0.5", ls=":", lw=1)
+            ax[0, 2].annotate(f"thesis {L[key]}", (L[key].value, 0.97), xycoords=("data", "axes fraction"),
+                              fontsize=7, rotation=90, va="top", ha="right")
+    kmax = min(float(s["k"].values[-1]) for _, s in runs) / FORCING_K
+    ax[0, 0].set(xlabel="t", ylabel="kinetic energy E", title=f"(a) {SWEEP_TITLES.get(sweep, sweep)}")
+    ax[0, 1].set(xlabel="t", ylabel="forcing energy E_F", title="(b) cumulative forcing energy")
+    ax[0, 2].set(xlabel="k̃ = k/8", ylabel="E(k)" + (" / E(k̃ = 1)" if sweep == "resolution" else ""),
+                 title=f"(c) spectra at t ≈ {tc:g}")
+    _k_ticks(ax[0, 2], max(kmax, 1.0))
+    for a in ax[0]:
+        a.legend(loc="best", fontsize=7)
+    return fig

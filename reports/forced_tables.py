@@ -1,0 +1,52 @@
+"""Chapter-6 tables: Table 6.1 (effective viscosity and the power budget) from run summaries, thesis beside ours."""
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+
+from analysis.literature import LITERATURE as L
+
+
+def _pm(mean, std):
+    if mean is None or (isinstance(mean, float) and math.isnan(mean)):
+        return "–"
+    return f"{mean:.4g} ± {std:.2g}" if std is not None and not math.isnan(std) else f"{mean:.4g}"
+
+
+def _thesis(periodic):
+    sfx = "periodic" if periodic else "walls"
+    return {k: L[f"t61_{k}_{sfx}"].text for k in ("nu_ratio", "fv", "fFv", "w2", "fpv")}
+
+
+def forced_table(rows):
+    """``rows``: (name, role, summary, path) per run. One row per run: ours (mean ± std over the window) beside the
+    thesis' Wendland row of the same boundary; nu_eff absolute too, because Table 6.1's cubic rows only add up
+    with nu = 3e-4 (chapter inventory); the forcing's analytic power bound beside the measured mean power."""
+    out = []
+    for name, role, s, path in rows:
+        a = s.attrs
+        periodic = bool(int(a.get("periodic", 0)))
+        th = _thesis(periodic)
+        nu = float(a["nu"])
+        thesis_ratio = L["t61_nu_ratio_periodic" if periodic else "t61_nu_ratio_walls"].value
+        out.append({
+            "run": name, "role": role, "method": a.get("method", "?"),
+            "setting": f"{a.get('n_side', '?')}², {'periodic' if periodic else 'walls'}, t ≤ {float(a['t_end']):g}",
+            "window": f"{float(a['window_t0']):g}–{float(a['window_t1']):g} ({int(a['window_snapshots'])} snapshots)",
+            "nu_eff/nu": _pm(float(a["nu_eff_over_nu"]), float(a["nu_eff_over_nu_std"])),
+            "thesis nu_eff/nu": th["nu_ratio"],
+            "nu_eff": _pm(float(a["nu_eff_mean"]), float(a["nu_eff_std"])),
+            "thesis nu_eff": f"{thesis_ratio * nu:.3g} (ν = {nu:g})",
+            "<f.v>": _pm(float(a["fv_mean"]), float(a["fv_std"])), "thesis <f.v>": th["fv"],
+            "<f_F.v>": _pm(float(a["fFv_mean"]), float(a["fFv_std"])), "thesis <f_F.v>": th["fFv"],
+            "<omega^2>": _pm(float(a["omega2_mean"]), float(a["omega2_std"])), "thesis <omega^2>": th["w2"],
+            "<f_p.v>": _pm(float(a["fpv_mean"]), float(a["fpv_std"])), "thesis <f_p.v>": th["fpv"],
+            "power bound <|F|^2> tau": float(a.get("forcing_power_bound", float("nan"))),
+            "mean forcing power (whole run)": float(a.get("mean_forcing_power", float("nan"))),
+            "r = <f.v>/<f_F.v>": float(a.get("cascade_r", float("nan"))),
+            "residual / E_F": float(a.get("residual_over_forcing", float("nan"))),
+            "E(t_end)": float(a.get("kinetic_energy_end", float("nan"))),
+            "path": path,
+        })
+    return pd.DataFrame(out)

@@ -1,0 +1,140 @@
+"""Chapter-6 diagnostics (analysis.forced) on fields with known answers."""
+import math
+
+import numpy as np
+import pytest
+from scipy.special import j0
+
+from analysis.forced import (effective_viscosity, inverse_cascade_fraction, literal_energy_spectrum,
+                             mean_square_vorticity, mean_std, peak_wavenumber, structure_function)
+from analysis.spectra import energy_spectrum
+from analysis.turbulence import vorticity
+
+
+def _lattice(n, L=1.0):
+    dp = 2 * L / n
+    g = -L + dp * (np.arange(n) + 0.5)
+    X, Y = np.meshgrid(g, g, indexing="ij")
+    return X.ravel(), Y.ravel(), dp
+
+
+def test_structure_function_equals_the_pair_loop():
+    rng = np.random.default_rng(0)
+    x, y, u, v = (rng.uniform(-1, 1, 300) for _ in range(4))
+    edges = np.array([0.0, 0.05, 0.1, 0.3, 0.7, 1.5, 3.0])
+    s2, n = structure_function(x, y, u, v, edges)
+    dx, dy = x[:, None] - x[None], y[:, None] - y[None]
+    r = np.hypot(dx, dy)
+    d2 = (u[:, None] - u[None]) ** 2 + (v[:, None] - v[None]) ** 2
+    iu = np.triu_indices(x.size, 1)
+    r, d2 = r[iu], d2[iu]
+    for i in range(edges.size - 1):
+        sel = (r > edges[i]) & (r <= edges[i + 1])
+        assert n[i] == np.count_nonzero(sel)
+        assert s2[i] == pytest.approx(d2[sel].mean(), rel=1e-10)
+
+
+def test_structure_function_of_one_periodic_mode_is_one_minus_j0():
+    """u = sin(k y) on the periodic box: S2(r) = 1 - J0(k r) averaged over directions (minimum image)."""
+    x, y, _ = _lattice(96)
+    k = 3 * math.pi
+    u, v = np.sin(k * y), np.zeros_like(x)
+    edges = np.linspace(0.02, 0.6, 12)
+    s2, n = structure_function(x, y, u, v, edges, period=(2.0, 2.0))
+    rc = 0.5 * (edges[1:] + edges[:-1])
+    assert np.all(n > 0)
+    assert np.allclose(s2, 1 - j0(k * rc), atol=0.03)
+
+
+def test_literal_spectrum_peaks_at_twice_the_velocity_wavenumber():
+    """Section 6.2.4's transform of 1/2 m v^2: a velocity mode at |k| = 8 gives E(k) its peak at 8 and
+    the scalar |v|^2 (= 1/2 + cos(2 k y)/2) its peak at 16: the thesis' k~ = 2 at t = 0.2."""
+    x, y, dp = _lattice(96)
+    u = np.cos(8 * math.pi * y)
+    v = np.zeros_like(u)
+    m, rho = np.full(x.size, 1000 * dp * dp), np.full(x.size, 1000.0)
+    k, lit = literal_energy_spectrum(x, y, u, v, m, rho, 30)
+    _, e = energy_spectrum(x, y, u, v, m, rho, 30)
+    assert peak_wavenumber(e) == 8 and peak_wavenumber(lit) == 16
+    assert lit[8] < 1e-8 * lit[16]
+
+
+def test_effective_viscosity_of_a_newtonian_field_is_its_viscosity():
+    """Taylor-Green cell on the periodic box, f_v = nu lap v = -2 k^2 nu v: <f_v . v> = -nu <omega^2>, so (6.4.5)
+    with a zero pressure power returns nu, <omega^2> taken from the least-squares vorticity (5.3.1)."""
+    x, y, dp = _lattice(80)
+    k, nu = math.pi, 5e-4
+    u, v = np.sin(k * x) * np.cos(k * y), -np.cos(k * x) * np.sin(k * y)
+    fv = -nu * 2 * k * k * np.mean(u * u + v * v)
+    w = vorticity(x, y, u, v, 1.95 * dp, period=(2.0, 2.0), origin=(-1.0, -1.0))
+    w2 = mean_square_vorticity(w)
+    exact = 2 * k * k * np.mean(u * u + v * v)
+    assert 0.95 * exact < w2 < exact  # the least-squares estimate over 2h smooths: biased low (module docstring)
+    forcing = 0.3
+    total = forcing + fv  # <f.v> = <f_F.v> + <f_v.v> + <f_p.v> with <f_p.v> = 0
+    assert effective_viscosity(forcing, total, exact) == pytest.approx(nu, rel=1e-12)
+    assert nu < effective_viscosity(forcing, total, w2) < 1.06 * nu  # ... so nu_eff biased high
+
+
+def test_inverse_cascade_fraction_and_window_statistics():
+    assert inverse_cascade_fraction([0.02, 0.04], [0.2, 0.2]) == pytest.approx(0.15)
+    assert mean_std([1.0, 3.0]) == (2.0, 1.0)
+    assert all(math.isnan(t) for t in mean_std([]))
+
+
+@pytest.fixture(scope="module")
+def forced_run(tmp_path_factory):
+    import solver
+    import xarray as xr
+    from solver.runner import Runner
+
+    out = tmp_path_factory.mktemp("forced") / "run.nc"
+    cfg = {"n": 20, "t_end": 1.0, "snapshot_times": [0.2, 0.4, 0.6, 0.8], "diag_every": 2}
+    Runner(solver.build("forced_box", cfg), out, quiet=True).run()
+    with xr.open_dataset(out) as ds:
+        return ds.load()
+
+
+def test_run_summary_pressure_power_is_the_elastic_exchange(forced_run):
+    """<f_p.v> over the window (what the kinetic-energy change leaves after forcing and viscosity) equals minus the
+    elastic energy's rate: the pressure work and the continuity equation's elastic energy are the two halves of
+    one exchange (2.9.6), closed up to the ledger's residual."""
+    from analysis.forced import run_summary
+
+    s = run_summary(forced_run, window=(0.2, 1.0), cascade_window=(0.2, 1.0))
+    t = forced_run["time"].values
+    el = forced_run["elastic_energy"].values
+    i0, i1 = np.argmin(abs(t - 0.2)), np.argmin(abs(t - 1.0))
+    M = forced_run.attrs["fluid_mass"]
+    rate = -(el[i1] - el[i0]) / (M * (t[i1] - t[i0]))
+    res = (forced_run["energy_residual"].values[i1] - forced_run["energy_residual"].values[i0]) / (M * (t[i1] - t[i0]))
+    assert abs(s.attrs["fpv_mean"]) > 10 * abs(res)
+    assert s.attrs["fpv_mean"] == pytest.approx(rate, abs=2 * abs(res) + 1e-12)
+    assert s.attrs["cascade_r"] == pytest.approx(s.attrs["fv_mean"] / s.attrs["fFv_mean"])
+    assert s.attrs["nu_eff_mean"] == pytest.approx((s.attrs["fFv_mean"] - s.attrs["fv_mean"]) / s.attrs["omega2_mean"])
+
+
+def test_run_summary_layout(forced_run):
+    from analysis.forced import run_summary
+
+    s = run_summary(forced_run, window=(0.2, 1.0), spectrum_times=[0.2, 0.8], spectrum_average=0.4,
+                    structure_time=0.8, figure_times=[0.4, 1.0, 9.0])
+    assert s.sizes["spectrum"] == 2 and s.sizes["k"] == 11 and s.sizes["field"] == 2
+    assert list(s["field_time"].values) == [0.4, 1.0]
+    assert np.all(np.isfinite(s["spectrum_E_avg"].values)) and s["S2_pairs"].values.sum() > 0
+    n_fluid = int(forced_run.attrs["n_fluid"])
+    assert s["S2_pairs"].values.sum() <= n_fluid * (n_fluid - 1) / 2
+    assert s.attrs["periodic"] == 0 and s.attrs["method"] == "sphmix" and s.attrs["n_side"] == 20
+    assert abs(s.attrs["residual_over_forcing"]) < 1e-3
+
+
+def test_departure_wavenumber_finds_where_a_k_minus_3_range_ends():
+    from analysis.forced import departure_wavenumber
+
+    k = np.arange(60, dtype=float)
+    e = np.zeros_like(k)
+    e[1:] = k[1:] ** -3.0
+    assert np.isnan(departure_wavenumber(e))  # a pure k^-3 never departs
+    e2 = e.copy()
+    e2[36:] *= 3  # the flattening the thesis sees at k~ = 4.5 (k = 36)
+    assert departure_wavenumber(e2) == 36

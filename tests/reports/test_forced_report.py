@@ -1,0 +1,89 @@
+"""The chapter-6 section: Table 6.1 rows with the thesis beside ours, every figure builder on real (tiny) run
+summaries, the captions' verdicts computed from the data, and the section in the report."""
+import math
+
+import numpy as np
+import pytest
+
+import solver
+from analysis.forced import run_summary
+from analysis.io import load_nc
+from reports import forced_figures as ff
+from reports import report
+from reports.captions import forced as fc
+from reports.forced_tables import forced_table
+from reports.style import save_figure
+from solver.runner import Runner
+
+
+@pytest.fixture(scope="module")
+def summaries(tmp_path_factory):
+    d = tmp_path_factory.mktemp("forced")
+    out = []
+    for name, extra in (("main", {}), ("flat", {"boundary": "periodic"}), ("hdp4", {"h_over_dp": 4.0,
+                                                                                     "wall_layers": 8})):
+        cfg = {"n": 16, "t_end": 0.4, "snapshot_times": [0.2], "diag_every": 2, **extra}
+        path = d / f"{name}.nc"
+        Runner(solver.build("forced_box", cfg), path, quiet=True).run()
+        s = run_summary(load_nc(path), window=(0.1, 0.4), cascade_window=(0.1, 0.4), spectrum_times=[0.2, 0.4],
+                        spectrum_average=0.2, structure_time=0.4, figure_times=[0.2, 0.4])
+        spath = d / f"{name}_summary.nc"
+        s.to_netcdf(spath)
+        out.append((name, load_nc(spath), str(path), str(spath)))
+    return out
+
+
+def test_table_puts_the_thesis_row_of_the_same_boundary_beside_ours(summaries):
+    df = forced_table([(n, "main" if n == "main" else "sweep", s, p) for n, s, p, _ in summaries])
+    assert list(df["run"]) == ["main", "flat", "hdp4"]
+    assert df.loc[0, "thesis nu_eff/nu"] == "1.6 ± 0.042" and df.loc[1, "thesis nu_eff/nu"] == "1.5 ± 0.194"
+    s = summaries[0][1]
+    assert df.loc[0, "power bound <|F|^2> tau"] == pytest.approx(s.attrs["forcing_power_bound"])
+    assert df.loc[0, "nu_eff/nu"].startswith(f"{s.attrs['nu_eff_over_nu']:.4g}")
+    assert df.loc[0, "path"].endswith("main.nc")
+
+
+def test_every_figure_builds(summaries, tmp_path):
+    runs = [(n, s) for n, s, _, _ in summaries]
+    for name, fig in (("power", ff.forced_power(runs)), ("energy", ff.forced_energy(runs)),
+                      ("L", ff.forced_angular_momentum(runs)), ("w", ff.forced_vorticity(runs[0][1])),
+                      ("spectra", ff.forced_spectra(runs[0][1])), ("s2", ff.forced_structure(runs[0][1])),
+                      ("sweep", ff.forced_sweep("h_over_dp", [runs[0], runs[2]]))):
+        assert save_figure(fig, tmp_path / f"{name}.png").stat().st_size > 5000
+
+
+def test_power_caption_states_the_bound_and_the_factor_to_the_thesis(summaries):
+    main = summaries[0][1]
+    text = fc.forcing_power_bound_text(main)
+    bound = main.attrs["forcing_power_bound"]
+    assert f"{bound:.3g}" in text and f"{0.1849 / bound:.1f} times the bound" in text
+
+
+def test_spectrum_caption_says_which_reading_the_thesis_plotted(summaries):
+    main = summaries[0][1].copy()
+    main.attrs.update(first_spectrum_peak_E=1.0, first_spectrum_peak_literal=2.0)
+    assert "matches the literal transform" in fc.forced_spectra(main)
+    main.attrs.update(first_spectrum_peak_literal=1.0)
+    assert "matches neither reading clearly" in fc.forced_spectra(main)
+
+
+def test_sweep_caption_compares_at_the_common_end_time(summaries):
+    runs = [(n, s) for n, s, _, _ in summaries]
+    text = fc.forced_sweep("h_over_dp", [runs[0], runs[2]])
+    e = float(np.interp(0.4, runs[2][1]["time"].values, runs[2][1]["kinetic_energy"].values))
+    assert "compared at t = 0.4" in text and f"hdp4: E(0.4) = {e:.3g}" in text and "175" in text
+    res = fc.forced_sweep("resolution", [runs[0], runs[2]])
+    assert "k⁻³" in res and "6.5" in res
+
+
+def test_section_is_in_the_report(summaries, tmp_path):
+    names = [n for n, *_ in summaries]
+    index = tmp_path / "report" / "index.html"
+    report.build_report(index, title="t", profile="test", targets={"energy_residual_rel": 1e-3}, reference="baseline",
+                        scenes=[], figures={}, report_figures={}, tables_={}, report_tables={}, config={},
+                        repo=str(tmp_path), forced={"names": names, "summaries": [s for *_, s in summaries],
+                                                    "sweeps": {"h_over_dp": [("main", "1.95"), ("hdp4", "4")]}})
+    page = index.read_text()
+    assert 'id="forced"' in page and "Forced turbulence (Chapter 6)" in page
+    assert "per unit mass (a fluid at rest" in page and "16² fluid particles instead of 300²" in page
+    assert math.isfinite(summaries[0][1].attrs["nu_eff_over_nu"])

@@ -1,0 +1,97 @@
+# forced.smk: chapter 6, forced turbulence in the box (scene forced_box). Each named run of config forced.runs is
+# one `simulate_forced` job and one summary (analysis.forced.run_summary: energies, powers, nu_eff, L~, spectra,
+# S2, vorticity fields); Table 6.1 and the figures come from the summaries, the main run first.
+
+FORCED_MPI = FORCED["ranks"] > 1
+FORCED_ANALYSIS_PARAMS = {k: FORCED[k] for k in ("window", "cascade_window", "spectrum_average", "structure_time",
+                                                  "figure_times")}
+
+
+rule simulate_forced:
+    output:
+        FORCED_NC,
+    log:
+        log_file("simulate_forced", "{frun}/n{n}"),
+    benchmark:
+        bench_file("simulate_forced", "{frun}/n{n}")
+    threads: FORCED["ranks"] * FORCED["threads"]
+    resources:
+        **(mpi_resources(FORCED["ranks"], FORCED["threads"]) if FORCED_MPI else {}),
+    params:
+        sets=lambda w: cli_sets(forced_overrides(w.frun)),
+        failed=lambda w, output: output[0][: -len(".nc")] + ".failed.nc",
+        threads_per_rank=FORCED["threads"],
+    shell:
+        sphmix_run_shell(FORCED_MPI, "forced_box")
+
+
+rule analyse_forced_run:
+    input:
+        run=lambda w: forced_run(w.frun)["path"],
+        code=ANALYSIS_CODE,
+    output:
+        FORCED_SUMMARY,
+    log:
+        log_file("analyse_forced_run", "{frun}"),
+    benchmark:
+        bench_file("analyse_forced_run", "{frun}")
+    params:
+        **FORCED_ANALYSIS_PARAMS,
+        spectrum_times=lambda w: forced_spectrum_times(w.frun),
+    script:
+        "../scripts/analyse_forced_run.py"
+
+
+rule table_forced:
+    input:
+        summaries=[r["summary"] for r in forced_runs()],
+        code=REPORTS_CODE,
+    output:
+        csv=report(table_files("forced_table")["csv"],
+                   caption="../report/forced_table.rst", category="Forced turbulence"),
+        html=table_files("forced_table")["html"],
+    log:
+        log_file("table_forced"),
+    benchmark:
+        bench_file("table_forced")
+    params:
+        names=[r["name"] for r in forced_runs()],
+        roles=[r["role"] for r in forced_runs()],
+        paths=[r["path"] for r in forced_runs()],
+    script:
+        "../scripts/table_forced.py"
+
+
+rule plot_forced:
+    input:
+        summaries=[r["summary"] for r in forced_runs_main_first()],
+        code=REPORTS_CODE,
+    output:
+        **{name.replace("forced_", ""): report(path, caption="../report/forced_figure.rst",
+                                                category="Forced turbulence")
+           for name, path in FORCED_MAIN_FIGURES.items()},
+    log:
+        log_file("plot_forced"),
+    benchmark:
+        bench_file("plot_forced")
+    params:
+        names=[r["name"] for r in forced_runs_main_first()],
+    script:
+        "../scripts/plot_forced.py"
+
+
+rule plot_forced_sweep:
+    input:
+        summaries=lambda w: [r["summary"] for r in forced_sweep_runs(w.sweep)],
+        code=REPORTS_CODE,
+    output:
+        report(figure_file("forced_sweep_{sweep}"), caption="../report/forced_figure.rst",
+               category="Forced turbulence", subcategory="sweeps"),
+    log:
+        log_file("plot_forced_sweep", "{sweep}"),
+    benchmark:
+        bench_file("plot_forced_sweep", "{sweep}")
+    params:
+        labels=lambda w: [r["label"] for r in forced_sweep_runs(w.sweep)],
+    script:
+        "../scripts/plot_forced_sweep.py"

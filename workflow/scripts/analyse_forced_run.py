@@ -1,0 +1,20 @@
+"""analyse_forced_run: one forced_box run -> its chapter 6 summary (analysis.forced.run_summary)."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
+import sys
+
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
+
+import xarray as xr
+
+from analysis.forced import run_summary
+
+p = snakemake.params
+with xr.open_dataset(snakemake.input.run) as ds:
+    ds.load()
+summary = run_summary(ds, window=tuple(p.window), cascade_window=tuple(p.cascade_window),
+                      spectrum_times=list(p.spectrum_times), spectrum_average=float(p.spectrum_average),
+                      structure_time=float(p.structure_time), figure_times=list(p.figure_times))
+summary.to_netcdf(snakemake.output[0])
+print({k: summary.attrs.get(k) for k in ("n_side", "method", "periodic", "nu_eff_over_nu", "fFv_mean",
+                                         "forcing_power_bound", "cascade_r", "residual_over_forcing")})

@@ -1,0 +1,20 @@
+"""plot_forced: Figs. 6.3-6.7 and 6.11 from the chapter 6 run summaries (the main run first)."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
+import sys
+
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
+
+from analysis.io import load_nc as load
+from reports import forced_figures as ff
+from reports.style import save_figure
+
+inp, out = snakemake.input, snakemake.output
+runs = list(zip(snakemake.params.names, [load(p) for p in inp.summaries]))
+main = runs[0][1]
+save_figure(ff.forced_power(runs), out.power)
+save_figure(ff.forced_energy(runs), out.energy)
+save_figure(ff.forced_angular_momentum(runs), out.angular_momentum)
+save_figure(ff.forced_vorticity(main), out.vorticity)
+save_figure(ff.forced_spectra(main), out.spectra)
+save_figure(ff.forced_structure(main), out.structure)
