@@ -46,6 +46,10 @@ __all__ = [
     "literal_energy_spectrum",
     "peak_wavenumber",
     "departure_wavenumber",
+    "scalar_spectrum",
+    "co_spectrum",
+    "neighbour_pressure_jumps",
+    "power_law_slope",
     "run_summary",
 ]
 
@@ -145,6 +149,67 @@ def departure_wavenumber(spectrum, k_lo=8, k_hi=16, slope=-3.0, factor=2.0):
     return float(k_hi + 1 + above[0]) if above.size else float("nan")
 
 
+def scalar_spectrum(x, y, f, m, rho, kmax, half_width=1.0, centre=(0.0, 0.0), window=False, kind=None):
+    """(k, shell mean of |F[f - mean]|) of a scalar particle field (4.5.2), (4.5.4), Hann window (4.5.5) if asked:
+    the pressure spectrum of Fig. 6.10."""
+    x, y, f, rho = (np.asarray(a, float).ravel() for a in (x, y, f, rho))
+    m = np.broadcast_to(np.asarray(m, float).ravel(), x.shape)
+    if kind is not None:
+        sel = np.asarray(kind).ravel() == 0
+        x, y, f, m, rho = (a[sel] for a in (x, y, f, m, rho))
+    if window:
+        g = hann_window(x, y, f, m, rho, half_width=half_width, centre=centre)
+    else:
+        g = f - np.sum(f * m / rho) / np.sum(m / rho)
+    F = sph_fourier_transform(x, y, g, m, rho, kmax, half_width=half_width, centre=centre)
+    k, s_, _ = shell_average(np.abs(F), reduce="mean")
+    return k, s_
+
+
+def co_spectrum(x, y, a, b, m, rho, kmax, half_width=1.0, centre=(0.0, 0.0), window=False, kind=None):
+    """(k, P(k)) with P(k) = rho L^2 / 4 sum_shell Re(F[a_x] F[b_x]* + F[a_y] F[b_y]*): the shells sum to
+    int rho a . b dA (Parseval with F of (4.5.2): int f g dA = L^2/4 sum F[f] F[g]*; E(k) has L^2/8 for its 1/2),
+    so with a the viscous acceleration and b the velocity they sum to the viscous power (the co-spectrum of
+    Fig. 6.8)."""
+    x, y, rho = (np.asarray(t, float).ravel() for t in (x, y, rho))
+    m = np.broadcast_to(np.asarray(m, float).ravel(), x.shape)
+    A, B = np.stack([np.asarray(t, float).ravel() for t in a]), np.stack([np.asarray(t, float).ravel() for t in b])
+    if kind is not None:
+        sel = np.asarray(kind).ravel() == 0
+        x, y, m, rho, A, B = x[sel], y[sel], m[sel], rho[sel], A[:, sel], B[:, sel]
+    if window:
+        A = hann_window(x, y, A, m, rho, half_width, centre)
+        B = hann_window(x, y, B, m, rho, half_width, centre)
+    FA = sph_fourier_transform(x, y, A, m, rho, kmax, half_width, centre)
+    FB = sph_fourier_transform(x, y, B, m, rho, kmax, half_width, centre)
+    dens = m.sum() / (m / rho).sum()
+    k, shells, _ = shell_average(np.real(FA * np.conj(FB)).sum(axis=0), reduce="sum")
+    return k, dens * float(half_width) ** 2 / 4.0 * shells
+
+
+def neighbour_pressure_jumps(x, y, p, dp, kind=None, radius=1.5):
+    """|P_a - P_b| over every fluid pair closer than radius dp: (95th percentile, fraction above 1000) -- the
+    thesis' 'pressure changes of over 1000 not uncommon between neighbouring particles' (Fig. 6.9b)."""
+    x, y, p = (np.asarray(t, float).ravel() for t in (x, y, p))
+    if kind is not None:
+        sel = np.asarray(kind).ravel() == 0
+        x, y, p = x[sel], y[sel], p[sel]
+    pairs = cKDTree(np.column_stack([x, y])).query_pairs(radius * dp, output_type="ndarray")
+    if pairs.size == 0:
+        return float("nan"), float("nan")
+    jump = np.abs(p[pairs[:, 0]] - p[pairs[:, 1]])
+    return float(np.percentile(jump, 95)), float(np.mean(jump > 1000.0))
+
+
+def power_law_slope(k, spectrum, lo, hi):
+    """Least-squares slope of log |spectrum| against log k over lo <= k <= hi (nan with fewer than 3 shells)."""
+    k, s_ = np.asarray(k, float), np.abs(np.asarray(spectrum, float))
+    sel = (k >= lo) & (k <= hi) & (s_ > 0)
+    if np.count_nonzero(sel) < 3:
+        return float("nan")
+    return float(np.polyfit(np.log(k[sel]), np.log(s_[sel]), 1)[0])
+
+
 def peak_wavenumber(spectrum, kmin=1):
     """The shell k >= kmin with the largest value."""
     s = np.asarray(spectrum, float)
@@ -192,7 +257,7 @@ def structure_fit(r_tilde, s2, lo, hi):
 
 
 def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_times=(), spectrum_average=0.0,
-                structure_time=None, figure_times=(), radius_factor=2.0):
+                structure_time=None, figure_times=(), radius_factor=2.0, pressure_time=None):
     """Chapter-6 summary of one forced run as an xarray.Dataset (see the module docstring for the quantities):
     series on `time` (energies, powers per unit mass), on `snapshot` (<omega^2>, L~ in both conventions, nu_eff),
     spectra on (`spectrum`, `k`) for the nearest snapshots to `spectrum_times` (instantaneous and averaged over
@@ -292,23 +357,30 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
     kmax = max(n_side // 2, FORCING_K + 1)
     spec_idx = [nearest_index(ts, st) for st in spectrum_times if st <= ts[-1] + 1e-9]
     if spec_idx:
-        rows = {"E": [], "E_avg": [], "literal": [], "literal_avg": []}
+        rows = {}
         for i in spec_idx:
             group = [i] if spectrum_average <= 0 else \
                 [j for j in range(ts.size) if abs(ts[j] - ts[i]) <= 0.5 * spectrum_average + 1e-9]
-            es, ls = [], []
+            acc = {"E": [], "literal": [], "pressure": [], "viscous": []}
             for j in group:
                 x, y, u, v, rho = snap(j)
-                kk, e = energy_spectrum(x, y, u, v, m, rho, kmax, half, (xc, yc), kind, window=not periodic)
+                _, e = energy_spectrum(x, y, u, v, m, rho, kmax, half, (xc, yc), kind, window=not periodic)
                 _, lit = literal_energy_spectrum(x, y, u, v, np.full(x.size, m), rho, kmax, half, (xc, yc),
                                                  window=not periodic, kind=kind)
-                es.append(e)
-                ls.append(lit)
-                if j == i:
-                    rows["E"].append(e)
-                    rows["literal"].append(lit)
-            rows["E_avg"].append(np.mean(es, axis=0))
-            rows["literal_avg"].append(np.mean(ls, axis=0))
+                p_ = np.asarray(ds["p"].values[j], float)
+                _, ps = scalar_spectrum(x, y, p_, m, rho, kmax, half, (xc, yc), window=not periodic, kind=kind)
+                one = {"E": e, "literal": lit, "pressure": ps}
+                if "avx" in ds:
+                    ax_, ay_ = (np.asarray(ds[k].values[j], float) for k in ("avx", "avy"))
+                    _, one["viscous"] = co_spectrum(x, y, (ax_, ay_), (u, v), m, rho, kmax, half, (xc, yc),
+                                                    window=not periodic, kind=kind)
+                for k_, v_ in one.items():
+                    acc[k_].append(v_)
+                    if j == i:
+                        rows.setdefault(k_, []).append(v_)
+            for k_, v_ in acc.items():
+                if v_:
+                    rows.setdefault(f"{k_}_avg", []).append(np.mean(v_, axis=0))
         for k_, v_ in rows.items():
             data[f"spectrum_{k_}"] = (("spectrum", "k"), np.asarray(v_))
         coords["k"] = np.arange(kmax + 1)
@@ -335,6 +407,21 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
                       "S2_slope_small": structure_fit(r_tilde, s2, 2.0, r_f),
                       "S2_slope_large": structure_fit(r_tilde, s2, r_f, min(4 * r_f, 0.5 * n_side))})
 
+    # the pressure field (Fig. 6.9) and its neighbour-to-neighbour jumps
+    if pressure_time is not None and pressure_time <= ts[-1] + 1e-9:
+        i = nearest_index(ts, pressure_time)
+        x, y = (np.asarray(ds[k].values[i], float) for k in ("x", "y"))
+        p_ = np.asarray(ds["p"].values[i], float)
+        data["pressure_x"], data["pressure_y"], data["pressure_p"] = (("pressure_particle", a[fluid]) for a in (x, y, p_))
+        q95, above = neighbour_pressure_jumps(x, y, p_, dp, kind)
+        attrs.update({"pressure_time": float(ts[i]), "pressure_jump_p95": q95, "pressure_jump_above_1000": above})
+    if "spectrum_viscous_avg" in data:
+        kk = np.arange(kmax + 1) / FORCING_K
+        noise = n_side / 8.3 / FORCING_K  # k~ of 8.3 particle spacings, where the thesis' noise band begins
+        pv = np.asarray(data["spectrum_viscous_avg"][1][-1])
+        attrs["viscous_slope_noise"] = power_law_slope(kk, pv, max(noise, 1.0), kk[-1])
+        attrs["viscous_slope_cascade"] = power_law_slope(kk, pv, 1.0, max(noise, 2.0))
+        attrs["noise_k_tilde"] = noise
     out = xr.Dataset(data, coords=coords, attrs=attrs)
     if omega_fields:
         n_max = max(f[0].size for f in omega_fields.values())

@@ -144,7 +144,7 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
     main_sphmix: {role: compare, n: 96, t_end: 60, method: sphmix}
     periodic: {role: periodic, n: 96, t_end: 50, overrides: {boundary: periodic}}   # Sec. 6.5, Table 6.1
     # Sec. 6.3 sweeps at 64^2 (thesis 300^2); the base point serves three of them
-    base64: {role: sweep, n: 64, t_end: 30, sweeps: [resolution, h_over_dp, viscosity],
+    base64: {role: sweep, n: 64, t_end: 30, sweeps: [resolution, h_over_dp, viscosity, smoothing],
              label: "64², h/Δp 1.95, Monaghan"}
     res48: {role: sweep, n: 48, t_end: 15, sweeps: [resolution], label: "48²"}
     res128: {role: sweep, n: 128, t_end: 15, sweeps: [resolution], label: "128²"}
@@ -159,6 +159,16 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
           overrides: {dt_factor: 100, sound_speed: 20}}
     c40: {role: sweep, n: 64, t_end: 15, sweeps: [sound_speed], label: "c = 40 v_m",
           overrides: {dt_factor: 100, sound_speed: 40}}
+    # Sec. 6.3.4 density smoothing: the 150^2, tau = 1, rho0 = rho, nu = 3e-4 runs "for the first few seconds" (at
+    # 48^2 to t = 4), and the main parameters with the Shepard re-initialisation every 50 steps (beside base64)
+    smooth_none: {role: sweep, n: 48, t_end: 4, sweeps: [smoothing], label: "τ = 1, ν = 3e-4, no smoothing",
+                  overrides: {forcing_tau: 1.0, nu: 3.0e-4, rho0_ratio: 1.0}}
+    smooth_inviscid: {role: sweep, n: 48, t_end: 4, sweeps: [smoothing], label: "τ = 1, ν = 0, smoothing / 50 steps",
+                      overrides: {forcing_tau: 1.0, viscosity: none, rho0_ratio: 1.0, reinit_every: 50}}
+    smooth_both: {role: sweep, n: 48, t_end: 4, sweeps: [smoothing], label: "τ = 1, ν = 3e-4, smoothing / 50 steps",
+                  overrides: {forcing_tau: 1.0, nu: 3.0e-4, rho0_ratio: 1.0, reinit_every: 50}}
+    smooth_main: {role: sweep, n: 64, t_end: 30, sweeps: [smoothing], label: "main parameters, smoothing / 50 steps",
+                  overrides: {reinit_every: 50}}
   snapshot_every: 1.0
   snapshot_extra: [0.2, 3.3]
   window: [20, 50]          # Table 6.1's window

@@ -120,7 +120,7 @@ forced:   # thesis Ch. 6: 300^2 to t = 375 walled (1.44 million steps, ~17 h on 
     # Sec. 6.3 at 300^2 (the main run is the base point; sweeps compare at their common end time)
     res1000: {role: sweep, n: 1000, t_end: 19.2, sweeps: [resolution], label: "1000²"}
     res300: {role: sweep, n: 300, t_end: 19.2, sweeps: [resolution], label: "300²"}
-    hdp195: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp, viscosity], label: "h/Δp 1.95, Monaghan"}
+    hdp195: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp, viscosity, smoothing], label: "h/Δp 1.95, Monaghan"}
     hdp13: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp], label: "h/Δp 1.3", overrides: {h_over_dp: 1.3}}
     hdp4: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp], label: "h/Δp 4.0",
            overrides: {h_over_dp: 4.0, wall_layers: 8}}
@@ -132,6 +132,14 @@ forced:   # thesis Ch. 6: 300^2 to t = 375 walled (1.44 million steps, ~17 h on 
           overrides: {dt_factor: 100, sound_speed: 20}}
     c40: {role: sweep, n: 300, t_end: 60, sweeps: [sound_speed], label: "c = 40 v_m",
           overrides: {dt_factor: 100, sound_speed: 40}}
+    smooth_none: {role: sweep, n: 150, t_end: 10, sweeps: [smoothing], label: "150², τ = 1, ν = 3e-4, no smoothing",
+                  overrides: {forcing_tau: 1.0, nu: 3.0e-4, rho0_ratio: 1.0}}
+    smooth_inviscid: {role: sweep, n: 150, t_end: 10, sweeps: [smoothing], label: "150², τ = 1, ν = 0, smoothing",
+                      overrides: {forcing_tau: 1.0, viscosity: none, rho0_ratio: 1.0, reinit_every: 50}}
+    smooth_both: {role: sweep, n: 150, t_end: 10, sweeps: [smoothing], label: "150², τ = 1, ν = 3e-4, smoothing",
+                  overrides: {forcing_tau: 1.0, nu: 3.0e-4, rho0_ratio: 1.0, reinit_every: 50}}
+    smooth_main: {role: sweep, n: 300, t_end: 60, sweeps: [smoothing], label: "300², smoothing every 50 steps",
+                  overrides: {reinit_every: 50}}
   snapshot_every: 2.0       # snapshots are held in memory until the end of the run: 190 of 94,864 particles ~ 0.9 GB
   snapshot_extra: [0.2, 3.3, 47.3, 125.6]
   window: [20, 50]

@@ -195,7 +195,7 @@ def forced_structure(summary):
     return fig
 
 
-SWEEP_TITLES = {"sound_speed": "sound speed (cf. Figs. 6.13, 6.15)", "resolution": "resolution (cf. Fig. 6.16)",
+SWEEP_TITLES = {"sound_speed": "sound speed (cf. Figs. 6.13, 6.15)", "smoothing": "density smoothing (cf. 6.21-6.25)", "resolution": "resolution (cf. Fig. 6.16)",
                 "h_over_dp": "h/Δp (cf. Figs. 6.17, 6.19)", "viscosity": "viscosity form (cf. Fig. 6.20)"}
 
 
@@ -249,4 +249,84 @@ def forced_sweep(sweep, runs):
     _k_ticks(ax[0, 2], max(kmax, 1.0))
     for a in ax[0]:
         a.legend(loc="best", fontsize=7)
+    return fig
+
+
+def forced_smoothing(runs):
+    """Figs. 6.21-6.25: the energy budget of each run of the density-smoothing sweep (one panel each): kinetic,
+    elastic, forcing input E_F, viscous dissipation D and the elastic energy the Shepard re-initialisation (6.3.4)
+    removed, S."""
+    n = len(runs)
+    ncols = min(n, 2)
+    nrows = int(np.ceil(n / ncols))
+    fig, ax = new_figure((4.8 * ncols, 3.6 * nrows), nrows, ncols)
+    for i in range(nrows * ncols):
+        a = ax[i // ncols, i % ncols]
+        if i >= n:
+            a.axis("off")
+            continue
+        name, s = runs[i]
+        t = np.asarray(s["time"].values, float)
+        for var, label, style in (("kinetic_energy", "kinetic", "-"), ("elastic_energy", "elastic", "-"),
+                                  ("forcing_energy", "forcing E_F", "--"), ("viscous_energy", "viscous D", "--"),
+                                  ("smoothing_energy", "smoothing S", ":")):
+            a.plot(t, s[var].values, ls=style, label=label)
+        a.set(xlabel="t", ylabel="energy", title=name)
+        a.legend(loc="upper left", fontsize=7)
+    return fig
+
+
+def forced_pressure(summary):
+    """Figs. 6.9-6.10: (a) the pressure field at the summary's pressure time, (b) the pressure spectrum averaged
+    around the last spectrum time, with Jun's (2006) k^-7/3 below and k^-5 above the forcing scale."""
+    fig, ax = new_figure(WIDE, 1, 2)
+    fig.subplots_adjust(wspace=0.5)  # room for the colour bar between the panels
+    a = ax[0, 0]
+    x, y, p = (np.asarray(summary[k].values, float) for k in ("pressure_x", "pressure_y", "pressure_p"))
+    npart = max(x.size, 1)
+    sc = a.scatter(x, y, c=p, s=max(0.3, 4000.0 / npart), cmap="viridis", linewidths=0, rasterized=True)
+    a.set(xlim=(-1, 1), ylim=(-1, 1), xticks=[], yticks=[], aspect="equal",
+          title=f"(a) pressure at t = {summary.attrs.get('pressure_time', float('nan')):g}")
+    a.grid(False)
+    fig.colorbar(sc, ax=a, shrink=0.8, label="P")
+    b = ax[0, 1]
+    kt = np.asarray(summary["k"].values, float) / FORCING_K
+    ps = np.asarray(summary["spectrum_pressure_avg"].values[-1], float)
+    t = float(summary["spectrum_time"].values[-1])
+    b.loglog(kt[1:], ps[1:], label=f"|F[P]| around t = {t:g}")
+    y1 = ps[FORCING_K] if ps[FORCING_K] > 0 else np.nanmax(ps)
+    _power_line(b, 0.125, 1.0, y1 * 8 ** (7 / 3), -7 / 3, kt[-1], color="k", ls="--", lw=1, label="k^−7/3 (Jun 2006)")
+    _power_line(b, 1.0, 8.0, y1, -5.0, kt[-1], color="k", ls="-.", lw=1, label="k^−5 (Jun 2006)")
+    if kt[-1] >= L["ch6_P_rise"].value:
+        b.axvline(L["ch6_P_rise"].value, color="0.6", ls=":", label=f"thesis rise above {L['ch6_P_rise']}")
+    b.set(xlabel="k̃ = k/8", ylabel="|F[P − ⟨P⟩]| (shell mean)", title="(b) pressure spectrum (cf. Fig. 6.10)")
+    _k_ticks(b, kt[-1])
+    b.legend(loc="lower left", fontsize=7)
+    return fig
+
+
+def forced_viscous_power(summary):
+    """Fig. 6.8: E(k) and the viscous-power co-spectrum -P_v(k) (its shells sum to the viscous dissipation rate),
+    averaged around the last spectrum time, with the thesis' k^1 above k~ = 4.5 and the k^-1 of a k^-3 range."""
+    fig, ax = new_figure(WIDE, 1, 2)
+    kt = np.asarray(summary["k"].values, float) / FORCING_K
+    t = float(summary["spectrum_time"].values[-1])
+    e = np.asarray(summary["spectrum_E_avg"].values[-1], float)
+    pv = -np.asarray(summary["spectrum_viscous_avg"].values[-1], float)
+    ax[0, 0].loglog(kt[1:], e[1:], label=f"E(k) around t = {t:g}")
+    _power_line(ax[0, 0], 1.0, 4.5, e[FORCING_K], -3.0, kt[-1], color="k", ls="--", lw=1, label="k⁻³")
+    ok = pv > 0
+    ax[0, 1].loglog(kt[ok], pv[ok], label="−P_v(k) (dissipation)")
+    if np.any(~ok[1:]):
+        ax[0, 1].loglog(kt[1:][~ok[1:]], -pv[1:][~ok[1:]], "x", ms=4, label="shells where P_v > 0")
+    y1 = pv[FORCING_K] if pv[FORCING_K] > 0 else np.nanmax(pv)
+    _power_line(ax[0, 1], 1.0, 4.5, y1, -1.0, kt[-1], color="k", ls="--", lw=1, label="k⁻¹ (k⁻³ range)")
+    noise = float(summary.attrs.get("noise_k_tilde", 4.5))
+    y2 = np.interp(noise, kt, np.where(pv > 0, pv, np.nan)) if noise <= kt[-1] else y1
+    _power_line(ax[0, 1], noise, 8.0, y2, L["ch6_Pv_slope"].value, kt[-1], color="0.5", ls=":", lw=1.2,
+                label=f"thesis k^{L['ch6_Pv_slope'].value:g} above k̃ = 4.5")
+    for a, title in zip(ax[0], ("(a) kinetic energy", "(b) viscous power (cf. Fig. 6.8)")):
+        a.set(xlabel="k̃ = k/8", title=title)
+        _k_ticks(a, kt[-1])
+        a.legend(loc="lower left", fontsize=7)
     return fig

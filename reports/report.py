@@ -315,10 +315,11 @@ def _decaying_section(p, index):
                    id="decaying")
 
 
-SWEEP_SECTIONS = {"sound_speed": "sound speed (Section 6.3.1, Figs. 6.13–6.15)",
+SWEEP_SECTIONS = {"sound_speed": "sound speed, compressibility (Section 6.3.1, Figs. 6.13–6.15)",
                   "resolution": "resolution (Section 6.3.2, Fig. 6.16)",
-                  "h_over_dp": "h/Δp (Section 6.3.3, Figs. 6.17–6.19)",
-                  "viscosity": "viscosity form (Section 6.3.4, Fig. 6.20)"}
+                  "h_over_dp": "h/Δp (Section 6.3.2, Figs. 6.17–6.19)",
+                  "viscosity": "viscosity form (Section 6.3.3, Fig. 6.20)",
+                  "smoothing": "density smoothing (Section 6.3.4, Figs. 6.21–6.25)"}
 
 
 def _forced_section(p, index):
@@ -360,13 +361,22 @@ def _forced_section(p, index):
         Section("Kinetic-energy spectra (Section 6.2.4, Fig. 6.7)",
                 [b for b in (fig("forced_spectra", fc.forced_spectra(main), "Kinetic energy spectra"),) if b],
                 id="forced-spectra"),
-        Section("Structure function (Section 6.2.5, Fig. 6.11)",
+        Section("Viscous power and pressure (Sections 6.2.4–6.2.5, Figs. 6.8–6.10)",
+                [b for b in (fig("forced_viscous_power", fc.forced_viscous_power(main), "Viscous power spectrum"),
+                             fig("forced_pressure", fc.forced_pressure(main), "Pressure field and spectrum")) if b],
+                id="forced-pressure"),
+        Section("Structure function (Section 6.2.6, Fig. 6.11)",
                 [b for b in (fig("forced_structure", fc.forced_structure(main), "Structure function"),) if b],
                 id="forced-structure"),
         *[Section(f"Sweep: {SWEEP_SECTIONS[sw]}",
                   [b for b in (fig(f"forced_sweep_{sw}", fc.forced_sweep(sw, sweep_runs),
                                    f"Sweep over {sw.replace('_', ' ')}"),) if b], id=f"forced-sweep-{sw}")
           for sw, sweep_runs in sweeps.items()],
+        Section("Periodic box (Section 6.5, Figs. 6.27–6.29)",
+                [b for b in (fig("forced_periodic_vorticity", fc.forced_periodic(runs, "vorticity"),
+                                 "Vorticity of the periodic run"),
+                             fig("forced_periodic_spectra", fc.forced_periodic(runs, "spectra"),
+                                 "Spectra of the periodic run")) if b], id="forced-periodic"),
         Section("Effective viscosity (Section 6.4, Table 6.1)",
                 [b for b in (_table("forced_table", tabs, rtabs, index, fc.forced_table(runs)),) if b],
                 id="forced-table"),

@@ -143,6 +143,8 @@ def forced_sweep(sweep, runs):
     """Caption of one sweep figure: the thesis' finding, then ours at the runs' common end time."""
     from analysis.forced import departure_wavenumber
 
+    if sweep == "smoothing":
+        return forced_smoothing(runs)
     tc = min(float(s.attrs["t_end"]) for _, s in runs)
     ours = []
     for name, s in runs:
@@ -159,3 +161,60 @@ def forced_sweep(sweep, runs):
         ours.append(text)
     return (f"{SWEEP_THESIS[sweep]()} Ours, each run to its own end, compared at t = {tc:g}: " + "; ".join(ours)
             + ". The spectra (c) are the Parseval E(k) at the snapshot nearest that time.")
+
+
+def forced_smoothing(runs):
+    """Caption of the density-smoothing figure: the thesis' findings, then each run's split of the forcing input."""
+    parts = [f"Energy budgets with and without the Shepard density re-initialisation (6.3.4) every 50 steps (cf. "
+             f"Figs. 6.21–6.25). Thesis (150², τ = 1, ρ0 = ρ, ν = 3e-4): the kinetic energy saturates at "
+             f"{L['ch6_smooth_sat']} in all three runs; with smoothing and viscosity the input is split equally "
+             f"between elastic energy (removed by the smoothing) and viscosity; at the main parameters smoothing "
+             f"removes {L['ch6_smooth_loss']}."]
+    for name, s in runs:
+        ef = float(s["forcing_energy"].values[-1])
+        if not ef:
+            continue
+        share = {k: float(s[v].values[-1]) / ef for k, v in (("D", "viscous_energy"), ("S", "smoothing_energy"),
+                                                              ("E", "kinetic_energy"))}
+        parts.append(f"{name}: max E = {float(s['kinetic_energy'].max()):.3g}; of the input E_F = {ef:.3g} by "
+                     f"t = {float(s.attrs['t_end']):g}, {100 * share['D']:.0f} % went to viscosity, "
+                     f"{100 * share['S']:.0f} % to smoothing, {100 * share['E']:.0f} % is kinetic.")
+    return " ".join(parts)
+
+
+def forced_periodic(runs, which):
+    """Captions of the periodic run's figures (thesis Figs. 6.27, 6.29)."""
+    per = next((s for _, s in runs if int(s.attrs.get("periodic", 0))), None)
+    if per is None:
+        return ""
+    a = per.attrs
+    if which == "vorticity":
+        return (f"Vorticity of the periodic box (cf. Fig. 6.27), clipped at ±10: thesis: eddies grow to t ≈ 15 and "
+                f"level off at t ≈ 30, elongated 'grain', a dipole from t ≈ 70, formed by t ≈ 100. Ours runs to "
+                f"t = {float(a['t_end']):g} at {int(a['n_side'])}².")
+    return (f"Kinetic-energy spectra of the periodic box (cf. Fig. 6.29; no window): thesis: k⁻³ by t = 6.6, "
+            f"k^−5/3 below k̃ = 1 by t = 202, no condensation into k = 1; r = {L['ch6_r_periodic']}. Ours: r = "
+            f"{_f(a.get('cascade_r'))} over {_f(a.get('cascade_t0'), 'g')} < t < {_f(a.get('cascade_t1'), 'g')}. "
+            + forced_spectra(per).split(". ", 1)[1])
+
+
+def forced_pressure(main):
+    a = main.attrs
+    n = int(a["n_side"])
+    return (f"(a) The pressure field at t = {_f(a.get('pressure_time'), 'g')} (thesis Fig. 6.9 at t = 37.7: low-pressure "
+            f"vortex cores and small-scale fluctuations, {L['ch6_P_jump']}); ours: 95 % of the neighbour pairs "
+            f"(closer than 1.5 Δp) differ by less than {_f(a.get('pressure_jump_p95'), '.3g')}, and "
+            f"{100 * float(a.get('pressure_jump_above_1000', float('nan'))):.2g} % by more than 1000. (b) The pressure "
+            f"spectrum, the shell mean of |F[P − ⟨P⟩]| (Hann window in the walled box), averaged as the late energy "
+            f"spectrum; thesis (Fig. 6.10): near k^−7/3 and k^−5 (Jun 2006) around the forcing, a rise above "
+            f"{L['ch6_P_rise']}, which at {n}² is k̃ = {n / 10.7 / 8:.2g}.")
+
+
+def forced_viscous_power(main):
+    a = main.attrs
+    return (f"Kinetic-energy spectrum and viscous-power co-spectrum −P_v(k) (its shells sum to the viscous dissipation "
+            f"rate; the main run stores the viscous accelerations in its snapshots), averaged around the last spectrum "
+            f"time (cf. Fig. 6.8). Thesis: P_v follows k⁻¹ up to k̃ = 4.5 (8.3 Δp) and rises as "
+            f"k^{L['ch6_Pv_slope'].value:g} above, where the excess velocity fluctuations dissipate. Ours: slope "
+            f"{_f(a.get('viscous_slope_cascade'), '.2f')} over 1 ≤ k̃ ≤ {_f(a.get('noise_k_tilde'), '.2g')} (8.3 Δp at "
+            f"{int(a['n_side'])}²) and {_f(a.get('viscous_slope_noise'), '.2f')} above.")

@@ -138,3 +138,32 @@ def test_departure_wavenumber_finds_where_a_k_minus_3_range_ends():
     e2 = e.copy()
     e2[36:] *= 3  # the flattening the thesis sees at k~ = 4.5 (k = 36)
     assert departure_wavenumber(e2) == 36
+
+
+def test_co_spectrum_shells_sum_to_the_power():
+    """Parseval: the viscous co-spectrum's shells sum to sum m a . v (a periodic, band-limited field on a lattice)."""
+    from analysis.forced import co_spectrum
+
+    x, y, dp = _lattice(64)
+    k = 3 * math.pi
+    u, v = np.sin(k * x) * np.cos(k * y) + 0.3 * np.cos(math.pi * y), -np.cos(k * x) * np.sin(k * y)
+    ax, ay = -2e-3 * u, -2e-3 * v
+    m, rho = np.full(x.size, 1000 * dp * dp), np.full(x.size, 1000.0)
+    kk, p = co_spectrum(x, y, (ax, ay), (u, v), m, rho, 32)
+    assert p.sum() == pytest.approx(np.sum(m * (ax * u + ay * v)), rel=1e-9)
+    assert p[1] < 0 and p[5] < 0 and abs(p[3]) < 1e-9 * abs(p).max()  # only in the shells of the modes (1; |(3, 3)| -> 5)
+
+
+def test_scalar_spectrum_and_pressure_jumps():
+    from analysis.forced import neighbour_pressure_jumps, power_law_slope, scalar_spectrum
+
+    x, y, dp = _lattice(48)
+    m, rho = np.full(x.size, 1000 * dp * dp), np.full(x.size, 1000.0)
+    _, s = scalar_spectrum(x, y, 2000 + 50 * np.cos(5 * math.pi * x), m, rho, 20)
+    assert peak_wavenumber(s) == 5 and s[0] < 1e-9 * s[5]  # the mean is removed
+    i = np.rint((x + 1) / dp - 0.5).astype(int) + np.rint((y + 1) / dp - 0.5).astype(int)
+    p = np.where(i % 2 == 0, 600.0, -600.0)  # a checkerboard: neighbours at dp differ by 1200, at sqrt(2) dp by 0
+    q95, above = neighbour_pressure_jumps(x, y, p, dp)
+    assert q95 == pytest.approx(1200.0) and above == pytest.approx(0.5, abs=0.02)
+    kk = np.arange(1, 40, dtype=float)
+    assert power_law_slope(kk, 3 * kk ** -2.5, 2, 30) == pytest.approx(-2.5)

@@ -20,13 +20,13 @@ from solver.runner import Runner
 def summaries(tmp_path_factory):
     d = tmp_path_factory.mktemp("forced")
     out = []
-    for name, extra in (("main", {}), ("flat", {"boundary": "periodic"}), ("hdp4", {"h_over_dp": 4.0,
-                                                                                     "wall_layers": 8})):
+    for name, extra in (("main", {"snapshot_accelerations": True}), ("flat", {"boundary": "periodic"}),
+                        ("hdp4", {"h_over_dp": 4.0, "wall_layers": 8})):
         cfg = {"n": 16, "t_end": 0.4, "snapshot_times": [0.2], "diag_every": 2, **extra}
         path = d / f"{name}.nc"
         Runner(solver.build("forced_box", cfg), path, quiet=True).run()
         s = run_summary(load_nc(path), window=(0.1, 0.4), cascade_window=(0.1, 0.4), spectrum_times=[0.2, 0.4],
-                        spectrum_average=0.2, structure_time=0.4, figure_times=[0.2, 0.4])
+                        spectrum_average=0.2, structure_time=0.4, figure_times=[0.2, 0.4], pressure_time=0.2)
         spath = d / f"{name}_summary.nc"
         s.to_netcdf(spath)
         out.append((name, load_nc(spath), str(path), str(spath)))
@@ -48,7 +48,9 @@ def test_every_figure_builds(summaries, tmp_path):
     for name, fig in (("power", ff.forced_power(runs)), ("energy", ff.forced_energy(runs)),
                       ("L", ff.forced_angular_momentum(runs)), ("w", ff.forced_vorticity(runs[0][1])),
                       ("spectra", ff.forced_spectra(runs[0][1])), ("s2", ff.forced_structure(runs[0][1])),
-                      ("sweep", ff.forced_sweep("h_over_dp", [runs[0], runs[2]]))):
+                      ("sweep", ff.forced_sweep("h_over_dp", [runs[0], runs[2]])),
+                      ("smoothing", ff.forced_smoothing(runs)), ("pressure", ff.forced_pressure(runs[0][1])),
+                      ("viscous", ff.forced_viscous_power(runs[0][1]))):
         assert save_figure(fig, tmp_path / f"{name}.png").stat().st_size > 5000
 
 
@@ -87,3 +89,12 @@ def test_section_is_in_the_report(summaries, tmp_path):
     assert 'id="forced"' in page and "Forced turbulence (Chapter 6)" in page
     assert "per unit mass (a fluid at rest" in page and "16² fluid particles instead of 300²" in page
     assert math.isfinite(summaries[0][1].attrs["nu_eff_over_nu"])
+
+
+def test_pressure_and_viscous_captions_carry_our_numbers(summaries):
+    main = summaries[0][1]
+    p = fc.forced_pressure(main)
+    assert f"{main.attrs['pressure_jump_p95']:.3g}" in p and "over 1000" in p
+    v = fc.forced_viscous_power(main)
+    assert f"and {fc._f(main.attrs['viscous_slope_noise'], '.2f')} above" in v and "k^1" in v
+    assert "went to viscosity" in fc.forced_smoothing([(n, s) for n, s, _, _ in summaries])

@@ -52,7 +52,7 @@ def test_report_is_produced(smoke):
                     "Parallel scaling (Section 2.12, Fig. 2.5)", "Decaying turbulence (Chapter 5)",
                     "SPH Fourier transform (Section 4.5, Figs. 4.4–4.5)", "Convergence study (Section 5.7, Figs. 5.7–5.8)",
                     "Forced turbulence (Chapter 6)", "Effective viscosity (Section 6.4, Table 6.1)",
-                    "Sweep: h/Δp (Section 6.3.3, Figs. 6.17–6.19)",
+                    "Sweep: h/Δp (Section 6.3.2, Figs. 6.17–6.19)",
                     "Provenance"):
         assert heading in text, heading
     assert "Profile smoke" in text
@@ -62,8 +62,9 @@ def test_report_opens_offline(smoke):
     index = smoke["dir"] / "results" / "report" / "index.html"
     assert static_problems(index) == []
     imgs = references(index).imgs
-    # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (6 + 4 sweeps)
-    assert len(imgs) == 13 + 1 + 10 + 10
+    # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (8 + 2 periodic
+    # + 5 sweeps)
+    assert len(imgs) == 13 + 1 + 10 + 15
     for src in imgs:
         assert png_size(index.parent / src) is not None
 
@@ -86,7 +87,7 @@ def test_report_works_in_chromium(smoke):
     assert v["console_errors"] == [], v["console_errors"]
     assert v["failed_resources"] == [], v["failed_resources"]
     assert v["broken_links"] == [], v["broken_links"]
-    assert v["images"] == references(index).imgs and len(v["images"]) == 13 + 1 + 10 + 10
+    assert v["images"] == references(index).imgs and len(v["images"]) == 13 + 1 + 10 + 15
     assert v["ok"]
 
 

@@ -634,16 +634,19 @@ def forced_spectrum_times(name):
 
 
 def forced_overrides(name):
+    """The run's --set keys; the main run also stores the accelerations in its snapshots (Fig. 6.8)."""
     r = FORCED["runs"][name]
     t_end = float(r["t_end"])
-    return {**FORCED["params"], **r.get("overrides", {}), "n": int(r["n"]), "t_end": t_end,
+    main = {"snapshot_accelerations": True} if r["role"] == "main" else {}
+    return {**main, **FORCED["params"], **r.get("overrides", {}), "n": int(r["n"]), "t_end": t_end,
             "method": r.get("method", FORCED["method"]), "snapshot_times": forced_snapshot_times(t_end)}
 
 
 # the figures of the main runs (rule plot_forced writes them all), and one per sweep (plot_forced_sweep)
 FORCED_MAIN_FIGURES = {name: figure_file(name) for name in (
-    "forced_power", "forced_energy", "forced_angular_momentum", "forced_vorticity", "forced_spectra",
-    "forced_structure")}
+    ["forced_power", "forced_energy", "forced_angular_momentum", "forced_vorticity", "forced_spectra",
+     "forced_structure", "forced_pressure", "forced_viscous_power"]
+    + (["forced_periodic_vorticity", "forced_periodic_spectra"] if forced_runs("periodic") else []))}
 FORCED_FIGURES = ({**FORCED_MAIN_FIGURES, **{f"forced_sweep_{s_}": figure_file(f"forced_sweep_{s_}")
                                            for s_ in FORCED_SWEEPS}} if FORCED_ON else {})
 FORCED_TABLES = {"forced_table": table_files("forced_table")} if FORCED_ON else {}
@@ -769,7 +772,7 @@ wildcard_constraints:
     n=r"\d+",
     dvariant=r"s\d+_hdp[0-9.]+_t[0-9.e+-]+?(_cfl[0-9.]+)?",
     frun="|".join(re.escape(r) for r in sorted(FORCED["runs"], key=len, reverse=True)) or "NO_RUNS",
-    sweep="sound_speed|resolution|h_over_dp|viscosity",
+    sweep="sound_speed|resolution|h_over_dp|viscosity|smoothing",
 
 
 # Small analysis, plot, table and report jobs run on the submitting node (a cluster profile submits only the

@@ -4,7 +4,7 @@
 
 FORCED_MPI = FORCED["ranks"] > 1
 FORCED_ANALYSIS_PARAMS = {k: FORCED[k] for k in ("window", "cascade_window", "spectrum_average", "structure_time",
-                                                  "figure_times")}
+                                                  "figure_times", "pressure_time")}
 
 
 rule simulate_forced:
@@ -76,6 +76,7 @@ rule plot_forced:
         bench_file("plot_forced")
     params:
         names=[r["name"] for r in forced_runs_main_first()],
+        periodic=[r["name"] for r in forced_runs("periodic")][:1],
     script:
         "../scripts/plot_forced.py"
 

@@ -692,10 +692,11 @@ properties:
             sweeps:
               description: >-
                 the Section 6.3 sweeps this run is a point of (each sweep is one figure of its runs):
-                sound_speed (Figs. 6.13-6.15), resolution (6.16), h_over_dp (6.17-6.19), viscosity (6.20)
+                sound_speed (Figs. 6.13-6.15), resolution (6.16), h_over_dp (6.17-6.19), viscosity (6.20),
+                smoothing (density re-initialisation, 6.21-6.25: one energy-budget panel per run)
               type: array
               uniqueItems: true
-              items: {type: string, enum: [sound_speed, resolution, h_over_dp, viscosity]}
+              items: {type: string, enum: [sound_speed, resolution, h_over_dp, viscosity, smoothing]}
               default: []
             label: {description: the run's name in a sweep figure (default the run name), type: string}
             n: {description: fluid particles per side (thesis 300), type: integer, minimum: 8}
@@ -741,6 +742,7 @@ properties:
         minimum: 0
         default: 8.0
       structure_time: {description: time of the structure function S2 (Fig. 6.11; thesis 47.3), type: number, minimum: 0, default: 47.3}
+      pressure_time: {description: time of the pressure field of Fig. 6.9 (thesis 37.7), type: number, minimum: 0, default: 37.7}
       sweep_min_runs: {description: a sweep figure needs at least this many runs, type: integer, minimum: 1, default: 2}
       figure_times:
         description: times of the vorticity panels (Fig. 6.4; the nearest snapshots)

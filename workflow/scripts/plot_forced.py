@@ -1,4 +1,5 @@
-"""plot_forced: Figs. 6.3-6.7 and 6.11 from the chapter 6 run summaries (the main run first)."""
+"""plot_forced: Figs. 6.3-6.11 from the chapter 6 run summaries (the main run first), and Figs. 6.27 and
+6.29 of the (first) periodic run."""
 # ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
 snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
@@ -18,3 +19,9 @@ save_figure(ff.forced_angular_momentum(runs), out.angular_momentum)
 save_figure(ff.forced_vorticity(main), out.vorticity)
 save_figure(ff.forced_spectra(main), out.spectra)
 save_figure(ff.forced_structure(main), out.structure)
+save_figure(ff.forced_pressure(main), out.pressure)
+save_figure(ff.forced_viscous_power(main), out.viscous_power)
+if snakemake.params.periodic:  # Figs. 6.27 and 6.29: the periodic box
+    periodic = dict(runs)[snakemake.params.periodic[0]]
+    save_figure(ff.forced_vorticity(periodic), out.periodic_vorticity)
+    save_figure(ff.forced_spectra(periodic), out.periodic_spectra)

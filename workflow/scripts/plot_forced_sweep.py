@@ -1,5 +1,5 @@
-"""plot_forced_sweep: one Section 6.3 sweep (Figs. 6.13-6.20): E(t) and E_F(t) of its runs, and their spectra at
-the common end time."""
+"""plot_forced_sweep: one Section 6.3 sweep: E(t) and E_F(t) of its runs and their spectra at the common end time
+(Figs. 6.13-6.20), or for the density-smoothing sweep one energy budget per run (Figs. 6.21-6.25)."""
 # ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
 snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
@@ -11,4 +11,5 @@ from reports import forced_figures as ff
 from reports.style import save_figure
 
 runs = list(zip(snakemake.params.labels, [load(p) for p in snakemake.input.summaries]))
-save_figure(ff.forced_sweep(snakemake.wildcards.sweep, runs), snakemake.output[0])
+sweep = snakemake.wildcards.sweep
+save_figure(ff.forced_smoothing(runs) if sweep == "smoothing" else ff.forced_sweep(sweep, runs), snakemake.output[0])
