@@ -50,6 +50,8 @@ __all__ = [
     "co_spectrum",
     "neighbour_pressure_jumps",
     "power_law_slope",
+    "sample_pairs",
+    "exit_times",
     "run_summary",
 ]
 
@@ -210,6 +212,98 @@ def power_law_slope(k, spectrum, lo, hi):
     return float(np.polyfit(np.log(k[sel]), np.log(s_[sel]), 1)[0])
 
 
+def _separation(xa, ya, xb, yb, period=None):
+    dx, dy = xa - xb, ya - yb
+    if period is not None:
+        dx = dx - period[0] * np.round(dx / period[0])
+        dy = dy - period[1] * np.round(dy / period[1])
+    return np.hypot(dx, dy)
+
+
+def sample_pairs(x, y, edges, per_bin, rng, period=None, area=None):
+    """Up to `per_bin` random pairs (a, b) of distinct points per separation bin edges[i] <= r < edges[i+1]: by
+    neighbour queries around random points where the bin holds few pairs, by rejection among uniformly random
+    pairs where it holds many (stratified in log r0, as Fig. 6.12 needs pairs at every scale)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    n = x.size
+    pts = np.column_stack([x, y])
+    if period is not None:
+        pts = np.mod(pts - pts.min(axis=0), period)
+    tree = cKDTree(pts, boxsize=period)
+    area = area if area is not None else float(np.ptp(x) * np.ptp(y))
+    out_a, out_b = [], []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        frac = np.pi * (hi * hi - lo * lo) / area
+        if frac * n > 50:  # many pairs in this bin: rejection among random pairs
+            m = int(min(5e6, np.ceil(3 * per_bin / min(frac, 1.0)) + 100))
+            a, b = rng.integers(0, n, m), rng.integers(0, n, m)
+            r = _separation(x[a], y[a], x[b], y[b], period)
+            keep = np.flatnonzero((a != b) & (r >= lo) & (r < hi))[:per_bin]
+            out_a.append(a[keep])
+            out_b.append(b[keep])
+            continue
+        na = int(min(n, np.ceil(3 * per_bin / max(frac * n, 1e-3))))
+        centres = rng.choice(n, na, replace=False)
+        a_, b_ = [], []
+        for c, near in zip(centres, tree.query_ball_point(pts[centres], hi)):
+            near = np.asarray(near, dtype=np.int64)
+            if near.size == 0:
+                continue
+            r = _separation(x[c], y[c], x[near], y[near], period)
+            ok = near[(r >= lo) & (r < hi) & (near != c)]
+            if ok.size:
+                a_.append(c)
+                b_.append(int(rng.choice(ok)))
+            if len(a_) >= per_bin:
+                break
+        out_a.append(np.asarray(a_, np.int64))
+        out_b.append(np.asarray(b_, np.int64))
+    return np.concatenate(out_a), np.concatenate(out_b)
+
+
+def exit_times(times, tx, ty, dp, p=1.2, n_pairs=100_000, region=0.75, seed=0, period=None, r_max=None):
+    """Pair-dispersion exit times of Section 6.2.7 from tracked positions (frames on axis 0).
+
+    Random pairs with both particles in |x|, |y| <= region at the first frame, stratified in log r0 by bins of
+    ratio p from 0.5 dp; each pair is followed to the first frame where |dr| > p |dr|0, which gives (6.2.5)
+    lambda = ln(|dr|^2 / |dr|0^2) / (2 dt) and the exit time T = ln p / lambda -- (6.2.6) prints ln p / (2 lambda),
+    a factor 2 too small (its own derivation with dt = T, |dr|/|dr|0 = p gives ln p / lambda); the printed form is
+    kept as T_printed. Pairs that never reach p |dr|0 within the frames are censored (counted, not averaged).
+    Returns a dict of per-bin arrays: r_tilde (bin centre / dp), T_mean, T_printed_mean, pairs, censored."""
+    t = np.asarray(times, float)
+    X, Y = np.asarray(tx, float), np.asarray(ty, float)
+    x0, y0 = X[0], Y[0]
+    inside = np.flatnonzero((np.abs(x0) <= region) & (np.abs(y0) <= region))
+    r_max = r_max if r_max is not None else 2 * region * np.sqrt(2)
+    nb = int(np.floor(np.log(r_max / (0.5 * dp)) / np.log(p)))
+    edges = 0.5 * dp * p ** np.arange(nb + 1)
+    rng = np.random.default_rng(seed)
+    a, b = sample_pairs(x0[inside], y0[inside], edges, max(1, n_pairs // nb), rng, period,
+                        area=(2 * region) ** 2)
+    a, b = inside[a], inside[b]
+    d = _separation(X[:, a], Y[:, a], X[:, b], Y[:, b], period)  # (frames, pairs)
+    r0 = d[0]
+    over = d > p * r0[None, :]
+    hit = over.any(axis=0)
+    first = np.argmax(over, axis=0)
+    lam = np.full(r0.size, np.nan)
+    dt = t[first] - t[0]
+    ok = hit & (dt > 0)
+    lam[ok] = np.log(d[first[ok], np.flatnonzero(ok)] ** 2 / r0[ok] ** 2) / (2 * dt[ok])
+    T = np.log(p) / lam
+    which = np.clip(np.searchsorted(edges, r0, side="right") - 1, 0, nb - 1)
+    out = {k: np.full(nb, np.nan) for k in ("T_mean", "T_printed_mean")}
+    out["pairs"] = np.bincount(which, minlength=nb).astype(float)
+    out["censored"] = np.bincount(which[~hit], minlength=nb).astype(float)
+    for i in range(nb):
+        sel = ok & (which == i)
+        if np.any(sel):
+            out["T_mean"][i] = float(np.mean(T[sel]))
+            out["T_printed_mean"][i] = 0.5 * out["T_mean"][i]
+    out["r_tilde"] = np.sqrt(edges[1:] * edges[:-1]) / dp
+    return out
+
+
 def peak_wavenumber(spectrum, kmin=1):
     """The shell k >= kmin with the largest value."""
     s = np.asarray(spectrum, float)
@@ -257,7 +351,8 @@ def structure_fit(r_tilde, s2, lo, hi):
 
 
 def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_times=(), spectrum_average=0.0,
-                structure_time=None, figure_times=(), radius_factor=2.0, pressure_time=None):
+                structure_time=None, figure_times=(), radius_factor=2.0, pressure_time=None, exit_pairs=100_000,
+                exit_region=0.75, exit_p=1.2):
     """Chapter-6 summary of one forced run as an xarray.Dataset (see the module docstring for the quantities):
     series on `time` (energies, powers per unit mass), on `snapshot` (<omega^2>, L~ in both conventions, nu_eff),
     spectra on (`spectrum`, `k`) for the nearest snapshots to `spectrum_times` (instantaneous and averaged over
@@ -406,6 +501,20 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
         attrs.update({"structure_time": float(ts[i]), "r_tilde_forcing": r_f,
                       "S2_slope_small": structure_fit(r_tilde, s2, 2.0, r_f),
                       "S2_slope_large": structure_fit(r_tilde, s2, r_f, min(4 * r_f, 0.5 * n_side))})
+
+    # pair-dispersion exit times from the tracks (Fig. 6.12)
+    if "track_x" in ds and ds.sizes.get("frame", 0) > 1:
+        ex = exit_times(ds["frame_time"].values, ds["track_x"].values, ds["track_y"].values, dp, p=exit_p,
+                        n_pairs=exit_pairs, region=exit_region, seed=int(cfg.get("seed", 0)), period=period)
+        for k_ in ("T_mean", "T_printed_mean", "pairs", "censored"):
+            data[f"exit_{k_}"] = ("exit_bin", ex[k_])
+        coords["exit_r_tilde"] = ("exit_bin", ex["r_tilde"])
+        r_f = 2 * half / FORCING_K / dp
+        attrs.update({"exit_t0": float(ds["frame_time"].values[0]), "exit_t1": float(ds["frame_time"].values[-1]),
+                      "exit_frames": int(ds.sizes["frame"]), "exit_p": float(exit_p),
+                      "exit_pairs_total": int(ex["pairs"].sum()), "exit_censored_total": int(ex["censored"].sum()),
+                      "exit_slope_small": structure_fit(ex["r_tilde"], ex["T_mean"], 1.0, r_f),
+                      "exit_slope_large": structure_fit(ex["r_tilde"], ex["T_mean"], r_f, min(100.0, 0.5 * n_side))})
 
     # the pressure field (Fig. 6.9) and its neighbour-to-neighbour jumps
     if pressure_time is not None and pressure_time <= ts[-1] + 1e-9:

@@ -15,6 +15,7 @@ CLERCX = "H. J. H. Clercx, S. R. Maassen, G. J. F. van Heijst, Phys. Fluids 11, 
 GHIA = "U. Ghia, K. N. Ghia, C. T. Shin, J. Comput. Phys. 48, 387 (1982), Tables I and II"
 MOLENAAR = "D. Molenaar, H. J. H. Clercx, G. J. F. van Heijst, Physica D 196, 329 (2004), as quoted by the thesis"
 TRAN_BOWMAN = "C. V. Tran, J. C. Bowman, Phys. Rev. E 69, 036303 (2004), as quoted by the thesis"
+RIVERA_ECKE = "M. K. Rivera, R. E. Ecke, Phys. Rev. Lett. 95, 194503 (2005), as quoted by the thesis"
 MORRIS = "J. P. Morris, P. J. Fox, Y. Zhu, J. Comput. Phys. 136, 214 (1997)"
 TAYLOR_GREEN = "G. I. Taylor, A. E. Green, Proc. R. Soc. Lond. A 158, 499 (1937)"
 
@@ -95,6 +96,13 @@ LITERATURE = {
                       "with pressure changes of over 1000 not uncommon between neighbouring particles"),
     "ch6_P_rise": Ref(3.5, "k̃ = 3.5 (10.7 Δp)", THESIS, "Sec. 6.2.5, Fig. 6.10",
                       "For  $\\tilde{k} > 3.5$  (wavelengths less than 10.7 particle spacings)"),
+    "ch6_T_small": Ref(0.1, "0.1", THESIS, "Sec. 6.2.7, Fig. 6.12",
+                       "scale as  $\\langle T \\rangle \\sim \\tilde{r}^{0.1}$"),
+    "ch6_T_bend": Ref(20, "r̃ ≈ 20", THESIS, "Sec. 6.2.7, Fig. 6.12", "which occurs at  $\\tilde{r} \\approx 20$"),
+    "ch6_T_pairs": Ref(100000, "100,000", THESIS, "Sec. 6.2.7, Fig. 6.12",
+                       "was obtained by averaging 100,000 particle pairs"),
+    "rivera_ecke_T": Ref(0.83, "0.83", RIVERA_ECKE, "thesis Sec. 6.2.7",
+                         "$\\langle T \\rangle \\sim \\tilde{r}^{0.83}$"),
     "ch6_S2_small": Ref(1.7, "1.7", THESIS, "Sec. 6.2.6, Fig. 6.11", "where  $s \\approx 1.7$"),
     "ch6_S2_large": Ref(1.0, "1.0", THESIS, "Sec. 6.2.6, Fig. 6.11", "$s \\approx 1.0$"),
     "ch6_r_periodic": Ref(0.145, "0.145 (10 < t < 30)", THESIS, "Sec. 6.5",

@@ -121,4 +121,5 @@ forced:   # toy size: 16^2 to t = 0.6 (walls, the other preset, periodic)
   spectrum_average: 0.2
   structure_time: 0.6
   pressure_time: 0.4
+  tracks: {start: 0.2, end: 0.6, interval: 0.02, pairs: 2000}
   figure_times: [0.2, 0.6]

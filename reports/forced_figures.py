@@ -330,3 +330,34 @@ def forced_viscous_power(summary):
         _k_ticks(a, kt[-1])
         a.legend(loc="lower left", fontsize=7)
     return fig
+
+
+def forced_exit_time(summary):
+    """Fig. 6.12: mean exit time <T>(r~) of particle pairs (p = 1.2), the theory's constant below r_f and r^(2/3)
+    above, the thesis' r^0.1 and Rivera & Ecke's r^0.83; the empty panel says why when the run kept no tracks."""
+    fig, ax = new_figure(SINGLE)
+    a = ax[0, 0]
+    if "exit_T_mean" not in summary:
+        a.text(0.5, 0.5, "no tracks in this run", ha="center", va="center", transform=a.transAxes)
+        a.axis("off")
+        return fig
+    r = np.asarray(summary["exit_r_tilde"].values, float)
+    T = np.asarray(summary["exit_T_mean"].values, float)
+    ok = np.isfinite(T) & (T > 0)
+    a.loglog(r[ok], T[ok], "o-", ms=3, label="⟨T⟩ = ln p / λ (6.2.5, 6.2.6 corrected)")
+    rf = 2.0 / FORCING_K / float(summary.attrs["dp"])
+    a.axvline(rf, color="0.6", lw=0.8, label=f"r̃_f = {rf:.3g} (thesis 37.5)")
+    if np.any(ok):
+        y_f = float(np.interp(rf, r[ok], T[ok]))
+        for p0, p1, slope, style, label in ((1.0, rf, 0.0, "--", "constant (theory)"),
+                                            (rf, 8 * rf, 2 / 3, "-.", "r^2/3 (theory)"),
+                                            (1.0, rf, L["ch6_T_small"].value, ":", f"thesis r^{L['ch6_T_small']}"),
+                                            (rf, 8 * rf, L["rivera_ecke_T"].value, ":",
+                                             f"Rivera & Ecke r^{L['rivera_ecke_T']}")):
+            rr = np.array([p0, p1])
+            a.plot(rr, y_f * (rr / rf) ** slope, ls=style, lw=1, color="0.3" if "theory" in label else "0.6",
+                   label=label)
+    a.set(xlabel="r̃ = r0/Δp", ylabel="⟨T⟩",
+          title=f"pair exit times, {summary.attrs.get('exit_t0', 0):.3g} ≤ t ≤ {summary.attrs.get('exit_t1', 0):.3g}")
+    a.legend(loc="upper left", fontsize=7)
+    return fig

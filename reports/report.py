@@ -368,6 +368,9 @@ def _forced_section(p, index):
         Section("Structure function (Section 6.2.6, Fig. 6.11)",
                 [b for b in (fig("forced_structure", fc.forced_structure(main), "Structure function"),) if b],
                 id="forced-structure"),
+        Section("Pair dispersion (Section 6.2.7, Fig. 6.12)",
+                [b for b in (fig("forced_exit_time", fc.forced_exit_time(main), "Pair exit times"),) if b],
+                id="forced-dispersion"),
         *[Section(f"Sweep: {SWEEP_SECTIONS[sw]}",
                   [b for b in (fig(f"forced_sweep_{sw}", fc.forced_sweep(sw, sweep_runs),
                                    f"Sweep over {sw.replace('_', ' ')}"),) if b], id=f"forced-sweep-{sw}")

@@ -95,7 +95,9 @@ def _unit(kind, units):
             "1": "1"}[kind]
 
 
-def build_dataset(diag_rows, snapshots, attrs, units):
+def build_dataset(diag_rows, snapshots, attrs, units, tracks=None):
+    """The run file: diagnostics on `time`, snapshots on (`snapshot`, `particle`) and, with tracks = (frame times,
+    ids, x, y), the tracked positions on (`frame`, `track_particle`)."""
     times = np.array([r["time"] for r in diag_rows])
     data = {}
     for k, (kind, long) in DIAG_META.items():
@@ -117,6 +119,14 @@ def build_dataset(diag_rows, snapshots, attrs, units):
         "kind": ("particle", snapshots[0]["kind"], {"long_name": "particle kind", "flag_values": "0 1",
                                                     "flag_meanings": "fluid wall", "units": "1"}),
     }
+    if tracks is not None:
+        t, ids, tx, ty = tracks
+        data["track_x"] = xr.Variable(("frame", "track_particle"), tx, {"units": _unit("length", units),
+                                                                        "long_name": "x position of a tracked particle"})
+        data["track_y"] = xr.Variable(("frame", "track_particle"), ty, {"units": _unit("length", units),
+                                                                        "long_name": "y position of a tracked particle"})
+        coords["frame_time"] = ("frame", t, {"units": _unit("time", units), "long_name": "time of a tracks frame"})
+        coords["track_particle"] = ("track_particle", ids, {"long_name": "particle id of a track", "units": "1"})
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 

@@ -120,6 +120,62 @@ class StopRequests:
         return False
 
 
+class Tracks:
+    """Positions of tracked fluid particles every `tracks_every` steps in [tracks_start, tracks_end] (float32, on
+    rank 0), for pair dispersion (Section 6.2.7). The tracked ids are every fluid particle or a sample of
+    `tracks_particles` drawn with the run's seed; the first frame is the first due step at or after tracks_start."""
+
+    def __init__(self, sim):
+        p = sim.params
+        self.every = int(p.get("tracks_every", 0) or 0)
+        self.start = float(p.get("tracks_start", 0.0) or 0.0)
+        end = p.get("tracks_end")
+        self.end = float(p["t_end"] if end is None else end)
+        self.ids = None
+        if self.every:
+            fluid = np.flatnonzero(sim.setup.kind == 0)
+            k = int(p.get("tracks_particles", 0) or 0)
+            if 0 < k < fluid.size:
+                fluid = np.sort(np.random.default_rng(p["seed"]).choice(fluid, k, replace=False))
+            self.ids = fluid.astype(np.int64)
+        self.times, self.x, self.y = [], [], []
+
+    def due(self, sim):
+        return (self.every > 0 and sim.n_steps % self.every == 0
+                and self.start - 1e-12 <= sim.time <= self.end + 1e-12)
+
+    def record(self, sim):
+        d = sim._gather_sorted(("x", "y"))  # collective; sorted by id on rank 0
+        if d is None:
+            return
+        at = np.searchsorted(d["id"], self.ids)
+        self.times.append(sim.time)
+        self.x.append(d["x"][at].astype(np.float32))
+        self.y.append(d["y"][at].astype(np.float32))
+
+    def arrays(self, until=None):
+        """(frame times, ids, x, y) or None when nothing was tracked (frames up to `until` if given)."""
+        if not self.times:
+            return None
+        keep = [i for i, t in enumerate(self.times) if until is None or t <= until + 1e-12]
+        if not keep:
+            return None
+        return (np.asarray(self.times)[keep], self.ids, np.stack([self.x[i] for i in keep]),
+                np.stack([self.y[i] for i in keep]))
+
+    def state(self):
+        if not self.times:
+            return {}
+        t, _, x, y = self.arrays()
+        return {"tracks_time": t, "tracks_x": x, "tracks_y": y}
+
+    def load_state(self, d):
+        if "tracks_time" in d:
+            self.times = [float(t) for t in d["tracks_time"]]
+            self.x = list(np.asarray(d["tracks_x"], np.float32))
+            self.y = list(np.asarray(d["tracks_y"], np.float32))
+
+
 class Runner:
     def __init__(self, sim, out, quiet=False, progress_every=2.0):
         self.sim = sim
@@ -128,6 +184,7 @@ class Runner:
         self.progress_every = progress_every
         self.diag = []
         self.snaps = []
+        self.tracks = Tracks(sim)
         self.targets = snapshot_schedule(sim.params)
         self.next_target = 0
         self.loop_time = 0.0
@@ -149,6 +206,10 @@ class Runner:
         if s is not None:  # rank 0
             s["time"] = self.sim.time
             self.snaps.append(s)
+
+    def _record_tracks(self):
+        if self.tracks.due(self.sim):
+            self.tracks.record(self.sim)
 
     def comm_stats(self):
         """Timing and traffic of the ranks (collective): ghost time is the slowest rank's, volumes are means."""
@@ -206,6 +267,7 @@ class Runner:
                 for k, v in sn.items():
                     d[f"snap{i}_{k}"] = np.asarray(v)
             d["n_snaps"] = np.array(len(self.snaps))
+            d.update(self.tracks.state())
             try:
                 write_npz_atomic(self.checkpoint_path, d)
             except OutputError as e:
@@ -260,6 +322,7 @@ class Runner:
         self.next_target, self.loop_time = runner
         self.diag = diag
         self.snaps = snaps
+        self.tracks.load_state(d)
 
     # ---------------------------------------------------------- loop
     def _progress(self, t0_wall, steps0, t_sim0):
@@ -344,6 +407,7 @@ class Runner:
                 ts = time.perf_counter()
                 s.step(dt)
                 self.step_times.append(time.perf_counter() - ts)
+                self._record_tracks()
                 hit = s.time >= target - TIME_EPS * max(t_end, 1.0)
                 if hit:
                     s.time = target if abs(s.time - target) < 1e-9 * max(t_end, 1.0) else s.time
@@ -385,7 +449,8 @@ class Runner:
         stats = self.comm_stats()
         if not self.comm.is_root:
             return None
-        ds = build_dataset(self.diag, self.snaps, self.attrs(time.perf_counter() - wall0, stats), s.setup.units)
+        ds = build_dataset(self.diag, self.snaps, self.attrs(time.perf_counter() - wall0, stats), s.setup.units,
+                           tracks=self.tracks.arrays())
         write_atomic(ds, self.out)
         if self.checkpoint_path.exists():
             self.checkpoint_path.unlink()
@@ -405,5 +470,6 @@ class Runner:
         attrs = self.attrs(time.perf_counter() - wall0, stats)
         attrs["failure"] = message
         attrs["last_good_step"] = at[0]
-        ds = build_dataset(diag, [sn for sn in self.snaps if sn["time"] < s.time] + [snap], attrs, s.setup.units)
+        ds = build_dataset(diag, [sn for sn in self.snaps if sn["time"] < s.time] + [snap], attrs, s.setup.units,
+                           tracks=self.tracks.arrays(until=s.time))
         write_atomic(ds, self.failed_path)

@@ -218,3 +218,18 @@ def forced_viscous_power(main):
             f"k^{L['ch6_Pv_slope'].value:g} above, where the excess velocity fluctuations dissipate. Ours: slope "
             f"{_f(a.get('viscous_slope_cascade'), '.2f')} over 1 ≤ k̃ ≤ {_f(a.get('noise_k_tilde'), '.2g')} (8.3 Δp at "
             f"{int(a['n_side'])}²) and {_f(a.get('viscous_slope_noise'), '.2f')} above.")
+
+
+def forced_exit_time(main):
+    a = main.attrs
+    if "exit_pairs_total" not in a:
+        return "The main run kept no tracks (forced.tracks.start is after its end), so there are no exit times."
+    return (f"Mean exit time ⟨T⟩ for a pair to separate from r̃0 to p r̃0, p = 1.2 (cf. Fig. 6.12), from "
+            f"{int(a['exit_pairs_total']):,} pairs stratified in log r̃0, both particles starting in |x|, |y| ≤ 0.75, "
+            f"frames over {float(a['exit_t0']):.3g} ≤ t ≤ {float(a['exit_t1']):.3g} ({int(a['exit_frames'])} frames; "
+            f"{int(a['exit_censored_total']):,} pairs never reached p r̃0 and are left out). λ from (6.2.5); T = ln p / λ, "
+            f"not the printed ln p / (2λ) of (6.2.6), whose own derivation gives ln p / λ (only the level changes). "
+            f"Thesis ({L['ch6_T_pairs']} pairs, 22.1 ≤ t ≤ 24.3): a bend at {L['ch6_T_bend']} instead of the forcing "
+            f"scale 37.5, ⟨T⟩ ∝ r̃^{L['ch6_T_small']} below, r̃^2/3 above up to r̃ ≈ 100 (Rivera & Ecke: constant, "
+            f"then r̃^{L['rivera_ecke_T']}). Ours: slopes {_f(a.get('exit_slope_small'), '.2f')} over 1 ≤ r̃ ≤ r̃_f and "
+            f"{_f(a.get('exit_slope_large'), '.2f')} above.")

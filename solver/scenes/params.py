@@ -138,6 +138,12 @@ COMMON = [
     _p("snapshot_accelerations", False, "-", "also store in every snapshot the accelerations of the last step's "
        "rate evaluation (its half step): total ax, ay, viscous avx, avy and forcing afx, afy (for power spectra)",
        bool),
+    _p("tracks_every", 0, "steps", "store the positions of tracked fluid particles every N steps between tracks_start "
+       "and tracks_end (pair dispersion, Section 6.2.7); 0 = no tracks", int, minimum=0),
+    _p("tracks_start", 0.0, "time", "start of the tracks window", float, minimum=0.0),
+    _p("tracks_end", None, "time", "end of the tracks window (null = t_end)", float, minimum=0.0, nullable=True),
+    _p("tracks_particles", 0, "-", "how many fluid particles to track, a sample drawn with the run's seed; 0 = "
+       "every fluid particle", int, minimum=0),
     _p("diag_every", 10, "steps", "steps between diagnostics", int, minimum=1),
     _p("checkpoint_interval", 600.0, "s (wall clock)", "wall-clock seconds between checkpoints (0 = never)",
        float, minimum=0.0),

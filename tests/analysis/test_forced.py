@@ -167,3 +167,35 @@ def test_scalar_spectrum_and_pressure_jumps():
     assert q95 == pytest.approx(1200.0) and above == pytest.approx(0.5, abs=0.02)
     kk = np.arange(1, 40, dtype=float)
     assert power_law_slope(kk, 3 * kk ** -2.5, 2, 30) == pytest.approx(-2.5)
+
+
+def test_exit_times_of_a_uniform_strain_are_ln_p_over_the_strain_rate():
+    """Points carried by the stretching flow u = s x, v = -s y separate as |dr| ~ e^(s t) for pairs along x, so
+    lambda = s and the exit time (corrected 6.2.6) is ln p / s at every scale; the thesis' printed form is half."""
+    from analysis.forced import exit_times, sample_pairs
+
+    x0, y0, dp = _lattice(40)
+    s = 2.0
+    t = np.linspace(0, 0.5, 101)
+    X = x0[None, :] * np.exp(s * t)[:, None]
+    Y = y0[None, :] * np.exp(-s * t)[:, None]
+    res = exit_times(t, X, Y, dp, n_pairs=4000, region=0.75, seed=1)
+    ok = res["pairs"] > 20
+    T = res["T_mean"][ok]
+    # pairs not aligned with x stretch more slowly at first (their y separation shrinks): T >= ln p / s
+    assert np.all(T >= 0.98 * math.log(1.2) / s) and np.nanmin(T) < 1.2 * math.log(1.2) / s
+    assert np.allclose(res["T_printed_mean"][ok], 0.5 * T)
+    rng = np.random.default_rng(0)
+    a, b = sample_pairs(x0, y0, np.array([0.9, 1.3, 2.0, 30.0]) * dp, 50, rng)
+    r = np.hypot(x0[a] - x0[b], y0[a] - y0[b]) / dp
+    assert np.all(a != b) and np.count_nonzero(r < 1.3) == 50 and np.count_nonzero(r >= 2.0) == 50
+
+
+def test_exit_times_count_pairs_that_never_separate_as_censored():
+    from analysis.forced import exit_times
+
+    x0, y0, dp = _lattice(30)
+    t = np.linspace(0, 1, 11)
+    X, Y = np.repeat(x0[None], t.size, 0), np.repeat(y0[None], t.size, 0)  # a frozen flow
+    res = exit_times(t, X, Y, dp, n_pairs=2000)
+    assert np.all(res["censored"] == res["pairs"]) and np.all(np.isnan(res["T_mean"]))

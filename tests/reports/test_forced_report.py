@@ -20,13 +20,15 @@ from solver.runner import Runner
 def summaries(tmp_path_factory):
     d = tmp_path_factory.mktemp("forced")
     out = []
-    for name, extra in (("main", {"snapshot_accelerations": True}), ("flat", {"boundary": "periodic"}),
+    for name, extra in (("main", {"snapshot_accelerations": True, "tracks_every": 2, "tracks_start": 0.1}),
+                        ("flat", {"boundary": "periodic"}),
                         ("hdp4", {"h_over_dp": 4.0, "wall_layers": 8})):
         cfg = {"n": 16, "t_end": 0.4, "snapshot_times": [0.2], "diag_every": 2, **extra}
         path = d / f"{name}.nc"
         Runner(solver.build("forced_box", cfg), path, quiet=True).run()
         s = run_summary(load_nc(path), window=(0.1, 0.4), cascade_window=(0.1, 0.4), spectrum_times=[0.2, 0.4],
-                        spectrum_average=0.2, structure_time=0.4, figure_times=[0.2, 0.4], pressure_time=0.2)
+                        spectrum_average=0.2, structure_time=0.4, figure_times=[0.2, 0.4], pressure_time=0.2,
+                        exit_pairs=600)
         spath = d / f"{name}_summary.nc"
         s.to_netcdf(spath)
         out.append((name, load_nc(spath), str(path), str(spath)))
@@ -50,8 +52,9 @@ def test_every_figure_builds(summaries, tmp_path):
                       ("spectra", ff.forced_spectra(runs[0][1])), ("s2", ff.forced_structure(runs[0][1])),
                       ("sweep", ff.forced_sweep("h_over_dp", [runs[0], runs[2]])),
                       ("smoothing", ff.forced_smoothing(runs)), ("pressure", ff.forced_pressure(runs[0][1])),
-                      ("viscous", ff.forced_viscous_power(runs[0][1]))):
-        assert save_figure(fig, tmp_path / f"{name}.png").stat().st_size > 5000
+                      ("viscous", ff.forced_viscous_power(runs[0][1])), ("exit", ff.forced_exit_time(runs[0][1])),
+                      ("no_tracks", ff.forced_exit_time(runs[1][1]))):
+        assert save_figure(fig, tmp_path / f"{name}.png").stat().st_size > 2000
 
 
 def test_power_caption_states_the_bound_and_the_factor_to_the_thesis(summaries):
@@ -98,3 +101,11 @@ def test_pressure_and_viscous_captions_carry_our_numbers(summaries):
     v = fc.forced_viscous_power(main)
     assert f"and {fc._f(main.attrs['viscous_slope_noise'], '.2f')} above" in v and "k^1" in v
     assert "went to viscosity" in fc.forced_smoothing([(n, s) for n, s, _, _ in summaries])
+
+
+def test_exit_time_caption(summaries):
+    main, flat = summaries[0][1], summaries[1][1]
+    text = fc.forced_exit_time(main)
+    assert f"{main.attrs['exit_pairs_total']:,} pairs" in text and "ln p / λ" in text and "0.83" in text
+    assert main.attrs["exit_pairs_total"] > 100  # 12² particles start in the central region at 16²
+    assert "no tracks" in fc.forced_exit_time(flat)

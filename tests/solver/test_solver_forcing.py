@@ -222,7 +222,7 @@ class Interrupt(KeyboardInterrupt):
 def test_forced_run_resumes_exactly(tmp_path):
     """Stopped after a checkpoint and resumed in a new simulation: the dataset equals the uninterrupted run bit
     for bit, so the amplitudes and the random generator went through the checkpoint."""
-    cfg = dict(SMALL, t_end=0.3, checkpoint_interval=1e-9)
+    cfg = dict(SMALL, t_end=0.3, checkpoint_interval=1e-9, tracks_every=3, tracks_start=0.05, tracks_particles=40)
     ref = tmp_path / "ref.nc"
     Runner(solver.build("forced_box", cfg), ref, quiet=True).run()
     out = tmp_path / "cut.nc"
@@ -241,6 +241,7 @@ def test_forced_run_resumes_exactly(tmp_path):
     Runner(solver.build("forced_box", cfg), out, quiet=True).run(resume=True)
     a, b = _load(ref), _load(out)
     assert "forcing_energy" in a and a.attrs["forcing_power_bound"] == pytest.approx(0.0535, abs=1e-3)
+    assert a.sizes["track_particle"] == 40 and a.sizes["frame"] > 10  # the tracks went through the checkpoint too
     for name in list(a.data_vars) + list(a.coords):
         assert np.array_equal(a[name].values, b[name].values), name
     for k in a.attrs:
@@ -283,3 +284,21 @@ def test_snapshot_accelerations_follow_their_particles_through_rebuilds():
     for k in ("ax", "ay", "avx", "avy"):
         assert k in p and np.all(np.isfinite(p[k]))
     assert "afx" not in solver.build("forced_box", SMALL).particles()
+
+
+def test_tracks_are_the_positions_of_their_particles(tmp_path):
+    """Every step tracked: the last frame is the final state of the tracked particles (float32), the ids are a
+    sample of fluid particles drawn with the seed, and the frames lie in the window."""
+    cfg = dict(SMALL, t_end=0.1, tracks_every=1, tracks_start=0.05, tracks_particles=25, seed=4)
+    out = tmp_path / "t.nc"
+    Runner(solver.build("forced_box", cfg), out, quiet=True).run()
+    ds = _load(out)
+    ids = ds["track_particle"].values
+    assert ids.size == 25 and np.all(ds["kind"].values[ids] == 0) and np.all(np.diff(ids) > 0)
+    t = ds["frame_time"].values
+    assert t[0] >= 0.05 and t[-1] == pytest.approx(0.1) and np.all(np.diff(t) > 0)
+    last = ds.isel(snapshot=-1)
+    assert np.array_equal(ds["track_x"].values[-1], last["x"].values[ids].astype(np.float32))
+    assert np.array_equal(ds["track_y"].values[-1], last["y"].values[ids].astype(np.float32))
+    Runner(solver.build("forced_box", dict(cfg, seed=5)), tmp_path / "u.nc", quiet=True).run()
+    assert not np.array_equal(_load(tmp_path / "u.nc")["track_particle"].values, ids)

@@ -391,7 +391,7 @@ def test_forced_runs_and_dag(snakemake_in, tmp_path):
            "forced": {"runs": {"main": {"role": "main", "n": 20, "t_end": 2},
                                "flat": {"role": "periodic", "n": 24, "t_end": 1.5, "method": "sphmix",
                                         "overrides": {"boundary": "periodic", "forcing_modes": "half_plane"}}},
-                      "snapshot_extra": [0.2]}}
+                      "snapshot_extra": [0.2], "tracks": {"start": 0.5, "end": 1.5}}}
     res = snakemake_in("-n", "-p", "--configfile", write(tmp_path, cfg))
     assert res.returncode == 0, res.stderr[-3000:]
     out = res.stdout
@@ -399,6 +399,9 @@ def test_forced_runs_and_dag(snakemake_in, tmp_path):
     assert "--set n=20" in out and "--set t_end=2.0" in out and "--set method=thesis" in out
     assert "--set method=sphmix" in out and "--set boundary=periodic" in out and "--set forcing_modes=half_plane" in out
     assert "snapshot_times=[0.2, 1.0, 2.0]" in out and "snapshot_times=[0.2, 1.0, 1.5]" in out
+    # the main run's tracks: frames every 0.026 time units = 7 steps of dt = 1.95 x 2/20 / 50 = 0.0039
+    assert "--set tracks_every=7" in out and "--set tracks_start=0.5" in out and "--set tracks_end=1.5" in out
+    assert out.count("--set tracks_every=") == 1 and "--set snapshot_accelerations=true" in out
     for rule in ("simulate_forced", "analyse_forced_run", "table_forced", "plot_forced"):
         assert f"rule {rule}:" in out, rule
 

@@ -62,9 +62,9 @@ def test_report_opens_offline(smoke):
     index = smoke["dir"] / "results" / "report" / "index.html"
     assert static_problems(index) == []
     imgs = references(index).imgs
-    # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (8 + 2 periodic
+    # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (9 + 2 periodic
     # + 5 sweeps)
-    assert len(imgs) == 13 + 1 + 10 + 15
+    assert len(imgs) == 13 + 1 + 10 + 16
     for src in imgs:
         assert png_size(index.parent / src) is not None
 
@@ -87,7 +87,7 @@ def test_report_works_in_chromium(smoke):
     assert v["console_errors"] == [], v["console_errors"]
     assert v["failed_resources"] == [], v["failed_resources"]
     assert v["broken_links"] == [], v["broken_links"]
-    assert v["images"] == references(index).imgs and len(v["images"]) == 13 + 1 + 10 + 15
+    assert v["images"] == references(index).imgs and len(v["images"]) == 13 + 1 + 10 + 16
     assert v["ok"]
 
 

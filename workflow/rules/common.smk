@@ -633,11 +633,24 @@ def forced_spectrum_times(name):
     return sorted({float(t) for t in list(FORCED["spectrum_times"]) + ends if t <= t_end} | {t_end})
 
 
+def forced_tracks(run):
+    """The solver's tracks keys of a run from forced.tracks: frames every `interval` time units, as steps of the
+    run's fixed dt = h / (dt_factor v_m) (the scene's defaults where the run does not set them)."""
+    tr = FORCED["tracks"]
+    if tr["start"] >= float(run["t_end"]):
+        return {}
+    keys = {**FORCED["params"], **run.get("overrides", {})}
+    h = float(keys.get("h_over_dp", 1.95)) * 2.0 / int(run["n"])
+    dt = h / (float(keys.get("dt_factor", 25.0) or 25.0) * float(keys.get("v_m", 2.0)))
+    return {"tracks_every": max(1, int(round(tr["interval"] / dt))), "tracks_start": float(tr["start"]),
+            "tracks_end": min(float(tr["end"]), float(run["t_end"])), "tracks_particles": int(tr["particles"])}
+
+
 def forced_overrides(name):
     """The run's --set keys; the main run also stores the accelerations in its snapshots (Fig. 6.8)."""
     r = FORCED["runs"][name]
     t_end = float(r["t_end"])
-    main = {"snapshot_accelerations": True} if r["role"] == "main" else {}
+    main = {"snapshot_accelerations": True, **forced_tracks(r)} if r["role"] == "main" else {}
     return {**main, **FORCED["params"], **r.get("overrides", {}), "n": int(r["n"]), "t_end": t_end,
             "method": r.get("method", FORCED["method"]), "snapshot_times": forced_snapshot_times(t_end)}
 
@@ -645,7 +658,7 @@ def forced_overrides(name):
 # the figures of the main runs (rule plot_forced writes them all), and one per sweep (plot_forced_sweep)
 FORCED_MAIN_FIGURES = {name: figure_file(name) for name in (
     ["forced_power", "forced_energy", "forced_angular_momentum", "forced_vorticity", "forced_spectra",
-     "forced_structure", "forced_pressure", "forced_viscous_power"]
+     "forced_structure", "forced_pressure", "forced_viscous_power", "forced_exit_time"]
     + (["forced_periodic_vorticity", "forced_periodic_spectra"] if forced_runs("periodic") else []))}
 FORCED_FIGURES = ({**FORCED_MAIN_FIGURES, **{f"forced_sweep_{s_}": figure_file(f"forced_sweep_{s_}")
                                            for s_ in FORCED_SWEEPS}} if FORCED_ON else {})

@@ -38,6 +38,9 @@ rule analyse_forced_run:
     params:
         **FORCED_ANALYSIS_PARAMS,
         spectrum_times=lambda w: forced_spectrum_times(w.frun),
+        exit_pairs=FORCED["tracks"]["pairs"],
+        exit_region=FORCED["tracks"]["region"],
+        exit_p=FORCED["tracks"]["p"],
     script:
         "../scripts/analyse_forced_run.py"
 

@@ -40,6 +40,13 @@ definitions:
         - {type: "null"}
         - {type: array, minItems: 1, items: {type: number, minimum: 0}}
     snapshot_accelerations: {type: boolean}
+    tracks_every: {type: integer, minimum: 0}
+    tracks_start: {type: number, minimum: 0}
+    tracks_end:
+      oneOf:
+        - {type: "null"}
+        - {type: number, minimum: 0}
+    tracks_particles: {type: integer, minimum: 0}
     diag_every: {type: integer, minimum: 1}
     checkpoint_interval: {type: number, minimum: 0}
     max_steps: {type: integer, minimum: 1}
@@ -743,6 +750,21 @@ properties:
         default: 8.0
       structure_time: {description: time of the structure function S2 (Fig. 6.11; thesis 47.3), type: number, minimum: 0, default: 47.3}
       pressure_time: {description: time of the pressure field of Fig. 6.9 (thesis 37.7), type: number, minimum: 0, default: 37.7}
+      tracks:
+        description: >-
+          the main run's tracks for the pair-dispersion exit times of Fig. 6.12 (thesis: positions every 100 steps,
+          0.026 time units, over 22.1 <= t <= 24.3; 100,000 pairs from |x|, |y| <= 0.75; p = 1.2)
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          start: {type: number, minimum: 0, default: 22.1}
+          end: {type: number, minimum: 0, default: 24.3}
+          interval: {description: time between frames (converted to steps with the run's fixed dt), type: number, exclusiveMinimum: 0, default: 0.026}
+          particles: {description: fluid particles tracked (0 = all), type: integer, minimum: 0, default: 0}
+          pairs: {type: integer, minimum: 1, default: 100000}
+          region: {description: half-width of the central region the pairs start in, type: number, exclusiveMinimum: 0, default: 0.75}
+          p: {description: separation ratio of an exit, type: number, exclusiveMinimum: 1, default: 1.2}
       sweep_min_runs: {description: a sweep figure needs at least this many runs, type: integer, minimum: 1, default: 2}
       figure_times:
         description: times of the vorticity panels (Fig. 6.4; the nearest snapshots)

@@ -15,7 +15,8 @@ with xr.open_dataset(snakemake.input.run) as ds:
 summary = run_summary(ds, window=tuple(p.window), cascade_window=tuple(p.cascade_window),
                       spectrum_times=list(p.spectrum_times), spectrum_average=float(p.spectrum_average),
                       structure_time=float(p.structure_time), figure_times=list(p.figure_times),
-                      pressure_time=float(p.pressure_time))
+                      pressure_time=float(p.pressure_time), exit_pairs=int(p.exit_pairs),
+                      exit_region=float(p.exit_region), exit_p=float(p.exit_p))
 summary.to_netcdf(snakemake.output[0])
 print({k: summary.attrs.get(k) for k in ("n_side", "method", "periodic", "nu_eff_over_nu", "fFv_mean",
                                          "forcing_power_bound", "cascade_r", "residual_over_forcing")})

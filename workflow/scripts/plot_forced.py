@@ -21,6 +21,7 @@ save_figure(ff.forced_spectra(main), out.spectra)
 save_figure(ff.forced_structure(main), out.structure)
 save_figure(ff.forced_pressure(main), out.pressure)
 save_figure(ff.forced_viscous_power(main), out.viscous_power)
+save_figure(ff.forced_exit_time(main), out.exit_time)
 if snakemake.params.periodic:  # Figs. 6.27 and 6.29: the periodic box
     periodic = dict(runs)[snakemake.params.periodic[0]]
     save_figure(ff.forced_vorticity(periodic), out.periodic_vorticity)
