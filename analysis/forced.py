@@ -124,18 +124,9 @@ def structure_function(x, y, u, v, r_edges, period=None):
 def literal_energy_spectrum(x, y, u, v, m, rho, kmax, half_width=1.0, centre=(0.0, 0.0), window=False,
                             kind=None):
     """(k, shell mean of |F[1/2 m v^2 - mean]|) (4.5.2), (4.5.4), (4.5.5): the transform Section 6.2.4 describes."""
-    x, y, u, v, m, rho = (np.asarray(a, float).ravel() for a in (x, y, u, v, m, rho))
-    if kind is not None:
-        f = np.asarray(kind).ravel() == 0
-        x, y, u, v, m, rho = (a[f] for a in (x, y, u, v, m, rho))
-    e = 0.5 * m * (u * u + v * v)
-    if window:
-        e = hann_window(x, y, e, m, rho, half_width=half_width, centre=centre)
-    else:
-        e = e - np.sum(e * m / rho) / np.sum(m / rho)
-    F = sph_fourier_transform(x, y, e, m, rho, kmax, half_width=half_width, centre=centre)
-    k, s, _ = shell_average(np.abs(F), reduce="mean")
-    return k, s
+    u, v = np.asarray(u, float).ravel(), np.asarray(v, float).ravel()
+    e = 0.5 * np.broadcast_to(np.asarray(m, float).ravel(), u.shape) * (u * u + v * v)
+    return scalar_spectrum(x, y, e, m, rho, kmax, half_width, centre, window=window, kind=kind)
 
 
 def departure_wavenumber(spectrum, k_lo=8, k_hi=16, slope=-3.0, factor=2.0):

@@ -374,13 +374,16 @@ def test_decaying_defaults_and_dag(snakemake_in, tmp_path):
     assert "snapshot_times=[0.25, 0.5, 0.7, 1.0, 1.5, 2.0]" in out
 
 
-def test_decaying_disabled_leaves_no_rule(snakemake_in, tmp_path):
+@pytest.mark.parametrize("section,simulate,scene,table", [("decaying", "simulate_decaying", "decaying_box",
+                                                             "tables_decaying"),
+                                                            ("forced", "simulate_forced", "forced_box", "plot_forced")])
+def test_a_disabled_chapter_leaves_no_rule(section, simulate, scene, table, snakemake_in, tmp_path):
     cfg = load()
-    cfg["decaying"]["enabled"] = False
+    cfg[section]["enabled"] = False
     res = snakemake_in("-n", "--configfile", write(tmp_path, cfg))
     assert res.returncode == 0, res.stderr[-3000:]
-    assert "rule simulate_decaying" not in res.stdout and "decaying_box/" not in res.stdout
-    assert "rule tables_decaying" not in res.stdout
+    assert f"rule {simulate}" not in res.stdout and f"{scene}/" not in res.stdout
+    assert f"rule {table}" not in res.stdout
 
 
 def test_forced_runs_and_dag(snakemake_in, tmp_path):
@@ -404,15 +407,6 @@ def test_forced_runs_and_dag(snakemake_in, tmp_path):
     assert out.count("--set tracks_every=") == 1 and "--set snapshot_accelerations=true" in out
     for rule in ("simulate_forced", "analyse_forced_run", "table_forced", "plot_forced"):
         assert f"rule {rule}:" in out, rule
-
-
-def test_forced_disabled_leaves_no_rule(snakemake_in, tmp_path):
-    cfg = load()
-    cfg["forced"]["enabled"] = False
-    res = snakemake_in("-n", "--configfile", write(tmp_path, cfg))
-    assert res.returncode == 0, res.stderr[-3000:]
-    assert "rule simulate_forced" not in res.stdout and "forced_box/" not in res.stdout
-    assert "rule plot_forced" not in res.stdout
 
 
 # ------------------------------------------------------------------ schema bounds vs the solver's Param fields
