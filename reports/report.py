@@ -334,6 +334,8 @@ def _forced_section(p, index):
     main = runs[0][1]
     figs, rfigs, tabs, rtabs = p["figures"], p["report_figures"], p["tables"], p["report_tables"]
     by_name = dict(runs)
+    core_names = f.get("core") or [n for n, _ in runs]
+    core = [(n, by_name[n]) for n in core_names if n in by_name]  # what the Sec. 6.1-6.2 figures overlay
     sweeps = {sw: [(label, by_name[n]) for n, label in members if n in by_name]
               for sw, members in (f.get("sweeps") or {}).items()}
 
@@ -347,16 +349,16 @@ def _forced_section(p, index):
              Text(f"<p>{html.escape(fc.forcing_power_bound_text(main))}</p>")]
     subs = [
         Section("Forcing (Section 6.1.1, Fig. 6.3)",
-                [b for b in (fig("forced_power", fc.forced_power(runs), "Forcing power and energy"),) if b],
+                [b for b in (fig("forced_power", fc.forced_power(core), "Forcing power and energy"),) if b],
                 id="forced-forcing"),
         Section("Vorticity (Section 6.2.1, Fig. 6.4)",
                 [b for b in (fig("forced_vorticity", fc.forced_vorticity(main), "Vorticity of the main run"),) if b],
                 id="forced-vorticity"),
         Section("Energy budget (Section 6.2.2, Fig. 6.5)",
-                [b for b in (fig("forced_energy", fc.forced_energy(runs), "Energy budget"),) if b],
+                [b for b in (fig("forced_energy", fc.forced_energy(core), "Energy budget"),) if b],
                 id="forced-energy"),
         Section("Angular momentum (Section 6.2.3, Fig. 6.6)",
-                [b for b in (fig("forced_angular_momentum", fc.forced_angular_momentum(runs),
+                [b for b in (fig("forced_angular_momentum", fc.forced_angular_momentum(core),
                                  "Normalised angular momentum"),) if b], id="forced-angular-momentum"),
         Section("Kinetic-energy spectra (Section 6.2.4, Fig. 6.7)",
                 [b for b in (fig("forced_spectra", fc.forced_spectra(main), "Kinetic energy spectra"),) if b],
@@ -376,9 +378,9 @@ def _forced_section(p, index):
                                    f"Sweep over {sw.replace('_', ' ')}"),) if b], id=f"forced-sweep-{sw}")
           for sw, sweep_runs in sweeps.items()],
         Section("Periodic box (Section 6.5, Figs. 6.27–6.29)",
-                [b for b in (fig("forced_periodic_vorticity", fc.forced_periodic(runs, "vorticity"),
+                [b for b in (fig("forced_periodic_vorticity", fc.forced_periodic(core, "vorticity"),
                                  "Vorticity of the periodic run"),
-                             fig("forced_periodic_spectra", fc.forced_periodic(runs, "spectra"),
+                             fig("forced_periodic_spectra", fc.forced_periodic(core, "spectra"),
                                  "Spectra of the periodic run")) if b], id="forced-periodic"),
         Section("Effective viscosity (Section 6.4, Table 6.1)",
                 [b for b in (_table("forced_table", tabs, rtabs, index, fc.forced_table(runs)),) if b],

@@ -604,9 +604,11 @@ def forced_runs(role=None):
     return out
 
 
-def forced_runs_main_first():
-    """The runs in the order the figures and the report use: the main run first."""
-    return forced_runs("main") + [r for r in forced_runs() if r["role"] != "main"]
+def forced_runs_main_first(sweeps=True):
+    """The runs in the order the figures and the report use: the main run first (sweeps=False: only the main,
+    compare and periodic runs, which the figures of Sections 6.1-6.2 overlay)."""
+    others = [r for r in forced_runs() if r["role"] != "main" and (sweeps or r["role"] != "sweep")]
+    return forced_runs("main") + others
 
 
 def forced_run(name):

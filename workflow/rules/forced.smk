@@ -67,7 +67,7 @@ rule table_forced:
 
 rule plot_forced:
     input:
-        summaries=[r["summary"] for r in forced_runs_main_first()],
+        summaries=[r["summary"] for r in forced_runs_main_first(sweeps=False)],
         code=REPORTS_CODE,
     output:
         **{name.replace("forced_", ""): report(path, caption="../report/forced_figure.rst",
@@ -78,7 +78,7 @@ rule plot_forced:
     benchmark:
         bench_file("plot_forced")
     params:
-        names=[r["name"] for r in forced_runs_main_first()],
+        names=[r["name"] for r in forced_runs_main_first(sweeps=False)],
         periodic=[r["name"] for r in forced_runs("periodic")][:1],
     script:
         "../scripts/plot_forced.py"

@@ -48,6 +48,7 @@ rule build_report:
         report_tables=REPORT_TABLES,
         scenes=SCENES,
         forced_names=[r["name"] for r in forced_runs_main_first()],
+        forced_core=[r["name"] for r in forced_runs_main_first(sweeps=False)],
         forced_sweeps={sw: [[r["name"], r["label"]] for r in forced_sweep_runs(sw)] for sw in FORCED_SWEEPS},
         reference_variant=REFERENCE_VARIANT,
         profiles={s: channel_profiles_nc(s) for s in CHANNEL_SCENES},

@@ -35,7 +35,7 @@ build_report(
               else list(inp.decaying_ensembles)},
     anticlump_csv=one(inp.anticlump), ledger_tolerance=p.targets["energy_residual_rel"],
     run_files=list(p.run_files),
-    forced={"names": list(p.forced_names),
+    forced={"names": list(p.forced_names), "core": list(p.forced_core),
             "sweeps": {k: [tuple(m) for m in v] for k, v in dict(p.forced_sweeps).items()},
             "summaries": [inp.forced_summaries] if isinstance(inp.forced_summaries, str) else list(inp.forced_summaries)},
 )
