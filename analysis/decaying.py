@@ -292,7 +292,9 @@ def accuracy_on_snapshot(ds, time, tol=0.1, kmax_field=None):
     x, y, r = (np.asarray(s[k].values, float)[f] for k in ("x", "y", "rho"))
     acc = spectrum_accuracy(x, y, rho * dp * dp, r, n, kmax_field=int(kmax_field or n // 2), half_width=half,
                             centre=centre, tol=tol)
-    acc.attrs.update(snapshot_time=float(ds["snapshot_time"].values[i]), seed=int(_config(ds).get("seed", 0)))
+    acc.attrs.update(snapshot_time=float(ds["snapshot_time"].values[i]), seed=int(_config(ds).get("seed", 0)),
+                     scene=str(ds.attrs.get("scene", "?")),
+                     periodic=int(bool(int(ds.attrs.get("periodic_x", 0))) and bool(int(ds.attrs.get("periodic_y", 0)))))
     return acc
 
 

@@ -16,7 +16,10 @@ Pure functions on numpy arrays and on the run layout of docs/interfaces.md. No s
   inventory of the chapter proposes).
 * Second-order structure function S2(r) = <|v_a - v_b|^2> over every fluid pair in bins of separation, exactly
   and without a pair loop: sum_pairs |v_a - v_b|^2 = sum_pairs (|v_a|^2 + |v_b|^2) - 2 sum_pairs v_a.v_b, each a
-  weighted pair count of a dual-tree traversal (scipy cKDTree.count_neighbors with weights).
+  weighted pair count of a dual-tree traversal (scipy cKDTree.count_neighbors with weights). The longitudinal
+  S2_L = <(dv . r^)^2> comes from stratified random pairs. In isotropic incompressible 2D flow the transverse
+  part is S2_T = d(r S2_L)/dr, so a power law r^s has S2 = (2 + s) S2_L: S2/4 in the smooth r^2 range, 3 S2/8 in
+  the r^(2/3) range; the slopes are the same.
 * Kinetic-energy spectra: the Parseval E(k) (analysis.spectra.energy_spectrum) and the literal transform of the
   scalar 1/2 m v^2 that Section 6.2.4 describes (mean removed, Hann window for walled boxes, shell mean of |F|).
   The thesis' t = 0.2 spectrum "is dominated by a peak at k~ = 2" while the forcing sits at k~ = 1 (k~ = k/8): a
@@ -43,6 +46,7 @@ __all__ = [
     "inverse_cascade_fraction",
     "mean_square_vorticity",
     "structure_function",
+    "longitudinal_structure_function",
     "literal_energy_spectrum",
     "peak_wavenumber",
     "departure_wavenumber",
@@ -119,6 +123,34 @@ def structure_function(x, y, u, v, r_edges, period=None):
     with np.errstate(invalid="ignore", divide="ignore"):
         s2 = np.where(n > 0, s / n, np.nan)
     return s2, n
+
+
+def longitudinal_structure_function(x, y, u, v, r_edges, per_bin=20_000, seed=0, period=None):
+    """S2_L(r) = <((v_b - v_a) . r_ab / r)^2> per bin r_edges[i] <= r < r_edges[i+1], estimated from up to
+    `per_bin` random pairs per bin (sample_pairs: stratified, so small separations are sampled as well as large;
+    the projection on r_ab is not a sum of per-particle weights, so the dual-tree trick of structure_function
+    does not apply). Returns (S2_L, S2 of the same pairs, pairs used); the second is a check against the exact
+    S2 of structure_function (the sampling error shrinks as 1/sqrt(pairs))."""
+    x, y, u, v = (np.asarray(q, float).ravel() for q in (x, y, u, v))
+    rng = np.random.default_rng(seed)
+    area = None if period is None else float(period[0] * period[1])
+    a, b = sample_pairs(x, y, np.asarray(r_edges, float), per_bin, rng, period, area=area)
+    dx, dy = x[b] - x[a], y[b] - y[a]
+    if period is not None:
+        dx = dx - period[0] * np.round(dx / period[0])
+        dy = dy - period[1] * np.round(dy / period[1])
+    r = np.hypot(dx, dy)
+    du, dv = u[b] - u[a], v[b] - v[a]
+    long2 = ((du * dx + dv * dy) / r) ** 2
+    full2 = du * du + dv * dv
+    which = np.searchsorted(r_edges, r, side="right") - 1
+    nb = len(r_edges) - 1
+    ok = (which >= 0) & (which < nb)
+    counts = np.bincount(which[ok], minlength=nb).astype(float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sl = np.bincount(which[ok], long2[ok], minlength=nb) / counts
+        sf = np.bincount(which[ok], full2[ok], minlength=nb) / counts
+    return sl, sf, counts
 
 
 def literal_energy_spectrum(x, y, u, v, m, rho, kmax, half_width=1.0, centre=(0.0, 0.0), window=False,
@@ -343,11 +375,12 @@ def structure_fit(r_tilde, s2, lo, hi):
 
 def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_times=(), spectrum_average=0.0,
                 structure_time=None, figure_times=(), radius_factor=2.0, pressure_time=None, exit_pairs=100_000,
-                exit_region=0.75, exit_p=1.2):
+                exit_region=0.75, exit_p=1.2, structure_pairs=20_000):
     """Chapter-6 summary of one forced run as an xarray.Dataset (see the module docstring for the quantities):
     series on `time` (energies, powers per unit mass), on `snapshot` (<omega^2>, L~ in both conventions, nu_eff),
     spectra on (`spectrum`, `k`) for the nearest snapshots to `spectrum_times` (instantaneous and averaged over
-    `spectrum_average` time units around each), S2 on `r_bin` at `structure_time`, vorticity fields at
+    `spectrum_average` time units around each), S2 on `r_bin` at `structure_time` (and S2_L from up to
+    `structure_pairs` random pairs per bin), vorticity fields at
     `figure_times` (fluid only) and the window statistics of Table 6.1 as attributes."""
     import xarray as xr
 
@@ -394,6 +427,8 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
         "viscous_energy": ("time", np.asarray(ds["viscous_energy"].values, float)),
         "smoothing_energy": ("time", np.asarray(ds["smoothing_energy"].values, float)),
         "energy_residual": ("time", np.asarray(ds["energy_residual"].values, float)),
+        "mean_density": ("time", np.asarray(ds["mean_density"].values, float) if "mean_density" in ds
+                         else np.full(t.size, np.nan)),
         "forcing_energy": ("time", np.asarray(ds["forcing_energy"].values, float) if "forcing_energy" in ds
                            else np.zeros(t.size)),
         **{f"{k}_power": ("time", v) for k, v in pw.items()},
@@ -406,11 +441,13 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
     coords = {"time": t, "snapshot_time": ("snapshot", ts)}
     attrs = {k: a[k] for k in ("scene", "config", "solver_hash", "git_commit", "n_fluid", "n_boundary", "n_steps",
                                "wall_time_s", "nu", "dp", "h", "fluid_mass", "rho_ref", "sound_speed",
-                               "forcing_power_bound", "forcing", "failure") if k in a}
+                               "forcing_power_bound", "forcing_mean_square", "forcing", "failure") if k in a}
     import yaml
 
     cfg = yaml.safe_load(a.get("config", "")) or {}
     attrs["method"] = str(cfg.get("method", "?"))
+    attrs["kernel"] = str(cfg.get("kernel", "?"))
+    attrs["q0"] = float(cfg.get("q0", 1.0))
     attrs["periodic"] = int(periodic)
     attrs["n_side"] = int(round(2 * half / dp))
     attrs["t_end"] = float(t[-1])
@@ -485,13 +522,21 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
         edges = dp * np.geomspace(0.5, 2 * half / dp, 41)
         s2, npairs = structure_function(x[fluid], y[fluid], u[fluid], v[fluid], edges, period=period)
         r_tilde = np.sqrt(edges[1:] * edges[:-1]) / dp
+        s2l, _, nl = longitudinal_structure_function(x[fluid], y[fluid], u[fluid], v[fluid], edges,
+                                                     per_bin=structure_pairs, seed=int(cfg.get("seed", 0)),
+                                                     period=period)
         data["S2"] = ("r_bin", s2)
         data["S2_pairs"] = ("r_bin", npairs)
+        data["S2_longitudinal"] = ("r_bin", s2l)
+        data["S2_longitudinal_pairs"] = ("r_bin", nl)
         coords["r_tilde"] = ("r_bin", r_tilde)
         r_f = 2 * half / FORCING_K / dp  # the forcing wavelength 2L/8 in particle spacings
+        large = (r_f, min(4 * r_f, 0.5 * n_side))
         attrs.update({"structure_time": float(ts[i]), "r_tilde_forcing": r_f,
                       "S2_slope_small": structure_fit(r_tilde, s2, 2.0, r_f),
-                      "S2_slope_large": structure_fit(r_tilde, s2, r_f, min(4 * r_f, 0.5 * n_side))})
+                      "S2_slope_large": structure_fit(r_tilde, s2, *large),
+                      "S2L_slope_small": structure_fit(r_tilde, s2l, 2.0, r_f),
+                      "S2L_slope_large": structure_fit(r_tilde, s2l, *large)})
 
     # pair-dispersion exit times from the tracks (Fig. 6.12)
     if "track_x" in ds and ds.sizes.get("frame", 0) > 1:
@@ -515,6 +560,10 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
         data["pressure_x"], data["pressure_y"], data["pressure_p"] = (("pressure_particle", a[fluid]) for a in (x, y, p_))
         q95, above = neighbour_pressure_jumps(x, y, p_, dp, kind)
         attrs.update({"pressure_time": float(ts[i]), "pressure_jump_p95": q95, "pressure_jump_above_1000": above})
+        if "afx" in ds:  # the forcing field of that snapshot's half step (Fig. 6.2)
+            fx, fy = (np.asarray(ds[k].values[i], float)[fluid] for k in ("afx", "afy"))
+            data["forcing_fx"], data["forcing_fy"] = ("pressure_particle", fx), ("pressure_particle", fy)
+            attrs["forcing_field_mean_square"] = float(np.mean(fx * fx + fy * fy))
     if "spectrum_viscous_avg" in data:
         kk = np.arange(kmax + 1) / FORCING_K
         noise = n_side / 8.3 / FORCING_K  # k~ of 8.3 particle spacings, where the thesis' noise band begins

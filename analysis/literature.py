@@ -17,6 +17,7 @@ MOLENAAR = "D. Molenaar, H. J. H. Clercx, G. J. F. van Heijst, Physica D 196, 32
 TRAN_BOWMAN = "C. V. Tran, J. C. Bowman, Phys. Rev. E 69, 036303 (2004), as quoted by the thesis"
 RIVERA_ECKE = "M. K. Rivera, R. E. Ecke, Phys. Rev. Lett. 95, 194503 (2005), as quoted by the thesis"
 MORRIS = "J. P. Morris, P. J. Fox, Y. Zhu, J. Comput. Phys. 136, 214 (1997)"
+WELLS = "M. G. Wells, H. J. H. Clercx, G. J. F. van Heijst, J. Fluid Mech. 573, 339 (2007), as quoted by the thesis"
 TAYLOR_GREEN = "G. I. Taylor, A. E. Green, Proc. R. Soc. Lond. A 158, 499 (1937)"
 
 
@@ -148,6 +149,45 @@ LITERATURE = {
                          "$-1.35 \\times 10^{-4} \\pm 0.0033$"),
     "t61_fpv_periodic": Ref(1.16e-4, "1.16 × 10⁻⁴ ± 0.020", THESIS, "Table 6.1",
                             "$1.16 \\times 10^{-4} \\pm 0.01997$"),
+    "t61_fv_cubic": Ref(0.0074, "0.0074 ± 0.1088", THESIS, "Table 6.1", "$0.0074 \\pm 0.1088$"),
+    "t61_fv_tuned": Ref(0.0172, "0.0172 ± 0.0988", THESIS, "Table 6.1", "$0.0172 \\pm 0.0988$"),
+    "t61_fFv_cubic": Ref(0.1802, "0.180 ± 0.109", THESIS, "Table 6.1", "$0.1802 \\pm 0.1085$"),
+    "t61_fFv_tuned": Ref(0.1717, "0.172 ± 0.099", THESIS, "Table 6.1", "$0.1717 \\pm 0.09899$"),
+    "t61_w2_cubic": Ref(169.6, "169.6 ± 15.6", THESIS, "Table 6.1", "$169.6 \\pm 15.58$"),
+    "t61_w2_tuned": Ref(200.34, "200.3 ± 12.9", THESIS, "Table 6.1", "$200.34 \\pm 12.89$"),
+    "t61_fpv_cubic": Ref(-7.467e-5, "−7.5 × 10⁻⁵ ± 0.0035", THESIS, "Table 6.1",
+                         "$-7.467 \\times 10^{-5} \\pm 0.00345$"),
+    "t61_fpv_tuned": Ref(5.88e-6, "5.9 × 10⁻⁶ ± 0.0043", THESIS, "Table 6.1",
+                         "$5.88 \\times 10^{-6} \\pm 0.0043$"),
+    # Sec. 6.5, Fig. 6.28: the periodic box's kinetic energy
+    "ch6_periodic_kink": Ref(100, "a kink at t ≈ 100", THESIS, "Sec. 6.5, Fig. 6.28",
+                             "the strongest feature in the evolution of  $E$  is the kink that can be seen at  $t \\approx 100$"),
+    "ch6_periodic_steady": Ref(200, "steady at t ≈ 200", THESIS, "Sec. 6.5, Fig. 6.28",
+                               "the simulation reaches a steady state at  $t \\approx 200$"),
+    # Sec. 6.3.5, Fig. 6.26: variable h
+    "ch6_vh_rho": Ref((1000.34, 1000.23), "⟨ρ⟩ 1000.34 → 1000.23 over 0 < t < 60", THESIS, "Sec. 6.3.5, Fig. 6.26(b)",
+                      "the average density reduces from  $\\langle \\rho \\rangle = 1000.34$  to  $\\langle \\rho \\rangle = 1000.23$"),
+    # Sec. 6.6: the spinning (oscillating) box, after Wells et al. (2007)
+    "ch6_spin_A": Ref(0.75, "0.75", THESIS, "Sec. 6.6", "The oscillation amplitude is  $A = 0.75$"),
+    "ch6_spin_re": Ref(5000, "5000", THESIS, "Sec. 6.6", "a Reynolds number of  $Re = UL/\\nu = AL^2/\\nu = 5000$"),
+    "ch6_spin_delta": Ref((0.05, 0.1), "δ = 0.05–0.1", THESIS, "Sec. 6.6",
+                          "the thickness in the SPH simulation ranges from  $\\delta = 0.05$  to  $\\delta = 0.1$"),
+    "ch6_spin_delta_pred": Ref(0.0561, "δ ≈ 0.0561 (6.6.2)", THESIS, "Sec. 6.6",
+                               "this gives an estimated thickness of  $\\delta \\approx 0.0561$"),
+    "ch6_spin_r": Ref((0.10, 0.15), "0.10 < r < 0.15", THESIS, "Sec. 6.6",
+                      "have a radius that ranges within  $0.10 < r < 0.15$"),
+    "ch6_spin_r_pred": Ref(0.134, "r = 0.134 (6.6.3)", THESIS, "Sec. 6.6",
+                           "the expected radius of the input vortices is  $r = 0.134$"),
+    "ch6_spin_wmax": Ref((18, 21), "18 < ω_max < 21", THESIS, "Sec. 6.6",
+                         "the value recorded by the SPH simulation ranges between  $18 < \\omega_{max} < 21$"),
+    "ch6_spin_wmax_pred": Ref(22.9, "ω_max ≈ 22.9 (6.6.4)", THESIS, "Sec. 6.6",
+                              "This results in  $\\omega_{max} \\approx 22.9$  for this simulation"),
+    "wells_wmax": Ref(25, "ω_max = 25", WELLS, "thesis Sec. 6.6",
+                      "reports a maximum vorticity of  $\\omega_{max} = 25$"),
+    "ch6_spin_wmean": Ref(5.6, "ω_mean = 5.6 over 9 < t̃ < 10", THESIS, "Sec. 6.6",
+                          "was found to be  $\\omega_{mean} = 5.6$  over the time period  $9 < \\tilde{t} < 10$"),
+    "wells_wmean": Ref(17.5, "ω_mean = 17.5", WELLS, "thesis Sec. 6.6",
+                       "reports a value of  $\\omega_{mean} = 17.5$"),
     # ---------------------------------------------------------------- Sec. 2.12: parallel scaling
     "scaling_n": Ref(700, "700 × 700", THESIS, "Sec. 2.12, Fig. 2.5", "used  $700 \\times 700$  particles"),
     "scaling_cpus": Ref(36, "36", THESIS, "Sec. 2.12, Fig. 2.5",

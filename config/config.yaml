@@ -126,7 +126,7 @@ decaying:   # thesis Ch. 5 at laptop scale (18 minutes with --cores 2 on a share
   snapshot_extra: [0.25, 0.5, 0.7, 1.5, 2.5, 3.5]
   figure_times: [0, 2, 5, 10, 20, 30]
   spectrum_times: [1, 5, 20]
-  accuracy_time: 30
+  accuracy_time: 31   # the forced periodic run's positions at t ~ 31 (Figs. 4.4-4.5), as the thesis
   ranks: 1
   threads: 1
   convergence:
@@ -144,7 +144,7 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
     main_sphmix: {role: compare, n: 96, t_end: 60, method: sphmix}
     periodic: {role: periodic, n: 96, t_end: 50, overrides: {boundary: periodic}}   # Sec. 6.5, Table 6.1
     # Sec. 6.3 sweeps at 64^2 (thesis 300^2); the base point serves three of them
-    base64: {role: sweep, n: 64, t_end: 30, sweeps: [resolution, h_over_dp, viscosity, smoothing],
+    base64: {role: sweep, n: 64, t_end: 30, sweeps: [resolution, h_over_dp, viscosity, smoothing, kernel],
              label: "64², h/Δp 1.95, Monaghan"}
     res48: {role: sweep, n: 48, t_end: 15, sweeps: [resolution], label: "48²"}
     res128: {role: sweep, n: 128, t_end: 15, sweeps: [resolution], label: "128²"}
@@ -159,6 +159,13 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
           overrides: {dt_factor: 100, sound_speed: 20}}
     c40: {role: sweep, n: 64, t_end: 15, sweeps: [sound_speed], label: "c = 40 v_m",
           overrides: {dt_factor: 100, sound_speed: 40}}
+    # Table 6.1's other kernels beside base64 (Wendland), with the thesis method's anti-clumping for the cubic
+    # spline; nu = 3e-4 is the viscosity with which the thesis' cubic row adds up (the text states 5e-4)
+    cubic: {role: sweep, n: 64, t_end: 30, sweeps: [kernel], label: "cubic spline", overrides: {kernel: cubic_spline}}
+    tuned: {role: sweep, n: 64, t_end: 30, sweeps: [kernel], label: "modified cubic (q0 = 0.5)",
+            overrides: {kernel: generalised_cubic, q0: 0.5}}
+    cubic_nu3: {role: sweep, n: 64, t_end: 30, sweeps: [kernel], label: "cubic spline, ν = 3e-4",
+                overrides: {kernel: cubic_spline, nu: 3.0e-4}}
     # Sec. 6.3.4 density smoothing: the 150^2, tau = 1, rho0 = rho, nu = 3e-4 runs "for the first few seconds" (at
     # 48^2 to t = 4), and the main parameters with the Shepard re-initialisation every 50 steps (beside base64)
     smooth_none: {role: sweep, n: 48, t_end: 4, sweeps: [smoothing], label: "τ = 1, ν = 3e-4, no smoothing",

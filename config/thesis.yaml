@@ -120,7 +120,13 @@ forced:   # thesis Ch. 6: 300^2 to t = 375 walled (1.44 million steps, ~17 h on 
     # Sec. 6.3 at 300^2 (the main run is the base point; sweeps compare at their common end time)
     res1000: {role: sweep, n: 1000, t_end: 19.2, sweeps: [resolution], label: "1000²"}
     res300: {role: sweep, n: 300, t_end: 19.2, sweeps: [resolution], label: "300²"}
-    hdp195: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp, viscosity, smoothing], label: "h/Δp 1.95, Monaghan"}
+    hdp195: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp, viscosity, smoothing, kernel],
+             label: "h/Δp 1.95, Monaghan"}
+    cubic: {role: sweep, n: 300, t_end: 50, sweeps: [kernel], label: "cubic spline", overrides: {kernel: cubic_spline}}
+    tuned: {role: sweep, n: 300, t_end: 50, sweeps: [kernel], label: "modified cubic (q0 = 0.5)",
+            overrides: {kernel: generalised_cubic, q0: 0.5}}
+    cubic_nu3: {role: sweep, n: 300, t_end: 50, sweeps: [kernel], label: "cubic spline, ν = 3e-4",
+                overrides: {kernel: cubic_spline, nu: 3.0e-4}}
     hdp13: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp], label: "h/Δp 1.3", overrides: {h_over_dp: 1.3}}
     hdp4: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp], label: "h/Δp 4.0",
            overrides: {h_over_dp: 4.0, wall_layers: 8}}

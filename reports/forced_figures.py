@@ -6,6 +6,7 @@
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.patches import Rectangle
 
 from analysis.forced import FORCING_K
 from analysis.literature import LITERATURE as L
@@ -188,15 +189,23 @@ def forced_structure(summary):
             (rf, 4 * rf, L["ch6_S2_large"].value, ":", f"thesis slope {L['ch6_S2_large']}")):
         rr = np.array([p0, p1])
         a.plot(rr, y_f * (rr / rf) ** slope, ls=style, color="0.3" if "theory" in label else "0.6", lw=1, label=label)
+    if "S2_longitudinal" in summary:
+        sl = np.asarray(summary["S2_longitudinal"].values, float)
+        okl = np.isfinite(sl) & (sl > 0)
+        a.loglog(r[okl], sl[okl], "s-", ms=2.5, color="C2", lw=0.8,
+                 label=f"longitudinal ⟨(δv·r̂)²⟩ (slopes {summary.attrs.get('S2L_slope_small', np.nan):.2f} / "
+                       f"{summary.attrs.get('S2L_slope_large', np.nan):.2f})")
     ours = (summary.attrs.get("S2_slope_small"), summary.attrs.get("S2_slope_large"))
-    a.set(xlabel="r̃ = r/Δp", ylabel="⟨|δv|²⟩",
+    a.set(xlabel="r̃ = r/Δp", ylabel="⟨|δv|²⟩, ⟨(δv·r̂)²⟩",
           title=f"structure function (cf. Fig. 6.11); our slopes {ours[0]:.2f} / {ours[1]:.2f}")
     a.legend(loc="lower right", fontsize=7)
     return fig
 
 
-SWEEP_TITLES = {"sound_speed": "sound speed (cf. Figs. 6.13, 6.15)", "smoothing": "density smoothing (cf. 6.21-6.25)", "resolution": "resolution (cf. Fig. 6.16)",
-                "h_over_dp": "h/Δp (cf. Figs. 6.17, 6.19)", "viscosity": "viscosity form (cf. Fig. 6.20)"}
+SWEEP_TITLES = {"sound_speed": "sound speed (cf. Figs. 6.13, 6.15)", "smoothing": "density smoothing (cf. 6.21-6.25)",
+                "resolution": "resolution (cf. Fig. 6.16)", "h_over_dp": "h/Δp (cf. Figs. 6.17, 6.19)",
+                "viscosity": "viscosity form (cf. Fig. 6.20)", "kernel": "kernel (cf. Table 6.1)",
+                "smoothing_length": "constant vs variable h (cf. Fig. 6.26a)"}
 
 
 def common_time(runs):
@@ -223,6 +232,9 @@ def forced_sweep(sweep, runs):
         t = np.asarray(s["time"].values, float)
         ax[0, 0].plot(t, s["kinetic_energy"].values, color=c, label=name)
         ax[0, 1].plot(t, s["forcing_energy"].values, color=c, label=name)
+        if sweep == "smoothing_length":  # Fig. 6.26(b): the mean density
+            ax[0, 2].plot(t, s["mean_density"].values, color=c, label=name)
+            continue
         kt, e, ts = spectrum_at(s, tc)
         if sweep == "resolution" and e[FORCING_K] > 0:
             e = e / e[FORCING_K]
@@ -241,12 +253,20 @@ def forced_sweep(sweep, runs):
             ax[0, 2].axvline(L[key].value, color="0.5", ls=":", lw=1)
             ax[0, 2].annotate(f"thesis {L[key]}", (L[key].value, 0.97), xycoords=("data", "axes fraction"),
                               fontsize=7, rotation=90, va="top", ha="right")
-    kmax = min(float(s["k"].values[-1]) for _, s in runs) / FORCING_K
+    if sweep == "kernel":
+        for key, ls in (("t61_nu_ratio_cubic", ":"), ("t61_nu_ratio_tuned", "-."), ("t61_nu_ratio_walls", "--")):
+            ax[0, 0].plot([], [], color="0.5", ls=ls, label=f"thesis ν_eff/ν {L[key]}")
     ax[0, 0].set(xlabel="t", ylabel="kinetic energy E", title=f"(a) {SWEEP_TITLES.get(sweep, sweep)}")
     ax[0, 1].set(xlabel="t", ylabel="forcing energy E_F", title="(b) cumulative forcing energy")
-    ax[0, 2].set(xlabel="k̃ = k/8", ylabel="E(k)" + (" / E(k̃ = 1)" if sweep == "resolution" else ""),
-                 title=f"(c) spectra at t ≈ {tc:g}")
-    _k_ticks(ax[0, 2], max(kmax, 1.0))
+    if sweep == "smoothing_length":
+        lo, hi = L["ch6_vh_rho"].value
+        ax[0, 2].plot([0.0, 60.0], [lo, hi], "k:", lw=1, label=f"thesis variable h: {L['ch6_vh_rho']}")
+        ax[0, 2].set(xlabel="t", ylabel="⟨ρ⟩ over the fluid", title="(c) mean density (cf. Fig. 6.26b)")
+    else:
+        kmax = min(float(s["k"].values[-1]) for _, s in runs) / FORCING_K
+        ax[0, 2].set(xlabel="k̃ = k/8", ylabel="E(k)" + (" / E(k̃ = 1)" if sweep == "resolution" else ""),
+                     title=f"(c) spectra at t ≈ {tc:g}")
+        _k_ticks(ax[0, 2], max(kmax, 1.0))
     for a in ax[0]:
         a.legend(loc="best", fontsize=7)
     return fig
@@ -360,4 +380,44 @@ def forced_exit_time(summary):
     a.set(xlabel="r̃ = r0/Δp", ylabel="⟨T⟩",
           title=f"pair exit times, {summary.attrs.get('exit_t0', 0):.3g} ≤ t ≤ {summary.attrs.get('exit_t1', 0):.3g}")
     a.legend(loc="upper left", fontsize=7)
+    return fig
+
+
+def forced_forcing_field(summary, zoom=0.25):
+    """Fig. 6.2: the forcing acceleration of one half step (the snapshot's afx, afy): (a) |F| over the box,
+    (b) the vectors in a close-up of width 2 x `zoom` at the centre."""
+    fig, ax = new_figure(WIDE, 1, 2)
+    fig.subplots_adjust(wspace=0.35)
+    x, y = (np.asarray(summary[k].values, float) for k in ("pressure_x", "pressure_y"))
+    fx, fy = (np.asarray(summary[k].values, float) for k in ("forcing_fx", "forcing_fy"))
+    t = summary.attrs.get("pressure_time", float("nan"))
+    a = ax[0, 0]
+    sc = a.scatter(x, y, c=np.hypot(fx, fy), s=max(0.3, 4000.0 / max(x.size, 1)), cmap="magma", linewidths=0,
+                   rasterized=True)
+    a.add_patch(Rectangle((-zoom, -zoom), 2 * zoom, 2 * zoom, fill=False, ec="c", lw=1))
+    a.set(xlim=(-1, 1), ylim=(-1, 1), xticks=[], yticks=[], aspect="equal", title=f"(a) |F| at t = {t:g}")
+    a.grid(False)
+    fig.colorbar(sc, ax=a, shrink=0.8, label="|F| (per unit mass)")
+    b = ax[0, 1]
+    sel = (np.abs(x) <= zoom) & (np.abs(y) <= zoom)
+    b.quiver(x[sel], y[sel], fx[sel], fy[sel], angles="xy", color="0.2", width=0.004)
+    b.set(xlim=(-zoom, zoom), ylim=(-zoom, zoom), aspect="equal", xlabel="x", ylabel="y",
+          title="(b) F close-up (cyan square in a)")
+    return fig
+
+
+def forced_periodic_energy(runs):
+    """Fig. 6.28: kinetic energy of the periodic run(s) beside the walled ones, with the thesis' E ≈ 1300 level
+    of the walled box and its E(60)."""
+    fig, ax = new_figure(SINGLE)
+    a = ax[0, 0]
+    st = _styles(runs)
+    for name, s in runs:
+        per = bool(int(s.attrs.get("periodic", 0)))
+        a.plot(_t(s), s["kinetic_energy"].values, color=st[name]["color"], ls="-" if per else "--",
+               label=f"{_label(name, s)}, {'periodic' if per else 'walls'}")
+    a.plot([60.0], [L["ch6_E_t60"].value], "kx", ms=7, label=f"thesis walls E(60) {L['ch6_E_t60']}")
+    a.set(xlabel="t", ylabel="kinetic energy",
+          title="kinetic energy, periodic vs walls (cf. Fig. 6.28; thesis: periodic grows faster, kink at t ≈ 100)")
+    a.legend(loc="best", fontsize=7)
     return fig

@@ -14,9 +14,23 @@ def _pm(mean, std):
     return f"{mean:.4g} ± {std:.2g}" if std is not None and not math.isnan(std) else f"{mean:.4g}"
 
 
-def _thesis(periodic):
-    sfx = "periodic" if periodic else "walls"
-    return {k: L[f"t61_{k}_{sfx}"].text for k in ("nu_ratio", "fv", "fFv", "w2", "fpv")}
+def thesis_row(attrs):
+    """Which of Table 6.1's rows a run compares with: the cubic spline, the modified ('tuned', q0 = 0.5, Ch. 7)
+    cubic, or the Wendland kernel with walls or periodic."""
+    kernel = str(attrs.get("kernel", "wendland_c2"))
+    if kernel == "cubic_spline":
+        return "cubic"
+    if kernel == "generalised_cubic" and abs(float(attrs.get("q0", 1.0)) - 0.5) < 1e-9:
+        return "tuned"
+    return "periodic" if bool(int(attrs.get("periodic", 0))) else "walls"
+
+
+def _thesis(row):
+    return {k: L[f"t61_{k}_{row}"].text for k in ("nu_ratio", "fv", "fFv", "w2", "fpv")}
+
+
+THESIS_ROW_NAMES = {"cubic": "Cubic Spline", "tuned": "Modified Cubic Spline", "walls": "Wendland (no-slip)",
+                    "periodic": "Wendland (periodic)"}
 
 
 def forced_table(rows):
@@ -27,11 +41,13 @@ def forced_table(rows):
     for name, role, s, path in rows:
         a = s.attrs
         periodic = bool(int(a.get("periodic", 0)))
-        th = _thesis(periodic)
+        row = thesis_row(a)
+        th = _thesis(row)
         nu = float(a["nu"])
-        thesis_ratio = L["t61_nu_ratio_periodic" if periodic else "t61_nu_ratio_walls"].value
+        thesis_ratio = L[f"t61_nu_ratio_{row}"].value
         out.append({
-            "run": name, "role": role, "method": a.get("method", "?"),
+            "run": name, "role": role, "method": a.get("method", "?"), "kernel": a.get("kernel", "?"),
+            "thesis row": THESIS_ROW_NAMES[row],
             "setting": f"{a.get('n_side', '?')}², {'periodic' if periodic else 'walls'}, t ≤ {float(a['t_end']):g}",
             "window": f"{float(a['window_t0']):g}–{float(a['window_t1']):g} ({int(a['window_snapshots'])} snapshots)",
             "nu_eff/nu": _pm(float(a["nu_eff_over_nu"]), float(a["nu_eff_over_nu_std"])),

@@ -319,7 +319,9 @@ SWEEP_SECTIONS = {"sound_speed": "sound speed, compressibility (Section 6.3.1, F
                   "resolution": "resolution (Section 6.3.2, Fig. 6.16)",
                   "h_over_dp": "h/Δp (Section 6.3.2, Figs. 6.17–6.19)",
                   "viscosity": "viscosity form (Section 6.3.3, Fig. 6.20)",
-                  "smoothing": "density smoothing (Section 6.3.4, Figs. 6.21–6.25)"}
+                  "smoothing": "density smoothing (Section 6.3.4, Figs. 6.21–6.25)",
+                  "smoothing_length": "constant vs variable smoothing length (Section 6.3.5, Fig. 6.26)",
+                  "kernel": "kernel: cubic spline, modified cubic, Wendland (Section 6.4, Table 6.1)"}
 
 
 def _forced_section(p, index):
@@ -348,8 +350,9 @@ def _forced_section(p, index):
                                           for n, s in runs)) + ".</p>"),
              Text(f"<p>{html.escape(fc.forcing_power_bound_text(main))}</p>")]
     subs = [
-        Section("Forcing (Section 6.1.1, Fig. 6.3)",
-                [b for b in (fig("forced_power", fc.forced_power(core), "Forcing power and energy"),) if b],
+        Section("Forcing (Section 6.1.1, Figs. 6.2–6.3)",
+                [b for b in (fig("forced_forcing_field", fc.forced_forcing_field(main), "The forcing field"),
+                             fig("forced_power", fc.forced_power(core), "Forcing power and energy")) if b],
                 id="forced-forcing"),
         Section("Vorticity (Section 6.2.1, Fig. 6.4)",
                 [b for b in (fig("forced_vorticity", fc.forced_vorticity(main), "Vorticity of the main run"),) if b],
@@ -380,6 +383,8 @@ def _forced_section(p, index):
         Section("Periodic box (Section 6.5, Figs. 6.27–6.29)",
                 [b for b in (fig("forced_periodic_vorticity", fc.forced_periodic(core, "vorticity"),
                                  "Vorticity of the periodic run"),
+                             fig("forced_periodic_energy", fc.forced_periodic_energy(core),
+                                 "Kinetic energy of the periodic run"),
                              fig("forced_periodic_spectra", fc.forced_periodic(core, "spectra"),
                                  "Spectra of the periodic run")) if b], id="forced-periodic"),
         Section("Effective viscosity (Section 6.4, Table 6.1)",

@@ -163,11 +163,18 @@ def decaying_spectra(ens, runs, acc=None):
     return text + " " + decaying_reduction(ens)
 
 
+def _accuracy_source(a):
+    if a.get("scene") == "forced_box" and int(a.get("periodic", 0)):
+        return "the forced periodic run of chapter 6 (as the thesis)"
+    return ("a decaying run (the thesis used the forced periodic run's positions, which this profile does not "
+            "have at that time)")
+
+
 def decaying_spectrum_accuracy(acc):
     a = acc.attrs
     n, ka, ratio = int(a["n_per_side"]), int(a["k_accurate"]), float(a["k_accurate_over_n"])
     text = (f"Accuracy of the SPH Fourier transform (thesis Figs. 4.4–4.5): the test field (4.5.3) with modes "
-            f"up to {int(a['kmax_field'])} sampled on the fluid particle positions of a decaying run (seed "
+            f"up to {int(a['kmax_field'])} sampled on the fluid particle positions of {_accuracy_source(a)} (seed "
             f"{a.get('seed')}, t = {float(a['snapshot_time']):g}, N = {n} per side), transformed with (4.5.2) and "
             f"shell averaged (4.5.4), against the same average of the exact transform. Within "
             f"{100 * float(a['tol']):g}% up to k = {ka} = {ratio:.2f} N; the thesis finds {L['ch4_k_accurate']}.")

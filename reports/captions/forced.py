@@ -106,7 +106,38 @@ def forced_structure(main):
             f"counts), against r̃ = r/Δp, at t = {_f(a.get('structure_time'), 'g')}; r̃_f = "
             f"{_f(a.get('r_tilde_forcing'))} is the forcing wavelength. Theory: r² below r_f, r^(2/3) above. Thesis "
             f"(Fig. 6.11): slopes {L['ch6_S2_small']} and {L['ch6_S2_large']}. Ours (fits over 2 ≤ r̃ ≤ r̃_f and "
-            f"r̃_f ≤ r̃ ≤ 4 r̃_f): {_f(a.get('S2_slope_small'), '.2f')} and {_f(a.get('S2_slope_large'), '.2f')}.")
+            f"r̃_f ≤ r̃ ≤ 4 r̃_f): {_f(a.get('S2_slope_small'), '.2f')} and {_f(a.get('S2_slope_large'), '.2f')}. The "
+            f"longitudinal ⟨(δv·r̂)²⟩ (from up to 20,000 random pairs per bin; the projection is not a sum of "
+            f"per-particle weights) has slopes {_f(a.get('S2L_slope_small'), '.2f')} and "
+            f"{_f(a.get('S2L_slope_large'), '.2f')}; for a power law r^s isotropy gives ⟨|δv|²⟩ = (2 + s) ⟨(δv·r̂)²⟩, "
+            f"so the two curves should be parallel.")
+
+
+def forced_forcing_field(main):
+    a = main.attrs
+    return (f"The forcing acceleration F (6.1.7) of one half step of the main run (thesis Fig. 6.2: the whole "
+            f"domain coloured by |F| and a close-up of the vectors; the thesis gives no numbers). Ours at t = "
+            f"{_f(a.get('pressure_time'), 'g')}: ⟨|F|²⟩ = {_f(a.get('forcing_field_mean_square'))} over the fluid, "
+            f"against {_f(a.get('forcing_mean_square'))} for every amplitude at its stationary A² (the amplitudes "
+            f"fluctuate, so one snapshot differs from the mean).")
+
+
+def forced_periodic_energy(runs):
+    per = [(n, s) for n, s in runs if int(s.attrs.get("periodic", 0))]
+    walls = [(n, s) for n, s in runs if not int(s.attrs.get("periodic", 0))]
+    if not per:
+        return ""
+    parts = [f"Kinetic energy of the periodic box beside the walled runs (cf. Fig. 6.28, which the thesis calls "
+             f"'normalised' without a normaliser; raw E here). Thesis (300², to t ≈ 210): the periodic energy grows "
+             f"much faster than the walled one, with {L['ch6_periodic_kink']} and {L['ch6_periodic_steady']}."]
+    for name, s in per + walls:
+        tc = min(float(s.attrs["t_end"]), float(per[0][1].attrs["t_end"]))
+        parts.append(f"{name}: E({tc:g}) = {_energy_at(s, tc):.3g}.")
+    t_end = float(per[0][1].attrs["t_end"])
+    if t_end < L["ch6_periodic_kink"].value:
+        parts.append(f"Our periodic run ends at t = {t_end:g}, before the kink and the steady state: only the "
+                     f"growth rates compare.")
+    return " ".join(parts)
 
 
 def forced_table(runs):
@@ -114,9 +145,11 @@ def forced_table(runs):
             "mass. Window means are exact time averages from the cumulative energies (⟨f·v⟩ = ΔE/Δt, ⟨f_F·v⟩ = ΔE_F/Δt,"
             " ⟨f_v·v⟩ from the dissipation, ⟨f_p·v⟩ the rest, which is the elastic exchange); ± is the standard "
             "deviation of the samples in the window (diagnostic steps for the powers, snapshots for ⟨ω²⟩ and ν_eff). "
-            "⟨ω²⟩ is the least-squares vorticity (5.3.1), smoothed over 2h, which biases it low and ν_eff high. The "
-            "thesis' rows are its Wendland runs (walls, periodic). Its cubic-spline rows only add up with ν = 3e-4, "
-            "not the 5e-4 the text states, so ν_eff is shown absolute too. The power bound ⟨|F|²⟩τ of the forcing as "
+            "⟨ω²⟩ is the least-squares vorticity (5.3.1), smoothed over 2h, which biases it low and ν_eff high. Each "
+            "run is set beside the thesis row of its kernel and boundary (column 'thesis row': cubic spline, modified "
+            "= tuned cubic q0 = 0.5, Wendland walls or periodic); runs shorter than the window use what of it they "
+            "reach (column 'window'). The thesis' cubic-spline rows only add up with ν = 3e-4, not the 5e-4 the text "
+            "states, so ν_eff is shown absolute too. The power bound ⟨|F|²⟩τ of the forcing as "
             "stated is beside the measured mean power; r = ΔE/ΔE_F over the cascade window (thesis periodic: "
             f"{L['ch6_r_periodic']}; Tran & Bowman {L['tran_bowman_r']}).")
 
@@ -136,6 +169,12 @@ SWEEP_THESIS = {
     "h_over_dp": lambda: (f"Thesis (300², to t = 60): {L['ch6_hdp4_gain']}; {L['ch6_hdp13_E']}."),
     "viscosity": lambda: (f"Thesis: {L['ch6_visc_monaghan']}; {L['ch6_visc_cleary']} (Cleary taken literally, which "
                           f"is 1.24 times as viscous as its calibration to ν: the run here uses cleary_literal)."),
+    "kernel": lambda: (f"Thesis (Table 6.1, 300², 20 < t < 50): ν_eff/ν = {L['t61_nu_ratio_cubic']} with the cubic "
+                       f"spline, {L['t61_nu_ratio_tuned']} with the modified (tuned, q0 = 0.5) cubic and "
+                       f"{L['t61_nu_ratio_walls']} with the Wendland kernel; the rows are in the table below."),
+    "smoothing_length": lambda: (f"Thesis (Sec. 6.3.5, 300², to t = 60): the same kinetic energy with a variable h "
+                                 f"(2.8.1) as with a constant one, and a slow mass loss with variable h, "
+                                 f"{L['ch6_vh_rho']}; panel (c) shows ⟨ρ⟩ instead of spectra."),
 }
 
 
@@ -158,9 +197,15 @@ def forced_sweep(sweep, runs):
             n = int(s.attrs["n_side"])
             text += (f", leaves k⁻³ at k̃ = {kd:.3g} ({n / (8 * kd):.3g} Δp)" if isfinite(kd)
                      else ", does not leave k⁻³ by a factor 2 within its range")
+        if sweep == "kernel":
+            text += f", ν_eff/ν = {_f(s.attrs.get('nu_eff_over_nu'), '.3g')} ({s.attrs.get('kernel', '?')})"
+        if sweep == "smoothing_length":
+            rho = s["mean_density"].values
+            text += f", ⟨ρ⟩ {float(rho[0]):.6g} → {float(rho[-1]):.6g}"
         ours.append(text)
     return (f"{SWEEP_THESIS[sweep]()} Ours, each run to its own end, compared at t = {tc:g}: " + "; ".join(ours)
-            + ". The spectra (c) are the Parseval E(k) at the snapshot nearest that time.")
+            + (". " if sweep == "smoothing_length" else
+               ". The spectra (c) are the Parseval E(k) at the snapshot nearest that time."))
 
 
 def forced_smoothing(runs):

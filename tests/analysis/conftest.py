@@ -63,6 +63,19 @@ def make_ds():
     return build_dataset
 
 
+def centred_lattice(n, L=1.0):
+    """Cell-centred n x n lattice on [-L, L]^2: (x, y, dp)."""
+    dp = 2 * L / n
+    g = -L + dp * (np.arange(n) + 0.5)
+    X, Y = np.meshgrid(g, g, indexing="ij")
+    return X.ravel(), Y.ravel(), dp
+
+
+@pytest.fixture
+def square_lattice():
+    return centred_lattice
+
+
 @pytest.fixture
 def make_lattice():
     return lattice

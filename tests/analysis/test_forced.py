@@ -11,13 +11,6 @@ from analysis.spectra import energy_spectrum
 from analysis.turbulence import vorticity
 
 
-def _lattice(n, L=1.0):
-    dp = 2 * L / n
-    g = -L + dp * (np.arange(n) + 0.5)
-    X, Y = np.meshgrid(g, g, indexing="ij")
-    return X.ravel(), Y.ravel(), dp
-
-
 def test_structure_function_equals_the_pair_loop():
     rng = np.random.default_rng(0)
     x, y, u, v = (rng.uniform(-1, 1, 300) for _ in range(4))
@@ -34,9 +27,9 @@ def test_structure_function_equals_the_pair_loop():
         assert s2[i] == pytest.approx(d2[sel].mean(), rel=1e-10)
 
 
-def test_structure_function_of_one_periodic_mode_is_one_minus_j0():
+def test_structure_function_of_one_periodic_mode_is_one_minus_j0(square_lattice):
     """u = sin(k y) on the periodic box: S2(r) = 1 - J0(k r) averaged over directions (minimum image)."""
-    x, y, _ = _lattice(96)
+    x, y, _ = square_lattice(96)
     k = 3 * math.pi
     u, v = np.sin(k * y), np.zeros_like(x)
     edges = np.linspace(0.02, 0.6, 12)
@@ -46,10 +39,10 @@ def test_structure_function_of_one_periodic_mode_is_one_minus_j0():
     assert np.allclose(s2, 1 - j0(k * rc), atol=0.03)
 
 
-def test_literal_spectrum_peaks_at_twice_the_velocity_wavenumber():
+def test_literal_spectrum_peaks_at_twice_the_velocity_wavenumber(square_lattice):
     """Section 6.2.4's transform of 1/2 m v^2: a velocity mode at |k| = 8 gives E(k) its peak at 8 and
     the scalar |v|^2 (= 1/2 + cos(2 k y)/2) its peak at 16: the thesis' k~ = 2 at t = 0.2."""
-    x, y, dp = _lattice(96)
+    x, y, dp = square_lattice(96)
     u = np.cos(8 * math.pi * y)
     v = np.zeros_like(u)
     m, rho = np.full(x.size, 1000 * dp * dp), np.full(x.size, 1000.0)
@@ -59,10 +52,10 @@ def test_literal_spectrum_peaks_at_twice_the_velocity_wavenumber():
     assert lit[8] < 1e-8 * lit[16]
 
 
-def test_effective_viscosity_of_a_newtonian_field_is_its_viscosity():
+def test_effective_viscosity_of_a_newtonian_field_is_its_viscosity(square_lattice):
     """Taylor-Green cell on the periodic box, f_v = nu lap v = -2 k^2 nu v: <f_v . v> = -nu <omega^2>, so (6.4.5)
     with a zero pressure power returns nu, <omega^2> taken from the least-squares vorticity (5.3.1)."""
-    x, y, dp = _lattice(80)
+    x, y, dp = square_lattice(80)
     k, nu = math.pi, 5e-4
     u, v = np.sin(k * x) * np.cos(k * y), -np.cos(k * x) * np.sin(k * y)
     fv = -nu * 2 * k * k * np.mean(u * u + v * v)
@@ -140,11 +133,11 @@ def test_departure_wavenumber_finds_where_a_k_minus_3_range_ends():
     assert departure_wavenumber(e2) == 36
 
 
-def test_co_spectrum_shells_sum_to_the_power():
+def test_co_spectrum_shells_sum_to_the_power(square_lattice):
     """Parseval: the viscous co-spectrum's shells sum to sum m a . v (a periodic, band-limited field on a lattice)."""
     from analysis.forced import co_spectrum
 
-    x, y, dp = _lattice(64)
+    x, y, dp = square_lattice(64)
     k = 3 * math.pi
     u, v = np.sin(k * x) * np.cos(k * y) + 0.3 * np.cos(math.pi * y), -np.cos(k * x) * np.sin(k * y)
     ax, ay = -2e-3 * u, -2e-3 * v
@@ -154,10 +147,10 @@ def test_co_spectrum_shells_sum_to_the_power():
     assert p[1] < 0 and p[5] < 0 and abs(p[3]) < 1e-9 * abs(p).max()  # only in the shells of the modes (1; |(3, 3)| -> 5)
 
 
-def test_scalar_spectrum_and_pressure_jumps():
+def test_scalar_spectrum_and_pressure_jumps(square_lattice):
     from analysis.forced import neighbour_pressure_jumps, power_law_slope, scalar_spectrum
 
-    x, y, dp = _lattice(48)
+    x, y, dp = square_lattice(48)
     m, rho = np.full(x.size, 1000 * dp * dp), np.full(x.size, 1000.0)
     _, s = scalar_spectrum(x, y, 2000 + 50 * np.cos(5 * math.pi * x), m, rho, 20)
     assert peak_wavenumber(s) == 5 and s[0] < 1e-9 * s[5]  # the mean is removed
@@ -169,12 +162,12 @@ def test_scalar_spectrum_and_pressure_jumps():
     assert power_law_slope(kk, 3 * kk ** -2.5, 2, 30) == pytest.approx(-2.5)
 
 
-def test_exit_times_of_a_uniform_strain_are_ln_p_over_the_strain_rate():
+def test_exit_times_of_a_uniform_strain_are_ln_p_over_the_strain_rate(square_lattice):
     """Points carried by the stretching flow u = s x, v = -s y separate as |dr| ~ e^(s t) for pairs along x, so
     lambda = s and the exit time (corrected 6.2.6) is ln p / s at every scale; the thesis' printed form is half."""
     from analysis.forced import exit_times, sample_pairs
 
-    x0, y0, dp = _lattice(40)
+    x0, y0, dp = square_lattice(40)
     s = 2.0
     t = np.linspace(0, 0.5, 101)
     X = x0[None, :] * np.exp(s * t)[:, None]
@@ -191,11 +184,39 @@ def test_exit_times_of_a_uniform_strain_are_ln_p_over_the_strain_rate():
     assert np.all(a != b) and np.count_nonzero(r < 1.3) == 50 and np.count_nonzero(r >= 2.0) == 50
 
 
-def test_exit_times_count_pairs_that_never_separate_as_censored():
+def test_exit_times_count_pairs_that_never_separate_as_censored(square_lattice):
     from analysis.forced import exit_times
 
-    x0, y0, dp = _lattice(30)
+    x0, y0, dp = square_lattice(30)
     t = np.linspace(0, 1, 11)
     X, Y = np.repeat(x0[None], t.size, 0), np.repeat(y0[None], t.size, 0)  # a frozen flow
     res = exit_times(t, X, Y, dp, n_pairs=2000)
     assert np.all(res["censored"] == res["pairs"]) and np.all(np.isnan(res["T_mean"]))
+
+
+def test_longitudinal_structure_function_of_rotation_strain_and_one_mode(square_lattice):
+    """dv of a rigid rotation is normal to r: S2_L = 0 while S2 = Omega^2 r^2; a pure strain (a x, -a y) has
+    S2_L = a^2 r^2 / 2 and S2 = a^2 r^2; u = sin(k y) on the periodic box has S2_L = (1 - 2 J1(kr)/(kr)) / 2."""
+    from scipy.special import j1
+
+    from analysis.forced import longitudinal_structure_function
+
+    x, y, dp = square_lattice(64)
+    edges = dp * np.geomspace(1.0, 40.0, 9)
+    rc = np.sqrt(edges[1:] * edges[:-1])
+    sl, sf, n = longitudinal_structure_function(x, y, -0.7 * y, 0.7 * x, edges, per_bin=4000)
+    assert np.all(n > 300)
+    assert np.max(np.abs(sl)) < 1e-20 and np.allclose(sf, (0.7 * rc) ** 2, rtol=0.25)
+    rng = np.random.default_rng(1)  # random points: pair directions isotropic at every r (a lattice's are not)
+    x, y = rng.uniform(-1, 1, (2, 4096))
+    sl, sf, n = longitudinal_structure_function(x, y, 1.3 * x, -1.3 * y, edges, per_bin=4000)
+    assert np.allclose(sl / sf, 0.5, atol=0.03)
+    exact, _ = structure_function(x, y, 1.3 * x, -1.3 * y, edges)
+    assert np.allclose(sf, exact, rtol=0.08)  # the sampled S2 is the exact one within the sampling error
+    k = 3 * math.pi
+    x, y, dp = square_lattice(64)
+    edges = np.linspace(0.02, 0.6, 12)
+    rc = 0.5 * (edges[1:] + edges[:-1])
+    sl, _, _ = longitudinal_structure_function(x, y, np.sin(k * y), np.zeros_like(x), edges, per_bin=6000,
+                                               period=(2.0, 2.0))
+    assert np.allclose(sl, 0.5 * (1 - 2 * j1(k * rc) / (k * rc)), atol=0.03)

@@ -15,13 +15,6 @@ def _random_points(n, seed=0):
     return rng.uniform(-1, 1, n), rng.uniform(-1, 1, n)
 
 
-def _lattice(n, L=1.0):
-    dp = 2 * L / n
-    g = -L + dp * (np.arange(n) + 0.5)
-    X, Y = np.meshgrid(g, g, indexing="ij")
-    return X.ravel(), Y.ravel(), dp
-
-
 def test_gradient_exact_for_any_linear_field_on_disordered_points():
     x, y = _random_points(1500)
     G = np.array([[0.3, -1.7], [2.1, -0.3]])
@@ -48,10 +41,10 @@ def test_gradient_singular_cases_are_guarded():
     assert np.all(g[5] == 0.0)
 
 
-def test_periodic_gradient_of_a_taylor_green_cell_converges_at_second_order():
+def test_periodic_gradient_of_a_taylor_green_cell_converges_at_second_order(square_lattice):
     kap, errors = math.pi, []
     for n in (24, 48):
-        x, y, dp = _lattice(n)
+        x, y, dp = square_lattice(n)
         x = x + 0.2 * dp * np.sin(math.pi * y)  # mild periodic disorder
         u, v = -np.cos(kap * x) * np.sin(kap * y), np.sin(kap * x) * np.cos(kap * y)
         w = vorticity(x, y, u, v, h=1.95 * dp, period=(2.0, 2.0), origin=(-1.0, -1.0))
@@ -63,9 +56,9 @@ def test_periodic_gradient_of_a_taylor_green_cell_converges_at_second_order():
     assert k2 == pytest.approx(2.0, rel=0.1)
 
 
-def test_rigid_rotation_integrals_and_normalisation():
+def test_rigid_rotation_integrals_and_normalisation(square_lattice):
     n, rho = 50, 1000.0
-    x, y, dp = _lattice(n)
+    x, y, dp = square_lattice(n)
     m = rho * dp * dp
     om = 0.7
     u, v = -om * y, om * x
@@ -91,9 +84,9 @@ def test_rigid_rotation_integrals_and_normalisation():
     assert np.allclose(series, [1.0, 0.0])
 
 
-def test_enstrophy_and_mean_wavenumber_of_a_taylor_green_mode():
+def test_enstrophy_and_mean_wavenumber_of_a_taylor_green_mode(square_lattice):
     n, a, rho = 40, 3, 2.0
-    x, y, dp = _lattice(n)
+    x, y, dp = square_lattice(n)
     kap = math.pi * a
     u, v = -np.cos(kap * x) * np.sin(kap * y), np.sin(kap * x) * np.cos(kap * y)
     w = 2 * kap * np.cos(kap * x) * np.cos(kap * y)

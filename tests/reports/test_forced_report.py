@@ -22,7 +22,8 @@ def summaries(tmp_path_factory):
     out = []
     for name, extra in (("main", {"snapshot_accelerations": True, "tracks_every": 2, "tracks_start": 0.1}),
                         ("flat", {"boundary": "periodic"}),
-                        ("hdp4", {"h_over_dp": 4.0, "wall_layers": 8})):
+                        ("hdp4", {"h_over_dp": 4.0, "wall_layers": 8}),
+                        ("cubic", {"kernel": "cubic_spline", "anticlump": 0.01})):
         cfg = {"n": 16, "t_end": 0.4, "snapshot_times": [0.2], "diag_every": 2, **extra}
         path = d / f"{name}.nc"
         Runner(solver.build("forced_box", cfg), path, quiet=True).run()
@@ -37,8 +38,10 @@ def summaries(tmp_path_factory):
 
 def test_table_puts_the_thesis_row_of_the_same_boundary_beside_ours(summaries):
     df = forced_table([(n, "main" if n == "main" else "sweep", s, p) for n, s, p, _ in summaries])
-    assert list(df["run"]) == ["main", "flat", "hdp4"]
+    assert list(df["run"]) == ["main", "flat", "hdp4", "cubic"]
     assert df.loc[0, "thesis nu_eff/nu"] == "1.6 ± 0.042" and df.loc[1, "thesis nu_eff/nu"] == "1.5 ± 0.194"
+    assert df.loc[3, "thesis nu_eff/nu"] == "3.4 ± 0.105" and df.loc[3, "thesis row"] == "Cubic Spline"
+    assert df.loc[3, "thesis <omega^2>"] == "169.6 ± 15.6"
     s = summaries[0][1]
     assert df.loc[0, "power bound <|F|^2> tau"] == pytest.approx(s.attrs["forcing_power_bound"])
     assert df.loc[0, "nu_eff/nu"].startswith(f"{s.attrs['nu_eff_over_nu']:.4g}")
@@ -53,7 +56,11 @@ def test_every_figure_builds(summaries, tmp_path):
                       ("sweep", ff.forced_sweep("h_over_dp", [runs[0], runs[2]])),
                       ("smoothing", ff.forced_smoothing(runs)), ("pressure", ff.forced_pressure(runs[0][1])),
                       ("viscous", ff.forced_viscous_power(runs[0][1])), ("exit", ff.forced_exit_time(runs[0][1])),
-                      ("no_tracks", ff.forced_exit_time(runs[1][1]))):
+                      ("no_tracks", ff.forced_exit_time(runs[1][1])),
+                      ("forcing", ff.forced_forcing_field(runs[0][1])),
+                      ("periodic_energy", ff.forced_periodic_energy(runs)),
+                      ("kernel", ff.forced_sweep("kernel", [runs[0], runs[3]])),
+                      ("variable_h", ff.forced_sweep("smoothing_length", [runs[0], runs[2]]))):
         assert save_figure(fig, tmp_path / f"{name}.png").stat().st_size > 2000
 
 
@@ -109,3 +116,16 @@ def test_exit_time_caption(summaries):
     assert f"{main.attrs['exit_pairs_total']:,} pairs" in text and "ln p / λ" in text and "0.83" in text
     assert main.attrs["exit_pairs_total"] > 100  # 12² particles start in the central region at 16²
     assert "no tracks" in fc.forced_exit_time(flat)
+
+
+def test_forcing_field_and_longitudinal_structure_in_the_summary(summaries):
+    """The forcing field of Fig. 6.2 is the run's own half-step forcing: its mean square is of the order of the
+    stationary <|F|^2> (amplitudes fluctuate about A^2); S2_L is below S2 at every separation (a projection)."""
+    s = summaries[0][1]
+    ms, ref = float(s.attrs["forcing_field_mean_square"]), float(s.attrs["forcing_mean_square"])
+    assert 0.05 * ref < ms < 20 * ref
+    s2, s2l = np.asarray(s["S2"].values), np.asarray(s["S2_longitudinal"].values)
+    ok = np.isfinite(s2) & np.isfinite(s2l) & (s2 > 0)
+    assert np.count_nonzero(ok) > 5 and np.all(s2l[ok] <= s2[ok] * 1.3)
+    assert "⟨|F|²⟩" in fc.forced_forcing_field(s) and "longitudinal" in fc.forced_structure(s)
+    assert "before the kink" in fc.forced_periodic_energy([(n, x) for n, x, _, _ in summaries])

@@ -53,6 +53,8 @@ def test_report_is_produced(smoke):
                     "SPH Fourier transform (Section 4.5, Figs. 4.4–4.5)", "Convergence study (Section 5.7, Figs. 5.7–5.8)",
                     "Forced turbulence (Chapter 6)", "Effective viscosity (Section 6.4, Table 6.1)",
                     "Sweep: h/Δp (Section 6.3.2, Figs. 6.17–6.19)",
+                    "Sweep: kernel: cubic spline, modified cubic, Wendland (Section 6.4, Table 6.1)",
+                    "Forcing (Section 6.1.1, Figs. 6.2–6.3)",
                     "Provenance"):
         assert heading in text, heading
     assert "Profile smoke" in text
@@ -62,9 +64,9 @@ def test_report_opens_offline(smoke):
     index = smoke["dir"] / "results" / "report" / "index.html"
     assert static_problems(index) == []
     imgs = references(index).imgs
-    # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (9 + 2 periodic
-    # + 5 sweeps)
-    assert len(imgs) == 13 + 1 + 10 + 16
+    # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (10 + 3 periodic
+    # + 6 sweeps)
+    assert len(imgs) == 13 + 1 + 10 + 19
     for src in imgs:
         assert png_size(index.parent / src) is not None
 
@@ -87,7 +89,7 @@ def test_report_works_in_chromium(smoke):
     assert v["console_errors"] == [], v["console_errors"]
     assert v["failed_resources"] == [], v["failed_resources"]
     assert v["broken_links"] == [], v["broken_links"]
-    assert v["images"] == references(index).imgs and len(v["images"]) == 13 + 1 + 10 + 16
+    assert v["images"] == references(index).imgs and len(v["images"]) == 13 + 1 + 10 + 19
     assert v["ok"]
 
 

@@ -648,6 +648,15 @@ def forced_tracks(run):
             "tracks_end": min(float(tr["end"]), float(run["t_end"])), "tracks_particles": int(tr["particles"])}
 
 
+def spectrum_accuracy_run():
+    """The run whose particle positions the Fourier-transform accuracy test (Figs. 4.4-4.5) uses: as the thesis,
+    the forced periodic run (at t ~ 31) when chapter 6 has one that reaches the accuracy time, else the first run
+    of the chapter-5 ensemble (a list of at most one path)."""
+    t = float(DECAYING["accuracy_time"])
+    periodic = [r["path"] for r in forced_runs("periodic") if r["t_end"] >= t]
+    return (periodic or [r["path"] for r in decaying_runs("ensemble")])[:1]
+
+
 def forced_overrides(name):
     """The run's --set keys; the main run also stores the accelerations in its snapshots (Fig. 6.8)."""
     r = FORCED["runs"][name]
@@ -659,9 +668,10 @@ def forced_overrides(name):
 
 # the figures of the main runs (rule plot_forced writes them all), and one per sweep (plot_forced_sweep)
 FORCED_MAIN_FIGURES = {name: figure_file(name) for name in (
-    ["forced_power", "forced_energy", "forced_angular_momentum", "forced_vorticity", "forced_spectra",
-     "forced_structure", "forced_pressure", "forced_viscous_power", "forced_exit_time"]
-    + (["forced_periodic_vorticity", "forced_periodic_spectra"] if forced_runs("periodic") else []))}
+    ["forced_forcing_field", "forced_power", "forced_energy", "forced_angular_momentum", "forced_vorticity",
+     "forced_spectra", "forced_structure", "forced_pressure", "forced_viscous_power", "forced_exit_time"]
+    + (["forced_periodic_vorticity", "forced_periodic_energy", "forced_periodic_spectra"]
+       if forced_runs("periodic") else []))}
 FORCED_FIGURES = ({**FORCED_MAIN_FIGURES, **{f"forced_sweep_{s_}": figure_file(f"forced_sweep_{s_}")
                                            for s_ in FORCED_SWEEPS}} if FORCED_ON else {})
 FORCED_TABLES = {"forced_table": table_files("forced_table")} if FORCED_ON else {}
@@ -787,7 +797,7 @@ wildcard_constraints:
     n=r"\d+",
     dvariant=r"s\d+_hdp[0-9.]+_t[0-9.e+-]+?(_cfl[0-9.]+)?",
     frun="|".join(re.escape(r) for r in sorted(FORCED["runs"], key=len, reverse=True)) or "NO_RUNS",
-    sweep="sound_speed|resolution|h_over_dp|viscosity|smoothing",
+    sweep="sound_speed|resolution|h_over_dp|viscosity|smoothing|kernel|smoothing_length",
 
 
 # Small analysis, plot, table and report jobs run on the submitting node (a cluster profile submits only the

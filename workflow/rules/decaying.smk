@@ -87,7 +87,7 @@ rule extract_decaying_fields:
 
 rule decaying_spectrum_accuracy:
     input:
-        run=[r["path"] for r in decaying_runs("ensemble")][:1],
+        run=spectrum_accuracy_run(),
         code=ANALYSIS_CODE,
     output:
         DECAYING_ACCURACY_NC,

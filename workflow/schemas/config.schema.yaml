@@ -617,7 +617,9 @@ properties:
         items: {type: number, minimum: 0}
         default: [1, 5, 20]
       accuracy_time:
-        description: snapshot time whose particle positions the spectrum accuracy test (Figs. 4.4-4.5) uses (thesis t ~ 31)
+        description: >-
+          snapshot time whose particle positions the spectrum accuracy test (Figs. 4.4-4.5) uses (thesis t ~ 31):
+          the first forced periodic run of chapter 6 that reaches it (as the thesis), else the first chapter-5 run
         type: number
         minimum: 0
         default: 30
@@ -700,10 +702,13 @@ properties:
               description: >-
                 the Section 6.3 sweeps this run is a point of (each sweep is one figure of its runs):
                 sound_speed (Figs. 6.13-6.15), resolution (6.16), h_over_dp (6.17-6.19), viscosity (6.20),
-                smoothing (density re-initialisation, 6.21-6.25: one energy-budget panel per run)
+                smoothing (density re-initialisation, 6.21-6.25: one energy-budget panel per run), kernel
+                (Table 6.1's cubic and modified-cubic rows beside the Wendland one), smoothing_length (constant vs
+                variable h, 6.26: mean density instead of spectra)
               type: array
               uniqueItems: true
-              items: {type: string, enum: [sound_speed, resolution, h_over_dp, viscosity, smoothing]}
+              items: {type: string, enum: [sound_speed, resolution, h_over_dp, viscosity, smoothing, kernel,
+                                           smoothing_length]}
               default: []
             label: {description: the run's name in a sweep figure (default the run name), type: string}
             n: {description: fluid particles per side (thesis 300), type: integer, minimum: 8}
