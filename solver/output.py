@@ -42,6 +42,13 @@ DIAG_META = {
     "forcing_power": ("power", "power of the forcing on the fluid in the last step, sum m F . v (Fig. 6.3a; forced "
                                "scenes only)"),
     "forcing_energy": ("energy", "cumulative work of the forcing on the fluid, E_F (Fig. 6.3b; forced scenes only)"),
+    # the spinning box (Section 6.6, solver/frame.py)
+    "frame_power": ("power", "power of the frame acceleration (Coriolis, centrifugal, Euler) on the fluid in the "
+                             "last step, sum m a_frame . v (rotating frame only)"),
+    "frame_energy": ("energy", "cumulative work of the frame acceleration on the fluid, part of external_energy "
+                               "(rotating frame only)"),
+    "frame_angle": ("angle", "angle theta(t) = (A/f)(1 - cos f t) by which the box has turned in the lab frame"),
+    "frame_omega": ("frequency", "angular velocity Omega(t) = A sin(f t) of the box (6.6.1)"),
 }
 SNAP_META = {
     "x": ("length", "x position"), "y": ("length", "y position"),
@@ -92,7 +99,7 @@ def _unit(kind, units):
     return {"energy": "J m-1 (per unit depth)", "momentum": "kg m-1 s-1 (per unit depth)",
             "angular momentum": "kg s-1 (per unit depth)", "density": R, "time": T, "length": L,
             "velocity": V, "pressure": "Pa", "power": "W m-1 (per unit depth)", "acceleration": "m s-2",
-            "1": "1"}[kind]
+            "angle": "rad", "frequency": "s-1", "1": "1"}[kind]
 
 
 def build_dataset(diag_rows, snapshots, attrs, units, tracks=None):

@@ -242,7 +242,7 @@ class Runner:
             "python_version": sys.version.split()[0],
             "units_length": s.setup.units["length"], "units_time": s.setup.units["time"],
             "fluid_mass": s.fluid_mass,
-        } | self.forcing_attrs()
+        } | self.forcing_attrs() | dict(s.setup.attrs)
 
     def forcing_attrs(self):
         f = self.sim.forcing

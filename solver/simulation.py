@@ -25,6 +25,9 @@ among them exactly; `pressure_power`, `viscous_power` and `forcing_power` are th
 
 A forcing (solver/forcing.py, Section 6.1.1) advances its amplitudes once per step with the step's dt and adds
 F(r^1/2) to the half-step accelerations (6.1.6); its work is `forcing_energy` (part of `external_energy`). docs/energy.md derives the wall terms.
+A body acceleration (setup.body_acceleration, e.g. the rotating frame of solver/frame.py, Section 6.6) is evaluated
+in the same place at (r^1/2, v^1/2, t + dt/2) into bax, bay and booked the same way as NAME_energy (NAME_power the
+last step's), also part of `external_energy`.
 """
 import math
 
@@ -124,6 +127,17 @@ def step_powers(n, kind, m, u0, v0, u, v, ax, ay, avx, avy, acx, acy, anticlump,
 
 
 @njit(cache=True)
+def body_power(n, kind, m, u0, v0, u, v, bx, by):
+    """Power of a body acceleration (bx, by) on the fluid with the time-centred velocity, sum m b . (v^0 + v^1)/2,
+    as step_powers books the forcing."""
+    p = 0.0
+    for i in range(n):
+        if kind[i] == 0:
+            p += m[i] * (0.5 * (u0[i] + u[i]) * bx[i] + 0.5 * (v0[i] + v[i]) * by[i])
+    return p
+
+
+@njit(cache=True)
 def add_forcing(n, kind, ax, ay, afx, afy):
     """(6.1.6): the forcing acceleration joins the SPH one on the fluid."""
     for i in range(n):
@@ -166,7 +180,7 @@ REAL_FLOAT = ("u0", "v0", "ax", "ay", "drho", "xw0", "yw0",
               "sdx", "sdy", "sdu", "sdv", "sdr")  # this step's shifting increments (carried through a rebuild)
 SHIFT_SAFETY = 0.9  # shifting's kappa at most this fraction of the stability bound 2 / max (kh)^2 W^(kh)
 TEMP_FLOAT = ("avx", "avy", "acx", "acy", "wpp", "wpv")  # parts of one step's rates (not migrated)
-FORCING_FLOAT = ("afx", "afy")  # the forcing acceleration of this step
+FORCING_FLOAT = ("afx", "afy", "bax", "bay")  # the forcing and the body acceleration of this step
 SHARED_FLOAT = ("x", "y", "u", "v", "rho", "m", "p", "pr2", "cs")  # arrays that also hold ghosts
 INT_FIELDS = ("kind", "id", "group")
 STATE_FIELDS = SHARED_FLOAT[:6] + REAL_FLOAT + INT_FIELDS  # what a particle carries when it migrates
@@ -223,6 +237,7 @@ class Simulation:
         self.shift_kappa = 0.0  # of the last step
         self.body_force = tuple(float(f) for f in setup.body_force)
         self.forcing = setup.forcing  # an object like forcing.LillyForcing, or None
+        self.body = setup.body_acceleration  # an object like frame.SpinningFrame, or None
         self.fixed_dt = float(setup.fixed_dt)
         self.xlo, self.xhi, self.ylo, self.yhi = (float(t) for t in setup.domain)
         self.periodic_x, self.periodic_y = (bool(t) for t in setup.periodic)
@@ -270,14 +285,16 @@ class Simulation:
         self.anticlump_energy = 0.0
         self.shifting_energy = 0.0
         self.forcing_energy = 0.0
+        self.body_energy = 0.0  # the body acceleration's work
         self.powers = np.zeros(3)  # (pressure, viscous, forcing) power of the last step
+        self.body_pow = 0.0  # the body acceleration's power in the last step
         self.last_dt = 0.0
         self.dt_limiter = ""
         self.n_pairs = 0
         self._wall_angle = {}
         self._rebuild()
         self._evaluate_full(initial=True)  # F(r^0) stands in for F^(-1/2) in the first step
-        self._apply_forcing()
+        self._apply_forcing(0.0)
         self._place_moving_walls(0.0)
         self._scan = self._global_scan()
         self.energy0 = 0.0
@@ -543,20 +560,25 @@ class Simulation:
         if self.forcing is not None:
             self.forcing.advance(dt)  # (6.1.1) with sigma of this step (6.1.5); the same on every rank
         p_wall_pressure, p_wall_viscous = self._evaluate_full()
-        self._apply_forcing()
+        self._apply_forcing(t + 0.5 * dt)
         n = self.n_real  # a rebuild in _evaluate_full may have migrated particles
         second_half(n, self.kind, self.x, self.y, self.u, self.v, self.u0, self.v0, self.ax, self.ay, fx, fy, dt)
         pt, pv, pa, pf, p_forcing = step_powers(
             n, self.kind, self.m, self.u0, self.v0, self.u, self.v, self.ax, self.ay, self.avx, self.avy,
             self.acx, self.acy, self.anticlump, self.afx, self.afy, self.forcing is not None, fx, fy)
-        pt, pv, pa, pf, p_forcing = (float(t_) for t_ in self.comm.sum(np.array([pt, pv, pa, pf, p_forcing])))
-        self.powers = np.array([pt - pv - pa - pf - p_forcing, pv, p_forcing])
+        p_body = 0.0 if self.body is None else body_power(n, self.kind, self.m, self.u0, self.v0, self.u, self.v,
+                                                          self.bax, self.bay)
+        pt, pv, pa, pf, p_forcing, p_body = (float(t_) for t_ in
+                                             self.comm.sum(np.array([pt, pv, pa, pf, p_forcing, p_body])))
+        self.powers = np.array([pt - pv - pa - pf - p_forcing - p_body, pv, p_forcing])
         self.forcing_energy += dt * p_forcing
+        self.body_energy += dt * p_body
+        self.body_pow = p_body
         # (2.9.8): the fluid's viscous power less what moving walls and lids feed in through the viscous terms
         self.viscous_energy += dt * (p_wall_viscous - pv)
         self.wall_energy += dt * (p_wall_pressure + p_wall_viscous)
         self.anticlump_energy += dt * pa
-        self.external_energy += dt * (pf + p_forcing)  # (2.9.9)
+        self.external_energy += dt * (pf + p_forcing + p_body)  # (2.9.9)
         if self.shift_A > 0:  # from the half-step gradients, before a rebuild reorders the particles
             self.shift_kappa = min(self.shift_A * self.U * dt / self.h, self.shift_kappa_max)
             shift_increments(n, self.kind, self.grad, self.shift_kappa * self.h ** 2, 0.1 * self.h,
@@ -581,13 +603,16 @@ class Simulation:
         self._scan = self._global_scan()
         self.check_guards()
 
-    def _apply_forcing(self):
-        """F(r) of the forcing (6.1.7) at the current positions into afx, afy, added to the accelerations."""
-        if self.forcing is None:
-            return
+    def _apply_forcing(self, t):
+        """F(r) of the forcing (6.1.7) at the current positions into afx, afy, and the body acceleration at the
+        current positions and velocities and time t into bax, bay, added to the accelerations."""
         n = self.n_real
-        self.forcing.evaluate(n, self.x, self.y, self.kind, self.afx, self.afy)
-        add_forcing(n, self.kind, self.ax, self.ay, self.afx, self.afy)
+        if self.forcing is not None:
+            self.forcing.evaluate(n, self.x, self.y, self.kind, self.afx, self.afy)
+            add_forcing(n, self.kind, self.ax, self.ay, self.afx, self.afy)
+        if self.body is not None:
+            self.body.evaluate(n, self.x, self.y, self.u, self.v, self.kind, t, self.bax, self.bay)
+            add_forcing(n, self.kind, self.ax, self.ay, self.bax, self.bay)
 
     def _end_of_step_density(self, dt):
         """Ghosts (rebuilt if due), then (2.7.11) with D(r^1, v^1) (walls keep continuity under summation
@@ -682,7 +707,17 @@ class Simulation:
             "pressure_power": float(self.powers[0]),
             "viscous_power": float(self.powers[1]),
         } | ({"forcing_power": float(self.powers[2]), "forcing_energy": self.forcing_energy}
-             if self.forcing is not None else {})
+             if self.forcing is not None else {}) | self._body_diagnostics()
+
+    def _body_diagnostics(self):
+        """The body acceleration's power and work, and the scene's functions of time (e.g. the frame angle)."""
+        out = {}
+        if self.body is not None:
+            out[f"{self.body.name}_power"] = self.body_pow
+            out[f"{self.body.name}_energy"] = self.body_energy
+        if self.setup.time_diagnostics is not None:
+            out.update(self.setup.time_diagnostics(self.time))
+        return out
 
     def _gather_sorted(self, names):
         """The owned values of `names` from every rank, concatenated on rank 0 and sorted by id (None on the
@@ -708,7 +743,8 @@ class Simulation:
     def _scalars(self):
         return np.array([self.time, self.n_steps, self.viscous_energy, self.external_energy,
                          self.smoothing_energy, self.last_dt, self.wall_energy, self.anticlump_energy,
-                         self.shifting_energy, self.energy0, self.forcing_energy, *self.powers])
+                         self.shifting_energy, self.energy0, self.forcing_energy, *self.powers,
+                         self.body_energy, self.body_pow])
 
     def _wall_angles(self):
         return np.array([self._wall_angle.get(g, 0.0) for g in range(len(self.setup.wall_motions))])
@@ -757,6 +793,7 @@ class Simulation:
         (self.viscous_energy, self.external_energy, self.smoothing_energy, self.last_dt, self.wall_energy,
          self.anticlump_energy, self.shifting_energy, self.energy0, self.forcing_energy) = map(float, s[2:11])
         self.powers = np.array(s[11:14], dtype=np.float64)
+        self.body_energy, self.body_pow = float(s[14]), float(s[15])
         if self.forcing is not None and "forcing_a" in d:
             self.forcing.load_state(d)
         self._wall_angle = {g: float(a) for g, a in enumerate(d["wall_angles"])}

@@ -5,7 +5,7 @@ from pathlib import Path
 import yaml
 
 from ..errors import InputError
-from . import cavity, decaying_box, forced_box, taylor_green
+from . import cavity, decaying_box, forced_box, spinning_box, taylor_green
 from .channel import Couette, Poiseuille
 from .params import parse_set, resolve, specs_for
 
@@ -25,6 +25,7 @@ SCENES = {s.name: s for s in [
     Scene(cavity.NAME, cavity.DOC, cavity.PARAMS, cavity.build),
     Scene(decaying_box.NAME, decaying_box.DOC, decaying_box.PARAMS, decaying_box.build),
     Scene(forced_box.NAME, forced_box.DOC, forced_box.PARAMS, forced_box.build),
+    Scene(spinning_box.NAME, spinning_box.DOC, spinning_box.PARAMS, spinning_box.build),
 ]}
 
 

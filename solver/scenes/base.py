@@ -52,6 +52,12 @@ class SceneSetup:
     # a forcing field (solver/forcing.py: advance(dt) once per step, evaluate(n, x, y, kind, fx, fy), state(),
     # load_state(d)), or None
     forcing: object = None
+    # a body acceleration that may depend on velocity and time (solver/frame.py: `name`, evaluate(n, x, y, u, v,
+    # kind, t, ax, ay) into ax, ay; stateless beyond the time), or None; its work is booked as NAME_energy
+    body_acceleration: object = None
+    # t -> dict of extra diagnostics that are functions of time alone (e.g. the spinning box's frame angle), or None
+    time_diagnostics: object = None
+    attrs: dict = field(default_factory=dict)  # extra global attributes of the run file (str, int or float values)
     fixed_dt: float = 0.0  # a time step the scene prescribes (0 = adaptive); the `dt` key overrides it
     units: dict = field(default_factory=lambda: {"length": "1", "time": "1", "velocity": "1", "density": "1"})
 
