@@ -8,7 +8,7 @@ import pytest
 import xarray as xr
 import yaml
 
-SCENES = ["taylor_green", "couette", "poiseuille", "lid_driven_cavity", "decaying_box", "forced_box"]
+SCENES = ["taylor_green", "couette", "poiseuille", "lid_driven_cavity", "decaying_box", "forced_box", "spinning_box"]
 TIME_VARS = ["kinetic_energy", "elastic_energy", "viscous_energy", "external_energy", "total_energy", "momentum_x",
              "momentum_y", "angular_momentum", "mean_density", "max_density_error", "dt"]
 SNAP_VARS = ["x", "y", "u", "v", "rho", "p"]
@@ -24,7 +24,8 @@ SCENE_KEYS = {"taylor_green": ["nx", "re"], "couette": ["ny", "nu", "width", "wa
               "poiseuille": ["ny", "nu", "width", "body_force"], "lid_driven_cavity": ["nx", "re"],
               "decaying_box": ["n", "re", "modes", "projection"],
               "forced_box": ["n", "boundary", "nu", "v_m", "dt_factor", "forcing_amplitude", "forcing_tau",
-                             "forcing_kmin", "forcing_kmax", "forcing_modes", "forcing_factor"]}
+                             "forcing_kmin", "forcing_kmax", "forcing_modes", "forcing_factor"],
+              "spinning_box": ["n", "spin_amplitude", "spin_frequency", "re", "initial_rms", "modes", "frame", "v_m"]}
 
 
 def _one_line_error(r, *words):
