@@ -184,3 +184,10 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
   spectrum_average: 8.0     # 6.3 turnover times of T = 1.27
   structure_time: 47.3
   figure_times: [0.5, 3, 15, 30, 60]
+  spinning:   # Sec. 6.6, the oscillating box at 96^2 to t~ = 4 oscillations (thesis: resolution not given, t~ ~ 10)
+    runs:
+      spin: {n: 96, t_end: 25.1327}
+      spin_sphmix: {n: 96, t_end: 25.1327, method: sphmix}
+    snapshot_every: 0.5
+    window: [1, 4]
+    figure_times: [0.5, 1, 2, 3, 4]

@@ -124,3 +124,9 @@ forced:   # toy size: 16^2 to t = 0.6 (walls, the other preset, periodic)
   pressure_time: 0.4
   tracks: {start: 0.2, end: 0.6, interval: 0.02, pairs: 2000}
   figure_times: [0.2, 0.6]
+  spinning:   # one tiny oscillating box through every rule
+    runs:
+      spin: {n: 16, t_end: 1.0}
+    snapshot_every: 0.25
+    window: [0, 0.2]
+    figure_times: [0.08, 0.16]

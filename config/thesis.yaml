@@ -154,3 +154,10 @@ forced:   # thesis Ch. 6: 300^2 to t = 375 walled (1.44 million steps, ~17 h on 
   spectrum_average: 8.0
   structure_time: 47.3
   figure_times: [0.5, 3, 15, 30, 70, 100, 375]
+  spinning:   # Sec. 6.6 to t~ = 10 oscillations (the thesis gives no resolution; 300^2 as the rest of chapter 6)
+    runs:
+      spin: {n: 300, t_end: 62.8319}
+      spin_sphmix: {n: 300, t_end: 62.8319, method: sphmix}
+    snapshot_every: 0.5
+    window: [9, 10]
+    figure_times: [0.5, 1, 2, 4, 7, 10]

@@ -340,6 +340,8 @@ def _forced_section(p, index):
     core = [(n, by_name[n]) for n in core_names if n in by_name]  # what the Sec. 6.1-6.2 figures overlay
     sweeps = {sw: [(label, by_name[n]) for n, label in members if n in by_name]
               for sw, members in (f.get("sweeps") or {}).items()}
+    spinning = [(n, s) for n, s in zip(f.get("spinning_names") or [],
+                                       (_open_nc(x) for x in f.get("spinning_summaries") or [])) if s is not None]
 
     def fig(name, caption, alt):
         return _figure(name, figs, rfigs, index, caption, alt)
@@ -387,6 +389,10 @@ def _forced_section(p, index):
                                  "Kinetic energy of the periodic run"),
                              fig("forced_periodic_spectra", fc.forced_periodic(core, "spectra"),
                                  "Spectra of the periodic run")) if b], id="forced-periodic"),
+        Section("Spinning box (Section 6.6, Fig. 6.30)",
+                [b for b in (fig("spinning_vorticity", fc.spinning(spinning, "vorticity"), "Oscillating box vorticity"),
+                             fig("spinning_measures", fc.spinning(spinning, "measures"),
+                                 "Wall layers and input vortices")) if b], id="forced-spinning"),
         Section("Effective viscosity (Section 6.4, Table 6.1)",
                 [b for b in (_table("forced_table", tabs, rtabs, index, fc.forced_table(runs)),) if b],
                 id="forced-table"),

@@ -278,3 +278,45 @@ def forced_exit_time(main):
             f"scale 37.5, ⟨T⟩ ∝ r̃^{L['ch6_T_small']} below, r̃^2/3 above up to r̃ ≈ 100 (Rivera & Ecke: constant, "
             f"then r̃^{L['rivera_ecke_T']}). Ours: slopes {_f(a.get('exit_slope_small'), '.2f')} over 1 ≤ r̃ ≤ r̃_f and "
             f"{_f(a.get('exit_slope_large'), '.2f')} above.")
+
+
+def _spinning_numbers(name, s):
+    a = s.attrs
+    return (f"{name} ({a.get('method', '?')}, {int(a['n_side'])}², {a.get('frame', '?')} frame, to t̃ = "
+            f"{float(a['t_tilde_end']):.2g}; window {float(a['window_t0']):.2g} ≤ t̃ ≤ {float(a['window_t1']):.2g}): "
+            f"δ = π δ_s = {_f(a.get('boundary_layer'))}, max |ω| away from the walls {_f(a.get('omega_max_lo'))}–"
+            f"{_f(a.get('omega_max_hi'))} (mean {_f(a.get('omega_max_window'))}), strong vortices' radius "
+            f"{_f(a.get('vortex_radius_window'))} and peak {_f(a.get('vortex_peak_window'))}, RMS vorticity "
+            f"{_f(a.get('omega_rms_window'))}")
+
+
+def spinning(runs, which):
+    """Captions of the oscillating box (Section 6.6): the vorticity fields and the measures."""
+    if not runs:
+        return ""
+    main = runs[0][1].attrs
+    if which == "vorticity":
+        return (f"Lab-frame vorticity of the oscillating box (cf. Fig. 6.30; Ω = {L['ch6_spin_A']} sin t, Re = "
+                f"{L['ch6_spin_re']}), solved in the frame of the box (walls at rest, Coriolis, centrifugal and "
+                f"Euler accelerations, their work booked in the ledger) and turned back into the lab; "
+                f"ω_lab = ω_box + 2Ω. Thesis: after t̃ = 1 a strong negative boundary layer on all four walls, "
+                f"rolled up at the corners; the interior dies away by t̃ ≈ 7. The initial field is chapter 5's at "
+                f"RMS speed A L/4 (the thesis does not give its amplitude).")
+    stokes = float(main.get("stokes_length_over_dp", float("nan")))
+    parts = [f"Thesis (Sec. 6.6): wall layers {L['ch6_spin_delta']} against {L['ch6_spin_delta_pred']}; corner "
+             f"vortices {L['ch6_spin_r']} against {L['ch6_spin_r_pred']}; {L['ch6_spin_wmax']} against Wells et "
+             f"al.'s {L['wells_wmax']} and {L['ch6_spin_wmax_pred']}; {L['ch6_spin_wmean']} against Wells' "
+             f"{L['wells_wmean']}. (6.6.4) as printed, |ω_max|/A ≈ 0.29 √(Re F), gives "
+             f"{_f(main.get('predicted_omega_max'))} here; the thesis' 22.9 leaves out the factor A. The thesis' "
+             f"dimensionless frequency 'F = f/A = 1.25' is not f/A of its own A = 0.75, f = 1 (1.33); its (6.6.2) and "
+             f"(6.6.3) values use 1.25, ours use f/A = {_f(main.get('spin_F'))}: δ = "
+             f"{_f(main.get('predicted_boundary_layer'))}, r = {_f(main.get('predicted_vortex_radius'))}."]
+    parts += [_spinning_numbers(n, s) + "." for n, s in runs]
+    parts.append(f"Definitions (analysis.spinning): δ is π times the e-folding length of the RMS over the window of "
+                 f"the wall-averaged lab vorticity (Kundu's thickness of a Stokes layer, which (6.6.2) estimates); the "
+                 f"strong vortices are the regions above half the snapshot's largest |ω| away from the walls, r = "
+                 f"√(2 A_half/π) for a parabolic vortex; the thesis' 'average vortex amplitude' has no stated "
+                 f"definition, so the RMS vorticity is given instead. At {int(main['n_side'])}² the Stokes length "
+                 f"√(2ν/f) is {stokes:.2g} particle spacings: the layer is under-resolved and as thick as the kernel "
+                 f"(2h = {2 * float(main['h']):.3g}) makes it.")
+    return " ".join(parts)

@@ -129,3 +129,22 @@ def test_forcing_field_and_longitudinal_structure_in_the_summary(summaries):
     assert np.count_nonzero(ok) > 5 and np.all(s2l[ok] <= s2[ok] * 1.3)
     assert "⟨|F|²⟩" in fc.forced_forcing_field(s) and "longitudinal" in fc.forced_structure(s)
     assert "before the kink" in fc.forced_periodic_energy([(n, x) for n, x, _, _ in summaries])
+
+
+def test_spinning_figures_and_captions(tmp_path):
+    """Fig. 6.30 and the Section 6.6 measures from a tiny oscillating-box run: both figures build, the caption
+    sets Wells' and the thesis' numbers beside ours and names the thesis' F and (6.6.4) inconsistencies."""
+    from analysis.spinning import spinning_summary
+    from reports import spinning_figures as sf
+
+    cfg = {"n": 16, "t_end": 1.0, "snapshot_times": [0.25, 0.5, 0.75]}
+    Runner(solver.build("spinning_box", cfg), tmp_path / "spin.nc", quiet=True).run()
+    s = spinning_summary(load_nc(tmp_path / "spin.nc"), window=(0.0, 0.2), figure_times=[0.05, 0.1, 0.15])
+    s.to_netcdf(tmp_path / "spin_summary.nc")
+    runs = [("spin", load_nc(tmp_path / "spin_summary.nc"))]
+    assert save_figure(sf.spinning_vorticity(runs[0][1]), tmp_path / "w.png").stat().st_size > 2000
+    assert save_figure(sf.spinning_measures(runs), tmp_path / "m.png").stat().st_size > 2000
+    text = fc.spinning(runs, "measures")
+    assert "ω_max = 25" in text and "0.10 < r < 0.15" in text and "1.25" in text and "factor A" in text
+    assert f"{float(s.attrs['boundary_layer']):.3g}" in text
+    assert fc.spinning([], "measures") == ""

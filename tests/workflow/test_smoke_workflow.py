@@ -55,6 +55,7 @@ def test_report_is_produced(smoke):
                     "Sweep: h/Δp (Section 6.3.2, Figs. 6.17–6.19)",
                     "Sweep: kernel: cubic spline, modified cubic, Wendland (Section 6.4, Table 6.1)",
                     "Forcing (Section 6.1.1, Figs. 6.2–6.3)",
+                    "Spinning box (Section 6.6, Fig. 6.30)",
                     "Provenance"):
         assert heading in text, heading
     assert "Profile smoke" in text
@@ -65,8 +66,8 @@ def test_report_opens_offline(smoke):
     assert static_problems(index) == []
     imgs = references(index).imgs
     # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (10 + 3 periodic
-    # + 6 sweeps)
-    assert len(imgs) == 13 + 1 + 10 + 19
+    # + 6 sweeps + 2 spinning box)
+    assert len(imgs) == 13 + 1 + 10 + 21
     for src in imgs:
         assert png_size(index.parent / src) is not None
 
@@ -89,7 +90,7 @@ def test_report_works_in_chromium(smoke):
     assert v["console_errors"] == [], v["console_errors"]
     assert v["failed_resources"] == [], v["failed_resources"]
     assert v["broken_links"] == [], v["broken_links"]
-    assert v["images"] == references(index).imgs and len(v["images"]) == 13 + 1 + 10 + 19
+    assert v["images"] == references(index).imgs and len(v["images"]) == 13 + 1 + 10 + 21
     assert v["ok"]
 
 

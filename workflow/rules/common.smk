@@ -666,6 +666,34 @@ def forced_overrides(name):
             "method": r.get("method", FORCED["method"]), "snapshot_times": forced_snapshot_times(t_end)}
 
 
+# ---- Section 6.6: the oscillating box (scene spinning_box), thesis method first, each run one simulation
+SPINNING = FORCED["spinning"]
+SPINNING_ON = FORCED_ON and SPINNING["enabled"]
+SPINNING_NC = "results/runs/forced/spinning_box/{srun}/n{n}.nc"
+SPINNING_SUMMARY = "results/analysis/spinning/{srun}.nc"
+
+
+def spinning_runs():
+    """The oscillating-box runs as dicts (config order): name, n, t_end, method, path, summary."""
+    if not SPINNING_ON:
+        return []
+    return [{"name": name, "n": int(r["n"]), "t_end": float(r["t_end"]), "method": r.get("method", SPINNING["method"]),
+             "path": SPINNING_NC.format(srun=name, n=int(r["n"])), "summary": SPINNING_SUMMARY.format(srun=name)}
+            for name, r in SPINNING["runs"].items()]
+
+
+def spinning_overrides(name):
+    r = SPINNING["runs"][name]
+    t_end = float(r["t_end"])
+    return {**SPINNING["params"], **r.get("overrides", {}), "n": int(r["n"]), "t_end": t_end,
+            "method": r.get("method", SPINNING["method"]),
+            "snapshot_times": snapshot_grid(SPINNING["snapshot_every"], [], t_end)}
+
+
+SPINNING_FIGURES = ({name: figure_file(name) for name in ("spinning_vorticity", "spinning_measures")}
+                    if SPINNING_ON and spinning_runs() else {})
+
+
 # the figures of the main runs (rule plot_forced writes them all), and one per sweep (plot_forced_sweep)
 FORCED_MAIN_FIGURES = {name: figure_file(name) for name in (
     ["forced_forcing_field", "forced_power", "forced_energy", "forced_angular_momentum", "forced_vorticity",
@@ -694,6 +722,8 @@ def ledger_runs():
              "resolution": r["n"], "path": r["path"]} for r in decaying_unique_runs()]
     out += [{"study": "forced", "scene": "forced_box", "variant": r["name"], "resolution": r["n"], "path": r["path"]}
             for r in forced_runs()]
+    out += [{"study": "spinning", "scene": "spinning_box", "variant": r["name"], "resolution": r["n"],
+             "path": r["path"]} for r in spinning_runs()]
     return out
 
 
@@ -702,7 +732,8 @@ LEDGER_TABLES = {"energy_ledger": table_files("energy_ledger")} if LEDGER_ON els
 
 
 # ---- the report folder: copies of the figures and CSV tables it shows, and the benchmark records it reads
-ALL_FIGURES = {**VALIDATION_FIGURES, **ANTICLUMP_FIGURES, **SCALING_FIGURES, **DECAYING_FIGURES, **FORCED_FIGURES}
+ALL_FIGURES = {**VALIDATION_FIGURES, **ANTICLUMP_FIGURES, **SCALING_FIGURES, **DECAYING_FIGURES, **FORCED_FIGURES,
+               **SPINNING_FIGURES}
 REPORT_FIGURES = {name: f"{REPORT_DIR}/figures/{Path(path).name}" for name, path in ALL_FIGURES.items()}
 ALL_TABLES = {**VALIDATION_TABLES, **BUDGET_TABLES, **ANTICLUMP_TABLES, **LEDGER_TABLES, **CHECK_TABLES,
               **SCALING_TABLES, **DECAYING_TABLES, **FORCED_TABLES}
@@ -720,6 +751,7 @@ RUN_BENCHMARKS = (
     + ([bench_file("mpi_pingpong")] if SCALING_ON and SCALING["pingpong"]["enabled"] else [])
     + [bench_file("simulate_decaying", f"{r['method']}/{r['variant']}/n{r['n']}") for r in decaying_unique_runs()]
     + [bench_file("simulate_forced", f"{r['name']}/n{r['n']}") for r in forced_runs()]
+    + [bench_file("simulate_spinning", f"{r['name']}/n{r['n']}") for r in spinning_runs()]
 )
 
 
@@ -797,6 +829,7 @@ wildcard_constraints:
     n=r"\d+",
     dvariant=r"s\d+_hdp[0-9.]+_t[0-9.e+-]+?(_cfl[0-9.]+)?",
     frun="|".join(re.escape(r) for r in sorted(FORCED["runs"], key=len, reverse=True)) or "NO_RUNS",
+    srun="|".join(re.escape(r) for r in sorted(SPINNING["runs"], key=len, reverse=True)) or "NO_RUNS",
     sweep="sound_speed|resolution|h_over_dp|viscosity|smoothing|kernel|smoothing_length",
 
 
@@ -826,6 +859,8 @@ localrules:
     plot_forced_sweep,
     analyse_forced_run,
     table_forced,
+    analyse_spinning,
+    plot_spinning,
     plot_runtime_panel,
     plot_scaling,
     plot_validation_scene,

@@ -99,3 +99,57 @@ rule plot_forced_sweep:
         labels=lambda w: [r["label"] for r in forced_sweep_runs(w.sweep)],
     script:
         "../scripts/plot_forced_sweep.py"
+
+
+# ---- Section 6.6: the oscillating box
+rule simulate_spinning:
+    output:
+        SPINNING_NC,
+    log:
+        log_file("simulate_spinning", "{srun}/n{n}"),
+    benchmark:
+        bench_file("simulate_spinning", "{srun}/n{n}")
+    threads: FORCED["ranks"] * FORCED["threads"]
+    resources:
+        **(mpi_resources(FORCED["ranks"], FORCED["threads"]) if FORCED_MPI else {}),
+    params:
+        sets=lambda w: cli_sets(spinning_overrides(w.srun)),
+        failed=lambda w, output: output[0][: -len(".nc")] + ".failed.nc",
+        threads_per_rank=FORCED["threads"],
+    shell:
+        sphmix_run_shell(FORCED_MPI, "spinning_box")
+
+
+rule analyse_spinning:
+    input:
+        run=lambda w: next(r["path"] for r in spinning_runs() if r["name"] == w.srun),
+        code=ANALYSIS_CODE,
+    output:
+        SPINNING_SUMMARY,
+    log:
+        log_file("analyse_spinning", "{srun}"),
+    benchmark:
+        bench_file("analyse_spinning", "{srun}")
+    params:
+        window=SPINNING["window"],
+        figure_times=SPINNING["figure_times"],
+    script:
+        "../scripts/analyse_spinning.py"
+
+
+rule plot_spinning:
+    input:
+        summaries=[r["summary"] for r in spinning_runs()],
+        code=REPORTS_CODE,
+    output:
+        **{name.replace("spinning_", ""): report(path, caption="../report/forced_figure.rst",
+                                                 category="Forced turbulence", subcategory="spinning box")
+           for name, path in SPINNING_FIGURES.items()},
+    log:
+        log_file("plot_spinning"),
+    benchmark:
+        bench_file("plot_spinning")
+    params:
+        names=[r["name"] for r in spinning_runs()],
+    script:
+        "../scripts/plot_spinning.py"

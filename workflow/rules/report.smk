@@ -25,6 +25,7 @@ rule build_report:
         decaying_ensembles=[DECAYING_ENSEMBLE.format(method=m) for m in DECAYING_METHODS],
         anticlump=ANTICLUMP_CSV if ANTICLUMP_ON else [],
         forced_summaries=[r["summary"] for r in forced_runs_main_first()],
+        spinning_summaries=[r["summary"] for r in spinning_runs()],
         benchmarks=RUN_BENCHMARKS,
         code=REPORTS_CODE,
     output:
@@ -49,6 +50,7 @@ rule build_report:
         scenes=SCENES,
         forced_names=[r["name"] for r in forced_runs_main_first()],
         forced_core=[r["name"] for r in forced_runs_main_first(sweeps=False)],
+        spinning_names=[r["name"] for r in spinning_runs()],
         forced_sweeps={sw: [[r["name"], r["label"]] for r in forced_sweep_runs(sw)] for sw in FORCED_SWEEPS},
         reference_variant=REFERENCE_VARIANT,
         profiles={s: channel_profiles_nc(s) for s in CHANNEL_SCENES},

@@ -127,6 +127,20 @@ definitions:
       forcing_modes: {type: string, enum: [full, half_plane]}
       forcing_factor: {type: number, minimum: 0}
 
+  spinning_box_params:
+    type: object
+    additionalProperties: false
+    properties:
+      <<: *common
+      n: {type: integer, minimum: 8}
+      spin_amplitude: {type: number, exclusiveMinimum: 0}
+      spin_frequency: {type: number, exclusiveMinimum: 0}
+      re: {type: number, exclusiveMinimum: 0}
+      initial_rms: {type: number, minimum: 0}
+      modes: {type: integer, minimum: 1}
+      frame: {type: string, enum: [rotating, lab]}
+      v_m: {type: number, exclusiveMinimum: 0}
+
   resolutions:
     description: resolution ladder (particles across the domain), strictly increasing
     type: array
@@ -771,6 +785,36 @@ properties:
           region: {description: half-width of the central region the pairs start in, type: number, exclusiveMinimum: 0, default: 0.75}
           p: {description: separation ratio of an exit, type: number, exclusiveMinimum: 1, default: 1.2}
       sweep_min_runs: {description: a sweep figure needs at least this many runs, type: integer, minimum: 1, default: 2}
+      spinning:
+        description: >-
+          Section 6.6, the oscillating box (scene spinning_box; Fig. 6.30): each named run is one simulation at
+          results/runs/forced/spinning_box/NAME/n<n>.nc, the first one's fields are the figure
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled: {type: boolean, default: true}
+          method: {description: method preset of the runs that do not name their own, type: string, enum: [thesis, sphmix], default: thesis}
+          params:
+            description: spinning_box keys every run shares (n, t_end, snapshot_times and method are set per run)
+            $ref: "#/definitions/spinning_box_params"
+            default: {}
+          runs:
+            type: object
+            propertyNames: {pattern: '^[a-z][a-z0-9_]*$'}
+            default: {}
+            additionalProperties:
+              type: object
+              additionalProperties: false
+              required: [n, t_end]
+              properties:
+                n: {type: integer, minimum: 8}
+                t_end: {description: end time (one oscillation is 2 pi / f; the thesis ran to ~10 of them), type: number, exclusiveMinimum: 0}
+                method: {type: string, enum: [thesis, sphmix]}
+                overrides: {description: spinning_box keys of this run, $ref: "#/definitions/spinning_box_params", default: {}}
+          snapshot_every: {description: time between snapshots, type: number, exclusiveMinimum: 0, default: 0.5}
+          window: {description: the averaging window in oscillation periods t~ = t f / 2 pi (thesis 9 < t~ < 10 for omega_mean), type: array, minItems: 2, maxItems: 2, items: {type: number, minimum: 0}, default: [1, 10]}
+          figure_times: {description: t~ of the vorticity panels (Fig. 6.30), type: array, minItems: 1, items: {type: number, minimum: 0}, default: [0.5, 1, 2, 4, 7, 10]}
       figure_times:
         description: times of the vorticity panels (Fig. 6.4; the nearest snapshots)
         type: array

@@ -37,6 +37,9 @@ build_report(
     run_files=list(p.run_files),
     forced={"names": list(p.forced_names), "core": list(p.forced_core),
             "sweeps": {k: [tuple(m) for m in v] for k, v in dict(p.forced_sweeps).items()},
-            "summaries": [inp.forced_summaries] if isinstance(inp.forced_summaries, str) else list(inp.forced_summaries)},
+            "summaries": [inp.forced_summaries] if isinstance(inp.forced_summaries, str) else list(inp.forced_summaries),
+            "spinning_names": list(p.spinning_names),
+            "spinning_summaries": [inp.spinning_summaries] if isinstance(inp.spinning_summaries, str)
+            else list(inp.spinning_summaries)},
 )
 print("report written:", snakemake.output.index)
