@@ -32,6 +32,13 @@ Sound speed: the velocity scale is `v_m` = 1.5 (sound_speed 10 gives c0 = 15). T
 A L sqrt 2 = 1.06 at the corners, the fluid's speed relative to the rotating frame about as much (the interior
 lags the box), and the input vortices (6.6.4) omega_max r / 2 ~ 1.2 (lab); 1.5 keeps Mach <= 0.1.
 Chapter 6's numerics otherwise (Section 6.1.3): Wendland C2, h/dp = 1.95, rho0 = 0.995 rho, adaptive dt.
+
+Resolution: the Stokes layer's e-folding length sqrt(2 nu / f) = 0.017 (delta of (6.6.2) is pi times it) is
+below dp for n < 120. Measured to t = 2 pi (sphmix preset, rotating frame): max |omega_lab| 7.1 / 14.9 / 28.5 at
+n = 48 / 100 / 200 (thesis 18-21 for the vortices, Wells et al. 25); the mid-wall vorticity changes sign at
+s = 0.19 / 0.09 / 0.065 from the wall at t~ = 0.75 ((6.6.2): 0.056) and leads Omega by 0 / 8 / 23 degrees
+(a Stokes layer: 45). At t~ = 1 (n = 200) the negative layer of the second half-period has left the wall
+(s = 0.035-0.15, omega ~ -3.7) above a new positive one.
 """
 import math
 
