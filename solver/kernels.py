@@ -12,6 +12,7 @@ beta = 5 / (pi (16 - 2 q0^2)), which we use; tests check the normalisation numer
 
 ``kernel_value(code, q, q0)`` returns h^2 W and ``kernel_gradient_factor(code, q, q0)`` returns
 h^4 F, where grad_a W_ab = F(r) r_ab, F = (1/r) dW/dr (2.4.7), so the pair loops need one sqrt per pair.
+``kernel_h_derivative(code, q, q0)`` returns h^3 dW/dh (for the Omega factor of 6.3.10).
 """
 import math
 
@@ -82,6 +83,13 @@ def kernel_gradient_factor(code, q, q0):
             return beta * (c0 / q + c1 + c2 * q)
         return 0.0
     return beta * (-3.0 * t * t / q)
+
+
+@njit(inline="always", cache=True)
+def kernel_h_derivative(code, q, q0):
+    """h^3 dW/dh at fixed r: with W = w(q)/h^2 in 2D, dW/dh = -(2 w + q dw/dq) / h^3, and q dw/dq = q^2 (h^4 F)
+    (see kernel_gradient_factor)."""
+    return -(2.0 * kernel_value(code, q, q0) + q * q * kernel_gradient_factor(code, q, q0))
 
 
 def kernel_w(name, r, h, q0=1.0):

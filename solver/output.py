@@ -54,6 +54,7 @@ SNAP_META = {
     "avy": ("acceleration", "y viscous acceleration, last half step"),
     "afx": ("acceleration", "x forcing acceleration F (6.1.7), last half step"),
     "afy": ("acceleration", "y forcing acceleration F (6.1.7), last half step"),
+    "h": ("length", "smoothing length h_a = h_over_dp (m_a/rho_a)^(1/2) (2.8.1; smoothing_length variable only)"),
 }
 
 

@@ -17,12 +17,25 @@ Viscosity forms are integer codes (one compiled loop serves all of them):
   4 morris           (2.5.19) dv_a/dt += m_b (mu_a + mu_b) F v_ab / (rho_a rho_b)
 
 How nu maps onto each form's parameter is in solver/viscosity.py.
+
+Variable smoothing length (Section 2.8, `varh`, a compile-time flag like the others): every pair term uses the
+kernel of h_ab = (h_a + h_b)/2 (2.8.3) -- continuity, pressure, every viscosity form (Cleary's and Gingold's
+softening eps h_ab^2 too), the wall terms, anti-clumping and the shifting gradients. The forms whose parameter
+the mapping of nu divides by h (monaghan_signal, monaghan_gingold: alpha ~ 1/h) get that mapping at h_ab,
+alpha_ab = alpha(h_ref) h_ref / h_ab, so every pair realises the same nu. Anti-clumping's W(dp) is taken at the
+local spacing h_ab / sigma (2.8.1: dp = h / sigma at every density), so W(r_ab, h_ab) / W(h_ab/sigma, h_ab) =
+w(q_ab) / w(1/sigma), the same constant ac_winv as with a constant h. The Omega factors of (6.3.9)-(6.3.11)
+(omega_factor) are folded in outside the loops: P_a/(Omega_a rho_a^2) replaces P_a/rho_a^2 and the density rate
+is divided by Omega_a (solver/simulation.py).
 """
 import math
 
+import numpy as np
 from numba import njit, prange
 
-from .kernels import kernel_gradient_factor, kernel_value
+from .kernels import kernel_gradient_factor, kernel_h_derivative, kernel_value
+
+NO_H = np.zeros(1)  # the per-particle h handed to the loops of a constant-h run (never read)
 
 VISC_NONE = 0
 VISC_MONAGHAN_SIGNAL = 1
@@ -49,6 +62,29 @@ def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_e
         # with mu = rho nu_c:  mu_a mu_b / (rho_a rho_b (mu_a + mu_b)) = nu_c / (rho_a + rho_b)
         return -visc_a * vdr / ((rhoa + rhob) * (r2 + visc_eps * h * h))
     return 0.0
+
+
+@njit(inline="always", cache=True)
+def kernel_scales(h):
+    """(2h)^2, 1/h and 1/h^4 of a kernel of smoothing length h: the support test, q = r/h and the factor of
+    kernel_gradient_factor (which returns h^4 F)."""
+    return 4.0 * h * h, 1.0 / h, 1.0 / (h * h * h * h)
+
+
+@njit(inline="always", cache=True)
+def pair_h(hs, a, b):
+    """h_ab = (h_a + h_b)/2 (2.8.3)."""
+    return 0.5 * (hs[a] + hs[b])
+
+
+@njit(inline="always", cache=True)
+def viscosity_parameter_at(code, visc_a, href, invh):
+    """The form's parameter at a pair's h_ab: the mapping of nu (solver/viscosity.py) gives alpha ~ 1/h for
+    monaghan_signal and monaghan_gingold, so alpha(h_ab) = alpha(h_ref) h_ref / h_ab; cleary and morris do not
+    depend on h."""
+    if code == VISC_MONAGHAN_SIGNAL or code == VISC_MONAGHAN_GINGOLD:
+        return visc_a * href * invh
+    return visc_a
 
 
 @njit(inline="always", cache=True)
@@ -138,8 +174,11 @@ def specialised(make):
 def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first,
                acc, h, kcode, q0, vcode, visc_a, visc_eps, vsig_w, ac_eps, ac_n, ac_winv, ac_form, ac_tension, shift,
                walls, kind, bplane, plane_nx, plane_ny, plane_c, beta_max, wallpow,
-               drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad):
+               drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad, varh=False, hs=NO_H):
     """Continuity (2.5.5), pressure (2.5.12) with optional anti-clumping (2.10.1-2.10.2) and viscosity.
+
+    With `varh` the pair kernels use h_ab of the per-particle hs (owned and ghosts; see the module doc) and h is
+    the reference smoothing length of the viscosity mapping; else h is the smoothing length.
 
     `walls` is False for a scene without wall particles: then kind and bplane are never read, so a periodic
     scene pays nothing for them. `kind` covers owned and ghost particles: 0 fluid, 1 wall, 2 sliding wall.
@@ -162,23 +201,22 @@ def full_rates(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo,
     Returns the number of interacting ordered pairs (a, b), a owned.
     """
     ac = ac_eps > 0.0 or (ac_form == 1 and ac_tension > 0.0)
-    return full_rates_loop(walls, ac, shift, wallpow)(
+    return full_rates_loop(walls, ac, shift, wallpow, varh)(
         n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h,
         kcode, q0, vcode, visc_a, visc_eps, vsig_w, ac_eps, ac_n, ac_winv, ac_form, ac_tension, kind, bplane, plane_nx,
-        plane_ny, plane_c, beta_max, drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad)
+        plane_ny, plane_c, beta_max, drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad, hs)
 
 
 @specialised
-def full_rates_loop(walls, ac, shift, wallpow):
-    """The compiled loop of full_rates for one set of features (walls, anti-clumping, shifting, wall power)."""
+def full_rates_loop(walls, ac, shift, wallpow, varh=False):
+    """The compiled loop of full_rates for one set of features (walls, anti-clumping, shifting, wall power,
+    variable h)."""
     @njit(parallel=True, fastmath=False, cache=True)
     def full_rates_variant(n_real, x, y, u, v, rho, m, pr2, cs, nbr_start, nbr_index, ch_lo, ch_top,
                            ch_off, ch_first, acc, h, kcode, q0, vcode, visc_a, visc_eps, vsig_w, ac_eps, ac_n, ac_winv,
                            ac_form, ac_tension, kind, bplane, plane_nx, plane_ny, plane_c, beta_max,
-                           drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad):
-        r2max = 4.0 * h * h
-        invh = 1.0 / h
-        fscale = 1.0 / (h * h * h * h)  # kernel_gradient_factor returns h^4 F
+                           drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad, hs):
+        r2max, invh, fscale = kernel_scales(h)  # kernel_gradient_factor returns h^4 F
         visc = vcode != VISC_NONE
         morris = vcode == VISC_MORRIS
         nch = ch_lo.shape[0] - 1
@@ -214,7 +252,13 @@ def full_rates_loop(walls, ac, shift, wallpow):
                     dx = xa - x[b]
                     dy = ya - y[b]
                     r2 = dx * dx + dy * dy
-                    if r2 >= r2max:
+                    if varh:
+                        hab = pair_h(hs, a, b)  # (2.8.3)
+                        r2cut, invq, fs = kernel_scales(hab)
+                        vpar = viscosity_parameter_at(vcode, visc_a, h, invq)
+                    else:
+                        hab, r2cut, invq, fs, vpar = h, r2max, invh, fscale, visc_a
+                    if r2 >= r2cut:
                         continue
                     kb = kind[b] if walls else 0
                     if ka != 0 and kb != 0:
@@ -222,8 +266,8 @@ def full_rates_loop(walls, ac, shift, wallpow):
                     own_b = b < n_real
                     j = off + b
                     r = math.sqrt(r2)
-                    q = r * invh
-                    F = kernel_gradient_factor(kcode, q, q0) * fscale
+                    q = r * invq
+                    F = kernel_gradient_factor(kcode, q, q0) * fs
                     gx = F * dx  # grad_a W_ab; grad_b W_ba = -grad_a W_ab
                     gy = F * dy
                     ub = u[b]
@@ -280,7 +324,7 @@ def full_rates_loop(walls, ac, shift, wallpow):
                                 beta_b = wall_beta(plane_nx[g], plane_ny[g], plane_c[g], x[b], y[b], xa, ya, beta_max)
                         if morris:
                             # (2.5.19) with mu = rho nu
-                            f = visc_a * (rhoa + rhob) * F / (rhoa * rhob)  # visc_a = nu (or its lattice calibration)
+                            f = vpar * (rhoa + rhob) * F / (rhoa * rhob)  # visc_a = nu (or its lattice calibration)
                             fa = mb * f * beta_a
                             svx += fa * dvx
                             svy += fa * dvy
@@ -295,15 +339,15 @@ def full_rates_loop(walls, ac, shift, wallpow):
                                 acc[j, 6] -= mb * ma * f * beta_b * (ua * dvx + va * dvy)
                         else:
                             vdr = dvx * dx + dvy * dy  # v_ba . r_ba = v_ab . r_ab
-                            pi_a = artificial_viscosity(vcode, beta_a * vdr, r, r2, rhoa, rhob, ca, cs[b], h,
-                                                        visc_a, visc_eps, vsig_w)
+                            pi_a = artificial_viscosity(vcode, beta_a * vdr, r, r2, rhoa, rhob, ca, cs[b], hab,
+                                                        vpar, visc_eps, vsig_w)
                             svx -= mb * pi_a * gx
                             svy -= mb * pi_a * gy
                             if own_b:
                                 pi_b = pi_a
                                 if beta_b != beta_a:
-                                    pi_b = artificial_viscosity(vcode, beta_b * vdr, r, r2, rhoa, rhob, ca, cs[b], h,
-                                                                visc_a, visc_eps, vsig_w)
+                                    pi_b = artificial_viscosity(vcode, beta_b * vdr, r, r2, rhoa, rhob, ca, cs[b], hab,
+                                                                vpar, visc_eps, vsig_w)
                                 acc[j, 3] += ma * pi_b * gx
                                 acc[j, 4] += ma * pi_b * gy
                                 if fluid_b:  # wall work -m_f m_w Pi_f v_w . grad_f W
@@ -362,22 +406,21 @@ def full_rates_fields(shift, anticlump):
 
 
 def density_rate(n_real, x, y, u, v, m, walls, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first,
-                 acc, h, kcode, q0, drho):
+                 acc, h, kcode, q0, drho, varh=False, hs=NO_H):
     """Continuity equation (2.5.5) alone: the end-of-step D(r^1, v^1) of (2.7.11). Wall particles sum over
-    fluid neighbours only; a sliding wall's own continuity sees zero velocity. acc has 1 field."""
-    density_rate_loop(walls)(n_real, x, y, u, v, m, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off,
-                             ch_first, acc, h, kcode, q0, drho)
+    fluid neighbours only; a sliding wall's own continuity sees zero velocity. acc has 1 field. With `varh` the
+    kernel of h_ab (2.8.3)."""
+    density_rate_loop(walls, varh)(n_real, x, y, u, v, m, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off,
+                                   ch_first, acc, h, kcode, q0, drho, hs)
 
 
 @specialised
-def density_rate_loop(walls):
-    """The compiled loop of density_rate with or without wall particles."""
+def density_rate_loop(walls, varh=False):
+    """The compiled loop of density_rate with or without wall particles, with a constant or a variable h."""
     @njit(parallel=True, fastmath=False, cache=True)
     def density_rate_variant(n_real, x, y, u, v, m, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off,
-                             ch_first, acc, h, kcode, q0, drho):
-        r2max = 4.0 * h * h
-        invh = 1.0 / h
-        fscale = 1.0 / (h * h * h * h)
+                             ch_first, acc, h, kcode, q0, drho, hs):
+        r2max, invh, fscale = kernel_scales(h)
         nch = ch_lo.shape[0] - 1
         for c in prange(nch):
             zero_window(acc, ch_lo, ch_top, ch_off, c)
@@ -396,12 +439,16 @@ def density_rate_loop(walls):
                     dx = xa - x[b]
                     dy = ya - y[b]
                     r2 = dx * dx + dy * dy
-                    if r2 >= r2max:
+                    if varh:
+                        r2cut, invq, fs = kernel_scales(pair_h(hs, a, b))  # (2.8.3)
+                    else:
+                        r2cut, invq, fs = r2max, invh, fscale
+                    if r2 >= r2cut:
                         continue
                     kb = kind[b] if walls else 0
                     if ka != 0 and kb != 0:
                         continue
-                    F = kernel_gradient_factor(kcode, math.sqrt(r2) * invh, q0) * fscale
+                    F = kernel_gradient_factor(kcode, math.sqrt(r2) * invq, q0) * fs
                     ub = u[b]
                     vb = v[b]
                     dda = ((ua - ub) * dx + (va - vb) * dy) * F  # v_ab . grad_a W_ab
@@ -420,47 +467,129 @@ def density_rate_loop(walls):
     return density_rate_variant
 
 
-@njit(parallel=True, fastmath=False, cache=True)
 def density_sum(n_real, x, y, m, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h, kcode, q0,
-                shepard, fluid_only, kind, rho):
+                shepard, fluid_only, kind, rho, varh=False, hs=NO_H):
     """rho_a = sum_b m_b W_ab (2.5.3 / 6.3.3), or its Shepard-corrected form (6.3.4) divided by
     sum_b (m_b/rho_b) W_ab -- with the old rho_b as the volume estimate, which is what makes the
     correction restore a uniform density exactly. The self term b = a is included; wall-wall pairs too.
     With fluid_only, rows of wall particles (kind != 0) are left alone: their kernel sums are truncated at
-    the outer layers, so they keep their continuity density. acc has 2 fields."""
-    r2max = 4.0 * h * h
-    invh = 1.0 / h
-    wscale = 1.0 / (h * h)
-    w0 = kernel_value(kcode, 0.0, q0) * wscale
-    nch = ch_lo.shape[0] - 1
-    for c in prange(nch):
-        zero_window(acc, ch_lo, ch_top, ch_off, c)
-        off = ch_off[c] - ch_lo[c]
-        for a in range(ch_lo[c], ch_lo[c + 1]):
-            xa = x[a]
-            ya = y[a]
-            ma = m[a]
-            va = ma / rho[a]
-            s = ma * w0
-            sw = va * w0
-            for k in range(nbr_start[a], nbr_start[a + 1]):
-                b = nbr_index[k]
-                dx = xa - x[b]
-                dy = ya - y[b]
-                r2 = dx * dx + dy * dy
-                if r2 >= r2max:
-                    continue
-                w = kernel_value(kcode, math.sqrt(r2) * invh, q0) * wscale
-                s += m[b] * w
-                sw += m[b] / rho[b] * w
-                if b < n_real:
-                    acc[off + b, 0] += ma * w
-                    acc[off + b, 1] += va * w
-            acc[off + a, 0] += s
-            acc[off + a, 1] += sw
-    for c in prange(nch):
-        for a in range(ch_lo[c], ch_lo[c + 1]):
-            s = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 0)
-            sw = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 1)
-            if not (fluid_only and kind[a] != 0):
-                rho[a] = s / sw if shepard else s
+    the outer layers, so they keep their continuity density. acc has 2 fields. With `varh` W_ab is the kernel of
+    h_ab (2.8.3; the self term's is h_a)."""
+    density_sum_loop(varh)(n_real, x, y, m, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h, kcode,
+                           q0, shepard, fluid_only, kind, rho, hs)
+
+
+@specialised
+def density_sum_loop(varh):
+    """The compiled loop of density_sum with a constant or a variable h."""
+    @njit(parallel=True, fastmath=False, cache=True)
+    def density_sum_variant(n_real, x, y, m, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h, kcode,
+                            q0, shepard, fluid_only, kind, rho, hs):
+        r2max = 4.0 * h * h
+        invh = 1.0 / h
+        wscale = 1.0 / (h * h)
+        w0 = kernel_value(kcode, 0.0, q0) * wscale
+        nch = ch_lo.shape[0] - 1
+        for c in prange(nch):
+            zero_window(acc, ch_lo, ch_top, ch_off, c)
+            off = ch_off[c] - ch_lo[c]
+            for a in range(ch_lo[c], ch_lo[c + 1]):
+                xa = x[a]
+                ya = y[a]
+                ma = m[a]
+                va = ma / rho[a]
+                wself = kernel_value(kcode, 0.0, q0) / (hs[a] * hs[a]) if varh else w0  # W(0, h_a)
+                s = ma * wself
+                sw = va * wself
+                for k in range(nbr_start[a], nbr_start[a + 1]):
+                    b = nbr_index[k]
+                    dx = xa - x[b]
+                    dy = ya - y[b]
+                    r2 = dx * dx + dy * dy
+                    if varh:
+                        hab = pair_h(hs, a, b)  # (2.8.3)
+                        r2cut, invq, ws = 4.0 * hab * hab, 1.0 / hab, 1.0 / (hab * hab)
+                    else:
+                        r2cut, invq, ws = r2max, invh, wscale
+                    if r2 >= r2cut:
+                        continue
+                    w = kernel_value(kcode, math.sqrt(r2) * invq, q0) * ws
+                    s += m[b] * w
+                    sw += m[b] / rho[b] * w
+                    if b < n_real:
+                        acc[off + b, 0] += ma * w
+                        acc[off + b, 1] += va * w
+                acc[off + a, 0] += s
+                acc[off + a, 1] += sw
+        for c in prange(nch):
+            for a in range(ch_lo[c], ch_lo[c + 1]):
+                s = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 0)
+                sw = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 1)
+                if not (fluid_only and kind[a] != 0):
+                    rho[a] = s / sw if shepard else s
+    return density_sum_variant
+
+
+@njit(cache=True)
+def smoothing_lengths(n, m, rho, sigma, hs):
+    """h_a = sigma (m_a / rho_a)^(1/d), d = 2 (2.8.1, 6.3.5)."""
+    for i in range(n):
+        hs[i] = sigma * math.sqrt(m[i] / rho[i])
+
+
+@njit(cache=True)
+def divide_by_omega(n, omega, f):
+    """f_i / Omega_i for i < n: P_a/rho_a^2 -> P_a/(Omega_a rho_a^2) in (6.3.11), drho_a -> drho_a/Omega_a in
+    (6.3.9)."""
+    for i in range(n):
+        f[i] /= omega[i]
+
+
+def omega_factor(n_real, x, y, m, rho, hs, walls, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first,
+                 acc, kcode, q0, omega):
+    """Omega_a = 1 - (dh_a/drho_a) sum_b m_b dW(r_ab, h_a)/dh_a (6.3.10) with dh_a/drho_a = -h_a/(d rho_a) from
+    (2.8.1), d = 2: the kernel of a's own h_a, as in the density sum (6.3.7) it is the derivative of; the self term
+    b = a included. Wall particles get Omega = 1 (their sums are truncated at the outer layers; they keep the
+    plain continuity). acc has 1 field."""
+    omega_loop(walls)(n_real, x, y, m, rho, hs, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc,
+                      kcode, q0, omega)
+
+
+@specialised
+def omega_loop(walls):
+    """The compiled loop of omega_factor with or without wall particles."""
+    @njit(parallel=True, fastmath=False, cache=True)
+    def omega_variant(n_real, x, y, m, rho, hs, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc,
+                      kcode, q0, omega):
+        dw0 = kernel_h_derivative(kcode, 0.0, q0)
+        nch = ch_lo.shape[0] - 1
+        for c in prange(nch):
+            zero_window(acc, ch_lo, ch_top, ch_off, c)
+            off = ch_off[c] - ch_lo[c]
+            for a in range(ch_lo[c], ch_lo[c + 1]):
+                xa = x[a]
+                ya = y[a]
+                ma = m[a]
+                ha = hs[a]
+                ka = kind[a] if walls else 0
+                s = ma * dw0 / (ha * ha * ha)
+                for k in range(nbr_start[a], nbr_start[a + 1]):
+                    b = nbr_index[k]
+                    kb = kind[b] if walls else 0
+                    if ka != 0 and kb != 0:
+                        continue
+                    dx = xa - x[b]
+                    dy = ya - y[b]
+                    r = math.sqrt(dx * dx + dy * dy)
+                    if r < 2.0 * ha:  # a's sum, W(r_ab, h_a)
+                        s += m[b] * kernel_h_derivative(kcode, r / ha, q0) / (ha * ha * ha)
+                    hb = hs[b]
+                    if b < n_real and r < 2.0 * hb:  # b's sum, W(r_ab, h_b)
+                        acc[off + b, 0] += ma * kernel_h_derivative(kcode, r / hb, q0) / (hb * hb * hb)
+                acc[off + a, 0] += s
+        for c in prange(nch):
+            for a in range(ch_lo[c], ch_lo[c + 1]):
+                s = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 0)
+                fluid = not walls or kind[a] == 0
+                omega[a] = 1.0 + hs[a] / (2.0 * rho[a]) * s if fluid else 1.0  # (6.3.10), d = 2
+    return omega_variant

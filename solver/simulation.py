@@ -167,13 +167,26 @@ REAL_FLOAT = ("u0", "v0", "ax", "ay", "drho", "xw0", "yw0",
 SHIFT_SAFETY = 0.9  # shifting's kappa at most this fraction of the stability bound 2 / max (kh)^2 W^(kh)
 TEMP_FLOAT = ("avx", "avy", "acx", "acy", "wpp", "wpv")  # parts of one step's rates (not migrated)
 FORCING_FLOAT = ("afx", "afy")  # the forcing acceleration of this step
-SHARED_FLOAT = ("x", "y", "u", "v", "rho", "m", "p", "pr2", "cs")  # arrays that also hold ghosts
+SHARED_FLOAT = ("x", "y", "u", "v", "rho", "m", "p", "pr2", "cs",  # arrays that also hold ghosts
+                "hs", "omega")  # per-particle h (2.8.1) and Omega (6.3.10) of a variable-h run
 INT_FIELDS = ("kind", "id", "group")
 STATE_FIELDS = SHARED_FLOAT[:6] + REAL_FLOAT + INT_FIELDS  # what a particle carries when it migrates
 SNAPSHOT_ACCELERATIONS = ("ax", "ay", "avx", "avy", "afx", "afy")  # optional snapshot fields
 # the rate parts that must then follow their particle through a rebuild (sort and migration)
 CARRIED_FOR_SNAPSHOTS = ("avx", "avy", "afx", "afy")
 GHOST_INT = ("id", "kind_all", "bplane")  # integer fields the pair loops read for ghosts too
+DIMENSION = 2  # d of (2.8.1) and of dh/drho = -h/(d rho) in (6.3.10)
+H_CAP_DENSITY_DROP = 0.5  # the cells are sized for h up to h (1 - min(density_bound, this))^(-1/2)
+
+
+def check_smoothing_length(p):
+    """The cross-key rules of smoothing_length and omega_correction (one line, naming the key)."""
+    if p["omega_correction"] and p["smoothing_length"] != "variable":
+        raise InputError("omega_correction: true needs smoothing_length: variable (with a constant h, dh/drho = 0 "
+                         "and Omega = 1 in 6.3.10)")
+    if p["smoothing_length"] == "variable" and p["density"] == "summation":
+        raise InputError("density: summation is not supported with smoothing_length: variable (the implicit "
+                         "h-rho pair of Section 2.8); use density: continuity")
 
 
 
@@ -197,6 +210,18 @@ class Simulation:
         dp = setup.dp
         self.dp = dp
         self.h = p["h_over_dp"] * dp
+        check_smoothing_length(p)
+        # variable h (Section 2.8): h_a = sigma (m_a/rho_a)^(1/d) with sigma = h_over_dp, so h_a = self.h at the
+        # lattice density (m = rho dp^2); self.h is then the reference h (viscosity mapping, shifting)
+        self.variable_h = p["smoothing_length"] == "variable"
+        self.omega_correction = bool(p["omega_correction"])
+        self.sigma = float(p["h_over_dp"])
+        # cells and ghost margin: for the largest h the density guard lets a fluid particle reach
+        self.h_cap = self.h / math.sqrt(1.0 - min(p["density_bound"], H_CAP_DENSITY_DROP)) \
+            if self.variable_h else self.h
+        self.h_built = self.h  # the h_max the neighbour list was last built for
+        self.state_fields = STATE_FIELDS + (("hs",) if self.variable_h else ())
+        self._ghost_h = ("hs",) if self.variable_h else ()
         self.nu = setup.nu if p["viscosity"] != "none" else 0.0
         self.rho_fluid = setup.rho_fluid
         self.U = setup.velocity_scale
@@ -240,7 +265,7 @@ class Simulation:
         pad = p["wall_layers"] * dp
         self.escape_box = (self.xlo - pad, self.xhi + pad, self.ylo - pad, self.yhi + pad)
         self.snapshot_accelerations = bool(p.get("snapshot_accelerations", False))
-        self.carried = STATE_FIELDS + (CARRIED_FOR_SNAPSHOTS if self.snapshot_accelerations else ())
+        self.carried = self.state_fields + (CARRIED_FOR_SNAPSHOTS if self.snapshot_accelerations else ())
 
         self.n_fluid = int(np.count_nonzero(setup.kind == FLUID))  # global counts
         self.n_boundary = setup.x.shape[0] - self.n_fluid
@@ -252,7 +277,7 @@ class Simulation:
         # walls that feed work into the fluid: lids (slide) and moving walls
         self.wallpow = any(w.kind in ("slide", "translate", "rotate") for w in setup.wall_motions) and \
             bool(self.n_boundary)
-        self.cells = CellList(2.0 * self.h, SKIN, origin=(self.xlo, self.ylo))
+        self.cells = CellList(2.0 * self.h_cap, SKIN, origin=(self.xlo, self.ylo))
         self.margin = self.cells.reach_length
         if self.periodic_x and (self.xhi - self.xlo) < 2 * self.margin:
             raise InputError("the periodic x length is shorter than twice the ghost margin 2h(1+skin)")
@@ -315,6 +340,7 @@ class Simulation:
                           ("id", np.arange(s.x.shape[0], dtype=np.int64))):
             getattr(self, name)[:n] = src[mine]
         self.nlist = NeighbourList(self.cells.reach_length, 2.0 * self.h)  # half Verlet list + loop accumulators
+        self._update_smoothing_length()
 
     def _resize(self, cap):
         """(Re)allocate every per-particle array with room for `cap` owned + ghost particles, keeping the
@@ -369,6 +395,8 @@ class Simulation:
                           self.xlo, self.xhi, self.ylo, self.yhi)
         if self.comm.size > 1:
             self._migrate()
+        if self.variable_h and record:
+            self._size_list_for_h()
         n = self.n_real
         message = ""
         try:
@@ -383,8 +411,8 @@ class Simulation:
         if n + g > self.cap:
             self._resize(_capacity(n + g))
         self.n_ghost = g
-        self.domain.update(n, [self.x, self.y, self.u, self.v, self.rho, self.m, self.id, self.kind_all, self.bplane],
-                           shifted=("x", "y"))
+        self.domain.update(n, [self.x, self.y, self.u, self.v, self.rho, self.m, self.id, self.kind_all, self.bplane]
+                           + self._ghost_h_arrays(), shifted=("x", "y"))
         try:
             self.cells.build(self.x, self.y, self.id, n + g, n_owned=n)
         except RuntimeError as e:
@@ -398,16 +426,60 @@ class Simulation:
     def _refresh_ghosts(self, positions=True):
         """Ghost copies of the current owned values (positions too, unless they have not moved since)."""
         if positions:
-            self.domain.update(self.n_real, [self.x, self.y, self.u, self.v, self.rho], shifted=("x", "y"))
+            self.domain.update(self.n_real, [self.x, self.y, self.u, self.v, self.rho] + self._ghost_h_arrays(),
+                               shifted=("x", "y"))
         else:
-            self.domain.update(self.n_real, [self.u, self.v, self.rho])
+            self.domain.update(self.n_real, [self.u, self.v, self.rho] + self._ghost_h_arrays())
+
+    def _ghost_h_arrays(self):
+        return [getattr(self, k) for k in self._ghost_h]
 
     def _needs_rebuild(self):
         """True when two particles may have approached by more than the skin since the last rebuild (twice the
         largest displacement, over all ranks): the neighbour list and the ghosts no longer hold every pair closer
-        than 2h."""
+        than 2h. With a variable h the skin left is the list radius less 2 h_max now (h may have grown since)."""
         d2 = max_displacement2(self.x, self.y, self.xb, self.yb, self.n_real)
-        return 2.0 * math.sqrt(self.comm.max(d2)) > self.cells.skin_length
+        if not self.variable_h:
+            return 2.0 * math.sqrt(self.comm.max(d2)) > self.cells.skin_length
+        d2, hmax = self.comm.max(np.array([d2, self._local_h_range()[1]]))
+        return 2.0 * math.sqrt(d2) > self.nlist.radius - 2.0 * hmax
+
+    # -------------------------------------------------------------- variable smoothing length (Section 2.8)
+    def _update_smoothing_length(self):
+        """h_a from (2.8.1) after every density update (the half step, the end of the step, a re-initialisation):
+        "the smoothing length for every particle can be updated after the new density is calculated"."""
+        if self.variable_h:
+            rates.smoothing_lengths(self.n_real, self.m, self.rho, self.sigma, self.hs)
+
+    def _local_h_range(self):
+        n = self.n_real
+        return (float(self.hs[:n].min()), float(self.hs[:n].max())) if n else (math.inf, 0.0)
+
+    def _h_min(self):
+        """The global smallest h (the time-step conditions), or the constant h."""
+        return -float(self.comm.max(-self._local_h_range()[0])) if self.variable_h else self.h
+
+    def _size_list_for_h(self):
+        """The Verlet list radius 2 h_max (1 + skin) for the global h_max now (pairs interact within 2 h_ab <=
+        2 h_max); the cells and the ghost margin hold up to h_cap."""
+        hmax = float(self.comm.max(self._local_h_range()[1]))
+        if hmax > self.h_cap:
+            raise NumericalFailure(f"smoothing length h_max = {hmax:.4g} exceeds {self.h_cap:.4g}, the largest the "
+                                   f"cells and ghost margin were sized for (a density below "
+                                   f"{1 - min(self.params['density_bound'], H_CAP_DENSITY_DROP):g} rho_fluid)",
+                                   self.n_steps, self.time)
+        self.h_built = hmax
+        self._set_list_radius()
+
+    def _set_list_radius(self):
+        self.nlist.radius = 2.0 * self.h_built * (1.0 + SKIN)
+        self.nlist.core = 2.0 * self.h_built
+
+    def _omega(self):
+        """Omega_a (6.3.10) of the owned particles at the current positions and h (ghost h fresh)."""
+        nl = self.nlist
+        rates.omega_factor(self.n_real, self.x, self.y, self.m, self.rho, self.hs, self.n_boundary > 0,
+                           self.kind_all, *nl.pairs(), *nl.chunks(), nl.acc(1), self.kcode, self.q0, self.omega)
 
     def _prepare_pairs(self, rebuild_check=True):
         """Ghosts and list for a pair loop at the current positions: a rebuild when due, else fresh ghosts."""
@@ -434,11 +506,13 @@ class Simulation:
         nl = self.nlist
         rates.density_sum(self.n_real, self.x, self.y, self.m, *nl.pairs(), *nl.chunks(), nl.acc(2),
                           self.h, self.kcode, self.q0, shepard, not shepard and self.n_boundary > 0,
-                          self.kind, self.rho)
+                          self.kind, self.rho, self.variable_h, self.hs)
+        self._update_smoothing_length()
 
     def _evaluate_full(self, initial=False):
         """F and D at the current (half-step) state; returns the (pressure, viscous) power walls feed into the
         fluid (zero without moving walls or lids)."""
+        self._update_smoothing_length()  # rho has just moved to the half step (2.7.8)
         self._prepare_pairs(rebuild_check=not initial)
         n = self.n_real
         if self.summation:
@@ -447,6 +521,10 @@ class Simulation:
         nt = n + self.n_ghost
         e = self.eos
         eos_fields(nt, self.rho, e.rho0, e.B, e.c0, self.pr2, self.cs, self.p)
+        if self.omega_correction:  # (6.3.11): P/(Omega rho^2) for owned and ghost particles
+            self._omega()
+            self.domain.update(n, [self.omega])
+            rates.divide_by_omega(nt, self.omega, self.pr2)
         nl = self.nlist
         shift = self.shift_A > 0
         self.n_pairs = rates.full_rates(
@@ -455,7 +533,9 @@ class Simulation:
             self.vcode, self.visc_a, SOFTENING, self.vsig_w, self.ac_eps, self.ac_n, self.ac_winv, self.ac_form,
             self.ac_tension, shift, self.n_boundary > 0, self.kind_all, self.bplane, self.plane_nx, self.plane_ny,
             self.plane_c, self.params["wall_beta_max"], self.wallpow, self.drho, self.ax, self.ay,
-            self.avx, self.avy, self.acx, self.acy, self.wpp, self.wpv, self.grad)
+            self.avx, self.avy, self.acx, self.acy, self.wpp, self.wpv, self.grad, self.variable_h, self.hs)
+        if self.omega_correction:
+            rates.divide_by_omega(n, self.omega, self.drho)  # (6.3.9)
         if not self.wallpow:
             return 0.0, 0.0
         f = self.kind[:n] == FLUID
@@ -467,7 +547,10 @@ class Simulation:
         nl = self.nlist
         rates.density_rate(self.n_real, self.x, self.y, self.u, self.v, self.m, self.n_boundary > 0, self.kind_all,
                            *nl.pairs(), *nl.chunks(), nl.acc(1), self.h, self.kcode, self.q0,
-                           self.drho)
+                           self.drho, self.variable_h, self.hs)
+        if self.omega_correction:  # (6.3.9) with Omega at these positions
+            self._omega()
+            rates.divide_by_omega(self.n_real, self.omega, self.drho)
 
     # -------------------------------------------------------------- walls
     def _place_moving_walls(self, t):
@@ -506,17 +589,18 @@ class Simulation:
         """The three conditions: (2.7.12) Courant, (2.7.13) viscous, force; with the scene's factors."""
         p = self.params
         bad, out, derr, vmax, amax, rmax = self._scan
+        h = self._h_min()  # min_a of (2.7.12), (2.7.13) and the force condition
         cmax = float(self.eos.sound_speed(max(rmax, self.rho_fluid)))
-        lim = {"courant (2.7.12)": p["cfl"] * self.h / (2.0 * cmax)}
+        lim = {"courant (2.7.12)": p["cfl"] * h / (2.0 * cmax)}
         if self.nu > 0:
             # the artificial-viscosity forms also carry a bulk part 2 nu grad(div v) (see viscosity.py), so
             # compressive modes diffuse with 3 nu: (2.7.13) uses that for them
             # and so does the extrapolated first-order wall (its beta up to wall_beta_max stiffens the wall rows)
             plain = self.vcode == rates.VISC_MORRIS and not np.any(self.plane_of_group >= 0)
             nu_eff = self.nu if plain else 3.0 * self.nu
-            lim["viscous (2.7.13)"] = p["visc_factor"] * self.h ** 2 / nu_eff
+            lim["viscous (2.7.13)"] = p["visc_factor"] * h ** 2 / nu_eff
         if amax > 0:
-            lim["force"] = p["force_factor"] * math.sqrt(self.h / amax)
+            lim["force"] = p["force_factor"] * math.sqrt(h / amax)
         return lim
 
     def next_dt(self):
@@ -599,6 +683,7 @@ class Simulation:
                 add_half_rate(self.n_real, self.rho, self.drho, dt)
         if self.summation:  # the ghosts were just rebuilt or refreshed
             self._summation_density(False)
+        self._update_smoothing_length()  # rho^1 of (2.7.11), or rho moved by shifting
 
     def _fluid_mechanical_energy(self):
         n = self.n_real
@@ -698,17 +783,20 @@ class Simulation:
 
     def particles(self):
         """All particles sorted by id (copies) on rank 0; None on the other ranks."""
-        extra = SNAPSHOT_ACCELERATIONS if self.snapshot_accelerations else ()
+        extra = (SNAPSHOT_ACCELERATIONS if self.snapshot_accelerations else ()) + self._ghost_h
         out = self._gather_sorted(("x", "y", "u", "v", "rho", "kind") + extra)
         if out is not None:
             out["p"] = self.eos.pressure(out["rho"])
+            if self.variable_h:
+                out["h"] = out.pop("hs")
         return out
 
     # -------------------------------------------------------------- checkpoint
     def _scalars(self):
         return np.array([self.time, self.n_steps, self.viscous_energy, self.external_energy,
                          self.smoothing_energy, self.last_dt, self.wall_energy, self.anticlump_energy,
-                         self.shifting_energy, self.energy0, self.forcing_energy, *self.powers])
+                         self.shifting_energy, self.energy0, self.forcing_energy, *self.powers]
+                        + ([self.h_built] if self.variable_h else []))
 
     def _wall_angles(self):
         return np.array([self._wall_angle.get(g, 0.0) for g in range(len(self.setup.wall_motions))])
@@ -716,7 +804,7 @@ class Simulation:
     def local_state(self):
         """This rank's particles and the run's scalars (a cheap copy for rolling back after a failure)."""
         n = self.n_real
-        d = {name: getattr(self, name)[:n].copy() for name in STATE_FIELDS}
+        d = {name: getattr(self, name)[:n].copy() for name in self.state_fields}
         d["scalars"] = self._scalars()
         d["wall_angles"] = self._wall_angles()
         if self.forcing is not None:
@@ -731,7 +819,7 @@ class Simulation:
     def state_dict(self):
         """The whole state, every rank's particles sorted by id, on rank 0 (None elsewhere): a checkpoint that
         any rank count can resume."""
-        d = self._gather_sorted(STATE_FIELDS)
+        d = self._gather_sorted(self.state_fields)
         if d is not None:
             d["scalars"] = self._scalars()
             d["wall_angles"] = self._wall_angles()
@@ -744,19 +832,22 @@ class Simulation:
         # ownership was decided at the last rebuild, at the positions xb, yb
         mine = self._owned(d["xb"], d["yb"]) if self.comm.size > 1 else np.ones(d["id"].shape[0], bool)
         self.n_real = int(np.count_nonzero(mine))
-        self._load_fields({k: (v[mine] if k in STATE_FIELDS else v) for k, v in d.items()})
+        self._load_fields({k: (v[mine] if k in self.state_fields else v) for k, v in d.items()})
 
     def _load_fields(self, d):
         n = self.n_real
         if n + 64 > self.cap:
             self._resize(_capacity(n))
-        for name in STATE_FIELDS:
+        for name in self.state_fields:
             getattr(self, name)[:n] = d[name]
         s = d["scalars"]
         self.time, self.n_steps = float(s[0]), int(s[1])
         (self.viscous_energy, self.external_energy, self.smoothing_energy, self.last_dt, self.wall_energy,
          self.anticlump_energy, self.shifting_energy, self.energy0, self.forcing_energy) = map(float, s[2:11])
         self.powers = np.array(s[11:14], dtype=np.float64)
+        if self.variable_h:  # the list radius of the last rebuild, which the rebuild schedule depends on
+            self.h_built = float(s[14])
+            self._set_list_radius()
         if self.forcing is not None and "forcing_a" in d:
             self.forcing.load_state(d)
         self._wall_angle = {g: float(a) for g, a in enumerate(d["wall_angles"])}

@@ -104,6 +104,11 @@ COMMON = [
        float, minimum=0.0, exclusive_minimum=True),
     _p("density", "continuity", "-", "density from the continuity equation (2.5.5) or by summation (2.5.3)",
        str, ("continuity", "summation")),
+    _p("smoothing_length", "constant", "-", "constant: h = h_over_dp dp everywhere; variable: h_a = h_over_dp "
+       "(m_a/rho_a)^(1/2) (2.8.1, 6.3.5), updated after every density update, pair kernels of h_ab = (h_a + h_b)/2 "
+       "(2.8.3); not with density summation", str, ("constant", "variable")),
+    _p("omega_correction", False, "-", "with smoothing_length variable: the Omega_a of (6.3.10) in continuity "
+       "(6.3.9) and momentum (6.3.11, read with P_a/(Omega_a rho_a^2) + P_b/(Omega_b rho_b^2))", bool),
     _p("reinit_every", 0, "steps", "re-initialise density by the Shepard-corrected sum (6.3.4) every N steps "
        "(0 = never)", int, minimum=0),
     _p("rho0_ratio", 1.0, "-", "EOS reference density over fluid density (< 1 adds a background pressure)",

@@ -19,7 +19,7 @@ ATTRS = ["scene", "config", "sphmix_version", "git_commit", "n_fluid", "n_bounda
 COMMON_KEYS = ["kernel", "q0", "h_over_dp", "viscosity", "sound_speed", "density", "reinit_every", "rho0_ratio",
                "anticlump", "anticlump_n", "t_end", "seed", "dt", "cfl", "visc_factor", "force_factor",
                "n_snapshots", "snapshot_times", "diag_every", "checkpoint_interval", "max_steps", "allow_stiff",
-               "density_bound", "wall_layers"]
+               "density_bound", "wall_layers", "smoothing_length", "omega_correction"]
 SCENE_KEYS = {"taylor_green": ["nx", "re"], "couette": ["ny", "nu", "width", "wall_speed"],
               "poiseuille": ["ny", "nu", "width", "body_force"], "lid_driven_cavity": ["nx", "re"],
               "decaying_box": ["n", "re", "modes", "projection"],
