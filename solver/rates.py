@@ -531,10 +531,11 @@ def density_sum_loop(varh):
 
 
 @njit(cache=True)
-def smoothing_lengths(n, m, rho, sigma, hs):
-    """h_a = sigma (m_a / rho_a)^(1/d), d = 2 (2.8.1, 6.3.5)."""
+def smoothing_lengths(n, m, rho, drho, hdt, sigma, hs):
+    """h_a = sigma (m_a / rho_a)^(1/d), d = 2 (2.8.1, 6.3.5), at the density rho_a + hdt drho_a (hdt = 0: the
+    current one; else a prediction)."""
     for i in range(n):
-        hs[i] = sigma * math.sqrt(m[i] / rho[i])
+        hs[i] = sigma * math.sqrt(m[i] / (rho[i] + hdt * drho[i]))
 
 
 @njit(cache=True)

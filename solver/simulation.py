@@ -445,11 +445,12 @@ class Simulation:
         return 2.0 * math.sqrt(d2) > self.nlist.radius - 2.0 * hmax
 
     # -------------------------------------------------------------- variable smoothing length (Section 2.8)
-    def _update_smoothing_length(self):
+    def _update_smoothing_length(self, hdt=0.0):
         """h_a from (2.8.1) after every density update (the half step, the end of the step, a re-initialisation):
-        "the smoothing length for every particle can be updated after the new density is calculated"."""
+        "the smoothing length for every particle can be updated after the new density is calculated". With hdt > 0,
+        h at the density predicted hdt later with the current rate (see _end_of_step_density)."""
         if self.variable_h:
-            rates.smoothing_lengths(self.n_real, self.m, self.rho, self.sigma, self.hs)
+            rates.smoothing_lengths(self.n_real, self.m, self.rho, self.drho, hdt, self.sigma, self.hs)
 
     def _local_h_range(self):
         n = self.n_real
@@ -675,7 +676,13 @@ class Simulation:
 
     def _end_of_step_density(self, dt):
         """Ghosts (rebuilt if due), then (2.7.11) with D(r^1, v^1) (walls keep continuity under summation
-        density), or the summation density (2.5.3)."""
+        density), or the summation density (2.5.3).
+
+        With a variable h, D(r^1, v^1) takes h at the predicted rho^1 ~ rho^1/2 + dt/2 D(r^1/2) (D of the half step is
+        in drho): h^1 to O(dt^2), where the h of rho^1/2 would leave the continuity half steps an O(dt) error in h,
+        and the energy ledger a residual of first order in dt (measured: docs/energy.md). h then follows rho^1."""
+        if self.variable_h and dt and not self.summation:
+            self._update_smoothing_length(0.5 * dt)
         self._prepare_pairs()
         if not self.summation or self.n_boundary:
             self._evaluate_density_rate()

@@ -157,6 +157,19 @@ def test_momentum_and_energy_with_nonuniform_h(over):
     assert abs(d["elastic_energy"] - d0["elastic_energy"]) > 1e-3 * d["kinetic_energy"]  # pressure did work
 
 
+@pytest.mark.parametrize("over", [VAR, OMEGA])
+def test_energy_residual_second_order_with_variable_h(over):
+    """The residual is the leapfrog's: halving dt divides it by about 4. (With the end-of-step continuity taking h
+    of rho^1/2 instead of the predicted rho^1 the residual is first order in dt.)"""
+    res = []
+    for dt in (0.002, 0.001):
+        sim = _perturbed_tg(dict(over, viscosity="none", dt=dt))
+        r0 = sim.diagnostics()["energy_residual"]
+        sim.advance(int(round(0.04 / dt)))
+        res.append(abs(sim.diagnostics()["energy_residual"] - r0))
+    assert res[1] > 0 and 3.4 < res[0] / res[1] < 4.6, res
+
+
 @pytest.mark.parametrize("over", [VAR, dict(OMEGA, reinit_every=3), dict(VAR, shifting=20.0)])
 def test_h_follows_2_8_1_after_steps(over):
     """h_a = sigma (m_a/rho_a)^(1/2) for every particle after steps (with density re-initialisation and with
