@@ -95,9 +95,20 @@ def _unit(kind, units):
             "1": "1"}[kind]
 
 
-def build_dataset(diag_rows, snapshots, attrs, units, tracks=None):
-    """The run file: diagnostics on `time`, snapshots on (`snapshot`, `particle`) and, with tracks = (frame times,
-    ids, x, y), the tracked positions on (`frame`, `track_particle`)."""
+def _along(frames, first, key, placeholder):
+    """frames[i][key] stacked along a new first axis, or (placeholder) a zero-stride array of that shape and dtype
+    (first = frames[0]) that holds no memory, for write_run_file to fill one frame at a time."""
+    if placeholder:
+        a = np.asarray(first[key])
+        return np.broadcast_to(np.zeros((), a.dtype), (len(frames),) + a.shape)
+    return np.stack([np.asarray(f[key]) for f in frames])
+
+
+def build_dataset(diag_rows, snapshots, attrs, units, tracks=None, placeholders=False):
+    """The run file: diagnostics on `time`, snapshots on (`snapshot`, `particle`) and, with tracks = (ids, frames),
+    the tracked positions on (`frame`, `track_particle`). `snapshots` and the tracks frames are sequences (len,
+    [i], iteration) of dicts with a `time`; the particle ids and kinds are the first snapshot's. With
+    placeholders, the variables along `snapshot` and `frame` hold zero-stride placeholders (STREAMED)."""
     times = np.array([r["time"] for r in diag_rows])
     data = {}
     for k, (kind, long) in DIAG_META.items():
@@ -105,29 +116,60 @@ def build_dataset(diag_rows, snapshots, attrs, units, tracks=None):
             continue
         data[k] = xr.Variable("time", np.array([r[k] for r in diag_rows]),
                               {"units": _unit(kind, units), "long_name": long})
-    snap_t = np.array([s["time"] for s in snapshots])
+    first = snapshots[0]
+    snap_t = _along(snapshots, first, "time", placeholders)
     for k, (kind, long) in SNAP_META.items():
-        if k not in snapshots[0]:
+        if k not in first:
             continue
-        data[k] = xr.Variable(("snapshot", "particle"), np.stack([s[k] for s in snapshots]),
+        data[k] = xr.Variable(("snapshot", "particle"), _along(snapshots, first, k, placeholders),
                               {"units": _unit(kind, units), "long_name": long})
-    ids = snapshots[0]["id"]
     coords = {
         "time": ("time", times, {"units": _unit("time", units), "long_name": "simulation time"}),
         "snapshot_time": ("snapshot", snap_t, {"units": _unit("time", units), "long_name": "snapshot time"}),
-        "particle": ("particle", ids, {"long_name": "stable particle id", "units": "1"}),
-        "kind": ("particle", snapshots[0]["kind"], {"long_name": "particle kind", "flag_values": "0 1",
-                                                    "flag_meanings": "fluid wall", "units": "1"}),
+        "particle": ("particle", first["id"], {"long_name": "stable particle id", "units": "1"}),
+        "kind": ("particle", first["kind"], {"long_name": "particle kind", "flag_values": "0 1",
+                                             "flag_meanings": "fluid wall", "units": "1"}),
     }
     if tracks is not None:
-        t, ids, tx, ty = tracks
+        ids, frames = tracks
+        first_frame = frames[0]
+        tx, ty = (_along(frames, first_frame, k, placeholders) for k in ("x", "y"))
         data["track_x"] = xr.Variable(("frame", "track_particle"), tx, {"units": _unit("length", units),
                                                                         "long_name": "x position of a tracked particle"})
         data["track_y"] = xr.Variable(("frame", "track_particle"), ty, {"units": _unit("length", units),
                                                                         "long_name": "y position of a tracked particle"})
-        coords["frame_time"] = ("frame", t, {"units": _unit("time", units), "long_name": "time of a tracks frame"})
+        coords["frame_time"] = ("frame", _along(frames, first_frame, "time", placeholders),
+                                {"units": _unit("time", units), "long_name": "time of a tracks frame"})
         coords["track_particle"] = ("track_particle", ids, {"long_name": "particle id of a track", "units": "1"})
     return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+# the variables along a frame dimension: (dimension, variable) -> key of the frame dicts
+STREAMED = {("snapshot", "snapshot_time"): "time", **{("snapshot", k): k for k in SNAP_META},
+            ("frame", "frame_time"): "time", ("frame", "track_x"): "x", ("frame", "track_y"): "y"}
+
+
+def _fill_frames(snapshots, tracks):
+    """fill(nc) for write_netcdf: the streamed variables, one frame at a time (frames read once, in order)."""
+    def fill(nc):
+        for dim, frames in (("snapshot", snapshots), ("frame", tracks[1] if tracks else ())):
+            names = {v: key for (d, v), key in STREAMED.items() if d == dim and v in nc.variables}
+            targets = {v: nc.variables[v] for v in names}
+            for t in targets.values():
+                t.set_auto_maskandscale(False)
+            for i, frame in enumerate(frames):
+                for v, key in names.items():
+                    targets[v][i] = frame[key]
+    return fill
+
+
+def write_run_file(path, diag_rows, snapshots, attrs, units, tracks=None):
+    """build_dataset(...) written atomically (write_atomic) without holding the frames: the dataset is built
+    with placeholders and its frame variables are written one frame at a time, so memory does not grow with
+    the number of frames. The file is the same as write_atomic(build_dataset(...)) writes (variables, dims,
+    attrs, encodings, values)."""
+    skeleton = build_dataset(diag_rows, snapshots, attrs, units, tracks=tracks, placeholders=True)
+    write_atomic(skeleton, path, fill=_fill_frames(snapshots, tracks))
 
 
 # ------------------------------------------------------------------------------------------ atomic writes
@@ -250,13 +292,51 @@ def _atomic(path):
             tmp.unlink(missing_ok=True)
 
 
-def write_atomic(ds, path):
-    """Write a dataset to `path` atomically; OutputError (exit code 3) on any write failure."""
+class _SkipStreamed:
+    """An xarray ArrayWriter that writes every variable except the streamed ones (created, left for fill)."""
+
+    def __init__(self, skip):
+        from xarray.backends.common import ArrayWriter
+
+        self.skip = set(skip)
+        self.inner = ArrayWriter()
+
+    def add(self, source, target, region=None):
+        if getattr(target, "variable_name", None) not in self.skip:
+            self.inner.add(source, target, region)
+
+    def sync(self, *a, **kw):
+        return self.inner.sync(*a, **kw)
+
+
+def write_netcdf(ds, path, fill=None):
+    """ds.to_netcdf(path) with netCDF4 (not atomic; write_atomic calls it on its temporary). With fill, the
+    variables along a frame dimension (STREAMED) are created as to_netcdf creates them but not written from
+    ds (their data may be placeholders); fill(nc) then writes them into the open netCDF4.Dataset."""
+    if fill is None:
+        ds.to_netcdf(path, engine="netcdf4")
+        return
+    from xarray.backends import NetCDF4DataStore
+
+    skip = [v for (d, v) in STREAMED if v in ds.variables and d in ds[v].dims]
+    store = NetCDF4DataStore.open(path, mode="w", format="NETCDF4")
+    try:
+        writer = _SkipStreamed(skip)
+        ds.dump_to_store(store, writer=writer)
+        writer.sync()
+        fill(store.ds)
+    finally:
+        store.close()
+
+
+def write_atomic(ds, path, fill=None):
+    """Write a dataset to `path` atomically (write_netcdf; fill: its streamed variables); OutputError (exit
+    code 3) on any write failure."""
     path = Path(path)
     try:
         with _atomic(path) as tmp:
             try:
-                ds.to_netcdf(tmp, engine="netcdf4")
+                write_netcdf(ds, tmp, fill)
             except (OSError, RuntimeError) as e:  # netCDF4 raises RuntimeError for library (HDF5) errors
                 raise OutputError(path, _write_failure_reason(e, path.parent, ds.nbytes)) from None
     except OSError as e:  # the folder or the rename

@@ -8,6 +8,7 @@ collective per step, which also carries rank 0's checkpoint decision) and stop t
 Interrupted (exit 128 + signal). A second signal stops at once, without a new checkpoint. Every file is written
 atomically (solver.output); temporaries that a killed run left behind are removed by the next run of the same
 output."""
+import contextlib
 import signal
 import sys
 import threading
@@ -20,8 +21,9 @@ import numpy as np
 
 from . import __version__
 from .errors import InputError, Interrupted, NumericalFailure, OutputError
-from .output import (build_dataset, check_writable, config_yaml, git_commit, remove_stale_temporaries,
-                     solver_hash, write_atomic, write_npz_atomic)
+from .output import (check_writable, config_yaml, git_commit, remove_stale_temporaries, solver_hash,
+                     write_npz_atomic, write_run_file)
+from .spool import SUFFIX as SPOOL_SUFFIX, Spool, SpoolMismatch
 
 TIME_EPS = 1e-12
 # attributes that describe this process's run (clock, traffic), not the result: they differ between a resumed
@@ -123,7 +125,8 @@ class StopRequests:
 class Tracks:
     """Positions of tracked fluid particles every `tracks_every` steps in [tracks_start, tracks_end] (float32, on
     rank 0), for pair dispersion (Section 6.2.7). The tracked ids are every fluid particle or a sample of
-    `tracks_particles` drawn with the run's seed; the first frame is the first due step at or after tracks_start."""
+    `tracks_particles` drawn with the run's seed; the first frame is the first due step at or after tracks_start.
+    The frames go to the run's spool, like the snapshots."""
 
     def __init__(self, sim):
         p = sim.params
@@ -138,42 +141,18 @@ class Tracks:
             if 0 < k < fluid.size:
                 fluid = np.sort(np.random.default_rng(p["seed"]).choice(fluid, k, replace=False))
             self.ids = fluid.astype(np.int64)
-        self.times, self.x, self.y = [], [], []
 
     def due(self, sim):
         return (self.every > 0 and sim.n_steps % self.every == 0
                 and self.start - 1e-12 <= sim.time <= self.end + 1e-12)
 
-    def record(self, sim):
+    def frame(self, sim):
+        """The tracked positions now (collective): {time, x, y} on rank 0, None elsewhere."""
         d = sim._gather_sorted(("x", "y"))  # collective; sorted by id on rank 0
         if d is None:
-            return
+            return None
         at = np.searchsorted(d["id"], self.ids)
-        self.times.append(sim.time)
-        self.x.append(d["x"][at].astype(np.float32))
-        self.y.append(d["y"][at].astype(np.float32))
-
-    def arrays(self, until=None):
-        """(frame times, ids, x, y) or None when nothing was tracked (frames up to `until` if given)."""
-        if not self.times:
-            return None
-        keep = [i for i, t in enumerate(self.times) if until is None or t <= until + 1e-12]
-        if not keep:
-            return None
-        return (np.asarray(self.times)[keep], self.ids, np.stack([self.x[i] for i in keep]),
-                np.stack([self.y[i] for i in keep]))
-
-    def state(self):
-        if not self.times:
-            return {}
-        t, _, x, y = self.arrays()
-        return {"tracks_time": t, "tracks_x": x, "tracks_y": y}
-
-    def load_state(self, d):
-        if "tracks_time" in d:
-            self.times = [float(t) for t in d["tracks_time"]]
-            self.x = list(np.asarray(d["tracks_x"], np.float32))
-            self.y = list(np.asarray(d["tracks_y"], np.float32))
+        return {"time": sim.time, "x": d["x"][at].astype(np.float32), "y": d["y"][at].astype(np.float32)}
 
 
 class Runner:
@@ -183,7 +162,8 @@ class Runner:
         self.quiet = quiet
         self.progress_every = progress_every
         self.diag = []
-        self.snaps = []
+        self.spool = None  # rank 0, from the start of run(): the snapshots and tracks frames (solver.spool)
+        self.spooled = False  # a checkpoint of this run records the spool file
         self.tracks = Tracks(sim)
         self.targets = snapshot_schedule(sim.params)
         self.next_target = 0
@@ -191,6 +171,7 @@ class Runner:
         self.comm = sim.comm
         self.step_times = []
         self.checkpoint_path = self.out.with_name(self.out.name + ".ckpt.npz")
+        self.spool_path = self.out.with_name(self.out.name + SPOOL_SUFFIX)
         self.failed_path = self.out.with_name(self.out.stem + ".failed.nc")
         self.solver_hash = solver_hash()  # the sources as they are now, before the run
         self.stops = StopRequests()
@@ -202,14 +183,54 @@ class Runner:
         self.diag.append(row)
 
     def _record_snapshot(self):
-        s = self.sim.particles()
+        s = self.sim.particles()  # collective
         if s is not None:  # rank 0
             s["time"] = self.sim.time
-            self.snaps.append(s)
+        self._spool_append("snapshot", s)
 
     def _record_tracks(self):
         if self.tracks.due(self.sim):
-            self.tracks.record(self.sim)
+            self._spool_append("tracks", self.tracks.frame(self.sim))
+
+    def _spool_append(self, kind, frame):
+        """Collective: rank 0 hands the frame to the spool; a failed write of the spool file is OutputError
+        (exit 3) on every rank."""
+        failure = None
+        if frame is not None:
+            try:
+                self.spool.append(kind, frame)
+            except OutputError as e:
+                failure = e.reason
+        self._raise_if_failed(self.spool_path, failure)
+
+    def _raise_if_failed(self, path, failure, exit_code=3):
+        """Rank 0's write failure (None or the reason), as OutputError on every rank."""
+        if self.comm.size > 1:
+            failure = self.comm.bcast(failure)
+        if failure is not None:
+            raise OutputError(path, failure, exit_code=exit_code)
+
+    def _new_spool(self):
+        """Rank 0: an empty spool for a run from t = 0. When its file is created, a checkpoint that an earlier
+        run left is removed: it could not resume without the spool file it recorded."""
+        if self.comm.is_root:
+            self.spool = Spool(self.spool_path, on_create=lambda: self.checkpoint_path.unlink(missing_ok=True))
+
+    def _release_spool(self):
+        """Rank 0, at the end of run() however it ends: close the spool; its file stays only while a checkpoint
+        of this run records it."""
+        if self.spool is None:
+            return
+        with contextlib.suppress(OSError):
+            if self.spooled and self.checkpoint_path.exists():
+                self.spool.close()
+            else:
+                self.spool.remove()
+
+    def _tracks_output(self, until=None):
+        """(ids, frames) for build_dataset, or None when no frame was tracked (up to `until` if given)."""
+        frames = self.spool.frames("tracks", until=until)
+        return (self.tracks.ids, frames) if len(frames) else None
 
     def comm_stats(self):
         """Timing and traffic of the ranks (collective): ghost time is the slowest rank's, volumes are means."""
@@ -263,24 +284,25 @@ class Runner:
             d["solver_hash"] = np.array(self.solver_hash)
             d["diag_keys"] = np.array(list(self.diag[0].keys()))
             d["diag"] = np.array([[r[k] for k in self.diag[0]] for r in self.diag])
-            for i, sn in enumerate(self.snaps):
-                for k, v in sn.items():
-                    d[f"snap{i}_{k}"] = np.asarray(v)
-            d["n_snaps"] = np.array(len(self.snaps))
-            d.update(self.tracks.state())
             try:
+                self.spool.flush()  # the frames so far into the spool file, which the checkpoint records
+                token, size, n_snaps, n_tracks = self.spool.mark()
+                d["spool"] = np.array([size, n_snaps, n_tracks])
+                d["spool_token"] = np.array(token)
                 write_npz_atomic(self.checkpoint_path, d)
+                self.spooled = True
             except OutputError as e:
-                failure = e.reason
+                failure = (e.path, e.reason)
         if self.comm.size > 1:
             failure = self.comm.bcast(failure)
         if failure is not None:
-            raise OutputError(self.checkpoint_path, failure)
+            raise OutputError(*failure)
 
     def load_checkpoint(self):
-        """Every rank reads the checkpoint. Anything wrong with it is InputError (exit 2, one line) before the
-        output or the checkpoint is touched: unreadable (damaged, truncated, not a checkpoint), written for
-        another configuration (the keys are named) or by another solver."""
+        """Every rank reads the checkpoint, rank 0 its spool file. Anything wrong with them is InputError (exit 2,
+        one line) before any file is touched: unreadable (damaged, truncated, not a checkpoint), written for
+        another configuration (the keys are named) or by another solver, a spool file missing, shorter than
+        recorded, of another run or damaged."""
         import yaml
 
         path = self.checkpoint_path
@@ -308,21 +330,26 @@ class Runner:
             runner = (int(d["runner"][0]), float(d["runner"][1]))
             keys = [str(k) for k in d["diag_keys"]]
             diag = [dict(zip(keys, map(float, row))) for row in d["diag"]]
-            snaps = []
-            for i in range(int(d["n_snaps"])):
-                sn = {k[len(f"snap{i}_"):]: d[k] for k in d if k.startswith(f"snap{i}_")}
-                sn["time"] = float(sn["time"])
-                snaps.append(sn)
+            mark = (str(d["spool_token"]), *(int(v) for v in d["spool"]))
         except (OSError, ValueError, KeyError, IndexError, EOFError, zipfile.BadZipFile, yaml.YAMLError) as e:
             raise unreadable(e) from None
+        spool, why = None, None
+        if self.comm.is_root:
+            try:
+                spool = Spool.resume(self.spool_path, *mark)
+            except (SpoolMismatch, OSError) as e:
+                why = str(e)
+        if self.comm.size > 1:
+            why = self.comm.bcast(why)
+        if why is not None:
+            raise unreadable(why)
         try:
             self.sim.load_state_dict(d)
         except (ValueError, KeyError, IndexError) as e:  # a member missing or of the wrong shape
             raise unreadable(e) from None
         self.next_target, self.loop_time = runner
         self.diag = diag
-        self.snaps = snaps
-        self.tracks.load_state(d)
+        self.spool, self.spooled = spool, True
 
     # ---------------------------------------------------------- loop
     def _progress(self, t0_wall, steps0, t_sim0):
@@ -366,19 +393,23 @@ class Runner:
         raise Interrupted(signum, self.sim.n_steps, self.sim.time, self.checkpoint_path)
 
     def run(self, resume=False):
-        """Run to t_end and write the output (rank 0; returns the dataset there, None elsewhere).
+        """Run to t_end and write the output (rank 0; returns its path there, None elsewhere).
         SIGTERM / SIGINT stop it with a checkpoint (Interrupted); see the module docstring."""
         s = self.sim
         self.stops = StopRequests(where=lambda: (s.n_steps, s.time),
                                   kept=lambda: self.checkpoint_path if self.checkpoint_path.exists() else None)
-        with self.stops:
-            return self._run(resume)
+        try:
+            with self.stops:
+                return self._run(resume)
+        finally:
+            self._release_spool()
 
     def _run(self, resume):
         wall0 = time.perf_counter()
         s = self.sim
         p = s.params
-        if resume and self.checkpoint_path.exists():
+        resumed = resume and self.checkpoint_path.exists()
+        if resumed:
             self.load_checkpoint()
             if not self.quiet and self.comm.is_root:
                 print(f"resumed from {self.checkpoint_path} at t = {s.time:.6g}, step {s.n_steps}", file=sys.stderr)
@@ -386,9 +417,13 @@ class Runner:
             check_stiffness(s)
             if not self.quiet and self.comm.is_root and self.forcing_attrs():
                 print(f"[{p['scene']}] {self.forcing_attrs()['forcing']}", file=sys.stderr, flush=True)
+        self._prepare_output()
+        if resumed:
+            self._reopen_spool()
+        else:
+            self._new_spool()
             self._record_diag()
             self._record_snapshot()
-        self._prepare_output()
         last_good = s.local_state()
         last_good_t = (s.n_steps, s.time)
         self.steps_at_start = s.n_steps
@@ -449,12 +484,22 @@ class Runner:
         stats = self.comm_stats()
         if not self.comm.is_root:
             return None
-        ds = build_dataset(self.diag, self.snaps, self.attrs(time.perf_counter() - wall0, stats), s.setup.units,
-                           tracks=self.tracks.arrays())
-        write_atomic(ds, self.out)
+        write_run_file(self.out, self.diag, self.spool.frames("snapshot"),
+                       self.attrs(time.perf_counter() - wall0, stats), s.setup.units, tracks=self._tracks_output())
         if self.checkpoint_path.exists():
-            self.checkpoint_path.unlink()
-        return ds
+            self.checkpoint_path.unlink()  # and _release_spool then removes the spool file
+        return self.out
+
+    def _reopen_spool(self):
+        """Rank 0, resuming: the spool file cut at the checkpoint's mark (frames a killed run wrote after the
+        checkpoint go), appended from there; OutputError (exit 2) on every rank if it cannot be opened."""
+        failure = None
+        if self.comm.is_root:
+            try:
+                self.spool.open_for_append()
+            except OutputError as e:
+                failure = e.reason
+        self._raise_if_failed(self.spool_path, failure, exit_code=2)
 
     def _write_failed(self, last_good, at, wall0, message):
         """The last state that passed the guards, beside the output (never at --out)."""
@@ -470,6 +515,5 @@ class Runner:
         attrs = self.attrs(time.perf_counter() - wall0, stats)
         attrs["failure"] = message
         attrs["last_good_step"] = at[0]
-        ds = build_dataset(diag, [sn for sn in self.snaps if sn["time"] < s.time] + [snap], attrs, s.setup.units,
-                           tracks=self.tracks.arrays(until=s.time))
-        write_atomic(ds, self.failed_path)
+        snaps = self.spool.frames("snapshot", before=s.time).then(snap)
+        write_run_file(self.failed_path, diag, snaps, attrs, s.setup.units, tracks=self._tracks_output(until=s.time))

@@ -62,15 +62,15 @@ def test_resume_reproduces_uninterrupted_run(tmp_path, stop_after):
 
     out = tmp_path / "run.nc"
     sim1 = _interrupted_run(out, stop_after)
-    ckpt = tmp_path / "run.nc.ckpt.npz"
-    assert ckpt.exists()
+    ckpt, spool = tmp_path / "run.nc.ckpt.npz", tmp_path / "run.nc.ckpt.snaps"
+    assert ckpt.exists() and spool.exists()  # the checkpoint and the spool of the frames it records
     assert not out.exists()
     assert 0 < sim1.n_steps < sim_ref.n_steps
 
     sim2 = solver.build("taylor_green", CFG)  # a fresh process would do the same
     Runner(sim2, out, quiet=True).run(resume=True)
     assert sim2.n_steps == sim_ref.n_steps
-    assert not ckpt.exists()  # removed after the final write
+    assert not ckpt.exists() and not spool.exists()  # removed after the final write
     _assert_same(_load(out), ref)
 
 

@@ -293,7 +293,9 @@ def test_signal_stops_cleanly_with_a_checkpoint_and_resume_equals_uninterrupted(
     step, t = _checkpoint_step(ckpt)  # the checkpoint is of the step the message names
     assert int(m.group(1)) == step and 0 < step < N_STEPS
     assert float(m.group(2)) == pytest.approx(t, rel=1e-5)
-    assert sorted(q.name for q in tmp_path.iterdir() if not q.name.startswith("stderr")) == [ckpt.name]
+    # the checkpoint and the spool of the frames it records (nothing else: no temporary, no file at --out)
+    assert sorted(q.name for q in tmp_path.iterdir() if not q.name.startswith("stderr")) == [ckpt.name,
+                                                                                             "run.nc.ckpt.snaps"]
 
     r = _run(sphmix_cmd() + ARGS + ["--resume", "--quiet", "--out", out.name], tmp_path, _env())
     assert r.returncode == 0, r.stderr
@@ -357,7 +359,7 @@ def test_second_signal_stops_at_once_and_keeps_the_last_checkpoint(tmp_path, mon
     assert len(lines) == 1 and lines[0].startswith("sphmix: stopped by a second SIGINT at step "), err
     assert "run.nc.ckpt.npz" in lines[0] and "--resume" in lines[0]
     assert signal.getsignal(signal.SIGINT) is before  # the handlers are given back
-    assert sorted(q.name for q in tmp_path.iterdir()) == ["run.nc.ckpt.npz"]
+    assert sorted(q.name for q in tmp_path.iterdir()) == ["run.nc.ckpt.npz", "run.nc.ckpt.snaps"]
     step, _ = _checkpoint_step(tmp_path / "run.nc.ckpt.npz")
     assert step == 2  # the second checkpoint: the third was never completed
 
@@ -397,13 +399,14 @@ def _one_line(err, text):
 
 
 def _partial_then(exc):
-    """A to_netcdf that writes half a file to its target, then fails like a full disk."""
+    """A netCDF writer (output.write_netcdf, which write_atomic calls on its temporary) that writes half a file
+    to its target, then fails like a full disk."""
 
-    def to_netcdf(self, path=None, *a, **kw):
+    def write_netcdf(ds, path, *a, **kw):
         Path(path).write_bytes(b"CDF half a file")
         raise exc
 
-    return to_netcdf
+    return write_netcdf
 
 
 @pytest.mark.parametrize("case", ["oserror", "netcdf_full_disk", "netcdf_other", "rename"])
@@ -412,10 +415,9 @@ def test_failed_output_write_is_one_line_exit_3_and_no_file(tmp_path, monkeypatc
     (tmp_path / "keep.nc").write_bytes(b"an older result")  # an earlier file at --out stays as it was
     reason = "No space left on device"
     if case == "oserror":
-        monkeypatch.setattr(xr.Dataset, "to_netcdf",
-                            _partial_then(OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))))
+        monkeypatch.setattr(output, "write_netcdf", _partial_then(OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))))
     elif case.startswith("netcdf"):  # netCDF4 reports a full disk as RuntimeError("NetCDF: HDF error")
-        monkeypatch.setattr(xr.Dataset, "to_netcdf", _partial_then(RuntimeError("NetCDF: HDF error")))
+        monkeypatch.setattr(output, "write_netcdf", _partial_then(RuntimeError("NetCDF: HDF error")))
         free = 0 if case == "netcdf_full_disk" else 10 ** 6
         monkeypatch.setattr(output.os, "statvfs", lambda p: os.statvfs_result((4096, 4096, 10 ** 6, free, free,
                                                                                 0, 0, 0, 0, 255)))
@@ -456,7 +458,7 @@ def test_failed_checkpoint_write_stops_with_exit_3_and_keeps_the_previous_checkp
                      "checkpoint_interval=1e-9", "--quiet", "--out", "run.nc"], capsys)
     assert rc == 3
     _one_line(err, "sphmix: cannot write run.nc.ckpt.npz: No space left on device")
-    assert sorted(q.name for q in tmp_path.iterdir()) == ["run.nc.ckpt.npz"]
+    assert sorted(q.name for q in tmp_path.iterdir()) == ["run.nc.ckpt.npz", "run.nc.ckpt.snaps"]
     assert _checkpoint_step(tmp_path / "run.nc.ckpt.npz")[0] == 2  # the second one, intact
 
 
@@ -505,7 +507,7 @@ def test_unwritable_folder_found_by_the_probe_is_exit_2_before_the_first_step(tm
 def test_failed_state_that_cannot_be_written_is_named(tmp_path, monkeypatch, capsys):
     """A guard stop (exit 3) on a full disk: the line names the failure and that the state was not saved."""
     monkeypatch.chdir(tmp_path)
-    monkeypatch.setattr(xr.Dataset, "to_netcdf", _partial_then(OSError(errno.ENOSPC, "No space left on device")))
+    monkeypatch.setattr(output, "write_netcdf", _partial_then(OSError(errno.ENOSPC, "No space left on device")))
     rc, err = _main(["run", "taylor_green", "--set", "nx=20", "--set", "dt=0.04", "--set", "t_end=2",
                      "--quiet", "--out", "blow.nc"], capsys)
     assert rc == 3
@@ -645,7 +647,7 @@ def test_resume_refuses_a_checkpoint_of_another_solver(tmp_path, monkeypatch, ca
     assert rc == 2
     _one_line(err, f"sphmix: checkpoint run.nc.ckpt.npz was written by another solver (solver_hash "
                    f"{output.solver_hash()}, now 0123456789ab); delete it or run without --resume")
-    assert sorted(q.name for q in tmp_path.iterdir()) == ["run.nc.ckpt.npz"]
+    assert sorted(q.name for q in tmp_path.iterdir()) == ["run.nc.ckpt.npz", "run.nc.ckpt.snaps"]
 
 
 def test_damaged_checkpoint_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys):

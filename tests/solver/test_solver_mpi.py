@@ -224,6 +224,7 @@ def test_checkpoint_of_p_ranks_resumes_on_q(tmp_path, writer, reader):
     cut = run_mpi(writer, driver, tmp_path) if writer > 1 else run_cli_python(driver, tmp_path)
     assert cut.returncode == 0, cut.stderr
     assert (tmp_path / "cut.nc.ckpt.npz").exists() and not (tmp_path / "cut.nc").exists()
+    assert (tmp_path / "cut.nc.ckpt.snaps").exists()  # rank 0's spool of the frames
     args = ["run", "taylor_green", *[a for s in sets for a in ("--set", s)], "--quiet"]
     res = run_mpi(reader, sphmix_cmd() + args + ["--resume", "--out", "cut.nc"], tmp_path) if reader > 1 \
         else run_cli(args + ["--resume", "--out", "cut.nc"], tmp_path)
@@ -231,7 +232,7 @@ def test_checkpoint_of_p_ranks_resumes_on_q(tmp_path, writer, reader):
     ref = run_cli(args + ["--out", "ref.nc"], tmp_path)
     assert ref.returncode == 0, ref.stderr
     assert_same_run(_open(tmp_path / "ref.nc"), _open(tmp_path / "cut.nc"))
-    assert not (tmp_path / "cut.nc.ckpt.npz").exists()
+    assert not (tmp_path / "cut.nc.ckpt.npz").exists() and not (tmp_path / "cut.nc.ckpt.snaps").exists()
 
 
 def run_cli_python(cmd, cwd):
