@@ -1,5 +1,9 @@
 """netCDF output (xarray + netCDF4): diagnostics on `time`, snapshots on (`snapshot`, `particle`).
 
+write_run_file writes the run file without holding its frames: xarray creates every variable (the frame
+variables from zero-stride placeholders, not written), then the frames are written one at a time; the file is
+the one xarray's to_netcdf makes of build_dataset(...) (same variables, dims, attributes, encodings, values).
+
 Writes are atomic: a temporary `.NAME.tmpPID` beside the target, then os.replace; a failed write removes its
 temporary and raises OutputError (`cannot write PATH: reason`), so there is never a partial file at the target.
 A process killed by SIGKILL leaves its temporary behind: remove_stale_temporaries(target) deletes those whose

@@ -5,9 +5,25 @@ when to checkpoint (and tells the others) and writes files.
 
 SIGTERM and SIGINT during run() only note the signal; after the step in progress the ranks agree (one
 collective per step, which also carries rank 0's checkpoint decision) and stop together: a checkpoint, then
-Interrupted (exit 128 + signal). A second signal stops at once, without a new checkpoint. Every file is written
-atomically (solver.output); temporaries that a killed run left behind are removed by the next run of the same
-output."""
+Interrupted (exit 128 + signal). A second signal stops at once, without a new checkpoint.
+
+The files of a run with --out OUT.nc, all in OUT's folder, written by rank 0:
+* OUT.nc, the run file: written once at the end, atomically, one snapshot at a time from the spool (memory does
+  not grow with the number of frames); then the checkpoint and the spool are removed.
+* OUT.nc.ckpt.npz, the checkpoint (every checkpoint_interval seconds and on SIGTERM / SIGINT): the state, the
+  diagnostics rows and the spool's mark; written atomically, it replaces the previous one.
+* OUT.nc.ckpt.snaps, the spool (solver.spool): the snapshots and tracks frames. They stay in memory up to
+  solver.spool.BUFFER_BYTES (a short run without checkpoints never creates the file), then are appended; every
+  checkpoint first appends what is pending and records the file's valid length. The file exists while a
+  checkpoint of this run may need it: removed with the checkpoint after a successful run, and at the end of a
+  run that wrote no checkpoint; kept beside the checkpoint after a stop, a numerical failure or a failed write,
+  for --resume (which cuts it back to the checkpoint's length and appends). A run without --resume that creates
+  it removes an earlier run's checkpoint, which could not resume without the earlier spool.
+* OUT.failed.nc after a numerical failure (never OUT.nc): the last good state, with the frames taken before it.
+* `.NAME.tmpPID` temporaries of the atomic writes (solver.output); those a killed run left behind are removed
+  by the next run of the same output.
+Bad input, a checkpoint of another configuration or solver, and an unreadable checkpoint or spool stop before
+any of these files is touched (InputError, exit 2)."""
 import contextlib
 import signal
 import sys

@@ -10,7 +10,9 @@ and the checkpoint.
 * After a successful run only the output remains; a numerical failure's .failed.nc holds the spooled frames.
 * The streamed writer makes the same file as the in-memory one (netCDF schema, encodings, values).
 """
+import errno
 import hashlib
+import os
 import re
 import tracemalloc
 
@@ -319,3 +321,32 @@ def test_streamed_writer_makes_the_same_file_as_the_in_memory_one(tmp_path):
     a, b = _load(tmp_path / "memory.nc"), _load(tmp_path / "streamed.nc")
     assert a.identical(b)
     _assert_same_run(a, b)
+
+
+def test_full_disk_while_spooling_is_one_line_exit_3_and_the_checkpoint_still_resumes(tmp_path, monkeypatch,
+                                                                                      capsys, spill):
+    """ENOSPC half-way through a frame of the spool file: exit 3, one line naming the spool; the last checkpoint
+    and the spool it records stay, and --resume continues to the uninterrupted run's file."""
+    sets = [a for k, v in dict(TG, n_snapshots=6).items() for a in ("--set", f"{k}={v!r}")]
+    monkeypatch.chdir(tmp_path)
+    write, calls = solver.spool.npy.write_array, {"n": 0}
+
+    def write_until_full(f, rec, **kw):  # numpy's savez (the checkpoint) writes through it too
+        calls["n"] += str(getattr(f, "name", "")).endswith(".ckpt.snaps")
+        if calls["n"] == 4:  # the spool's header, then its third snapshot
+            f.write(b"\x93NUMPY half a record")
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        write(f, rec, **kw)
+
+    with monkeypatch.context() as mp:
+        mp.setattr(solver.spool.npy, "write_array", write_until_full)
+        rc = main(["run", "taylor_green", *sets, "--quiet", "--out", "run.nc"])
+    err = capsys.readouterr().err
+    assert rc == 3
+    assert [ln for ln in err.splitlines() if ln.strip()] == [
+        "sphmix: cannot write run.nc.ckpt.snaps: No space left on device"], err
+    assert _files(tmp_path) == ["run.nc.ckpt.npz", "run.nc.ckpt.snaps"]
+    assert main(["run", "taylor_green", *sets, "--quiet", "--resume", "--out", "run.nc"]) == 0
+    assert _files(tmp_path) == ["run.nc"]
+    Runner(solver.build("taylor_green", dict(TG, n_snapshots=6)), tmp_path / "ref" / "run.nc", quiet=True).run()
+    _assert_same_run(_load(tmp_path / "run.nc"), _load(tmp_path / "ref" / "run.nc"))
