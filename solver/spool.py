@@ -79,10 +79,6 @@ class Spool:
         self._size = 0  # bytes in the file
         self._dtypes = {}  # one object per distinct record dtype
 
-    @property
-    def on_disk(self):
-        return self._file is not None
-
     # ------------------------------------------------------------------ writing
     def append(self, kind, frame):
         """Take a frame; past the memory budget the pending frames go to the file (OutputError if that fails)."""
@@ -198,9 +194,6 @@ class Spool:
         entries = [e for e in self.index[kind] if (until is None or e[0] <= until + 1e-12)
                    and (before is None or e[0] < before)]
         return Frames(entries, self._load)
-
-    def times(self, kind):
-        return [t for t, _ in self.index[kind]]
 
     def _load(self, entry):
         where = entry[1]
