@@ -144,7 +144,8 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
     main_sphmix: {role: compare, n: 96, t_end: 60, method: sphmix}
     periodic: {role: periodic, n: 96, t_end: 50, overrides: {boundary: periodic}}   # Sec. 6.5, Table 6.1
     # Sec. 6.3 sweeps at 64^2 (thesis 300^2); the base point serves three of them
-    base64: {role: sweep, n: 64, t_end: 30, sweeps: [resolution, h_over_dp, viscosity, smoothing, kernel],
+    base64: {role: sweep, n: 64, t_end: 30, sweeps: [resolution, h_over_dp, viscosity, smoothing, kernel,
+                                                      smoothing_length],
              label: "64², h/Δp 1.95, Monaghan"}
     res48: {role: sweep, n: 48, t_end: 15, sweeps: [resolution], label: "48²"}
     res128: {role: sweep, n: 128, t_end: 15, sweeps: [resolution], label: "128²"}
@@ -166,6 +167,9 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
             overrides: {kernel: generalised_cubic, q0: 0.5}}
     cubic_nu3: {role: sweep, n: 64, t_end: 30, sweeps: [kernel], label: "cubic spline, ν = 3e-4",
                 overrides: {kernel: cubic_spline, nu: 3.0e-4}}
+    # Sec. 6.3.5: variable h (2.8.1) beside base64's constant h, to t = 30 (thesis 300^2 to t = 60)
+    varh: {role: sweep, n: 64, t_end: 30, sweeps: [smoothing_length], label: "variable h",
+           overrides: {smoothing_length: variable}}
     # Sec. 6.3.4 density smoothing: the 150^2, tau = 1, rho0 = rho, nu = 3e-4 runs "for the first few seconds" (at
     # 48^2 to t = 4), and the main parameters with the Shepard re-initialisation every 50 steps (beside base64)
     smooth_none: {role: sweep, n: 48, t_end: 4, sweeps: [smoothing], label: "τ = 1, ν = 3e-4, no smoothing",

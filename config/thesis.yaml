@@ -120,8 +120,12 @@ forced:   # thesis Ch. 6: 300^2 to t = 375 walled (1.44 million steps, ~17 h on 
     # Sec. 6.3 at 300^2 (the main run is the base point; sweeps compare at their common end time)
     res1000: {role: sweep, n: 1000, t_end: 19.2, sweeps: [resolution], label: "1000²"}
     res300: {role: sweep, n: 300, t_end: 19.2, sweeps: [resolution], label: "300²"}
-    hdp195: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp, viscosity, smoothing, kernel],
+    hdp195: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp, viscosity, smoothing, kernel, smoothing_length],
              label: "h/Δp 1.95, Monaghan"}
+    varh: {role: sweep, n: 300, t_end: 60, sweeps: [smoothing_length], label: "variable h",
+           overrides: {smoothing_length: variable}}
+    varh_omega: {role: sweep, n: 300, t_end: 60, sweeps: [smoothing_length], label: "variable h, Ω-corrected",
+                 overrides: {smoothing_length: variable, omega_correction: true}}
     cubic: {role: sweep, n: 300, t_end: 50, sweeps: [kernel], label: "cubic spline", overrides: {kernel: cubic_spline}}
     tuned: {role: sweep, n: 300, t_end: 50, sweeps: [kernel], label: "modified cubic (q0 = 0.5)",
             overrides: {kernel: generalised_cubic, q0: 0.5}}
@@ -146,7 +150,7 @@ forced:   # thesis Ch. 6: 300^2 to t = 375 walled (1.44 million steps, ~17 h on 
                   overrides: {forcing_tau: 1.0, nu: 3.0e-4, rho0_ratio: 1.0, reinit_every: 50}}
     smooth_main: {role: sweep, n: 300, t_end: 60, sweeps: [smoothing], label: "300², smoothing every 50 steps",
                   overrides: {reinit_every: 50}}
-  snapshot_every: 2.0       # snapshots are held in memory until the end of the run: 190 of 94,864 particles ~ 0.9 GB
+  snapshot_every: 2.0       # snapshots stream to a spool beside the checkpoint (190 of 94,864 particles ~ 0.9 GB)
   snapshot_extra: [0.2, 3.3, 47.3, 125.6]
   window: [20, 50]
   cascade_window: [10, 30]

@@ -16,6 +16,8 @@ definitions:
     kernel: {type: string, enum: [cubic_spline, wendland_c2, generalised_cubic]}
     q0: {type: number, exclusiveMinimum: 0, maximum: 2}
     h_over_dp: {type: number, minimum: 0.5}
+    smoothing_length: {type: string, enum: [constant, variable]}
+    omega_correction: {type: boolean}
     viscosity: {type: string, enum: [monaghan_signal, monaghan_gingold, cleary, cleary_literal, morris, none]}
     signal_velocity: {type: string, enum: [thesis, linear]}
     viscosity_calibration: {type: string, enum: [continuum, lattice]}
