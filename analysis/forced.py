@@ -573,12 +573,19 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
         attrs["noise_k_tilde"] = noise
     out = xr.Dataset(data, coords=coords, attrs=attrs)
     if omega_fields:
-        n_max = max(f[0].size for f in omega_fields.values())
-        order = sorted(omega_fields)
-        for name, col in (("field_x", 0), ("field_y", 1), ("field_omega", 2), ("field_speed", 3)):
-            arr = np.full((len(order), n_max), np.nan)
-            for r_, i in enumerate(order):
-                arr[r_, :omega_fields[i][col].size] = omega_fields[i][col]
-            out[name] = (("field", "field_particle"), arr)
-        out = out.assign_coords(field_time=("field", ts[order]))
+        out = add_ragged_fields(out, omega_fields, ("field_x", "field_y", "field_omega", "field_speed"))
+        out = out.assign_coords(field_time=("field", ts[sorted(omega_fields)]))
+    return out
+
+
+def add_ragged_fields(out, fields, names):
+    """Per-particle fields of several snapshots ({snapshot index: (array per name)}, in index order) as
+    variables `names` on (`field`, `field_particle`), nan-padded to the longest."""
+    order = sorted(fields)
+    n_max = max(fields[i][0].size for i in order)
+    for col, name in enumerate(names):
+        arr = np.full((len(order), n_max), np.nan)
+        for r_, i in enumerate(order):
+            arr[r_, :fields[i][col].size] = fields[i][col]
+        out[name] = (("field", "field_particle"), arr)
     return out

@@ -27,6 +27,7 @@ from scipy import ndimage
 
 from solver.frame import rotate, spin_angle, spin_omega, to_rotating
 
+from .forced import add_ragged_fields
 from .turbulence import vorticity
 
 __all__ = ["wall_distance", "lab_vorticity", "wall_profile", "stokes_thickness", "vortex_radii", "spinning_summary"]
@@ -170,12 +171,6 @@ def spinning_summary(ds, window=(1.0, np.inf), figure_times=(), profile_cells=16
                  vortex_radius_window=win(r_med), vortex_peak_window=win(w_peak))
     out = xr.Dataset(data, coords=coords, attrs=attrs)
     if fields:
-        order = sorted(fields)
-        n_max = max(fields[i][0].size for i in order)
-        for name, col in (("field_x", 0), ("field_y", 1), ("field_omega", 2)):
-            arr = np.full((len(order), n_max), np.nan)
-            for r_, i in enumerate(order):
-                arr[r_, :fields[i][col].size] = fields[i][col]
-            out[name] = (("field", "field_particle"), arr)
-        out = out.assign_coords(field_t_tilde=("field", tt[order]))
+        out = add_ragged_fields(out, fields, ("field_x", "field_y", "field_omega"))
+        out = out.assign_coords(field_t_tilde=("field", tt[sorted(fields)]))
     return out

@@ -66,8 +66,8 @@ def test_report_opens_offline(smoke):
     assert static_problems(index) == []
     imgs = references(index).imgs
     # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (10 + 3 periodic
-    # + 6 sweeps + 2 spinning box)
-    assert len(imgs) == 13 + 1 + 10 + 21
+    # + 7 sweeps + 2 spinning box)
+    assert len(imgs) == 13 + 1 + 10 + 22
     for src in imgs:
         assert png_size(index.parent / src) is not None
 
@@ -90,7 +90,7 @@ def test_report_works_in_chromium(smoke):
     assert v["console_errors"] == [], v["console_errors"]
     assert v["failed_resources"] == [], v["failed_resources"]
     assert v["broken_links"] == [], v["broken_links"]
-    assert v["images"] == references(index).imgs and len(v["images"]) == 13 + 1 + 10 + 21
+    assert v["images"] == references(index).imgs and len(v["images"]) == 13 + 1 + 10 + 22
     assert v["ok"]
 
 
@@ -141,7 +141,7 @@ def test_new_validation_tables(smoke):
     assert (budget[budget.viscosity == "morris"].w_part == 0).all()
     assert ((budget.operator_error + budget.remainder - budget.total_error).abs() < 1e-12).all()
     ledger = pd.read_csv(smoke["dir"] / "results" / "analysis" / "energy_ledger.csv")
-    assert set(ledger.study) == {"validation", "conservation", "anticlump", "decaying", "forced"}
+    assert set(ledger.study) == {"validation", "conservation", "anticlump", "decaying", "forced", "spinning"}
     assert len(ledger[ledger.study == "decaying"]) == 4  # 3 thesis runs (one shared by two roles), 1 sphmix
     ac = pd.read_csv(tabs / "anticlump.csv")
     assert list(ac.case) == ["none", "thesis", "monaghan"] and ac.close_fraction.between(0, 1).all()
