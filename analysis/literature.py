@@ -159,6 +159,17 @@ LITERATURE = {
                          "$-7.467 \\times 10^{-5} \\pm 0.00345$"),
     "t61_fpv_tuned": Ref(5.88e-6, "5.9 × 10⁻⁶ ± 0.0043", THESIS, "Table 6.1",
                          "$5.88 \\times 10^{-6} \\pm 0.0043$"),
+    # Figs. 6.14, 6.18, 6.19: the sweeps' vorticity fields and viscous power
+    "ch6_cs_vort": Ref(10, "the largest vortices at c = 10 v_m; at 40 v_m the vorticity looks like the forcing",
+                       THESIS, "Sec. 6.3.1, Fig. 6.14",
+                       "The vortex structures for  $c_s = 10v_m$  are much larger than the other simulations"),
+    "ch6_hdp13_vort": Ref(1.3, "h/Δp = 1.3 is not turbulent, its flow correlated with the forcing", THESIS,
+                          "Sec. 6.3.2, Fig. 6.18",
+                          "the flow for  $h/\\Delta p = 1.3$  is clearly not turbulent and is instead highly "
+                          "correlated with the forcing term"),
+    "ch6_hdp4_pv": Ref(7, "the P_v slope of h/Δp = 4 turns negative above k̃ = 7", THESIS, "Sec. 6.3.2, Fig. 6.19",
+                       "for  $\\tilde{k} > 7$  the gradient of the viscous power spectrum for  $h/\\Delta p = 4.0$  "
+                       "becomes negative"),
     # Sec. 6.5, Fig. 6.28: the periodic box's kinetic energy
     "ch6_periodic_kink": Ref(100, "a kink at t ≈ 100", THESIS, "Sec. 6.5, Fig. 6.28",
                              "the strongest feature in the evolution of  $E$  is the kink that can be seen at  $t \\approx 100$"),

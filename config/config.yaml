@@ -145,13 +145,13 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
     periodic: {role: periodic, n: 96, t_end: 50, overrides: {boundary: periodic}}   # Sec. 6.5, Table 6.1
     # Sec. 6.3 sweeps at 64^2 (thesis 300^2); the base point serves three of them
     base64: {role: sweep, n: 64, t_end: 30, sweeps: [resolution, h_over_dp, viscosity, smoothing, kernel,
-                                                      smoothing_length],
+                                                      smoothing_length], overrides: {snapshot_accelerations: true},
              label: "64², h/Δp 1.95, Monaghan"}
     res48: {role: sweep, n: 48, t_end: 15, sweeps: [resolution], label: "48²"}
     res128: {role: sweep, n: 128, t_end: 15, sweeps: [resolution], label: "128²"}
     hdp13: {role: sweep, n: 64, t_end: 30, sweeps: [h_over_dp], label: "h/Δp 1.3", overrides: {h_over_dp: 1.3}}
     hdp4: {role: sweep, n: 64, t_end: 30, sweeps: [h_over_dp], label: "h/Δp 4.0",
-           overrides: {h_over_dp: 4.0, wall_layers: 8}}
+           overrides: {h_over_dp: 4.0, wall_layers: 8, snapshot_accelerations: true}}   # Fig. 6.19: P_v
     cleary: {role: sweep, n: 64, t_end: 30, sweeps: [viscosity], label: "Cleary (literal)",
              overrides: {viscosity: cleary_literal}}
     morris: {role: sweep, n: 64, t_end: 30, sweeps: [viscosity], label: "Morris", overrides: {viscosity: morris}}

@@ -110,7 +110,8 @@ forced:   # toy size: 16^2 to t = 0.6 (walls, the other preset, periodic)
     base: {role: sweep, n: 12, t_end: 0.3,
            sweeps: [resolution, h_over_dp, viscosity, sound_speed, smoothing, kernel, smoothing_length]}
     res16: {role: sweep, n: 16, t_end: 0.3, sweeps: [resolution]}
-    hdp4: {role: sweep, n: 12, t_end: 0.3, sweeps: [h_over_dp], overrides: {h_over_dp: 4.0, wall_layers: 8}}
+    hdp4: {role: sweep, n: 12, t_end: 0.3, sweeps: [h_over_dp],
+           overrides: {h_over_dp: 4.0, wall_layers: 8, snapshot_accelerations: true}}
     morris: {role: sweep, n: 12, t_end: 0.3, sweeps: [viscosity], overrides: {viscosity: morris}}
     c20: {role: sweep, n: 12, t_end: 0.3, sweeps: [sound_speed], overrides: {sound_speed: 20, dt_factor: 100}}
     smooth: {role: sweep, n: 12, t_end: 0.3, sweeps: [smoothing], overrides: {reinit_every: 5}}

@@ -121,6 +121,7 @@ forced:   # thesis Ch. 6: 300^2 to t = 375 walled (1.44 million steps, ~17 h on 
     res1000: {role: sweep, n: 1000, t_end: 19.2, sweeps: [resolution], label: "1000²"}
     res300: {role: sweep, n: 300, t_end: 19.2, sweeps: [resolution], label: "300²"}
     hdp195: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp, viscosity, smoothing, kernel, smoothing_length],
+             overrides: {snapshot_accelerations: true},
              label: "h/Δp 1.95, Monaghan"}
     varh: {role: sweep, n: 300, t_end: 60, sweeps: [smoothing_length], label: "variable h",
            overrides: {smoothing_length: variable}}
@@ -133,7 +134,7 @@ forced:   # thesis Ch. 6: 300^2 to t = 375 walled (1.44 million steps, ~17 h on 
                 overrides: {kernel: cubic_spline, nu: 3.0e-4}}
     hdp13: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp], label: "h/Δp 1.3", overrides: {h_over_dp: 1.3}}
     hdp4: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp], label: "h/Δp 4.0",
-           overrides: {h_over_dp: 4.0, wall_layers: 8}}
+           overrides: {h_over_dp: 4.0, wall_layers: 8, snapshot_accelerations: true}}   # Fig. 6.19: P_v
     cleary: {role: sweep, n: 300, t_end: 60, sweeps: [viscosity], label: "Cleary (literal)",
              overrides: {viscosity: cleary_literal}}
     morris: {role: sweep, n: 300, t_end: 60, sweeps: [viscosity], label: "Morris", overrides: {viscosity: morris}}

@@ -221,12 +221,64 @@ def spectrum_at(summary, t):
             np.asarray(summary["spectrum_E"].values[i], float), float(times[i]))
 
 
-def forced_sweep(sweep, runs):
+def _field_at(summary, t):
+    """(x, y, omega, time) of the summary's vorticity field nearest time t, or None."""
+    if "field_time" not in summary.coords:
+        return None
+    times = np.asarray(summary["field_time"].values, float)
+    i = int(np.argmin(np.abs(times - t)))
+    x, y, w = (np.asarray(summary[k].values[i], float) for k in ("field_x", "field_y", "field_omega"))
+    ok = np.isfinite(x)
+    return x[ok], y[ok], w[ok], float(times[i])
+
+
+def forced_sweep(sweep, runs, clip=10.0):
     """One Section 6.3 sweep: (a) E(t), (b) E_F(t), (c) E(k) at the runs' common end time (scaled to meet at the
-    forcing scale for the resolution sweep, as the thesis' Fig. 6.16), with the thesis' numbers."""
-    fig, ax = new_figure((13.0, 4.0), 1, 3)
+    forcing scale for the resolution sweep, as the thesis' Fig. 6.16), (d) the viscous-power co-spectra where the
+    runs stored their accelerations (Fig. 6.19), and below the vorticity of each run near that time (Figs. 6.14,
+    6.18), with the thesis' numbers."""
+    from matplotlib import pyplot as plt
+    from matplotlib.gridspec import GridSpec
+
+    from .style import apply_style
+
+    apply_style()
     st = variant_styles([name for name, _ in runs])
     tc = common_time(runs)
+    pv = [(n, s) for n, s in runs if "spectrum_viscous" in s]
+    top = 4 if pv else 3
+    ncols = max(top, len(runs))
+    fig = plt.figure(figsize=(3.4 * ncols, 7.6))
+    gs = GridSpec(2, ncols * top, figure=fig, height_ratios=[1.0, 0.95], hspace=0.35, wspace=2.0)
+    span = ncols * top // top
+    ax = np.array([[fig.add_subplot(gs[0, i * span:(i + 1) * span]) for i in range(3)]])
+    if pv:
+        d = fig.add_subplot(gs[0, 3 * span:4 * span])
+        for name, s in pv:
+            kt, _, ts = spectrum_at(s, tc)
+            times = np.asarray(s["spectrum_time"].values, float)
+            p_ = -np.asarray(s["spectrum_viscous"].values[int(np.argmin(np.abs(times - tc)))], float)
+            ok = p_ > 0
+            d.loglog(kt[ok], p_[ok], color=st[name]["color"], label=f"{name} (t = {ts:g})")
+        d.set(xlabel="k̃ = k/8", ylabel="−P_v(k)", title="(d) viscous power (cf. Fig. 6.19)")
+        _k_ticks(d, max(float(kt[-1]), 1.0))
+        d.legend(loc="best", fontsize=7)
+    sc = None
+    width = ncols * top // max(len(runs), 1)
+    for j, (name, s) in enumerate(runs):
+        f = _field_at(s, tc)
+        a = fig.add_subplot(gs[1, j * width:(j + 1) * width])
+        a.set(xticks=[], yticks=[], aspect="equal", xlim=(-1, 1), ylim=(-1, 1))
+        a.grid(False)
+        if f is None:
+            a.axis("off")
+            continue
+        x, y, w, tf = f
+        sc = a.scatter(x, y, c=np.clip(w, -clip, clip), s=max(0.2, 2500.0 / max(x.size, 1)), cmap="RdBu_r",
+                       vmin=-clip, vmax=clip, linewidths=0, rasterized=True)
+        a.set_title(f"{name}, ω at t = {tf:.3g}", fontsize=8)
+    if sc is not None:
+        fig.colorbar(sc, ax=fig.axes[-len(runs):], shrink=0.8, label=f"ω (clipped ±{clip:g})")
     for name, s in runs:
         c = st[name]["color"]
         t = np.asarray(s["time"].values, float)

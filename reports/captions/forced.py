@@ -163,10 +163,11 @@ def _energy_at(summary, t):
 SWEEP_THESIS = {
     "sound_speed": lambda: (f"Thesis (300², Δt = h/(100 v_m) for every c): a higher sound speed weakens the inverse "
                             f"cascade, {L['ch6_cs_none']}; E(60) {L['ch6_cs_E60']}, against {L['ch6_E_t60']} in the "
-                            f"main run at Δt = h/(25 v_m)."),
+                            f"main run at Δt = h/(25 v_m); Fig. 6.14: {L['ch6_cs_vort']}."),
     "resolution": lambda: (f"Thesis (spectra at t = 19.2 scaled to overlap): the spectrum leaves k⁻³ at "
                            f"{L['ch6_res_dev_300']} and {L['ch6_res_dev_1000']}."),
-    "h_over_dp": lambda: (f"Thesis (300², to t = 60): {L['ch6_hdp4_gain']}; {L['ch6_hdp13_E']}."),
+    "h_over_dp": lambda: (f"Thesis (300², to t = 60): {L['ch6_hdp4_gain']}; {L['ch6_hdp13_E']}; Fig. 6.18: "
+                          f"{L['ch6_hdp13_vort']}; Fig. 6.19: {L['ch6_hdp4_pv']}."),
     "viscosity": lambda: (f"Thesis: {L['ch6_visc_monaghan']}; {L['ch6_visc_cleary']} (Cleary taken literally, which "
                           f"is 1.24 times as viscous as its calibration to ν: the run here uses cleary_literal)."),
     "kernel": lambda: (f"Thesis (Table 6.1, 300², 20 < t < 50): ν_eff/ν = {L['t61_nu_ratio_cubic']} with the cubic "
@@ -205,7 +206,11 @@ def forced_sweep(sweep, runs):
         ours.append(text)
     return (f"{SWEEP_THESIS[sweep]()} Ours, each run to its own end, compared at t = {tc:g}: " + "; ".join(ours)
             + (". " if sweep == "smoothing_length" else
-               ". The spectra (c) are the Parseval E(k) at the snapshot nearest that time."))
+               ". The spectra (c) are the Parseval E(k) at the snapshot nearest that time")
+            + (f"; (d) the viscous-power co-spectra −P_v(k) of the runs that stored their accelerations"
+               if any("spectrum_viscous" in s for _, s in runs) else "")
+            + ". The bottom row is each run's vorticity (clipped at ±10) at its field time nearest that time (cf. "
+              "Figs. 6.14, 6.18; the field times are forced.figure_times and each run's end).")
 
 
 def forced_smoothing(runs):

@@ -375,3 +375,33 @@ def gather_density_sum(n_real, x, y, m, cell_of, cell_start, cell_order, ncx, nc
             out[a] = s / sw if shepard else s
     for a in prange(n_real):
         rho[a] = out[a]
+
+
+class Interrupt(KeyboardInterrupt):
+    """What a test raises to stop a run as Ctrl-C would."""
+
+
+def load_run(path):
+    """A run file, loaded into memory and closed."""
+    import xarray as xr
+
+    with xr.open_dataset(path) as ds:
+        return ds.load()
+
+
+def stop_after_checkpoints(runner, k):
+    """Run `runner` until it has written `k` checkpoints, then stop it with Interrupt (pytest.raises around)."""
+    import pytest
+
+    original, count = runner.save_checkpoint, {"n": 0}
+
+    def save_then_stop():
+        original()
+        count["n"] += 1
+        if count["n"] == k:
+            raise Interrupt()
+
+    runner.save_checkpoint = save_then_stop
+    with pytest.raises(KeyboardInterrupt):
+        runner.run()
+    return runner

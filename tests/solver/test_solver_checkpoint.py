@@ -2,42 +2,23 @@
 uninterrupted run (bit for bit, apart from the wall-clock attributes)."""
 import numpy as np
 import pytest
-import xarray as xr
 
 import solver
 from solver.runner import PROCESS_ATTRS, Runner
+from sph_helpers import load_run, stop_after_checkpoints
 
 CFG = {"nx": 12, "t_end": 0.1, "n_snapshots": 3, "diag_every": 3, "checkpoint_interval": 1e-9, "jitter": 0.2}
 CLOCK_ATTRS = set(PROCESS_ATTRS)
 
 
-class Interrupt(KeyboardInterrupt):
-    pass
-
-
 def _interrupted_run(out, after_checkpoints):
     """Run until `after_checkpoints` checkpoints were written, then raise KeyboardInterrupt (like Ctrl-C)."""
     sim = solver.build("taylor_green", CFG)
-    runner = Runner(sim, out, quiet=True)
-    original = runner.save_checkpoint
-    count = {"n": 0}
-
-    def save_then_maybe_stop():
-        original()
-        count["n"] += 1
-        if count["n"] == after_checkpoints:
-            raise Interrupt()
-
-    runner.save_checkpoint = save_then_maybe_stop
-    with pytest.raises(KeyboardInterrupt):
-        runner.run()
+    stop_after_checkpoints(Runner(sim, out, quiet=True), after_checkpoints)
     return sim
 
 
-def _load(path):
-    with xr.open_dataset(path) as ds:
-        ds.load()
-    return ds
+_load = load_run
 
 
 def _assert_same(a, b):

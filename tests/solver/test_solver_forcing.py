@@ -5,11 +5,11 @@ import math
 
 import numpy as np
 import pytest
-import xarray as xr
 
 import solver
 from solver.forcing import LillyForcing, cos_sin, in_half_plane, shell_vectors, sigma_for
 from solver.runner import PROCESS_ATTRS, Runner
+from sph_helpers import load_run, stop_after_checkpoints
 
 A, TAU = 6.0, 0.01683
 
@@ -209,14 +209,7 @@ def test_same_seed_same_run_other_seed_other_run():
     assert np.array_equal(a.u, b.u) and not np.array_equal(a.u, c.u)
 
 
-def _load(path):
-    with xr.open_dataset(path) as ds:
-        ds.load()
-    return ds
-
-
-class Interrupt(KeyboardInterrupt):
-    pass
+_load = load_run
 
 
 def test_forced_run_resumes_exactly(tmp_path):
@@ -226,18 +219,7 @@ def test_forced_run_resumes_exactly(tmp_path):
     ref = tmp_path / "ref.nc"
     Runner(solver.build("forced_box", cfg), ref, quiet=True).run()
     out = tmp_path / "cut.nc"
-    runner = Runner(solver.build("forced_box", cfg), out, quiet=True)
-    original, count = runner.save_checkpoint, {"n": 0}
-
-    def save_then_stop():
-        original()
-        count["n"] += 1
-        if count["n"] == 20:
-            raise Interrupt()
-
-    runner.save_checkpoint = save_then_stop
-    with pytest.raises(KeyboardInterrupt):
-        runner.run()
+    stop_after_checkpoints(Runner(solver.build("forced_box", cfg), out, quiet=True), 20)
     Runner(solver.build("forced_box", cfg), out, quiet=True).run(resume=True)
     a, b = _load(ref), _load(out)
     assert "forcing_energy" in a and a.attrs["forcing_power_bound"] == pytest.approx(0.0535, abs=1e-3)

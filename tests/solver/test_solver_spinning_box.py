@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 import pytest
-import xarray as xr
 
 import solver
 from analysis.turbulence import vorticity
@@ -18,6 +17,7 @@ from solver.scenes.base import SceneSetup
 from solver.scenes.params import resolve
 from solver.scenes.spinning_box import boundary_layer_thickness, vortex_peak_vorticity, vortex_radius
 from solver.simulation import Simulation
+from sph_helpers import load_run, stop_after_checkpoints
 
 A, F = 0.75, 1.0
 
@@ -171,14 +171,7 @@ def test_scene_constants_and_predictions():
     assert vortex_peak_vorticity(5000, 1.25, A) == pytest.approx(0.29 * math.sqrt(re_f) * A)
 
 
-def _load(path):
-    with xr.open_dataset(path) as ds:
-        ds.load()
-    return ds
-
-
-class Interrupt(KeyboardInterrupt):
-    pass
+_load = load_run
 
 
 def test_spinning_run_resumes_exactly(tmp_path):
@@ -186,18 +179,7 @@ def test_spinning_run_resumes_exactly(tmp_path):
     ref = tmp_path / "ref.nc"
     Runner(solver.build("spinning_box", cfg), ref, quiet=True).run()
     out = tmp_path / "cut.nc"
-    runner = Runner(solver.build("spinning_box", cfg), out, quiet=True)
-    original, count = runner.save_checkpoint, {"n": 0}
-
-    def save_then_stop():
-        original()
-        count["n"] += 1
-        if count["n"] == 17:
-            raise Interrupt()
-
-    runner.save_checkpoint = save_then_stop
-    with pytest.raises(KeyboardInterrupt):
-        runner.run()
+    stop_after_checkpoints(Runner(solver.build("spinning_box", cfg), out, quiet=True), 17)
     Runner(solver.build("spinning_box", cfg), out, quiet=True).run(resume=True)
     a, b = _load(ref), _load(out)
     for name in ("frame_energy", "frame_power", "frame_angle", "frame_omega"):

@@ -15,7 +15,8 @@ from solver.errors import InputError
 from solver.runner import Runner
 
 from sph_helpers import KERNELS_NP, mpiexec, pair_geometry, run_cli, run_mpi, sphmix_cmd, wendland_dwdr, wendland_w
-from test_solver_checkpoint import Interrupt, _assert_same, _load
+from sph_helpers import stop_after_checkpoints
+from test_solver_checkpoint import _assert_same, _load
 from test_solver_mpi import assert_same_run, needs_mpi
 
 VAR = {"smoothing_length": "variable"}
@@ -273,18 +274,7 @@ def test_resume_with_variable_h_reproduces_uninterrupted_run(tmp_path):
     Runner(sim_ref, ref_path, quiet=True).run()
     out = tmp_path / "run.nc"
     sim1 = solver.build("taylor_green", cfg)
-    runner = Runner(sim1, out, quiet=True)
-    original, count = runner.save_checkpoint, {"n": 0}
-
-    def save_then_maybe_stop():
-        original()
-        count["n"] += 1
-        if count["n"] == 5:
-            raise Interrupt()
-
-    runner.save_checkpoint = save_then_maybe_stop
-    with pytest.raises(KeyboardInterrupt):
-        runner.run()
+    stop_after_checkpoints(Runner(sim1, out, quiet=True), 5)
     assert 0 < sim1.n_steps < sim_ref.n_steps
     Runner(solver.build("taylor_green", cfg), out, quiet=True).run(resume=True)
     a, b = _load(out), _load(ref_path)

@@ -4,7 +4,12 @@
 
 FORCED_MPI = FORCED["ranks"] > 1
 FORCED_ANALYSIS_PARAMS = {k: FORCED[k] for k in ("window", "cascade_window", "spectrum_average", "structure_time",
-                                                  "figure_times", "pressure_time")}
+                                                  "pressure_time")}
+
+
+def forced_field_times(name):
+    """The configured vorticity-field times and the run's own end (the sweep figures show each run's last field)."""
+    return sorted({float(t) for t in FORCED["figure_times"]} | {float(FORCED["runs"][name]["t_end"])})
 
 
 rule simulate_forced:
@@ -38,6 +43,7 @@ rule analyse_forced_run:
     params:
         **FORCED_ANALYSIS_PARAMS,
         spectrum_times=lambda w: forced_spectrum_times(w.frun),
+        figure_times=lambda w: forced_field_times(w.frun),
         exit_pairs=FORCED["tracks"]["pairs"],
         exit_region=FORCED["tracks"]["region"],
         exit_p=FORCED["tracks"]["p"],
