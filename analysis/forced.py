@@ -374,7 +374,8 @@ def structure_fit(r_tilde, s2, lo, hi):
 
 
 def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_times=(), spectrum_average=0.0,
-                structure_time=None, figure_times=(), radius_factor=2.0, pressure_time=None, exit_pairs=100_000,
+                structure_time=None, figure_times=(), radius_factor=2.0, vorticity_h_over_dp=1.95, pressure_time=None,
+                exit_pairs=100_000,
                 exit_region=0.75, exit_p=1.2, structure_pairs=20_000):
     """Chapter-6 summary of one forced run as an xarray.Dataset (see the module docstring for the quantities):
     series on `time` (energies, powers per unit mass), on `snapshot` (<omega^2>, L~ in both conventions, nu_eff),
@@ -402,12 +403,16 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
         s = ds.isel(snapshot=i)
         return tuple(np.asarray(s[k].values, float) for k in ("x", "y", "u", "v", "rho"))
 
+    # the vorticity fit's radius in particle spacings is the same in every run (radius_factor x 1.95 dp, the main
+    # runs' 2h), so <omega^2> and nu_eff compare across h/dp (a fit over 2h = 8 dp at h/dp = 4 would average
+    # over the forcing wavelength of 8 dp at 64^2 and take most of the vorticity away)
+    h_w = vorticity_h_over_dp * dp
     omega2, L_thesis, L_rigid, nu_eff, energy = [], [], [], [], []
     omega_fields = {}
     fig_idx = sorted({nearest_index(ts, ft) for ft in figure_times if ft <= ts[-1] + 1e-9})
     for i in range(ts.size):
         x, y, u, v, rho = snap(i)
-        w = vorticity(x, y, u, v, h, radius_factor=radius_factor, period=period, origin=origin)
+        w = vorticity(x, y, u, v, h_w, radius_factor=radius_factor, period=period, origin=origin)
         w2 = mean_square_vorticity(w, kind)
         E = kinetic_energy(m, u, v, kind)
         L = angular_momentum(x, y, u, v, m, (xc, yc), kind)
@@ -451,6 +456,7 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
     attrs["periodic"] = int(periodic)
     attrs["n_side"] = int(round(2 * half / dp))
     attrs["t_end"] = float(t[-1])
+    attrs["vorticity_radius_over_dp"] = radius_factor * vorticity_h_over_dp
 
     # Table 6.1: window means (exact, from the cumulative terms), stds over the samples in the window
     wm = window_means(ds, *window)

@@ -141,11 +141,13 @@ def forced_periodic_energy(runs):
 
 
 def forced_table(runs):
+    radius = float(runs[0][1].attrs.get("vorticity_radius_over_dp", float("nan"))) if runs else float("nan")
     return ("Table 6.1: effective viscosity ν_eff = (⟨f_F·v⟩ − ⟨f·v⟩)/⟨ω²⟩ (6.4.5) and the spatial averages per unit "
             "mass. Window means are exact time averages from the cumulative energies (⟨f·v⟩ = ΔE/Δt, ⟨f_F·v⟩ = ΔE_F/Δt,"
             " ⟨f_v·v⟩ from the dissipation, ⟨f_p·v⟩ the rest, which is the elastic exchange); ± is the standard "
             "deviation of the samples in the window (diagnostic steps for the powers, snapshots for ⟨ω²⟩ and ν_eff). "
-            "⟨ω²⟩ is the least-squares vorticity (5.3.1), smoothed over 2h, which biases it low and ν_eff high. Each "
+            f"⟨ω²⟩ is the least-squares vorticity (5.3.1) fitted over {radius:.2g} Δp in every run (2h at h/Δp = 1.95, so "
+            "that runs of other h/Δp compare), which biases it low and ν_eff high. Each "
             "run is set beside the thesis row of its kernel and boundary (column 'thesis row': cubic spline, modified "
             "= tuned cubic q0 = 0.5, Wendland walls or periodic); runs shorter than the window use what of it they "
             "reach (column 'window'). The thesis' cubic-spline rows only add up with ν = 3e-4, not the 5e-4 the text "
@@ -179,6 +181,20 @@ SWEEP_THESIS = {
 }
 
 
+def _kernel_ratio(s, runs):
+    """A run's nu_eff/nu over that of the Wendland run of the same sweep (resolution and window cancel), beside
+    the same ratio of Table 6.1's rows."""
+    from ..forced_tables import thesis_row
+
+    ref = next((r for _, r in runs if r.attrs.get("kernel") == "wendland_c2"), None)
+    row = thesis_row(s.attrs)
+    if ref is None or row not in ("cubic", "tuned"):
+        return ""
+    ours = float(s.attrs.get("nu_eff_over_nu", float("nan"))) / float(ref.attrs.get("nu_eff_over_nu", float("nan")))
+    thesis = L[f"t61_nu_ratio_{row}"].value / L["t61_nu_ratio_walls"].value
+    return f", {ours:.2g} times the Wendland run's ν_eff/ν (thesis {thesis:.2g})"
+
+
 def forced_sweep(sweep, runs):
     """Caption of one sweep figure: the thesis' finding, then ours at the runs' common end time."""
     from analysis.forced import departure_wavenumber
@@ -200,6 +216,7 @@ def forced_sweep(sweep, runs):
                      else ", does not leave k⁻³ by a factor 2 within its range")
         if sweep == "kernel":
             text += f", ν_eff/ν = {_f(s.attrs.get('nu_eff_over_nu'), '.3g')} ({s.attrs.get('kernel', '?')})"
+            text += _kernel_ratio(s, runs)
         if sweep == "smoothing_length":
             rho = s["mean_density"].values
             text += f", ⟨ρ⟩ {float(rho[0]):.6g} → {float(rho[-1]):.6g}"
