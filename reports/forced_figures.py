@@ -249,7 +249,7 @@ def forced_sweep(sweep, runs, clip=10.0):
     top = 4 if pv else 3
     ncols = max(top, len(runs))
     fig = plt.figure(figsize=(3.4 * ncols, 7.6))
-    gs = GridSpec(2, ncols * top, figure=fig, height_ratios=[1.0, 0.95], hspace=0.35, wspace=2.0)
+    gs = GridSpec(2, ncols * top, figure=fig, height_ratios=[1.0, 0.95], hspace=0.35, wspace=4.0)
     span = ncols * top // top
     ax = np.array([[fig.add_subplot(gs[0, i * span:(i + 1) * span]) for i in range(3)]])
     if pv:
@@ -274,7 +274,7 @@ def forced_sweep(sweep, runs, clip=10.0):
             a.axis("off")
             continue
         x, y, w, tf = f
-        sc = a.scatter(x, y, c=np.clip(w, -clip, clip), s=max(0.2, 2500.0 / max(x.size, 1)), cmap="RdBu_r",
+        sc = a.scatter(x, y, c=np.clip(w, -clip, clip), s=max(0.5, 40000.0 / max(x.size, 1)), cmap="RdBu_r",
                        vmin=-clip, vmax=clip, linewidths=0, rasterized=True)
         a.set_title(f"{name}, ω at t = {tf:.3g}", fontsize=8)
     if sc is not None:

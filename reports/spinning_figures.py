@@ -29,7 +29,7 @@ def spinning_vorticity(summary, clip=10.0):
             continue
         x, y, w = (np.asarray(summary[n].values[r_], float) for n in ("field_x", "field_y", "field_omega"))
         ok = np.isfinite(x)
-        sc = a.scatter(x[ok], y[ok], c=np.clip(w[ok], -clip, clip), s=max(0.5, 9000.0 / max(ok.sum(), 1)),
+        sc = a.scatter(x[ok], y[ok], c=np.clip(w[ok], -clip, clip), s=max(0.5, 40000.0 / max(ok.sum(), 1)),
                        cmap="RdBu_r", vmin=-clip, vmax=clip, linewidths=0, rasterized=True)
         a.set_title(f"t̃ = {times[r_]:.2f}", fontsize=9)
     if sc is not None:

@@ -147,7 +147,9 @@ def forced_table(runs):
             " ⟨f_v·v⟩ from the dissipation, ⟨f_p·v⟩ the rest, which is the elastic exchange); ± is the standard "
             "deviation of the samples in the window (diagnostic steps for the powers, snapshots for ⟨ω²⟩ and ν_eff). "
             f"⟨ω²⟩ is the least-squares vorticity (5.3.1) fitted over {radius:.2g} Δp in every run (2h at h/Δp = 1.95, so "
-            "that runs of other h/Δp compare), which biases it low and ν_eff high. Each "
+            "that runs of other h/Δp compare), which biases it low and ν_eff high; at these resolutions most of the "
+            "enstrophy sits within a few particle spacings, so ⟨ω²⟩ depends strongly on that radius and ν_eff/ν is an "
+            "order of magnitude, while ratios between runs at one resolution compare (the kernel sweep's caption). Each "
             "run is set beside the thesis row of its kernel and boundary (column 'thesis row': cubic spline, modified "
             "= tuned cubic q0 = 0.5, Wendland walls or periodic); runs shorter than the window use what of it they "
             "reach (column 'window'). The thesis' cubic-spline rows only add up with ν = 3e-4, not the 5e-4 the text "
@@ -222,10 +224,10 @@ def forced_sweep(sweep, runs):
             text += f", ⟨ρ⟩ {float(rho[0]):.6g} → {float(rho[-1]):.6g}"
         ours.append(text)
     return (f"{SWEEP_THESIS[sweep]()} Ours, each run to its own end, compared at t = {tc:g}: " + "; ".join(ours)
-            + (". " if sweep == "smoothing_length" else
+            + ("" if sweep == "smoothing_length" else
                ". The spectra (c) are the Parseval E(k) at the snapshot nearest that time")
             + (f"; (d) the viscous-power co-spectra −P_v(k) of the runs that stored their accelerations"
-               if any("spectrum_viscous" in s for _, s in runs) else "")
+               if sweep != "smoothing_length" and any("spectrum_viscous" in s for _, s in runs) else "")
             + ". The bottom row is each run's vorticity (clipped at ±10) at its field time nearest that time (cf. "
               "Figs. 6.14, 6.18; the field times are forced.figure_times and each run's end).")
 
