@@ -32,7 +32,7 @@ from solver.cli import main
 from solver.runner import PROCESS_ATTRS, Runner
 from solver.scenes import parse_set
 
-from sph_helpers import mpi_env, mpiexec, sphmix_cmd
+from sph_helpers import mpi_env, mpiexec, sphmix_cmd, stop_after_checkpoints
 
 # 1200 fixed steps of a 16 x 16 Taylor-Green lattice (0.6 s of loop on an idle core of the 2-core machine,
 # several seconds when it is busy); a checkpoint every 0.02 s of wall time, so that the first one appears right
@@ -620,22 +620,7 @@ def test_solver_hash_covers_every_solver_source(tmp_path):
 def _checkpoint(tmp_path, after=2):
     """A checkpoint beside run.nc, as an interrupted run leaves it."""
     cfg = parse_set(["nx=12", "t_end=0.1", "checkpoint_interval=1e-9"])
-    runner = Runner(solver.build("taylor_green", cfg), tmp_path / "run.nc", quiet=True)
-    save = runner.save_checkpoint
-    n = {"k": 0}
-
-    class Stop(Exception):
-        pass
-
-    def save_then_stop():
-        save()
-        n["k"] += 1
-        if n["k"] == after:
-            raise Stop
-
-    runner.save_checkpoint = save_then_stop
-    with pytest.raises(Stop):
-        runner.run()
+    stop_after_checkpoints(Runner(solver.build("taylor_green", cfg), tmp_path / "run.nc", quiet=True), after)
     return ["--set", "nx=12", "--set", "t_end=0.1", "--set", "checkpoint_interval=1e-9"]
 
 
