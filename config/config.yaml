@@ -163,15 +163,19 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
     # Table 6.1's other kernels beside base64 (Wendland), with the thesis method's anti-clumping for the cubic
     # spline; nu = 3e-4 is the viscosity with which the thesis' cubic row adds up (the text states 5e-4)
     cubic: {role: sweep, n: 64, t_end: 30, sweeps: [kernel], label: "cubic spline", overrides: {kernel: cubic_spline}}
+    # the modified cubic's steep inner part needs half the thesis' dt for the ledger to close (32^2 to t = 6: the
+    # residual is 1.3 % of the forcing input at dt = h/(25 v_m), 0.16 % at h/(50 v_m); Wendland 0.05 % / 0.01 %)
     tuned: {role: sweep, n: 64, t_end: 30, sweeps: [kernel], label: "modified cubic (q0 = 0.5)",
-            overrides: {kernel: generalised_cubic, q0: 0.5}}
+            overrides: {kernel: generalised_cubic, q0: 0.5, dt_factor: 50}}
     cubic_nu3: {role: sweep, n: 64, t_end: 30, sweeps: [kernel], label: "cubic spline, ν = 3e-4",
                 overrides: {kernel: cubic_spline, nu: 3.0e-4}}
     # Sec. 6.3.5: variable h (2.8.1) beside base64's constant h, to t = 30 (thesis 300^2 to t = 60)
     varh: {role: sweep, n: 64, t_end: 30, sweeps: [smoothing_length], label: "variable h",
            overrides: {smoothing_length: variable}}
     # Sec. 6.3.4 density smoothing: the 150^2, tau = 1, rho0 = rho, nu = 3e-4 runs "for the first few seconds" (at
-    # 48^2 to t = 4), and the main parameters with the Shepard re-initialisation every 50 steps (beside base64)
+    # 48^2 to t = 4; without a background pressure and with tau = 1 they run close to the 10 % density guard (at
+    # half the dt one of them crosses it) and their ledger closes to 0.2-0.25 % of the forcing input), and the main
+    # parameters with the Shepard re-initialisation every 50 steps (beside base64)
     smooth_none: {role: sweep, n: 48, t_end: 4, sweeps: [smoothing], label: "τ = 1, ν = 3e-4, no smoothing",
                   overrides: {forcing_tau: 1.0, nu: 3.0e-4, rho0_ratio: 1.0}}
     smooth_inviscid: {role: sweep, n: 48, t_end: 4, sweeps: [smoothing], label: "τ = 1, ν = 0, smoothing / 50 steps",

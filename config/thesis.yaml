@@ -129,7 +129,7 @@ forced:   # thesis Ch. 6: 300^2 to t = 375 walled (1.44 million steps, ~17 h on 
                  overrides: {smoothing_length: variable, omega_correction: true}}
     cubic: {role: sweep, n: 300, t_end: 50, sweeps: [kernel], label: "cubic spline", overrides: {kernel: cubic_spline}}
     tuned: {role: sweep, n: 300, t_end: 50, sweeps: [kernel], label: "modified cubic (q0 = 0.5)",
-            overrides: {kernel: generalised_cubic, q0: 0.5}}
+            overrides: {kernel: generalised_cubic, q0: 0.5, dt_factor: 50}}   # the ledger closes (config.yaml)
     cubic_nu3: {role: sweep, n: 300, t_end: 50, sweeps: [kernel], label: "cubic spline, ν = 3e-4",
                 overrides: {kernel: cubic_spline, nu: 3.0e-4}}
     hdp13: {role: sweep, n: 300, t_end: 60, sweeps: [h_over_dp], label: "h/Δp 1.3", overrides: {h_over_dp: 1.3}}

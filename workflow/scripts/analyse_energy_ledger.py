@@ -1,5 +1,6 @@
 """analyse_energy_ledger: the energy ledger of every run (analysis.validation.energy_ledger): max |energy_residual|
-and each booked term at t_end, relative to the run's max kinetic energy."""
+and each booked term at t_end, relative to the run's energy scale (max kinetic energy; with forcing, the larger of
+that and the forcing input)."""
 # ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
 snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
@@ -11,7 +12,8 @@ import xarray as xr
 
 from analysis.validation import LEDGER_TERMS, energy_ledger, scene_config
 
-SERIES = ("kinetic_energy", "elastic_energy", "total_energy", "energy_residual") + LEDGER_TERMS
+# forcing_energy: a forced run's ledger is relative to the larger of max KE and the forcing input (energy_ledger)
+SERIES = ("kinetic_energy", "elastic_energy", "total_energy", "energy_residual", "forcing_energy") + LEDGER_TERMS
 rows = []
 for r in snakemake.params.runs:
     with xr.open_dataset(r["path"]) as ds:
