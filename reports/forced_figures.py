@@ -444,7 +444,7 @@ def forced_forcing_field(summary, zoom=0.25):
     fx, fy = (np.asarray(summary[k].values, float) for k in ("forcing_fx", "forcing_fy"))
     t = summary.attrs.get("pressure_time", float("nan"))
     a = ax[0, 0]
-    sc = a.scatter(x, y, c=np.hypot(fx, fy), s=max(0.3, 4000.0 / max(x.size, 1)), cmap="magma", linewidths=0,
+    sc = a.scatter(x, y, c=np.hypot(fx, fy), s=max(0.3, 30000.0 / max(x.size, 1)), cmap="magma", linewidths=0,
                    rasterized=True)
     a.add_patch(Rectangle((-zoom, -zoom), 2 * zoom, 2 * zoom, fill=False, ec="c", lw=1))
     a.set(xlim=(-1, 1), ylim=(-1, 1), xticks=[], yticks=[], aspect="equal", title=f"(a) |F| at t = {t:g}")
