@@ -1,0 +1,122 @@
+"""Kernel shapes and Fourier transforms of thesis Chapter 7 (Sections 7.4-7.5, Figs. 7.5, 7.8, 7.10, 7.11).
+
+Pure functions of the dimensionless radius q = r/h and wavenumber k (in units of 1/h; the thesis' normalised
+k-bar = 1 is the wavelength lambda = h, k = 2 pi k-bar). The radial profiles f(q) are the kernels' bracketed
+polynomials (solver.kernels, 7.2.1, 7.2.2, 2.4.6) and the Gaussian exp(-q^2); each transform is normalised to 1 at
+k = 0, so 1D and 2D and every kernel compare on one scale:
+
+* 1D: W^(k) = int f(|q|) cos(k q) dq / int f(|q|) dq, the transform of the kernel used as a 1D kernel;
+* 2D: W^(k) = int_0^R f(q) J0(k q) q dq / int_0^R f(q) q dq (the Hankel transform of the radial kernel).
+
+The generalised cubic's unnormalised 1D transform has the closed form (unit h)
+    F(k) = 24 (1 - 1/q0)/k^2 - 12 (1 - cos 2k)/k^4 + 48/q0^3 (1 - cos q0 k)/k^4,
+96 sin^4(k/2)/k^4 at q0 = 1 (the cubic spline). It is non-negative where
+    cos(q0 k) <= 1 - q0^3/4 + (q0^3/4) cos 2k + q0^2 (q0 - 1) k^2 / 2,
+while (7.5.2) prints cos(k q0) <= (q0^2/4) cos 2k - q0^2/4 + 1: q0^2 for q0^3 and without the last term, which
+comes from the cusp of (7.2.2) at q = 0 for q0 != 1 (dW/dq(0) = 12/q0 - 12). `sign_maps` evaluates both.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import quad
+from scipy.special import j0
+
+from solver.kernels import KERNEL_CODES, kernel_gradient_factor, kernel_value
+
+__all__ = ["KERNELS", "profile", "profile_derivative", "transform_1d", "transform_2d",
+           "generalised_cubic_transform_1d", "printed_condition", "exact_condition", "sign_maps"]
+
+# name -> (solver kernel or None for the Gaussian, q0, support in h)
+KERNELS = {"gaussian": (None, 1.0, 6.0), "cubic_spline": ("cubic_spline", 1.0, 2.0),
+           "tuned_cubic": ("generalised_cubic", 0.5, 2.0), "wendland_c2": ("wendland_c2", 1.0, 2.0)}
+
+
+def _spec(name, q0=None):
+    kernel, q0_default, support = KERNELS[name] if name in KERNELS else (name, 1.0, 2.0)
+    return kernel, (q0_default if q0 is None else float(q0)), support
+
+
+def profile(name, q, q0=None):
+    """h^2 W(q) of the 2D-normalised kernel (the Gaussian exp(-q^2)/pi), vectorised over q."""
+    kernel, q0, _ = _spec(name, q0)
+    q = np.asarray(q, float)
+    if kernel is None:
+        return np.exp(-q * q) / math.pi
+    code = KERNEL_CODES[kernel]
+    return np.vectorize(lambda s: kernel_value(code, float(s), q0))(q)
+
+
+def profile_derivative(name, q, q0=None):
+    """h^3 dW/dq (Figs. 7.8, 7.4.1): the kernels' first derivative against q."""
+    kernel, q0, _ = _spec(name, q0)
+    q = np.asarray(q, float)
+    if kernel is None:
+        return -2.0 * q * np.exp(-q * q) / math.pi
+    code = KERNEL_CODES[kernel]
+    return np.vectorize(lambda s: kernel_gradient_factor(code, float(s), q0) * float(s))(q)
+
+
+def _integral(fun, support, breaks):
+    pts = [b for b in breaks if 0.0 < b < support]
+    val, _ = quad(fun, 0.0, support, points=pts or None, limit=400)
+    return val
+
+
+def _breaks(name, q0):
+    kernel, q0, _ = _spec(name, q0)
+    return [q0] if kernel == "generalised_cubic" else [1.0]
+
+
+def transform_1d(name, k, q0=None):
+    """Normalised 1D transform W^(k) (W^(0) = 1) at each k (units of 1/h)."""
+    _, q0_, support = _spec(name, q0)
+    f = lambda s: float(profile(name, s, q0_))
+    norm = _integral(f, support, _breaks(name, q0_))
+    return np.array([_integral(lambda s: f(s) * math.cos(kk * s), support, _breaks(name, q0_)) / norm
+                     for kk in np.atleast_1d(np.asarray(k, float))])
+
+
+def transform_2d(name, k, q0=None):
+    """Normalised 2D (Hankel) transform W^(k) (W^(0) = 1) at each k (units of 1/h)."""
+    _, q0_, support = _spec(name, q0)
+    f = lambda s: float(profile(name, s, q0_)) * s
+    norm = _integral(f, support, _breaks(name, q0_))
+    return np.array([_integral(lambda s: f(s) * j0(kk * s), support, _breaks(name, q0_)) / norm
+                     for kk in np.atleast_1d(np.asarray(k, float))])
+
+
+def generalised_cubic_transform_1d(k, q0):
+    """The closed form F(k) of the unnormalised 1D transform of (7.2.2)'s bracket (module docstring); F(0) =
+    2 (4 - q0) by continuity (the bracket's integral over -2..2)."""
+    k = np.asarray(k, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = (24.0 * (1.0 - 1.0 / q0) / k ** 2 - 12.0 * (1.0 - np.cos(2.0 * k)) / k ** 4
+             + 48.0 / q0 ** 3 * (1.0 - np.cos(q0 * k)) / k ** 4)
+    return np.where(k == 0, 2.0 * (4.0 - q0), f)
+
+
+def exact_condition(k, q0):
+    """True where the generalised cubic's 1D transform is non-negative (the module docstring's inequality)."""
+    k, q0 = np.asarray(k, float), np.asarray(q0, float)
+    return np.cos(q0 * k) <= 1.0 - q0 ** 3 / 4 + q0 ** 3 / 4 * np.cos(2 * k) + q0 ** 2 * (q0 - 1.0) * k ** 2 / 2
+
+
+def printed_condition(k, q0):
+    """(7.5.2) as printed: cos(k q0) <= q0^2/4 cos 2k - q0^2/4 + 1."""
+    k, q0 = np.asarray(k, float), np.asarray(q0, float)
+    return np.cos(k * q0) <= q0 ** 2 / 4 * np.cos(2 * k) - q0 ** 2 / 4 + 1.0
+
+
+def sign_maps(kbar, q0s):
+    """Fig. 7.11: on the grid (q0, k-bar), k = 2 pi k-bar, the sign of the 1D transform (closed form), of the 2D
+    (Hankel) transform, the exact 1D condition and the printed (7.5.2). Returns a dict of boolean arrays
+    (True = non-negative / condition holds), shape (len(q0s), len(kbar))."""
+    kbar, q0s = np.asarray(kbar, float), np.asarray(q0s, float)
+    k = 2 * np.pi * kbar
+    one = np.array([generalised_cubic_transform_1d(k, q0) >= 0 for q0 in q0s])
+    two = np.array([transform_2d("generalised_cubic", k, q0) >= 0 for q0 in q0s])
+    Q, K = np.meshgrid(q0s, k, indexing="ij")
+    return {"transform_1d": one, "transform_2d": two, "exact_1d": exact_condition(K, Q),
+            "printed": printed_condition(K, Q)}
