@@ -5,8 +5,8 @@ Pure functions of particle positions (numpy arrays; a periodic box is given by i
 * ``nearest_neighbour_distances``: distance of each particle to its nearest other particle;
 * ``radial_density``: the Radial Particle Density Function R_rho of thesis (7.1.1): the histogram H(r) of the
   separations of all pairs closer than 2h, R_rho = H(r) 4 h^2 / (N (r_u^2 - r_l^2)) with N the number of those
-  pairs, so that R_rho = 1 for a particle density equal to the mean (the thesis samples pairs at random and keeps
-  them 0.25 from walls; here every pair of a periodic set is used);
+  pairs, so that R_rho = 1 for a particle density equal to the mean (optionally as the thesis: only pairs 0.25 from
+  the walls, a uniform random sample of them);
 * ``clumping_measure``: the fraction of particles whose nearest neighbour is closer than ``close`` dp (a
   regular lattice gives 0), and R_rho averaged over r < close dp.
 """
@@ -38,12 +38,22 @@ def nearest_neighbour_distances(x, y, box=None, origin=(0.0, 0.0)):
     return d[:, 1]
 
 
-def radial_density(x, y, h, bins=40, box=None, origin=(0.0, 0.0)):
+def radial_density(x, y, h, bins=40, box=None, origin=(0.0, 0.0), region=None, n_pairs=None, seed=0):
     """R_rho(q) of thesis (7.1.1) over q = r/h in [0, 2): returns (q_edges, R_rho), R_rho of length ``bins``.
 
-    Every pair closer than 2h is counted once; R_rho = H 4 h^2 / (N (r_u^2 - r_l^2)), N = pairs closer than 2h."""
+    Every pair closer than 2h is counted once; R_rho = H 4 h^2 / (N (r_u^2 - r_l^2)), N = pairs closer than 2h.
+    As Fig. 7.2: ``region`` keeps only pairs with both particles in |x|, |y| <= region (0.75: 0.25 from the walls
+    of the [-1, 1]^2 box), and ``n_pairs`` draws that many of them uniformly (seeded), the thesis' 90,000."""
+    if n_pairs is not None and int(n_pairs) < 1:
+        raise ValueError(f"n_pairs must be a positive number of pairs, got {n_pairs}")
     tree = _tree(x, y, box, origin)
     pairs = tree.query_pairs(2.0 * float(h), output_type="ndarray")
+    if region is not None and len(pairs):
+        xa, ya = np.asarray(x, float), np.asarray(y, float)
+        inside = (np.abs(xa) <= region) & (np.abs(ya) <= region)
+        pairs = pairs[inside[pairs[:, 0]] & inside[pairs[:, 1]]]
+    if n_pairs is not None and len(pairs) > n_pairs:
+        pairs = pairs[np.random.default_rng(seed).choice(len(pairs), int(n_pairs), replace=False)]
     edges = np.linspace(0.0, 2.0, int(bins) + 1)
     if len(pairs) == 0:
         return edges, np.zeros(int(bins))

@@ -81,3 +81,22 @@ def test_run_clumping_reads_the_final_snapshot_of_a_periodic_run(make_ds):
     assert fields["nn_dp"].shape == (100,) and fields["R_rho"].dims == ("q",)
     first, _ = run_clumping(ds, snapshot=0)
     assert first["close_fraction"] == 0.0
+
+
+def test_radial_density_sampled_away_from_the_walls_as_fig_7_2():
+    """Fig. 7.2's estimator: pairs with both particles 0.25 from the walls of [-1, 1]^2, 90,000 of them drawn
+    uniformly. Uniform random points give R = 1 (no wall deficit, because the region is away from the walls); a
+    lattice gives nothing below its spacing and its first shell at q = dp/h."""
+    rng = np.random.default_rng(4)
+    x, y = rng.uniform(-1, 1, (2, 60_000))
+    h = 0.02
+    edges, R = radial_density(x, y, h, bins=10, region=0.75, n_pairs=90_000, seed=1)
+    assert np.allclose(R, 1.0, atol=0.06)
+    g = -1 + (np.arange(80) + 0.5) * 0.025
+    X, Y = np.meshgrid(g, g, indexing="ij")
+    edges, R = radial_density(X.ravel(), Y.ravel(), 1.95 * 0.025, bins=39, region=0.75, n_pairs=5000, seed=0)
+    q_first = 1 / 1.95
+    assert np.all(R[edges[1:] < 0.95 * q_first] == 0)
+    assert R[np.searchsorted(edges, q_first) - 1] > 3
+    with pytest.raises(ValueError, match="n_pairs"):
+        radial_density(x[:10], y[:10], h, n_pairs=0)
