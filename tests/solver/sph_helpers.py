@@ -405,3 +405,16 @@ def stop_after_checkpoints(runner, k):
     with pytest.raises(KeyboardInterrupt):
         runner.run()
     return runner
+
+
+def reference_and_resumed(scene, cfg, tmp_path, k):
+    """An uninterrupted run and the same run stopped after `k` checkpoints and resumed: (reference, resumed)
+    datasets, for the resume-equals-uninterrupted tests."""
+    import solver
+    from solver.runner import Runner
+
+    ref, out = tmp_path / "ref.nc", tmp_path / "cut.nc"
+    Runner(solver.build(scene, cfg), ref, quiet=True).run()
+    stop_after_checkpoints(Runner(solver.build(scene, cfg), out, quiet=True), k)
+    Runner(solver.build(scene, cfg), out, quiet=True).run(resume=True)
+    return load_run(ref), load_run(out)

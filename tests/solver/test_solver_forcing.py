@@ -9,7 +9,7 @@ import pytest
 import solver
 from solver.forcing import LillyForcing, cos_sin, in_half_plane, shell_vectors, sigma_for
 from solver.runner import PROCESS_ATTRS, Runner
-from sph_helpers import load_run, stop_after_checkpoints
+from sph_helpers import load_run, reference_and_resumed
 
 A, TAU = 6.0, 0.01683
 
@@ -216,12 +216,7 @@ def test_forced_run_resumes_exactly(tmp_path):
     """Stopped after a checkpoint and resumed in a new simulation: the dataset equals the uninterrupted run bit
     for bit, so the amplitudes and the random generator went through the checkpoint."""
     cfg = dict(SMALL, t_end=0.3, checkpoint_interval=1e-9, tracks_every=3, tracks_start=0.05, tracks_particles=40)
-    ref = tmp_path / "ref.nc"
-    Runner(solver.build("forced_box", cfg), ref, quiet=True).run()
-    out = tmp_path / "cut.nc"
-    stop_after_checkpoints(Runner(solver.build("forced_box", cfg), out, quiet=True), 20)
-    Runner(solver.build("forced_box", cfg), out, quiet=True).run(resume=True)
-    a, b = _load(ref), _load(out)
+    a, b = reference_and_resumed("forced_box", cfg, tmp_path, 20)
     assert "forcing_energy" in a and a.attrs["forcing_power_bound"] == pytest.approx(0.0535, abs=1e-3)
     assert a.sizes["track_particle"] == 40 and a.sizes["frame"] > 10  # the tracks went through the checkpoint too
     for name in list(a.data_vars) + list(a.coords):

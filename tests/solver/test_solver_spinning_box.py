@@ -11,13 +11,13 @@ import solver
 from analysis.turbulence import vorticity
 from solver import cli
 from solver.frame import SpinningFrame, frame_acceleration, spin_angle, spin_omega, to_lab, to_rotating
-from solver.runner import PROCESS_ATTRS, Runner
+from solver.runner import PROCESS_ATTRS
 from solver.scenes import SCENES
 from solver.scenes.base import SceneSetup
 from solver.scenes.params import resolve
 from solver.scenes.spinning_box import boundary_layer_thickness, vortex_peak_vorticity, vortex_radius
 from solver.simulation import Simulation
-from sph_helpers import load_run, stop_after_checkpoints
+from sph_helpers import reference_and_resumed
 
 A, F = 0.75, 1.0
 
@@ -171,17 +171,9 @@ def test_scene_constants_and_predictions():
     assert vortex_peak_vorticity(5000, 1.25, A) == pytest.approx(0.29 * math.sqrt(re_f) * A)
 
 
-_load = load_run
-
-
 def test_spinning_run_resumes_exactly(tmp_path):
     cfg = {"n": 16, "t_end": 0.3, "diag_every": 5, "n_snapshots": 2, "checkpoint_interval": 1e-9}
-    ref = tmp_path / "ref.nc"
-    Runner(solver.build("spinning_box", cfg), ref, quiet=True).run()
-    out = tmp_path / "cut.nc"
-    stop_after_checkpoints(Runner(solver.build("spinning_box", cfg), out, quiet=True), 17)
-    Runner(solver.build("spinning_box", cfg), out, quiet=True).run(resume=True)
-    a, b = _load(ref), _load(out)
+    a, b = reference_and_resumed("spinning_box", cfg, tmp_path, 17)
     for name in ("frame_energy", "frame_power", "frame_angle", "frame_omega"):
         assert name in a and a[name].attrs["units"]
     assert a.attrs["frame"] == "rotating" and a.attrs["spin_amplitude"] == A and a.attrs["spin_frequency"] == F
