@@ -1,10 +1,19 @@
-"""SPH kernels in 2D, all with compact support q = r/h < 2.
+"""SPH kernels in 2D with compact support q = r/h < support (2 for the thesis' kernels, 3 for the quintic).
 
 Each kernel is a code (an int) so one compiled pair loop serves every kernel:
 
 * ``cubic_spline``      (2.4.5)  W = beta/h^2 [(2-q)^3 - 4(1-q)^3 | (2-q)^3],  beta = 5/(14 pi)
 * ``wendland_c2``       (2.4.6)  W = beta/h^2 (2-q)^4 (1+2q),                   beta = 7/(64 pi)
 * ``generalised_cubic`` (7.2.2)  W = beta/h^2 [(2-q)^3 - 4/q0^3 (q0-q)^3 | (2-q)^3]
+
+and three beyond the thesis (Sec. 7.3 suggests the higher orders of the Wendland family (7.3.1)-(7.3.2)):
+
+* ``wendland_c4``       W = beta/h^2 (1-q/2)^6 (35 q^2/12 + 3 q + 1),          beta = 9/(4 pi),   support 2h
+* ``wendland_c6``       W = beta/h^2 (1-q/2)^8 (4 q^3 + 25 q^2/4 + 4 q + 1),  beta = 78/(28 pi), support 2h
+* ``quintic_spline``    W = beta/h^2 [(3-q)^5 - 6 (2-q)_+^5 + 15 (1-q)_+^5],   beta = 7/(478 pi), support 3h
+
+These three constants were checked in exact rational arithmetic (2 pi int_0^support q W dq = 1); the tests
+check every kernel's normalisation numerically.
 
 For (7.2.2) the thesis prints beta = 10/(pi (32 + 4 q0^3)); that value does not normalise the kernel
 (at q0 = 1 it gives 10/(36 pi), not the cubic spline's 5/(14 pi)). Integrating 2 pi q W dq gives
@@ -13,6 +22,8 @@ beta = 5 / (pi (16 - 2 q0^2)), which we use; tests check the normalisation numer
 ``kernel_value(code, q, q0)`` returns h^2 W and ``kernel_gradient_factor(code, q, q0)`` returns
 h^4 F, where grad_a W_ab = F(r) r_ab, F = (1/r) dW/dr (2.4.7), so the pair loops need one sqrt per pair.
 ``kernel_h_derivative(code, q, q0)`` returns h^3 dW/dh (for the Omega factor of 6.3.10).
+``kernel_support(code)`` (compiled) and ``KERNEL_SUPPORT[name]`` give the support radius in units of h: every
+support test (pair loops, cells, neighbour lists, ghost margins, wall layers) takes it from there.
 """
 import math
 
@@ -22,9 +33,41 @@ from numba import njit
 CUBIC_SPLINE = 0
 WENDLAND_C2 = 1
 GENERALISED_CUBIC = 2
-KERNEL_CODES = {"cubic_spline": CUBIC_SPLINE, "wendland_c2": WENDLAND_C2, "generalised_cubic": GENERALISED_CUBIC}
+WENDLAND_C4 = 3
+WENDLAND_C6 = 4
+QUINTIC_SPLINE = 5
+KERNEL_CODES = {"cubic_spline": CUBIC_SPLINE, "wendland_c2": WENDLAND_C2, "generalised_cubic": GENERALISED_CUBIC,
+                "wendland_c4": WENDLAND_C4, "wendland_c6": WENDLAND_C6, "quintic_spline": QUINTIC_SPLINE}
 
-SUPPORT = 2.0  # kernel radius in units of h
+_SUPPORTS = (2.0, 2.0, 2.0, 2.0, 2.0, 3.0)  # support radius / h, indexed by code: the one copy of these numbers
+KERNEL_SUPPORT = {name: _SUPPORTS[code] for name, code in KERNEL_CODES.items()}
+
+
+@njit(inline="always", cache=True)
+def kernel_support(code):
+    """Support radius of kernel `code` in units of h (W = 0 for q >= it)."""
+    return _SUPPORTS[code]
+
+
+def kernel_breaks(name, q0=1.0):
+    """Interior points of (0, support) where the kernel's piecewise form changes (for quadrature)."""
+    if name == "generalised_cubic":
+        return [q0] if q0 < 2.0 else []
+    if name == "cubic_spline":
+        return [1.0]
+    if name == "quintic_spline":
+        return [1.0, 2.0]
+    return []  # the Wendland kernels are one polynomial on [0, 2]
+
+
+def quad_points(name, q0=1.0):
+    """`points` for scipy's quad over [0, support]: the thesis kernels keep the [1] (or [q0]) they always had, so
+    their integrals (viscosity mapping, shifting bound) are unchanged bit for bit; the others their breaks."""
+    if name == "generalised_cubic":
+        return [q0]
+    if KERNEL_CODES[name] < WENDLAND_C4:
+        return [1.0]
+    return kernel_breaks(name, q0) or None
 
 
 @njit(inline="always", cache=True)
@@ -33,8 +76,68 @@ def _generalised_beta(q0):
 
 
 @njit(inline="always", cache=True)
+def _beyond_value(code, q):
+    """h^2 W of the kernels beyond the thesis (codes >= WENDLAND_C4)."""
+    if code == QUINTIC_SPLINE:
+        if q >= 3.0:
+            return 0.0
+        t = 3.0 - q
+        t2 = t * t
+        w = t2 * t2 * t
+        if q < 2.0:
+            s = 2.0 - q
+            s2 = s * s
+            w -= 6.0 * s2 * s2 * s
+            if q < 1.0:
+                s = 1.0 - q
+                s2 = s * s
+                w += 15.0 * s2 * s2 * s
+        return 7.0 / (478.0 * math.pi) * w
+    if q >= 2.0:
+        return 0.0
+    s = 1.0 - 0.5 * q
+    s2 = s * s
+    s4 = s2 * s2
+    if code == WENDLAND_C4:  # Wendland (7.3.1)-(7.3.2), k = 2
+        return 9.0 / (4.0 * math.pi) * s4 * s2 * (35.0 / 12.0 * q * q + 3.0 * q + 1.0)
+    # Wendland C6, k = 3
+    return 78.0 / (28.0 * math.pi) * s4 * s4 * (((4.0 * q + 6.25) * q + 4.0) * q + 1.0)
+
+
+@njit(inline="always", cache=True)
+def _beyond_gradient(code, q):
+    """h^4 F = (1/q) d(h^2 W)/dq of the kernels beyond the thesis, written out divided by q (finite at 0)."""
+    if code == QUINTIC_SPLINE:
+        if q >= 3.0:
+            return 0.0
+        if q < 1.0:
+            # -5(3-q)^4 + 30(2-q)^4 - 75(1-q)^4 = -120 q + 120 q^3 - 50 q^4  ->  /q
+            return 7.0 / (478.0 * math.pi) * (-120.0 + q * q * (120.0 - 50.0 * q))
+        t = 3.0 - q
+        t2 = t * t
+        d = -5.0 * t2 * t2
+        if q < 2.0:
+            s = 2.0 - q
+            s2 = s * s
+            d += 30.0 * s2 * s2
+        return 7.0 / (478.0 * math.pi) * d / q
+    if q >= 2.0:
+        return 0.0
+    s = 1.0 - 0.5 * q
+    s2 = s * s
+    s4 = s2 * s2
+    if code == WENDLAND_C4:
+        # d/dq[(1-q/2)^6 (35q^2/12 + 3q + 1)] = -(14/3) q (1-q/2)^5 (1 + 5q/2)
+        return 9.0 / (4.0 * math.pi) * (-14.0 / 3.0) * s4 * s * (1.0 + 2.5 * q)
+    # d/dq[(1-q/2)^8 (4q^3 + 25q^2/4 + 4q + 1)] = -(11/2) q (1-q/2)^7 (1 + 7q/2 + 4q^2)
+    return 78.0 / (28.0 * math.pi) * (-5.5) * s4 * s2 * s * ((4.0 * q + 3.5) * q + 1.0)
+
+
+@njit(inline="always", cache=True)
 def kernel_value(code, q, q0):
-    """h^2 W(q): the 2D-normalised kernel without its 1/h^2 factor; zero for q >= 2."""
+    """h^2 W(q): the 2D-normalised kernel without its 1/h^2 factor; zero for q >= kernel_support(code)."""
+    if code >= WENDLAND_C4:
+        return _beyond_value(code, q)
     if q >= 2.0:
         return 0.0
     t = 2.0 - q
@@ -58,6 +161,8 @@ def kernel_value(code, q, q0):
 @njit(inline="always", cache=True)
 def kernel_gradient_factor(code, q, q0):
     """h^4 F(q) with F = (1/r) dW/dr, so that grad_a W_ab = F r_ab (2.4.7). Finite at q = 0."""
+    if code >= WENDLAND_C4:
+        return _beyond_gradient(code, q)
     if q >= 2.0:
         return 0.0
     t = 2.0 - q
@@ -115,14 +220,14 @@ def kernel_dwdr(name, r, h, q0=1.0):
 
 
 def fourier_2d(name, k, q0=1.0):
-    """2D Fourier transform of the unit-h kernel, W^(k) = 2 pi int_0^2 W(q) J0(k q) q dq (Hankel; W^(0) = 1)."""
+    """2D Fourier transform of the unit-h kernel, W^(k) = 2 pi int_0^S W(q) J0(k q) q dq over its support S
+    (Hankel; W^(0) = 1)."""
     from scipy.integrate import quad
     from scipy.special import j0
 
     code = KERNEL_CODES[name]
-    pts = [q0] if name == "generalised_cubic" else [1.0]
-    val, _ = quad(lambda q: 2.0 * math.pi * kernel_value(code, q, q0) * j0(k * q) * q, 0.0, 2.0, points=pts,
-                  limit=200)
+    val, _ = quad(lambda q: 2.0 * math.pi * kernel_value(code, q, q0) * j0(k * q) * q, 0.0, KERNEL_SUPPORT[name],
+                  points=quad_points(name, q0), limit=200)
     return val
 
 

@@ -2,15 +2,16 @@
 
 Particles 0..n_real-1 are owned; ghost copies (of particles near a periodic edge or on a neighbouring rank,
 see solver/parallel.py) are appended after them. The thesis uses cells of side 2h and a 3x3 stencil; we use
-cells of side 2h (1 + skin) / REACH and a (2 REACH + 1)^2 stencil: with REACH = 2 and skin 0.2 the candidate
-area is 36 h^2 instead of 52 h^2 for the 18 h^2 of the list radius 2.4 h. The skin lets a list built at one
-position serve later evaluations as long as no two particles have approached by more than skin*2h (each moved
-at most skin*h) since the build.
+cells of side S h (1 + skin) / REACH and a (2 REACH + 1)^2 stencil, S h the kernel support (2h; 3h for the
+quintic spline, solver.kernels.kernel_support): with S = 2, REACH = 2 and skin 0.2 the candidate area is 36 h^2
+instead of 52 h^2 for the 18 h^2 of the list radius 2.4 h. The skin lets a list built at one position serve later
+evaluations as long as no two particles have approached by more than skin*S h (each moved at most skin*S h/2)
+since the build.
 Owned particles are counting-sorted by cell (so neighbours are close in memory); the cell list indexes both
 owned and ghost particles through ``cell_order``.
 
 The pair loops walk a half Verlet list (NeighbourList) built from the cell list with the same radius
-2h (1 + skin): each owned pair once, each owned-ghost pair once from the owned side. It is built in one pass
+S h (1 + skin): each owned pair once, each owned-ghost pair once from the owned side. It is built in one pass
 (scan_half_pairs, into chunk regions of a scratch sized from the previous build) and compacted to CSR.
 (A second list filtered from it at 2h x 1.05 and refiltered when particles may have approached by 0.1h was
 tried: the filtering cost what the shorter loops saved; benchmarks/README.md.)
@@ -21,7 +22,7 @@ import numpy as np
 from numba import njit, prange
 
 REACH = 2  # cells per interaction radius
-SKIN = 0.2  # neighbour-list skin: cells of side h (1 + SKIN), list radius 2h (1 + SKIN)
+SKIN = 0.2  # neighbour-list skin: cells of side S h (1 + SKIN) / REACH, list radius S h (1 + SKIN)
 
 
 @njit(cache=True)
@@ -136,7 +137,7 @@ class CellList:
     `origin` (any fixed point, the same on every rank); entries of a cell are ordered by particle id."""
 
     def __init__(self, support, skin=0.1, origin=(0.0, 0.0)):
-        self.reach_length = support * (1.0 + skin)  # support = 2h: interaction radius plus skin
+        self.reach_length = support * (1.0 + skin)  # support = S h (kernels.kernel_support): radius plus skin
         self.cell = self.reach_length / REACH
         self.skin_length = support * skin
         self.inv_cell = 1.0 / self.cell

@@ -1,9 +1,10 @@
 """Ranks: a communicator (serial or MPI), the block decomposition of Section 2.12 and the ghost (halo) exchange.
 
 The domain is cut into px x py rectangular blocks; each rank owns the particles inside its block. Before a rate
-evaluation every rank receives ghost copies of the particles within the ghost margin 2h(1+skin) of its block
-edges from the up to 8 neighbouring blocks; a periodic edge is only a neighbour relation with a shift of one
-period, so one rank with periodic edges sends ghosts to itself (DESIGN: ghosts unify periodicity and MPI).
+evaluation every rank receives ghost copies of the particles within the ghost margin S h (1+skin) of its block
+edges (S h the kernel support, 2h or 3h) from the up to 8 neighbouring blocks; a periodic edge is only a
+neighbour relation with a shift of one period, so one rank with periodic edges sends ghosts to itself (DESIGN:
+ghosts unify periodicity and MPI).
 Particles that leave their block migrate to the owner at each rebuild.
 
 A single-process run uses SerialComm and never imports mpi4py.
@@ -184,7 +185,7 @@ class Domain:
         for p, w, name in ((self.px, self.wx, "x"), (self.py, self.wy, "y")):
             if p > 1 and w < margin:
                 raise InputError(f"decomposition {self.px}x{self.py}: blocks are {w:.4g} wide in {name}, narrower "
-                                 f"than the ghost margin 2h(1+skin) = {margin:.4g}; use fewer ranks")
+                                 f"than the ghost margin (kernel support x (1+skin)) = {margin:.4g}; use fewer ranks")
         r = comm.rank
         self.bx, self.by = r % self.px, r // self.px
         inf = math.inf

@@ -33,7 +33,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .kernels import kernel_gradient_factor, kernel_h_derivative, kernel_value
+from .kernels import kernel_gradient_factor, kernel_h_derivative, kernel_support, kernel_value
 
 NO_H = np.zeros(1)  # the per-particle h handed to the loops of a constant-h run (never read)
 
@@ -65,10 +65,11 @@ def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_e
 
 
 @njit(inline="always", cache=True)
-def kernel_scales(h):
-    """(2h)^2, 1/h and 1/h^4 of a kernel of smoothing length h: the support test, q = r/h and the factor of
-    kernel_gradient_factor (which returns h^4 F)."""
-    return 4.0 * h * h, 1.0 / h, 1.0 / (h * h * h * h)
+def kernel_scales(kcode, h):
+    """(S h)^2 (S the kernel's support in h, 2 or 3), 1/h and 1/h^4 of a kernel of smoothing length h: the support
+    test, q = r/h and the factor of kernel_gradient_factor (which returns h^4 F). (2h)^2 is 4 h^2 bit for bit."""
+    sh = kernel_support(kcode) * h
+    return sh * sh, 1.0 / h, 1.0 / (h * h * h * h)
 
 
 @njit(inline="always", cache=True)
@@ -216,7 +217,7 @@ def full_rates_loop(walls, ac, shift, wallpow, varh=False):
                            ch_off, ch_first, acc, h, kcode, q0, vcode, visc_a, visc_eps, vsig_w, ac_eps, ac_n, ac_winv,
                            ac_form, ac_tension, kind, bplane, plane_nx, plane_ny, plane_c, beta_max,
                            drho, ax, ay, avx, avy, acx, acy, wpp, wpv, grad, hs):
-        r2max, invh, fscale = kernel_scales(h)  # kernel_gradient_factor returns h^4 F
+        r2max, invh, fscale = kernel_scales(kcode, h)  # kernel_gradient_factor returns h^4 F
         visc = vcode != VISC_NONE
         morris = vcode == VISC_MORRIS
         nch = ch_lo.shape[0] - 1
@@ -254,7 +255,7 @@ def full_rates_loop(walls, ac, shift, wallpow, varh=False):
                     r2 = dx * dx + dy * dy
                     if varh:
                         hab = pair_h(hs, a, b)  # (2.8.3)
-                        r2cut, invq, fs = kernel_scales(hab)
+                        r2cut, invq, fs = kernel_scales(kcode, hab)
                         vpar = viscosity_parameter_at(vcode, visc_a, h, invq)
                     else:
                         hab, r2cut, invq, fs, vpar = h, r2max, invh, fscale, visc_a
@@ -420,7 +421,7 @@ def density_rate_loop(walls, varh=False):
     @njit(parallel=True, fastmath=False, cache=True)
     def density_rate_variant(n_real, x, y, u, v, m, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off,
                              ch_first, acc, h, kcode, q0, drho, hs):
-        r2max, invh, fscale = kernel_scales(h)
+        r2max, invh, fscale = kernel_scales(kcode, h)
         nch = ch_lo.shape[0] - 1
         for c in prange(nch):
             zero_window(acc, ch_lo, ch_top, ch_off, c)
@@ -440,7 +441,7 @@ def density_rate_loop(walls, varh=False):
                     dy = ya - y[b]
                     r2 = dx * dx + dy * dy
                     if varh:
-                        r2cut, invq, fs = kernel_scales(pair_h(hs, a, b))  # (2.8.3)
+                        r2cut, invq, fs = kernel_scales(kcode, pair_h(hs, a, b))  # (2.8.3)
                     else:
                         r2cut, invq, fs = r2max, invh, fscale
                     if r2 >= r2cut:
@@ -485,8 +486,7 @@ def density_sum_loop(varh):
     @njit(parallel=True, fastmath=False, cache=True)
     def density_sum_variant(n_real, x, y, m, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h, kcode,
                             q0, shepard, fluid_only, kind, rho, hs):
-        r2max = 4.0 * h * h
-        invh = 1.0 / h
+        r2max, invh, _ = kernel_scales(kcode, h)
         wscale = 1.0 / (h * h)
         w0 = kernel_value(kcode, 0.0, q0) * wscale
         nch = ch_lo.shape[0] - 1
@@ -508,7 +508,8 @@ def density_sum_loop(varh):
                     r2 = dx * dx + dy * dy
                     if varh:
                         hab = pair_h(hs, a, b)  # (2.8.3)
-                        r2cut, invq, ws = 4.0 * hab * hab, 1.0 / hab, 1.0 / (hab * hab)
+                        r2cut, invq, _ = kernel_scales(kcode, hab)
+                        ws = 1.0 / (hab * hab)
                     else:
                         r2cut, invq, ws = r2max, invh, wscale
                     if r2 >= r2cut:
@@ -563,6 +564,7 @@ def omega_loop(walls):
     def omega_variant(n_real, x, y, m, rho, hs, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc,
                       kcode, q0, omega):
         dw0 = kernel_h_derivative(kcode, 0.0, q0)
+        support = kernel_support(kcode)
         nch = ch_lo.shape[0] - 1
         for c in prange(nch):
             zero_window(acc, ch_lo, ch_top, ch_off, c)
@@ -582,10 +584,10 @@ def omega_loop(walls):
                     dx = xa - x[b]
                     dy = ya - y[b]
                     r = math.sqrt(dx * dx + dy * dy)
-                    if r < 2.0 * ha:  # a's sum, W(r_ab, h_a)
+                    if r < support * ha:  # a's sum, W(r_ab, h_a)
                         s += m[b] * kernel_h_derivative(kcode, r / ha, q0) / (ha * ha * ha)
                     hb = hs[b]
-                    if b < n_real and r < 2.0 * hb:  # b's sum, W(r_ab, h_b)
+                    if b < n_real and r < support * hb:  # b's sum, W(r_ab, h_b)
                         acc[off + b, 0] += ma * kernel_h_derivative(kcode, r / hb, q0) / (hb * hb * hb)
                 acc[off + a, 0] += s
         for c in prange(nch):

@@ -10,8 +10,9 @@ One step is the reversible leapfrog (2.7.6)-(2.7.11):
     rho^1   = rho^1/2 + dt/2 D(r^1, v^1)          (2.7.11)
 
 so each step costs one full rate evaluation and one continuity-only pass. Both walk a half Verlet list of
-radius 2h (1 + skin), rebuilt (with the cell sort and the ghosts) only when two particles may have approached
-by more than the skin since the last rebuild (_prepare_pairs); in between only the ghosts are refreshed. Wall
+radius S h (1 + skin), S h the kernel support (2h; 3h for the quintic spline), rebuilt (with the cell sort and the
+ghosts) only when two particles may have approached by more than the skin since the last rebuild
+(_prepare_pairs); in between only the ghosts are refreshed. Wall
 particles keep their prescribed velocity and evolve their density by continuity like the fluid (also with
 summation density: their kernel sums are truncated). Plane walls that do not move use Morris et al.'s
 first-order extrapolation in the viscous term (wall_order 1, the sphmix method) or the thesis' zeroth-order
@@ -37,11 +38,11 @@ from numba import njit
 from . import rates
 from .eos import Tait, eos_fields
 from .errors import InputError, NumericalFailure
-from .kernels import KERNEL_CODES, kernel_value
+from .kernels import KERNEL_CODES, KERNEL_SUPPORT, kernel_value
 from . import parallel
 from .kernels import shift_peak
 from .neighbours import SKIN, CellList, NeighbourList, max_displacement2, permute, wrap_periodic
-from .scenes.base import FLUID
+from .scenes.base import FLUID, wall_layers_needed
 from .viscosity import SOFTENING, VISCOSITY_CODES, viscosity_parameter
 
 
@@ -243,6 +244,7 @@ class Simulation:
         self.eos = Tait(rho0=p["rho0_ratio"] * self.rho_fluid, c0=c0)
         self.c_fluid = float(self.eos.sound_speed(self.rho_fluid))
         self.kcode = KERNEL_CODES[p["kernel"]]
+        self.support = KERNEL_SUPPORT[p["kernel"]]  # kernel radius / h: every support test below scales with it
         self.q0 = float(p["q0"]) if p["kernel"] == "generalised_cubic" else 1.0
         self.vcode = VISCOSITY_CODES[p["viscosity"]]
         self.visc_a = viscosity_parameter(p["viscosity"], self.nu, self.h, self.c_fluid, p["kernel"], self.q0,
@@ -285,19 +287,21 @@ class Simulation:
         self.n_fluid = int(np.count_nonzero(setup.kind == FLUID))  # global counts
         self.n_boundary = setup.x.shape[0] - self.n_fluid
         self.fluid_mass = float(np.sum(setup.m[setup.kind == FLUID]))
-        need = math.ceil(2.0 * p["h_over_dp"] - 1e-9)
+        need = wall_layers_needed(self.support, p["h_over_dp"])
         if self.n_boundary and p["wall_layers"] < need:
-            raise InputError(f"wall_layers: {p['wall_layers']} layers are thinner than the kernel support 2h = "
-                             f"{2 * p['h_over_dp']:g} dp; h_over_dp = {p['h_over_dp']:g} needs wall_layers >= {need}")
+            raise InputError(f"wall_layers: {p['wall_layers']} layers are thinner than the kernel support "
+                             f"{self.support:g}h = {self.support * p['h_over_dp']:g} dp ({p['kernel']}); h_over_dp = "
+                             f"{p['h_over_dp']:g} needs wall_layers >= {need} (or leave wall_layers unset)")
         # walls that feed work into the fluid: lids (slide) and moving walls
         self.wallpow = any(w.kind in ("slide", "translate", "rotate") for w in setup.wall_motions) and \
             bool(self.n_boundary)
-        self.cells = CellList(2.0 * self.h_cap, SKIN, origin=(self.xlo, self.ylo))
+        self.cells = CellList(self.support * self.h_cap, SKIN, origin=(self.xlo, self.ylo))
         self.margin = self.cells.reach_length
-        if self.periodic_x and (self.xhi - self.xlo) < 2 * self.margin:
-            raise InputError("the periodic x length is shorter than twice the ghost margin 2h(1+skin)")
-        if self.periodic_y and (self.yhi - self.ylo) < 2 * self.margin:
-            raise InputError("the periodic y length is shorter than twice the ghost margin 2h(1+skin)")
+        for periodic, length, name in ((self.periodic_x, self.xhi - self.xlo, "x"),
+                                       (self.periodic_y, self.yhi - self.ylo, "y")):
+            if periodic and length < 2 * self.margin:
+                raise InputError(f"the periodic {name} length {length:.4g} is shorter than twice the ghost margin "
+                                 f"{self.support:g}h(1+skin) = {self.margin:.4g} ({p['kernel']})")
         self.domain = self._decompose(setup)
         self._allocate(setup)
 
@@ -356,7 +360,8 @@ class Simulation:
                           ("xw0", s.x), ("yw0", s.y), ("kind", s.kind), ("group", s.group),
                           ("id", np.arange(s.x.shape[0], dtype=np.int64))):
             getattr(self, name)[:n] = src[mine]
-        self.nlist = NeighbourList(self.cells.reach_length, 2.0 * self.h)  # half Verlet list + loop accumulators
+        # half Verlet list + loop accumulators
+        self.nlist = NeighbourList(self.cells.reach_length, self.support * self.h)
         self._update_smoothing_length()
 
     def _resize(self, cap):
@@ -454,12 +459,13 @@ class Simulation:
     def _needs_rebuild(self):
         """True when two particles may have approached by more than the skin since the last rebuild (twice the
         largest displacement, over all ranks): the neighbour list and the ghosts no longer hold every pair closer
-        than 2h. With a variable h the skin left is the list radius less 2 h_max now (h may have grown since)."""
+        than S h (S the support in h). With a variable h the skin left is the list radius less S h_max now (h may
+        have grown since)."""
         d2 = max_displacement2(self.x, self.y, self.xb, self.yb, self.n_real)
         if not self.variable_h:
             return 2.0 * math.sqrt(self.comm.max(d2)) > self.cells.skin_length
         d2, hmax = self.comm.max(np.array([d2, self._local_h_range()[1]]))
-        return 2.0 * math.sqrt(d2) > self.nlist.radius - 2.0 * hmax
+        return 2.0 * math.sqrt(d2) > self.nlist.radius - self.support * hmax
 
     # -------------------------------------------------------------- variable smoothing length (Section 2.8)
     def _update_smoothing_length(self, hdt=0.0):
@@ -478,8 +484,8 @@ class Simulation:
         return -float(self.comm.max(-self._local_h_range()[0])) if self.variable_h else self.h
 
     def _size_list_for_h(self):
-        """The Verlet list radius 2 h_max (1 + skin) for the global h_max now (pairs interact within 2 h_ab <=
-        2 h_max); the cells and the ghost margin hold up to h_cap."""
+        """The Verlet list radius S h_max (1 + skin) for the global h_max now (pairs interact within S h_ab <=
+        S h_max, S the support in h); the cells and the ghost margin hold up to h_cap."""
         hmax = float(self.comm.max(self._local_h_range()[1]))
         if hmax > self.h_cap:
             raise NumericalFailure(f"smoothing length h_max = {hmax:.4g} exceeds {self.h_cap:.4g}, the largest the "
@@ -490,8 +496,8 @@ class Simulation:
         self._set_list_radius()
 
     def _set_list_radius(self):
-        self.nlist.radius = 2.0 * self.h_built * (1.0 + SKIN)
-        self.nlist.core = 2.0 * self.h_built
+        self.nlist.radius = self.support * self.h_built * (1.0 + SKIN)
+        self.nlist.core = self.support * self.h_built
 
     def _omega(self):
         """Omega_a (6.3.10) of the owned particles at the current positions and h (ghost h fresh)."""

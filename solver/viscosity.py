@@ -33,7 +33,7 @@ from functools import lru_cache
 from scipy.integrate import quad
 
 from . import rates
-from .kernels import KERNEL_CODES, kernel_gradient_factor, kernel_value
+from .kernels import KERNEL_CODES, KERNEL_SUPPORT, kernel_gradient_factor, kernel_value, quad_points
 
 VISCOSITY_CODES = {
     "none": rates.VISC_NONE,
@@ -49,10 +49,10 @@ SOFTENING = 0.01  # the small constant beta (eps) of (2.5.14) and (2.5.17)
 
 @lru_cache(maxsize=None)
 def first_moment(kernel, q0=1.0):
-    """M = int |q| W(q) dA = 2 pi int q^2 W(q) dq for the unit-h kernel."""
+    """M = int |q| W(q) dA = 2 pi int q^2 W(q) dq for the unit-h kernel, over its own support."""
     code = KERNEL_CODES[kernel]
-    pts = [q0] if kernel == "generalised_cubic" else [1.0]
-    val, _ = quad(lambda q: 2.0 * math.pi * q * q * kernel_value(code, q, q0), 0.0, 2.0, points=pts)
+    val, _ = quad(lambda q: 2.0 * math.pi * q * q * kernel_value(code, q, q0), 0.0, KERNEL_SUPPORT[kernel],
+                  points=quad_points(kernel, q0))
     return val
 
 
@@ -77,26 +77,27 @@ def lattice_ratio(form, kernel, q0, h_over_dp, eps=SOFTENING, angle=None):
     if form == "none":
         return 1.0
     code = KERNEL_CODES[kernel]
+    support = KERNEL_SUPPORT[kernel]
     dp = 1.0 / h_over_dp
-    n = int(math.ceil(2.0 * h_over_dp)) + 1
+    n = int(math.ceil(support * h_over_dp)) + 1
     s4 = s22 = s2 = 0.0
     for i in range(-n, n + 1):
         for j in range(-n, n + 1):
             q = math.hypot(i * dp, j * dp)
-            if 0.0 < q < 2.0:
+            if 0.0 < q < support:
                 x, y = i * dp, j * dp
                 f = kernel_gradient_factor(code, q, q0) * dp * dp
                 g = _moment_shape(form, q, eps) * f
                 s4 += x ** 4 * g
                 s22 += x * x * y * y * g
                 s2 += y * y * f
-    pts = [q0] if kernel == "generalised_cubic" else [1.0]
+    pts = quad_points(kernel, q0)
     if form == "morris":  # int y^2 F dA = pi int r^3 F dr = -1
-        cont, _ = quad(lambda q: math.pi * q ** 3 * kernel_gradient_factor(code, q, q0), 0.0, 2.0, points=pts)
+        cont, _ = quad(lambda q: math.pi * q ** 3 * kernel_gradient_factor(code, q, q0), 0.0, support, points=pts)
         return s2 / cont
     # int x^2 y^2 g dA = (pi/4) int r^5 g dr
     cont, _ = quad(lambda q: 0.25 * math.pi * q ** 5 * _moment_shape(form, q, 0.0)
-                   * kernel_gradient_factor(code, q, q0), 0.0, 2.0, points=pts)
+                   * kernel_gradient_factor(code, q, q0), 0.0, support, points=pts)
     if angle is None:
         return 0.25 * (s4 + s22) / cont
     c2, s2t = math.cos(2.0 * math.radians(angle)) ** 2, math.sin(2.0 * math.radians(angle)) ** 2

@@ -1,9 +1,11 @@
 """What a scene builder hands the solver: particles, domain, wall motions, physical constants."""
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import InputError
+from ..kernels import KERNEL_SUPPORT
 from ..neighbours import SKIN
 
 FLUID = 0
@@ -101,17 +103,32 @@ def walled_box(xf, yf, uf, vf, dp, layers, half=1.0):
             np.concatenate([vf, np.zeros(xw.size)]), kind, group, motions)
 
 
+DEFAULT_WALL_LAYERS = 4  # the fewest wall layers of an unset wall_layers (4 cover 2h up to h/dp = 2)
+
+
+def wall_layers_needed(support, h_over_dp):
+    """The fewest wall layers that hold a fluid particle's kernel support, support * h_over_dp spacings."""
+    return math.ceil(support * h_over_dp - 1e-9)
+
+
+def default_wall_layers(support, h_over_dp):
+    """wall_layers when unset: enough for the kernel support, and never fewer than the 4 that were the fixed
+    default (so runs of the 2h kernels at h/dp <= 2 keep their walls)."""
+    return max(DEFAULT_WALL_LAYERS, wall_layers_needed(support, h_over_dp))
+
+
 def periodic_columns(params, dp_min_columns=12):
     """Columns of a periodic direction that is otherwise of no interest (channel flows): long enough for the
-    ghost margin 2h (1 + SKIN) on both sides."""
-    need = int(np.ceil(2 * 2.0 * params["h_over_dp"] * (1.0 + SKIN))) + 2
+    ghost margin S h (1 + SKIN) on both sides (S the kernel's support in h)."""
+    need = int(np.ceil(2 * KERNEL_SUPPORT[params["kernel"]] * params["h_over_dp"] * (1.0 + SKIN))) + 2
     return max(dp_min_columns, need)
 
 
-def check_resolution(n, name, h_over_dp, periodic_length_cells=None):
+def check_resolution(n, name, h_over_dp, periodic_length_cells=None, kernel="wendland_c2"):
     if n < 4:
         raise InputError(f"{name}: at least 4 particles per side are needed, got {n}")
-    need = 2 * 2.0 * h_over_dp * (1.0 + SKIN)  # twice the ghost margin
+    support = KERNEL_SUPPORT[kernel]
+    need = 2 * support * h_over_dp * (1.0 + SKIN)  # twice the ghost margin
     if periodic_length_cells is not None and periodic_length_cells < need:
-        raise InputError(f"{name}={n} is too small for h_over_dp={h_over_dp}: a periodic side must span at least "
-                         f"{need:.1f} particle spacings")
+        raise InputError(f"{name}={n} is too small for h_over_dp={h_over_dp} with {kernel} (support {support:g}h): "
+                         f"a periodic side must span at least {need:.1f} particle spacings")

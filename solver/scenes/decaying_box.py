@@ -64,7 +64,7 @@ PARAMS = [
     Param("seed", 0, "-", "seed of the initial coefficients C_nm (numpy default_rng; see the scene docstring "
           "for the draw order)", int, minimum=0),
     Param("kernel", "cubic_spline", "-", "SPH kernel (the thesis uses the cubic spline (2.4.5) in Ch. 5)", str,
-          ("cubic_spline", "wendland_c2", "generalised_cubic")),
+          ("cubic_spline", "wendland_c2", "generalised_cubic", "wendland_c4", "wendland_c6", "quintic_spline")),
     Param("h_over_dp", 1.95, "-", "smoothing length over particle spacing (thesis 1.95)", float, minimum=0.5),
     Param("sound_speed", 10.0, "velocity scale", "sound speed c0 in units of the scene's velocity scale, "
           "which is the maximum initial speed |v|max (thesis: c0 = 10 |v|max)", float, minimum=0.0,

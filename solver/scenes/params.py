@@ -9,6 +9,8 @@ from dataclasses import dataclass
 import yaml
 
 from ..errors import InputError
+from ..kernels import KERNEL_SUPPORT
+from .base import default_wall_layers
 
 
 @dataclass(frozen=True)
@@ -85,7 +87,9 @@ COMMON = [
        "or sphmix (our method: the scene's defaults with first-order walls and the lattice viscosity calibration); "
        "keys given explicitly override the preset", str, METHODS),
     _p("kernel", "wendland_c2", "-", "SPH kernel: cubic_spline (2.4.5), wendland_c2 (2.4.6), "
-       "generalised_cubic (7.2.2, spline point q0)", str, ("cubic_spline", "wendland_c2", "generalised_cubic")),
+       "generalised_cubic (7.2.2, spline point q0); beyond the thesis wendland_c4, wendland_c6 (Sec. 7.3's higher "
+       "Wendland orders, support 2h) and quintic_spline (support 3h: 2.25 times the neighbours)", str,
+       ("cubic_spline", "wendland_c2", "generalised_cubic", "wendland_c4", "wendland_c6", "quintic_spline")),
     _p("q0", 1.0, "-", "spline point of generalised_cubic (q = r/h), in (0, 2]: beyond 2 the kernel (7.2.2) is "
        "discontinuous at its support and not normalised", float, minimum=0.0, exclusive_minimum=True, maximum=2.0),
     _p("h_over_dp", 1.95, "-", "smoothing length over particle spacing", float, minimum=0.5),
@@ -164,7 +168,10 @@ COMMON = [
        "corners unstable)", float, minimum=1.0),
     _p("decomposition", "auto", "-", "MPI block grid PXxPY (e.g. 2x1; px * py = ranks) or auto (the grid with the "
        "shortest block perimeter); the answer does not depend on it", str),
-    _p("wall_layers", 4, "-", "layers of fixed SPH particles in each no-slip wall", int, minimum=1),
+    _p("wall_layers", None, "-", "layers of fixed SPH particles in each no-slip wall; null (the default): enough "
+       "for the kernel support, max(4, ceil(support h_over_dp)) with support 2h (3h for quintic_spline), so 4 for "
+       "the 2h kernels up to h_over_dp 2 and 6 for quintic_spline at 1.95; fewer than the support needs is an error",
+       int, minimum=1, nullable=True),
 ]
 
 
@@ -188,6 +195,8 @@ def resolve(scene_name, scene_params, overrides):
     for key, value in preset(out["method"], out["kernel"]).items():
         if key not in overrides and key in specs:
             out[key] = value
+    if "wall_layers" in out and out["wall_layers"] is None:  # unset: follows the kernel support
+        out["wall_layers"] = default_wall_layers(KERNEL_SUPPORT[out["kernel"]], out["h_over_dp"])
     return out
 
 

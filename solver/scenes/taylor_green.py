@@ -28,7 +28,7 @@ PARAMS = [
 
 def build(p):
     nx = p["nx"]
-    check_resolution(nx, "nx", p["h_over_dp"], nx)
+    check_resolution(nx, "nx", p["h_over_dp"], nx, p["kernel"])
     dp = 1.0 / nx
     rho_f = 1.0
     x, y = lattice(nx, nx, dp)

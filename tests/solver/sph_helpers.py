@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit, prange
 
-from solver.kernels import kernel_gradient_factor, kernel_value
+from solver.kernels import kernel_gradient_factor, kernel_support, kernel_value
 from solver.neighbours import REACH
 from solver.rates import VISC_CLEARY, VISC_MONAGHAN_GINGOLD, VISC_MONAGHAN_SIGNAL, VISC_MORRIS, VISC_NONE
 
@@ -98,7 +98,51 @@ def cubic_dwdr(r, h):
     return 5.0 / (14.0 * math.pi * h ** 3) * (-3.0 * t ** 2 + 12.0 * s ** 2)
 
 
-KERNELS_NP = {"wendland_c2": (wendland_w, wendland_dwdr), "cubic_spline": (cubic_w, cubic_dwdr)}
+def wendland_c4_w(r, h):
+    """Wendland C4 (Sec. 7.3): 9/(4 pi h^2) (1 - q/2)^6 (35 q^2/12 + 3 q + 1), q < 2."""
+    q = np.asarray(r, float) / h
+    s = np.clip(1.0 - q / 2.0, 0.0, None)
+    return 9.0 / (4.0 * np.pi * h * h) * s ** 6 * (35.0 * q ** 2 / 12.0 + 3.0 * q + 1.0)
+
+
+def wendland_c4_dwdr(r, h):
+    q = np.asarray(r, float) / h
+    s = np.clip(1.0 - q / 2.0, 0.0, None)
+    # product rule on the formula: -3 s^5 (35 q^2/12 + 3 q + 1) + s^6 (35 q/6 + 3)
+    return 9.0 / (4.0 * np.pi * h ** 3) * (-3.0 * s ** 5 * (35.0 * q ** 2 / 12.0 + 3.0 * q + 1.0)
+                                           + s ** 6 * (35.0 * q / 6.0 + 3.0))
+
+
+def wendland_c6_w(r, h):
+    """Wendland C6 (Sec. 7.3): 78/(28 pi h^2) (1 - q/2)^8 (4 q^3 + 25 q^2/4 + 4 q + 1), q < 2."""
+    q = np.asarray(r, float) / h
+    s = np.clip(1.0 - q / 2.0, 0.0, None)
+    return 78.0 / (28.0 * np.pi * h * h) * s ** 8 * (4.0 * q ** 3 + 25.0 * q ** 2 / 4.0 + 4.0 * q + 1.0)
+
+
+def wendland_c6_dwdr(r, h):
+    q = np.asarray(r, float) / h
+    s = np.clip(1.0 - q / 2.0, 0.0, None)
+    return 78.0 / (28.0 * np.pi * h ** 3) * (-4.0 * s ** 7 * (4.0 * q ** 3 + 25.0 * q ** 2 / 4.0 + 4.0 * q + 1.0)
+                                             + s ** 8 * (12.0 * q ** 2 + 12.5 * q + 4.0))
+
+
+def quintic_w(r, h):
+    """Quintic spline: 7/(478 pi h^2) [(3-q)^5 - 6 (2-q)_+^5 + 15 (1-q)_+^5], q < 3."""
+    q = np.asarray(r, float) / h
+    p = lambda a: np.clip(a - q, 0.0, None)
+    return 7.0 / (478.0 * np.pi * h * h) * (p(3.0) ** 5 - 6.0 * p(2.0) ** 5 + 15.0 * p(1.0) ** 5)
+
+
+def quintic_dwdr(r, h):
+    q = np.asarray(r, float) / h
+    p = lambda a: np.clip(a - q, 0.0, None)
+    return 7.0 / (478.0 * np.pi * h ** 3) * (-5.0 * p(3.0) ** 4 + 30.0 * p(2.0) ** 4 - 75.0 * p(1.0) ** 4)
+
+
+KERNELS_NP = {"wendland_c2": (wendland_w, wendland_dwdr), "cubic_spline": (cubic_w, cubic_dwdr),
+              "wendland_c4": (wendland_c4_w, wendland_c4_dwdr), "wendland_c6": (wendland_c6_w, wendland_c6_dwdr),
+              "quintic_spline": (quintic_w, quintic_dwdr)}
 
 
 def pair_geometry(x, y, lx=None, ly=None):
@@ -180,7 +224,7 @@ def gather_full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, 
     v_ab = beta (v_a - v_b), beta = min(beta_max, 1 + d_b/d_a), d_a = n.r_a - c, d_b = c - n.r_b (beta_max when
     d_a <= 0); a wall particle's own viscous term sees plain v_ab. Returns the number of interacting ordered
     pairs (a, b)."""
-    r2max = 4.0 * h * h
+    r2max = (kernel_support(kcode) * h) ** 2
     invh = 1.0 / h
     fscale = 1.0 / (h * h * h * h)  # kernel_gradient_factor returns h^4 F
     npairs = 0
@@ -308,7 +352,7 @@ def gather_full_rates(n_real, x, y, u, v, rho, m, pr2, cs, cell_of, cell_start, 
 def gather_density_rate(n_real, x, y, u, v, m, kind, cell_of, cell_start, cell_order, ncx, ncy, h, kcode, q0, drho):
     """Continuity equation (2.5.5) alone: the end-of-step D(r^1, v^1) of (2.7.11). Wall particles sum over
     fluid neighbours only."""
-    r2max = 4.0 * h * h
+    r2max = (kernel_support(kcode) * h) ** 2
     invh = 1.0 / h
     fscale = 1.0 / (h * h * h * h)
     for a in prange(n_real):
@@ -346,7 +390,7 @@ def gather_density_sum(n_real, x, y, m, cell_of, cell_start, cell_order, ncx, nc
     sum_b (m_b/rho_b) W_ab -- with the old rho_b as the volume estimate, which is what makes the
     correction restore a uniform density exactly. The self term b = a is included, wall-wall pairs too. With
     fluid_only, particles of kind != 0 keep their density."""
-    r2max = 4.0 * h * h
+    r2max = (kernel_support(kcode) * h) ** 2
     invh = 1.0 / h
     wscale = 1.0 / (h * h)
     out = rho.copy()

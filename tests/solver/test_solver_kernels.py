@@ -1,4 +1,5 @@
-"""Kernels (Section 2.4, 7.2): 2D normalisation, compact support, gradients, special cases."""
+"""Kernels (Section 2.4, 7.2, and 7.3's higher orders): 2D normalisation, compact support at each kernel's own
+support, gradients, h-derivatives, special cases."""
 import math
 
 import numpy as np
@@ -8,33 +9,55 @@ from scipy.integrate import quad
 from solver import kernels
 from solver.kernels import kernel_dwdr, kernel_w
 
-from sph_helpers import cubic_dwdr, cubic_w, wendland_dwdr, wendland_w
+from sph_helpers import KERNELS_NP, cubic_dwdr, cubic_w, wendland_dwdr, wendland_w
 
 H = 0.37  # any smoothing length: W scales as 1/h^2
+NEW = ["wendland_c4", "wendland_c6", "quintic_spline"]  # beyond the thesis (Sec. 7.3)
 CASES = [("cubic_spline", 1.0), ("wendland_c2", 1.0),
-         ("generalised_cubic", 0.5), ("generalised_cubic", 1.0), ("generalised_cubic", 1.5)]
+         ("generalised_cubic", 0.5), ("generalised_cubic", 1.0), ("generalised_cubic", 1.5)] + [(k, 1.0) for k in NEW]
 IDS = [f"{k}-q0={q0}" for k, q0 in CASES]
 
 
 def _breaks(name, q0):
-    return sorted({1.0, q0} if name != "wendland_c2" else {1.0})
+    """Where the piecewise form changes (1 and q0 for the cubics, 1 and 2 for the quintic, none for Wendland)."""
+    if name in ("cubic_spline", "generalised_cubic"):
+        return sorted({1.0, q0})
+    return {"quintic_spline": [1.0, 2.0]}.get(name, [])
+
+
+def _support(name):
+    return kernels.KERNEL_SUPPORT[name]
 
 
 @pytest.mark.parametrize("name,q0", CASES, ids=IDS)
 def test_normalised_in_2d(name, q0):
-    pts = [b * H for b in _breaks(name, q0)]
-    total, err = quad(lambda r: 2.0 * math.pi * r * float(kernel_w(name, r, H, q0=q0)), 0.0, 2.0 * H,
+    pts = [b * H for b in _breaks(name, q0)] or None
+    total, err = quad(lambda r: 2.0 * math.pi * r * float(kernel_w(name, r, H, q0=q0)), 0.0, _support(name) * H,
                       points=pts, epsabs=1e-13, epsrel=1e-12, limit=200)
     assert abs(total - 1.0) < 1e-10
 
 
+def test_supports():
+    """The compiled kernel_support and the mapping by name agree; 3h for the quintic spline, 2h for the rest."""
+    assert set(kernels.KERNEL_SUPPORT) == set(kernels.KERNEL_CODES)
+    for name, code in kernels.KERNEL_CODES.items():
+        assert kernels.kernel_support(code) == kernels.KERNEL_SUPPORT[name]
+        assert kernels.KERNEL_SUPPORT[name] == (3.0 if name == "quintic_spline" else 2.0)
+    expected = {"cubic_spline": [1.0], "generalised_cubic": [0.5], "quintic_spline": [1.0, 2.0]}
+    for name in kernels.KERNEL_CODES:
+        assert kernels.kernel_breaks(name, 0.5) == expected.get(name, [])
+
+
 @pytest.mark.parametrize("name,q0", CASES, ids=IDS)
 def test_compact_support(name, q0):
-    r_out = H * np.array([2.0, 2.0 + 1e-12, 2.0 + 1e-6, 2.3, 3.0, 17.0])
+    s = _support(name)
+    code = kernels.KERNEL_CODES[name]
+    assert kernels.kernel_value(code, s, q0) == 0.0 and kernels.kernel_gradient_factor(code, s, q0) == 0.0
+    r_out = H * np.array([s + 1e-12, s + 1e-6, s + 0.3, s + 1.0, 17.0])  # (s H / H may round below s)
     assert np.all(kernel_w(name, r_out, H, q0=q0) == 0.0)
     assert np.all(kernel_dwdr(name, r_out, H, q0=q0) == 0.0)
-    # ... and not smaller: positive just inside q = 2, vanishing continuously (like (2-q)^3 or faster)
-    r_in = H * np.array([1.9, 1.99, 1.999])
+    # ... and not smaller: positive just inside q = support, vanishing continuously (like (2-q)^3 or faster)
+    r_in = H * (s - np.array([0.1, 0.01, 0.001]))
     w_in = kernel_w(name, r_in, H, q0=q0)
     assert np.all(w_in > 0.0)
     assert w_in[2] < w_in[1] < w_in[0]
@@ -43,7 +66,7 @@ def test_compact_support(name, q0):
 
 @pytest.mark.parametrize("name,q0", CASES, ids=IDS)
 def test_gradient_matches_finite_difference(name, q0):
-    q = np.linspace(0.013, 1.987, 223)
+    q = np.linspace(0.013, _support(name) - 0.013, 223)
     for b in _breaks(name, q0):
         q = q[np.abs(q - b) > 1e-3]
     r = q * H
@@ -57,12 +80,45 @@ def test_gradient_matches_finite_difference(name, q0):
 
 @pytest.mark.parametrize("name,q0", CASES, ids=IDS)
 def test_value_and_gradient_continuous_at_breakpoints(name, q0):
-    for b in _breaks(name, q0) + [2.0]:
+    s = _support(name)
+    for b in _breaks(name, q0) + [s]:
         lo, hi = (b - 1e-9) * H, (b + 1e-9) * H
         w = kernel_w(name, np.array([lo, hi]), H, q0=q0)
         g = kernel_dwdr(name, np.array([lo, hi]), H, q0=q0)
         assert abs(w[0] - w[1]) < 1e-6 * float(kernel_w(name, 0.0, H, q0=q0))
-        assert abs(g[0] - g[1]) < 1e-6 * np.max(np.abs(kernel_dwdr(name, H * np.linspace(0.05, 1.95, 50), H, q0=q0)))
+        assert abs(g[0] - g[1]) < 1e-6 * np.max(np.abs(kernel_dwdr(name, H * np.linspace(0.05, s - 0.05, 50), H,
+                                                                   q0=q0)))
+
+
+@pytest.mark.parametrize("name,q0", CASES, ids=IDS)
+def test_h_derivative_matches_finite_difference_in_h(name, q0):
+    """kernel_h_derivative = h^3 dW/dh at fixed r (the Omega factor of 6.3.10), against central differences."""
+    code = kernels.KERNEL_CODES[name]
+    q = np.linspace(0.0, _support(name) + 0.2, 181)
+    for b in _breaks(name, q0) + [_support(name)]:
+        q = q[np.abs(q - b) > 1e-3]
+    r = q * H
+    eps = 1e-6 * H
+    fd = (kernel_w(name, r, H + eps, q0=q0) - kernel_w(name, r, H - eps, q0=q0)) / (2.0 * eps)
+    an = np.array([kernels.kernel_h_derivative(code, float(qq), float(q0)) for qq in q]) / H ** 3
+    scale = np.max(np.abs(an))
+    assert scale > 0
+    assert np.max(np.abs(fd - an)) < 1e-7 * scale
+    assert np.all(an[q >= _support(name)] == 0.0)
+
+
+@pytest.mark.parametrize("name", NEW)
+def test_higher_order_kernels_match_their_formulas(name):
+    """Wendland C4, C6 and the quintic spline against numpy versions written out from their formulas (module
+    doc of solver.kernels), and smooth at the origin: dW/dq(0) = 0 with F = (1/r) dW/dr finite."""
+    w_ref, g_ref = KERNELS_NP[name]
+    r = H * np.linspace(0.0, _support(name) + 0.4, 281)
+    np.testing.assert_allclose(kernel_w(name, r, H), w_ref(r, H), rtol=1e-12, atol=1e-15 / H ** 2)
+    np.testing.assert_allclose(kernel_dwdr(name, r, H), g_ref(r, H), rtol=1e-10, atol=1e-12 / H ** 3)
+    code = kernels.KERNEL_CODES[name]
+    f0 = kernels.kernel_gradient_factor(code, 0.0, 1.0)
+    assert math.isfinite(f0) and f0 < 0
+    assert kernels.kernel_gradient_factor(code, 1e-8, 1.0) == pytest.approx(f0, rel=1e-6)
 
 
 def test_generalised_cubic_with_q0_1_is_the_cubic_spline():
@@ -83,15 +139,15 @@ def test_matches_thesis_formulas(name, w_ref, g_ref):
     np.testing.assert_allclose(kernel_dwdr(name, r, H), g_ref(r, H), rtol=1e-12, atol=1e-13 / H ** 3)
 
 
-@pytest.mark.parametrize("name", ["cubic_spline", "wendland_c2"])
+@pytest.mark.parametrize("name", ["cubic_spline", "wendland_c2"] + NEW)
 def test_smooth_kernels_decrease_monotonically(name):
-    r = H * np.linspace(0.0, 2.0, 401)
+    r = H * np.linspace(0.0, _support(name), 401)
     assert np.all(np.diff(kernel_w(name, r, H)) < 0)
     assert np.all(kernel_dwdr(name, r[1:-1], H) < 0)
 
 
 def test_kernel_scales_with_h():
-    q = np.linspace(0.0, 2.2, 57)
+    q = np.linspace(0.0, 3.2, 81)
     for name, q0 in CASES:
         a = kernel_w(name, q * 1.0, 1.0, q0=q0)
         b = kernel_w(name, q * 0.2, 0.2, q0=q0)

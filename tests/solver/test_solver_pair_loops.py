@@ -18,7 +18,7 @@ import pytest
 import solver
 from solver import rates
 from solver.eos import eos_fields
-from solver.kernels import KERNEL_CODES, kernel_dwdr, kernel_value
+from solver.kernels import KERNEL_CODES, KERNEL_SUPPORT, kernel_dwdr, kernel_value
 from neighbour_oracles import brute_force_pairs
 from solver.scenes import SCENES
 from solver.scenes.base import FLUID, WALL, SceneSetup, WallMotion, lattice
@@ -110,9 +110,9 @@ def _term_sums(sim):
     b = nl.nbr_index[:nl.nbr_start[n]].astype(np.int64)
     dx, dy = sim.x[a] - sim.x[b], sim.y[a] - sim.y[b]
     r = np.hypot(dx, dy)
-    keep = r < 2.0 * h
-    a, b, r = a[keep], b[keep], r[keep]
     name = {v: k for k, v in KERNEL_CODES.items()}[sim.kcode]
+    keep = r < KERNEL_SUPPORT[name] * h
+    a, b, r = a[keep], b[keep], r[keep]
     G = np.abs(kernel_dwdr(name, r, h, sim.q0))
     m, rho, cs, u, v = sim.m, sim.rho, sim.cs, sim.u, sim.v
     vab = np.hypot(u[a], v[a]) + np.hypot(u[b], v[b])

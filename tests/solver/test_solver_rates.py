@@ -18,6 +18,7 @@ import pytest
 from scipy.integrate import quad
 
 import solver
+from solver.kernels import KERNEL_SUPPORT
 
 from sph_helpers import KERNELS_NP, pair_geometry
 
@@ -50,7 +51,7 @@ def _brute(sim, st, kernel):
     w_fn, dw_fn = KERNELS_NP[kernel]
     x, y, u, v, rho, m = (st[k] for k in ("x", "y", "u", "v", "rho", "m"))
     dx, dy, r = pair_geometry(x, y, 1.0, 1.0)
-    near = (r < 2.0 * sim.h) & (r > 0)
+    near = (r < KERNEL_SUPPORT[kernel] * sim.h) & (r > 0)
     dwdr = np.where(near, dw_fn(r, sim.h), 0.0)
     with np.errstate(invalid="ignore", divide="ignore"):
         gx = np.where(near, dwdr * dx / r, 0.0)  # grad_a W_ab = r_ab/|r_ab| dW/dr (2.4.7)
@@ -82,7 +83,7 @@ def _close(got, ref, terms=None):
     assert err < tol, (err, scale)
 
 
-@pytest.mark.parametrize("kernel", ["wendland_c2", "cubic_spline"])
+@pytest.mark.parametrize("kernel", ["wendland_c2", "cubic_spline", "wendland_c4", "wendland_c6", "quintic_spline"])
 def test_continuity_and_pressure_gradient_brute_force(kernel):
     sim, st = _state(kernel, "none")
     drho, apx, apy, _ = _brute(sim, st, kernel)

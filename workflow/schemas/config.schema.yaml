@@ -13,7 +13,7 @@ definitions:
   # ---- keys every scene takes (docs/interfaces.md "Keys every scene takes") ----
   common_keys: &common
     method: {type: string, enum: [sphmix, thesis]}
-    kernel: {type: string, enum: [cubic_spline, wendland_c2, generalised_cubic]}
+    kernel: {type: string, enum: [cubic_spline, wendland_c2, generalised_cubic, wendland_c4, wendland_c6, quintic_spline]}
     q0: {type: number, exclusiveMinimum: 0, maximum: 2}
     h_over_dp: {type: number, minimum: 0.5}
     smoothing_length: {type: string, enum: [constant, variable]}
@@ -54,7 +54,10 @@ definitions:
     max_steps: {type: integer, minimum: 1}
     allow_stiff: {type: boolean}
     density_bound: {type: number, exclusiveMinimum: 0}
-    wall_layers: {type: integer, minimum: 1}
+    wall_layers:  # null (unset): max(4, ceil(kernel support x h_over_dp))
+      oneOf:
+        - {type: "null"}
+        - {type: integer, minimum: 1}
     wall_order: {type: integer, enum: [0, 1]}
     wall_beta_max: {type: number, minimum: 1}
     decomposition: {type: string, pattern: '^(auto|[1-9][0-9]*x[1-9][0-9]*)$'}
