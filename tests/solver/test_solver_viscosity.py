@@ -11,7 +11,7 @@ import yaml
 import solver
 from analysis.validation import run_error
 from solver.runner import Runner
-from solver.viscosity import first_moment, viscosity_parameter
+from solver.viscosity import first_moment, lattice_ratio, viscosity_parameter
 
 FORMS = ["monaghan_signal", "monaghan_gingold", "cleary", "morris"]
 REPO = Path(__file__).resolve().parents[2]
@@ -46,6 +46,41 @@ def test_taylor_green_decay_rate_matches_nu(form, tmp_path):
     assert rate == pytest.approx(exact, rel=TG_TARGET)
 
 
+# The kernels beyond the thesis (Sec. 7.3), the same run: run_error / polyfit, seed 1, nx = 50, h/dp = 1.95.
+# morris: wendland_c4 -0.64 % / -0.65 %, wendland_c6 +0.23 % / -0.03 %, quintic_spline -1.23 % / -1.26 %
+# (wendland_c2 -1.03 %); monaghan_signal: wendland_c4 +2.2 % / +2.5 %, quintic_spline +2.4 % / +2.5 %
+# (wendland_c2 +1.9 %). wendland_c6 with monaghan_signal misses: +3.9 % / +4.0 % (+4.3 % seed 2). Its first moment
+# M = 0.522 (C2 0.667) is integrated right; the excess is the lattice's summation error, larger for the narrower
+# kernel: at h/dp = 1.95 the signal form's pair sum at 45 degrees (Taylor-Green's modes) is 1.038 times the
+# continuum (C2 1.017, lattice_ratio), and the |w| part of v_sig adds ~1 % (+2.9 % with the linear signal
+# velocity, C2 +0.6 %). The lattice calibration uses the orientation average (1.0057) and leaves +3.3 %.
+# The quintic's moment must be integrated over its own 3h (over 2h, M and the mapping would be wrong by far).
+BEYOND = [("wendland_c4", "morris"), ("wendland_c6", "morris"), ("quintic_spline", "morris"),
+          ("wendland_c4", "monaghan_signal"), ("quintic_spline", "monaghan_signal")]
+
+
+@pytest.mark.parametrize("kernel,form", BEYOND)
+def test_taylor_green_decay_rate_with_the_higher_order_kernels(kernel, form, tmp_path):
+    sim = solver.build("taylor_green", dict(TG_RUN, viscosity=form, kernel=kernel))
+    out = tmp_path / "tg.nc"
+    Runner(sim, out, quiet=True).run()
+    with xr.open_dataset(out) as ds:
+        ds.load()
+    exact = 16.0 * math.pi ** 2 / TG_RUN["re"]
+    assert run_error(ds)["decay_rate"] == pytest.approx(exact, rel=TG_TARGET)
+    t, ke = ds["time"].values, ds["kinetic_energy"].values
+    assert -np.polyfit(t, np.log(ke), 1)[0] == pytest.approx(exact, rel=TG_TARGET)
+
+
+def test_wendland_c6_signal_form_lattice_error_is_what_misses_the_target():
+    """Why wendland_c6 + monaghan_signal is left out above: the lattice sum of its pair term at 45 degrees
+    exceeds the continuum by more than the 3 % target at h/dp = 1.95, and falls with h/dp."""
+    at = lambda k, hd: lattice_ratio("monaghan_signal", k, 1.0, hd, angle=45)
+    assert at("wendland_c6", 1.95) > 1.0 + TG_TARGET > at("wendland_c2", 1.95)
+    assert at("wendland_c6", 2.5) < 1.0 + TG_TARGET / 2
+    assert first_moment("wendland_c6") < first_moment("wendland_c4") < first_moment("wendland_c2")
+
+
 def test_inviscid_taylor_green_barely_decays():
     """Control: without viscosity the same run loses far less energy than the viscous decay rate implies,
     so the decay measured above comes from the viscous term and not from numerical dissipation."""
@@ -74,12 +109,15 @@ def test_viscosity_parameter_scaling():
     assert viscosity_parameter("none", nu, h, c, "wendland_c2") == 0.0
 
 
-@pytest.mark.parametrize("kernel,q0", [("cubic_spline", 1.0), ("wendland_c2", 1.0), ("generalised_cubic", 1.5)])
+@pytest.mark.parametrize("kernel,q0", [("cubic_spline", 1.0), ("wendland_c2", 1.0), ("generalised_cubic", 1.5),
+                                       ("wendland_c4", 1.0), ("wendland_c6", 1.0), ("quintic_spline", 1.0)])
 def test_first_moment_of_kernel(kernel, q0):
-    """M = int q W(q) dA, by a plain midpoint sum on a polar grid (independent of scipy quad)."""
-    from solver.kernels import kernel_w
+    """M = int q W(q) dA over the kernel's own support, by a plain midpoint sum on a polar grid (independent of
+    scipy quad)."""
+    from solver.kernels import KERNEL_SUPPORT, kernel_w
 
-    q = (np.arange(20000) + 0.5) * (2.0 / 20000)
-    m = float(np.sum(2 * math.pi * q * q * kernel_w(kernel, q, 1.0, q0=q0)) * (2.0 / 20000))
+    s = KERNEL_SUPPORT[kernel]
+    q = (np.arange(30000) + 0.5) * (s / 30000)
+    m = float(np.sum(2 * math.pi * q * q * kernel_w(kernel, q, 1.0, q0=q0)) * (s / 30000))
     assert first_moment(kernel, q0) == pytest.approx(m, rel=1e-7)
-    assert 0.0 < first_moment(kernel, q0) < 2.0  # a mean distance within the support
+    assert 0.0 < first_moment(kernel, q0) < s  # a mean distance within the support
