@@ -23,18 +23,20 @@ import numpy as np
 from scipy.integrate import quad
 from scipy.special import j0
 
-from solver.kernels import KERNEL_CODES, kernel_gradient_factor, kernel_value
+from solver.kernels import KERNEL_CODES, KERNEL_SUPPORT, kernel_breaks, kernel_gradient_factor, kernel_value
 
 __all__ = ["KERNELS", "profile", "profile_derivative", "transform_1d", "transform_2d",
            "generalised_cubic_transform_1d", "printed_condition", "exact_condition", "sign_maps"]
 
-# name -> (solver kernel or None for the Gaussian, q0, support in h)
+# name -> (solver kernel or None for the Gaussian, q0, support in h); the solver kernels' supports are
+# solver.kernels.KERNEL_SUPPORT (the beyond-the-thesis kernels of Sec. 7.3: Wendland C4, C6 and the quintic, 3h)
 KERNELS = {"gaussian": (None, 1.0, 6.0), "cubic_spline": ("cubic_spline", 1.0, 2.0),
-           "tuned_cubic": ("generalised_cubic", 0.5, 2.0), "wendland_c2": ("wendland_c2", 1.0, 2.0)}
+           "tuned_cubic": ("generalised_cubic", 0.5, 2.0), "wendland_c2": ("wendland_c2", 1.0, 2.0),
+           **{k: (k, 1.0, KERNEL_SUPPORT[k]) for k in ("wendland_c4", "wendland_c6", "quintic_spline")}}
 
 
 def _spec(name, q0=None):
-    kernel, q0_default, support = KERNELS[name] if name in KERNELS else (name, 1.0, 2.0)
+    kernel, q0_default, support = KERNELS[name] if name in KERNELS else (name, 1.0, KERNEL_SUPPORT[name])
     return kernel, (q0_default if q0 is None else float(q0)), support
 
 
@@ -65,8 +67,15 @@ def _integral(fun, support, breaks):
 
 
 def _breaks(name, q0):
+    """Quadrature break points: [q0] or [1] for the thesis' kernels (as Figs. 7.5-7.11 were computed), the
+    solver's own breaks (solver.kernels.kernel_breaks: none for the Wendland C4 / C6, 1 and 2 for the quintic)
+    for the others."""
     kernel, q0, _ = _spec(name, q0)
-    return [q0] if kernel == "generalised_cubic" else [1.0]
+    if kernel == "generalised_cubic":
+        return [q0]
+    if kernel is None or KERNEL_CODES[kernel] <= KERNEL_CODES["generalised_cubic"]:
+        return [1.0]
+    return kernel_breaks(kernel, q0)
 
 
 def transform_1d(name, k, q0=None):

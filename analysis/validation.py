@@ -150,6 +150,13 @@ def _kernel_for(ds):
     return lambda r, h: kernel_w(name, r, h, q0=q0)
 
 
+def _kernel_support(ds):
+    """The run's kernel support in units of h (solver.kernels.KERNEL_SUPPORT: 2, or 3 for the quintic spline)."""
+    from solver.kernels import KERNEL_SUPPORT  # lazy, as _kernel_for
+
+    return KERNEL_SUPPORT.get(scene_config(ds).get("kernel", "cubic_spline"), 2.0)
+
+
 def _periodic_images(px, py, values, ds, reach):
     """Append periodic images of particles within ``reach`` of a periodic edge of the fluid region."""
     for axis, flag in ((0, "periodic_x"), (1, "periodic_y")):
@@ -176,7 +183,8 @@ def sph_interpolate(ds, snapshot, xq, yq, kernel=None):
     """Shepard-corrected SPH interpolation of u, v at query points from one snapshot (thesis Eq. 2.3.2).
 
     A(r) = sum_b V_b A_b W(r - r_b, h) / sum_b V_b W(r - r_b, h),  V_b = m/rho_b,
-    over all particles (fluid and wall; wall particles carry the wall velocity) within 2h, found with a
+    over all particles (fluid and wall; wall particles carry the wall velocity) within the kernel support (2h; 3h
+    for the quintic spline; 2h for a given ``kernel`` callable), found with a
     cKDTree; periodic images are added for periodic_x / periodic_y. All particles have one mass, which
     cancels. (Eq. 2.3.2 as printed divides by sum_b W; dividing by sum_b V_b W is the dimensionally
     consistent Shepard form and the same on a uniform lattice.) ``kernel``: optional W(r, h) callable;
@@ -187,13 +195,14 @@ def sph_interpolate(ds, snapshot, xq, yq, kernel=None):
     xq, yq = np.broadcast_arrays(xq, yq)
     shape = xq.shape
     h = float(ds.attrs["h"])
+    support = 2.0
     if kernel is None:
-        kernel = _kernel_for(ds)
+        kernel, support = _kernel_for(ds), _kernel_support(ds)
     f = _snapshot_fields(ds, snapshot)
     rho = f["rho"]
     rho_ref = float(ds.attrs.get("rho_ref", np.nanmean(rho[np.isfinite(rho) & (rho > 0)])))
     rho = np.where(np.isfinite(rho) & (rho > 0), rho, rho_ref)
-    reach = 2.0 * h
+    reach = support * h
     px, py, (pu, pv, prho) = _periodic_images(f["x"], f["y"], [f["u"], f["v"], rho], ds, reach)
     particles = cKDTree(np.column_stack([px, py]))
     queries = cKDTree(np.column_stack([xq.ravel(), yq.ravel()]))

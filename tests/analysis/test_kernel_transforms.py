@@ -62,3 +62,20 @@ def test_the_exact_condition_is_the_sign_of_the_transform_and_the_printed_one_di
     k = 2 * np.pi * kbar
     assert np.array_equal(exact_condition(k, 0.5), generalised_cubic_transform_1d(k, 0.5) >= 0)
     assert printed_condition(0.0, 0.5)  # cos 0 = 1 <= 1 at k = 0
+
+
+def test_higher_order_kernels_take_their_support_from_the_solver_and_match_its_transform():
+    """Wendland C4, C6 and the quintic spline (Sec. 7.3): support from solver.kernels (3h for the quintic), break
+    points where the piecewise form changes, the Hankel transform equal to the solver's own; the Wendland
+    functions stay positive definite in 2D."""
+    from analysis.kernel_transforms import _breaks
+    from solver.kernels import KERNEL_SUPPORT
+
+    for name in ("wendland_c4", "wendland_c6", "quintic_spline"):
+        assert KERNELS[name] == (name, 1.0, KERNEL_SUPPORT[name])
+        assert np.allclose(transform_2d(name, K), [fourier_2d(name, k) for k in K], atol=1e-9)
+    assert KERNELS["quintic_spline"][2] == 3.0
+    assert _breaks("quintic_spline", None) == [1.0, 2.0] and _breaks("wendland_c4", None) == []
+    assert profile("quintic_spline", 2.9) > 0 and profile("quintic_spline", 3.0) == 0
+    k = np.linspace(0.5, 25, 120)
+    assert np.all(transform_2d("wendland_c4", k) > 0) and np.all(transform_2d("wendland_c6", k) > 0)
