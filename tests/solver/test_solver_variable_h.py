@@ -14,7 +14,7 @@ import solver
 from solver.errors import InputError
 from solver.runner import Runner
 
-from sph_helpers import KERNELS_NP, mpiexec, pair_geometry, run_cli, run_mpi, sphmix_cmd, wendland_dwdr, wendland_w
+from sph_helpers import KERNELS_NP, mpiexec, pair_geometry, run_cli, run_mpi, sphmix_cmd, wendland_w
 from sph_helpers import stop_after_checkpoints
 from test_solver_checkpoint import _assert_same, _load
 from test_solver_mpi import assert_same_run, needs_mpi
@@ -94,16 +94,17 @@ def _perturbed_tg(over, nx=16, steps=0):
     return sim
 
 
-def _brute_variable_h(sim, omega):
+def _brute_variable_h(sim, omega, kernel="wendland_c2"):
     """drho and the pressure acceleration from (2.5.5), (2.5.12) with W_ab = W(r_ab, h_ab) (2.8.3), h_a from
     (2.8.1); with omega, (6.3.9) and (6.3.11) with Omega_a of (6.3.10) from W(r_ab, h_a) (6.3.7)."""
+    w_fn, dw_fn = KERNELS_NP[kernel]  # (the numpy kernels vanish beyond their support)
     n = sim.n_real
     x, y, u, v, rho, m = (getattr(sim, k)[:n] for k in ("x", "y", "u", "v", "rho", "m"))
     sigma = sim.params["h_over_dp"]
     h = sigma * np.sqrt(m / rho)  # (2.8.1), d = 2
     dx, dy, r = pair_geometry(x, y, 1.0, 1.0)
     hab = 0.5 * (h[:, None] + h[None, :])
-    dwdr = np.where(r > 0, wendland_dwdr(r, hab), 0.0)
+    dwdr = np.where(r > 0, dw_fn(r, hab), 0.0)
     with np.errstate(invalid="ignore", divide="ignore"):
         gx = np.where(r > 0, dwdr * dx / r, 0.0)
         gy = np.where(r > 0, dwdr * dy / r, 0.0)
@@ -114,7 +115,7 @@ def _brute_variable_h(sim, omega):
     om = np.ones(n)
     if omega:
         # dW(r, h)/dh in 2D: W = w(r/h)/h^2 -> -(2 W + r dW/dr)/h
-        dwdh = -(2.0 * wendland_w(r, h[:, None]) + r * wendland_dwdr(r, h[:, None])) / h[:, None]
+        dwdh = -(2.0 * w_fn(r, h[:, None]) + r * dw_fn(r, h[:, None])) / h[:, None]
         om = 1.0 - (-h / (2.0 * rho)) * np.sum(m[None, :] * dwdh, axis=1)  # (6.3.10), dh/drho = -h/(2 rho)
         drho = drho / om  # (6.3.9)
     pr = P / (om * rho ** 2)
@@ -122,13 +123,15 @@ def _brute_variable_h(sim, omega):
     return h, om, drho, -np.sum(m[None, :] * coef * gx, axis=1), -np.sum(m[None, :] * coef * gy, axis=1)
 
 
-@pytest.mark.parametrize("over", [VAR, OMEGA])
+@pytest.mark.parametrize("over", [VAR, OMEGA, dict(OMEGA, kernel="quintic_spline")])
 def test_rates_with_variable_h_brute_force(over):
     """After steps in which h has changed (the list was built for an older h_max), the loops equal the O(N^2) sums
-    of (2.5.5), (2.5.12) with h_ab, and with omega_correction Omega_a and (6.3.9), (6.3.11)."""
-    sim = _perturbed_tg(dict(over, viscosity="none"), steps=6)
+    of (2.5.5), (2.5.12) with h_ab, and with omega_correction Omega_a and (6.3.9), (6.3.11); also with the 3h
+    quintic spline (pairs within 3 h_ab, Omega's sums within 3 h_a)."""
+    kernel = over.get("kernel", "wendland_c2")
+    sim = _perturbed_tg(dict(over, viscosity="none"), nx=20 if kernel == "quintic_spline" else 16, steps=6)
     n = sim.n_real
-    h, om, drho, apx, apy = _brute_variable_h(sim, bool(over.get("omega_correction")))
+    h, om, drho, apx, apy = _brute_variable_h(sim, bool(over.get("omega_correction")), kernel)
     assert np.ptp(h) > 0.01 * sim.h  # h does vary
     np.testing.assert_allclose(sim.hs[:n], h, rtol=1e-13, atol=0)
     if over.get("omega_correction"):
