@@ -187,6 +187,8 @@ OPTIONS = {
     # the random walk is drawn on every rank from the same seed; the forcing power is a sum over the ranks
     "forced_box_walls": ("forced_box", ["n=20", "t_end=0.39"], "2x1", "forcing_energy"),  # 100 fixed steps
     "forced_box_periodic": ("forced_box", ["n=20", "t_end=0.39", "boundary=periodic"], "1x2", "forcing_energy"),
+    # a 3h kernel: the ghost margin 3h (1 + skin) across the cut, 6 wall layers from the unset wall_layers
+    "quintic_spline_3h": ("forced_box", ["n=20", "t_end=0.39", "kernel=quintic_spline"], "2x1", "forcing_energy"),
     # the frame acceleration's power is a sum over the ranks; in the lab frame the turning walls cross the cut
     "spinning_box_rotating": ("spinning_box", ["n=20", "t_end=0.5"], "2x1", "frame_energy"),  # ~100 steps
     "spinning_box_lab": ("spinning_box", ["n=20", "t_end=0.5", "frame=lab", "wall_order=0"], "1x2", "wall_energy"),
