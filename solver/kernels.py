@@ -12,8 +12,8 @@ and three beyond the thesis (Sec. 7.3 suggests the higher orders of the Wendland
 * ``wendland_c6``       W = beta/h^2 (1-q/2)^8 (4 q^3 + 25 q^2/4 + 4 q + 1),  beta = 78/(28 pi), support 2h
 * ``quintic_spline``    W = beta/h^2 [(3-q)^5 - 6 (2-q)_+^5 + 15 (1-q)_+^5],   beta = 7/(478 pi), support 3h
 
-These three constants were checked in exact rational arithmetic (2 pi int_0^support q W dq = 1); the tests
-check every kernel's normalisation numerically.
+These three constants (78/28 = 39/14) were checked in exact rational arithmetic (2 pi int_0^support q W dq = 1:
+each is right as given); the tests check every kernel's normalisation numerically.
 
 For (7.2.2) the thesis prints beta = 10/(pi (32 + 4 q0^3)); that value does not normalise the kernel
 (at q0 = 1 it gives 10/(36 pi), not the cubic spline's 5/(14 pi)). Integrating 2 pi q W dq gives
