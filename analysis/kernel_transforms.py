@@ -20,7 +20,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.integrate import quad
 from scipy.special import j0
 
 from solver.kernels import KERNEL_CODES, KERNEL_SUPPORT, kernel_breaks, kernel_gradient_factor, kernel_value
@@ -60,40 +59,41 @@ def profile_derivative(name, q, q0=None):
     return np.vectorize(lambda s: kernel_gradient_factor(code, float(s), q0) * float(s))(q)
 
 
-def _integral(fun, support, breaks):
-    pts = [b for b in breaks if 0.0 < b < support]
-    val, _ = quad(fun, 0.0, support, points=pts or None, limit=400)
-    return val
+GAUSS_NODES = 96  # Gauss-Legendre nodes per polynomial piece: exact to round-off for k up to ~ 60 / h
+
+
+def _nodes(name, q0):
+    """Quadrature nodes and weights over the kernel's support, split at its breakpoints (each piece is a
+    polynomial, so Gauss-Legendre integrates W(q) cos(kq) and W(q) J0(kq) q to round-off)."""
+    _, q0_, support = _spec(name, q0)
+    cuts = [0.0] + sorted(b for b in _breaks(name, q0_) if 0.0 < b < support) + [support]
+    x, w = np.polynomial.legendre.leggauss(GAUSS_NODES)
+    s = np.concatenate([0.5 * (b - a) * x + 0.5 * (b + a) for a, b in zip(cuts[:-1], cuts[1:])])
+    wt = np.concatenate([0.5 * (b - a) * w for a, b in zip(cuts[:-1], cuts[1:])])
+    return s, wt, q0_
 
 
 def _breaks(name, q0):
-    """Quadrature break points: [q0] or [1] for the thesis' kernels (as Figs. 7.5-7.11 were computed), the
-    solver's own breaks (solver.kernels.kernel_breaks: none for the Wendland C4 / C6, 1 and 2 for the quintic)
-    for the others."""
+    """The kernel's piecewise joins (solver.kernels.kernel_breaks), where the quadrature splits; none for the
+    Gaussian."""
     kernel, q0, _ = _spec(name, q0)
-    if kernel == "generalised_cubic":
-        return [q0]
-    if kernel is None or KERNEL_CODES[kernel] <= KERNEL_CODES["generalised_cubic"]:
-        return [1.0]
-    return kernel_breaks(kernel, q0)
+    return [] if kernel is None else list(kernel_breaks(kernel, q0))
 
 
 def transform_1d(name, k, q0=None):
     """Normalised 1D transform W^(k) (W^(0) = 1) at each k (units of 1/h)."""
-    _, q0_, support = _spec(name, q0)
-    f = lambda s: float(profile(name, s, q0_))
-    norm = _integral(f, support, _breaks(name, q0_))
-    return np.array([_integral(lambda s: f(s) * math.cos(kk * s), support, _breaks(name, q0_)) / norm
-                     for kk in np.atleast_1d(np.asarray(k, float))])
+    s, wt, q0_ = _nodes(name, q0)
+    f = np.asarray(profile(name, s, q0_), float) * wt
+    k = np.atleast_1d(np.asarray(k, float))
+    return np.cos(np.outer(k, s)) @ f / np.sum(f)
 
 
 def transform_2d(name, k, q0=None):
     """Normalised 2D (Hankel) transform W^(k) (W^(0) = 1) at each k (units of 1/h)."""
-    _, q0_, support = _spec(name, q0)
-    f = lambda s: float(profile(name, s, q0_)) * s
-    norm = _integral(f, support, _breaks(name, q0_))
-    return np.array([_integral(lambda s: f(s) * j0(kk * s), support, _breaks(name, q0_)) / norm
-                     for kk in np.atleast_1d(np.asarray(k, float))])
+    s, wt, q0_ = _nodes(name, q0)
+    f = np.asarray(profile(name, s, q0_), float) * s * wt
+    k = np.atleast_1d(np.asarray(k, float))
+    return j0(np.outer(k, s)) @ f / np.sum(f)
 
 
 def generalised_cubic_transform_1d(k, q0):
@@ -129,3 +129,17 @@ def sign_maps(kbar, q0s):
     Q, K = np.meshgrid(q0s, k, indexing="ij")
     return {"transform_1d": one, "transform_2d": two, "exact_1d": exact_condition(K, Q),
             "printed": printed_condition(K, Q)}
+
+
+def derivative_minimum(name, q0=None, n=4001):
+    """q_m, where dW/dq is most negative (W'' = 0; Sec. 7.4: cubic 2/3, Wendland C2 1/2, Gaussian 1/sqrt 2), by a
+    fine grid refined with a parabola through the smallest sample."""
+    _, _, support = _spec(name, q0)
+    q = np.linspace(0.0, min(support, 4.0), n)
+    d = profile_derivative(name, q, q0)
+    i = int(np.argmin(d))
+    if 0 < i < n - 1:
+        den = d[i - 1] - 2 * d[i] + d[i + 1]
+        if den > 0:
+            return float(q[i] + 0.5 * (d[i - 1] - d[i + 1]) / den * (q[1] - q[0]))
+    return float(q[i])

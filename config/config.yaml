@@ -199,3 +199,39 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
     snapshot_every: 0.5
     window: [1, 4]
     figure_times: [0.5, 1, 2, 3, 4]
+
+kernels:   # thesis Ch. 7 on the forced box of Ch. 6 at 64^2 to t = 30 (thesis 300^2): its own runs and Ch. 6's by name
+  method: thesis
+  runs:
+    # the thesis' Ch. 7 runs have no anti-clumping (Sec. 7.2); q0 = 0.5 and the Wendland kernel are Ch. 6's tuned
+    # and base64 runs; q0 = 0.75 has a steep inner part like q0 = 0.5, so the same halved dt (config forced.runs).
+    # The runs only R_rho needs end at t = 15 (R_rho from t = 10, E has levelled off by t ~ 5; no nu_eff, whose
+    # window is 20-30 here)
+    cubic_noac: {n: 64, t_end: 30, overrides: {kernel: cubic_spline, anticlump: 0.0}}
+    q075: {n: 64, t_end: 15, overrides: {kernel: generalised_cubic, q0: 0.75, dt_factor: 50}}
+    q150: {n: 64, t_end: 15, overrides: {kernel: generalised_cubic, q0: 1.5}}
+    cubic_hdp13: {n: 64, t_end: 15,
+                  overrides: {kernel: cubic_spline, anticlump: 0.0, h_over_dp: 1.3}}
+    # Sec. 7.4: q_m h/dp of the cubic (q_m = 2/3) at h/dp 1.4625 equals the Wendland's (q_m = 1/2) at 1.95
+    cubic_tensile: {n: 64, t_end: 15,
+                    overrides: {kernel: cubic_spline, anticlump: 0.0, h_over_dp: 1.4625}}
+    # beyond the thesis (Sec. 7.3 suggests the higher Wendland orders); the quintic spline reaches 3h
+    wendland_c4: {n: 64, t_end: 30, overrides: {kernel: wendland_c4}}
+    wendland_c6: {n: 64, t_end: 30, overrides: {kernel: wendland_c6}}
+    quintic: {n: 64, t_end: 15, overrides: {kernel: quintic_spline}}   # 2.4x a step: R_rho only
+    # the quintic's 3h at h/dp 1.3 reaches as far as the Wendland's 2h at 1.95: the same neighbours (1.2x the step
+    # measured, 1.8x per unit time: h/dp 1.3 also shortens the fixed dt)
+    quintic_h13: {n: 64, t_end: 30, overrides: {kernel: quintic_spline, h_over_dp: 1.3}}
+  use:
+    fig_7_1: cubic_noac
+    fig_7_3: [tuned, q075, cubic_noac, q150]
+    fig_7_4: tuned
+    fig_7_6: base64
+    fig_7_7: [cubic_noac, tuned, base64]
+    fig_7_9: [cubic_hdp13, hdp4]
+    anticlump: [cubic_noac, cubic]
+    tensile: [cubic_tensile, base64]
+    beyond: [base64, wendland_c4, wendland_c6, quintic, quintic_h13]
+  from_time: 10      # R_rho pools the snapshots of 10 <= t <= t_end
+  pairs: 90000       # as Fig. 7.2
+  bench: {n: 64, steps: 20, rounds: 5}

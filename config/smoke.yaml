@@ -134,3 +134,21 @@ forced:   # toy size: 16^2 to t = 0.6 (walls, the other preset, periodic)
     snapshot_every: 0.25
     window: [0, 0.2]
     figure_times: [0.08, 0.16]
+
+kernels:   # toy size: two of the chapter's own runs, the rest mapped onto the chapter-6 toy runs
+  runs:
+    q150: {n: 12, t_end: 0.3, overrides: {kernel: generalised_cubic, q0: 1.5}}
+    quintic: {n: 12, t_end: 0.3, overrides: {kernel: quintic_spline}}
+  use:
+    fig_7_1: cubic
+    fig_7_3: [cubic, q150]
+    fig_7_4: q150
+    fig_7_6: base
+    fig_7_7: [cubic, base]
+    fig_7_9: [cubic, hdp4]
+    anticlump: [cubic, base]
+    tensile: [cubic, base]
+    beyond: [base, quintic]
+  from_time: 0.1
+  pairs: 2000
+  bench: {n: 12, steps: 2, rounds: 2}

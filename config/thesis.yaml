@@ -166,3 +166,31 @@ forced:   # thesis Ch. 6: 300^2 to t = 375 walled (1.44 million steps, ~17 h on 
     snapshot_every: 0.5
     window: [9, 10]
     figure_times: [0.5, 1, 2, 4, 7, 10]
+
+kernels:   # thesis Ch. 7: the forced box at 300^2 (the Wendland, cubic, tuned, h/dp 1.3 and 4 runs are forced.runs')
+  method: thesis
+  runs:
+    cubic_noac: {n: 300, t_end: 50, overrides: {kernel: cubic_spline, anticlump: 0.0}}
+    q075: {n: 300, t_end: 50, overrides: {kernel: generalised_cubic, q0: 0.75, dt_factor: 50}}
+    q150: {n: 300, t_end: 50, overrides: {kernel: generalised_cubic, q0: 1.5}}
+    cubic_hdp13: {n: 300, t_end: 50,
+                  overrides: {kernel: cubic_spline, anticlump: 0.0, h_over_dp: 1.3}}
+    cubic_tensile: {n: 300, t_end: 50,
+                    overrides: {kernel: cubic_spline, anticlump: 0.0, h_over_dp: 1.4625}}
+    wendland_c4: {n: 300, t_end: 50, overrides: {kernel: wendland_c4}}
+    wendland_c6: {n: 300, t_end: 50, overrides: {kernel: wendland_c6}}
+    quintic: {n: 300, t_end: 50, overrides: {kernel: quintic_spline}}
+    quintic_h13: {n: 300, t_end: 50, overrides: {kernel: quintic_spline, h_over_dp: 1.3}}
+  use:
+    fig_7_1: cubic_noac
+    fig_7_3: [tuned, q075, cubic_noac, q150]
+    fig_7_4: tuned
+    fig_7_6: hdp195
+    fig_7_7: [cubic_noac, tuned, hdp195]
+    fig_7_9: [cubic_hdp13, hdp4]
+    anticlump: [cubic_noac, cubic]
+    tensile: [cubic_tensile, hdp195]
+    beyond: [hdp195, wendland_c4, wendland_c6, quintic, quintic_h13]
+  from_time: 20
+  pairs: 90000
+  bench: {n: 300, steps: 10, rounds: 5}

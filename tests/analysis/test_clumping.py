@@ -100,3 +100,53 @@ def test_radial_density_sampled_away_from_the_walls_as_fig_7_2():
     assert R[np.searchsorted(edges, q_first) - 1] > 3
     with pytest.raises(ValueError, match="n_pairs"):
         radial_density(x[:10], y[:10], h, n_pairs=0)
+
+
+def test_pooled_radial_density_of_random_frames_and_its_counts():
+    """Pooling frames of uniform random points keeps R = 1; H counts exactly the pairs drawn."""
+    from analysis.clumping import pooled_radial_density
+
+    rng = np.random.default_rng(11)
+    frames = [tuple(rng.uniform(-1, 1, (2, 20_000))) for _ in range(3)]
+    edges, R, H = pooled_radial_density(frames, 0.02, bins=8, region=0.75, n_pairs=50_000, seed=2)
+    assert H.sum() == 50_000 and np.allclose(R, 1.0, atol=0.05)
+    # without a sample every pair of every frame counts; one frame alone is radial_density
+    counts = [pooled_radial_density([f], 0.02, bins=8, region=0.75)[2] for f in frames]
+    assert np.array_equal(pooled_radial_density(frames, 0.02, bins=8, region=0.75)[2], sum(counts))
+    assert np.array_equal(pooled_radial_density(frames[:1], 0.02, bins=8, region=0.75)[1],
+                          radial_density(*frames[0], 0.02, bins=8, region=0.75)[1])
+
+
+def test_density_peak_finds_a_known_maximum():
+    """A parabola sampled on bins: the vertex is recovered between bin centres; peaks below q_min are ignored."""
+    from analysis.clumping import density_peak
+
+    q = np.linspace(0.025, 1.975, 40)
+    R = 2.0 - (q - 1.013) ** 2
+    R[0] = 9.0  # a spike at q < q_min (no pairs there in a real run) is not the clumping peak
+    qp, Rp = density_peak(q, R)
+    assert qp == pytest.approx(1.013, abs=1e-9) and Rp == pytest.approx(2.0, abs=1e-9)
+    assert np.isnan(density_peak(q, np.full(40, np.nan))[0])
+
+
+def test_kernel_clumping_summary_of_a_lattice_with_pairs(make_ds):
+    """A walled-box run whose last frames are a lattice with every particle paired at 0.2 dp: R_rho has its
+    mass below q = 0.25 (none on the plain lattice); the summary reads kernel, q0 and h/dp from the config."""
+    from analysis.clumping import kernel_clumping_summary
+
+    n, dp = 40, 0.05
+    g = -1 + (np.arange(n) + 0.5) * dp
+    X, Y = np.meshgrid(g, g, indexing="ij")
+    x0, y0 = X.ravel(), Y.ravel()
+    x1 = x0.copy()
+    x1[(np.arange(x0.size) // n) % 2 == 1] -= 0.8 * dp  # odd columns moved to 0.2 dp of the even ones
+    ds = make_ds("forced_box", {"kernel": "generalised_cubic", "q0": 0.75, "h_over_dp": 1.95, "n": n},
+                 np.stack([x0, x1, x1]), np.stack([y0, y0, y0]), 0 * x0, 0 * x0, np.zeros(x0.size),
+                 [0.0, 1.0, 2.0], attrs={"dp": dp, "h": 1.95 * dp, "domain_xmin": -1.0, "domain_xmax": 1.0,
+                                         "domain_ymin": -1.0, "domain_ymax": 1.0})
+    s = kernel_clumping_summary(ds, from_time=1.0, n_pairs=None, bins=39)
+    assert s.attrs["frames"] == 2 and s.attrs["kernel"] == "generalised_cubic" and s.attrs["q0"] == 0.75
+    assert s.attrs["R_inner"] > 1.0 and s.attrs["nn_close_fraction"] == pytest.approx(1.0)
+    lattice = kernel_clumping_summary(ds, from_time=0.0, n_pairs=None, bins=39)  # all three frames pooled
+    assert lattice.attrs["frames"] == 3 and lattice.attrs["R_inner"] < s.attrs["R_inner"]
+    assert int(s["H"].sum()) == s.attrs["pairs_used"] and s["x"].shape == (n * n,)

@@ -79,3 +79,13 @@ def test_higher_order_kernels_take_their_support_from_the_solver_and_match_its_t
     assert profile("quintic_spline", 2.9) > 0 and profile("quintic_spline", 3.0) == 0
     k = np.linspace(0.5, 25, 120)
     assert np.all(transform_2d("wendland_c4", k) > 0) and np.all(transform_2d("wendland_c6", k) > 0)
+
+
+@pytest.mark.parametrize("name,expected", [("cubic_spline", 2.0 / 3.0), ("wendland_c2", 0.5),
+                                           ("gaussian", 1.0 / np.sqrt(2.0))])
+def test_derivative_minimum_is_the_inflection_point(name, expected):
+    """q_m where W'' = 0: cubic 12 - 18 q = 0 -> 2/3 (sqrt-free closed forms), Wendland d/dq[q (2-q)^3] = 0 -> 1/2,
+    Gaussian d^2/dq^2 exp(-q^2) = 0 -> 1/sqrt 2."""
+    from analysis.kernel_transforms import derivative_minimum
+
+    assert derivative_minimum(name) == pytest.approx(expected, abs=1e-6)

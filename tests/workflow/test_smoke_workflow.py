@@ -56,6 +56,10 @@ def test_report_is_produced(smoke):
                     "Sweep: kernel: cubic spline, modified cubic, Wendland (Section 6.4, Table 6.1)",
                     "Forcing (Section 6.1.1, Figs. 6.2–6.3)",
                     "Spinning box (Section 6.6, Fig. 6.30)",
+                    "Kernels and particle clumping (Chapter 7)", "Clumping against the spline point (Section 7.2, Figs. 7.3–7.4)",
+                    "Fourier transforms of the kernels (Section 7.5, Figs. 7.10–7.11)",
+                    "Beyond the thesis: Wendland C4, C6 and the quintic spline",
+                    "Clumping, effective viscosity and cost per kernel",
                     "Provenance"):
         assert heading in text, heading
     assert "Profile smoke" in text
@@ -66,8 +70,9 @@ def test_report_opens_offline(smoke):
     assert static_problems(index) == []
     imgs = references(index).imgs
     # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (10 + 3 periodic
-    # + 7 sweeps + 2 spinning box)
-    assert len(imgs) == 13 + 1 + 10 + 22
+    # + 7 sweeps + 2 spinning box), chapter 7 (Figs. 7.1-7.11, the anti-clumping and tensile-instability
+    # comparisons, the kernels beyond the thesis)
+    assert len(imgs) == 13 + 1 + 10 + 22 + 14
     for src in imgs:
         assert png_size(index.parent / src) is not None
 

@@ -589,12 +589,25 @@ FORCED_SUMMARY = "results/analysis/forced/{frun}.nc"
 FORCED_TABLE_CSV = table_files("forced_table")["csv"]
 
 
+# ---- chapter 7 (config kernels:) adds its own forced-box runs (role "kernel"), simulated and summarised by the
+# chapter-6 rules with chapter 6's shared keys; a name may not be both a chapter-6 and a chapter-7 run
+KERNELS = config["kernels"]
+KERNELS_ON = FORCED_ON and KERNELS["enabled"] and bool(KERNELS["use"])  # no figure named: off
+_clash = sorted(set(FORCED["runs"]) & set(KERNELS["runs"])) if KERNELS_ON else []
+if _clash:
+    raise ValueError(f"config kernels.runs: {', '.join(_clash)} already named in forced.runs; rename them")
+FORCED_RUN_CONFIGS = {**FORCED["runs"],
+                      **({name: {"role": "kernel", "method": KERNELS["method"], **r}
+                          for name, r in KERNELS["runs"].items()} if KERNELS_ON else {})}
+
+
 def forced_runs(role=None):
-    """The chapter-6 runs as dicts: name, role, n, t_end, method, path, summary (config order)."""
+    """The forced-box runs of chapters 6 and 7 as dicts: name, role, n, t_end, method, path, summary (config
+    order; chapter 7's own runs have role "kernel")."""
     if not FORCED_ON:
         return []
     out = []
-    for name, r in FORCED["runs"].items():
+    for name, r in FORCED_RUN_CONFIGS.items():
         if role is not None and r["role"] != role:
             continue
         out.append({"name": name, "role": r["role"], "n": int(r["n"]), "t_end": float(r["t_end"]),
@@ -607,8 +620,13 @@ def forced_runs(role=None):
 def forced_runs_main_first(sweeps=True):
     """The runs in the order the figures and the report use: the main run first (sweeps=False: only the main,
     compare and periodic runs, which the figures of Sections 6.1-6.2 overlay)."""
-    others = [r for r in forced_runs() if r["role"] != "main" and (sweeps or r["role"] != "sweep")]
+    others = [r for r in chapter6_runs() if r["role"] != "main" and (sweeps or r["role"] != "sweep")]
     return forced_runs("main") + others
+
+
+def chapter6_runs():
+    """The runs of config forced.runs (Table 6.1 and the chapter-6 figures), without chapter 7's own."""
+    return [r for r in forced_runs() if r["role"] != "kernel"]
 
 
 def forced_run(name):
@@ -628,10 +646,11 @@ FORCED_SWEEPS = sorted({s_ for r in forced_runs() for s_ in r["sweeps"]
 
 
 def forced_spectrum_times(name):
-    """The configured spectrum times, plus every run's end time (the sweep figures compare spectra at the
-    common end time of their runs) and this run's own end."""
-    ends = [r["t_end"] for r in forced_runs()]
-    t_end = float(FORCED["runs"][name]["t_end"])
+    """The configured spectrum times, plus every chapter-6 run's end time (the sweep figures, and chapter 7's,
+    compare spectra at the common end time of their runs) and this run's own end (chapter 7's own runs do not
+    change the chapter-6 summaries)."""
+    ends = [r["t_end"] for r in chapter6_runs()]
+    t_end = float(FORCED_RUN_CONFIGS[name]["t_end"])
     return sorted({float(t) for t in list(FORCED["spectrum_times"]) + ends if t <= t_end} | {t_end})
 
 
@@ -659,7 +678,7 @@ def spectrum_accuracy_run():
 
 def forced_overrides(name):
     """The run's --set keys; the main run also stores the accelerations in its snapshots (Fig. 6.8)."""
-    r = FORCED["runs"][name]
+    r = FORCED_RUN_CONFIGS[name]
     t_end = float(r["t_end"])
     main = {"snapshot_accelerations": True, **forced_tracks(r)} if r["role"] == "main" else {}
     return {**main, **FORCED["params"], **r.get("overrides", {}), "n": int(r["n"]), "t_end": t_end,
@@ -705,6 +724,50 @@ FORCED_FIGURES = ({**FORCED_MAIN_FIGURES, **{f"forced_sweep_{s_}": figure_file(f
 FORCED_TABLES = {"forced_table": table_files("forced_table")} if FORCED_ON else {}
 
 
+# ---- chapter 7: kernels and clumping, on forced-box runs named in kernels.use (its own or chapter 6's)
+KERNEL_SUMMARY = "results/analysis/kernels/{frun}.nc"
+KERNEL_BENCH_JSON = analysis_file("kernel_cost.json")
+KERNEL_ANALYTIC_FIGURES = ({name: figure_file(name) for name in
+                            ("kernels_fig7_5", "kernels_fig7_8", "kernels_fig7_10", "kernels_fig7_11")}
+                           if KERNELS_ON else {})
+KERNEL_RUN_FIGURES = ({name: figure_file(name) for name in
+                       ("kernels_fig7_1", "kernels_fig7_2", "kernels_fig7_3", "kernels_fig7_4", "kernels_fig7_6",
+                        "kernels_fig7_7", "kernels_fig7_9", "kernels_anticlump", "kernels_tensile", "kernels_beyond")}
+                      if KERNELS_ON else {})
+KERNEL_FIGURES = {**KERNEL_ANALYTIC_FIGURES, **KERNEL_RUN_FIGURES}
+KERNEL_TABLES = {"kernels_table": table_files("kernels_table")} if KERNELS_ON else {}
+
+
+def kernel_use():
+    """kernels.use with every entry a list of run names (config order of the figures)."""
+    return {k: ([v] if isinstance(v, str) else list(v)) for k, v in KERNELS["use"].items()} if KERNELS_ON else {}
+
+
+def kernel_run_names():
+    """Every run the chapter shows, once, in order of first use (the rows of its table)."""
+    out = []
+    for names in kernel_use().values():
+        out += [n for n in names if n not in out]
+    return out
+
+
+KERNEL_USE_KEYS = ("fig_7_1", "fig_7_3", "fig_7_4", "fig_7_6", "fig_7_7", "fig_7_9", "anticlump", "tensile", "beyond")
+if KERNELS_ON:
+    _unset = [k for k in KERNEL_USE_KEYS if k not in KERNELS["use"]]
+    if _unset:
+        raise ValueError(f"config kernels.use: no run named for {', '.join(_unset)} (name one each, or leave "
+                         f"kernels.use empty to turn chapter 7 off)")
+    _missing = [n for n in kernel_run_names() if n not in FORCED_RUN_CONFIGS]
+    if _missing:
+        raise ValueError(f"config kernels.use: {', '.join(_missing)} not a run of forced.runs or kernels.runs")
+
+
+def kernel_runs():
+    """The chapter's runs as forced_runs() dicts plus `clumping`, the R_rho summary (table order)."""
+    by_name = {r["name"]: r for r in forced_runs()}
+    return [{**by_name[n], "clumping": KERNEL_SUMMARY.format(frun=n)} for n in kernel_run_names()]
+
+
 # ---- energy ledger (Sec. 2.9): every validation, conservation, anti-clumping and chapter 5 and 6 run
 ENERGY_LEDGER_CSV = analysis_file("energy_ledger.csv")
 
@@ -733,10 +796,10 @@ LEDGER_TABLES = {"energy_ledger": table_files("energy_ledger")} if LEDGER_ON els
 
 # ---- the report folder: copies of the figures and CSV tables it shows, and the benchmark records it reads
 ALL_FIGURES = {**VALIDATION_FIGURES, **ANTICLUMP_FIGURES, **SCALING_FIGURES, **DECAYING_FIGURES, **FORCED_FIGURES,
-               **SPINNING_FIGURES}
+               **SPINNING_FIGURES, **KERNEL_FIGURES}
 REPORT_FIGURES = {name: f"{REPORT_DIR}/figures/{Path(path).name}" for name, path in ALL_FIGURES.items()}
 ALL_TABLES = {**VALIDATION_TABLES, **BUDGET_TABLES, **ANTICLUMP_TABLES, **LEDGER_TABLES, **CHECK_TABLES,
-              **SCALING_TABLES, **DECAYING_TABLES, **FORCED_TABLES}
+              **SCALING_TABLES, **DECAYING_TABLES, **FORCED_TABLES, **KERNEL_TABLES}
 REPORT_TABLES = {name: f"{REPORT_DIR}/tables/{Path(files['csv']).name}" for name, files in ALL_TABLES.items()}
 
 # Snakemake benchmark records of the jobs that run the solver: the per-run wall times of the provenance table
@@ -828,7 +891,7 @@ wildcard_constraints:
     rank_threads=r"\d+",
     n=r"\d+",
     dvariant=r"s\d+_hdp[0-9.]+_t[0-9.e+-]+?(_cfl[0-9.]+)?",
-    frun="|".join(re.escape(r) for r in sorted(FORCED["runs"], key=len, reverse=True)) or "NO_RUNS",
+    frun="|".join(re.escape(r) for r in sorted(FORCED_RUN_CONFIGS, key=len, reverse=True)) or "NO_RUNS",
     srun="|".join(re.escape(r) for r in sorted(SPINNING["runs"], key=len, reverse=True)) or "NO_RUNS",
     sweep="sound_speed|resolution|h_over_dp|viscosity|smoothing|kernel|smoothing_length",
 
@@ -861,6 +924,10 @@ localrules:
     table_forced,
     analyse_spinning,
     plot_spinning,
+    analyse_clumping,
+    plot_kernels,
+    plot_kernel_shapes,
+    table_kernels,
     plot_runtime_panel,
     plot_scaling,
     plot_validation_scene,

@@ -9,7 +9,7 @@ FORCED_ANALYSIS_PARAMS = {k: FORCED[k] for k in ("window", "cascade_window", "sp
 
 def forced_field_times(name):
     """The configured vorticity-field times and the run's own end (the sweep figures show each run's last field)."""
-    return sorted({float(t) for t in FORCED["figure_times"]} | {float(FORCED["runs"][name]["t_end"])})
+    return sorted({float(t) for t in FORCED["figure_times"]} | {float(FORCED_RUN_CONFIGS[name]["t_end"])})
 
 
 rule simulate_forced:
@@ -53,7 +53,7 @@ rule analyse_forced_run:
 
 rule table_forced:
     input:
-        summaries=[r["summary"] for r in forced_runs()],
+        summaries=[r["summary"] for r in chapter6_runs()],
         code=REPORTS_CODE,
     output:
         csv=report(table_files("forced_table")["csv"],
@@ -64,9 +64,9 @@ rule table_forced:
     benchmark:
         bench_file("table_forced")
     params:
-        names=[r["name"] for r in forced_runs()],
-        roles=[r["role"] for r in forced_runs()],
-        paths=[r["path"] for r in forced_runs()],
+        names=[r["name"] for r in chapter6_runs()],
+        roles=[r["role"] for r in chapter6_runs()],
+        paths=[r["path"] for r in chapter6_runs()],
     script:
         "../scripts/table_forced.py"
 

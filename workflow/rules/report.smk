@@ -26,6 +26,9 @@ rule build_report:
         anticlump=ANTICLUMP_CSV if ANTICLUMP_ON else [],
         forced_summaries=[r["summary"] for r in forced_runs_main_first()],
         spinning_summaries=[r["summary"] for r in spinning_runs()],
+        kernel_clumping=[r["clumping"] for r in kernel_runs()],
+        kernel_summaries=[r["summary"] for r in kernel_runs()],
+        kernel_cost=KERNEL_BENCH_JSON if KERNELS_ON else [],
         benchmarks=RUN_BENCHMARKS,
         code=REPORTS_CODE,
     output:
@@ -51,6 +54,8 @@ rule build_report:
         forced_names=[r["name"] for r in forced_runs_main_first()],
         forced_core=[r["name"] for r in forced_runs_main_first(sweeps=False)],
         spinning_names=[r["name"] for r in spinning_runs()],
+        kernel_names=[r["name"] for r in kernel_runs()],
+        kernel_use=kernel_use(),
         forced_sweeps={sw: [[r["name"], r["label"]] for r in forced_sweep_runs(sw)] for sw in FORCED_SWEEPS},
         reference_variant=REFERENCE_VARIANT,
         profiles={s: channel_profiles_nc(s) for s in CHANNEL_SCENES},

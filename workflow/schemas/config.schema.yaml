@@ -829,6 +829,66 @@ properties:
       ranks: {type: integer, minimum: 1, default: 1}
       threads: {type: integer, minimum: 1, default: 1}
 
+  kernels:
+    description: >-
+      chapter 7 kernels and particle clumping on the forced box of chapter 6: its own runs (simulated and summarised
+      by the chapter-6 rules, with forced.params), the chapter-6 runs it reuses by name, the radial particle density
+      (7.1.1) of each, the analytic kernel figures and the cost per step of each kernel
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled: {type: boolean, default: true}
+      method: {description: method preset of the chapter's own runs that do not name their own, type: string, enum: [thesis, sphmix], default: thesis}
+      runs:
+        description: >-
+          the chapter's own forced-box runs by name (results/runs/forced/forced_box/NAME/n<n>.nc; a name may not also
+          be in forced.runs)
+        type: object
+        propertyNames: {pattern: '^[a-z][a-z0-9_]*$'}
+        default: {}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [n, t_end]
+          properties:
+            n: {description: fluid particles per side (thesis 300), type: integer, minimum: 8}
+            t_end: {type: number, exclusiveMinimum: 0}
+            method: {type: string, enum: [thesis, sphmix]}
+            overrides: {description: forced_box keys of this run only (the figures name a run by its kernel settings), $ref: "#/definitions/forced_box_params", default: {}}
+      use:
+        description: >-
+          which run (a name of forced.runs or kernels.runs) each figure of the chapter shows (empty: the chapter is
+          off)
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          fig_7_1: {description: "the cubic spline without anti-clumping (Figs. 7.1-7.2)", type: string}
+          fig_7_3: {description: the generalised cubic at several q0 (Fig. 7.3), type: array, minItems: 1, items: {type: string, pattern: '^[a-z][a-z0-9_]*$'}}
+          fig_7_4: {description: the tuned cubic, q0 = dp/h (Fig. 7.4), type: string}
+          fig_7_6: {description: the Wendland kernel at h/dp 1.95 (Fig. 7.6), type: string}
+          fig_7_7: {description: "cubic, tuned cubic, Wendland: E(t) and spectra (Fig. 7.7)", type: array, minItems: 1, items: {type: string, pattern: '^[a-z][a-z0-9_]*$'}}
+          fig_7_9: {description: the cubic at h/dp 1.3 and the Wendland at h/dp 4 (Fig. 7.9), type: array, minItems: 2, maxItems: 2, items: {type: string, pattern: '^[a-z][a-z0-9_]*$'}}
+          anticlump: {description: "the cubic without and with anti-clumping (Sec. 7.2, no figure in the thesis)", type: array, minItems: 2, maxItems: 2, items: {type: string, pattern: '^[a-z][a-z0-9_]*$'}}
+          tensile: {description: "the tensile-instability control: cubic at h/dp 1.4625 and Wendland at 1.95, equal q_m h/dp (Sec. 7.4)", type: array, minItems: 2, maxItems: 2, items: {type: string, pattern: '^[a-z][a-z0-9_]*$'}}
+          beyond: {description: "Wendland C2 beside the higher-order kernels (beyond the thesis, Sec. 7.3)", type: array, minItems: 1, items: {type: string, pattern: '^[a-z][a-z0-9_]*$'}}
+      from_time: {description: R_rho pools the snapshots at t >= from_time (a statistically steady flow), type: number, minimum: 0, default: 15}
+      pairs: {description: pairs drawn for R_rho (thesis 90,000), type: integer, minimum: 1, default: 90000}
+      region: {description: "half-width of the central region both particles of a pair lie in (thesis 0.75: 0.25 from the walls)", type: number, exclusiveMinimum: 0, default: 0.75}
+      bins: {description: bins of R_rho over 0 <= q < 2, type: integer, minimum: 4, default: 40}
+      seed: {description: seed of the pair draw, type: integer, minimum: 0, default: 7}
+      bench:
+        description: >-
+          the cost per step of each kernel: forced_box steps of every run of the table at n, one thread, median of
+          interleaved rounds in one process
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          n: {type: integer, minimum: 8, default: 64}
+          steps: {description: steps per round, type: integer, minimum: 1, default: 20}
+          rounds: {type: integer, minimum: 1, default: 5}
   report:
     type: object
     additionalProperties: false

@@ -41,5 +41,10 @@ build_report(
             "spinning_names": list(p.spinning_names),
             "spinning_summaries": [inp.spinning_summaries] if isinstance(inp.spinning_summaries, str)
             else list(inp.spinning_summaries)},
+    kernels={"names": list(p.kernel_names), "use": dict(p.kernel_use),
+             "clumping": [inp.kernel_clumping] if isinstance(inp.kernel_clumping, str) else list(inp.kernel_clumping),
+             "summaries": [inp.kernel_summaries] if isinstance(inp.kernel_summaries, str)
+             else list(inp.kernel_summaries),
+             "cost": one(inp.kernel_cost)},
 )
 print("report written:", snakemake.output.index)

@@ -1,0 +1,74 @@
+"""Chapter 7's table: one row per run the chapter shows (clumping, effective viscosity, cost per step), each
+beside the thesis' value where it has one."""
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+
+from analysis.literature import LITERATURE as L
+
+from .forced_tables import _pm
+
+
+def thesis_clumping(a):
+    """What the thesis says of this run's R_rho (Secs. 7.1-7.4), or '–'."""
+    kernel, hdp = a["kernel"], float(a["h_over_dp"])
+    if kernel == "cubic_spline":
+        return f"peak at q {L['ch7_cubic_peak']} (Figs. 7.2, 7.9c)" if hdp <= 2.0 else "–"
+    if kernel == "generalised_cubic":
+        q0 = float(a["q0"])
+        return f"peak at q0 = {q0:g} (Fig. 7.3)" + (", evenly spaced (Fig. 7.4)" if abs(q0 - 0.5) < 1e-9 else "")
+    if kernel == "wendland_c2":
+        return ("peaks at Δp and 2Δp, q = " + f"{1 / hdp:.2f}, {2 / hdp:.2f} (Fig. 7.6)" if abs(hdp - 1.95) < 1e-9
+                else f"{L['ch7_hdp4']} (Fig. 7.9d)")
+    return "– (beyond the thesis)"
+
+
+def thesis_nu_ratio(a):
+    """Table 6.1's nu_eff/nu for the thesis' kernels at h/dp 1.95 with walls, or None."""
+    if abs(float(a["h_over_dp"]) - 1.95) > 1e-9:
+        return None
+    kernel = a["kernel"]
+    if kernel == "cubic_spline":
+        return L["t61_nu_ratio_cubic"]
+    if kernel == "generalised_cubic" and abs(float(a["q0"]) - 0.5) < 1e-9:
+        return L["t61_nu_ratio_tuned"]
+    if kernel == "wendland_c2":
+        return L["t61_nu_ratio_walls"]
+    return None
+
+
+def kernels_table(runs, cost):
+    """``runs``: (name, label, clumping, summary, path); ``cost``: bench_kernels' JSON (dict). The Wendland C2
+    run at h/dp 1.95 is the reference of the ratios, ours and the thesis'."""
+    base = cost.get("baseline")
+    ref = next((s for n, _, _, s, _ in runs if n == base), None)
+    ref_nu = float(ref.attrs["nu_eff_over_nu"]) if ref is not None else math.nan
+    out = []
+    for name, label, c, s, path in runs:
+        a, sa = c.attrs, s.attrs
+        th = thesis_nu_ratio(a)
+        cr = cost.get("runs", {}).get(name, {})
+        nu = float(sa.get("nu_eff_over_nu", math.nan))
+        out.append({
+            "run": name, "label": label, "kernel": a["kernel"],
+            "q0 (spline point)": float(a["q0"]) if a["kernel"] == "generalised_cubic" else
+            (1.0 if a["kernel"] == "cubic_spline" else math.nan),
+            "h/Δp": float(a["h_over_dp"]), "Δp/h": float(a["dp_over_h"]), "anti-clumping ε": float(a["anticlump"]),
+            "n": int(a["n_side"]),
+            "R_ρ peak q": float(a["q_peak"]), "R_ρ peak": float(a["R_peak"]), "mean R_ρ, q < 0.25": float(a["R_inner"]),
+            "close pairs (nn < 0.5 Δp)": float(a["nn_close_fraction"]),
+            "thesis R_ρ": thesis_clumping(a),
+            "ν_eff/ν": _pm(nu, float(sa.get("nu_eff_over_nu_std", math.nan))),
+            "thesis ν_eff/ν": th.text if th is not None else "–",
+            "ν_eff/ν ÷ Wendland C2": nu / ref_nu if ref_nu > 0 else math.nan,
+            "thesis ÷ Wendland C2": (th.value / L["t61_nu_ratio_walls"].value) if th is not None else math.nan,
+            "ns per particle-step": float(cr.get("ns_per_particle_step", math.nan)),
+            "step cost ÷ Wendland C2": float(cr.get("ratio", math.nan)),
+            "cost per unit time ÷ Wendland C2": float(cr.get("time_ratio", math.nan)),
+            "E(t_end)": float(sa.get("kinetic_energy_end", math.nan)),
+            "residual / E_F": float(sa.get("residual_over_forcing", math.nan)),
+            "path": path,
+        })
+    return pd.DataFrame(out)
