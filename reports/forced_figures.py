@@ -11,7 +11,7 @@ from matplotlib.patches import Rectangle
 from analysis.forced import FORCING_K
 from analysis.literature import LITERATURE as L
 
-from .style import PANEL_2x2, SINGLE, WIDE, new_figure, variant_styles
+from .style import PANEL_2x2, SINGLE, WIDE, new_figure, panel_grid, variant_styles
 
 
 def _styles(runs):
@@ -328,16 +328,8 @@ def forced_smoothing(runs):
     """Figs. 6.21-6.25: the energy budget of each run of the density-smoothing sweep (one panel each): kinetic,
     elastic, forcing input E_F, viscous dissipation D and the elastic energy the Shepard re-initialisation (6.3.4)
     removed, S."""
-    n = len(runs)
-    ncols = min(n, 2)
-    nrows = int(np.ceil(n / ncols))
-    fig, ax = new_figure((4.8 * ncols, 3.6 * nrows), nrows, ncols)
-    for i in range(nrows * ncols):
-        a = ax[i // ncols, i % ncols]
-        if i >= n:
-            a.axis("off")
-            continue
-        name, s = runs[i]
+    fig, axes = panel_grid(len(runs))
+    for a, (name, s) in zip(axes, runs):
         t = np.asarray(s["time"].values, float)
         for var, label, style in (("kinetic_energy", "kinetic", "-"), ("elastic_energy", "elastic", "-"),
                                   ("forcing_energy", "forcing E_F", "--"), ("viscous_energy", "viscous D", "--"),

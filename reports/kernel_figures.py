@@ -14,7 +14,7 @@ from analysis.forced import FORCING_K
 from analysis.literature import LITERATURE as L
 
 from .forced_figures import _k_ticks, spectrum_at
-from .style import PANEL_2x2, SINGLE, WIDE, new_figure, variant_styles
+from .style import PANEL_2x2, SINGLE, WIDE, new_figure, panel_grid, variant_styles
 
 THESIS_KERNELS = ("cubic_spline", "tuned_cubic", "gaussian", "wendland_c2")  # Figs. 7.5, 7.8, 7.10
 BEYOND_KERNELS = ("wendland_c2", "wendland_c4", "wendland_c6", "quintic_spline")
@@ -180,16 +180,8 @@ def radial_density_with_histogram(c):
 
 def q0_sweep(runs):
     """Fig. 7.3: R_rho for each spline point q0 (dashed at q0; the thesis: the peak sits at q = q0)."""
-    k = len(runs)
-    cols = 2 if k > 1 else 1
-    rows = int(np.ceil(k / cols))
-    fig, ax = new_figure((4.8 * cols, 3.6 * rows), rows, cols)
-    for i in range(rows * cols):
-        a = ax[i // cols, i % cols]
-        if i >= k:
-            a.axis("off")
-            continue
-        name, label, c, _ = runs[i]
+    fig, axes = panel_grid(len(runs))
+    for i, (a, (name, label, c, _)) in enumerate(zip(axes, runs)):
         q0 = float(c.attrs["q0"]) if c.attrs["kernel"] == "generalised_cubic" else 1.0
         _R(a, c, label=f"ours: peak at q = {float(c.attrs['q_peak']):.2f}")
         a.axvline(q0, color="k", ls="--", lw=1, label=f"q0 = {q0:g} (thesis: the peak)")

@@ -434,22 +434,18 @@ def _kernels_section(p, index):
             fig("kernels_anticlump", kc.anticlump, "R_rho with and without anti-clumping", use.get("anticlump")))
             if b], id="kernels-spline-point"),
         Section("The Wendland kernel (Section 7.3, Figs. 7.5–7.7)", [b for b in (
-            _figure("kernels_fig7_5", figs, rfigs, index, kc.fig7_5(), "Kernel shapes")
-            if "kernels_fig7_5" in figs else None,
+            fig("kernels_fig7_5", kc.fig7_5, "Kernel shapes"),
             fig("kernels_fig7_6", kc.fig7_6, "Particles and R_rho, Wendland", one.get("fig_7_6")),
             fig("kernels_fig7_7", kc.fig7_7, "Energy and spectra per kernel", use.get("fig_7_7"))) if b],
             id="kernels-wendland"),
         Section("The first derivative and the tensile instability (Section 7.4, Figs. 7.8–7.9)", [b for b in (
-            _figure("kernels_fig7_8", figs, rfigs, index, kc.fig7_8(), "Kernel derivatives")
-            if "kernels_fig7_8" in figs else None,
+            fig("kernels_fig7_8", kc.fig7_8, "Kernel derivatives"),
             fig("kernels_fig7_9", kc.fig7_9, "Cubic at h/dp 1.3, Wendland at h/dp 4", use.get("fig_7_9")),
             fig("kernels_tensile", kc.tensile, "Tensile-instability control", use.get("tensile"))) if b],
             id="kernels-derivative"),
         Section("Fourier transforms of the kernels (Section 7.5, Figs. 7.10–7.11)", [b for b in (
-            _figure("kernels_fig7_10", figs, rfigs, index, kc.fig7_10(), "Kernel Fourier transforms")
-            if "kernels_fig7_10" in figs else None,
-            _figure("kernels_fig7_11", figs, rfigs, index, kc.fig7_11(), "Sign maps of the generalised cubic")
-            if "kernels_fig7_11" in figs else None) if b], id="kernels-fourier"),
+            fig("kernels_fig7_10", kc.fig7_10, "Kernel Fourier transforms"),
+            fig("kernels_fig7_11", kc.fig7_11, "Sign maps of the generalised cubic")) if b], id="kernels-fourier"),
         Section("Beyond the thesis: Wendland C4, C6 and the quintic spline", [b for b in (
             fig("kernels_beyond", lambda r: kc.beyond(r, cost), "Higher-order kernels", use.get("beyond")),) if b],
             id="kernels-beyond"),

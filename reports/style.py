@@ -6,6 +6,7 @@ the PNG metadata, so a rerun on the same data gives the same bytes.
 from __future__ import annotations
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 
@@ -74,6 +75,17 @@ def new_figure(size=SINGLE, nrows=1, ncols=1, **kw):
     apply_style()
     fig, axes = plt.subplots(nrows, ncols, figsize=size, squeeze=False, **kw)
     return fig, axes
+
+
+def panel_grid(n, panel=(4.8, 3.6), max_cols=2):
+    """A figure of n panels, at most max_cols per row: (fig, [axes of the n panels]); the spare ones are off."""
+    cols = max(1, min(n, max_cols))
+    rows = int(np.ceil(n / cols)) if n else 1
+    fig, ax = new_figure((panel[0] * cols, panel[1] * rows), rows, cols)
+    flat = list(ax.ravel())
+    for a in flat[n:]:
+        a.axis("off")
+    return fig, flat[:n]
 
 
 def save_figure(fig, path):
