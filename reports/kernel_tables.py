@@ -39,6 +39,13 @@ def thesis_nu_ratio(a):
     return None
 
 
+# shorter column names for the HTML table (the CSV keeps the long ones)
+HEADERS = {"q0 (spline point)": "q0", "mean R_ρ, q < 0.25": "R_ρ, q < 0.25", "close pairs (nn < 0.5 Δp)": "nn < 0.5 Δp",
+           "ν_eff/ν ÷ Wendland C2": "ν_eff/ν ÷ C2", "thesis ÷ Wendland C2": "thesis ÷ C2",
+           "ns per particle-step": "ns / particle-step", "step cost ÷ Wendland C2": "step ÷ C2",
+           "cost per unit time ÷ Wendland C2": "per unit time ÷ C2"}
+
+
 def kernels_table(runs, cost):
     """``runs``: (name, label, clumping, summary, path); ``cost``: bench_kernels' JSON (dict). The Wendland C2
     run at h/dp 1.95 is the reference of the ratios, ours and the thesis'."""
@@ -52,11 +59,10 @@ def kernels_table(runs, cost):
         cr = cost.get("runs", {}).get(name, {})
         nu = float(sa.get("nu_eff_over_nu", math.nan))
         out.append({
-            "run": name, "label": label, "kernel": a["kernel"],
+            "run": name, "label": label,
             "q0 (spline point)": float(a["q0"]) if a["kernel"] == "generalised_cubic" else
             (1.0 if a["kernel"] == "cubic_spline" else math.nan),
-            "h/Δp": float(a["h_over_dp"]), "Δp/h": float(a["dp_over_h"]), "anti-clumping ε": float(a["anticlump"]),
-            "n": int(a["n_side"]),
+            "Δp/h": float(a["dp_over_h"]),
             "R_ρ peak q": float(a["q_peak"]), "R_ρ peak": float(a["R_peak"]), "mean R_ρ, q < 0.25": float(a["R_inner"]),
             "close pairs (nn < 0.5 Δp)": float(a["nn_close_fraction"]),
             "thesis R_ρ": thesis_clumping(a),

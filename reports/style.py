@@ -81,7 +81,7 @@ def panel_grid(n, panel=(4.8, 3.6), max_cols=2):
     """A figure of n panels, at most max_cols per row: (fig, [axes of the n panels]); the spare ones are off."""
     cols = max(1, min(n, max_cols))
     rows = int(np.ceil(n / cols)) if n else 1
-    fig, ax = new_figure((panel[0] * cols, panel[1] * rows), rows, cols)
+    fig, ax = new_figure((panel[0] * cols, panel[1] * rows), rows, cols, layout="constrained")
     flat = list(ax.ravel())
     for a in flat[n:]:
         a.axis("off")

@@ -45,12 +45,14 @@ def _peak(run):
 
 
 def _minimum_between(run, lo, hi):
+    """The q of the smallest R_rho strictly inside (lo, hi), or NaN when R_rho has no interior minimum there."""
     c = run[2]
     q, R = np.asarray(c["q"].values, float), np.asarray(c["R_rho"].values, float)
-    m = (q >= lo) & (q <= hi)
-    if not np.any(m):
+    idx = np.flatnonzero((q >= lo) & (q <= hi))
+    if idx.size < 3:
         return np.nan
-    return float(q[m][np.argmin(R[m])])
+    i = int(idx[np.argmin(R[idx])])
+    return float(q[i]) if idx[0] < i < idx[-1] else np.nan
 
 
 def reduction(runs):
@@ -77,7 +79,8 @@ def fig7_2(run):
     ok = abs(float(a["q_peak"]) - L["ch7_cubic_peak"].value) <= 0.15
     return (f"(a) Histogram of the pair separations and (b) R_ρ (7.1.1) of {_setting(run)} (cf. Fig. 7.2). Thesis: "
             f"peak at q {L['ch7_cubic_peak']}, minimum at q {L['ch7_cubic_min']} (about Δp/h). Ours: {_peak(run)}, "
-            f"minimum at q = {_f(qmin, '.2f')}, Δp/h = {float(a['dp_over_h']):.2f}: the thesis' clumping at q ≈ 1 is "
+            + (f"minimum at q = {qmin:.2f}" if isfinite(qmin) else "no minimum between q = 0.25 and the peak (R_ρ rises "
+                "to it)") + f", Δp/h = {float(a['dp_over_h']):.2f}: the thesis' clumping at q ≈ 1 is "
             f"{'reproduced' if ok else 'not reproduced'}.")
 
 
@@ -205,7 +208,9 @@ def fig7_7(runs):
     return (f"(a) Kinetic energy and (b) spectra at the common end time of the chapter's three kernels (cf. Fig. 7.7). "
             f"Thesis: {L['ch7_cascade']}; {L['ch7_cubic_halts']}; spectra leave k⁻³ at k̃ {L['ch7_dev_wendland']} "
             f"(Wendland) and {L['ch7_dev_cubic']} (cubics). Ours: " + "; ".join(parts)
-            + f". The largest energy at the end: {best}.")
+            + f". The largest energy at the end: {best}"
+            + (" — the Wendland kernel, as the thesis found." if best.startswith("Wendland") else
+               " — not the Wendland kernel, unlike the thesis."))
 
 
 def fig7_9(runs):

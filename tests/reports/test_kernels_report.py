@@ -104,6 +104,12 @@ def test_captions_state_the_verdicts_from_the_data(runs):
     t = kc.tensile([_with(cubic, h_over_dp=1.4625), _with(_r(runs["wendland"]), h_over_dp=1.95)])
     assert t.count("0.975") == 2
     assert "q_m = 0.67" in kc.fig7_8() and "cubic_spline 0.667" in kc.fig7_8()
+    # Fig. 7.7: the verdict names the run with the largest final energy (the thesis: the Wendland kernel)
+    w, c = _r(runs["wendland"]), _r(runs["cubic_noac"])
+    hi, lo = w[3].copy(), c[3].copy()
+    hi.attrs["kinetic_energy_end"], lo.attrs["kinetic_energy_end"] = 200.0, 150.0
+    assert "as the thesis found" in kc.fig7_7([(c[0], c[1], c[2], lo), (w[0], w[1], w[2], hi)])
+    assert "unlike the thesis" in kc.fig7_7([(c[0], c[1], c[2], hi), (w[0], w[1], w[2], lo)])
 
 
 def test_printed_condition_differs_from_the_exact_transform():

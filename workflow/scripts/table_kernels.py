@@ -10,7 +10,7 @@ import json
 from analysis.io import load_nc as load
 from reports import tables
 from reports.captions.kernels import run_label
-from reports.kernel_tables import kernels_table
+from reports.kernel_tables import HEADERS, kernels_table
 
 p, i = snakemake.params, snakemake.input
 cost = json.loads(open(i.cost).read())
@@ -18,4 +18,4 @@ rows = []
 for n, c, s, path in zip(p.names, i.clumping, i.summaries, p.paths):
     clumping = load(c)
     rows.append((n, run_label(clumping.attrs), clumping, load(s), path))
-tables.write_table(kernels_table(rows, cost), snakemake.output.csv, snakemake.output.html)
+tables.write_table(kernels_table(rows, cost), snakemake.output.csv, snakemake.output.html, headers=HEADERS)
