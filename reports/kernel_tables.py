@@ -68,6 +68,8 @@ def kernels_table(runs, cost):
             "thesis R_ρ": thesis_clumping(a),
             "ν_eff/ν": _pm(nu, float(sa.get("nu_eff_over_nu_std", math.nan))),
             "thesis ν_eff/ν": th.text if th is not None else "–",
+            "ν_eff": _pm(float(sa.get("nu_eff_mean", math.nan)), float(sa.get("nu_eff_std", math.nan))),
+            "thesis ν_eff": f"{th.value * float(sa['nu']):.3g} (ν = {float(sa['nu']):g})" if th is not None else "–",
             "ν_eff/ν ÷ Wendland C2": nu / ref_nu if ref_nu > 0 else math.nan,
             "thesis ÷ Wendland C2": (th.value / L["t61_nu_ratio_walls"].value) if th is not None else math.nan,
             "ns per particle-step": float(cr.get("ns_per_particle_step", math.nan)),

@@ -76,6 +76,9 @@ def test_table_puts_the_thesis_beside_ours(runs):
     assert df.loc["cubic_noac", "thesis ν_eff/ν"] == "3.4 ± 0.105" and df.loc["wendland", "thesis ν_eff/ν"] == "1.6 ± 0.042"
     assert df.loc["q150", "thesis ν_eff/ν"] == "–" and df.loc["hdp4", "thesis ν_eff/ν"] == "–"  # no Table 6.1 row
     assert df.loc["cubic_noac", "thesis ÷ Wendland C2"] == pytest.approx(3.4 / 1.6)
+    nu = runs["wendland"][3].attrs["nu"]
+    assert df.loc["wendland", "thesis ν_eff"] == f"{1.6 * nu:.3g} (ν = {nu:g})"
+    assert df.loc["wendland", "ν_eff"].startswith(f"{runs['wendland'][3].attrs['nu_eff_mean']:.4g}")
     ours = runs["cubic_noac"][3].attrs["nu_eff_over_nu"] / runs["wendland"][3].attrs["nu_eff_over_nu"]
     assert df.loc["cubic_noac", "ν_eff/ν ÷ Wendland C2"] == pytest.approx(ours)
     assert df.loc["wendland", "ν_eff/ν ÷ Wendland C2"] == pytest.approx(1.0)

@@ -65,14 +65,17 @@ def test_report_is_produced(smoke):
     assert "Profile smoke" in text
 
 
+# validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (10 + 3 periodic
+# + 7 sweeps + 2 spinning box), chapter 7 (Figs. 7.1-7.11, the anti-clumping and tensile-instability
+# comparisons, the kernels beyond the thesis)
+REPORT_IMAGES = 13 + 1 + 10 + 22 + 14
+
+
 def test_report_opens_offline(smoke):
     index = smoke["dir"] / "results" / "report" / "index.html"
     assert static_problems(index) == []
     imgs = references(index).imgs
-    # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (10 + 3 periodic
-    # + 7 sweeps + 2 spinning box), chapter 7 (Figs. 7.1-7.11, the anti-clumping and tensile-instability
-    # comparisons, the kernels beyond the thesis)
-    assert len(imgs) == 13 + 1 + 10 + 22 + 14
+    assert len(imgs) == REPORT_IMAGES
     for src in imgs:
         assert png_size(index.parent / src) is not None
 
@@ -95,7 +98,7 @@ def test_report_works_in_chromium(smoke):
     assert v["console_errors"] == [], v["console_errors"]
     assert v["failed_resources"] == [], v["failed_resources"]
     assert v["broken_links"] == [], v["broken_links"]
-    assert v["images"] == references(index).imgs and len(v["images"]) == 13 + 1 + 10 + 22
+    assert v["images"] == references(index).imgs and len(v["images"]) == REPORT_IMAGES
     assert v["ok"]
 
 

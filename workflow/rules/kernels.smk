@@ -58,14 +58,14 @@ rule plot_kernels:
 
 rule bench_kernels:
     """The cost per step of every run of the chapter's table at one size, one thread, in one process (medians of
-    interleaved rounds); all cores, so that no other job shares the machine while it times."""
+    interleaved rounds); it claims 2 cores, so that on a 2-core machine no other job shares it while it times."""
     output:
         KERNEL_BENCH_JSON,
     log:
         log_file("bench_kernels"),
     benchmark:
         bench_file("bench_kernels")
-    threads: workflow.cores
+    threads: 2
     params:
         names=[r["name"] for r in kernel_runs()],
         sets=[forced_overrides(r["name"]) for r in kernel_runs()],
