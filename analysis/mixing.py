@@ -1,0 +1,100 @@
+"""The local mixing measure of thesis Sec. 3.4.2 and the time scales read off its mean (Sec. 3.6.3).
+
+* ``mixing_measure``: M_a of (3.4.10)-(3.4.13) at every particle a for a length scale L;
+* ``mean_mixing``: the mean of M over all particles for several L (the curves of Fig. 3.12 at one time);
+* ``plateau_time``: the first time a curve <M>(t) reaches a given fraction of its maximum;
+* ``initial_slope``: the least-squares slope of <M>(t) over t <= t_max.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+__all__ = ["colour_counts", "mixing_measure", "mean_mixing", "plateau_time", "initial_slope"]
+
+
+def _colours(colour, n_colours):
+    colour = np.asarray(colour)
+    if colour.size and (colour.min() < 0 or not np.issubdtype(colour.dtype, np.integer)):
+        raise ValueError("colours must be non-negative integers 0 .. C-1")
+    C = int(colour.max()) + 1 if n_colours is None else int(n_colours)
+    if colour.size and colour.max() >= C:
+        raise ValueError(f"colour {colour.max()} is not below n_colours = {C}")
+    if C < 2:
+        raise ValueError("the mixing measure needs at least two colours")
+    return colour, C
+
+
+def colour_counts(x, y, colour, L, n_colours=None):
+    """n_i(r_a): the number of particles of each colour i within distance L of each particle a (distance <= L,
+    the particle itself included), an (N, C) integer array; one k-d tree per colour."""
+    colour, C = _colours(colour, n_colours)
+    pts = np.column_stack([np.asarray(x, float), np.asarray(y, float)])
+    n = np.zeros((len(pts), C), dtype=np.int64)
+    for i in range(C):
+        sel = colour == i
+        if sel.any():
+            n[:, i] = cKDTree(pts[sel]).query_ball_point(pts, float(L), return_length=True, workers=-1)
+    return n
+
+
+def mixing_measure(x, y, colour, L, n_colours=None):
+    """M_a = (s_L . s_g - M_min) / (1 - M_min) of thesis (3.4.10) at every particle, for length scale L.
+
+    s_L = (n_1/N_1, ..., n_C/N_C) / |.| (3.4.11), with n_i the particles of colour i within distance L of the
+    particle (itself included, so every sub-region is non-empty) and N_i the global count of colour i;
+    s_g = (1, ..., 1)/sqrt(C) (3.4.12); M_min = 1/sqrt(C) (3.4.13). ``colour`` holds integers 0 .. C-1,
+    C = ``n_colours`` or max(colour) + 1; every colour must be present (N_i > 0). M = 0: only one colour in the
+    sub-region; M = 1: the local colour ratios equal the global ones."""
+    colour, C = _colours(colour, n_colours)
+    N = np.bincount(colour, minlength=C).astype(float)
+    if np.any(N == 0):
+        raise ValueError(f"every colour must be present; counts {N.astype(int).tolist()}")
+    r = colour_counts(x, y, colour, L, C) / N
+    dot = r.sum(axis=1) / (np.sqrt(C) * np.sqrt((r * r).sum(axis=1)))
+    m_min = 1.0 / np.sqrt(C)
+    return (dot - m_min) / (1.0 - m_min)
+
+
+def mean_mixing(x, y, colour, lengths, n_colours=None):
+    """The mean of M (3.4.10) over all particles for each length scale in ``lengths`` (an array)."""
+    return np.array([np.mean(mixing_measure(x, y, colour, L, n_colours)) for L in np.atleast_1d(lengths)])
+
+
+def plateau_time(t, m, fraction=0.95, reference="max", from_start=False):
+    """The first time the curve m(t) reaches ``fraction`` of its plateau value, by linear interpolation between
+    the two samples that bracket the first crossing.
+
+    The plateau value m_p is max(m) (``reference="max"``) or the last sample (``reference="final"``). The
+    threshold is fraction * m_p, or, with ``from_start``, m[0] + fraction (m_p - m[0]) (the fraction of the
+    rise, for curves that start above 0 as the thesis' inner-region colouring). Returns t[0] if m[0] is
+    already at the threshold and NaN if the curve never reaches it (possible only with "final")."""
+    t = np.asarray(t, float)
+    m = np.asarray(m, float)
+    if t.shape != m.shape or t.ndim != 1 or len(t) < 2:
+        raise ValueError("t and m must be 1D arrays of the same length >= 2")
+    if reference == "max":
+        mp = np.max(m)
+    elif reference == "final":
+        mp = m[-1]
+    else:
+        raise ValueError(f"reference must be 'max' or 'final', got {reference!r}")
+    base = m[0] if from_start else 0.0
+    thr = base + float(fraction) * (mp - base)
+    above = np.nonzero(m >= thr)[0]
+    if len(above) == 0:
+        return float("nan")
+    k = above[0]
+    if k == 0:
+        return float(t[0])
+    return float(t[k - 1] + (thr - m[k - 1]) * (t[k] - t[k - 1]) / (m[k] - m[k - 1]))
+
+
+def initial_slope(t, m, t_max):
+    """The least-squares slope of m against t over the samples with t <= t_max (at least two)."""
+    t = np.asarray(t, float)
+    m = np.asarray(m, float)
+    sel = t <= float(t_max)
+    if sel.sum() < 2:
+        raise ValueError("fewer than two samples with t <= t_max")
+    return float(np.polyfit(t[sel], m[sel], 1)[0])
