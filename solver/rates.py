@@ -65,6 +65,13 @@ def artificial_viscosity(code, vdr, r, r2, rhoa, rhob, ca, cb, h, visc_a, visc_e
 
 
 @njit(inline="always", cache=True)
+def morris_coefficient(visc_a, rhoa, rhob, F):
+    """f of Morris' form (2.5.19) with mu = rho nu: dv_a/dt += m_b f v_ab, f = nu (rho_a + rho_b) F / (rho_a rho_b)
+    (visc_a = nu or its lattice calibration; F the kernel gradient factor, grad_a W_ab = F r_ab)."""
+    return visc_a * (rhoa + rhob) * F / (rhoa * rhob)
+
+
+@njit(inline="always", cache=True)
 def kernel_scales(kcode, h):
     """(S h)^2 (S the kernel's support in h, 2 or 3), 1/h and 1/h^4 of a kernel of smoothing length h: the support
     test, q = r/h and the factor of kernel_gradient_factor (which returns h^4 F). (2h)^2 is 4 h^2 bit for bit."""
@@ -325,7 +332,7 @@ def full_rates_loop(walls, ac, shift, wallpow, varh=False):
                                 beta_b = wall_beta(plane_nx[g], plane_ny[g], plane_c[g], x[b], y[b], xa, ya, beta_max)
                         if morris:
                             # (2.5.19) with mu = rho nu
-                            f = vpar * (rhoa + rhob) * F / (rhoa * rhob)  # visc_a = nu (or its lattice calibration)
+                            f = morris_coefficient(vpar, rhoa, rhob, F)  # visc_a = nu (or its lattice calibration)
                             fa = mb * f * beta_a
                             svx += fa * dvx
                             svy += fa * dvy
