@@ -31,7 +31,8 @@ DIAG_META = {
     "wall_energy": ("energy", "cumulative work of moving walls and sliding lids on the fluid"),
     "anticlump_energy": ("energy", "cumulative work of the anti-clumping force (2.10.1) on the fluid"),
     "shifting_energy": ("energy", "cumulative kinetic + elastic energy change made by particle shifting"),
-    "total_energy": ("energy", "kinetic + elastic + viscous + smoothing - external - wall - anticlump - shifting"),
+    "total_energy": ("energy", "kinetic + elastic + viscous + smoothing - external - wall - anticlump - shifting - "
+                                "boundary (boundary-force particles)"),
     "energy_residual": ("energy", "total_energy(t) - total_energy(0): what the booked terms do not explain "
                                   "(time discretisation only)"),
     "momentum_x": ("momentum", "fluid linear momentum, x"),
@@ -46,6 +47,11 @@ DIAG_META = {
     "forcing_power": ("power", "power of the forcing on the fluid in the last step, sum m F . v (Fig. 6.3a; forced "
                                "scenes only)"),
     "forcing_energy": ("energy", "cumulative work of the forcing on the fluid, E_F (Fig. 6.3b; forced scenes only)"),
+    # boundary-force particles (Section 2.6, solver/boundary_force.py)
+    "boundary_power": ("power", "power of the boundary-force particles' repulsion (2.6.1) on the fluid in the last "
+                                "step, sum m f . v (scenes with boundary-force particles only)"),
+    "boundary_energy": ("energy", "cumulative work of the boundary-force particles' repulsion (2.6.1) on the fluid, "
+                                  "subtracted in total_energy (scenes with boundary-force particles only)"),
     # the spinning box (Section 6.6, solver/frame.py)
     "frame_power": ("power", "power of the frame acceleration (Coriolis, centrifugal, Euler) on the fluid in the "
                              "last step, sum m a_frame . v (rotating frame only)"),

@@ -279,7 +279,8 @@ class Runner:
             "python_version": sys.version.split()[0],
             "units_length": s.setup.units["length"], "units_time": s.setup.units["time"],
             "fluid_mass": s.fluid_mass,
-        } | self.forcing_attrs() | dict(s.setup.attrs)
+        } | self.forcing_attrs() | ({"n_boundary_force": s.bforce.n} if s.bforce is not None else {}) \
+            | dict(s.setup.attrs)
 
     def forcing_attrs(self):
         f = self.sim.forcing

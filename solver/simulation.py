@@ -36,6 +36,7 @@ import numpy as np
 from numba import njit
 
 from . import rates
+from .boundary_force import BoundaryForce
 from .eos import Tait, eos_fields
 from .errors import InputError, NumericalFailure
 from .kernels import KERNEL_CODES, KERNEL_SUPPORT, kernel_value
@@ -182,6 +183,9 @@ REAL_FLOAT = ("u0", "v0", "ax", "ay", "drho", "xw0", "yw0",
 SHIFT_SAFETY = 0.9  # shifting's kappa at most this fraction of the stability bound 2 / max (kh)^2 W^(kh)
 TEMP_FLOAT = ("avx", "avy", "acx", "acy", "wpp", "wpv")  # parts of one step's rates (not migrated)
 FORCING_FLOAT = ("afx", "afy", "bax", "bay")  # the forcing and the body acceleration of this step
+# the boundary-force particles' repulsion, viscous acceleration, wall viscous power and min N of this step (only
+# allocated when the scene has them)
+BFORCE_FLOAT = ("brx", "bry", "bvx", "bvy", "bpw", "bnm")
 SHARED_FLOAT = ("x", "y", "u", "v", "rho", "m", "p", "pr2", "cs",  # arrays that also hold ghosts
                 "hs", "omega")  # per-particle h (2.8.1) and Omega (6.3.10) of a variable-h run
 INT_FIELDS = ("kind", "id", "group")
@@ -302,6 +306,9 @@ class Simulation:
             if periodic and length < 2 * self.margin:
                 raise InputError(f"the periodic {name} length {length:.4g} is shorter than twice the ghost margin "
                                  f"{self.support:g}h(1+skin) = {self.margin:.4g} ({p['kernel']})")
+        # boundary-force particles (Section 2.6, solver/boundary_force.py): every rank holds them all
+        self.bforce = None if setup.boundary_particles is None else \
+            BoundaryForce(setup.boundary_particles, setup, p, self.support, self.h_cap)
         self.domain = self._decompose(setup)
         self._allocate(setup)
 
@@ -317,6 +324,10 @@ class Simulation:
         self.body_energy = 0.0  # the body acceleration's work
         self.powers = np.zeros(3)  # (pressure, viscous, forcing) power of the last step
         self.body_pow = 0.0  # the body acceleration's power in the last step
+        self.boundary_energy = 0.0  # the work of the boundary-force particles' repulsion (2.6.1)
+        self.boundary_pow = 0.0  # its power in the last step
+        self._bf_wall_pow = 0.0  # the viscous power of the boundary-force particles' walls at the last evaluation
+        self._bf_nmin = math.inf  # min N of the repelling pairs at the last evaluation (2.7.14)
         self.last_dt = 0.0
         self.dt_limiter = ""
         self.n_pairs = 0
@@ -369,7 +380,8 @@ class Simulation:
         owned particles."""
         n = getattr(self, "n_real", 0)
         old = getattr(self, "cap", 0)
-        spec = [(f, np.float64) for f in SHARED_FLOAT + REAL_FLOAT + TEMP_FLOAT + FORCING_FLOAT] + \
+        bf = BFORCE_FLOAT if getattr(self, "bforce", None) is not None else ()
+        spec = [(f, np.float64) for f in SHARED_FLOAT + REAL_FLOAT + TEMP_FLOAT + FORCING_FLOAT + bf] + \
             [("kind", np.int8), ("id", np.int64), ("group", np.int16), ("kind_all", np.int8), ("bplane", np.int64)]
         for name, dt in spec:
             new = np.zeros(cap, dt)
@@ -625,6 +637,9 @@ class Simulation:
             lim["viscous (2.7.13)"] = p["visc_factor"] * h ** 2 / nu_eff
         if amax > 0:
             lim["force"] = p["force_factor"] * math.sqrt(h / amax)
+        if self.bforce is not None and math.isfinite(self._bf_nmin):
+            # (2.7.14) dt3 = min N / (0.1 c_s): boundary_dt_factor (10 as printed) min N / c0 over the repelling pairs
+            lim["boundary (2.7.14)"] = self.bforce.dt_factor * self._bf_nmin / self.eos.c0
         return lim
 
     def next_dt(self):
@@ -662,6 +677,15 @@ class Simulation:
         pt, pv, pa, pf, p_forcing, p_body = (float(t_) for t_ in
                                              self.comm.sum(np.array([pt, pv, pa, pf, p_forcing, p_body])))
         self.powers = np.array([pt - pv - pa - pf - p_forcing - p_body, pv, p_forcing])
+        if self.bforce is not None:
+            # the repulsion (2.6.1) with the time-centred velocity, booked as boundary_energy; the boundary particles'
+            # viscous force is in avx (so in pv) and its wall part joins the moving walls' (docs/energy.md)
+            p_rep = float(self.comm.sum(body_power(n, self.kind, self.m, self.u0, self.v0, self.u, self.v,
+                                                   self.brx, self.bry)))
+            self.powers[0] -= p_rep
+            self.boundary_pow = p_rep
+            self.boundary_energy += dt * p_rep
+            p_wall_viscous += self._bf_wall_pow
         self.forcing_energy += dt * p_forcing
         self.body_energy += dt * p_body
         self.body_pow = p_body
@@ -704,6 +728,24 @@ class Simulation:
         if self.body is not None:
             self.body.evaluate(n, self.x, self.y, self.u, self.v, self.kind, t, self.bax, self.bay)
             add_forcing(n, self.kind, self.ax, self.ay, self.bax, self.bay)
+        if self.bforce is not None:
+            self._boundary_forces(t)
+
+    def _boundary_forces(self, t):
+        """The boundary-force particles (Section 2.6) placed at time t (rotating groups by the accumulated
+        _wall_angle) acting on the owned fluid at the current positions and velocities: the repulsion into ax, ay,
+        the viscous part into ax, ay and avx, avy; the walls' viscous power and min N (2.7.14), over all ranks."""
+        n = self.n_real
+        bf = self.bforce
+        bf.place(t, self._wall_angle)
+        bf.evaluate(self, n, (self.brx, self.bry, self.bvx, self.bvy, self.bpw, self.bnm))
+        add_forcing(n, self.kind, self.ax, self.ay, self.brx, self.bry)
+        add_forcing(n, self.kind, self.ax, self.ay, self.bvx, self.bvy)
+        add_forcing(n, self.kind, self.avx, self.avy, self.bvx, self.bvy)
+        f = self.kind[:n] == FLUID
+        self._bf_wall_pow = float(self.comm.sum(float(np.sum(self.bpw[:n][f]))))
+        nmin = -float(self.comm.max(-float(np.min(self.bnm[:n], initial=math.inf))))
+        self._bf_nmin = nmin if nmin < 1e299 else math.inf  # 1e300: no repelling pair
 
     def _end_of_step_density(self, dt):
         """Ghosts (rebuilt if due), then (2.7.11) with D(r^1, v^1) (walls keep continuity under summation
@@ -744,6 +786,13 @@ class Simulation:
                                    self.n_steps, self.time)
         if out:
             raise NumericalFailure(f"{out} fluid particles left the domain", self.n_steps, self.time)
+        if self.setup.solid_test is not None:
+            n = self.n_real
+            f = self.kind[:n] == FLUID
+            inside = int(self.comm.sum(float(np.count_nonzero(
+                self.setup.solid_test(self.x[:n][f], self.y[:n][f], self.time)))))
+            if inside:
+                raise NumericalFailure(f"{inside} fluid particles entered a wall", self.n_steps, self.time)
         if vmax > self.eos.c0:
             raise NumericalFailure(f"max speed {vmax:.3g} exceeds the sound speed {self.eos.c0:.3g} (Mach > 1)",
                                    self.n_steps, self.time)
@@ -783,7 +832,7 @@ class Simulation:
             float(np.sum(rho)), float(rho.shape[0])]))
         ke, el, mx, my, am, rsum, count = (float(t) for t in sums)
         total = ke + el + self.viscous_energy + self.smoothing_energy - self.external_energy - self.wall_energy \
-            - self.anticlump_energy - self.shifting_energy
+            - self.anticlump_energy - self.shifting_energy - self.boundary_energy
         derr = float(self.comm.max(float(np.max(np.abs(rho / self.rho_fluid - 1.0))) if rho.shape[0] else 0.0))
         return {
             "kinetic_energy": ke,
@@ -805,7 +854,9 @@ class Simulation:
             "pressure_power": float(self.powers[0]),
             "viscous_power": float(self.powers[1]),
         } | ({"forcing_power": float(self.powers[2]), "forcing_energy": self.forcing_energy}
-             if self.forcing is not None else {}) | self._body_diagnostics()
+             if self.forcing is not None else {}) | self._body_diagnostics() | \
+            ({"boundary_power": self.boundary_pow, "boundary_energy": self.boundary_energy}
+             if self.bforce is not None else {})
 
     def _body_diagnostics(self):
         """The body acceleration's power and work, and the scene's functions of time (e.g. the frame angle)."""
@@ -845,7 +896,10 @@ class Simulation:
                          self.smoothing_energy, self.last_dt, self.wall_energy, self.anticlump_energy,
                          self.shifting_energy, self.energy0, self.forcing_energy, *self.powers,
                          self.body_energy, self.body_pow]
-                        + ([self.h_built] if self.variable_h else []))
+                        + ([self.h_built] if self.variable_h else [])
+                        # appended: older layouts end before them (read as zero)
+                        + [self.boundary_energy]
+                        + ([self.boundary_pow, self._bf_wall_pow, self._bf_nmin] if self.bforce is not None else []))
 
     def _wall_angles(self):
         return np.array([self._wall_angle.get(g, 0.0) for g in range(len(self.setup.wall_motions))])
@@ -898,6 +952,10 @@ class Simulation:
         if self.variable_h:  # the list radius of the last rebuild, which the rebuild schedule depends on
             self.h_built = float(s[16])
             self._set_list_radius()
+        k = 17 if self.variable_h else 16
+        self.boundary_energy = float(s[k]) if s.shape[0] > k else 0.0
+        if self.bforce is not None and s.shape[0] > k + 3:
+            self.boundary_pow, self._bf_wall_pow, self._bf_nmin = map(float, s[k + 1:k + 4])
         if self.forcing is not None and "forcing_a" in d:
             self.forcing.load_state(d)
         self._wall_angle = {g: float(a) for g, a in enumerate(d["wall_angles"])}

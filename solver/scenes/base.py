@@ -62,6 +62,11 @@ class SceneSetup:
     attrs: dict = field(default_factory=dict)  # extra global attributes of the run file (str, int or float values)
     fixed_dt: float = 0.0  # a time step the scene prescribes (0 = adaptive); the `dt` key overrides it
     units: dict = field(default_factory=lambda: {"length": "1", "time": "1", "velocity": "1", "density": "1"})
+    # boundary-force particles (solver/boundary_force.BoundaryParticles, Section 2.6), or None: no boundary code runs
+    boundary_particles: object = None
+    # (x, y, t) -> bool array: which of the given fluid positions are inside a solid (a guard, checked with the
+    # others; a True stops the run), or None
+    solid_test: object = None
 
     def __post_init__(self):
         n = self.x.shape[0]

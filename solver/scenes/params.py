@@ -172,6 +172,13 @@ COMMON = [
        "for the kernel support, max(4, ceil(support h_over_dp)) with support 2h (3h for quintic_spline), so 4 for "
        "the 2h kernels up to h_over_dp 2 and 6 for quintic_spline at 1.95; fewer than the support needs is an error",
        int, minimum=1, nullable=True),
+    # boundary-force particles (Section 2.6): every scene takes these keys, they act only on scenes with them
+    _p("boundary_beta", 0.02, "-", "strength of the boundary-force particles (2.6.4), whose beta the thesis leaves "
+       "undefined: Monaghan & Kos's beta = boundary_beta c0^2 / N (PySPH's 0.02); acts only on scenes with "
+       "boundary-force particles", float, minimum=0.0),
+    _p("boundary_dt_factor", 10.0, "-", "time step of the boundary-force particles (2.7.14): dt = boundary_dt_factor "
+       "min N / c0 over the repelling pairs; 10 is the printed N / (0.1 c_s); acts only on scenes with boundary-force "
+       "particles", float, minimum=0.0, exclusive_minimum=True),
 ]
 
 

@@ -1,12 +1,34 @@
 """Boundary-force particles (Section 2.6, eqs 2.6.1-2.6.4, Fig. 2.2; time step 2.7.14): solver/boundary_force.py."""
+import json
 import math
+import sys
+from pathlib import Path
 
+import numba
 import numpy as np
 import pytest
 
 from solver import boundary_force as bfm
-from solver.errors import InputError
-from solver.scenes.base import WallMotion
+from solver.errors import InputError, NumericalFailure
+from solver.scenes import SCENES
+from solver.scenes.base import SceneSetup, WallMotion, lattice
+from solver.scenes.params import resolve
+from solver.simulation import Simulation
+
+from sph_helpers import mpiexec, run_mpi
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def _params(**kw):
+    return resolve("lid_driven_cavity", SCENES["lid_driven_cavity"].params, {"nx": 20, **kw})
+
+
+def _setup(xf, yf, uf, vf, dp, wall, motions, domain, periodic=(False, False), nu=0.01, solid_test=None):
+    n = xf.size
+    return SceneSetup(x=xf, y=yf, u=uf, v=vf, rho=np.ones(n), m=np.full(n, dp * dp), kind=np.zeros(n, np.int8),
+                      dp=dp, rho_fluid=1.0, velocity_scale=1.0, nu=nu, domain=domain, periodic=periodic,
+                      wall_motions=motions, boundary_particles=wall, solid_test=solid_test)
 
 
 def _triangle(centre, radius, angle0=math.pi / 2):
@@ -24,6 +46,12 @@ def _inside_polygon(x, y, v, margin=0.0):
         d = (q - p) / np.hypot(*(q - p))
         inside &= s * (d[0] * (y - p[1]) - d[1] * (x - p[0])) > margin  # left of each side (ccw)
     return inside
+
+
+def _rotated(v, centre, theta):
+    c, s = math.cos(theta), math.sin(theta)
+    d = v - np.asarray(centre)
+    return np.asarray(centre) + np.stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]], axis=1)
 
 
 # ---------------------------------------------------------------- (6) the printed F(y), G(x)
@@ -163,3 +191,215 @@ def test_convex_corner_force_is_continuous_and_points_out_of_the_tip():
             rx, ry, *_ = _forces_on(pts[:, 0], pts[:, 1], cam)
             assert np.hypot(rx[1] - rx[0], ry[1] - ry[0]) < 1e-7 * np.hypot(rx[0], ry[0])
             assert rx[0] * n[0] + ry[0] * n[1] > 0.99 * np.hypot(rx[0], ry[0])
+
+
+# ---------------------------------------------------------------- (1) a block thrown at a wall
+def _thrown_block(dt):
+    dp = 0.05
+    xf, yf = lattice(4, 4, dp, 0.4, 0.3)
+    n = xf.size
+    wall = bfm.polygon_particles([(-0.5, -1.0), (1.5, -1.0), (1.5, 0.0), (-0.5, 0.0)], dp, 0, outward=True)
+    sim = Simulation(_setup(xf, yf, np.zeros(n), np.full(n, -1.0), dp, wall, [WallMotion()], (-0.5, 1.5, -0.5, 1.5)),
+                     _params(dt=dt))
+    ke0 = sim.diagnostics()["kinetic_energy"]
+    ymin = 1.0
+    limits = set()
+    while sim.time < 0.9:
+        limits |= set(sim.timestep_limits())
+        sim.step(sim.next_dt())
+        ymin = min(ymin, float(sim.y[:sim.n_real].min()))
+    return sim, ke0, ymin, limits
+
+
+def test_block_thrown_at_a_wall_is_reflected_without_crossing_it_and_the_ledger_closes():
+    """A 4 x 4 block at speed U = 0.1 c0 onto a straight wall of boundary-force particles: it stops short of the
+    wall and goes back; the ledger closes to the time discretisation (second order in dt)."""
+    dp = 0.05
+    res = []
+    for dt in (0.0039, 0.00195):  # 0.0039 = the Courant step 0.8 h / 2 c0
+        sim, ke0, ymin, limits = _thrown_block(dt)
+        d = sim.diagnostics()
+        p = sim.particles()
+        print(f"dt {dt}: closest approach {ymin / dp:.3f} dp; residual / KE0 {d['energy_residual'] / ke0:.2e}, "
+              f"boundary_energy / KE0 {d['boundary_energy'] / ke0:.2e}, viscous {d['viscous_energy'] / ke0:.3f}")
+        assert ymin > 0.5 * dp  # measured 0.69 dp
+        assert np.all(p["v"] > 0)  # every particle is on its way back
+        assert abs(d["energy_residual"]) < 1e-3 * ke0  # measured 3.3e-4, 8.3e-5
+        assert d["boundary_energy"] != 0.0 and d["viscous_energy"] > 0
+        assert "boundary (2.7.14)" in limits
+        res.append(abs(d["energy_residual"]))
+    assert res[1] < res[0] / 3.0
+
+
+# ---------------------------------------------------------------- (2) a block at rest in a box
+def test_fluid_at_rest_in_a_box_of_boundary_force_walls_stays_at_rest():
+    n = 12
+    dp = 1.0 / n
+    xf, yf = lattice(n, n, dp)
+    wall = bfm.polygon_particles([(0, 0), (1, 0), (1, 1), (0, 1)], dp, 0, outward=False)
+    z = np.zeros(xf.size)
+    sim = Simulation(_setup(xf, yf, z, z, dp, wall, [WallMotion()], (0.0, 1.0, 0.0, 1.0)), _params())
+    c0 = sim.eos.c0
+    ke, vmax = [], []
+    for t_end in (1.0, 2.0, 3.0):
+        v = 0.0
+        while sim.time < t_end:
+            sim.step(sim.next_dt())
+            v = max(v, sim._scan[3])
+        ke.append(sim.diagnostics()["kinetic_energy"])
+        vmax.append(v)
+    d = sim.diagnostics()
+    print("max speed / c0 per unit time", [f"{v / c0:.2e}" for v in vmax], "KE", [f"{k:.2e}" for k in ke])
+    assert vmax[0] < 0.06 * c0  # the initial adjustment: the first rows are pushed off the walls
+    assert vmax[2] < 0.6 * vmax[0] and vmax[2] < 0.02 * c0  # decays
+    assert abs(d["energy_residual"]) < 1e-3 * abs(d["boundary_energy"])
+    p = sim.particles()
+    assert min(p["x"].min(), p["y"].min(), 1 - p["x"].max(), 1 - p["y"].max()) > 0.3 * dp
+
+
+# ---------------------------------------------------------------- (3) the tip of a convex corner holds
+@pytest.mark.parametrize("direction", [90.0, 45.0, 135.0, 60.0, 10.0])
+def test_particles_thrown_at_a_triangle_tip_never_enter_it(direction):
+    dp = 0.05
+    tri = _triangle((0.5, 0.5), 0.3)
+    tip = tri[0]
+    th = math.radians(direction)
+    start = tip + 0.2 * np.array([math.cos(th), math.sin(th)])
+    cam = bfm.polygon_particles(tri, dp, 0, outward=True)
+    setup = _setup(np.array([start[0]]), np.array([start[1]]), np.array([-math.cos(th)]), np.array([-math.sin(th)]),
+                   dp, cam, [WallMotion()], (-0.5, 1.5, -0.5, 1.5),
+                   solid_test=lambda x, y, t: _inside_polygon(x, y, tri))
+    sim = Simulation(setup, _params())
+    dmin = 1.0
+    while sim.time < 0.5:
+        sim.step(sim.next_dt())  # the solid_test guard raises if the particle gets inside
+        dmin = min(dmin, math.hypot(sim.x[0] - tip[0], sim.y[0] - tip[1]))
+    assert dmin > 0.3 * dp
+    # it went back out: moving away from the tip
+    assert (sim.x[0] - tip[0]) * sim.u[0] + (sim.y[0] - tip[1]) * sim.v[0] > 0
+
+
+def test_solid_test_guard_stops_the_run():
+    dp = 0.05
+    tri = _triangle((0.5, 0.5), 0.3)
+    setup = _setup(np.array([0.5]), np.array([0.5]), np.zeros(1), np.zeros(1), dp,
+                   bfm.polygon_particles(tri, dp, 0), [WallMotion()], (-0.5, 1.5, -0.5, 1.5),
+                   solid_test=lambda x, y, t: _inside_polygon(x, y, tri))
+    sim = Simulation(setup, _params())
+    with pytest.raises(NumericalFailure, match="1 fluid particles entered a wall"):
+        sim.step(1e-4)
+
+
+# ---------------------------------------------------------------- (4) a rotating cam in fluid at rest
+def _rotating_cam(n=24, omega=4.0, radius=0.25, spacing_factor=1.0):
+    dp = 1.0 / n
+    centre = (0.5, 0.5)
+    tri = _triangle(centre, radius)
+    xf, yf = lattice(n, n, dp)
+    keep = ~_inside_polygon(xf, yf, tri, margin=-0.5 * dp)  # a gap of dp/2 at least from the cam
+    xf, yf = xf[keep], yf[keep]
+    z = np.zeros(xf.size)
+    cam = bfm.polygon_particles(tri, spacing_factor * dp, 0, outward=True)
+    solid = lambda x, y, t, sim=None: _inside_polygon(x, y, _rotated(tri, centre, solid.angle()))  # noqa: E731
+    setup = _setup(xf, yf, z, z, dp, cam, [WallMotion("rotate", centre=centre, omega=omega)], (0.0, 1.0, 0.0, 1.0),
+                   periodic=(True, True), solid_test=solid)
+    return setup, tri, centre, solid
+
+
+def test_rotating_cam_keeps_the_fluid_out_and_the_ledger_closes():
+    setup, tri, centre, solid = _rotating_cam()
+    sim = Simulation(setup, _params())
+    solid.angle = lambda: sim._wall_angle.get(0, 0.0)
+    t_end = (math.pi / 3) / 4.0  # a sixth of a turn at omega = 4 (tip speed 1 = U, c0 = 10)
+    while sim.time < t_end - 1e-12:
+        sim.step(min(sim.next_dt(), t_end - sim.time))  # the solid_test guard checks every step
+    d = sim.diagnostics()
+    assert sim._wall_angle[0] == pytest.approx(math.pi / 3)
+    p = sim.particles()
+    assert not np.any(_inside_polygon(p["x"], p["y"], _rotated(tri, centre, math.pi / 3), margin=-0.2 / 24))
+    print(f"wall {d['wall_energy']:.3e} boundary {d['boundary_energy']:.3e} KE {d['kinetic_energy']:.3e} "
+          f"residual {d['energy_residual']:.2e}")
+    assert d["wall_energy"] > 0 and d["boundary_energy"] != 0
+    scale = d["wall_energy"] + abs(d["boundary_energy"])
+    assert abs(d["energy_residual"]) < 1e-3 * scale
+
+
+# ---------------------------------------------------------------- (8) threads; checkpoints
+def _short_cam_run(steps=30):
+    setup, tri, centre, solid = _rotating_cam(n=20)
+    sim = Simulation(setup, _params())
+    solid.angle = lambda: sim._wall_angle.get(0, 0.0)
+    for _ in range(steps):
+        sim.step(sim.next_dt())
+    return sim
+
+
+def test_one_thread_equals_two_threads_bitwise():
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("one numba thread only")
+    was = numba.get_num_threads()
+    try:
+        out = []
+        for threads in (1, 2):
+            numba.set_num_threads(threads)
+            sim = _short_cam_run()
+            p = sim.particles()
+            out.append((p, sim.diagnostics()))
+    finally:
+        numba.set_num_threads(was)
+    for k in ("x", "y", "u", "v", "rho"):
+        assert np.array_equal(out[0][0][k], out[1][0][k]), k
+    assert out[0][1] == out[1][1]
+
+
+def test_state_roundtrip_resumes_bitwise_and_keeps_boundary_energy():
+    sim = _short_cam_run(10)
+    state = sim.state_dict()
+    ref = _short_cam_run(10)
+    for _ in range(10):
+        ref.step(ref.next_dt())
+    sim2 = _short_cam_run(0)
+    sim2.load_state_dict(state)
+    assert sim2.boundary_energy == sim.boundary_energy != 0.0
+    for _ in range(10):
+        sim2.step(sim2.next_dt())
+    a, b = ref.particles(), sim2.particles()
+    for k in ("x", "y", "u", "v", "rho"):
+        assert np.array_equal(a[k], b[k]), k
+    assert ref.diagnostics()["energy_residual"] == sim2.diagnostics()["energy_residual"]
+
+
+# ---------------------------------------------------------------- (7) MPI: 2 ranks = 1 rank
+MPI_SCRIPT = """
+import json, sys
+sys.path[:0] = [{tests!r}, {repo!r}]
+import numpy as np
+import test_solver_boundary_force as t
+from solver.simulation import Simulation
+from solver import parallel
+setup, tri, centre, solid = t._rotating_cam(n=20)
+sim = Simulation(setup, t._params(decomposition={dec!r}), comm=parallel.world())
+solid.angle = lambda: sim._wall_angle.get(0, 0.0)
+for _ in range(40):
+    sim.step(sim.next_dt())
+d = sim.diagnostics()
+p = sim.particles()
+if sim.comm.is_root:
+    print(json.dumps({{"diag": d, "x": p["x"].tolist(), "y": p["y"].tolist(), "u": p["u"].tolist()}}))
+"""
+
+
+@pytest.mark.skipif(mpiexec() is None, reason="no mpiexec")
+def test_two_ranks_equal_one(tmp_path):
+    res = {}
+    for ranks, dec in ((1, "auto"), (2, "2x1")):
+        script = tmp_path / f"run{ranks}.py"
+        script.write_text(MPI_SCRIPT.format(tests=str(Path(__file__).parent), repo=str(REPO), dec=dec))
+        out = run_mpi(ranks, [sys.executable, str(script)], tmp_path)
+        assert out.returncode == 0, out.stderr[-3000:]
+        res[ranks] = json.loads(out.stdout.strip().splitlines()[-1])
+    a, b = res[1], res[2]
+    for k in ("x", "y", "u"):
+        np.testing.assert_allclose(a[k], b[k], rtol=0, atol=1e-10)
+    for k in ("kinetic_energy", "wall_energy", "boundary_energy", "energy_residual"):
+        assert a["diag"][k] == pytest.approx(b["diag"][k], rel=1e-8, abs=1e-14), k

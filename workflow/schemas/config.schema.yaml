@@ -60,6 +60,8 @@ definitions:
         - {type: integer, minimum: 1}
     wall_order: {type: integer, enum: [0, 1]}
     wall_beta_max: {type: number, minimum: 1}
+    boundary_beta: {type: number, minimum: 0}  # boundary-force particles only (Section 2.6)
+    boundary_dt_factor: {type: number, exclusiveMinimum: 0}  # (2.7.14), boundary-force particles only
     decomposition: {type: string, pattern: '^(auto|[1-9][0-9]*x[1-9][0-9]*)$'}
 
   solver_overrides:
