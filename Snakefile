@@ -28,6 +28,7 @@ include: "workflow/rules/scaling.smk"
 include: "workflow/rules/decaying.smk"
 include: "workflow/rules/forced.smk"
 include: "workflow/rules/kernels.smk"
+include: "workflow/rules/mixer.smk"
 include: "workflow/rules/report.smk"
 
 

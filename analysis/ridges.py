@@ -14,7 +14,7 @@ import numpy as np
 from scipy.interpolate import griddata
 from scipy.ndimage import gaussian_filter
 
-__all__ = ["particles_to_grid", "ridge_lines", "polyline_intersections", "polyline_length"]
+__all__ = ["particles_to_grid", "gaussian_to_grid", "ridge_lines", "polyline_intersections", "polyline_length"]
 
 
 def particles_to_grid(x, y, f, xg, yg, mask=None, smooth=0.0):
@@ -38,6 +38,39 @@ def particles_to_grid(x, y, f, xg, yg, mask=None, smooth=0.0):
         with np.errstate(invalid="ignore", divide="ignore"):
             G = np.where(valid, num / den, np.nan)
     return G
+
+
+def gaussian_to_grid(x, y, f, xg, yg, sigma, mask=None, reach=3.0, min_weight=0.05):
+    """Values f at scattered (x, y) on the grid (xg, yg) as the Gaussian-weighted average of the particles within
+    reach * sigma of each node (Shepard's normalised form, so a constant is exact and a linear field exact where
+    the particles surround the node symmetrically): interpolation and smoothing in one pass, without the
+    triangulation of particles_to_grid (whose cost on a scattered set varies by 10x). NaN where the weight sum is
+    below min_weight times that of a node with the particles of a full disc at the mean spacing, and where
+    ``mask`` is False."""
+    from scipy.spatial import cKDTree
+
+    x, y, f = (np.asarray(a, float).ravel() for a in (x, y, f))
+    ok = np.isfinite(f) & np.isfinite(x) & np.isfinite(y)
+    x, y, f = x[ok], y[ok], f[ok]
+    X, Y = np.meshgrid(np.asarray(xg, float), np.asarray(yg, float))
+    nodes = np.column_stack([X.ravel(), Y.ravel()])
+    inside = np.ones(nodes.shape[0], bool) if mask is None else np.asarray(mask, bool).ravel()
+    tree = cKDTree(np.column_stack([x, y]))
+    pairs = tree.query_ball_point(nodes[inside], reach * sigma, return_sorted=False)
+    counts = np.fromiter((len(p) for p in pairs), int, len(pairs))
+    node = np.repeat(np.arange(len(pairs)), counts)
+    part = np.fromiter((i for p in pairs for i in p), int, int(counts.sum()))
+    w = np.exp(-0.5 * ((nodes[inside][node, 0] - x[part]) ** 2 + (nodes[inside][node, 1] - y[part]) ** 2)
+               / sigma ** 2)
+    sw = np.bincount(node, w, len(pairs))
+    swf = np.bincount(node, w * f[part], len(pairs))
+    # a full disc of particles at the mean spacing carries 2 pi sigma^2 / spacing^2 of weight
+    area = (np.ptp(x) * np.ptp(y)) if x.size > 1 else 1.0
+    full = 2.0 * np.pi * sigma ** 2 * x.size / max(area, 1e-300)
+    out = np.full(nodes.shape[0], np.nan)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out[inside] = np.where(sw >= min_weight * full, swf / sw, np.nan)
+    return out.reshape(X.shape)
 
 
 def _derivatives(xg, yg, field):

@@ -572,7 +572,7 @@ def conservation_summary(ds):
 
 
 LEDGER_TERMS = ("viscous_energy", "external_energy", "wall_energy", "anticlump_energy", "shifting_energy",
-                "smoothing_energy")
+                "smoothing_energy", "boundary_energy")
 
 
 def energy_ledger(ds, tolerance=1e-3):
@@ -580,7 +580,9 @@ def energy_ledger(ds, tolerance=1e-3):
 
     The scale is the largest kinetic energy, or for a forced run (a `forcing_energy` series) the larger of that and
     the forcing's input E_F(t_end): the energy that passed through the run, whose time-discretisation error the
-    residual is (the thesis' own criterion for its forced runs: under 0.1 % of the forcing input, Fig. 6.5).
+    residual is (the thesis' own criterion for its forced runs: under 0.1 % of the forcing input, Fig. 6.5). A run
+    driven by moving walls (a lid, the twin-cam mixer's cams, which feed in ~100 times the fluid's kinetic energy per
+    revolution) is scaled likewise by the work its walls did, max |wall_energy| + max |boundary_energy|.
     residual_rel = max_t |energy_residual(t)| / scale, where energy_residual = total_energy(t) -
     total_energy(0) and total_energy = kinetic + elastic + viscous + smoothing - external - wall - anticlump -
     shifting (runs without the variable: total_energy - total_energy(0)); final_residual_rel is its value at
@@ -598,6 +600,9 @@ def energy_ledger(ds, tolerance=1e-3):
         res = tot - tot[0]
     if "forcing_energy" in ds and ds["forcing_energy"].size:
         ke_max = max(ke_max, float(np.asarray(ds["forcing_energy"].values, float)[-1]))
+    wall_work = sum(float(np.max(np.abs(np.asarray(ds[k].values, float)))) for k in ("wall_energy", "boundary_energy")
+                    if k in ds and ds[k].size)
+    ke_max = max(ke_max, wall_work)  # walls that drive the run: their work passed through it
     scale = ke_max if np.isfinite(ke_max) and ke_max > 0 else float("nan")
     out = {"t_end": float(time[-1]) if time.size else float("nan"), "max_kinetic_energy": float(np.nanmax(ke)),
            "energy_scale": scale,

@@ -235,3 +235,17 @@ kernels:   # thesis Ch. 7 on the forced box of Ch. 6 at 64^2 to t = 30 (thesis 3
   from_time: 10      # R_rho pools the snapshots of 10 <= t <= t_end
   pairs: 90000       # as Fig. 7.2
   bench: {n: 64, steps: 20, rounds: 5}
+
+mixer:   # thesis Ch. 3, the twin-cam mixer (scene twin_cam, mm and s): 160 across as the thesis, shorter runs
+  method: thesis
+  runs:
+    co: {role: main, n_across: 160, t_end: 500, label: "160 across"}          # Figs. 3.4, 3.5, 3.7, 3.8, 3.10-3.12
+    counter: {role: counter, n_across: 160, t_end: 245, overrides: {rotation: counter}}   # Fig. 3.9
+    res240: {role: resolution, n_across: 240, t_end: 160, label: "240 across"}           # Fig. 3.6 (thesis 240, 400)
+    long: {role: long, n_across: 100, t_end: 1500, label: "100 across"}       # Fig. 3.12 beyond 500 s (thesis 5000 s)
+    # Sec. 3.5.1's viscosity check at 80 across (mu = 0.05 needs 10x the viscous steps and a faster sound speed:
+    # its viscous pressure is 10x, so c0 ~ sqrt(10) x)
+    mu005: {role: viscosity, n_across: 80, t_end: 160, label: "μ = 0.005 Pa s"}
+    mu05: {role: viscosity, n_across: 80, t_end: 160, label: "μ = 0.05 Pa s", overrides: {mu: 0.05, sound_speed: 95}}
+    co_sphmix: {role: compare, n_across: 160, t_end: 160, method: sphmix, label: "sphmix method"}
+  snapshot_every: 10

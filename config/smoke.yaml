@@ -152,3 +152,16 @@ kernels:   # toy size: two of the chapter's own runs, the rest mapped onto the c
   from_time: 0.1
   pairs: 2000
   bench: {n: 12, steps: 2, rounds: 2}
+
+mixer:   # toy size: 40 across, a faster cam (6 rpm: one revolution in 10 s) for a few revolutions
+  params: {rpm: 6.0, spin_up: 0.5}
+  runs:
+    co: {role: main, n_across: 40, t_end: 20}
+    counter: {role: counter, n_across: 40, t_end: 10, overrides: {rotation: counter}}
+    res60: {role: resolution, n_across: 60, t_end: 5}
+  snapshot_every: 2.5
+  figure_times: [0, 5]
+  ftle: {horizon: 5, times: [5, 7.5]}
+  map_time: 20
+  counter_time: 10
+  slope_window: 10

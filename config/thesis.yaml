@@ -194,3 +194,14 @@ kernels:   # thesis Ch. 7: the forced box at 300^2 (the Wendland, cubic, tuned, 
   from_time: 20
   pairs: 90000
   bench: {n: 300, steps: 10, rounds: 5}
+
+mixer:   # thesis Ch. 3 in full: 160 across to 5000 s (about 41 revolutions), resolutions 240 and 400, mu 0.05
+  method: thesis
+  runs:
+    co: {role: main, n_across: 160, t_end: 5000, label: "160 across"}
+    counter: {role: counter, n_across: 160, t_end: 245, overrides: {rotation: counter}}
+    res240: {role: resolution, n_across: 240, t_end: 160, label: "240 across"}
+    res400: {role: resolution, n_across: 400, t_end: 160, label: "400 across"}
+    mu05: {role: viscosity, n_across: 160, t_end: 160, label: "μ = 0.05 Pa s", overrides: {mu: 0.05, sound_speed: 95}}
+    co_sphmix: {role: compare, n_across: 160, t_end: 500, method: sphmix, label: "sphmix method"}
+  snapshot_every: 10

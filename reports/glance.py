@@ -133,6 +133,33 @@ def decaying_rows(comparison, run_files):
     return rows
 
 
+def mixer_rows(runs_table, mixing, run_files):
+    """Chapter 3: the cost per revolution and the mixing time scales beside the thesis' (verdict 'compare')."""
+    if runs_table is None or runs_table.empty:
+        return []
+    runs = _group_paths(run_files, "mixer")
+    rows = []
+    main = runs_table[runs_table["role"] == "main"]
+    if not main.empty:
+        m = main.iloc[0]
+        rows.append({"quantity": f"twin-cam mixer: CPU minutes per cam revolution at {int(m['fluid particles'])} "
+                                 f"particles", "reference": f"thesis {L['ch3_minutes_per_rev']}", "target": "–",
+                     "ours": f"{float(m['CPU min per revolution']):.2f}", "verdict": "compare",
+                     "section": "table-mixer_table", "runs": runs})
+    if mixing is not None and not mixing.empty:
+        main_run = main.iloc[0]["run"] if not main.empty else None
+        for colouring, key in (("chambers", "ch3_plateau"), ("inner", "ch3_inner_slow")):
+            sel = mixing[(mixing["run"] == main_run) & (mixing["colouring"] == colouring)]
+            if sel.empty:
+                continue
+            ours = "; ".join(f"L {r['L (mm)']:g}: {r['plateau time (s)']}" for _, r in sel.iterrows())
+            rows.append({"quantity": f"twin-cam mixer: plateau of mean M, {colouring} colouring (s)",
+                         "reference": f"thesis {L[key]}", "target": "–",
+                         "ours": f"{ours}; slope {sel.iloc[0]['slope order (ours)']}", "verdict": "compare",
+                         "section": "table-mixer_mixing", "runs": runs})
+    return rows
+
+
 def _ch5_key(quantity):
     """The comparison table's row key from its quantity text (tables.decaying_comparison_table)."""
     q = str(quantity)

@@ -529,6 +529,7 @@ def _glance_section(p):
     if p["scaling_runs"] is not None:
         rows += glance.scaling_rows(scaling_targets(p["scaling_runs"], p["targets"]), p["run_files"])
     rows += glance.decaying_rows(_table_csv(p, "decaying_comparison"), p["run_files"])
+    rows += glance.mixer_rows(_table_csv(p, "mixer_table"), _table_csv(p, "mixer_mixing"), p["run_files"])
     blocks = [Text(stale_warning_html(p["stale"]))] if p["stale"] else []
     if rows:
         table = glance.glance_table(rows, p["stale"])
@@ -538,12 +539,59 @@ def _glance_section(p):
     return Section("At a glance", blocks, id="at-a-glance")
 
 
+def _mixer_section(p, index):
+    """Chapter 3: the twin-cam mixer's figures in thesis order and its two tables."""
+    from .captions import mixer as mc
+
+    m = p.get("mixer") or {}
+    runs = [(r, _open_nc(s)) for r, s in zip(m.get("runs") or [], m.get("summaries") or [])]
+    runs = [(r, s) for r, s in runs if s is not None]
+    if not any(r["role"] == "main" for r, _ in runs):
+        return None
+    roles = {r["role"] for r, _ in runs}
+    figs, rfigs, tabs, rtabs = p["figures"], p["report_figures"], p["tables"], p["report_tables"]
+
+    def fig(name, caption_fn, alt):
+        if name not in figs:
+            return None
+        return _figure(name, figs, rfigs, index, caption_fn(runs), alt)
+
+    subs = [
+        Section("Geometry and validation against the experiment (Sections 3.5.1-3.5.3, Figs. 3.3-3.6)", [b for b in (
+            fig("mixer_geometry", mc.geometry_caption, "Twin-cam geometry"),
+            fig("mixer_blob", lambda r: mc.blob_caption(r, "blob"), "Dyed blob at 0, 120, 160 s"),
+            fig("mixer_rectangle", lambda r: mc.blob_caption(r, "rectangle"), "Dyed rectangle"),
+            fig("mixer_resolution", mc.resolution_caption, "Blob at three resolutions") if "resolution" in roles
+            else None,
+            fig("mixer_viscosity", mc.viscosity_caption, "Blob at two viscosities") if "viscosity" in roles
+            else None,
+            fig("mixer_compare", mc.compare_caption, "Thesis and sphmix methods") if "compare" in roles else None)
+            if b], id="mixer-validation"),
+        Section("Finite-time Lyapunov exponents and manifolds (Section 3.6.1, Figs. 3.7-3.8)", [b for b in (
+            fig("mixer_ftle", mc.ftle_caption, "Forward and backward FTLE"),
+            fig("mixer_manifolds", mc.manifold_caption, "Stable and unstable manifolds over the blob")) if b],
+            id="mixer-ftle"),
+        Section("Counter-rotating cams (Section 3.6.2, Fig. 3.9)", [b for b in (
+            fig("mixer_counter", mc.counter_caption, "Counter-rotating cams") if "counter" in roles else None,)
+            if b], id="mixer-counter"),
+        Section("Mixing measure and time scales (Section 3.6.3, Figs. 3.10-3.12)", [b for b in (
+            fig("mixer_mixing_maps", mc.mixing_map_caption, "Chamber and inner colourings and M maps"),
+            fig("mixer_mixing_curves", mc.curves_caption, "Mean M against time"),
+            _table("mixer_mixing", tabs, rtabs, index, mc.mixing_table_caption(runs))) if b], id="mixer-mixing"),
+        Section("Runs and cost per revolution", [b for b in (
+            _table("mixer_table", tabs, rtabs, index, mc.table_caption(runs)),) if b], id="mixer-runs"),
+    ]
+    intro = [Text(f"<p>{html.escape(mc.reduction(runs))}</p>")]
+    return Section("Viscous mixing in the twin-cam mixer (Chapter 3)", intro,
+                   subsections=[s_ for s_ in subs if s_.blocks], id="mixer")
+
+
 def build_report(index, *, title, profile, targets, reference, scenes, figures, report_figures, tables_,
                  report_tables, errors_csv=None, orders_csv=None, details_json=None, profiles=None,
                  centreline_csv=None, centreline_meta=None, reversibility_json=None, conservation_json=None,
                  benchmarks=(), repo=".", config=None, configfiles=(), scaling_runs_csv=None,
                  scaling_model_csv=None, scaling_params_json=None, decaying=None, anticlump_csv=None,
-                 ledger_tolerance=1e-3, run_files=(), solver_hash=None, forced=None, kernels=None):
+                 ledger_tolerance=1e-3, run_files=(), solver_hash=None, forced=None, kernels=None, mixer=None):
     """Write index.html (and copy its figures and CSVs beside it). Returns the index path.
 
     figures / report_figures: name -> source PNG / destination inside the report folder;
@@ -575,6 +623,7 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
         "decaying": decaying or {},
         "forced": forced or {},
         "kernels": kernels or {},
+        "mixer": mixer or {},
         "anticlump": _read_csv(anticlump_csv), "ledger_tolerance": float(ledger_tolerance),
         "run_files": [str(f) for f in run_files],
     }
@@ -605,10 +654,11 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
     decaying_ = _decaying_section(p, index)
     forced_ = _forced_section(p, index)
     kernels_ = _kernels_section(p, index)
+    mixer_ = _mixer_section(p, index)
     provenance = _provenance_section(p)
     subtitle = f"Profile {profile}. Thesis: M. Robinson, Turbulence and Viscous Mixing using SPH (Monash 2009)."
-    write(index, title, [s for s in (glance_section, method, validation, scaling, decaying_, forced_, kernels_,
-                                            provenance)
+    write(index, title, [s for s in (glance_section, method, validation, scaling, mixer_, decaying_, forced_,
+                                            kernels_, provenance)
                          if s is not None], subtitle)
     if p["stale"]:  # every table row that came from a stale run file says so (rows carry data-run)
         index.write_text(tables.mark_stale_rows(index.read_text(), p["stale"]))

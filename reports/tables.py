@@ -310,12 +310,13 @@ ANTICLUMP_FORMATS = {"close_fraction": ".3f", "R_close": ".3f", "min_nn_dp": ".3
 
 LEDGER_COLUMNS = ["residual_rel", "kinetic_energy_rel", "elastic_energy_rel", "viscous_energy_rel",
                   "external_energy_rel", "wall_energy_rel", "anticlump_energy_rel", "shifting_energy_rel",
-                  "smoothing_energy_rel"]
+                  "smoothing_energy_rel", "boundary_energy_rel"]
 # short HTML headers of the ledger table (the CSV keeps the column names)
 LEDGER_HEADERS = {"residual_rel": "max |residual|", "kinetic_energy_rel": "kinetic", "elastic_energy_rel": "elastic",
                   "viscous_energy_rel": "viscous", "external_energy_rel": "external", "wall_energy_rel": "wall",
                   "anticlump_energy_rel": "anticlump", "shifting_energy_rel": "shifting",
-                  "smoothing_energy_rel": "smoothing", "within_tolerance": "ok", "resolution": "res"}
+                  "smoothing_energy_rel": "smoothing", "boundary_energy_rel": "boundary force",
+                  "within_tolerance": "ok", "resolution": "res"}
 BUDGET_HEADERS = {"viscosity_calibration": "calibration", "signal_velocity": "v_sig", "total_error_pct": "total %",
                   "operator_error_pct": "operator %", "linear_part_pct": "linear %", "lattice_floor_pct": "floor %",
                   "linear_minus_floor_pct": "linear − floor %", "w_part_pct": "|w| %", "remainder_pct": "remainder %"}

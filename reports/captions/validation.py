@@ -466,7 +466,8 @@ def energy_ledger(table, tolerance):
              "moving walls and lids, anti-clumping, shifting and density re-initialisation is booked too). "
              "residual_rel = max |E_total(t) − E_total(0)| / max KE (forced runs: / the larger of max KE and the "
              "forcing input E_F, the energy that passed through them: the thesis' 'under 0.1 % of the energy input "
-             "from the forcing term'); the booked terms are their cumulative values at t_end over the same scale."]
+             "from the forcing term'; runs driven by moving walls, lids and cams likewise by the walls' work); the "
+             "booked terms are their cumulative values at t_end over the same scale."]
     if table is None or table.empty:
         return " ".join(parts)
     res = pd.to_numeric(table["residual_rel"], errors="coerce")

@@ -5,7 +5,7 @@ from pathlib import Path
 import yaml
 
 from ..errors import InputError
-from . import cavity, decaying_box, forced_box, spinning_box, taylor_green
+from . import cavity, decaying_box, forced_box, spinning_box, taylor_green, twin_cam
 from .channel import Couette, Poiseuille
 from .params import parse_set, resolve, specs_for
 
@@ -16,6 +16,7 @@ class Scene:
     doc: str
     params: list
     build: object
+    presets: dict = None  # the scene's own keys of a method preset (method -> keys), see params.resolve
 
 
 SCENES = {s.name: s for s in [
@@ -26,6 +27,7 @@ SCENES = {s.name: s for s in [
     Scene(decaying_box.NAME, decaying_box.DOC, decaying_box.PARAMS, decaying_box.build),
     Scene(forced_box.NAME, forced_box.DOC, forced_box.PARAMS, forced_box.build),
     Scene(spinning_box.NAME, spinning_box.DOC, spinning_box.PARAMS, spinning_box.build),
+    Scene(twin_cam.NAME, twin_cam.DOC, twin_cam.PARAMS, twin_cam.build, twin_cam.PRESETS),
 ]}
 
 
@@ -49,7 +51,7 @@ def load_scene(scene, overrides):
         raise InputError(f"unknown scene '{name}'; built-in scenes: {', '.join(SCENES)}")
     values.update(overrides)
     sc = SCENES[name]
-    return sc, resolve(name, sc.params, values)
+    return sc, resolve(name, sc.params, values, sc.presets)
 
 
 __all__ = ["SCENES", "Scene", "load_scene", "parse_set", "specs_for"]

@@ -182,8 +182,11 @@ COMMON = [
 ]
 
 
-def resolve(scene_name, scene_params, overrides):
-    """Merge defaults and overrides; every key must be known. Returns a flat dict with key `scene`."""
+def resolve(scene_name, scene_params, overrides, scene_presets=None):
+    """Merge defaults and overrides; every key must be known. Returns a flat dict with key `scene`.
+
+    ``scene_presets`` (a scene's PRESETS: method -> keys) are the scene's own choices of a method preset, applied
+    to the keys not given explicitly before the common preset (which may depend on the kernel they choose)."""
     specs = {p.name: p for p in COMMON}
     for p in scene_params:
         specs[p.name] = p  # a scene may change a common default (e.g. t_end)
@@ -199,6 +202,9 @@ def resolve(scene_name, scene_params, overrides):
     for name, p in specs.items():
         if name not in overrides:
             out[name] = p.check(p.default) if p.default is not None else None
+    for key, value in (scene_presets or {}).get(out["method"], {}).items():
+        if key not in overrides and key in specs:
+            out[key] = specs[key].check(value)
     for key, value in preset(out["method"], out["kernel"]).items():
         if key not in overrides and key in specs:
             out[key] = value

@@ -60,3 +60,17 @@ def test_a_forced_run_is_measured_against_its_forcing_input(make_ds):
     assert led["energy_scale"] == pytest.approx(50.0) and led["max_kinetic_energy"] == pytest.approx(2.0)
     assert led["residual_rel"] == pytest.approx(0.04 / 50.0) and led["within_tolerance"] is True
     assert energy_ledger(ds_unforced)["residual_rel"] == pytest.approx(0.02)
+
+
+def test_a_run_driven_by_walls_is_measured_against_their_work(make_ds):
+    """Cams feed in 30 through the viscous term and 20 through the repulsion of boundary-force particles while the
+    kinetic energy stays at 2: the scale is the walls' work, 50."""
+    t = np.linspace(0, 1, 11)
+    ds = run(make_ds, {"kinetic_energy": np.full(11, 2.0)}, time=t)
+    ds["energy_residual"] = ("time", 0.02 * t)
+    ds["wall_energy"] = ("time", 30.0 * t)
+    ds["boundary_energy"] = ("time", 20.0 * t)
+    led = energy_ledger(ds, tolerance=1e-3)
+    assert led["energy_scale"] == pytest.approx(50.0)
+    assert led["residual_rel"] == pytest.approx(0.02 / 50.0)
+    assert led["boundary_energy_rel"] == pytest.approx(20.0 / 50.0)

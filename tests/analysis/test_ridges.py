@@ -150,3 +150,24 @@ def test_periodic_double_gyre_stable_and_unstable_manifolds_cross_near_x_1(gyre_
     sp, up = np.concatenate(stable), np.concatenate(unstable)
     dist = np.hypot(sp[:, None, 0] - up[None, ::5, 0], sp[:, None, 1] - up[None, ::5, 1]).min(axis=1)
     assert np.median(dist) > 5 * (xg[1] - xg[0])
+
+
+def test_gaussian_to_grid_keeps_constants_and_symmetric_linear_fields():
+    from analysis.ridges import gaussian_to_grid
+
+    d = 0.1
+    g = np.arange(-2.0, 2.0 + 1e-9, d)
+    X, Y = np.meshgrid(g, g)
+    x, y = X.ravel(), Y.ravel()
+    xg = yg = np.arange(-1.0, 1.0 + 1e-9, 0.05)  # nodes on and between particles: symmetric neighbourhoods
+    const = gaussian_to_grid(x, y, np.full(x.size, 3.5), xg, yg, 0.12)
+    assert np.allclose(const, 3.5, rtol=0, atol=1e-12)
+    lin = gaussian_to_grid(x, y, 2.0 * x - 0.5 * y + 1.0, xg, yg, 0.12)
+    GX, GY = np.meshgrid(xg, yg)
+    assert np.max(np.abs(lin - (2.0 * GX - 0.5 * GY + 1.0))) < 1e-9
+    # far from every particle and outside the mask: NaN
+    far = gaussian_to_grid(x, y, x, np.array([10.0]), np.array([0.0]), 0.12)
+    assert np.isnan(far).all()
+    mask = np.ones((xg.size, xg.size), bool)
+    mask[:, :5] = False
+    assert np.isnan(gaussian_to_grid(x, y, x, xg, yg, 0.12, mask=mask)[:, :5]).all()

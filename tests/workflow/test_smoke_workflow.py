@@ -56,6 +56,10 @@ def test_report_is_produced(smoke):
                     "Sweep: kernel: cubic spline, modified cubic, Wendland (Section 6.4, Table 6.1)",
                     "Forcing (Section 6.1.1, Figs. 6.2–6.3)",
                     "Spinning box (Section 6.6, Fig. 6.30)",
+                    "Viscous mixing in the twin-cam mixer (Chapter 3)",
+                    "Finite-time Lyapunov exponents and manifolds (Section 3.6.1, Figs. 3.7-3.8)",
+                    "Counter-rotating cams (Section 3.6.2, Fig. 3.9)",
+                    "Mixing measure and time scales (Section 3.6.3, Figs. 3.10-3.12)",
                     "Kernels and particle clumping (Chapter 7)", "Clumping against the spline point (Section 7.2, Figs. 7.3–7.4)",
                     "Fourier transforms of the kernels (Section 7.5, Figs. 7.10–7.11)",
                     "Beyond the thesis: Wendland C4, C6 and the quintic spline",
@@ -67,8 +71,8 @@ def test_report_is_produced(smoke):
 
 # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (10 + 3 periodic
 # + 7 sweeps + 2 spinning box), chapter 7 (Figs. 7.1-7.11, the anti-clumping and tensile-instability
-# comparisons, the kernels beyond the thesis)
-REPORT_IMAGES = 13 + 1 + 10 + 22 + 14
+# comparisons, the kernels beyond the thesis), chapter 3 (Figs. 3.3-3.9, 3.10-3.11 maps, 3.12 curves)
+REPORT_IMAGES = 13 + 1 + 10 + 22 + 14 + 9
 
 
 def test_report_opens_offline(smoke):

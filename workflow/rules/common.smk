@@ -768,6 +768,66 @@ def kernel_runs():
     return [{**by_name[n], "clumping": KERNEL_SUMMARY.format(frun=n)} for n in kernel_run_names()]
 
 
+
+# ---- chapter 3: the twin-cam mixer (scene twin_cam), named runs (config mixer.runs), each one simulation and one
+# summary (colourings, FTLE, ridges, mixing measure: analysis.ftle, analysis.ridges, analysis.mixing)
+MIXER = config["mixer"]
+MIXER_ON = MIXER["enabled"] and bool(MIXER["runs"])
+MIXER_NC = "results/runs/mixer/twin_cam/{mrun}/n{n}.nc"
+MIXER_SUMMARY = "results/analysis/mixer/{mrun}.nc"
+MIXER_ROLES_NEEDED = ("main",)
+if MIXER_ON:
+    _roles = {r["role"] for r in MIXER["runs"].values()}
+    _lack = [r for r in MIXER_ROLES_NEEDED if r not in _roles]
+    if _lack:
+        raise ValueError(f"config mixer.runs: no run with role {_lack[0]} (the chapter's figures need one; or set "
+                         f"mixer.enabled: false)")
+    if sum(r["role"] == "main" for r in MIXER["runs"].values()) > 1:
+        raise ValueError("config mixer.runs: more than one run with role main")
+
+
+def mixer_runs(role=None):
+    """The twin-cam runs as dicts (config order): name, role, n, t_end, method, label, path, summary."""
+    if not MIXER_ON:
+        return []
+    out = [{"name": name, "role": r["role"], "n": int(r["n_across"]), "t_end": float(r["t_end"]),
+            "method": r.get("method", MIXER["method"]), "label": r.get("label", name),
+            "path": MIXER_NC.format(mrun=name, n=int(r["n_across"])), "summary": MIXER_SUMMARY.format(mrun=name)}
+           for name, r in MIXER["runs"].items()]
+    return [r for r in out if role is None or r["role"] == role]
+
+
+def mixer_run(name):
+    return next(r for r in mixer_runs() if r["name"] == name)
+
+
+def mixer_snapshot_times(t_end):
+    """Every snapshot_every s, the figure times, and t0 - T, t0, t0 + T of each FTLE time (within the run)."""
+    T = float(MIXER["ftle"]["horizon"])
+    extra = list(MIXER["figure_times"]) + [MIXER["map_time"], MIXER["counter_time"]]
+    for t0 in [0.0] + list(MIXER["ftle"]["times"]):
+        extra += [t0 - T, t0, t0 + T]
+    return snapshot_grid(MIXER["snapshot_every"], [round(float(t), 6) for t in extra if t >= 0], t_end)
+
+
+def mixer_overrides(name):
+    r = MIXER["runs"][name]
+    t_end = float(r["t_end"])
+    return {**MIXER["params"], **r.get("overrides", {}), "n_across": int(r["n_across"]), "t_end": t_end,
+            "method": r.get("method", MIXER["method"]), "snapshot_times": mixer_snapshot_times(t_end)}
+
+
+MIXER_FIGURE_NAMES = (["mixer_geometry", "mixer_blob", "mixer_rectangle", "mixer_ftle", "mixer_manifolds",
+                       "mixer_mixing_maps", "mixer_mixing_curves"]
+                      + (["mixer_resolution"] if mixer_runs("resolution") else [])
+                      + (["mixer_viscosity"] if mixer_runs("viscosity") else [])
+                      + (["mixer_counter"] if mixer_runs("counter") else [])
+                      + (["mixer_compare"] if mixer_runs("compare") else [])
+                      if MIXER_ON else [])
+MIXER_FIGURES = {name: figure_file(name) for name in MIXER_FIGURE_NAMES}
+MIXER_TABLES = ({"mixer_table": table_files("mixer_table"), "mixer_mixing": table_files("mixer_mixing")}
+                if MIXER_ON else {})
+
 # ---- energy ledger (Sec. 2.9): every validation, conservation, anti-clumping and chapter 5 and 6 run
 ENERGY_LEDGER_CSV = analysis_file("energy_ledger.csv")
 
@@ -787,19 +847,21 @@ def ledger_runs():
             for r in forced_runs()]
     out += [{"study": "spinning", "scene": "spinning_box", "variant": r["name"], "resolution": r["n"],
              "path": r["path"]} for r in spinning_runs()]
+    out += [{"study": "mixer", "scene": "twin_cam", "variant": r["name"], "resolution": r["n"], "path": r["path"]}
+            for r in mixer_runs()]
     return out
 
 
-LEDGER_ON = bool(SCENES) or ANTICLUMP_ON or DECAYING_ON or FORCED_ON
+LEDGER_ON = bool(SCENES) or ANTICLUMP_ON or DECAYING_ON or FORCED_ON or MIXER_ON
 LEDGER_TABLES = {"energy_ledger": table_files("energy_ledger")} if LEDGER_ON else {}
 
 
 # ---- the report folder: copies of the figures and CSV tables it shows, and the benchmark records it reads
 ALL_FIGURES = {**VALIDATION_FIGURES, **ANTICLUMP_FIGURES, **SCALING_FIGURES, **DECAYING_FIGURES, **FORCED_FIGURES,
-               **SPINNING_FIGURES, **KERNEL_FIGURES}
+               **SPINNING_FIGURES, **KERNEL_FIGURES, **MIXER_FIGURES}
 REPORT_FIGURES = {name: f"{REPORT_DIR}/figures/{Path(path).name}" for name, path in ALL_FIGURES.items()}
 ALL_TABLES = {**VALIDATION_TABLES, **BUDGET_TABLES, **ANTICLUMP_TABLES, **LEDGER_TABLES, **CHECK_TABLES,
-              **SCALING_TABLES, **DECAYING_TABLES, **FORCED_TABLES, **KERNEL_TABLES}
+              **SCALING_TABLES, **DECAYING_TABLES, **FORCED_TABLES, **KERNEL_TABLES, **MIXER_TABLES}
 REPORT_TABLES = {name: f"{REPORT_DIR}/tables/{Path(files['csv']).name}" for name, files in ALL_TABLES.items()}
 
 # Snakemake benchmark records of the jobs that run the solver: the per-run wall times of the provenance table
@@ -815,6 +877,7 @@ RUN_BENCHMARKS = (
     + [bench_file("simulate_decaying", f"{r['method']}/{r['variant']}/n{r['n']}") for r in decaying_unique_runs()]
     + [bench_file("simulate_forced", f"{r['name']}/n{r['n']}") for r in forced_runs()]
     + [bench_file("simulate_spinning", f"{r['name']}/n{r['n']}") for r in spinning_runs()]
+    + [bench_file("simulate_mixer", f"{r['name']}/n{r['n']}") for r in mixer_runs()]
 )
 
 
@@ -893,6 +956,7 @@ wildcard_constraints:
     dvariant=r"s\d+_hdp[0-9.]+_t[0-9.e+-]+?(_cfl[0-9.]+)?",
     frun="|".join(re.escape(r) for r in sorted(FORCED_RUN_CONFIGS, key=len, reverse=True)) or "NO_RUNS",
     srun="|".join(re.escape(r) for r in sorted(SPINNING["runs"], key=len, reverse=True)) or "NO_RUNS",
+    mrun="|".join(re.escape(r) for r in sorted(MIXER["runs"], key=len, reverse=True)) or "NO_RUNS",
     sweep="sound_speed|resolution|h_over_dp|viscosity|smoothing|kernel|smoothing_length",
 
 
@@ -928,6 +992,9 @@ localrules:
     plot_kernels,
     plot_kernel_shapes,
     table_kernels,
+    analyse_mixer,
+    plot_mixer,
+    table_mixer,
     plot_runtime_panel,
     plot_scaling,
     plot_validation_scene,

@@ -29,6 +29,7 @@ rule build_report:
         kernel_clumping=[r["clumping"] for r in kernel_runs()],
         kernel_summaries=[r["summary"] for r in kernel_runs()],
         kernel_cost=KERNEL_BENCH_JSON if KERNELS_ON else [],
+        mixer_summaries=[r["summary"] for r in mixer_runs()],
         benchmarks=RUN_BENCHMARKS,
         code=REPORTS_CODE,
     output:
@@ -56,6 +57,7 @@ rule build_report:
         spinning_names=[r["name"] for r in spinning_runs()],
         kernel_names=[r["name"] for r in kernel_runs()],
         kernel_use=kernel_use(),
+        mixer_runs=mixer_runs(),
         forced_sweeps={sw: [[r["name"], r["label"]] for r in forced_sweep_runs(sw)] for sw in FORCED_SWEEPS},
         reference_variant=REFERENCE_VARIANT,
         profiles={s: channel_profiles_nc(s) for s in CHANNEL_SCENES},

@@ -148,6 +148,24 @@ definitions:
       frame: {type: string, enum: [rotating, lab]}
       v_m: {type: number, exclusiveMinimum: 0}
 
+  twin_cam_params:
+    type: object
+    additionalProperties: false
+    properties:
+      <<: *common
+      n_across: {type: integer, minimum: 20}
+      width: {type: number, exclusiveMinimum: 0}
+      barrel_radius: {type: number, exclusiveMinimum: 0}
+      cam_radius: {type: number, exclusiveMinimum: 0}
+      cam_angle: {type: number}
+      rotation: {type: string, enum: [co, counter]}
+      rpm: {type: number, exclusiveMinimum: 0}
+      spin_up: {type: number, minimum: 0}
+      mu: {type: number, exclusiveMinimum: 0}
+      boundary: {type: string, enum: [force, layers]}
+      boundary_spacing: {type: number, minimum: 0.05, maximum: 1}
+      clearance: {type: number, minimum: 0}
+
   resolutions:
     description: resolution ladder (particles across the domain), strictly increasing
     type: array
@@ -891,6 +909,70 @@ properties:
           n: {type: integer, minimum: 8, default: 64}
           steps: {description: steps per round, type: integer, minimum: 1, default: 20}
           rounds: {type: integer, minimum: 1, default: 5}
+  mixer:
+    description: >-
+      chapter 3, viscous mixing in the twin-cam mixer (scene twin_cam): each named run is one simulation at
+      results/runs/mixer/twin_cam/NAME/n<n_across>.nc; its role says which figures it serves; colourings, FTLE,
+      ridges and the mixing measure are post-processing of the snapshots
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled: {type: boolean, default: true}
+      method: {description: method preset of the runs that do not name their own, type: string, enum: [thesis, sphmix], default: thesis}
+      params:
+        description: twin_cam keys every run shares (n_across, t_end, snapshot_times and method are set per run)
+        $ref: "#/definitions/twin_cam_params"
+        default: {}
+      runs:
+        type: object
+        propertyNames: {pattern: '^[a-z][a-z0-9_]*$'}
+        default: {}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [role, n_across, t_end]
+          properties:
+            role:
+              description: >-
+                main (co-rotating: Figs. 3.4, 3.5, 3.7, 3.8, 3.10-3.12), counter (Fig. 3.9), resolution (Fig. 3.6,
+                beside main), viscosity (the mu check of Sec. 3.5.1: every viscosity run is compared with the
+                others at its n_across), long (Fig. 3.12's long curves), compare (the other method beside main)
+              type: string
+              enum: [main, counter, resolution, viscosity, long, compare]
+            n_across: {description: fluid particles across the width (thesis 160, 240, 400), type: integer, minimum: 20}
+            t_end: {description: end time in s (one revolution is 120 s at 0.5 rpm), type: number, exclusiveMinimum: 0}
+            method: {type: string, enum: [thesis, sphmix]}
+            label: {description: legend label (default the run's name), type: string}
+            overrides: {description: twin_cam keys of this run, $ref: "#/definitions/twin_cam_params", default: {}}
+      snapshot_every: {description: "time between snapshots (s); the FTLE and figure times are added", type: number, exclusiveMinimum: 0, default: 10}
+      figure_times: {description: "times of the blob panels (Figs. 3.4-3.6: 0, 120, 160 s)", type: array, minItems: 1, items: {type: number, minimum: 0}, default: [0, 120, 160]}
+      ftle:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          horizon: {description: "|T| of the FTLE (s; thesis one revolution, 120 s)", type: number, exclusiveMinimum: 0, default: 120}
+          times: {description: "t0 of the manifold pictures (Fig. 3.8: forward from t0, backward to t0; t0 >= horizon)", type: array, minItems: 1, items: {type: number, minimum: 0}, default: [120, 133.333, 146.667]}
+          radius: {description: "neighbour radius of the least-squares fit in smoothing lengths (thesis: 2h)", type: number, exclusiveMinimum: 0, default: 2.0}
+          grid: {description: grid spacing of the ridge extraction in particle spacings, type: number, exclusiveMinimum: 0, default: 0.5}
+          ridge_quantile: {description: "least FTLE height of a ridge, as a quantile of the field", type: number, minimum: 0, maximum: 1, default: 0.8}
+          smooth: {description: "Gaussian smoothing of the gridded FTLE before the ridge search, in particle spacings (joins the fragments the particle noise breaks a ridge into)", type: number, minimum: 0, default: 0.75}
+      colourings:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          blob_centre: {description: "centre of the round blob (mm; Fig. 3.4's shape is a photograph, not given)", type: array, minItems: 2, maxItems: 2, items: {type: number}, default: [60.0, 42.0]}
+          blob_radius: {description: "radius of the round blob (mm)", type: number, exclusiveMinimum: 0, default: 8.0}
+          rectangle: {description: "the rectangular blob of Fig. 3.5 [x0, y0, x1, y1] (mm; not given)", type: array, minItems: 4, maxItems: 4, items: {type: number}, default: [53.0, 34.0, 67.0, 50.0]}
+          inner_radius: {description: "radius about each cam centre of the inner region of Fig. 3.11 (mm; 'approximated as a circular area', radius not given)", type: number, exclusiveMinimum: 0, default: 20.0}
+      mixing_lengths: {description: "L of the mixing measure (mm; thesis 0.8125 = W/150 to 15 = W/8)", type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}, default: [0.8125, 1.625, 3.25, 7.5, 15.0]}
+      map_length: {description: "L of the M maps of Figs. 3.10-3.11 (mm; thesis 3.25)", type: number, exclusiveMinimum: 0, default: 3.25}
+      map_time: {description: "time of the M maps and the 500 s panels (s)", type: number, minimum: 0, default: 500}
+      counter_time: {description: "time of the counter-rotating colouring panel (s; thesis 245)", type: number, minimum: 0, default: 245}
+      slope_window: {description: "the slope of mean M is fitted over 0 <= t <= this (s): the early rise whose order in L the thesis compares", type: number, exclusiveMinimum: 0, default: 250}
+      plateau_fraction: {description: "a curve of mean M has reached its plateau when it first reaches this fraction of its final value", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.95}
   report:
     type: object
     additionalProperties: false

@@ -46,5 +46,7 @@ build_report(
              "summaries": [inp.kernel_summaries] if isinstance(inp.kernel_summaries, str)
              else list(inp.kernel_summaries),
              "cost": one(inp.kernel_cost)},
+    mixer={"runs": [dict(r) for r in p.mixer_runs],
+           "summaries": [inp.mixer_summaries] if isinstance(inp.mixer_summaries, str) else list(inp.mixer_summaries)},
 )
 print("report written:", snakemake.output.index)

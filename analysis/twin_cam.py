@@ -1,0 +1,304 @@
+"""The summary of one twin-cam run (Chapter 3): colourings of the t = 0 positions, positions at the figure times,
+forward and backward FTLE (3.4.1-3.4.9) and their ridges (the stable and unstable manifolds), their crossings,
+and the mixing measure (3.4.10-3.4.13) over time for several length scales.
+
+Colourings are functions of the t = 0 positions (chapters-3-6-7 inventory, item 7): one co-rotating run serves
+every figure of the co-rotating case. The FTLE of t0 forward needs the snapshots at t0 and t0 + T, backward the
+ones at t0 - T and t0: no reverse run (Sec. 3.4.1 read with T < 0).
+"""
+import math
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from solver.scenes import twin_cam as geometry
+
+from .ftle import ftle_from_particles
+from .mixing import initial_slope, mean_mixing, mixing_measure, plateau_time
+from .ridges import gaussian_to_grid, polyline_intersections, ridge_lines
+
+COLOURINGS = ("blob", "rectangle", "chambers", "inner")
+MIXING_COLOURINGS = ("chambers", "inner")  # Fig. 3.12's two cases
+
+
+def run_params(ds):
+    """The resolved twin_cam keys the run recorded."""
+    return yaml.safe_load(ds.attrs["config"])
+
+
+def cam_vertices(params, t):
+    """The two cams' triangles (2, 3, 2) at time t (the spin-up's lag included)."""
+    c = geometry.barrel_centres(params["width"], params["barrel_radius"])
+    a0 = geometry.cam_angles(params)
+    om = geometry.cam_omegas(params)
+    return np.array([geometry.triangle(c[i], params["cam_radius"],
+                                       a0[i] + geometry.cam_angle_at(t, om[i], params["spin_up"]))
+                     for i in range(2)])
+
+
+def colour_fields(x0, y0, params, spec):
+    """Integer colour per fluid particle from its t = 0 position: blob (a disc), rectangle, chambers (left/right
+    of x = W/2, Figs. 3.9-3.10), inner (within inner_radius of a cam centre, Fig. 3.11)."""
+    bx, by = spec["blob_centre"]
+    x_lo, y_lo, x_hi, y_hi = spec["rectangle"]
+    c = geometry.barrel_centres(params["width"], params["barrel_radius"])
+    inner = np.zeros(x0.shape, bool)
+    for cx, cy in c:
+        inner |= np.hypot(x0 - cx, y0 - cy) < spec["inner_radius"]
+    return {
+        "blob": (np.hypot(x0 - bx, y0 - by) < spec["blob_radius"]).astype(np.int8),
+        "rectangle": ((x0 > x_lo) & (x0 < x_hi) & (y0 > y_lo) & (y0 < y_hi)).astype(np.int8),
+        "chambers": (x0 >= 0.5 * params["width"]).astype(np.int8),
+        "inner": inner.astype(np.int8),
+    }
+
+
+def snapshot_at(times, t, tol=1e-3):
+    """Index of the snapshot at time t, or None."""
+    i = int(np.argmin(np.abs(times - t)))
+    return i if abs(times[i] - t) <= tol * max(1.0, abs(t)) else None
+
+
+def fluid_grid(params, dp, spacing):
+    """The regular grid of the ridge extraction over the casing's bounding box."""
+    W, R = params["width"], params["barrel_radius"]
+    d = spacing * dp
+    xg = np.arange(0.5 * d, W, d)
+    yg = np.arange(0.5 * d, 2.0 * R, d)
+    return xg, yg
+
+
+def ridges_of(params, x, y, sigma, t, dp, spec):
+    """Ridge polylines of an FTLE field given on the particles at their positions at time t (the cams at t masked
+    out)."""
+    xg, yg = fluid_grid(params, dp, spec["grid"])
+    X, Y = np.meshgrid(xg, yg)
+    angles = [geometry.cam_angles(params)[i] + geometry.cam_angle_at(t, geometry.cam_omegas(params)[i],
+                                                                    params["spin_up"]) for i in range(2)]
+    mask = geometry.wall_distance(X, Y, params, angles) > 0.5 * dp
+    ok = np.isfinite(sigma)
+    field = gaussian_to_grid(x[ok], y[ok], sigma[ok], xg, yg, max(spec.get("smooth", 0.0), 0.25) * dp, mask=mask)
+    finite = field[np.isfinite(field)]
+    if finite.size == 0:
+        return []
+    height = float(np.quantile(finite, spec["ridge_quantile"]))
+    return ridge_lines(xg, yg, field, min_height=height, min_length=4.0 * dp)
+
+
+def _ragged(lines, key):
+    """Polylines -> (x, y, line id) arrays with the id offset by key."""
+    if not lines:
+        return np.zeros(0), np.zeros(0), np.zeros(0, np.int32)
+    xs = np.concatenate([ln[:, 0] for ln in lines])
+    ys = np.concatenate([ln[:, 1] for ln in lines])
+    ids = np.concatenate([np.full(len(ln), key + k, np.int32) for k, ln in enumerate(lines)])
+    return xs, ys, ids
+
+
+def still_rising(t, m, tail=0.25, ratio=0.1):
+    """Whether the curve m(t) still rises at the end: its least-squares slope over the last `tail` of the run is
+    above `ratio` times its mean slope over the whole run."""
+    t = np.asarray(t, float)
+    m = np.asarray(m, float)
+    if t.size < 4 or t[-1] <= t[0]:
+        return True
+    sel = t >= t[-1] - tail * (t[-1] - t[0])
+    if sel.sum() < 2:
+        return True
+    end = np.polyfit(t[sel], m[sel], 1)[0]
+    mean = (m[-1] - m[0]) / (t[-1] - t[0])
+    return bool(end > ratio * max(mean, 1e-300))
+
+
+def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_length, map_time, counter_time,
+                  plateau_fraction, slope_window):
+    """Everything the chapter's figures and tables read from one run (see the module docstring)."""
+    params = run_params(ds)
+    fluid = ds["kind"].values == 0
+    st = ds["snapshot_time"].values
+    X = ds["x"].values[:, fluid]
+    Y = ds["y"].values[:, fluid]
+    x0, y0 = X[0], Y[0]
+    dp = float(ds.attrs["dp"])
+    h = float(ds.attrs["h"])
+    colours = colour_fields(x0, y0, params, colourings)
+    out = xr.Dataset(coords={"particle": np.arange(x0.size)})
+    for name, col in colours.items():
+        out[f"colour_{name}"] = ("particle", col)
+
+    # positions at the figure times (and the map / counter-rotating panel times) the run reached
+    want = sorted({float(t) for t in list(figure_times) + [map_time, counter_time] + list(ftle["times"])
+                   if t <= st[-1] + 1e-9})
+    have = [(t, snapshot_at(st, t)) for t in want]
+    have = [(t, i) for t, i in have if i is not None]
+    out = out.assign_coords(panel_time=[t for t, _ in have])
+    out["panel_x"] = (("panel_time", "particle"), np.array([X[i] for _, i in have]).reshape(len(have), -1))
+    out["panel_y"] = (("panel_time", "particle"), np.array([Y[i] for _, i in have]).reshape(len(have), -1))
+
+    # FTLE: forward from t0 over +T, backward from t0 over -T (3.4.5, 3.4.9), at t0 = 0 and the manifold times
+    T = float(ftle["horizon"])
+    radius = float(ftle["radius"]) * h
+    t0s = sorted({0.0, T, *map(float, ftle["times"])})
+    rows, rx, ry, rid, rt0, rdir = [], [], [], [], [], []
+    cross = []
+    key = 0
+    for t0 in t0s:
+        i0 = snapshot_at(st, t0)
+        if i0 is None:
+            continue
+        lines = {}
+        for direction in (1, -1):
+            i1 = snapshot_at(st, t0 + direction * T)
+            if i1 is None or t0 + direction * T < -1e-9:
+                continue
+            sig = ftle_from_particles(X[i0], Y[i0], X[i1], Y[i1], direction * T, radius)
+            sig = sig[0] if isinstance(sig, tuple) else sig
+            rows.append((t0, direction, sig))
+            lines[direction] = ridges_of(params, X[i0], Y[i0], sig, t0, dp, ftle)
+            xs, ys, ids = _ragged(lines[direction], key)
+            key += len(lines[direction])
+            rx.append(xs)
+            ry.append(ys)
+            rid.append(ids)
+            rt0.append(np.full(xs.size, t0))
+            rdir.append(np.full(xs.size, direction, np.int8))
+        if 1 in lines and -1 in lines and lines[1] and lines[-1]:
+            pts = polyline_intersections(lines[1], lines[-1])
+            cross += [(t0, px, py) for px, py in np.asarray(pts).reshape(-1, 2)]
+    if rows:
+        out = out.assign_coords(ftle_case=np.arange(len(rows)))
+        out["ftle_t0"] = ("ftle_case", np.array([r[0] for r in rows]))
+        out["ftle_direction"] = ("ftle_case", np.array([r[1] for r in rows], np.int8))
+        out["ftle"] = (("ftle_case", "particle"), np.array([r[2] for r in rows]))
+        out["ftle_x"] = (("ftle_case", "particle"), np.array([X[snapshot_at(st, r[0])] for r in rows]))
+        out["ftle_y"] = (("ftle_case", "particle"), np.array([Y[snapshot_at(st, r[0])] for r in rows]))
+    out["ridge_x"] = ("ridge_point", np.concatenate(rx) if rx else np.zeros(0))
+    out["ridge_y"] = ("ridge_point", np.concatenate(ry) if ry else np.zeros(0))
+    out["ridge_line"] = ("ridge_point", np.concatenate(rid) if rid else np.zeros(0, np.int32))
+    out["ridge_t0"] = ("ridge_point", np.concatenate(rt0) if rt0 else np.zeros(0))
+    out["ridge_direction"] = ("ridge_point", np.concatenate(rdir) if rdir else np.zeros(0, np.int8))
+    out["crossing_t0"] = ("crossing", np.array([c[0] for c in cross]))
+    out["crossing_x"] = ("crossing", np.array([c[1] for c in cross]))
+    out["crossing_y"] = ("crossing", np.array([c[2] for c in cross]))
+
+    # the mean mixing measure against time for both colourings (Fig. 3.12) and the maps at map_time
+    lengths = np.asarray(mixing_lengths, float)
+    out = out.assign_coords(length=lengths, colouring=list(MIXING_COLOURINGS), time=st)
+    curves = np.array([[mean_mixing(X[k], Y[k], colours[c], lengths) for k in range(st.size)]
+                       for c in MIXING_COLOURINGS])
+    out["mean_mixing"] = (("colouring", "time", "length"), curves)
+    im = snapshot_at(st, map_time)
+    if im is not None:
+        out["mixing_map"] = (("colouring", "particle"),
+                             np.array([mixing_measure(X[im], Y[im], colours[c], map_length)
+                                       for c in MIXING_COLOURINGS]))
+    # plateau: the first time a curve has made `plateau_fraction` of its rise from t = 0 to its maximum; a curve
+    # still rising at the end (its slope over the last quarter above 10 % of its mean slope) has not plateaued
+    out["plateau_time"] = (("colouring", "length"),
+                           np.array([[plateau_time(st, curves[a, :, j], plateau_fraction, reference="max",
+                                                   from_start=True) if not still_rising(st, curves[a, :, j])
+                                      else np.nan
+                                      for j in range(lengths.size)] for a in range(len(MIXING_COLOURINGS))]))
+    t_slope = min(float(st[-1]), float(slope_window))
+    out["initial_slope"] = (("colouring", "length"),
+                            np.array([[initial_slope(st, curves[a, :, j], t_slope)
+                                       for j in range(lengths.size)] for a in range(len(MIXING_COLOURINGS))]))
+
+    # the run's own health: density error, ledger, cost
+    ke = ds["kinetic_energy"].values
+    work = np.abs(ds["wall_energy"].values).max() + (np.abs(ds["boundary_energy"].values).max()
+                                                     if "boundary_energy" in ds else 0.0)
+    out.attrs.update({
+        "role": role, "scene_config": ds.attrs["config"], "n_fluid": int(fluid.sum()), "dp": dp, "h": h,
+        "t_end": float(st[-1]), "slope_window": t_slope,
+        "max_density_error": float(np.max(ds["max_density_error"].values)),
+        "energy_residual_rel": float(np.max(np.abs(ds["energy_residual"].values)) / max(work, np.max(ke), 1e-300)),
+        "wall_time_s": float(ds.attrs.get("wall_time_s", math.nan)), "n_steps": int(ds.attrs.get("n_steps", 0)),
+        "threads": int(ds.attrs.get("threads", 1)), "ranks": int(ds.attrs.get("ranks", 1)),
+        "revolution_period": float(ds.attrs.get("revolution_period", 120.0)),
+        "sound_speed": float(ds.attrs["sound_speed"]), "tip_speed": float(ds.attrs.get("tip_speed", math.nan)),
+        "failure": str(ds.attrs.get("failure", "")),
+        "figure_times": np.array([t for t in figure_times if snapshot_at(st, float(t)) is not None], float),
+        "inner_radius": float(colourings["inner_radius"]), "ridge_grid": float(ftle["grid"]),
+        "ridge_quantile": float(ftle["ridge_quantile"]),
+        "ridge_smooth": float(ftle.get("smooth", 0.0)),
+        "ftle_horizon": T, "ftle_radius": radius, "map_length": float(map_length), "map_time": float(map_time),
+        "counter_time": float(counter_time), "plateau_fraction": float(plateau_fraction),
+    })
+    return out
+
+
+# ------------------------------------------------------------------ measures the captions state
+def blob_mismatch(xa, ya, xb, yb):
+    """How far two dyed patches (particle positions of the same colouring in two runs) lie apart: the mean, over
+    the particles of both, of the distance to the nearest particle of the other (mm). Two samplings of one
+    shape give about half a particle spacing; a moved or reshaped part adds its displacement."""
+    from scipy.spatial import cKDTree
+
+    if xa.size == 0 or xb.size == 0:
+        return math.nan
+    pa, pb = np.column_stack([xa, ya]), np.column_stack([xb, yb])
+    da = cKDTree(pb).query(pa)[0]
+    db = cKDTree(pa).query(pb)[0]
+    return float((da.sum() + db.sum()) / (da.size + db.size))
+
+
+def panel_positions(summary, t, colour=None):
+    """(x, y) of the particles at panel time t, those of colour 1 of `colour` only if given; None if t is not a
+    panel time."""
+    pt = summary["panel_time"].values
+    k = snapshot_at(pt, t) if pt.size else None
+    if k is None:
+        return None
+    x, y = summary["panel_x"].values[k], summary["panel_y"].values[k]
+    if colour is None:
+        return x, y
+    sel = summary[f"colour_{colour}"].values == 1
+    return x[sel], y[sel]
+
+
+def split_fraction(summary, t, colour="blob"):
+    """The fraction of the dyed particles in the left barrel (x < W/2) at time t."""
+    pos = panel_positions(summary, t, colour)
+    if pos is None or pos[0].size == 0:
+        return math.nan
+    W = run_params_from_summary(summary)["width"]
+    return float(np.mean(pos[0] < 0.5 * W))
+
+
+def run_params_from_summary(summary):
+    return yaml.safe_load(summary.attrs["scene_config"])
+
+
+def side_changes(summary, t):
+    """Particles that crossed the vertical x = W/2 by time t (the left/right colouring of Fig. 3.9): their
+    fraction of all, and the mean height of the crossers (mm)."""
+    pos = panel_positions(summary, t)
+    if pos is None:
+        return math.nan, math.nan
+    W = run_params_from_summary(summary)["width"]
+    left0 = summary["colour_chambers"].values == 0
+    crossed = left0 != (pos[0] < 0.5 * W)
+    return float(crossed.mean()), float(np.mean(pos[1][crossed])) if crossed.any() else math.nan
+
+
+def ridge_points(summary, t0, direction):
+    sel = (np.abs(summary["ridge_t0"].values - t0) < 1e-3 * max(1.0, t0)) & \
+          (summary["ridge_direction"].values == direction)
+    return summary["ridge_x"].values[sel], summary["ridge_y"].values[sel]
+
+
+def ridge_fraction_near(summary, t0, direction, x_line, band):
+    """The fraction of the ridge points of one FTLE field within `band` mm of the vertical x = x_line."""
+    x, _ = ridge_points(summary, t0, direction)
+    return float(np.mean(np.abs(x - x_line) < band)) if x.size else math.nan
+
+
+def nearest_crossing(summary, t0, point):
+    """Distance (mm) from `point` to the nearest stable/unstable crossing at t0."""
+    sel = np.abs(summary["crossing_t0"].values - t0) < 1e-3 * max(1.0, t0)
+    if not sel.any():
+        return math.nan
+    return float(np.min(np.hypot(summary["crossing_x"].values[sel] - point[0],
+                                 summary["crossing_y"].values[sel] - point[1])))

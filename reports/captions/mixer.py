@@ -1,0 +1,260 @@
+"""Chapter 3 captions (the twin-cam mixer): the thesis' statements (analysis.literature) beside our numbers,
+computed from the run summaries (analysis.twin_cam.mixer_summary). ``runs``: list of (run dict, summary)."""
+from __future__ import annotations
+
+import numpy as np
+
+from analysis import twin_cam as tw
+from analysis.literature import LITERATURE as L
+from solver.scenes import twin_cam as geometry
+
+NOT_AVAILABLE = ("The thesis shows the experiment of Avalosse & Crochet (1997) and the FEM results of Avalosse & "
+                 "Crochet and Bertrand et al. (2003) beside its SPH panels; those images are not available here, "
+                 "so only our SPH panels are drawn, with what the thesis says of the comparison.")
+
+
+def _f(v, fmt=".3g"):
+    return format(float(v), fmt) if v is not None and np.isfinite(float(v)) else "–"
+
+
+def _p(summary):
+    return tw.run_params_from_summary(summary)
+
+
+def by_role(runs):
+    out = {}
+    for r, s in runs:
+        out.setdefault(r["role"], []).append((r, s))
+    return out
+
+
+def setting(r, s):
+    """One run's setting in words."""
+    p, a = _p(s), s.attrs
+    return (f"{r['label']} ({r['name']}: {a['n_fluid']} fluid particles, Δp = {a['dp']:g} mm, {p['method']} method, "
+            f"{p['boundary']} walls, {p['kernel']} h/Δp = {p['h_over_dp']:g} {p['smoothing_length']} h, "
+            f"μ = {p['mu']:g} Pa s, c0 = {a['sound_speed']:.3g} mm/s = {p['sound_speed']:g} tip speeds, "
+            f"{p['rotation']}-rotating at {p['rpm']:g} rpm, to t = {a['t_end']:g} s)")
+
+
+def reduction(runs):
+    """What this profile runs against the thesis."""
+    m = by_role(runs)
+    main_r, main = m["main"][0]
+    txt = (f"The thesis runs 160 particles across ({L['ch3_particles']} particles) to 5000 s (about 41 revolutions), "
+           f"and 240 and 400 across to 160 s. This profile: " +
+           "; ".join(f"{r['name']} {r['n']} across to {r['t_end']:g} s" for r, _ in runs) + ". ")
+    if main.attrs["t_end"] < 5000:
+        txt += (f"The main run stops at {main.attrs['t_end']:g} s, so Fig. 3.12's curves end there" +
+                (" (the long run, coarser, continues them)" if "long" in m else "") + ". ")
+    p = _p(main)
+    txt += (f"Inferred, not stated by the thesis: the geometry (Fig. 3.3 below), the sound speed "
+            f"({p['sound_speed']:g} tip speeds; 10 compresses the fluid by ~10 % in the tip gaps and stops the run), "
+            f"the cams' start ({p['spin_up']:g} s sin² spin-up), the blob and rectangle, and the inner region's "
+            f"radius. The thesis' method: {'boundary-force particles' if p['boundary'] == 'force' else p['boundary']}"
+            f", {p['kernel']} with h/Δp = {p['h_over_dp']:g}, {p['smoothing_length']} h, Monaghan's signal "
+            "viscosity and anti-clumping (Sec. 3.3).")
+    return txt
+
+
+def geometry_caption(runs):
+    main = by_role(runs)["main"][0][1]
+    p = _p(main)
+    W, R, rc = p["width"], p["barrel_radius"], p["cam_radius"]
+    cu = geometry.cusps(W, R)
+    counts = {r["n"]: s.attrs["n_fluid"] for r, s in runs}
+    thesis = {160: L["ch3_particles"], 240: L["ch3_particles_240"], 400: L["ch3_particles_400"]}
+    have = "; ".join(f"{n} across: {counts[n]} (thesis {thesis[n]})" for n in sorted(counts) if n in thesis)
+    return (f"Fig. 3.3, the twin-cam geometry. The thesis' drawing has no dimensions; ours are inferred: width W = "
+            f"{W:g} mm (L = W/150 = 0.8125 mm and W/8 = 15 mm of Sec. 3.6.3), barrel radius R = {R:g} mm so that the "
+            f"upper cusp is at ({cu[0, 0]:g}, {cu[0, 1]:.2f}) mm (Sec. 3.6.2's 'top corner of the outside chamber' "
+            f"(60, 55)); centres {W - 2 * R:.2f} mm apart; equilateral cams of circumradius {rc:g} mm (tip gap "
+            f"{R - rc:.2f} mm), chosen so that the fluid particle counts come near the thesis' ({have}). The cams' "
+            f"initial orientation is not given (a tip at {p['cam_angle']:g}°).")
+
+
+def blob_caption(runs, colour="blob"):
+    m = by_role(runs)
+    r, s = m["main"][0]
+    times = [float(t) for t in np.atleast_1d(s.attrs["figure_times"])]
+    fr = {t: tw.split_fraction(s, t, colour) for t in times}
+    n = int((s[f"colour_{colour}"].values == 1).sum())
+    shape = ("round blob" if colour == "blob" else "rectangle")
+    split = "; ".join(f"t = {t:g} s: {100 * fr[t]:.0f} %" for t in times if np.isfinite(fr[t]))
+    fig = "Fig. 3.4" if colour == "blob" else "Fig. 3.5"
+    thesis = (f"Thesis: {L['ch3_blob_split']}, and {L['ch3_hook']}." if colour == "blob" else
+              "Thesis: the FEM runs start from a rectangle approximating the experiment's blob; SPH and Avalosse & "
+              "Crochet underestimate the leading edges of the two separated segments, Bertrand et al. overestimate "
+              "them.")
+    return (f"{fig}, the dyed {shape} ({n} particles; its shape and place are not given: ours is chosen between the "
+            f"cams) at the figure times, {setting(r, s)}. {NOT_AVAILABLE} {thesis} Ours: the share of the dyed "
+            f"particles in the left barrel, {split} — a value away from 0 and 100 % is the split into two segments.")
+
+
+def mismatch_sentence(rows, times, colour="blob"):
+    """Blob mismatch (mm) of each row against the first row at each time."""
+    ref_label, ref = rows[0]
+    parts = []
+    for label, s in rows[1:]:
+        vals = []
+        for t in times:
+            a, b = tw.panel_positions(ref, t, colour), tw.panel_positions(s, t, colour)
+            if a is not None and b is not None:
+                vals.append(f"t = {t:g} s: {tw.blob_mismatch(*a, *b):.2f} mm")
+        parts.append(f"{label} against {ref_label}: " + ", ".join(vals))
+    return "; ".join(parts)
+
+
+def resolution_caption(runs):
+    m = by_role(runs)
+    rows = sorted([m["main"][0]] + m.get("resolution", []), key=lambda rs: rs[0]["n"])
+    times = [float(t) for t in np.atleast_1d(m["main"][0][1].attrs["figure_times"])]
+    finest = rows[-1]
+    ordered = [(finest[0]["label"], finest[1])] + [(r["label"], s) for r, s in rows[:-1]]
+    dps = ", ".join(f"{r['label']}: Δp {s.attrs['dp']:g} mm" for r, s in rows)
+    return (f"Fig. 3.6, the blob at {', '.join(r['label'] for r, _ in rows)} ({dps}). Thesis: "
+            f"{L['ch3_resolution']}. Ours, the blob mismatch (mean distance from each dyed particle to the nearest "
+            f"dyed particle of the other run; two samplings of one shape give about half a spacing): "
+            f"{mismatch_sentence(ordered, times)}. A mismatch that stays near its t = 0 value up to 120 s and grows "
+            f"after is the thesis' finding.")
+
+
+def viscosity_caption(runs):
+    m = by_role(runs)
+    rows = list(m["viscosity"])
+    if len(rows) == 1 and rows[0][0]["n"] == m["main"][0][0]["n"]:
+        rows = [m["main"][0]] + rows
+    times = [float(t) for t in np.atleast_1d(rows[0][1].attrs["figure_times"])]
+    mus = ", ".join(f"{r['label']}: μ = {_p(s)['mu']:g} Pa s, c0 = {s.attrs['sound_speed']:.3g} mm/s, "
+                    f"{s.attrs['n_steps']} steps" for r, s in rows)
+    return (f"The viscosity check of Sec. 3.5.1 ({mus}; {rows[0][1].attrs['n_fluid']} particles). Thesis: "
+            f"{L['ch3_mu_check'].quote}. The experiment's {L['ch3_mu_experiment']} would need "
+            f"{L['ch3_steps_per_rev']} (the solver refuses it as stiff). Ours, the blob mismatch: "
+            f"{mismatch_sentence([(r['label'], s) for r, s in rows], times)}.")
+
+
+def compare_caption(runs):
+    m = by_role(runs)
+    main_r, main = m["main"][0]
+    rows = [(main_r["label"] + " (thesis method)", main)] + [(r["label"], s) for r, s in m["compare"]]
+    times = [float(t) for t in np.atleast_1d(main.attrs["figure_times"])]
+    diffs = []
+    for r, s in m["compare"]:
+        p0, p1 = _p(main), _p(s)
+        diffs.append(", ".join(f"{k} {p0[k]} → {p1[k]}" for k in ("boundary", "kernel", "h_over_dp", "anticlump",
+                                                                   "smoothing_length", "viscosity_calibration",
+                                                                   "signal_velocity") if p0[k] != p1[k]))
+    return (f"Our method beside the thesis' (deviations from the thesis' method: {'; '.join(diffs) or 'none'}). "
+            f"The blob mismatch: {mismatch_sentence(rows, times)}.")
+
+
+def ftle_caption(runs):
+    r, s = by_role(runs)["main"][0]
+    T = s.attrs["ftle_horizon"]
+    parts = []
+    for t0, d in ((0.0, 1), (T, -1)):
+        from reports.mixer_figures import ftle_case
+        k = ftle_case(s, t0, d)
+        if k is None:
+            continue
+        f = s["ftle"].values[k]
+        x, _ = tw.ridge_points(s, t0, d)
+        parts.append(f"{'forward' if d > 0 else 'backward'} (t0 = {t0:g} s): median σ = {np.nanmedian(f):.3g} 1/s, "
+                     f"99th percentile {np.nanquantile(f, 0.99):.3g} 1/s, {np.isnan(f).mean() * 100:.1f} % of the "
+                     f"particles without enough neighbours, ridge extracted along {x.size} grid points")
+    return (f"Fig. 3.7, FTLE from the particles (3.4.5, 3.4.9: the least-squares map of the neighbours within "
+            f"{s.attrs['ftle_radius']:.3g} mm, σ = ln s_max / |T|) over T = ±{T:g} s, {setting(r, s)}. Thesis: "
+            f"{L['ch3_ftle_ridges']}. Backward FTLE uses the snapshots at t0 − T and t0 (no reverse run). Ours: "
+            + "; ".join(parts) + ".")
+
+
+def manifold_caption(runs):
+    r, s = by_role(runs)["main"][0]
+    p = _p(s)
+    centre = (0.5 * p["width"], p["barrel_radius"])
+    times = sorted({float(t) for t in s["crossing_t0"].values}) if s["crossing_t0"].size else []
+    parts = [f"t = {t:g} s: {int(np.sum(np.abs(s['crossing_t0'].values - t) < 1e-3 * max(t, 1)))} crossings, the "
+             f"nearest {tw.nearest_crossing(s, t, centre):.2g} mm from the centre ({centre[0]:g}, {centre[1]:g})"
+             for t in times]
+    return (f"Fig. 3.8, beyond the thesis: the ridges extracted automatically (height-and-Hessian criterion on the "
+            f"FTLE interpolated to a grid of {s.attrs['ridge_grid']:g} Δp and smoothed over "
+            f"{s.attrs['ridge_smooth']:g} Δp, heights above the field's {s.attrs['ridge_quantile']:g} quantile; the thesis extracted them by eye and names automatic "
+            f"extraction as future work, Sec. 8.1.1): stable manifolds (forward-FTLE ridges, blue), unstable "
+            f"(backward, red) and their crossings (black). Thesis: {L['ch3_homoclinic']}. Ours: "
+            + ("; ".join(parts) if parts else "no crossings found") + ".")
+
+
+def counter_caption(runs):
+    r, s = by_role(runs)["counter"][0]
+    tc = s.attrs["counter_time"]
+    frac, y = tw.side_changes(s, tc)
+    p = _p(s)
+    T = s.attrs["ftle_horizon"]
+    near = [tw.ridge_fraction_near(s, t0, d, 0.5 * p["width"], 3.0) for t0, d in ((0.0, 1), (T, -1))]
+    return (f"Fig. 3.9, counter-rotating cams, {setting(r, s)}. Thesis: {L['ch3_counter_interface']}; "
+            f"{L['ch3_counter_manifold']}. Ours: by t = {tc:g} s {100 * frac:.2f} % of the particles crossed "
+            f"x = {0.5 * p['width']:g} mm (mean height of the crossers {_f(y)} mm; the top cusp is at "
+            f"{geometry.cusps(p['width'], p['barrel_radius'])[0, 1]:.1f} mm); {100 * near[0]:.0f} % of the "
+            f"forward-FTLE and {_f(100 * near[1], '.0f')} % of the backward-FTLE ridge points lie within 3 mm of "
+            f"x = {0.5 * p['width']:g} mm.")
+
+
+def mixing_map_caption(runs):
+    r, s = by_role(runs)["main"][0]
+    if "mixing_map" not in s:
+        return (f"Figs. 3.10-3.11: the run ends before t = {s.attrs['map_time']:g} s, so the M maps are not drawn. "
+                f"Thesis: {L['ch3_chambers_500']}.")
+    means = {c: float(np.mean(s["mixing_map"].values[i])) for i, c in enumerate(tw.MIXING_COLOURINGS)}
+    return (f"Figs. 3.10-3.11: the chamber colouring (left/right) and the inner colouring (within "
+            f"{s.attrs['inner_radius']:g} mm of the cam centres; the thesis' inner region is 'approximated "
+            f"as a circular area' of unstated radius) at t = 0 and {s.attrs['map_time']:g} s, and the mixing measure M "
+            f"(3.4.10-3.4.13) at L = {s.attrs['map_length']:g} mm (thesis {L['ch3_map_length']}). Thesis: "
+            f"{L['ch3_chambers_500']}; in the inner case only slow diffusion at the grey region's boundary. Ours: "
+            f"mean M = {means['chambers']:.2f} (chambers), {means['inner']:.2f} (inner).")
+
+
+def curves_caption(runs):
+    m = by_role(runs)
+    r, s = m["main"][0]
+    from reports.mixer_tables import ORDER_TEXT, slope_order
+    lengths = s["length"].values
+    parts = []
+    for i, c in enumerate(tw.MIXING_COLOURINGS):
+        pl = ", ".join(f"L = {Lm:g}: {'not reached' if not np.isfinite(t) else f'{t:.0f} s'}"
+                       for Lm, t in zip(lengths, s["plateau_time"].values[i]))
+        order = ORDER_TEXT[slope_order(s["initial_slope"].values[i])]
+        parts.append(f"{c}: plateau ({100 * s.attrs['plateau_fraction']:.0f} % of the rise) {pl}; the slope over "
+                     f"0-{s.attrs['slope_window']:g} s {order}")
+    long = ""
+    if "long" in m:
+        lr, ls = m["long"][0]
+        lparts = []
+        for i, c in enumerate(tw.MIXING_COLOURINGS):
+            pl = ", ".join(f"L = {Lm:g}: {'not reached' if not np.isfinite(t) else f'{t:.0f} s'}"
+                           for Lm, t in zip(ls["length"].values, ls["plateau_time"].values[i]))
+            lparts.append(f"{c}: {pl}")
+        long = f" The long run ({lr['label']}, to {ls.attrs['t_end']:g} s, dashed): " + "; ".join(lparts) + "."
+    return (f"Fig. 3.12, mean M over all particles against time for L = {', '.join(f'{v:g}' for v in lengths)} mm "
+            f"(thesis {L['ch3_lengths']}), the chamber and the inner colourings, {setting(r, s)}. Thesis: chambers "
+            f"plateau {L['ch3_plateau']} and {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
+            + "; ".join(parts) + "." + long)
+
+
+def table_caption(runs):
+    main = by_role(runs)["main"][0][1]
+    from reports.mixer_tables import cpu_minutes_per_revolution
+    cpu = cpu_minutes_per_revolution(main.attrs)
+    th = L["ch3_minutes_per_rev"].value
+    return (f"The twin-cam runs. Cost: {cpu:.2f} CPU-minutes per revolution at {main.attrs['n_fluid']} particles "
+            f"(main run, this machine) against the thesis' {L['ch3_minutes_per_rev']} ({th / cpu:.0f}× ours; the "
+            f"thesis' sound speed and step are not stated, ours c0 = {main.attrs['sound_speed']:.3g} mm/s, "
+            f"{main.attrs['n_steps'] / (main.attrs['t_end'] / main.attrs['revolution_period']):.0f} steps per "
+            f"revolution). The ledger column is max |energy_residual| over the larger of the booked wall work and the "
+            f"kinetic energy.")
+
+
+def mixing_table_caption(runs):
+    return ("Mean mixing measure per length scale: the value at the end of the run, the plateau time (the first "
+            "time the curve has made its plateau fraction of the rise to its maximum; 'not reached' while it "
+            "still rises over the last quarter of the run) and the early slope, beside the thesis' statements "
+            "(Sec. 3.6.3).")

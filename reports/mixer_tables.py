@@ -1,0 +1,83 @@
+"""Chapter 3's tables: the twin-cam runs (particles, cost per revolution beside the thesis' 22 minutes, density
+error, energy ledger), and the mixing numbers (plateau time and early slope of the mean mixing measure per length
+scale, for both colourings) beside what the thesis states."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from analysis.literature import LITERATURE as L
+from analysis.twin_cam import MIXING_COLOURINGS
+
+THESIS_COUNTS = {160: "ch3_particles", 240: "ch3_particles_240", 400: "ch3_particles_400"}
+HEADERS = {"fluid particles (thesis)": "N (thesis)", "CPU min per revolution": "CPU min / rev",
+           "thesis min per revolution": "thesis min / rev", "max |ρ/ρ0 − 1|": "max |δρ/ρ0|",
+           "ledger residual / max(work, KE)": "ledger"}
+
+
+def cpu_minutes_per_revolution(a):
+    """Wall time x threads x ranks per cam revolution, in minutes."""
+    revs = a["t_end"] / a["revolution_period"]
+    return a["wall_time_s"] * a["threads"] * a["ranks"] / 60.0 / revs if revs > 0 else math.nan
+
+
+def runs_table(runs):
+    """``runs``: (run dict, summary) in config order."""
+    out = []
+    for r, s in runs:
+        a = s.attrs
+        p = yaml.safe_load(a["scene_config"])
+        key = THESIS_COUNTS.get(int(p["n_across"]))
+        out.append({
+            "run": r["name"], "role": r["role"], "method": p["method"], "boundary": p["boundary"],
+            "kernel": p["kernel"], "h": p["smoothing_length"], "rotation": p["rotation"], "μ (Pa s)": p["mu"],
+            "n across": int(p["n_across"]), "fluid particles": int(a["n_fluid"]),
+            "fluid particles (thesis)": L[key].text if key else "–",
+            "Δp (mm)": a["dp"], "c0 (mm/s)": a["sound_speed"], "t_end (s)": a["t_end"], "steps": int(a["n_steps"]),
+            "CPU min per revolution": cpu_minutes_per_revolution(a),
+            "thesis min per revolution": L["ch3_minutes_per_rev"].value if int(p["n_across"]) == 160 else math.nan,
+            "max |ρ/ρ0 − 1|": a["max_density_error"],
+            "ledger residual / max(work, KE)": a["energy_residual_rel"],
+            "stopped": a["failure"] or "",
+        })
+    return pd.DataFrame(out)
+
+
+def slope_order(slopes):
+    """+1 if the early slope rises with L at every step, -1 if it falls at every step, else 0."""
+    d = np.diff(np.asarray(slopes, float))
+    if d.size and np.all(d > 0):
+        return 1
+    if d.size and np.all(d < 0):
+        return -1
+    return 0
+
+
+ORDER_TEXT = {1: "rises with L", -1: "falls with L", 0: "not monotonic in L"}
+
+
+def mixing_table(runs):
+    """One row per (run with a mixing curve, colouring, L): plateau time and early slope, the thesis' statement."""
+    out = []
+    for r, s in runs:
+        if r["role"] not in ("main", "long"):
+            continue
+        for i, c in enumerate(MIXING_COLOURINGS):
+            slopes = s["initial_slope"].values[i]
+            order = ORDER_TEXT[slope_order(slopes)]
+            thesis_plateau = L["ch3_plateau"].text if c == "chambers" else L["ch3_inner_slow"].text
+            thesis_order = L["ch3_slope_chambers"].text if c == "chambers" else L["ch3_slope_inner"].text
+            for j, Lm in enumerate(s["length"].values):
+                pt = float(s["plateau_time"].values[i, j])
+                out.append({
+                    "run": r["name"], "colouring": c, "L (mm)": float(Lm),
+                    "mean M at the end": float(s["mean_mixing"].values[i, -1, j]),
+                    "plateau time (s)": pt if np.isfinite(pt) else "not reached",
+                    "thesis plateau": thesis_plateau,
+                    f"slope 0-{s.attrs['slope_window']:g} s (1/s)": float(slopes[j]),
+                    "slope order (ours)": order, "thesis": thesis_order,
+                })
+    return pd.DataFrame(out)

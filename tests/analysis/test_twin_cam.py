@@ -1,0 +1,51 @@
+"""The chapter-3 summary's measures on cases with known answers: the blob mismatch of a shifted lattice is the
+shift, a saturating curve has stopped rising and a linear one has not, the colourings split where they say."""
+import numpy as np
+import pytest
+
+from analysis import twin_cam as tw
+from solver.scenes import twin_cam as geometry
+from solver.scenes.params import resolve
+
+
+def test_blob_mismatch_of_a_shifted_lattice_is_the_shift():
+    g = np.arange(0.0, 10.0, 1.0)
+    X, Y = np.meshgrid(g, g)
+    x, y = X.ravel(), Y.ravel()
+    assert tw.blob_mismatch(x, y, x, y) == 0.0
+    for s in (0.1, 0.3):  # below half a spacing the nearest particle is the shifted twin
+        assert tw.blob_mismatch(x, y, x + s, y) == pytest.approx(s, rel=1e-12)
+    assert np.isnan(tw.blob_mismatch(x[:0], y[:0], x, y))
+
+
+def test_still_rising_tells_a_plateau_from_a_ramp():
+    t = np.linspace(0.0, 100.0, 101)
+    assert not tw.still_rising(t, 1.0 - np.exp(-t / 8.0))
+    assert tw.still_rising(t, 0.01 * t)
+    assert tw.still_rising(t, 1.0 - np.exp(-t / 60.0))  # far from its plateau at t = 100
+
+
+def test_colourings_split_where_they_say():
+    p = resolve("twin_cam", geometry.PARAMS, {"boundary": "layers", "n_across": 60})
+    x, y = geometry.fluid_lattice(p, p["width"] / 60)
+    spec = {"blob_centre": [60.0, 42.0], "blob_radius": 8.0, "rectangle": [53.0, 34.0, 67.0, 50.0],
+            "inner_radius": 20.0}
+    col = tw.colour_fields(x, y, p, spec)
+    assert np.array_equal(col["chambers"] == 1, x >= 60.0)
+    assert np.array_equal(col["blob"] == 1, np.hypot(x - 60.0, y - 42.0) < 8.0)
+    c = geometry.barrel_centres(p["width"], p["barrel_radius"])
+    near = np.minimum(np.hypot(x - c[0, 0], y - c[0, 1]), np.hypot(x - c[1, 0], y - c[1, 1]))
+    assert np.array_equal(col["inner"] == 1, near < 20.0)
+    # the inner region lies outside the cams: between their flat sides (14 mm from the centre) and 20 mm
+    assert np.all(near[col["inner"] == 1] > 14.0 - 1e-9)
+
+
+def test_cams_drawn_where_the_solver_turns_them():
+    p = resolve("twin_cam", geometry.PARAMS, {"boundary": "layers", "spin_up": 4.0})
+    om = geometry.cam_omegas(p)[0]
+    v0 = tw.cam_vertices(p, 0.0)[0]
+    v1 = tw.cam_vertices(p, 60.0)[0]
+    c = geometry.barrel_centres(p["width"], p["barrel_radius"])[0]
+    a0 = np.arctan2(v0[0, 1] - c[1], v0[0, 0] - c[0])
+    a1 = np.arctan2(v1[0, 1] - c[1], v1[0, 0] - c[0])
+    assert np.angle(np.exp(1j * (a1 - a0))) == pytest.approx(np.angle(np.exp(1j * om * (60.0 - 2.0))), abs=1e-12)

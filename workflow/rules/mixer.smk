@@ -1,0 +1,81 @@
+# mixer.smk: chapter 3, viscous mixing in the twin-cam mixer. Each named run (config mixer.runs) is one twin_cam
+# simulation; its summary holds the t = 0 colourings, the positions at the figure times, the FTLE fields and their
+# ridges, and the mixing measure (analysis.twin_cam.mixer_summary); one rule draws every figure, one the table.
+
+
+rule simulate_mixer:
+    output:
+        MIXER_NC,
+    log:
+        log_file("simulate_mixer", "{mrun}/n{n}"),
+    benchmark:
+        bench_file("simulate_mixer", "{mrun}/n{n}")
+    threads: THREADS
+    params:
+        sets=lambda w: cli_sets(mixer_overrides(w.mrun)),
+        failed=lambda w, output: output[0][: -len(".nc")] + ".failed.nc",
+        threads_per_rank=THREADS,
+    shell:
+        sphmix_run_shell(False, "twin_cam")
+
+
+rule analyse_mixer:
+    input:
+        run=lambda w: mixer_run(w.mrun)["path"],
+        code=ANALYSIS_CODE,
+    output:
+        MIXER_SUMMARY,
+    log:
+        log_file("analyse_mixer", "{mrun}"),
+    benchmark:
+        bench_file("analyse_mixer", "{mrun}")
+    params:
+        role=lambda w: mixer_run(w.mrun)["role"],
+        figure_times=MIXER["figure_times"],
+        ftle=MIXER["ftle"],
+        colourings=MIXER["colourings"],
+        mixing_lengths=MIXER["mixing_lengths"],
+        map_length=MIXER["map_length"],
+        map_time=MIXER["map_time"],
+        counter_time=MIXER["counter_time"],
+        plateau_fraction=MIXER["plateau_fraction"],
+        slope_window=MIXER["slope_window"],
+    script:
+        "../scripts/analyse_mixer.py"
+
+
+rule plot_mixer:
+    input:
+        summaries=[r["summary"] for r in mixer_runs()],
+        code=REPORTS_CODE,
+    output:
+        **{name.replace("mixer_", ""): report(path, caption="../report/mixer_figure.rst", category="Twin-cam mixer")
+           for name, path in MIXER_FIGURES.items()},
+    log:
+        log_file("plot_mixer"),
+    benchmark:
+        bench_file("plot_mixer")
+    params:
+        runs=mixer_runs(),
+    script:
+        "../scripts/plot_mixer.py"
+
+
+rule table_mixer:
+    input:
+        summaries=[r["summary"] for r in mixer_runs()],
+        code=REPORTS_CODE,
+    output:
+        csv=report(table_files("mixer_table")["csv"], caption="../report/mixer_table.rst", category="Twin-cam mixer"),
+        html=table_files("mixer_table")["html"],
+        mixing_csv=report(table_files("mixer_mixing")["csv"], caption="../report/mixer_table.rst",
+                          category="Twin-cam mixer"),
+        mixing_html=table_files("mixer_mixing")["html"],
+    log:
+        log_file("table_mixer"),
+    benchmark:
+        bench_file("table_mixer")
+    params:
+        runs=mixer_runs(),
+    script:
+        "../scripts/table_mixer.py"
