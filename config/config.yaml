@@ -241,8 +241,8 @@ mixer:   # thesis Ch. 3, the twin-cam mixer (scene twin_cam, mm and s): 160 acro
   runs:
     co: {role: main, n_across: 160, t_end: 500, label: "160 across"}          # Figs. 3.4, 3.5, 3.7, 3.8, 3.10-3.12
     counter: {role: counter, n_across: 160, t_end: 245, overrides: {rotation: counter}}   # Fig. 3.9
-    res240: {role: resolution, n_across: 240, t_end: 160, label: "240 across"}           # Fig. 3.6 (thesis 240, 400)
-    long: {role: long, n_across: 100, t_end: 1500, label: "100 across"}       # Fig. 3.12 beyond 500 s (thesis 5000 s)
+    res200: {role: resolution, n_across: 200, t_end: 160, label: "200 across"}   # Fig. 3.6 (thesis 240 and 400)
+    long: {role: long, n_across: 80, t_end: 2000, label: "80 across"}         # Fig. 3.12 beyond 500 s (thesis 5000 s)
     # Sec. 3.5.1's viscosity check at 80 across (mu = 0.05 needs 10x the viscous steps and a faster sound speed:
     # its viscous pressure is 10x, so c0 ~ sqrt(10) x)
     mu005: {role: viscosity, n_across: 80, t_end: 160, label: "μ = 0.005 Pa s"}

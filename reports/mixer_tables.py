@@ -10,12 +10,12 @@ import pandas as pd
 import yaml
 
 from analysis.literature import LITERATURE as L
-from analysis.twin_cam import MIXING_COLOURINGS
+from analysis.twin_cam import MIXING_COLOURINGS, blob_mismatch, panel_positions
 
 THESIS_COUNTS = {160: "ch3_particles", 240: "ch3_particles_240", 400: "ch3_particles_400"}
 HEADERS = {"fluid particles (thesis)": "N (thesis)", "CPU min per revolution": "CPU min / rev",
            "thesis min per revolution": "thesis min / rev", "max |ρ/ρ0 − 1|": "max |δρ/ρ0|",
-           "ledger residual / max(work, KE)": "ledger"}
+           "ledger residual / max(work, KE)": "ledger", "blob mismatch at 120 s (mm)": "blob mismatch 120 s (mm)"}
 
 
 def cpu_minutes_per_revolution(a):
@@ -24,8 +24,30 @@ def cpu_minutes_per_revolution(a):
     return a["wall_time_s"] * a["threads"] * a["ranks"] / 60.0 / revs if revs > 0 else math.nan
 
 
-def runs_table(runs):
-    """``runs``: (run dict, summary) in config order."""
+def mismatch_reference(runs, r):
+    """The run a run's blob is compared with: the main run for a resolution or method comparison, the first
+    viscosity run for the other viscosity runs; None for the rest."""
+    if r["role"] in ("resolution", "compare"):
+        return next(((q, s) for q, s in runs if q["role"] == "main"), None)
+    if r["role"] == "viscosity":
+        first = next(((q, s) for q, s in runs if q["role"] == "viscosity"), None)
+        return first if first is not None and first[0]["name"] != r["name"] else None
+    return None
+
+
+def mismatch_at(runs, r, s, t):
+    """Blob mismatch (mm) of run r against its reference run at time t, or NaN."""
+    ref = mismatch_reference(runs, r)
+    if ref is None:
+        return math.nan
+    a, b = panel_positions(ref[1], t, "blob"), panel_positions(s, t, "blob")
+    return blob_mismatch(*a, *b) if a is not None and b is not None else math.nan
+
+
+def runs_table(runs, at=120.0):
+    """``runs``: (run dict, summary) in config order. The blob mismatch at `at` s against the run it is compared
+    with (a resolution or method run against the main run, a viscosity run against the first one) stands beside
+    the cost: error against run time."""
     out = []
     for r, s in runs:
         a = s.attrs
@@ -40,6 +62,8 @@ def runs_table(runs):
             "CPU min per revolution": cpu_minutes_per_revolution(a),
             "thesis min per revolution": L["ch3_minutes_per_rev"].value if int(p["n_across"]) == 160 else math.nan,
             "max |ρ/ρ0 − 1|": a["max_density_error"],
+            "compared with": (mismatch_reference(runs, r) or ({"name": "–"}, None))[0]["name"],
+            f"blob mismatch at {at:g} s (mm)": mismatch_at(runs, r, s, at),
             "ledger residual / max(work, KE)": a["energy_residual_rel"],
             "stopped": a["failure"] or "",
         })

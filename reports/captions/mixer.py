@@ -246,11 +246,13 @@ def table_caption(runs):
     cpu = cpu_minutes_per_revolution(main.attrs)
     th = L["ch3_minutes_per_rev"].value
     return (f"The twin-cam runs. Cost: {cpu:.2f} CPU-minutes per revolution at {main.attrs['n_fluid']} particles "
-            f"(main run, this machine) against the thesis' {L['ch3_minutes_per_rev']} ({th / cpu:.0f}× ours; the "
-            f"thesis' sound speed and step are not stated, ours c0 = {main.attrs['sound_speed']:.3g} mm/s, "
+            f"(main run, one core of this machine) against the thesis' {L['ch3_minutes_per_rev']}, {th / cpu:.0f} "
+            f"times longer (a 2005 processor, and the thesis' sound speed and step are not stated; ours: c0 = "
+            f"{main.attrs['sound_speed']:.3g} mm/s, "
             f"{main.attrs['n_steps'] / (main.attrs['t_end'] / main.attrs['revolution_period']):.0f} steps per "
-            f"revolution). The ledger column is max |energy_residual| over the larger of the booked wall work and the "
-            f"kinetic energy.")
+            f"revolution). Error against run time: the blob mismatch at the first figure time after 0 of each resolution, viscosity and "
+            f"method run against the run it is compared with, beside its cost. The ledger column is max "
+            f"|energy_residual| over the larger of the walls' booked work and the kinetic energy.")
 
 
 def mixing_table_caption(runs):

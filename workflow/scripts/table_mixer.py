@@ -11,5 +11,9 @@ from reports.mixer_tables import HEADERS, mixing_table, runs_table
 
 runs = [(r, load_nc(p)) for r, p in zip(snakemake.params.runs, snakemake.input.summaries)]
 o = snakemake.output
-tables.write_table(runs_table(runs), o.csv, o.html, headers=HEADERS)
+import numpy as np
+
+main = next(s for r, s in runs if r["role"] == "main")
+times = [float(t) for t in np.atleast_1d(main.attrs["figure_times"]) if t > 0]
+tables.write_table(runs_table(runs, at=times[0] if times else 120.0), o.csv, o.html, headers=HEADERS)
 tables.write_table(mixing_table(runs), o.mixing_csv, o.mixing_html)
