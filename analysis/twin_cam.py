@@ -271,15 +271,16 @@ def run_params_from_summary(summary):
     return yaml.safe_load(summary.attrs["scene_config"])
 
 
-def side_changes(summary, t):
-    """Particles that crossed the vertical x = W/2 by time t (the left/right colouring of Fig. 3.9): their
-    fraction of all, and the mean height of the crossers (mm)."""
+def side_changes(summary, t, band=0.0):
+    """Particles that crossed the vertical x = W/2 by time t and lie more than `band` mm beyond it (the left/right
+    colouring of Fig. 3.9; a band ignores the jitter of the interface itself): their fraction of all, and the
+    mean height of the crossers (mm)."""
     pos = panel_positions(summary, t)
     if pos is None:
         return math.nan, math.nan
     W = run_params_from_summary(summary)["width"]
     left0 = summary["colour_chambers"].values == 0
-    crossed = left0 != (pos[0] < 0.5 * W)
+    crossed = np.where(left0, pos[0] > 0.5 * W + band, pos[0] < 0.5 * W - band)
     return float(crossed.mean()), float(np.mean(pos[1][crossed])) if crossed.any() else math.nan
 
 
@@ -289,10 +290,16 @@ def ridge_points(summary, t0, direction):
     return summary["ridge_x"].values[sel], summary["ridge_y"].values[sel]
 
 
-def ridge_fraction_near(summary, t0, direction, x_line, band):
-    """The fraction of the ridge points of one FTLE field within `band` mm of the vertical x = x_line."""
-    x, _ = ridge_points(summary, t0, direction)
-    return float(np.mean(np.abs(x - x_line) < band)) if x.size else math.nan
+def ridge_cover_near(summary, t0, direction, x_line, band, y_lo, y_hi, step=1.0):
+    """How much of the vertical x = x_line between y_lo and y_hi a ridge of one FTLE field follows: the fraction of
+    `step`-mm bins of y holding a ridge point within `band` mm of the line."""
+    x, y = ridge_points(summary, t0, direction)
+    edges = np.arange(y_lo, y_hi + 1e-9, step)
+    if x.size == 0 or edges.size < 2:
+        return math.nan
+    near = np.abs(x - x_line) < band
+    hit = np.histogram(y[near], edges)[0] > 0
+    return float(hit.mean())
 
 
 def nearest_crossing(summary, t0, point):

@@ -236,16 +236,20 @@ kernels:   # thesis Ch. 7 on the forced box of Ch. 6 at 64^2 to t = 30 (thesis 3
   pairs: 90000       # as Fig. 7.2
   bench: {n: 64, steps: 20, rounds: 5}
 
-mixer:   # thesis Ch. 3, the twin-cam mixer (scene twin_cam, mm and s): 160 across as the thesis, shorter runs
+mixer:   # thesis Ch. 3, the twin-cam mixer (scene twin_cam, mm and s): 160 across as the thesis, shorter runs (main run
+  # 400 s instead of 5000, the long run coarser; resolution 200 across instead of 240 and 400); about 27 CPU-minutes
   method: thesis
   runs:
-    co: {role: main, n_across: 160, t_end: 500, label: "160 across"}          # Figs. 3.4, 3.5, 3.7, 3.8, 3.10-3.12
+    co: {role: main, n_across: 160, t_end: 400, label: "160 across"}          # Figs. 3.4, 3.5, 3.7, 3.8, 3.10-3.12
     counter: {role: counter, n_across: 160, t_end: 245, overrides: {rotation: counter}}   # Fig. 3.9
     res200: {role: resolution, n_across: 200, t_end: 160, label: "200 across"}   # Fig. 3.6 (thesis 240 and 400)
-    long: {role: long, n_across: 80, t_end: 2000, label: "80 across"}         # Fig. 3.12 beyond 500 s (thesis 5000 s)
+    # Fig. 3.12 beyond the main run (thesis 5000 s); at 80 across the cams' 4 mm closest approach is 2.7 spacings and squeezes
+    # the fluid there past the 10 % density guard by t ~ 900 s
+    long: {role: long, n_across: 100, t_end: 1000, label: "100 across"}
     # Sec. 3.5.1's viscosity check at 80 across (mu = 0.05 needs 10x the viscous steps and a faster sound speed:
     # its viscous pressure is 10x, so c0 ~ sqrt(10) x)
     mu005: {role: viscosity, n_across: 80, t_end: 160, label: "μ = 0.005 Pa s"}
     mu05: {role: viscosity, n_across: 80, t_end: 160, label: "μ = 0.05 Pa s", overrides: {mu: 0.05, sound_speed: 95}}
     co_sphmix: {role: compare, n_across: 160, t_end: 160, method: sphmix, label: "sphmix method"}
   snapshot_every: 10
+  map_time: 400      # Figs. 3.10-3.11's M maps at 400 s (thesis 500 s): the main run ends there

@@ -133,6 +133,14 @@ def decaying_rows(comparison, run_files):
     return rows
 
 
+def _seconds(v):
+    """A plateau time as '280 s', or the table's text ('not reached')."""
+    try:
+        return f"{float(v):.0f} s"
+    except (TypeError, ValueError):
+        return str(v)
+
+
 def mixer_rows(runs_table, mixing, run_files):
     """Chapter 3: the cost per revolution and the mixing time scales beside the thesis' (verdict 'compare')."""
     if runs_table is None or runs_table.empty:
@@ -152,8 +160,8 @@ def mixer_rows(runs_table, mixing, run_files):
             sel = mixing[(mixing["run"] == main_run) & (mixing["colouring"] == colouring)]
             if sel.empty:
                 continue
-            ours = "; ".join(f"L {r['L (mm)']:g}: {r['plateau time (s)']}" for _, r in sel.iterrows())
-            rows.append({"quantity": f"twin-cam mixer: plateau of mean M, {colouring} colouring (s)",
+            ours = "; ".join(f"L {r['L (mm)']:g}: {_seconds(r['plateau time (s)'])}" for _, r in sel.iterrows())
+            rows.append({"quantity": f"twin-cam mixer: plateau of mean M, {colouring} colouring",
                          "reference": f"thesis {L[key]}", "target": "–",
                          "ours": f"{ours}; slope {sel.iloc[0]['slope order (ours)']}", "verdict": "compare",
                          "section": "table-mixer_mixing", "runs": runs})

@@ -99,7 +99,7 @@ def mixing_table(runs):
                 out.append({
                     "run": r["name"], "colouring": c, "L (mm)": float(Lm),
                     "mean M at the end": float(s["mean_mixing"].values[i, -1, j]),
-                    "plateau time (s)": pt if np.isfinite(pt) else "not reached",
+                    "plateau time (s)": round(pt, 1) if np.isfinite(pt) else "not reached",
                     "thesis plateau": thesis_plateau,
                     f"slope 0-{s.attrs['slope_window']:g} s (1/s)": float(slopes[j]),
                     "slope order (ours)": order, "thesis": thesis_order,

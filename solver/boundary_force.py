@@ -254,6 +254,15 @@ def side_repulsion(dx, dy, nx, ny, width, h, beta_c2, yfloor):
     return repulsion_F(nd, h, beta_c2, yfloor) * g, max(nd, yfloor), True
 
 
+@njit(inline="always", cache=True)
+def side_push(dx, dy, nx, ny, width, h, beta_c2, yfloor, ratio):
+    """One side's share of (2.6.1): (ratio B n_x, ratio B n_y, N floored), N = 1e300 where it does not act."""
+    bb, nd, act = side_repulsion(dx, dy, nx, ny, width, h, beta_c2, yfloor)
+    if act:
+        return ratio * bb * nx, ratio * bb * ny, nd
+    return 0.0, 0.0, 1e300
+
+
 @njit(parallel=True, cache=True)
 def boundary_loop(n, kind, x, y, u, v, rho, m, cs, varh, hs, h,
                   bx, by, bnx, bny, bn2x, bn2y, btype, bw, bw2, bu, bv,
@@ -315,39 +324,34 @@ def boundary_loop(n, kind, x, y, u, v, rho, m, cs, varh, hs, h,
                     nax = bnx[b]
                     nay = bny[b]
                     if kb == 0:
-                        bb, nd, act = side_repulsion(dx, dy, nax, nay, bw[b], ha, beta_c2, yfloor)
-                        if act:
-                            srx += ratio * bb * nax
-                            sry += ratio * bb * nay
-                            nm = min(nm, nd)
+                        fx, fy, nd = side_push(dx, dy, nax, nay, bw[b], ha, beta_c2, yfloor, ratio)
+                        srx += fx
+                        sry += fy
+                        nm = min(nm, nd)
                     else:
                         nbx = bn2x[b]
                         nby = bn2y[b]
                         s2 = dx * nay - dy * nax  # r . t_2, t_2 = (n_a,y, -n_a,x): side a towards the corner
                         s3 = -dx * nby + dy * nbx  # r . t_3, t_3 = (-n_b,y, n_b,x): side b towards the corner
                         if kb == 2:  # concave: the end particle of both sides
-                            bb, nd, act = side_repulsion(dx, dy, nax, nay, bw[b], ha, beta_c2, yfloor)
-                            if act:
-                                srx += ratio * bb * nax
-                                sry += ratio * bb * nay
-                                nm = min(nm, nd)
-                            bb, nd, act = side_repulsion(dx, dy, nbx, nby, bw2[b], ha, beta_c2, yfloor)
-                            if act:
-                                srx += ratio * bb * nbx
-                                sry += ratio * bb * nby
-                                nm = min(nm, nd)
+                            fx, fy, nd = side_push(dx, dy, nax, nay, bw[b], ha, beta_c2, yfloor, ratio)
+                            srx += fx
+                            sry += fy
+                            nm = min(nm, nd)
+                            fx, fy, nd = side_push(dx, dy, nbx, nby, bw2[b], ha, beta_c2, yfloor, ratio)
+                            srx += fx
+                            sry += fy
+                            nm = min(nm, nd)
                         elif s2 < 0.0:  # region 2
-                            bb, nd, act = side_repulsion(dx, dy, nax, nay, bw[b], ha, beta_c2, yfloor)
-                            if act:
-                                srx += ratio * bb * nax
-                                sry += ratio * bb * nay
-                                nm = min(nm, nd)
+                            fx, fy, nd = side_push(dx, dy, nax, nay, bw[b], ha, beta_c2, yfloor, ratio)
+                            srx += fx
+                            sry += fy
+                            nm = min(nm, nd)
                         elif s3 < 0.0:  # region 3
-                            bb, nd, act = side_repulsion(dx, dy, nbx, nby, bw2[b], ha, beta_c2, yfloor)
-                            if act:
-                                srx += ratio * bb * nbx
-                                sry += ratio * bb * nby
-                                nm = min(nm, nd)
+                            fx, fy, nd = side_push(dx, dy, nbx, nby, bw2[b], ha, beta_c2, yfloor, ratio)
+                            srx += fx
+                            sry += fy
+                            nm = min(nm, nd)
                         else:  # region 1, beyond the tip: unit radial vector, N = |r|, T = 0
                             rr = math.sqrt(dx * dx + dy * dy)
                             if rr < 2.0 * ha:

@@ -65,11 +65,12 @@ def geometry_caption(runs):
     counts = {r["n"]: s.attrs["n_fluid"] for r, s in runs}
     thesis = {160: L["ch3_particles"], 240: L["ch3_particles_240"], 400: L["ch3_particles_400"]}
     have = "; ".join(f"{n} across: {counts[n]} (thesis {thesis[n]})" for n in sorted(counts) if n in thesis)
+    have = f" ({have})" if have else ""
     return (f"Fig. 3.3, the twin-cam geometry. The thesis' drawing has no dimensions; ours are inferred: width W = "
             f"{W:g} mm (L = W/150 = 0.8125 mm and W/8 = 15 mm of Sec. 3.6.3), barrel radius R = {R:g} mm so that the "
             f"upper cusp is at ({cu[0, 0]:g}, {cu[0, 1]:.2f}) mm (Sec. 3.6.2's 'top corner of the outside chamber' "
             f"(60, 55)); centres {W - 2 * R:.2f} mm apart; equilateral cams of circumradius {rc:g} mm (tip gap "
-            f"{R - rc:.2f} mm), chosen so that the fluid particle counts come near the thesis' ({have}). The cams' "
+            f"{R - rc:.2f} mm), chosen so that the fluid particle counts come near the thesis'{have}. The cams' "
             f"initial orientation is not given (a tip at {p['cam_angle']:g}°).")
 
 
@@ -91,17 +92,28 @@ def blob_caption(runs, colour="blob"):
             f"particles in the left barrel, {split} — a value away from 0 and 100 % is the split into two segments.")
 
 
+def mismatches(ref, s, times, colour="blob"):
+    """{t: blob mismatch (mm) of s against ref} at the times both have."""
+    out = {}
+    for t in times:
+        a, b = tw.panel_positions(ref, t, colour), tw.panel_positions(s, t, colour)
+        if a is not None and b is not None:
+            out[t] = tw.blob_mismatch(*a, *b)
+    return out
+
+
 def mismatch_sentence(rows, times, colour="blob"):
-    """Blob mismatch (mm) of each row against the first row at each time."""
+    """Blob mismatch (mm) of each row against the first row at each time, and its growth over its t = 0 value
+    (the sampling of the shape alone)."""
     ref_label, ref = rows[0]
     parts = []
     for label, s in rows[1:]:
-        vals = []
-        for t in times:
-            a, b = tw.panel_positions(ref, t, colour), tw.panel_positions(s, t, colour)
-            if a is not None and b is not None:
-                vals.append(f"t = {t:g} s: {tw.blob_mismatch(*a, *b):.2f} mm")
-        parts.append(f"{label} against {ref_label}: " + ", ".join(vals))
+        mm = mismatches(ref, s, times, colour)
+        vals = ", ".join(f"t = {t:g} s: {v:.2f} mm" for t, v in mm.items())
+        base = mm.get(0.0)
+        growth = (", i.e. " + ", ".join(f"{v / base:.1f}× the t = 0 value at {t:g} s" for t, v in mm.items() if t > 0)
+                  if base and base > 0 else "")
+        parts.append(f"{label} against {ref_label}: {vals}{growth}")
     return "; ".join(parts)
 
 
@@ -115,8 +127,8 @@ def resolution_caption(runs):
     return (f"Fig. 3.6, the blob at {', '.join(r['label'] for r, _ in rows)} ({dps}). Thesis: "
             f"{L['ch3_resolution']}. Ours, the blob mismatch (mean distance from each dyed particle to the nearest "
             f"dyed particle of the other run; two samplings of one shape give about half a spacing): "
-            f"{mismatch_sentence(ordered, times)}. A mismatch that stays near its t = 0 value up to 120 s and grows "
-            f"after is the thesis' finding.")
+            f"{mismatch_sentence(ordered, times)}, against the coarser spacing {max(s.attrs['dp'] for _, s in rows):g} "
+            f"mm. The thesis' finding would be a mismatch near its t = 0 value up to 120 s that grows after it.")
 
 
 def viscosity_caption(runs):
@@ -130,7 +142,8 @@ def viscosity_caption(runs):
     return (f"The viscosity check of Sec. 3.5.1 ({mus}; {rows[0][1].attrs['n_fluid']} particles). Thesis: "
             f"{L['ch3_mu_check'].quote}. The experiment's {L['ch3_mu_experiment']} would need "
             f"{L['ch3_steps_per_rev']} (the solver refuses it as stiff). Ours, the blob mismatch: "
-            f"{mismatch_sentence([(r['label'], s) for r, s in rows], times)}.")
+            f"{mismatch_sentence([(r['label'], s) for r, s in rows], times)}, against the spacing "
+            f"{rows[0][1].attrs['dp']:g} mm.")
 
 
 def compare_caption(runs):
@@ -145,7 +158,7 @@ def compare_caption(runs):
                                                                    "smoothing_length", "viscosity_calibration",
                                                                    "signal_velocity") if p0[k] != p1[k]))
     return (f"Our method beside the thesis' (deviations from the thesis' method: {'; '.join(diffs) or 'none'}). "
-            f"The blob mismatch: {mismatch_sentence(rows, times)}.")
+            f"The blob mismatch: {mismatch_sentence(rows, times)}, against the spacing {main.attrs['dp']:g} mm.")
 
 
 def ftle_caption(runs):
@@ -187,16 +200,23 @@ def manifold_caption(runs):
 def counter_caption(runs):
     r, s = by_role(runs)["counter"][0]
     tc = s.attrs["counter_time"]
-    frac, y = tw.side_changes(s, tc)
     p = _p(s)
+    mid = 0.5 * p["width"]
+    frac0, _ = tw.side_changes(s, tc)
+    frac, y = tw.side_changes(s, tc, band=3.0)
     T = s.attrs["ftle_horizon"]
-    near = [tw.ridge_fraction_near(s, t0, d, 0.5 * p["width"], 3.0) for t0, d in ((0.0, 1), (T, -1))]
+    top, bottom = geometry.cusps(p["width"], p["barrel_radius"])
+    cover = [tw.ridge_cover_near(s, t0, d, mid, 3.0, bottom[1], top[1]) for t0, d in ((0.0, 1), (T, -1))]
     return (f"Fig. 3.9, counter-rotating cams, {setting(r, s)}. Thesis: {L['ch3_counter_interface']}; "
-            f"{L['ch3_counter_manifold']}. Ours: by t = {tc:g} s {100 * frac:.2f} % of the particles crossed "
-            f"x = {0.5 * p['width']:g} mm (mean height of the crossers {_f(y)} mm; the top cusp is at "
-            f"{geometry.cusps(p['width'], p['barrel_radius'])[0, 1]:.1f} mm); {100 * near[0]:.0f} % of the "
-            f"forward-FTLE and {_f(100 * near[1], '.0f')} % of the backward-FTLE ridge points lie within 3 mm of "
-            f"x = {0.5 * p['width']:g} mm.")
+            f"{L['ch3_counter_manifold']}. Ours: by t = {tc:g} s {100 * frac:.1f} % of the particles lie more than "
+            f"3 mm beyond x = {mid:g} mm on the other side ({100 * frac0:.1f} % on the other side at all), mean height "
+            f"of those {_f(y)} mm (the top cusp is at {top[1]:.1f} mm); a forward-FTLE ridge within 3 mm of "
+            f"x = {mid:g} mm runs along {_f(100 * cover[0], '.0f')} % and a backward one along "
+            f"{_f(100 * cover[1], '.0f')} % of the opening between the cusps (y = {bottom[1]:.1f}-{top[1]:.1f} mm). "
+            f"Our cams are not mirror images about x = {mid:g} mm: at the inferred cam radius mirror-image "
+            f"counter-rotating cams would collide (their tips meet head-on; that needs a radius below half the centre "
+            f"distance, {0.5 * (p['width'] - 2 * p['barrel_radius']):.2f} mm), so ours are mirrored about the line "
+            f"through the centres, 60° out of phase, and the flow has no exact left/right symmetry.")
 
 
 def mixing_map_caption(runs):
@@ -233,7 +253,9 @@ def curves_caption(runs):
             pl = ", ".join(f"L = {Lm:g}: {'not reached' if not np.isfinite(t) else f'{t:.0f} s'}"
                            for Lm, t in zip(ls["length"].values, ls["plateau_time"].values[i]))
             lparts.append(f"{c}: {pl}")
-        long = f" The long run ({lr['label']}, to {ls.attrs['t_end']:g} s, dashed): " + "; ".join(lparts) + "."
+        long = (f" The long run ({lr['label']}, Δp = {ls.attrs['dp']:g} mm, to {ls.attrs['t_end']:g} s, dashed): "
+                + "; ".join(lparts) + f". An L below a run's spacing holds the particle itself only, so its M "
+                f"measures nothing (the long run's L < {ls.attrs['dp']:g} mm).")
     return (f"Fig. 3.12, mean M over all particles against time for L = {', '.join(f'{v:g}' for v in lengths)} mm "
             f"(thesis {L['ch3_lengths']}), the chamber and the inner colourings, {setting(r, s)}. Thesis: chambers "
             f"plateau {L['ch3_plateau']} and {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
@@ -245,9 +267,12 @@ def table_caption(runs):
     from reports.mixer_tables import cpu_minutes_per_revolution
     cpu = cpu_minutes_per_revolution(main.attrs)
     th = L["ch3_minutes_per_rev"].value
+    same = _p(main)["n_across"] == 160
+    versus = (f"{th / cpu:.0f} times longer (a 2005 processor" if same else
+              f"for {L['ch3_particles']} particles, not comparable with this run's size (this profile")
     return (f"The twin-cam runs. Cost: {cpu:.2f} CPU-minutes per revolution at {main.attrs['n_fluid']} particles "
-            f"(main run, one core of this machine) against the thesis' {L['ch3_minutes_per_rev']}, {th / cpu:.0f} "
-            f"times longer (a 2005 processor, and the thesis' sound speed and step are not stated; ours: c0 = "
+            f"(main run, one core of this machine) against the thesis' {L['ch3_minutes_per_rev']}, {versus}"
+            f", and the thesis' sound speed and step are not stated; ours: c0 = "
             f"{main.attrs['sound_speed']:.3g} mm/s, "
             f"{main.attrs['n_steps'] / (main.attrs['t_end'] / main.attrs['revolution_period']):.0f} steps per "
             f"revolution). Error against run time: the blob mismatch at the first figure time after 0 of each resolution, viscosity and "

@@ -810,6 +810,20 @@ def mixer_snapshot_times(t_end):
     return snapshot_grid(MIXER["snapshot_every"], [round(float(t), 6) for t in extra if t >= 0], t_end)
 
 
+def mixer_cost(name):
+    """A run's relative cost: fluid particles (n_across^2) x steps (t_end n_across, times the sound speed's ratio to
+    the scene's 30 tip speeds) -- for the scheduling priority of its simulation (the longest first)."""
+    r = MIXER["runs"][name]
+    keys = {**MIXER["params"], **r.get("overrides", {})}
+    return float(r["n_across"]) ** 3 * float(r["t_end"]) * max(1.0, float(keys.get("sound_speed", 30.0)) / 30.0)
+
+
+def mixer_priority(name):
+    """0-10 by cost, so that the longest twin-cam runs start first and do not end the DAG alone."""
+    top = max(mixer_cost(n) for n in MIXER["runs"])
+    return round(10.0 * mixer_cost(name) / top, 3)
+
+
 def mixer_overrides(name):
     r = MIXER["runs"][name]
     t_end = float(r["t_end"])

@@ -11,6 +11,7 @@ rule simulate_mixer:
     benchmark:
         bench_file("simulate_mixer", "{mrun}/n{n}")
     threads: THREADS
+    priority: lambda w: mixer_priority(w.mrun)
     params:
         sets=lambda w: cli_sets(mixer_overrides(w.mrun)),
         failed=lambda w, output: output[0][: -len(".nc")] + ".failed.nc",
