@@ -204,4 +204,6 @@ mixer:   # thesis Ch. 3 in full: 160 across to 5000 s (about 41 revolutions), re
     res400: {role: resolution, n_across: 400, t_end: 160, label: "400 across"}
     mu05: {role: viscosity, n_across: 160, t_end: 160, label: "μ = 0.05 Pa s", overrides: {mu: 0.05, sound_speed: 95}}
     co_sphmix: {role: compare, n_across: 160, t_end: 500, method: sphmix, label: "sphmix method"}
+    # the thesis' method with the fixed-layer walls instead of boundary-force particles (the walls alone compared)
+    co_layers: {role: compare, n_across: 160, t_end: 500, label: "fixed-layer walls", overrides: {boundary: layers}}
   snapshot_every: 10

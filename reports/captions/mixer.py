@@ -230,7 +230,9 @@ def mixing_map_caption(runs):
             f"as a circular area' of unstated radius) at t = 0 and {s.attrs['map_time']:g} s, and the mixing measure M "
             f"(3.4.10-3.4.13) at L = {s.attrs['map_length']:g} mm (thesis {L['ch3_map_length']}). Thesis: "
             f"{L['ch3_chambers_500']}; in the inner case only slow diffusion at the grey region's boundary. Ours: "
-            f"mean M = {means['chambers']:.2f} (chambers), {means['inner']:.2f} (inner).")
+            f"mean M = {means['chambers']:.2f} (chambers), {means['inner']:.2f} (inner)"
+            + (": the inner region mixes more slowly, but it is not left unmixed (not reproduced; the region's radius "
+               "is our choice and sets how much of the swept fluid it holds)." if means["inner"] > 0.5 else "."))
 
 
 def curves_caption(runs):
@@ -239,12 +241,22 @@ def curves_caption(runs):
     from reports.mixer_tables import ORDER_TEXT, slope_order
     lengths = s["length"].values
     parts = []
+    orders = {}
     for i, c in enumerate(tw.MIXING_COLOURINGS):
         pl = ", ".join(f"L = {Lm:g}: {'not reached' if not np.isfinite(t) else f'{t:.0f} s'}"
                        for Lm, t in zip(lengths, s["plateau_time"].values[i]))
-        order = ORDER_TEXT[slope_order(s["initial_slope"].values[i])]
+        orders[c] = slope_order(s["initial_slope"].values[i])
         parts.append(f"{c}: plateau ({100 * s.attrs['plateau_fraction']:.0f} % of the rise) {pl}; the slope over "
-                     f"0-{s.attrs['slope_window']:g} s {order}")
+                     f"0-{s.attrs['slope_window']:g} s {ORDER_TEXT[orders[c]]}")
+    verdict = (("The chambers' slope rises with L as in the thesis; " if orders["chambers"] == 1 else
+                "The chambers' slope does not rise with L at every step as in the thesis; ") +
+               ("the inner region's order is reversed as in the thesis." if orders["inner"] == -1 else
+                "the inner region's order is not the thesis' reversal (not reproduced)."))
+    reached = [float(t) for t in s["plateau_time"].values[0] if np.isfinite(t)]
+    if reached:
+        verdict += (f" The chamber curves that plateau do so by {max(reached):.0f} s, "
+                    f"{L['ch3_plateau'].value / max(reached):.1f} times sooner than the thesis' "
+                    f"{L['ch3_plateau'].value:g} s.")
     long = ""
     if "long" in m:
         lr, ls = m["long"][0]
@@ -259,7 +271,7 @@ def curves_caption(runs):
     return (f"Fig. 3.12, mean M over all particles against time for L = {', '.join(f'{v:g}' for v in lengths)} mm "
             f"(thesis {L['ch3_lengths']}), the chamber and the inner colourings, {setting(r, s)}. Thesis: chambers "
             f"plateau {L['ch3_plateau']} and {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
-            + "; ".join(parts) + "." + long)
+            + "; ".join(parts) + ". " + verdict + long)
 
 
 def table_caption(runs):
