@@ -233,8 +233,8 @@ def mixing_map_figure(summary):
             sc = a.scatter(x, y, c=m, s=marker_size(x.size), cmap="viridis", vmin=0, vmax=1, linewidths=0,
                            rasterized=True)
             draw_walls(a, params_of(summary), float(summary["panel_time"].values[k]))
-            a.set_title(f"M at t = {tm:g} s, L = {summary.attrs['map_length']:g} mm (mean {np.mean(m):.2f})",
-                        fontsize=9)
+            a.set_title(f"M, t = {tm:g} s, L = {summary.attrs['map_length']:g} mm\n(mean {np.mean(m):.2f})",
+                        fontsize=8)
             fig.colorbar(sc, ax=a, shrink=0.8)
     return fig
 

@@ -8,7 +8,8 @@ import pytest
 import xarray as xr
 import yaml
 
-SCENES = ["taylor_green", "couette", "poiseuille", "lid_driven_cavity", "decaying_box", "forced_box", "spinning_box"]
+SCENES = ["taylor_green", "couette", "poiseuille", "lid_driven_cavity", "decaying_box", "forced_box", "spinning_box",
+          "twin_cam"]
 TIME_VARS = ["kinetic_energy", "elastic_energy", "viscous_energy", "external_energy", "total_energy", "momentum_x",
              "momentum_y", "angular_momentum", "mean_density", "max_density_error", "dt"]
 SNAP_VARS = ["x", "y", "u", "v", "rho", "p"]
@@ -25,7 +26,9 @@ SCENE_KEYS = {"taylor_green": ["nx", "re"], "couette": ["ny", "nu", "width", "wa
               "decaying_box": ["n", "re", "modes", "projection"],
               "forced_box": ["n", "boundary", "nu", "v_m", "dt_factor", "forcing_amplitude", "forcing_tau",
                              "forcing_kmin", "forcing_kmax", "forcing_modes", "forcing_factor"],
-              "spinning_box": ["n", "spin_amplitude", "spin_frequency", "re", "initial_rms", "modes", "frame", "v_m"]}
+              "spinning_box": ["n", "spin_amplitude", "spin_frequency", "re", "initial_rms", "modes", "frame", "v_m"],
+              "twin_cam": ["n_across", "width", "barrel_radius", "cam_radius", "cam_angle", "rotation", "rpm", "spin_up",
+                           "mu", "boundary", "boundary_spacing", "clearance"]}
 
 
 def _one_line_error(r, *words):

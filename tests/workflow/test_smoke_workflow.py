@@ -153,7 +153,7 @@ def test_new_validation_tables(smoke):
     assert (budget[budget.viscosity == "morris"].w_part == 0).all()
     assert ((budget.operator_error + budget.remainder - budget.total_error).abs() < 1e-12).all()
     ledger = pd.read_csv(smoke["dir"] / "results" / "analysis" / "energy_ledger.csv")
-    assert set(ledger.study) == {"validation", "conservation", "anticlump", "decaying", "forced", "spinning"}
+    assert set(ledger.study) == {"validation", "conservation", "anticlump", "decaying", "forced", "spinning", "mixer"}
     assert len(ledger[ledger.study == "decaying"]) == 4  # 3 thesis runs (one shared by two roles), 1 sphmix
     ac = pd.read_csv(tabs / "anticlump.csv")
     assert list(ac.case) == ["none", "thesis", "monaghan"] and ac.close_fraction.between(0, 1).all()
@@ -334,7 +334,7 @@ def test_report_numbers_equal_what_analysis_computes_from_the_runs(smoke):
     import xarray as xr
 
     worst = 0.0
-    all_runs = [p for study in ("validation", "conservation", "anticlump", "decaying", "forced")
+    all_runs = [p for study in ("validation", "conservation", "anticlump", "decaying", "forced", "mixer")
                 for p in (smoke["dir"] / "results" / "runs" / study).rglob("*.nc")]
     for p in all_runs:
         with xr.open_dataset(p) as ds:
