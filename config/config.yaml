@@ -237,7 +237,8 @@ kernels:   # thesis Ch. 7 on the forced box of Ch. 6 at 64^2 to t = 30 (thesis 3
   bench: {n: 64, steps: 20, rounds: 5}
 
 mixer:   # thesis Ch. 3, the twin-cam mixer (scene twin_cam, mm and s): 160 across as the thesis, shorter runs (main run
-  # 400 s instead of 5000, the long run coarser; resolution 200 across instead of 240 and 400); about 27 CPU-minutes
+  # 400 s instead of 5000, the long run coarser; resolution 200 across instead of 240 and 400): 29 CPU-minutes,
+  # 14 min 44 s with --cores 2 from a fresh clone
   method: thesis
   runs:
     co: {role: main, n_across: 160, t_end: 400, label: "160 across"}          # Figs. 3.4, 3.5, 3.7, 3.8, 3.10-3.12
