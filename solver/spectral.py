@@ -191,14 +191,13 @@ class SpectralBox:
 
 
 def run(box, psi0, dt, t_end, snapshot_times=(), grid_points=129, progress=None, check_every=50):
-    """March psi0 to t_end with the fixed step dt; returns an xarray.Dataset (see the module docstring of
+    """March psi0 to t_end with a fixed step (dt, shortened to end on t_end); returns an xarray.Dataset (see the module docstring of
     docs/interfaces.md's spectral layout): series time, energy, enstrophy, angular_momentum, L_tilde, k2 and the
     snapshots u, v, omega on a uniform grid of grid_points per side (walls included)."""
     import xarray as xr
 
-    n_steps = int(round(t_end / dt))
-    if n_steps < 1 or abs(n_steps * dt - t_end) > 1e-9 * max(1.0, t_end):
-        raise ValueError(f"t_end {t_end} is not a whole number of steps dt = {dt}")
+    n_steps = max(1, int(math.ceil(t_end / dt - 1e-9)))
+    dt = t_end / n_steps  # at most the given dt, ending on t_end
     snap_steps = sorted({0, n_steps} | {int(round(t / dt)) for t in snapshot_times if 0 <= t <= t_end})
     xg = np.linspace(-1.0, 1.0, grid_points)
     series = np.empty((n_steps + 1, 3))
