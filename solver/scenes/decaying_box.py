@@ -13,6 +13,13 @@ first-order no-slip of Section 2.6 applies). Initial velocity (Section 5.2):
 4. projected onto its divergence-free part, (5.2.4)-(5.2.5): solve D G phi = D v, v_d = v - G phi;
 5. scaled so the RMS speed over the fluid particles is 1.
 
+With `initial_field` (a netCDF field file of solver/scenes/fields.py, e.g. from fields.write_field),
+steps 1-5 are replaced by the file's u(y, x), v(y, x), interpolated bicubically to the fluid lattice and used as
+given: no projection and no rescaling, so modes, projection and the seed's draw do not apply (the seed still
+seeds the run's other draws). The velocity scale is still the maximum initial speed over the fluid particles;
+the run file records the field file's sha256 as `initial_field_sha256`. fields.thesis_field is the field of steps 1-5 on the file's own lattice plus u = v = 0 on the walls, so a
+field made at one n can start runs at another.
+
 Projection operators (second order, on the lattice). G is the central difference with the even ghost
 phi(-1) = phi(0) across each wall (homogeneous Neumann, d phi/dn = 0 on the wall face); D is the central
 difference with the odd ghost u(-1) = -u(0) (normal velocity 0 on the wall face). Then D = -G^T, so
@@ -46,6 +53,7 @@ import scipy.sparse.linalg as spla
 from numpy.polynomial import chebyshev
 
 from ..errors import InputError
+from . import fields
 from .base import SceneSetup, lattice, walled_box
 from .params import Param
 
@@ -71,6 +79,10 @@ PARAMS = [
           exclusive_minimum=True),
     Param("t_end", 60.0, "L/U", "end time (E decays to ~1e-3 E(0) and L~ reaches ~0.6 by t ~ 60)", float,
           minimum=0.0, exclusive_minimum=True),
+    Param("initial_field", None, "-", "path to a netCDF velocity field u(y, x), v(y, x) on x, y spanning [-1, 1] "
+          "(walls included), in the scene's velocity units (U = 1); interpolated (cubic) to the fluid particles and "
+          "used as given (no rescaling, no projection); overrides modes, seed's draw and projection", str,
+          nullable=True),
 ]
 
 
@@ -176,15 +188,29 @@ def initial_velocity(n, modes, seed, projection="taper"):
     return x, y, u / s, v / s
 
 
+def file_velocity(path, n):
+    """The fluid lattice (x, y) and the field of the file `path` interpolated (bicubic) there, as given."""
+    x, y = lattice(n, n, 2.0 / n, -1.0, -1.0)
+    u, v = fields.interpolate(*fields.read_field(path), x, y)
+    if not np.any(u * u + v * v > 0):
+        raise InputError(f"initial_field {path}: the field vanishes at every fluid particle")
+    return x, y, u, v
+
+
 def build(p):
     n = p["n"]
     if n < 8:
         raise InputError(f"n: at least 8 fluid particles per side are needed, got {n}")
     dp = 2.0 / n
     nl = p["wall_layers"]
-    xf, yf, uf, vf = initial_velocity(n, p["modes"], p["seed"], p["projection"])
+    attrs = {}
+    if p["initial_field"] is None:
+        xf, yf, uf, vf = initial_velocity(n, p["modes"], p["seed"], p["projection"])
+    else:
+        xf, yf, uf, vf = file_velocity(p["initial_field"], n)
+        attrs["initial_field_sha256"] = fields.file_digest(p["initial_field"])
     x, y, u, v, kind, group, motions = walled_box(xf, yf, uf, vf, dp, nl)
     vmax = float(np.sqrt(np.max(uf * uf + vf * vf)))
     return SceneSetup(x=x, y=y, u=u, v=v, rho=np.full(x.size, RHO), m=np.full(x.size, RHO * dp * dp), kind=kind,
                       group=group, wall_motions=motions, dp=dp, rho_fluid=RHO, velocity_scale=vmax,
-                      nu=1.0 / p["re"], domain=(-1.0, 1.0, -1.0, 1.0), periodic=(False, False))
+                      nu=1.0 / p["re"], domain=(-1.0, 1.0, -1.0, 1.0), periodic=(False, False), attrs=attrs)

@@ -23,7 +23,7 @@ COMMON_KEYS = ["kernel", "q0", "h_over_dp", "viscosity", "sound_speed", "density
                "density_bound", "wall_layers", "smoothing_length", "omega_correction"]
 SCENE_KEYS = {"taylor_green": ["nx", "re"], "couette": ["ny", "nu", "width", "wall_speed"],
               "poiseuille": ["ny", "nu", "width", "body_force"], "lid_driven_cavity": ["nx", "re"],
-              "decaying_box": ["n", "re", "modes", "projection"],
+              "decaying_box": ["n", "re", "modes", "projection", "initial_field"],
               "forced_box": ["n", "boundary", "nu", "v_m", "dt_factor", "forcing_amplitude", "forcing_tau",
                              "forcing_kmin", "forcing_kmax", "forcing_modes", "forcing_factor"],
               "spinning_box": ["n", "spin_amplitude", "spin_frequency", "re", "initial_rms", "modes", "frame", "v_m"],

@@ -116,6 +116,10 @@ definitions:
       re: {type: number, exclusiveMinimum: 0}
       modes: {type: integer, minimum: 1}
       projection: {type: string, enum: [taper, neumann]}
+      initial_field:  # null (unset): the scene's own random field; else a field file (sphmix field)
+        oneOf:
+          - {type: "null"}
+          - {type: string}
 
   forced_box_params:
     type: object
