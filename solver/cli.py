@@ -1,4 +1,10 @@
-"""Command line: `sphmix scenes [NAME]`, `sphmix run SCENE [--set k=v ...] --out FILE.nc [--quiet] [--resume]`.
+"""Command line: `sphmix scenes [NAME]`, `sphmix run SCENE [--set k=v ...] --out FILE.nc [--quiet] [--resume]`,
+`sphmix field {thesis,quiet} --out F.nc [--n N] [--modes M] [--seed S] [--projection taper|neumann] [--degree D]`.
+
+`sphmix field` writes a velocity field file for decaying_box's `initial_field` (solver/scenes/fields.py): thesis
+is the scene's own random field of Section 5.2 on its n x n lattice plus the walls (defaults n 400, modes 65,
+seed 0, projection taper), quiet an analytic divergence-free field with no-slip walls on a uniform n x n grid
+(defaults n 201, degree 4, seed 0). Then `sphmix run decaying_box --set initial_field=F.nc ...` starts from it.
 
 Exit codes: 0 done; 2 bad input or an output that cannot be written, found before the run (one line, nothing
 on disk touched); 3 numerical failure, or a write of the output or a checkpoint failed (one line
@@ -27,7 +33,15 @@ def _parser():
     r.add_argument("--out", required=True, help="output netCDF file")
     r.add_argument("--quiet", action="store_true", help="no progress on stderr")
     r.add_argument("--resume", action="store_true", help="continue from the checkpoint beside --out")
-    for p in (ap, sc, r):
+    f = sub.add_parser("field", help="write a velocity field file (decaying_box's initial_field)")
+    f.add_argument("kind", choices=("thesis", "quiet"), help="thesis: Section 5.2's random field; quiet: analytic")
+    f.add_argument("--out", required=True, help="output netCDF file")
+    f.add_argument("--n", type=int, help="thesis: lattice n (grid n + 2 with the walls; 400); quiet: grid n (201)")
+    f.add_argument("--modes", type=int, help="thesis: highest Chebyshev order of (5.2.1) (65)")
+    f.add_argument("--seed", type=int, help="seed of the random coefficients (0)")
+    f.add_argument("--projection", choices=("taper", "neumann"), help="thesis: taper (default) or neumann")
+    f.add_argument("--degree", type=int, help="quiet: highest Legendre order of the stream function (4)")
+    for p in (ap, sc, r, f):
         p.error = _Parser.error.__get__(p)
     return ap
 
@@ -112,6 +126,35 @@ def _run(a):
     return 0
 
 
+def _field(a):
+    from .errors import InputError, OutputError
+    from .output import check_writable, output_problem
+    from .scenes import fields
+
+    out = a.out
+    if not out.endswith(".nc"):
+        print(f"sphmix: --out {out}: the field file must be a .nc file", file=sys.stderr)
+        return 2
+    problem = output_problem(out)
+    if problem is not None:
+        print(f"sphmix: cannot write {out}: {problem}", file=sys.stderr)
+        return 2
+    try:
+        options = fields.field_options(a.kind, n=a.n, modes=a.modes, seed=a.seed, projection=a.projection,
+                                       degree=a.degree)
+        check_writable(out)  # before the work: an unwritable folder is exit 2
+        x, y, u, v, attrs = fields.make_field(a.kind, **options)
+        fields.write_field(out, x, y, u, v, attrs)
+    except InputError as e:
+        print(f"sphmix: {e}", file=sys.stderr)
+        return 2
+    except OutputError as e:
+        print(f"sphmix: {e}", file=sys.stderr)
+        return e.exit_code
+    print(f"wrote {out}: {a.kind} field on {x.size} x {y.size} points", file=sys.stderr)
+    return 0
+
+
 def _share_cores():
     """Under MPI without NUMBA_NUM_THREADS, split the node's cores between its ranks (no oversubscription)."""
     if "NUMBA_NUM_THREADS" in os.environ:
@@ -130,6 +173,8 @@ def main(argv=None):
     a = _parser().parse_args(argv)
     if a.cmd == "scenes":
         return _scenes(a.name)
+    if a.cmd == "field":
+        return _field(a)
     return _run(a)
 
 

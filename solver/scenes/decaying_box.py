@@ -13,12 +13,13 @@ first-order no-slip of Section 2.6 applies). Initial velocity (Section 5.2):
 4. projected onto its divergence-free part, (5.2.4)-(5.2.5): solve D G phi = D v, v_d = v - G phi;
 5. scaled so the RMS speed over the fluid particles is 1.
 
-With `initial_field` (a netCDF field file of solver/scenes/fields.py, e.g. from fields.write_field),
+With `initial_field` (a netCDF field file of solver/scenes/fields.py, e.g. from `sphmix field thesis|quiet`),
 steps 1-5 are replaced by the file's u(y, x), v(y, x), interpolated bicubically to the fluid lattice and used as
 given: no projection and no rescaling, so modes, projection and the seed's draw do not apply (the seed still
 seeds the run's other draws). The velocity scale is still the maximum initial speed over the fluid particles;
-the run file records the field file's sha256 as `initial_field_sha256`. fields.thesis_field is the field of steps 1-5 on the file's own lattice plus u = v = 0 on the walls, so a
-field made at one n can start runs at another.
+the run file records the field file's sha256 as `initial_field_sha256`. fields.thesis_field (`sphmix field
+thesis`) is the field of steps 1-5 on the file's own lattice plus u = v = 0 on the walls, so a field made at one
+n can start runs at another.
 
 Projection operators (second order, on the lattice). G is the central difference with the even ghost
 phi(-1) = phi(0) across each wall (homogeneous Neumann, d phi/dn = 0 on the wall face); D is the central
@@ -81,8 +82,8 @@ PARAMS = [
           minimum=0.0, exclusive_minimum=True),
     Param("initial_field", None, "-", "path to a netCDF velocity field u(y, x), v(y, x) on x, y spanning [-1, 1] "
           "(walls included), in the scene's velocity units (U = 1); interpolated (cubic) to the fluid particles and "
-          "used as given (no rescaling, no projection); overrides modes, seed's draw and projection", str,
-          nullable=True),
+          "used as given (no rescaling, no projection); overrides modes, seed's draw and projection "
+          "(`sphmix field` writes one)", str, nullable=True),
 ]
 
 

@@ -260,3 +260,50 @@ def quiet_field(n, seed, degree=4):
     # leggrid2d(x, y, c)[i, j] is at (x_i, y_j): transposed to [j, i]
     return g, g.copy(), legendre.leggrid2d(g, g, cu).T, legendre.leggrid2d(g, g, cv).T
 
+
+# ---- what `sphmix field` writes ----
+
+FIELD_DEFAULTS = {"thesis": {"n": 400, "modes": 65, "seed": 0, "projection": "taper"},
+                  "quiet": {"n": 201, "seed": 0, "degree": 4}}
+
+
+def field_options(kind, **options):
+    """The options of `sphmix field KIND`, unset ones (None) at FIELD_DEFAULTS, checked: InputError (one line) for
+    an unknown kind, an option the kind does not take or a value out of range."""
+    if kind not in FIELD_DEFAULTS:
+        raise InputError(f"field {kind!r}: expected one of {', '.join(FIELD_DEFAULTS)}")
+    given = {k: v for k, v in options.items() if v is not None}
+    foreign = sorted(set(given) - set(FIELD_DEFAULTS[kind]))
+    if foreign:
+        raise InputError(f"field {kind}: --{foreign[0]} does not apply (options: "
+                         f"{', '.join('--' + k for k in FIELD_DEFAULTS[kind])})")
+    o = {**FIELD_DEFAULTS[kind], **given}
+    _check_at_least(o, "n", MIN_POINTS)
+    _check_at_least(o, "seed", 0)
+    if kind == "thesis":
+        _check_at_least(o, "modes", 1)
+        if o["projection"] not in ("taper", "neumann"):
+            raise InputError(f"--projection: {o['projection']!r} is not one of taper, neumann")
+    else:
+        _check_at_least(o, "degree", 0)
+    return o
+
+
+def make_field(kind, **options):
+    """(x, y, u, v, attrs) of `sphmix field KIND`: thesis (n, modes, seed, projection) or quiet (n, seed, degree),
+    options as field_options takes them; attrs: source (the kind), description and the options."""
+    o = field_options(kind, **options)
+    if kind == "thesis":
+        x, y, u, v = thesis_field(o["n"], o["modes"], o["seed"], o["projection"])
+        doc = ("decaying_box's initial field of Section 5.2, (5.2.1)-(5.2.5), RMS speed 1 over its n x n "
+               "cell-centred lattice, with u = v = 0 added on the walls")
+    else:
+        x, y, u, v = quiet_field(o["n"], o["seed"], o["degree"])
+        doc = ("curl of psi = (1 - x^2)^2 (1 - y^2)^2 sum a_jk P_j(x) P_k(y), a_jk ~ N(0, 1/(1 + j + k)^2) from "
+               "default_rng(seed); divergence-free, zero on the walls, area RMS speed 1 (solver/scenes/fields.py)")
+    return x, y, u, v, {"source": kind, "description": doc, **o}
+
+
+def _check_at_least(o, key, low):
+    if o[key] < low:
+        raise InputError(f"--{key}: must be >= {low}, got {o[key]}")

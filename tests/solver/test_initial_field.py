@@ -295,3 +295,44 @@ def test_valid_small_file_is_accepted_through_the_same_path(tmp_path):
     f = s.kind == 0
     # u = x + 2 y is cubic-exact: the interpolation reproduces it
     np.testing.assert_allclose(s.u[f], s.x[f] + 2 * s.y[f], rtol=0, atol=1e-12)
+
+
+# ---- sphmix field ----
+
+def test_field_command_writes_readable_files(cli, tmp_path):
+    r = cli("field", "thesis", "--n", 24, "--modes", 8, "--out", "F.nc")
+    assert r.returncode == 0, r.stderr
+    x, y, u, v = fields.read_field(tmp_path / "F.nc")
+    assert u.shape == (26, 26)
+    for a, b in zip((x, y, u, v), fields.thesis_field(24, 8, 0, "taper")):
+        np.testing.assert_array_equal(a, b)
+    with xr.open_dataset(tmp_path / "F.nc") as ds:
+        assert ds.attrs["source"] == "thesis" and int(ds.attrs["modes"]) == 8 and int(ds.attrs["n"]) == 24
+        assert ds.attrs["projection"] == "taper" and int(ds.attrs["seed"]) == 0
+    r = cli("field", "quiet", "--n", 33, "--degree", 2, "--seed", 3, "--out", "sub/Q.nc")
+    assert r.returncode == 0, r.stderr
+    x, y, u, v = fields.read_field(tmp_path / "sub" / "Q.nc")
+    for a, b in zip((x, y, u, v), fields.quiet_field(33, 3, 2)):
+        np.testing.assert_array_equal(a, b)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["F.nc", "sub"]
+
+
+@pytest.mark.parametrize("args,word", [
+    (["thesis", "--n", "abc"], "--n"), (["thesis", "--n", "3"], "--n"), (["quiet", "--n", "2"], "--n"),
+    (["thesis", "--modes", "0"], "--modes"), (["thesis", "--seed", "-1"], "--seed"),
+    (["quiet", "--degree", "-1"], "--degree"), (["thesis", "--degree", "3"], "--degree"),
+    (["quiet", "--modes", "3"], "--modes"), (["quiet", "--projection", "taper"], "--projection"),
+    (["thesis", "--projection", "none"], "projection"), (["swirl"], "swirl"), (["quiet", "--bogus", "1"], "bogus"),
+])
+def test_field_command_bad_options(args, word, tmp_path, capsys, monkeypatch):
+    rc, lines = _main(["field", *args, "--out", "sub/F.nc"], tmp_path, capsys, monkeypatch)
+    assert rc == 2 and len(lines) == 1 and lines[0].startswith("sphmix: ") and word in lines[0], (rc, lines)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_field_command_bad_out(tmp_path, capsys, monkeypatch):
+    (tmp_path / "d.nc").mkdir()
+    for out in ("F.txt", "d.nc"):
+        rc, lines = _main(["field", "quiet", "--n", "8", "--out", out], tmp_path, capsys, monkeypatch)
+        assert rc == 2 and len(lines) == 1 and lines[0].startswith("sphmix: ") and out in lines[0], (rc, lines)
+    assert [p.name for p in tmp_path.iterdir()] == ["d.nc"] and not any((tmp_path / "d.nc").iterdir())
