@@ -5,7 +5,9 @@ Modules: ``analysis.validation`` (analytic / reference solutions, per-run error 
 ``analysis.clumping`` (nearest-neighbour clumping fraction, radial particle density R_rho of thesis 7.1.1),
 ``analysis.turbulence`` (vorticity by least squares, energy, angular momentum, enstrophy, spin-up; Ch. 5),
 ``analysis.spectra`` (SPH Fourier transform as a NUFFT, windowing, shell spectra, accuracy test; Sec. 4.5),
-``analysis.decaying`` (chapter 5 run and ensemble summaries), ``analysis.scaling`` (Sec. 2.12 cost model), ``analysis.io``,
+``analysis.decaying`` (chapter 5 run and ensemble summaries), ``analysis.same_field`` (chapter 5 SPH runs
+against the spectral solver from the same initial field: errors, observed orders, the resolved <k^2>),
+``analysis.scaling`` (Sec. 2.12 cost model), ``analysis.io``,
 ``analysis.targets`` (scene -> target and resolution key, and the one target verdict), ``analysis.literature``
 (every published number the report quotes, with its source).
 analysis imports from the solver only ``solver.kernels`` and, lazily in ``analysis.error_budget``,
