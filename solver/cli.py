@@ -41,7 +41,19 @@ def _parser():
     f.add_argument("--seed", type=int, help="seed of the random coefficients (0)")
     f.add_argument("--projection", choices=("taper", "neumann"), help="thesis: taper (default) or neumann")
     f.add_argument("--degree", type=int, help="quiet: highest Legendre order of the stream function (4)")
-    for p in (ap, sc, r, f):
+    s = sub.add_parser("spectral", help="run the spectral reference solver (no-slip square) from a field file")
+    s.add_argument("--field", required=True, help="initial velocity file (the layout of `sphmix field`)")
+    s.add_argument("--out", required=True, help="output netCDF file")
+    s.add_argument("--re", type=float, default=1500.0, help="Reynolds number, nu = 1/re (1500)")
+    s.add_argument("--modes", type=int, default=96, help="Legendre modes per direction (96)")
+    s.add_argument("--t-end", type=float, default=4.0, help="end time (4)")
+    s.add_argument("--dt", type=float, default=0.0, help="fixed step; 0 = cfl / (modes max|u(0)|) (0)")
+    s.add_argument("--cfl", type=float, default=0.5, help="step factor of the automatic dt (0.5; 1 was stable)")
+    s.add_argument("--snapshot-times", type=float, nargs="*", default=[0.5, 1.0, 2.0, 4.0],
+                   help="vorticity snapshots (t = 0 and t_end always)")
+    s.add_argument("--grid", type=int, default=129, help="snapshot grid points per side, walls included (129)")
+    s.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    for p in (ap, sc, r, f, s):
         p.error = _Parser.error.__get__(p)
     return ap
 
@@ -155,6 +167,48 @@ def _field(a):
     return 0
 
 
+def _spectral(a):
+    from .errors import InputError, OutputError
+    from .output import check_writable, output_problem
+
+    out = a.out
+    problem = None if out.endswith(".nc") else "the output must be a .nc file"
+    problem = problem or output_problem(out)
+    checks = [(a.re > 0, "--re must be > 0"), (a.modes >= 8, "--modes must be >= 8"), (a.t_end > 0, "--t-end must be > 0"),
+              (a.dt >= 0, "--dt must be >= 0"), (a.cfl > 0, "--cfl must be > 0"), (a.grid >= 2, "--grid must be >= 2")]
+    bad = next((msg for ok, msg in checks if not ok), None)
+    if problem or bad:
+        print(f"sphmix: {bad}" if bad else f"sphmix: cannot write {out}: {problem}", file=sys.stderr)
+        return 2
+    try:
+        from . import spectral
+        from .scenes import fields
+
+        x, y, u, v = fields.read_field(a.field)
+        check_writable(out)
+        ds = spectral.run_field(x, y, u, v, re=a.re, n_modes=a.modes, t_end=a.t_end, dt=a.dt, cfl=a.cfl,
+                                snapshot_times=a.snapshot_times, grid_points=a.grid,
+                                progress=None if a.quiet else spectral.print_progress)
+        ds.attrs.update(fields.provenance())
+        ds.attrs.update(initial_field=str(a.field), initial_field_sha256=fields.file_digest(a.field))
+        from .output import write_atomic
+
+        write_atomic(ds, out)
+    except InputError as e:
+        print(f"sphmix: {e}", file=sys.stderr)
+        return 2
+    except FloatingPointError as e:
+        print(f"sphmix: {e}; nothing was written", file=sys.stderr)
+        return 3
+    except OutputError as e:
+        print(f"sphmix: {e}", file=sys.stderr)
+        return e.exit_code
+    if not a.quiet:
+        print(f"wrote {out}: {ds.attrs['steps']} steps of dt = {ds.attrs['dt']:.3g}, N = {a.modes}, "
+              f"{ds.attrs['wall_seconds']:.1f} s", file=sys.stderr)
+    return 0
+
+
 def _share_cores():
     """Under MPI without NUMBA_NUM_THREADS, split the node's cores between its ranks (no oversubscription)."""
     if "NUMBA_NUM_THREADS" in os.environ:
@@ -175,6 +229,8 @@ def main(argv=None):
         return _scenes(a.name)
     if a.cmd == "field":
         return _field(a)
+    if a.cmd == "spectral":
+        return _spectral(a)
     return _run(a)
 
 

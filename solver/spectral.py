@@ -190,15 +190,26 @@ class SpectralBox:
         return e, z, lam
 
 
-def run(box, psi0, dt, t_end, snapshot_times=(), grid_points=129, progress=None, check_every=50):
-    """March psi0 to t_end with a fixed step (dt, shortened to end on t_end); returns an xarray.Dataset (see the module docstring of
-    docs/interfaces.md's spectral layout): series time, energy, enstrophy, angular_momentum, L_tilde, k2 and the
-    snapshots u, v, omega on a uniform grid of grid_points per side (walls included)."""
+def step_times(dt, t_end, snapshot_times=()):
+    """Step times 0 = t_0 < ... = t_end: every snapshot time is one of them, each segment between two of them
+    taken in equal steps of at most dt (so a few distinct steps, each factorised once)."""
+    marks = sorted({0.0, float(t_end)} | {float(t) for t in snapshot_times if 0 < t < t_end})
+    out = [0.0]
+    for a, b in zip(marks[:-1], marks[1:]):
+        k = max(1, int(math.ceil((b - a) / dt - 1e-9)))
+        out += [a + (b - a) * (i + 1) / k for i in range(k)]
+        out[-1] = b
+    return np.array(out), marks
+
+
+def run(box, psi0, dt, t_end, snapshot_times=(), grid_points=129, progress=None, check_every=200):
+    """March psi0 to t_end in steps of at most dt that land on every snapshot time (``step_times``); returns an
+    xarray.Dataset: series on ``time`` (every step) energy, enstrophy, angular_momentum, L_tilde, k2; the
+    snapshots u, v, omega on a uniform grid of grid_points per side (walls included), t = 0 and t_end always."""
     import xarray as xr
 
-    n_steps = max(1, int(math.ceil(t_end / dt - 1e-9)))
-    dt = t_end / n_steps  # at most the given dt, ending on t_end
-    snap_steps = sorted({0, n_steps} | {int(round(t / dt)) for t in snapshot_times if 0 <= t <= t_end})
+    t, marks = step_times(dt, t_end, snapshot_times)
+    n_steps = t.size - 1
     xg = np.linspace(-1.0, 1.0, grid_points)
     series = np.empty((n_steps + 1, 3))
     snaps = []
@@ -206,19 +217,20 @@ def run(box, psi0, dt, t_end, snapshot_times=(), grid_points=129, progress=None,
     series[0] = box.diagnostics(psi)
     e0 = series[0, 0]
     t_wall = time.perf_counter()
+    marks = set(marks)
     for s in range(n_steps + 1):
-        if s in snap_steps:
-            snaps.append((s * dt, box.evaluate(psi, xg, xg)))
+        if t[s] in marks:
+            snaps.append((t[s], box.evaluate(psi, xg, xg)))
         if s == n_steps:
             break
-        psi = box.step(psi, dt)
+        h = float(t[s + 1] - t[s])
+        psi = box.step(psi, round(h, 15))
         series[s + 1] = box.diagnostics(psi)
         if not np.all(np.isfinite(series[s + 1])) or series[s + 1, 0] > 4.0 * e0:
-            raise FloatingPointError(f"spectral run blew up at t = {(s + 1) * dt:.4g} (E = {series[s + 1, 0]:.3g}, "
+            raise FloatingPointError(f"spectral run blew up at t = {t[s + 1]:.4g} (E = {series[s + 1, 0]:.3g}, "
                                      f"E(0) = {e0:.3g}): reduce dt")
         if progress and (s + 1) % check_every == 0:
             progress(s + 1, n_steps, time.perf_counter() - t_wall)
-    t = np.arange(n_steps + 1) * dt
     e, z, lam = series.T
     st = np.array([s[0] for s in snaps])
     ds = xr.Dataset(
@@ -234,6 +246,35 @@ def run(box, psi0, dt, t_end, snapshot_times=(), grid_points=129, progress=None,
     ds["angular_momentum"].attrs.update(long_name="L = int (x v - y u) dA")
     ds["L_tilde"].attrs.update(long_name="L / sqrt(2 E I), I = 8/3 (rigid rotation, Section 5.4)")
     ds["k2"].attrs.update(long_name="<k^2> = Z / E in integer wavenumbers (5.6.2): (Z/E) L^2 / pi^2")
-    ds.attrs.update(n_modes=box.nb + 4, nu=box.nu, dt=dt, t_end=float(t[-1]), scheme="Legendre-Galerkin, SMR IMEX-RK3",
+    ds.attrs.update(n_modes=box.nb + 4, nu=box.nu, dt=float(np.max(np.diff(t))), t_end=float(t[-1]), scheme="Legendre-Galerkin, SMR IMEX-RK3",
                     wall_seconds=time.perf_counter() - t_wall, steps=n_steps)
     return ds
+
+
+def auto_dt(n_modes, max_speed, cfl=0.5):
+    """Step of the explicit advection: cfl / (N max|u|) (measured at N = 96, max|u| = 2.8: cfl 1 stable, 2 not)."""
+    return cfl / (n_modes * max_speed)
+
+
+def run_field(x, y, u, v, re, n_modes, t_end, dt=0.0, cfl=0.5, snapshot_times=(), grid_points=129, progress=None):
+    """Project a gridded field (arrays [y, x]) onto the no-slip basis and run it; see ``run``."""
+    box = SpectralBox(n_modes, 1.0 / re)
+    psi0 = box.project_velocity(x, y, u, v)
+    if dt <= 0:
+        dt = auto_dt(n_modes, float(np.sqrt(np.max(u * u + v * v))), cfl)
+    ds = run(box, psi0, dt, t_end, snapshot_times, grid_points, progress)
+    ds.attrs.update(re=float(re), cfl=float(cfl), projected_energy_fraction=float(
+        box.energy(psi0) / (0.5 * _grid_energy(x, y, u, v))))
+    return ds
+
+
+def _grid_energy(x, y, u, v):
+    """int |u|^2 dA of the gridded field by the trapezoidal rule."""
+    return float(np.trapezoid(np.trapezoid(u * u + v * v, x, axis=1), y))
+
+
+def print_progress(step, n_steps, seconds):
+    import sys
+
+    eta = seconds / step * (n_steps - step)
+    print(f"[spectral] step {step} / {n_steps}  {step / seconds:.1f} steps/s  ETA {eta:.0f} s", file=sys.stderr)

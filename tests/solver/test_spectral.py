@@ -113,3 +113,50 @@ def test_blow_up_is_reported():
     box = spc.SpectralBox(32, 1e-4)
     with pytest.raises(FloatingPointError, match="blew up"):
         spc.run(box, smooth_psi(box, decay=1.0) * 30.0, 0.05, 2.0)
+
+
+def _cli(*args):
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-m", "solver.cli", *args], capture_output=True, text=True)
+
+
+def test_cli_runs_from_a_field_file(tmp_path):
+    import xarray as xr
+
+    field = tmp_path / "f.nc"
+    assert _cli("field", "quiet", "--n", "41", "--out", str(field)).returncode == 0
+    out = tmp_path / "s.nc"
+    r = _cli("spectral", "--field", str(field), "--modes", "16", "--t-end", "0.2", "--snapshot-times", "0.1",
+             "--grid", "17", "--out", str(out), "--quiet")
+    assert r.returncode == 0, r.stderr
+    with xr.open_dataset(out) as ds:
+        assert ds["energy"].values[0] == pytest.approx(2.0, rel=1e-3)  # the quiet field has RMS speed 1 over 4
+        assert list(ds["snapshot_time"].values) == pytest.approx([0.0, 0.1, 0.2])
+        assert ds["omega"].shape == (3, 17, 17)
+        assert np.abs(ds["u"].values[:, 0, :]).max() < 1e-12  # no slip on the wall y = -1
+        assert len(ds.attrs["initial_field_sha256"]) == 64
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--modes", "4"], "--modes must be >= 8"),
+    (["--re", "-1"], "--re must be > 0"),
+    (["--t-end", "0"], "--t-end must be > 0"),
+])
+def test_cli_bad_arguments_exit_2(tmp_path, args, message):
+    field = tmp_path / "f.nc"
+    assert _cli("field", "quiet", "--n", "21", "--out", str(field)).returncode == 0
+    out = tmp_path / "s.nc"
+    r = _cli("spectral", "--field", str(field), "--out", str(out), *args)
+    assert r.returncode == 2 and r.stderr.strip() == f"sphmix: {message}"
+    assert not out.exists()
+
+
+def test_cli_bad_field_exit_2(tmp_path):
+    bad = tmp_path / "bad.nc"
+    bad.write_text("not netcdf")
+    out = tmp_path / "s.nc"
+    r = _cli("spectral", "--field", str(bad), "--out", str(out))
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and r.stderr.startswith("sphmix: initial_field")
+    assert not out.exists()
