@@ -715,6 +715,8 @@ class Simulation:
             self._refresh_ghosts(positions=False)
             self._summation_density(True)  # (6.3.4)
             self.smoothing_energy += before - self.elastic_energy()
+        if self.params.get("mean_density") == "fixed":
+            self._fix_mean_density()
         self._scan = self._global_scan()
         self.check_guards()
 
@@ -764,6 +766,25 @@ class Simulation:
         if self.summation:  # the ghosts were just rebuilt or refreshed
             self._summation_density(False)
         self._update_smoothing_length()  # rho^1 of (2.7.11), or rho moved by shifting
+
+    def _fix_mean_density(self):
+        """mean_density fixed (beyond the thesis): the fluid fills a closed box, so its mean density sum m / sum
+        (m / rho) keeps its initial value; a uniform drift of the continuity density is scaled out, fluid and wall
+        particles each to their own initial mean (from the global scene, so every rank takes the same sums); the
+        elastic-energy change is booked in smoothing_energy."""
+        n = self.n_real
+        before = self.elastic_energy()
+        for fluid in (True, False):
+            sel = (self.kind[:n] == FLUID) == fluid
+            g = (self.setup.kind == FLUID) == fluid
+            target = float(np.sum(self.setup.m[g])) / float(np.sum(self.setup.m[g] / self.setup.rho[g])) \
+                if np.any(g) else 1.0
+            mass = self.comm.sum(float(np.sum(self.m[:n][sel])))
+            vol = self.comm.sum(float(np.sum(self.m[:n][sel] / self.rho[:n][sel])))
+            if vol > 0:
+                self.rho[:n][sel] *= target * vol / mass
+        self._update_smoothing_length()
+        self.smoothing_energy += before - self.elastic_energy()
 
     def _fluid_mechanical_energy(self):
         n = self.n_real

@@ -115,6 +115,10 @@ COMMON = [
        "(6.3.9) and momentum (6.3.11, read with P_a/(Omega_a rho_a^2) + P_b/(Omega_b rho_b^2))", bool),
     _p("reinit_every", 0, "steps", "re-initialise density by the Shepard-corrected sum (6.3.4) every N steps "
        "(0 = never)", int, minimum=0),
+    _p("mean_density", "free", "-", "free: the continuity density evolves as it will; fixed (beyond the thesis, closed "
+       "boxes): after every step the fluid's (and each wall kind's) mean density sum m / sum(m/rho) is scaled back to "
+       "its initial value, removing a uniform drift (measured under shifting in the decaying box: +1.5 % by t = 4 at "
+       "n = 120); the elastic-energy change is booked in smoothing_energy", str, ("free", "fixed")),
     _p("rho0_ratio", 1.0, "-", "EOS reference density over fluid density (< 1 adds a background pressure)",
        float, minimum=0.0, exclusive_minimum=True),
     _p("anticlump", 0.0, "-", "anti-clumping strength eps of (2.10.2); thesis 0.01 with the cubic spline; "

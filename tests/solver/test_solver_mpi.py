@@ -184,6 +184,9 @@ OPTIONS = {
                          "2x1", "anticlump_energy"),
     # 20 is also the scene's default (so the TG runs above shift too); set here so that this case keeps it
     "shifting": ("taylor_green", SMALL_TG + ["shifting=20"], "1x2", "shifting_energy"),
+    # the mean-density constraint: global sums of mass and volume of the fluid and of the walls over the ranks
+    "mean_density_fixed": ("decaying_box", ["n=20", "t_end=0.27", "shifting=20", "mean_density=fixed"], "2x1",
+                           "smoothing_energy"),
     # the random walk is drawn on every rank from the same seed; the forcing power is a sum over the ranks
     "forced_box_walls": ("forced_box", ["n=20", "t_end=0.39"], "2x1", "forcing_energy"),  # 100 fixed steps
     "forced_box_periodic": ("forced_box", ["n=20", "t_end=0.39", "boundary=periodic"], "1x2", "forcing_energy"),

@@ -25,6 +25,7 @@ definitions:
     density: {type: string, enum: [continuity, summation]}
     reinit_every: {type: integer, minimum: 0}
     rho0_ratio: {type: number, exclusiveMinimum: 0}
+    mean_density: {type: string, enum: [free, fixed]}
     anticlump: {type: number, minimum: 0}
     anticlump_n: {type: integer, minimum: 1}
     anticlump_form: {type: string, enum: [thesis, monaghan]}
@@ -913,6 +914,64 @@ properties:
           n: {type: integer, minimum: 8, default: 64}
           steps: {description: steps per round, type: integer, minimum: 1, default: 20}
           rounds: {type: integer, minimum: 1, default: 5}
+  same_field:
+    description: >-
+      chapter 5 beyond the thesis: the spectral reference solver and named SPH runs of decaying_box from one initial
+      velocity field file (results/fields/NAME.nc); runs at results/runs/same_field/decaying_box/NAME/n<n>.nc, the
+      spectral runs at results/runs/same_field/spectral/FIELD/N<modes>.nc
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled: {type: boolean, default: true}
+      re: {description: Reynolds number of every run (thesis 1500), type: number, exclusiveMinimum: 0, default: 1500}
+      fields:
+        description: "field name -> `sphmix field` options: kind (thesis | quiet) and n, modes, seed, projection (thesis) or n, degree, seed (quiet)"
+        type: object
+        propertyNames: {pattern: '^[a-z][a-z0-9_]*$'}
+        default: {}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [kind]
+          properties:
+            kind: {type: string, enum: [thesis, quiet]}
+            n: {type: integer, minimum: 4}
+            modes: {type: integer, minimum: 1}
+            seed: {type: integer, minimum: 0}
+            projection: {type: string, enum: [taper, neumann]}
+            degree: {type: integer, minimum: 0}
+      spectral:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          modes: {description: Legendre modes per direction of the reference run, type: integer, minimum: 8, default: 96}
+          check_modes: {description: coarser spectral runs (the reference's own convergence in N), type: array, items: {type: integer, minimum: 8}, default: []}
+          cfl: {description: "step factor: dt = cfl / (N max|u(0)|)", type: number, exclusiveMinimum: 0, default: 0.5}
+          grid: {description: snapshot grid points per side (walls included), type: integer, minimum: 2, default: 129}
+      times: {description: times of the errors and snapshots, type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}, default: [0.5, 1, 2, 4]}
+      highlight: {description: the option whose resolutions the figures draw against the spectral curve, type: string, default: sphmix}
+      options:
+        description: named SPH variants, each a set of decaying_box keys (method included)
+        type: object
+        propertyNames: {pattern: '^[a-z][a-z0-9_]*$'}
+        default: {}
+        additionalProperties: {$ref: "#/definitions/decaying_box_params"}
+      runs:
+        type: object
+        propertyNames: {pattern: '^[a-z][a-z0-9_]*$'}
+        default: {}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [field, n, t_end, option]
+          properties:
+            field: {description: a name of same_field.fields, type: string}
+            n: {description: fluid particles per side, type: integer, minimum: 8}
+            t_end: {type: number, exclusiveMinimum: 0}
+            option: {description: a name of same_field.options, type: string}
+            label: {type: string}
   mixer:
     description: >-
       chapter 3, viscous mixing in the twin-cam mixer (scene twin_cam): each named run is one simulation at
