@@ -141,13 +141,17 @@ def run_summary(ds, spectrum_times=(), kmax=None, strong_level=0.6, strong_by=60
     snaps = snapshot_integrals(ds, radius_factor=radius_factor)
     st = np.asarray(snaps["snapshot_time"].values, float)
     n = int(cfg.get("n", round(2 * half / dp)))
+    # the spin-up rule scaled to the run: the thesis' "strong by t = 60" is "by the end" of its runs to t = 60, so
+    # a shorter run asks for strong by its own end (a run that ends at t = 30 is never asked about t = 60)
+    t_requested = float(cfg.get("t_end", t[-1]))
+    strong_by_run = min(float(strong_by), t_requested)
     out = series_summary(
-        t, E / E[0], l_rigid, l_thesis, st, snaps["k2"].values, strong_level, strong_by, none_level, energy_level,
+        t, E / E[0], l_rigid, l_thesis, st, snaps["k2"].values, strong_level, strong_by_run, none_level, energy_level,
         windows, seed=int(cfg.get("seed", ds.attrs.get("seed", 0))), n=n,
         h_over_dp=float(cfg.get("h_over_dp", h / dp)), h=h, re=float(cfg.get("re", math.nan)),
         t_end_requested=float(cfg.get("t_end", t[-1])), n_steps=int(ds.attrs.get("n_steps", 0)),
         wall_time_s=float(ds.attrs.get("wall_time_s", math.nan)), failure=str(ds.attrs.get("failure", "")),
-        **preset_attrs(cfg))
+        strong_by_thesis=float(strong_by), **preset_attrs(cfg))
     out["snap_energy_norm"] = ("snapshot", snaps["energy_norm"].values)
     out["snap_L_tilde"] = ("snapshot", snaps["L_tilde_continuum"].values)
     out["enstrophy"] = ("snapshot", snaps["enstrophy"].values)
@@ -233,6 +237,7 @@ def ensemble_summary(summaries, windows=None, n_grid=601):
     out.attrs.update({
         "n_runs": len(summaries), "t_end_common": t_common, "energy_level": level,
         "strong_level": float(a.get("strong_level", 0.6)), "strong_by": float(a.get("strong_by", 60.0)),
+        "strong_by_thesis": float(a.get("strong_by_thesis", a.get("strong_by", 60.0))),
         "t_E": time_to_reach(grid, e.mean(0), level, direction="down", absolute=False),
         "n": int(a.get("n", 0)), "re": float(a.get("re", math.nan)), "h_over_dp": float(a.get("h_over_dp", math.nan)),
         "seeds": ",".join(str(s) for s in seeds),

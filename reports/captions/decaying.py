@@ -91,8 +91,12 @@ def decaying_angular_momentum(ens, runs_table):
     reached = pd.to_numeric(runs_table["t_L"], errors="coerce").dropna()
     when = (f"|L̃| reaches {level:g} at a median t = {reached.median():.3g} in {len(reached)} runs"
             if len(reached) else f"no run reaches |L̃| = {level:g} by t = {t_end:g}")
+    by_thesis = float(a.get("strong_by_thesis", by))
     short = (f" Our runs end at t = {t_end:g}, so a run that would reach {level:g} between t = {t_end:g} and "
              f"{by:g} counts as weak or none here." if t_end < by else "")
+    if by < by_thesis:
+        short += (f" The thesis' rule (strong by t = {by_thesis:g}, the end of its runs) is scaled to our runs: "
+                  f"strong by t = {by:g}, their end; a later spin-up is not seen and counts as weak or none.")
     return (f"Normalised angular momentum L̃(t) of each of the {_runs(a['n_runs'])} (thesis Fig. 5.3), from the "
             f"diagnostics at every diag step. Left: L/L_R with L_R = √(2EI), I = 8ρ/3, a rigid rotation of the "
             "same mass and energy (the definition the thesis states); right: the thesis' printed L_n = √(4ρE), "
@@ -260,7 +264,7 @@ def comparison_notes(attrs, reach, accurate_over_n=None):
     note."""
     a = attrs
     nr, n, t_end = int(a["n_runs"]), int(a["n"]), float(a["t_end_common"])
-    strong_by = float(a.get("strong_by", 60.0))
+    strong_by = float(a.get("strong_by_thesis", a.get("strong_by", 60.0)))  # the thesis' 60, before scaling
     e_level = float(a.get("energy_level", 1e-3))
     short = t_end < strong_by
     coarse = n < L["ch5_n"].value
@@ -272,7 +276,8 @@ def comparison_notes(attrs, reach, accurate_over_n=None):
             return f"runs end at t = {t_end:g} < {strong_by:g}: a later spin-up is not seen and counts as weak/none"
         return ""
 
-    notes["strong"] = f"runs end at t = {t_end:g} < {strong_by:g}" if short else ""
+    notes["strong"] = (f"runs end at t = {t_end:g} < {strong_by:g}: the rule is scaled to strong by t = {t_end:g}, "
+                       "their end" if short else "")
     notes["weak"] = count_note("weak")
     notes["none"] = count_note("none")
     notes["thesis_counts"] = "√(4ρE) is √(4/3) smaller than the rigid-rotation √(16ρE/3), so |L̃| reads 15% higher"
