@@ -24,8 +24,8 @@ SCENES = {s.name: s for s in [
     Scene(Couette.NAME, Couette.DOC, Couette.PARAMS, Couette.build),
     Scene(Poiseuille.NAME, Poiseuille.DOC, Poiseuille.PARAMS, Poiseuille.build),
     Scene(cavity.NAME, cavity.DOC, cavity.PARAMS, cavity.build),
-    Scene(decaying_box.NAME, decaying_box.DOC, decaying_box.PARAMS, decaying_box.build),
-    Scene(forced_box.NAME, forced_box.DOC, forced_box.PARAMS, forced_box.build),
+    Scene(decaying_box.NAME, decaying_box.DOC, decaying_box.PARAMS, decaying_box.build, decaying_box.PRESETS),
+    Scene(forced_box.NAME, forced_box.DOC, forced_box.PARAMS, forced_box.build, forced_box.PRESETS),
     Scene(spinning_box.NAME, spinning_box.DOC, spinning_box.PARAMS, spinning_box.build),
     Scene(twin_cam.NAME, twin_cam.DOC, twin_cam.PARAMS, twin_cam.build, twin_cam.PRESETS),
 ]}

@@ -25,6 +25,9 @@ from ..forcing import MODE_SETS, LillyForcing
 from .base import FLUID, SceneSetup, lattice, walled_box
 from .params import Param
 
+# the sphmix method's own keys: those that brought the decaying box closest to the spectral solver from the same
+# field (decaying_box.PRESETS; Wendland C2 is already the scene's kernel)
+PRESETS = {"sphmix": {"kernel": "wendland_c2", "viscosity": "morris", "shifting": 20.0, "mean_density": "fixed"}}
 NAME = "forced_box"
 DOC = ("forced 2D turbulence in [-1, 1]^2 from rest, Lilly's random-walk forcing at 7 <= |k| <= 9, walls or "
        "periodic (Robinson 2009 Ch. 6, Molenaar et al. 2004)")

@@ -82,7 +82,9 @@ def forced_run(tmp_path_factory):
     from solver.runner import Runner
 
     out = tmp_path_factory.mktemp("forced") / "run.nc"
-    cfg = {"n": 20, "t_end": 1.0, "snapshot_times": [0.2, 0.4, 0.6, 0.8], "diag_every": 2}
+    # no shifting, a free mean density: the elastic energy then changes only by the pressure power
+    cfg = {"n": 20, "t_end": 1.0, "snapshot_times": [0.2, 0.4, 0.6, 0.8], "diag_every": 2, "shifting": 0.0,
+           "mean_density": "free"}
     Runner(solver.build("forced_box", cfg), out, quiet=True).run()
     with xr.open_dataset(out) as ds:
         return ds.load()

@@ -140,8 +140,12 @@ def test_series_matches_numpy_chebval():
 
 
 def test_scene_runs_a_few_steps_and_conserves_mass():
-    sim = solver.build("decaying_box", {"n": 24, "t_end": 0.05})
-    assert sim.params["kernel"] == "cubic_spline" and sim.params["viscosity"] == "monaghan_signal"
+    thesis = solver.build("decaying_box", {"n": 24, "t_end": 0.05, "method": "thesis"}).params
+    assert thesis["kernel"] == "cubic_spline" and thesis["viscosity"] == "monaghan_signal"
+    assert thesis["shifting"] == 0.0 and thesis["mean_density"] == "free"
+    sim = solver.build("decaying_box", {"n": 24, "t_end": 0.05})  # the sphmix preset (decaying_box.PRESETS)
+    assert sim.params["kernel"] == "wendland_c2" and sim.params["viscosity"] == "morris"
+    assert sim.params["shifting"] == 20.0 and sim.params["mean_density"] == "fixed"
     assert sim.params["density"] == "continuity" and sim.params["h_over_dp"] == 1.95
     assert sim.c_fluid == pytest.approx(10.0 * sim.U)
     p0 = sim.particles()

@@ -229,7 +229,8 @@ def test_forced_run_resumes_exactly(tmp_path):
 def test_snapshot_accelerations_follow_their_particles_through_rebuilds():
     """With snapshot_accelerations the stored forcing acceleration of each particle is F at its own half-step
     position r^1/2 = r^1 - dt/2 v^1 (2.7.10), after many neighbour-list rebuilds have re-sorted the particles."""
-    sim = solver.build("forced_box", dict(SMALL, snapshot_accelerations=True))
+    # no shifting: it moves the particles after the step, off r^1/2 + dt/2 v^1
+    sim = solver.build("forced_box", dict(SMALL, snapshot_accelerations=True, shifting=0.0))
     rebuilt = {"end": False}
     rebuild, end_of_step = sim._rebuild, sim._end_of_step_density
 

@@ -132,7 +132,9 @@ def test_wall_layers_default_and_its_check():
     solver.build("taylor_green", {"nx": 15, "kernel": KERNEL})
 
 
-REFERENCE = {"forced_box": ({"n": 16}, 20), "taylor_green": ({"nx": 20}, 20)}
+# forced_box with the keys its sphmix preset had when the reference was made (before decaying_box.PRESETS)
+REFERENCE = {"forced_box": ({"n": 16, "viscosity": "monaghan_signal", "shifting": 0.0, "mean_density": "free"}, 20),
+             "taylor_green": ({"nx": 20}, 20)}
 
 
 @pytest.mark.parametrize("scene", list(REFERENCE))
