@@ -29,6 +29,7 @@ include: "workflow/rules/decaying.smk"
 include: "workflow/rules/forced.smk"
 include: "workflow/rules/kernels.smk"
 include: "workflow/rules/mixer.smk"
+include: "workflow/rules/same_field.smk"
 include: "workflow/rules/report.smk"
 
 

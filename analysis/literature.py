@@ -119,6 +119,14 @@ LITERATURE = {
                        "The decay in  $\\langle k^2 \\rangle$  for the SPH simulation is slightly less than this"),
     "ch5_p_late": Ref(-0.5, "≈ −0.5", THESIS, "Sec. 5.6",
                       "The rate of decay for  $t > 20$  is approximately  $t^{-0.5}$"),
+    "ch5_excess_dissipation": Ref(None, "excess numerical dissipation prevents the vortex from surviving once it has "
+                                  "detached from the boundary", THESIS, "Sec. 1 (summary of Ch. 5), Sec. 5.3",
+                                  "excess numerical dissipation prevents the vortex from surviving once it has detached from the boundary"),
+    "ch5_converged": Ref(300, "no significant change in E(t) beyond 300 × 300 particles", THESIS, "Sec. 5.7, Fig. 5.7",
+                         "once the number of particles has increased beyond 300x300 there is no longer a significant change in the results"),
+    "ch7_wendland_dissipation": Ref(None, "the Wendland kernel's even particle distribution dramatically reduces the "
+                                    "numerical dissipation", THESIS, "Sec. 1 (summary of Ch. 7)",
+                                    "the Wendland kernel results in a very even distribution of particles, which dramatically reduces the numerical dissipation"),
     "ch4_k_accurate": Ref(0.26, "k ≈ 80 = 0.26 N (N = 300, forced run at t ≈ 31)", THESIS, "Sec. 4.5, Fig. 4.4",
                           "up to a wavenumber of  $k \\approx 80 = 0.26N$"),
     # ---------------------------------------------------------------- chapter 6: forced turbulence

@@ -114,12 +114,15 @@ scaling:   # thesis Sec. 2.12, Fig. 2.5; about 2 minutes on 2 cores (4 runs of 3
 report:
   title: "sphmix: Turbulence and Viscous Mixing using SPH, regenerated"
 
-decaying:   # thesis Ch. 5 at laptop scale (18 minutes with --cores 2 on a shared 2-core machine): 56^2 instead of 300^2, t_end 30 instead of 60, 12 seeds as the thesis
+decaying:   # thesis Ch. 5 at laptop scale: 48^2 instead of 300^2, t_end 30 instead of 60, 12 seeds as the thesis (2 with
+  # the sphmix method); 48^2, 2 sphmix seeds and the convergence runs n <= 56 to t = 10 keep chapter 5 with the
+  # same-field study below within its 25 minutes on 2 cores: 2430 CPU-s of jobs (at 56^2, 4 sphmix seeds, n <= 80 to
+  # t = 15 the ensemble and convergence alone were ~4000)
   method: thesis      # the ensemble, its figures and the convergence runs use the thesis' own method ...
   compare:            # ... and an ensemble with the sphmix method stands beside it in the comparison table
     method: sphmix
-    seeds: [0, 1, 2, 3]
-  n: 56
+    seeds: [0, 1]
+  n: 48
   t_end: 30
   seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]
   snapshot_every: 1.0
@@ -131,11 +134,44 @@ decaying:   # thesis Ch. 5 at laptop scale (18 minutes with --cores 2 on a share
   threads: 1
   convergence:
     seed: 0
-    t_end: 15
+    t_end: 10
     cfl: 0.4          # half the scene's step: the coarse runs' energy residual (second order in dt) stays < 1e-3
-    resolutions: [24, 32, 40, 56, 80]   # Fig. 5.7 at h/dp = 1.95
+    resolutions: [24, 32, 40, 56]   # Fig. 5.7 at h/dp = 1.95 (80 costs 290 CPU-s at cfl 0.4; the thesis profile runs it)
     h_over_dp: [1.3, 1.4, 1.5, 1.95]    # Fig. 5.8 at h = 0.0696 (= 1.95 x 2 / 56): n = 37, 40, 43, 56
     h: 0.069643
+
+same_field:   # Ch. 5 beyond the thesis: SPH and a spectral solver (solver/spectral.py) from one initial field
+  re: 1500
+  fields:     # `sphmix field` options; thesis: the seed's field (5.2.1)-(5.2.5) on a 400^2 lattice plus the walls
+    thesis: {kind: thesis, n: 400, modes: 65, seed: 0}
+    quiet: {kind: quiet, n: 201, degree: 4, seed: 0}     # analytic, divergence-free, no slip at t = 0
+  spectral: {modes: 96, check_modes: [64], cfl: 0.5, grid: 129}   # N = 96 is within 0.3 % of N = 160 at t = 1
+  times: [0.5, 1, 2, 4]      # errors at these times (and the snapshots)
+  highlight: sphmix          # the option whose resolutions the figures draw against the spectral curve
+  options:    # named SPH variants: decaying_box keys (each names every key it changes from the sphmix preset)
+    thesis: {method: thesis}   # cubic spline + anti-clumping, zeroth-order walls, the signal viscosity (2.5.18)
+    previous: {method: sphmix, kernel: cubic_spline, viscosity: monaghan_signal, shifting: 0.0,
+               mean_density: free}   # the sphmix preset before this study
+    wendland: {method: sphmix, viscosity: monaghan_signal, shifting: 0.0, mean_density: free}
+    shifted: {method: sphmix, viscosity: monaghan_signal, mean_density: free}   # + shifting 20
+    morris: {method: sphmix, mean_density: free}    # + Morris' viscosity (2.5.19)
+    sphmix: {method: sphmix}   # the preset: Wendland C2, Morris, shifting 20, mean density fixed
+    wide: {method: sphmix, h_over_dp: 2.3}
+    wendland_c4: {method: sphmix, kernel: wendland_c4}
+  runs:
+    sphmix_n40: {field: thesis, n: 40, t_end: 4, option: sphmix}
+    sphmix_n60: {field: thesis, n: 60, t_end: 4, option: sphmix}
+    sphmix_n120: {field: thesis, n: 120, t_end: 4, option: sphmix}
+    thesis_n60: {field: thesis, n: 60, t_end: 4, option: thesis}
+    thesis_n120: {field: thesis, n: 120, t_end: 1, option: thesis}
+    previous_n60: {field: thesis, n: 60, t_end: 1, option: previous}
+    wendland_n60: {field: thesis, n: 60, t_end: 1, option: wendland}
+    shifted_n60: {field: thesis, n: 60, t_end: 1, option: shifted}
+    morris_n60: {field: thesis, n: 60, t_end: 1, option: morris}
+    wide_n60: {field: thesis, n: 60, t_end: 1, option: wide}
+    wendland_c4_n60: {field: thesis, n: 60, t_end: 1, option: wendland_c4}
+    quiet_sphmix_n60: {field: quiet, n: 60, t_end: 2, option: sphmix}
+    quiet_thesis_n60: {field: quiet, n: 60, t_end: 2, option: thesis}
 
 forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instead of 375 (periodic 50 instead of ~210)
   method: thesis

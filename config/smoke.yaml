@@ -101,6 +101,21 @@ decaying:   # toy size: one seed at 20^2 to t = 0.5 per preset, two resolutions 
     h_over_dp: [1.3, 1.95]
     h: 0.195          # n = 13 and 20 (the n = 20 run is the ensemble run itself)
 
+same_field:   # toy size: one small thesis field, a 24-mode spectral reference (16 as the check), two 16^2 SPH runs
+  re: 1500
+  fields:
+    thesis: {kind: thesis, n: 40, modes: 8, seed: 0}
+  spectral: {modes: 24, check_modes: [16], cfl: 0.5, grid: 33}
+  times: [0.1, 0.2]
+  highlight: sphmix
+  options:
+    thesis: {method: thesis}
+    sphmix: {method: sphmix}
+  runs:
+    sphmix_n16: {field: thesis, n: 16, t_end: 0.2, option: sphmix}
+    sphmix_n20: {field: thesis, n: 20, t_end: 0.2, option: sphmix}
+    thesis_n16: {field: thesis, n: 16, t_end: 0.2, option: thesis}
+
 forced:   # toy size: 16^2 to t = 0.6 (walls, the other preset, periodic)
   method: thesis
   runs:

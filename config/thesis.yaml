@@ -111,6 +111,44 @@ decaying:   # thesis Ch. 5: 300^2, Re 1500, 12 seeds to t = 60; Fig. 5.7 ladder 
     h_over_dp: [1.3, 1.4, 1.5, 1.95]    # n = 200, 215, 231, 300
     h: 0.013
 
+same_field:   # Ch. 5 beyond the thesis at full scale: the reference at N = 160 (96 and 128 as checks), n up to 300
+  re: 1500
+  fields:
+    thesis: {kind: thesis, n: 400, modes: 65, seed: 0}
+    quiet: {kind: quiet, n: 201, degree: 4, seed: 0}
+  spectral: {modes: 160, check_modes: [96, 128], cfl: 0.5, grid: 201}
+  times: [0.5, 1, 2, 4]
+  highlight: sphmix
+  options:    # named SPH variants: decaying_box keys (each names every key it changes from the sphmix preset)
+    thesis: {method: thesis}   # cubic spline + anti-clumping, zeroth-order walls, the signal viscosity (2.5.18)
+    previous: {method: sphmix, kernel: cubic_spline, viscosity: monaghan_signal, shifting: 0.0,
+               mean_density: free}   # the sphmix preset before this study
+    wendland: {method: sphmix, viscosity: monaghan_signal, shifting: 0.0, mean_density: free}
+    shifted: {method: sphmix, viscosity: monaghan_signal, mean_density: free}   # + shifting 20
+    morris: {method: sphmix, mean_density: free}    # + Morris' viscosity (2.5.19)
+    sphmix: {method: sphmix}   # the preset: Wendland C2, Morris, shifting 20, mean density fixed
+    wide: {method: sphmix, h_over_dp: 2.3}
+    wendland_c4: {method: sphmix, kernel: wendland_c4}
+  runs:
+    sphmix_n60: {field: thesis, n: 60, t_end: 4, option: sphmix}
+    sphmix_n120: {field: thesis, n: 120, t_end: 4, option: sphmix}
+    sphmix_n200: {field: thesis, n: 200, t_end: 4, option: sphmix}
+    sphmix_n300: {field: thesis, n: 300, t_end: 4, option: sphmix}
+    thesis_n60: {field: thesis, n: 60, t_end: 4, option: thesis}
+    thesis_n120: {field: thesis, n: 120, t_end: 4, option: thesis}
+    thesis_n200: {field: thesis, n: 200, t_end: 4, option: thesis}
+    thesis_n300: {field: thesis, n: 300, t_end: 4, option: thesis}
+    previous_n120: {field: thesis, n: 120, t_end: 2, option: previous}
+    wendland_n120: {field: thesis, n: 120, t_end: 2, option: wendland}
+    shifted_n120: {field: thesis, n: 120, t_end: 2, option: shifted}
+    morris_n120: {field: thesis, n: 120, t_end: 2, option: morris}
+    wide_n120: {field: thesis, n: 120, t_end: 2, option: wide}
+    wendland_c4_n120: {field: thesis, n: 120, t_end: 2, option: wendland_c4}
+    previous_n200: {field: thesis, n: 200, t_end: 2, option: previous}
+    morris_n200: {field: thesis, n: 200, t_end: 2, option: morris}
+    quiet_sphmix_n120: {field: quiet, n: 120, t_end: 4, option: sphmix}
+    quiet_thesis_n120: {field: quiet, n: 120, t_end: 4, option: thesis}
+
 forced:   # thesis Ch. 6: 300^2 to t = 375 walled (1.44 million steps, ~17 h on 2 threads here), periodic to 210
   method: thesis
   runs:

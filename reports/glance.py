@@ -168,6 +168,33 @@ def mixer_rows(runs_table, mixing, run_files):
     return rows
 
 
+def same_field_rows(table, run_files, highlight="sphmix", n=120, t=1.0, tolerance=0.10):
+    """Chapter 5 against the spectral solver: the highlighted option's E/E(0) error at t (target 10 % at n = 120,
+    issue 14) and the thesis' method beside it (or the largest n of each when no run has n)."""
+    if table is None or table.empty:
+        return []
+    runs = _group_paths(run_files, "same_field")
+    main = table["field"].iloc[0]
+    col = f"err_E_t{t:g}"
+    rows = []
+    for option in (highlight, "thesis"):
+        sub = table[(table["field"] == main) & (table["option"] == option)].sort_values("n")
+        if sub.empty or col not in sub:
+            continue
+        at = sub[sub["n"] == n]
+        r = at.iloc[0] if not at.empty else sub.iloc[-1]
+        err = float(r[col])
+        met = abs(err) <= tolerance if err == err else None
+        rows.append({"quantity": f"same field as the spectral solver: E/E(0) error at t = {t:g}, {option}, "
+                                 f"n = {int(r['n'])}",
+                     "reference": "spectral solver from the same field (the thesis: excess numerical dissipation)",
+                     "target": f"|error| ≤ {100 * tolerance:g} %" if option == highlight else "–",
+                     "ours": f"{100 * err:+.1f} %" if err == err else "–",
+                     "verdict": _verdict(met) if option == highlight else "compare",
+                     "section": "table-same_field", "runs": runs})
+    return rows
+
+
 def _ch5_key(quantity):
     """The comparison table's row key from its quantity text (tables.decaying_comparison_table)."""
     q = str(quantity)

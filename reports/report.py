@@ -530,6 +530,8 @@ def _glance_section(p):
         rows += glance.scaling_rows(scaling_targets(p["scaling_runs"], p["targets"]), p["run_files"])
     rows += glance.decaying_rows(_table_csv(p, "decaying_comparison"), p["run_files"])
     rows += glance.mixer_rows(_table_csv(p, "mixer_table"), _table_csv(p, "mixer_mixing"), p["run_files"])
+    rows += glance.same_field_rows(_read_csv((p.get("same_field") or {}).get("table")), p["run_files"],
+                                   (p.get("same_field") or {}).get("highlight", "sphmix"))
     blocks = [Text(stale_warning_html(p["stale"]))] if p["stale"] else []
     if rows:
         table = glance.glance_table(rows, p["stale"])
@@ -537,6 +539,42 @@ def _glance_section(p):
     if not blocks:
         return None
     return Section("At a glance", blocks, id="at-a-glance")
+
+
+def _same_field_section(p, index):
+    """Chapter 5 beyond the thesis: SPH and the spectral solver from the same initial field."""
+    from .captions import same_field as sc
+
+    sf = p.get("same_field") or {}
+    table = _read_csv(sf.get("table"))
+    if table is None or table.empty:
+        return None
+    times, highlight = [float(t) for t in sf.get("times", [])], sf.get("highlight", "sphmix")
+    orders = _read_csv(p["tables"].get("same_field_orders", {}).get("csv"))
+    figs, rfigs, tabs, rtabs = p["figures"], p["report_figures"], p["tables"], p["report_tables"]
+
+    def fig(name, caption, alt):
+        return _figure(name, figs, rfigs, index, caption, alt) if name in figs else None
+
+    intro = Text("<p>Beyond the thesis: Chapter 5 compares SPH with Clercx et al.'s pseudo-spectral ensemble only "
+                 "statistically. Here one velocity field (a file: the thesis' random field of Section 5.2 for seed 0, "
+                 "and a smooth field with quiet walls) starts both SPH and a spectral solver of the no-slip square "
+                 "(Legendre–Galerkin stream function, validated against the box's Stokes spectrum, its energy budget "
+                 "and its convergence in N and dt: tests/solver/test_spectral.py), so the error of each SPH option "
+                 "is measured run against run. The named options (config same_field.options) differ from the "
+                 f"sphmix preset in the keys the table lists; the preset is what the best of them became.</p>")
+    blocks = [intro] + [b for b in (
+        fig("same_field_energy", sc.energy_caption(table, times, highlight, sf.get("re", 1500.0)),
+            "E/E(0) of SPH and the spectral solver from the same field"),
+        fig("same_field_errors", sc.errors_caption(table, orders, times, highlight), "Error against n and cost"),
+        _table("same_field", tabs, rtabs, index, sc.table_caption(times, highlight)),
+        _table("same_field_orders", tabs, rtabs, index, sc.orders_caption()),
+        fig("same_field_k2", sc.k2_caption(table, times, highlight), "<k^2> in both measures"),
+        fig("same_field_angular_momentum", sc.angular_momentum_caption(table, highlight), "Angular momentum"),
+        fig("same_field_vorticity", sc.vorticity_caption(table, highlight), "Vorticity snapshots"))
+        if b is not None]
+    return Section("The same initial field in SPH and a spectral solver (beyond the thesis)", blocks,
+                   id="same-field")
 
 
 def _mixer_section(p, index):
@@ -591,7 +629,8 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
                  centreline_csv=None, centreline_meta=None, reversibility_json=None, conservation_json=None,
                  benchmarks=(), repo=".", config=None, configfiles=(), scaling_runs_csv=None,
                  scaling_model_csv=None, scaling_params_json=None, decaying=None, anticlump_csv=None,
-                 ledger_tolerance=1e-3, run_files=(), solver_hash=None, forced=None, kernels=None, mixer=None):
+                 ledger_tolerance=1e-3, run_files=(), solver_hash=None, forced=None, kernels=None, mixer=None,
+                 same_field=None):
     """Write index.html (and copy its figures and CSVs beside it). Returns the index path.
 
     figures / report_figures: name -> source PNG / destination inside the report folder;
@@ -624,6 +663,7 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
         "forced": forced or {},
         "kernels": kernels or {},
         "mixer": mixer or {},
+        "same_field": same_field or {},
         "anticlump": _read_csv(anticlump_csv), "ledger_tolerance": float(ledger_tolerance),
         "run_files": [str(f) for f in run_files],
     }
@@ -655,9 +695,13 @@ def build_report(index, *, title, profile, targets, reference, scenes, figures, 
     forced_ = _forced_section(p, index)
     kernels_ = _kernels_section(p, index)
     mixer_ = _mixer_section(p, index)
+    same_ = _same_field_section(p, index)
+    if decaying_ is not None and same_ is not None:  # a subsection of chapter 5
+        decaying_.subsections.append(same_)
+        same_ = None
     provenance = _provenance_section(p)
     subtitle = f"Profile {profile}. Thesis: M. Robinson, Turbulence and Viscous Mixing using SPH (Monash 2009)."
-    write(index, title, [s for s in (glance_section, method, validation, scaling, mixer_, decaying_, forced_,
+    write(index, title, [s for s in (glance_section, method, validation, scaling, mixer_, decaying_, same_, forced_,
                                             kernels_, provenance)
                          if s is not None], subtitle)
     if p["stale"]:  # every table row that came from a stale run file says so (rows carry data-run)

@@ -60,6 +60,7 @@ def test_report_is_produced(smoke):
                     "Finite-time Lyapunov exponents and manifolds (Section 3.6.1, Figs. 3.7-3.8)",
                     "Counter-rotating cams (Section 3.6.2, Fig. 3.9)",
                     "Mixing measure and time scales (Section 3.6.3, Figs. 3.10-3.12)",
+                    "The same initial field in SPH and a spectral solver (beyond the thesis)",
                     "Kernels and particle clumping (Chapter 7)", "Clumping against the spline point (Section 7.2, Figs. 7.3–7.4)",
                     "Fourier transforms of the kernels (Section 7.5, Figs. 7.10–7.11)",
                     "Beyond the thesis: Wendland C4, C6 and the quintic spline",
@@ -71,8 +72,9 @@ def test_report_is_produced(smoke):
 
 # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (10 + 3 periodic
 # + 7 sweeps + 2 spinning box), chapter 7 (Figs. 7.1-7.11, the anti-clumping and tensile-instability
-# comparisons, the kernels beyond the thesis), chapter 3 (Figs. 3.3-3.9, 3.10-3.11 maps, 3.12 curves)
-REPORT_IMAGES = 13 + 1 + 10 + 22 + 14 + 9
+# comparisons, the kernels beyond the thesis), chapter 3 (Figs. 3.3-3.9, 3.10-3.11 maps, 3.12 curves), chapter 5
+# against the spectral solver (E, errors, <k^2>, L~, vorticity)
+REPORT_IMAGES = 13 + 1 + 10 + 22 + 14 + 9 + 5
 
 
 def test_report_opens_offline(smoke):
@@ -153,7 +155,8 @@ def test_new_validation_tables(smoke):
     assert (budget[budget.viscosity == "morris"].w_part == 0).all()
     assert ((budget.operator_error + budget.remainder - budget.total_error).abs() < 1e-12).all()
     ledger = pd.read_csv(smoke["dir"] / "results" / "analysis" / "energy_ledger.csv")
-    assert set(ledger.study) == {"validation", "conservation", "anticlump", "decaying", "forced", "spinning", "mixer"}
+    assert set(ledger.study) == {"validation", "conservation", "anticlump", "decaying", "forced", "spinning", "mixer",
+                                 "same_field"}
     assert len(ledger[ledger.study == "decaying"]) == 4  # 3 thesis runs (one shared by two roles), 1 sphmix
     ac = pd.read_csv(tabs / "anticlump.csv")
     assert list(ac.case) == ["none", "thesis", "monaghan"] and ac.close_fraction.between(0, 1).all()
@@ -334,7 +337,8 @@ def test_report_numbers_equal_what_analysis_computes_from_the_runs(smoke):
     import xarray as xr
 
     worst = 0.0
-    all_runs = [p for study in ("validation", "conservation", "anticlump", "decaying", "forced", "mixer")
+    all_runs = [p for study in ("validation", "conservation", "anticlump", "decaying", "forced", "mixer",
+                                "same_field/decaying_box")
                 for p in (smoke["dir"] / "results" / "runs" / study).rglob("*.nc")]
     for p in all_runs:
         with xr.open_dataset(p) as ds:

@@ -581,6 +581,76 @@ if DECAYING_CONV_ON:
     DECAYING_TABLES["decaying_convergence"] = table_files("decaying_convergence")
 
 
+# ---- chapter 5 beyond the thesis: SPH and the spectral solver from one initial field (config same_field)
+SAME = config["same_field"]
+SAME_ON = SAME["enabled"] and bool(SAME["runs"])
+SAME_FIELD_NC = "results/fields/{field}.nc"
+SAME_SPECTRAL_NC = "results/runs/same_field/spectral/{field}/N{modes}.nc"
+SAME_NC = "results/runs/same_field/decaying_box/{sfrun}/n{n}.nc"
+SAME_TABLE_CSV = analysis_file("same_field.csv")
+SAME_SERIES_NC = analysis_file("same_field_series.nc")
+if SAME_ON:
+    for _name, _r in SAME["runs"].items():
+        if _r["field"] not in SAME["fields"]:
+            config_error(["same_field", "runs", _name, "field"], f"{_r['field']!r} is not one of same_field.fields "
+                         f"({', '.join(SAME['fields'])})")
+        if _r["option"] not in SAME["options"]:
+            config_error(["same_field", "runs", _name, "option"], f"{_r['option']!r} is not one of same_field.options "
+                         f"({', '.join(SAME['options'])})")
+
+
+def same_runs():
+    """The same-field SPH runs as dicts (name, field, n, t_end, option, label, path)."""
+    if not SAME_ON:
+        return []
+    return [{"name": name, "field": r["field"], "n": int(r["n"]), "t_end": float(r["t_end"]), "option": r["option"],
+             "label": r.get("label", f"{r['option']}, n = {int(r['n'])}"),
+             "path": SAME_NC.format(sfrun=name, n=int(r["n"]))} for name, r in SAME["runs"].items()]
+
+
+def same_run(name):
+    return next(r for r in same_runs() if r["name"] == name)
+
+
+def same_fields():
+    """Fields some run uses, each with its reference (finest) and check spectral runs."""
+    if not SAME_ON:
+        return []
+    used = [f for f in SAME["fields"] if any(r["field"] == f for r in same_runs())]  # config order: main first
+    sp = SAME["spectral"]
+    return [{"field": f, "reference": SAME_SPECTRAL_NC.format(field=f, modes=int(sp["modes"])),
+             "checks": [SAME_SPECTRAL_NC.format(field=f, modes=int(m)) for m in sp["check_modes"]]} for f in used]
+
+
+def same_snapshot_times(t_end):
+    return sorted({float(t) for t in SAME["times"] if 0 < t <= t_end} | {float(t_end)})
+
+
+def same_overrides(name):
+    r = SAME["runs"][name]
+    t_end = float(r["t_end"])
+    return {**SAME["options"][r["option"]], "n": int(r["n"]), "t_end": t_end, "re": float(SAME["re"]),
+            "initial_field": SAME_FIELD_NC.format(field=r["field"]), "snapshot_times": same_snapshot_times(t_end)}
+
+
+def same_cost(name):
+    """Relative cost of a run for the scheduling priority: n^3 t_end (particles x steps)."""
+    r = SAME["runs"][name]
+    return int(r["n"]) ** 3 * float(r["t_end"])
+
+
+def same_priority(name):
+    top = max(same_cost(k) for k in SAME["runs"])
+    return int(round(50 * same_cost(name) / top))
+
+
+SAME_FIGURE_NAMES = ["same_field_energy", "same_field_k2", "same_field_angular_momentum", "same_field_errors",
+                     "same_field_vorticity"] if SAME_ON else []
+SAME_FIGURES = {name: figure_file(name) for name in SAME_FIGURE_NAMES}
+SAME_TABLES = ({"same_field": table_files("same_field"), "same_field_orders": table_files("same_field_orders")}
+               if SAME_ON else {})
+
+
 # ---- chapter 6: forced turbulence, named runs (config forced.runs), each summarised on its own
 FORCED = config["forced"]
 FORCED_ON = FORCED["enabled"]
@@ -863,19 +933,21 @@ def ledger_runs():
              "path": r["path"]} for r in spinning_runs()]
     out += [{"study": "mixer", "scene": "twin_cam", "variant": r["name"], "resolution": r["n"], "path": r["path"]}
             for r in mixer_runs()]
+    out += [{"study": "same_field", "scene": "decaying_box", "variant": r["name"], "resolution": r["n"],
+             "path": r["path"]} for r in same_runs()]
     return out
 
 
-LEDGER_ON = bool(SCENES) or ANTICLUMP_ON or DECAYING_ON or FORCED_ON or MIXER_ON
+LEDGER_ON = bool(SCENES) or ANTICLUMP_ON or DECAYING_ON or FORCED_ON or MIXER_ON or SAME_ON
 LEDGER_TABLES = {"energy_ledger": table_files("energy_ledger")} if LEDGER_ON else {}
 
 
 # ---- the report folder: copies of the figures and CSV tables it shows, and the benchmark records it reads
 ALL_FIGURES = {**VALIDATION_FIGURES, **ANTICLUMP_FIGURES, **SCALING_FIGURES, **DECAYING_FIGURES, **FORCED_FIGURES,
-               **SPINNING_FIGURES, **KERNEL_FIGURES, **MIXER_FIGURES}
+               **SPINNING_FIGURES, **KERNEL_FIGURES, **MIXER_FIGURES, **SAME_FIGURES}
 REPORT_FIGURES = {name: f"{REPORT_DIR}/figures/{Path(path).name}" for name, path in ALL_FIGURES.items()}
 ALL_TABLES = {**VALIDATION_TABLES, **BUDGET_TABLES, **ANTICLUMP_TABLES, **LEDGER_TABLES, **CHECK_TABLES,
-              **SCALING_TABLES, **DECAYING_TABLES, **FORCED_TABLES, **KERNEL_TABLES, **MIXER_TABLES}
+              **SCALING_TABLES, **DECAYING_TABLES, **FORCED_TABLES, **KERNEL_TABLES, **MIXER_TABLES, **SAME_TABLES}
 REPORT_TABLES = {name: f"{REPORT_DIR}/tables/{Path(files['csv']).name}" for name, files in ALL_TABLES.items()}
 
 # Snakemake benchmark records of the jobs that run the solver: the per-run wall times of the provenance table
@@ -892,6 +964,9 @@ RUN_BENCHMARKS = (
     + [bench_file("simulate_forced", f"{r['name']}/n{r['n']}") for r in forced_runs()]
     + [bench_file("simulate_spinning", f"{r['name']}/n{r['n']}") for r in spinning_runs()]
     + [bench_file("simulate_mixer", f"{r['name']}/n{r['n']}") for r in mixer_runs()]
+    + [bench_file("simulate_same_field", f"{r['name']}/n{r['n']}") for r in same_runs()]
+    + [bench_file("simulate_spectral", Path(p).relative_to("results/runs/same_field/spectral").with_suffix("").as_posix())
+       for f in same_fields() for p in [f["reference"], *f["checks"]]]
 )
 
 
@@ -971,6 +1046,9 @@ wildcard_constraints:
     frun="|".join(re.escape(r) for r in sorted(FORCED_RUN_CONFIGS, key=len, reverse=True)) or "NO_RUNS",
     srun="|".join(re.escape(r) for r in sorted(SPINNING["runs"], key=len, reverse=True)) or "NO_RUNS",
     mrun="|".join(re.escape(r) for r in sorted(MIXER["runs"], key=len, reverse=True)) or "NO_RUNS",
+    sfrun="|".join(re.escape(r) for r in sorted(SAME["runs"], key=len, reverse=True)) or "NO_RUNS",
+    field="|".join(re.escape(f) for f in sorted(SAME["fields"], key=len, reverse=True)) or "NO_FIELDS",
+    modes=r"\d+",
     sweep="sound_speed|resolution|h_over_dp|viscosity|smoothing|kernel|smoothing_length",
 
 
@@ -1009,6 +1087,10 @@ localrules:
     analyse_mixer,
     plot_mixer,
     table_mixer,
+    make_field,
+    analyse_same_field,
+    plot_same_field,
+    table_same_field,
     plot_runtime_panel,
     plot_scaling,
     plot_validation_scene,

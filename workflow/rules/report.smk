@@ -30,6 +30,7 @@ rule build_report:
         kernel_summaries=[r["summary"] for r in kernel_runs()],
         kernel_cost=KERNEL_BENCH_JSON if KERNELS_ON else [],
         mixer_summaries=[r["summary"] for r in mixer_runs()],
+        same_field=SAME_TABLE_CSV if SAME_ON else [],
         benchmarks=RUN_BENCHMARKS,
         code=REPORTS_CODE,
     output:
@@ -58,6 +59,7 @@ rule build_report:
         kernel_names=[r["name"] for r in kernel_runs()],
         kernel_use=kernel_use(),
         mixer_runs=mixer_runs(),
+        same_field={"times": SAME["times"], "highlight": SAME["highlight"], "re": SAME["re"]},
         forced_sweeps={sw: [[r["name"], r["label"]] for r in forced_sweep_runs(sw)] for sw in FORCED_SWEEPS},
         reference_variant=REFERENCE_VARIANT,
         profiles={s: channel_profiles_nc(s) for s in CHANNEL_SCENES},

@@ -46,6 +46,8 @@ build_report(
              "summaries": [inp.kernel_summaries] if isinstance(inp.kernel_summaries, str)
              else list(inp.kernel_summaries),
              "cost": one(inp.kernel_cost)},
+    same_field={"table": one(inp.same_field), "times": list(p.same_field["times"]),
+                "highlight": p.same_field["highlight"], "re": p.same_field["re"]},
     mixer={"runs": [dict(r) for r in p.mixer_runs],
            "summaries": [inp.mixer_summaries] if isinstance(inp.mixer_summaries, str) else list(inp.mixer_summaries)},
 )
