@@ -277,7 +277,8 @@ def comparison_table(sph_runs, spectral, times=(0.5, 1, 2, 4), radius_factor=2.0
     (max |energy_residual| / KE(0), the ledger's time-discretisation error), step_time_ms (1e3
     step_time_median_s), cost_cpu_s (loop_time_s * threads), n_steps, t_end (last diagnostics time) and
     cost_per_time_unit_cpu_s (cost_cpu_s / t_end). loop_time_s includes the numba compilation when the run
-    started on a cold cache (seconds: it dominates tiny runs); step_time_ms, a median, does not. The spectral run's n_modes, dt, wall_seconds are in
+    started on a cold cache (seconds: it dominates tiny runs); step_time_ms, a median, does not. The spectral
+    run's n_modes, dt, wall_seconds are in
     ``table.attrs`` (spectral_*).
     """
     spec = spectral if "energy_norm" in spectral else spectral_series(spectral)

@@ -57,8 +57,8 @@ def energy_figure(table, series, fields, highlight):
             _curves(top, series, rows, "energy_norm", cmap, ls)
             for (_, r), c in zip(rows.iterrows(), _shades(len(rows), cmap)):
                 s = series_of(series, r["name"])
-                bot.plot(s["time"], 100 * (s["energy_norm"] / np.interp(s["time"], ref["time"], ref["energy_norm"]) - 1),
-                         color=c, ls=ls, lw=1.4)
+                spec = np.interp(s["time"], ref["time"], ref["energy_norm"])
+                bot.plot(s["time"], 100 * (s["energy_norm"] / spec - 1), color=c, ls=ls, lw=1.4)
         for lim in (-10, 10):
             bot.axhline(lim, color="0.6", lw=0.8, ls=":")
         bot.axhline(0, color=SPECTRAL, lw=1.0)
@@ -152,7 +152,9 @@ def errors_figure(table, orders, field, times, highlight):
 
 def vorticity_figure(spectral_ds, sph_panels, times):
     """Vorticity at the given times: the spectral reference on its grid, then each SPH run (particles coloured by
-    the least-squares vorticity of Sec. 5.3.1). ``sph_panels``: list of (label, run dataset)."""
+    the least-squares vorticity of Sec. 5.3.1); one colour range per column, +-the 98th percentile of the spectral
+    |omega| at that time. ``sph_panels``: list of (label, run dataset); a run without that time leaves its panel
+    empty."""
     from analysis.turbulence import vorticity
 
     rows = 1 + len(sph_panels)
@@ -161,20 +163,25 @@ def vorticity_figure(spectral_ds, sph_panels, times):
     x = spectral_ds["x"].values
     for j, t in enumerate(times):
         k = int(np.argmin(np.abs(st - t)))
+        w_spec = spectral_ds["omega"].values[k]
+        lim = float(np.percentile(np.abs(w_spec), 98)) or 1.0
         ax = axes[0, j]
-        ax.pcolormesh(x, x, spectral_ds["omega"].values[k], cmap="RdBu_r", vmin=-5, vmax=5, shading="auto")
-        ax.set_title(f"spectral, t = {st[k]:g}", fontsize=8)
+        ax.pcolormesh(x, x, w_spec, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
+        ax.set_title(f"spectral, t = {st[k]:g} (±{lim:.3g})", fontsize=8)
         for i, (label, ds) in enumerate(sph_panels, start=1):
             ax = axes[i, j]
             sts = np.asarray(ds["snapshot_time"].values, float)
             k = int(np.argmin(np.abs(sts - t)))
+            if abs(sts[k] - t) > 1e-6:
+                ax.set_title(f"{label}: ends at t = {sts[-1]:g}", fontsize=8)
+                continue
             snap = ds.isel(snapshot=k)
             kind = np.asarray(ds["kind"].values)
             f = kind == 0
             xs, ys, us, vs = (np.asarray(snap[c].values, float) for c in ("x", "y", "u", "v"))
             w = vorticity(xs, ys, us, vs, float(ds.attrs["h"]))
             size = (90.0 * float(ds.attrs["dp"])) ** 2  # markers that tile the 2.6-inch panel (points^2)
-            ax.scatter(xs[f], ys[f], c=w[f], s=size, marker="s", cmap="RdBu_r", vmin=-5, vmax=5, linewidths=0)
+            ax.scatter(xs[f], ys[f], c=w[f], s=size, marker="s", cmap="RdBu_r", vmin=-lim, vmax=lim, linewidths=0)
             ax.set_title(f"{label}, t = {sts[k]:g}", fontsize=8)
     for ax in axes.ravel():
         ax.set_aspect("equal")

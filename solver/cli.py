@@ -139,7 +139,6 @@ def _run(a):
 
 
 def _field(a):
-    from .errors import InputError, OutputError
     from .output import check_writable, output_problem
     from .scenes import fields
 
@@ -151,37 +150,56 @@ def _field(a):
     if problem is not None:
         print(f"sphmix: cannot write {out}: {problem}", file=sys.stderr)
         return 2
-    try:
+
+    def work():
         options = fields.field_options(a.kind, n=a.n, modes=a.modes, seed=a.seed, projection=a.projection,
                                        degree=a.degree)
         check_writable(out)  # before the work: an unwritable folder is exit 2
         x, y, u, v, attrs = fields.make_field(a.kind, **options)
         fields.write_field(out, x, y, u, v, attrs)
-    except InputError as e:
-        print(f"sphmix: {e}", file=sys.stderr)
-        return 2
-    except OutputError as e:
-        print(f"sphmix: {e}", file=sys.stderr)
-        return e.exit_code
+        return x, y
+
+    rc, result = _one_line_errors(work)
+    if rc:
+        return rc
+    x, y = result
     print(f"wrote {out}: {a.kind} field on {x.size} x {y.size} points", file=sys.stderr)
     return 0
 
 
-def _spectral(a):
+def _one_line_errors(work):
+    """(0, work()) or (exit code, None) after one stderr line: bad input 2, a write failure its code, a blow-up 3."""
     from .errors import InputError, OutputError
+
+    try:
+        return 0, work()
+    except InputError as e:
+        print(f"sphmix: {e}", file=sys.stderr)
+        return 2, None
+    except FloatingPointError as e:
+        print(f"sphmix: {e}; nothing was written", file=sys.stderr)
+        return 3, None
+    except OutputError as e:
+        print(f"sphmix: {e}", file=sys.stderr)
+        return e.exit_code, None
+
+
+def _spectral(a):
     from .output import check_writable, output_problem
 
     out = a.out
     problem = None if out.endswith(".nc") else "the output must be a .nc file"
     problem = problem or output_problem(out)
-    checks = [(a.re > 0, "--re must be > 0"), (a.modes >= 8, "--modes must be >= 8"), (a.t_end > 0, "--t-end must be > 0"),
-              (a.dt >= 0, "--dt must be >= 0"), (a.cfl > 0, "--cfl must be > 0"), (a.grid >= 2, "--grid must be >= 2")]
+    checks = [(a.re > 0, "--re must be > 0"), (a.modes >= 8, "--modes must be >= 8"),
+              (a.t_end > 0, "--t-end must be > 0"), (a.dt >= 0, "--dt must be >= 0"), (a.cfl > 0, "--cfl must be > 0"),
+              (a.grid >= 2, "--grid must be >= 2")]
     bad = next((msg for ok, msg in checks if not ok), None)
     if problem or bad:
         print(f"sphmix: {bad}" if bad else f"sphmix: cannot write {out}: {problem}", file=sys.stderr)
         return 2
-    try:
+    def work():
         from . import spectral
+        from .output import write_atomic
         from .scenes import fields
 
         x, y, u, v = fields.read_field(a.field)
@@ -191,18 +209,12 @@ def _spectral(a):
                                 progress=None if a.quiet else spectral.print_progress)
         ds.attrs.update(fields.provenance())
         ds.attrs.update(initial_field=str(a.field), initial_field_sha256=fields.file_digest(a.field))
-        from .output import write_atomic
-
         write_atomic(ds, out)
-    except InputError as e:
-        print(f"sphmix: {e}", file=sys.stderr)
-        return 2
-    except FloatingPointError as e:
-        print(f"sphmix: {e}; nothing was written", file=sys.stderr)
-        return 3
-    except OutputError as e:
-        print(f"sphmix: {e}", file=sys.stderr)
-        return e.exit_code
+        return ds
+
+    rc, ds = _one_line_errors(work)
+    if rc:
+        return rc
     if not a.quiet:
         print(f"wrote {out}: {ds.attrs['steps']} steps of dt = {ds.attrs['dt']:.3g}, N = {a.modes}, "
               f"{ds.attrs['wall_seconds']:.1f} s", file=sys.stderr)

@@ -246,7 +246,8 @@ def run(box, psi0, dt, t_end, snapshot_times=(), grid_points=129, progress=None,
     ds["angular_momentum"].attrs.update(long_name="L = int (x v - y u) dA")
     ds["L_tilde"].attrs.update(long_name="L / sqrt(2 E I), I = 8/3 (rigid rotation, Section 5.4)")
     ds["k2"].attrs.update(long_name="<k^2> = Z / E in integer wavenumbers (5.6.2): (Z/E) L^2 / pi^2")
-    ds.attrs.update(n_modes=box.nb + 4, nu=box.nu, dt=float(np.max(np.diff(t))), t_end=float(t[-1]), scheme="Legendre-Galerkin, SMR IMEX-RK3",
+    ds.attrs.update(n_modes=box.nb + 4, nu=box.nu, dt=float(np.max(np.diff(t))), t_end=float(t[-1]),
+                    scheme="Legendre-Galerkin, SMR IMEX-RK3",
                     wall_seconds=time.perf_counter() - t_wall, steps=n_steps)
     return ds
 

@@ -66,8 +66,8 @@ def energy_caption(table, times, highlight, re=1500.0):
                 verdict += "."
     return (f"Kinetic energy E(t)/E(0) of SPH runs and of the spectral solver started from the same velocity field "
             f"(the field file interpolated bicubically to the particles and projected onto the spectral basis; "
-            f"Re = {float(re):g}). Top: E/E(0); bottom: SPH / spectral − 1 (dotted: ±10 %). Blue: the {highlight} preset "
-            f"at each n; red dashed: the thesis' method. " + " ".join(parts) + verdict +
+            f"Re = {float(re):g}). Top: E/E(0); bottom: SPH / spectral − 1 (dotted: ±10 %). Blue: the {highlight} "
+            f"preset at each n; red dashed: the thesis' method. " + " ".join(parts) + verdict +
             f" The thesis compared with Clercx et al.'s ensemble only statistically; it concludes that "
             f"{L['ch5_excess_dissipation']} (Sec. 5.3) and that there is {L['ch5_converged']} (Sec. 5.7) — here the "
             "excess dissipation is measured directly, run against run, instead of ensemble against ensemble.")
@@ -89,7 +89,9 @@ def k2_caption(table, times, highlight):
             "raw kinetic energy; open markers: the same enstrophy over the energy of the velocity filtered at the "
             "same 2h scale (Z/E_filtered). The least-squares fit filters the vorticity at the kernel scale while E "
             "keeps the energy of the sub-kernel particle noise, so Z/E reads low and can stall or even rise "
-            "(the growth of ⟨k²⟩ seen at 56² is this artefact); Z/E_filtered compares like with like. Bottom: the "
+            "(the growth of ⟨k²⟩ seen at 56² is this artefact); Z/E_filtered compares like with like. Both SPH "
+            "measures read low already at t = 0, before any noise: the 2h fit also smooths the field's own small "
+            "scales and its gradients at the walls, whose particles carry no velocity. Bottom: the "
             "energy fraction the filter removes. " + "; ".join(out) + ".")
 
 
@@ -136,14 +138,15 @@ def errors_caption(table, orders, times, highlight):
 def vorticity_caption(table, highlight):
     return ("Vorticity from the same initial field: the spectral solver on its grid (top), then SPH (least-squares "
             f"vorticity, 5.3.1) with the {highlight} preset and with the thesis' method at the largest n of each; "
-            "colours clipped to ±5 as the thesis' Fig. 5.2. The thesis saw boundary filaments lifted and then "
-            f"erased: {L['ch5_excess_dissipation']}.")
+            "one colour range per column, ± the 98th percentile of the spectral |ω| at that time (the thesis' Fig. "
+            "5.2 clips at ±5, which this field exceeds until t ≈ 4). The thesis saw boundary filaments lifted and "
+            f"then erased: {L['ch5_excess_dissipation']}.")
 
 
 def table_caption(times, highlight):
     return ("Every same-field run against the spectral reference of its field: the option's keys, the E/E(0) error "
-            f"at t = {', '.join(f'{t:g}' for t in times)}, the ⟨k²⟩ errors (thesis measure and resolved), the noise "
-            "fraction, the largest density error, the energy ledger's residual (every run closes it), ms per step on "
+            f"at t = {', '.join(f'{t:g}' for t in times)}, the ⟨k²⟩ errors (thesis measure and resolved), the "
+            "noise fraction, the largest density error, the energy ledger's residual (every run closes it), ms per step on "
             "one thread and the run's CPU seconds: error against run time. Rows 'spectral' are the coarser spectral "
             "runs against the reference (its own convergence in N).")
 

@@ -965,8 +965,8 @@ RUN_BENCHMARKS = (
     + [bench_file("simulate_spinning", f"{r['name']}/n{r['n']}") for r in spinning_runs()]
     + [bench_file("simulate_mixer", f"{r['name']}/n{r['n']}") for r in mixer_runs()]
     + [bench_file("simulate_same_field", f"{r['name']}/n{r['n']}") for r in same_runs()]
-    + [bench_file("simulate_spectral", Path(p).relative_to("results/runs/same_field/spectral").with_suffix("").as_posix())
-       for f in same_fields() for p in [f["reference"], *f["checks"]]]
+    + [bench_file("simulate_spectral", f"{f['field']}/N{int(m)}") for f in same_fields()
+       for m in [SAME["spectral"]["modes"], *SAME["spectral"]["check_modes"]]]
 )
 
 
