@@ -115,7 +115,7 @@ def angular_momentum_figure(table, series, fields, highlight):
 
 
 def errors_figure(table, orders, field, times, highlight):
-    """|E/E(0) error| against n at each time (with the fitted order), and every option's error at t = 1 and 2
+    """|E/E(0) error| against n at each time (with the fitted order), and every option's error up to t = 2
     against its cost per step (the variants at one n)."""
     fig, axes = new_figure(size=(10.4, 4.2), ncols=2)
     a, b = axes[0]
@@ -138,8 +138,11 @@ def errors_figure(table, orders, field, times, highlight):
     for t, mk in zip([t for t in times if t <= 2], markers):
         col = f"err_E_t{t:g}"
         b.scatter(var["step_time_ms"], 100 * var[col], marker=mk, label=f"t = {t:g}")
+    from .captions.same_field import ref_time
+
+    ref_col = f"err_E_t{ref_time(times):g}"
     for _, r in var.iterrows():
-        y = r.get("err_E_t1", math.nan)
+        y = r.get(ref_col, math.nan)
         if np.isfinite(y):
             b.annotate(r["option"], (r["step_time_ms"], 100 * y), fontsize=7, xytext=(3, 3), textcoords="offset points")
     b.axhline(0, color=SPECTRAL, lw=1.0)

@@ -20,6 +20,12 @@ def _row(table, field, option, n=None):
     return None if sub.empty else sub.iloc[-1]
 
 
+def ref_time(times):
+    """The time the verdicts use: t = 1 (the issue's target) when reported, else the latest time before it."""
+    times = [float(t) for t in times]
+    return 1.0 if 1.0 in times else max([t for t in times if t <= 1.0] or times[:1])
+
+
 def _errors(r, times):
     return " / ".join(_pct(r.get(f"err_E_t{t:g}", math.nan)) for t in times)
 
@@ -120,17 +126,18 @@ def errors_caption(table, orders, times, highlight):
     var = table[(table["field"] == field) & (table["option"] != "spectral")]
     n_var = int(var.groupby("n")["option"].nunique().idxmax())
     at = var[var["n"] == n_var]
-    best = at.loc[at["err_E_t1"].abs().idxmin()] if at["err_E_t1"].notna().any() else None
-    best_text = (f" At n = {n_var} the option closest to the spectral curve at t = 1 is '{best['option']}' "
-                 f"({_pct(best['err_E_t1'])}, {float(best['step_time_ms']):.1f} ms per step)" if best is not None
-                 else "")
+    t_ref = ref_time(times)
+    col = f"err_E_t{t_ref:g}"
+    best = at.loc[at[col].abs().idxmin()] if col in at and at[col].notna().any() else None
+    best_text = (f" At n = {n_var} the option closest to the spectral curve at t = {t_ref:g} is '{best['option']}' "
+                 f"({_pct(best[col])}, {float(best['step_time_ms']):.1f} ms per step)" if best is not None else "")
     plain = at[at["option"] == "previous"]
     if best is not None and not plain.empty:
         p0 = plain.iloc[0]
         best_text += (f"; the sphmix preset before this study ('previous': cubic spline, no shifting) "
-                      f"{_pct(p0['err_E_t1'])} at {float(p0['step_time_ms']):.1f} ms per step")
+                      f"{_pct(p0[col])} at {float(p0['step_time_ms']):.1f} ms per step")
     return ("Left: |E/E(0) error| against the particles per side n for the highlighted option and the thesis' "
-            f"method at each time (dotted: 10 %). Right: every named option at n = {n_var}, its error at t = 1 and 2 "
+            f"method at each time (dotted: 10 %). Right: every named option at n = {n_var}, its error up to t = 2 "
             "against its cost per step (one thread; each option's keys are in the table below)." + order_text
             + best_text + f". The thesis found that {L['ch7_wendland_dissipation']} (forced turbulence, Ch. 7).")
 

@@ -671,8 +671,14 @@ def _damage(path, how):
         path.write_bytes(b"")
         return re.escape("empty file")
     assert how == "bit_flip"  # the zip directory intact, one member's data changed
+    import struct
+    import zipfile
+
+    with zipfile.ZipFile(path) as z:
+        big = max(z.infolist(), key=lambda i: i.compress_size)  # the largest member: its data, not a header
+    name_len, extra_len = struct.unpack("<HH", good[big.header_offset + 26:big.header_offset + 30])
     b = bytearray(good)
-    b[len(b) // 2] ^= 0xFF
+    b[big.header_offset + 30 + name_len + extra_len + big.compress_size // 2] ^= 0xFF
     path.write_bytes(bytes(b))
     return r"Bad CRC-32 for file '\w+\.npy'"
 

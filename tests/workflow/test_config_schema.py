@@ -286,9 +286,9 @@ def test_default_profile_is_loaded_without_configfile(snakemake_in):
         for nx in (20, 30, 50, 80):
             assert f"results/runs/validation/taylor_green/{variant}/nx{nx}.nc" in res.stdout
     # chapter 5: the thesis preset's ensemble and convergence runs, and the sphmix ensemble beside it
-    assert "results/runs/decaying/decaying_box/thesis/s11_hdp1.95_t30/n56.nc" in res.stdout
-    assert "results/runs/decaying/decaying_box/sphmix/s0_hdp1.95_t30/n56.nc" in res.stdout
-    assert "results/runs/decaying/decaying_box/sphmix/s0_hdp1.95_t15" not in res.stdout
+    assert "results/runs/decaying/decaying_box/thesis/s11_hdp1.95_t30/n48.nc" in res.stdout
+    assert "results/runs/decaying/decaying_box/sphmix/s0_hdp1.95_t30/n48.nc" in res.stdout
+    assert "results/runs/decaying/decaying_box/sphmix/s0_hdp1.95_t10" not in res.stdout
 
 
 def test_configfile_replaces_the_default_profile(snakemake_in):
@@ -380,6 +380,7 @@ def test_decaying_defaults_and_dag(snakemake_in, tmp_path):
 def test_a_disabled_chapter_leaves_no_rule(section, simulate, scene, table, snakemake_in, tmp_path):
     cfg = load()
     cfg[section]["enabled"] = False
+    cfg["same_field"]["enabled"] = False  # the same-field study runs decaying_box too (rule simulate_same_field)
     res = snakemake_in("-n", "--configfile", write(tmp_path, cfg))
     assert res.returncode == 0, res.stderr[-3000:]
     assert f"rule {simulate}" not in res.stdout and f"{scene}/" not in res.stdout
