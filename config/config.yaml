@@ -19,8 +19,9 @@ targets:
   energy_residual_rel: 1.0e-3    # every run: max |energy_residual| below 1e-3 of its max kinetic energy
 
 validation:
-  # the sphmix method (first-order walls, lattice-calibrated viscosity, stable shifting) with Morris' viscosity
-  baseline: {method: sphmix, kernel: wendland_c2, h_over_dp: 1.95, viscosity: morris}
+  # the sphmix method as each scene defines it (solver/scenes: first-order walls, Wendland C2 at h/dp 1.95, Morris'
+  # viscosity, shifting on Taylor-Green)
+  baseline: {method: sphmix}
   reference_variant: baseline
   variants:
     baseline: {}
@@ -155,7 +156,7 @@ same_field:   # Ch. 5 beyond the thesis: SPH and a spectral solver (solver/spect
     wendland: {method: sphmix, viscosity: monaghan_signal, shifting: 0.0, mean_density: free}
     shifted: {method: sphmix, viscosity: monaghan_signal, mean_density: free}   # + shifting 20
     morris: {method: sphmix, mean_density: free}    # + Morris' viscosity (2.5.19)
-    sphmix: {method: sphmix}   # the preset: Wendland C2, Morris, shifting 20, mean density fixed
+    sphmix: {method: sphmix}   # the preset: Wendland C2, Morris, shifting 20 (density by the kernel-sum change)
     wide: {method: sphmix, h_over_dp: 2.3}
     wendland_c4: {method: sphmix, kernel: wendland_c4}
   runs:

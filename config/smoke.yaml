@@ -5,7 +5,7 @@ profile: smoke
 threads_per_run: 1
 
 validation:
-  baseline: {method: sphmix, kernel: wendland_c2, h_over_dp: 1.95, viscosity: morris}
+  baseline: {method: sphmix}   # the sphmix method as each scene defines it (solver/scenes)
   variants:
     baseline: {}
     thesis: {method: thesis, kernel: cubic_spline, viscosity: monaghan_signal}

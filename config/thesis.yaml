@@ -5,7 +5,7 @@ profile: thesis
 threads_per_run: 4
 
 validation:
-  baseline: {method: sphmix, kernel: wendland_c2, h_over_dp: 1.95, viscosity: morris}
+  baseline: {method: sphmix}   # the sphmix method as each scene defines it (solver/scenes)
   reference_variant: baseline
   variants:
     baseline: {}

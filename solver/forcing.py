@@ -22,13 +22,20 @@ polynomial, so the loop vectorises), and the pair k, -k of the full set folded i
 amplitude a_k + conj(a_-k) (the k and -k terms of F are equal for that amplitude), so a particle costs 2 sincos
 and about 12 flops per half-plane mode.
 
-Stationary statistics (used by the tests): |exp(i pi g)| = 1 and E[exp(i pi g)] = exp(-pi^2/2) = c, so the
-mean amplitude is m = A c sqrt((1 + sigma)/(1 - sigma)) (real) and <|a|^2> = A^2 (1 + 2 sigma c^2/(1 - sigma)),
+The phase law (`phase`): `gaussian` is (6.1.1) as printed, g ~ N(0, 1). Its phase factor has a non-zero mean, so
+the walk is NOT independent of the step (as Section 6.3.1 takes it to be): each mode carries a steady real part
+m ~ A c sqrt(4 tau / dt), a fixed pattern m sum_k cos(pi k.r/L) centred on the box (53 per unit time^2 at the box
+centre at the thesis' dt, twice that at dt/4). `uniform` draws g uniformly on [-1, 1), a phase uniform on the
+circle with mean zero: the same |a| statistics without the steady part, so the forcing then depends on the step
+only through (6.1.5). The power bound below holds for the zero-mean part only.
+
+Stationary statistics (used by the tests): |exp(i pi g)| = 1 and E[exp(i pi g)] = exp(-pi^2/2) = c (gaussian; 0 for
+uniform), so the mean amplitude is m = A c sqrt((1 + sigma)/(1 - sigma)) (real) and <|a|^2> = A^2 (1 + 2 sigma c^2/(1 - sigma)),
 A^2 to 0.5 % at sigma = 0.98; the fluctuation a - m decorrelates as sigma^j = exp(-j dt/tau) to O((dt/tau)^3).
 With stationary |a_k|^2 = A^2 the mean square force is <|F|^2> = sum_k f^2 A^2 L^2 / (2 pi^2 |k|^2) (f the
 amplitude factor), and an Ornstein-Uhlenbeck force of correlation time tau can give a particle at most
 <|F|^2> tau of power per unit mass (what a fluid at rest takes from it; advection and dissipation lower it):
-`power_bound`.
+`power_bound`, which with the gaussian law leaves out the steady part's work m^2 sum_k (...) on a flow it sets up.
 """
 import json
 import math
@@ -37,6 +44,7 @@ import numpy as np
 from numba import njit, prange
 
 MODE_SETS = ("full", "half_plane")
+PHASE_LAWS = ("gaussian", "uniform")  # the law of g in exp(i pi g): as printed (6.1.1), or uniform on [-1, 1)
 
 
 def shell_vectors(kmin, kmax):
@@ -132,9 +140,13 @@ class LillyForcing:
     seed, so every rank holds the same amplitudes), then evaluate(...) at the particles. state()/load_state() carry
     the amplitudes and the random generator through checkpoints."""
 
-    def __init__(self, amplitude, tau, kmin=7, kmax=9, modes="full", factor=1.0, seed=0, half_length=1.0):
+    def __init__(self, amplitude, tau, kmin=7, kmax=9, modes="full", factor=1.0, seed=0, half_length=1.0,
+                 phase="gaussian"):
         if modes not in MODE_SETS:
             raise ValueError(f"modes must be one of {MODE_SETS}")
+        if phase not in PHASE_LAWS:
+            raise ValueError(f"phase must be one of {PHASE_LAWS}")
+        self.phase = phase
         self.A = float(amplitude)
         self.tau = float(tau)
         self.kmin, self.kmax = int(kmin), int(kmax)
@@ -147,7 +159,7 @@ class LillyForcing:
             kx, ky = kx[keep], ky[keep]
         self.kx, self.ky = kx, ky  # one amplitude per listed vector
         self.rng = np.random.default_rng(seed)
-        self.a = self.A * np.exp(1j * np.pi * self.rng.standard_normal(kx.shape[0]))  # |a| = A at t = 0
+        self.a = self.A * np.exp(1j * np.pi * self._draw(kx.shape[0]))  # |a| = A at t = 0
         # evaluation over the half plane: vector index of k and (full set) of -k
         half = in_half_plane(kx, ky)
         self.hkx, self.hky = kx[half], ky[half]
@@ -167,8 +179,14 @@ class LillyForcing:
     def advance(self, dt):
         """One step of the random walk (6.1.1) with sigma from (6.1.5)."""
         s = sigma_for(dt, self.tau)
-        g = self.rng.standard_normal(self.n_modes)
+        g = self._draw(self.n_modes)
         self.a = self.A * math.sqrt(max(1.0 - s * s, 0.0)) * np.exp(1j * np.pi * g) + s * self.a
+
+    def _draw(self, k):
+        """k values of g of (6.1.1): standard normal as printed, or uniform on [-1, 1) (a zero-mean phase)."""
+        if self.phase == "uniform":
+            return self.rng.uniform(-1.0, 1.0, k)
+        return self.rng.standard_normal(k)
 
     def folded(self):
         """The half-plane amplitudes b_k the field is evaluated with: a_k + conj(a_-k) (full set) or a_k."""
@@ -206,5 +224,5 @@ class LillyForcing:
 
     def describe(self):
         return (f"Lilly forcing: A = {self.A:g}, tau = {self.tau:g}, {self.kmin} <= |k| <= {self.kmax}, "
-                f"{self.n_modes} modes ({self.modes}), factor {self.factor:g}: <|F|^2> = "
+                f"{self.n_modes} modes ({self.modes}), {self.phase} phase, factor {self.factor:g}: <|F|^2> = "
                 f"{self.mean_square_force():.4g}, power bound <|F|^2> tau = {self.power_bound():.4g} per unit mass")

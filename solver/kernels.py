@@ -234,6 +234,29 @@ def fourier_2d(name, k, q0=1.0):
 _SHIFT_PEAK = {}
 
 
+def second_moment(name, q0=1.0):
+    """sigma^2 = int r^2 W d^2r over its support for h = 1 (2D): the kernel's width in h (Wendland C2 0.556, cubic
+    spline 0.633, C4 0.424, C6 0.343, quintic spline 0.966)."""
+    support = KERNEL_SUPPORT[name]
+    r = (np.arange(20000) + 0.5) * (support / 20000)  # midpoint rule: W is smooth inside its support
+    w = kernel_w(name, r, 1.0, q0)
+    return float(np.sum(2.0 * np.pi * r ** 3 * w) * (support / 20000))
+
+
+# the kernels beyond the thesis get h/dp of the same width (second moment) as Wendland C2 at the scene's h/dp, so
+# that they resolve the same scales: Taylor-Green Re 100, nx 40, Morris, decay-rate error C2 -0.95 % at 1.95; C4
+# +2.0 % at 1.95, -0.91 % at 2.23; C6 +4.3 % at 1.95, -0.90 % at 2.48; quintic -1.25 % at 1.95, -0.56 % at 1.48
+EQUAL_WIDTH_KERNELS = ("wendland_c4", "wendland_c6", "quintic_spline")
+
+
+def equal_width_h_over_dp(name, h_over_dp_c2):
+    """h/dp at which kernel `name` has Wendland C2's second moment at h_over_dp_c2, to two decimals (the thesis'
+    kernels, and any other, keep h_over_dp_c2)."""
+    if name not in EQUAL_WIDTH_KERNELS:
+        return h_over_dp_c2
+    return round(h_over_dp_c2 * math.sqrt(second_moment("wendland_c2") / second_moment(name)), 2)
+
+
 def shift_peak(name, q0=1.0):
     """max_k (k h)^2 W^(k h): the amplification of a displacement mode by one explicit shifting step
     dr = -kappa h^2 grad C is g(k) = 1 - kappa (kh)^2 W^(kh) (grad C of a longitudinal displacement xi is

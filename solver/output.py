@@ -27,10 +27,12 @@ DIAG_META = {
     "elastic_energy": ("energy", "elastic energy sum m u(rho), du/dt = P/rho^2 drho/dt (2.9.6)"),
     "viscous_energy": ("energy", "cumulative viscous dissipation (2.9.8), without the work of moving walls and lids"),
     "external_energy": ("energy", "cumulative work of the body force and the forcing on the fluid (2.9.9)"),
-    "smoothing_energy": ("energy", "cumulative elastic energy removed by density re-initialisation (6.3.4)"),
+    "smoothing_energy": ("energy", "cumulative elastic energy removed by density re-initialisation (6.3.4) and by the "
+                                     "mean-density constraint (mean_density fixed)"),
     "wall_energy": ("energy", "cumulative work of moving walls and sliding lids on the fluid"),
     "anticlump_energy": ("energy", "cumulative work of the anti-clumping force (2.10.1) on the fluid"),
-    "shifting_energy": ("energy", "cumulative kinetic + elastic energy change made by particle shifting"),
+    "shifting_energy": ("energy", "cumulative kinetic + elastic energy change made by particle shifting (the density follows the "
+                                   "kernel sum the shift changes; the walls' elastic energy included)"),
     "total_energy": ("energy", "kinetic + elastic + viscous + smoothing - external - wall - anticlump - shifting - "
                                 "boundary (boundary-force particles)"),
     "energy_residual": ("energy", "total_energy(t) - total_energy(0): what the booked terms do not explain "
@@ -44,6 +46,11 @@ DIAG_META = {
     "pressure_power": ("power", "power of the pressure (and wall) forces on the fluid in the last step, sum m a_p . v "
                                 "with v = (v^0 + v^1)/2: the exchange with the elastic energy"),
     "viscous_power": ("power", "power of the viscous forces on the fluid in the last step, sum m a_v . v (2.9.8)"),
+    "enstrophy_dissipation": ("power", "nu sum m omega^2 over the fluid, omega the SPH curl of the velocity: the "
+                                       "viscous dissipation of an incompressible flow (periodic or no-slip), measured "
+                                       "from the field, beside -viscous_power (viscous runs only)"),
+    "shift_kappa": ("1", "shifting's kappa of the last step, min(A U dt / h, 0.9 x 2/peak): below the cap the "
+                         "strength is per unit time, at it per step (shifting runs only)"),
     "forcing_power": ("power", "power of the forcing on the fluid in the last step, sum m F . v (Fig. 6.3a; forced "
                                "scenes only)"),
     "forcing_energy": ("energy", "cumulative work of the forcing on the fluid, E_F (Fig. 6.3b; forced scenes only)"),

@@ -74,6 +74,17 @@ class MPIComm:
         return self.c.bcast(obj, root=0)
 
 
+def rank_invariant_sum(comm, values):
+    """The sum of `values` over every rank, the same to the last bit for any rank count and block layout: each value
+    is rounded to a multiple u = 2^-30 of the global max |value| (rounded up to a power of two), so every partial sum
+    is an integer multiple of u below 2^53 u (for up to 2^23 values) and float64 adds them exactly."""
+    m = float(comm.max(float(np.max(np.abs(values), initial=0.0))))
+    if m == 0.0:
+        return 0.0
+    u = 2.0 ** (math.ceil(math.log2(m)) - 30)
+    return float(comm.sum(float(np.sum(np.rint(values / u))))) * u
+
+
 def launched_size():
     """Rank count announced by an MPI launcher, 1 when there is none."""
     for k in LAUNCHER_SIZE_VARS:

@@ -603,3 +603,34 @@ def omega_loop(walls):
                 fluid = not walls or kind[a] == 0
                 omega[a] = 1.0 + hs[a] / (2.0 * rho[a]) * s if fluid else 1.0  # (6.3.10), d = 2
     return omega_variant
+
+
+@njit(cache=True)
+def vorticity(n_real, x, y, u, v, rho, m, walls, kind, nbr_start, nbr_index, h, kcode, q0, out, varh=False,
+              hs=NO_H):
+    """omega_a = sum_b V_b ((v_b - v_a) dW/dx_a - (u_b - u_a) dW/dy_a), V_b = m_b/rho_b: the first-order SPH curl
+    (exact for a linear field on a full support), for the owned particles into out. Wall partners enter with their
+    velocity, wall-wall pairs are skipped. Serial (a diagnostic, evaluated at diagnostic times only); the pair sums
+    are in the list's fixed order, so the result does not depend on the thread count."""
+    r2max, invh, fscale = kernel_scales(kcode, h)
+    for a in range(n_real):
+        out[a] = 0.0
+    for a in range(n_real):
+        for k in range(nbr_start[a], nbr_start[a + 1]):
+            b = nbr_index[k]
+            if walls and kind[a] != 0 and kind[b] != 0:
+                continue
+            dx = x[a] - x[b]
+            dy = y[a] - y[b]
+            r2 = dx * dx + dy * dy
+            if varh:
+                r2cut, invq, fs = kernel_scales(kcode, pair_h(hs, a, b))  # (2.8.3)
+            else:
+                r2cut, invq, fs = r2max, invh, fscale
+            if r2 >= r2cut:
+                continue
+            F = kernel_gradient_factor(kcode, math.sqrt(r2) * invq, q0) * fs  # grad_a W_ab = F r_ab
+            c = (v[b] - v[a]) * dx - (u[b] - u[a]) * dy  # (v_ab x grad_a W_ab) / F with v_ab = v_b - v_a
+            out[a] += m[b] / rho[b] * F * c
+            if b < n_real:  # grad_b W_ba = -F r_ab and v_a - v_b = -(v_b - v_a): the same product
+                out[b] += m[a] / rho[a] * F * c

@@ -77,10 +77,12 @@ def second_half(n, kind, x, y, u, v, u0, v0, ax, ay, fx, fy, dt):
 
 
 @njit(cache=True)
-def shift_increments(n, kind, grad, coef, cap, sdx, sdy, sdu, sdv, sdr):
+def shift_increments(n, kind, grad, coef, cap, taylor_velocity, sdx, sdy, sdu, sdv, sdq):
     """Particle shifting (beyond the thesis; after Lind et al. 2012): fluid particles move down the gradient of
-    particle concentration, dr = -coef grad C (each shift capped at `cap`), carrying v and rho along to first
-    order, df = dr . grad f (grad rows: C, u, v, rho, each x then y). Walls get zero increments."""
+    particle concentration, dr = -coef grad C (each shift capped at `cap`); with taylor_velocity, v is carried
+    along to first order, dv = dr . grad v (grad rows: C, u, v, each x then y), else v is kept (the shift then
+    changes neither momentum nor kinetic energy). Walls get zero increments. The density change is continuity
+    applied to the displacement (Simulation._shift)."""
     for i in range(n):
         dx = 0.0
         dy = 0.0
@@ -93,9 +95,13 @@ def shift_increments(n, kind, grad, coef, cap, sdx, sdy, sdu, sdv, sdr):
                 dy *= cap / d
         sdx[i] = dx
         sdy[i] = dy
-        sdu[i] = dx * grad[2, i] + dy * grad[3, i]
-        sdv[i] = dx * grad[4, i] + dy * grad[5, i]
-        sdr[i] = dx * grad[6, i] + dy * grad[7, i]
+        if taylor_velocity:
+            sdu[i] = dx * grad[2, i] + dy * grad[3, i]
+            sdv[i] = dx * grad[4, i] + dy * grad[5, i]
+        else:
+            sdu[i] = 0.0
+            sdv[i] = 0.0
+        sdq[i] = dx * grad[6, i] + dy * grad[7, i]
 
 
 @njit(cache=True)
@@ -179,7 +185,8 @@ def guard_scan(n, kind, x, y, u, v, rho, ax, ay, rho_ref, walled_x, walled_y, xl
 
 REAL_FLOAT = ("u0", "v0", "ax", "ay", "drho", "xw0", "yw0",
               "xb", "yb",  # xb, yb: positions at the last rebuild (the neighbour-list schedule)
-              "sdx", "sdy", "sdu", "sdv", "sdr")  # this step's shifting increments (carried through a rebuild)
+              "sdx", "sdy", "sdu", "sdv", "sdr",  # this step's shifting increments (carried through a rebuild)
+              "sdq")  # and the shift's Taylor density step dr . grad rho (shift_density mean)
 SHIFT_SAFETY = 0.9  # shifting's kappa at most this fraction of the stability bound 2 / max (kh)^2 W^(kh)
 TEMP_FLOAT = ("avx", "avy", "acx", "acy", "wpp", "wpv")  # parts of one step's rates (not migrated)
 FORCING_FLOAT = ("afx", "afy", "bax", "bay")  # the forcing and the body acceleration of this step
@@ -266,6 +273,8 @@ class Simulation:
         self.shift_A = float(p["shifting"])
         self.shift_kappa_max = SHIFT_SAFETY * 2.0 / shift_peak(p["kernel"], self.q0) if self.shift_A > 0 else 0.0
         self.shift_kappa = 0.0  # of the last step
+        self.shift_taylor_velocity = p["shift_velocity"] == "taylor"
+        self.shift_density_mean = p["shift_density"] == "mean"
         self.body_force = tuple(float(f) for f in setup.body_force)
         self.forcing = setup.forcing  # an object like forcing.LillyForcing, or None
         self.body = setup.body_acceleration  # an object like frame.SpinningFrame, or None
@@ -697,7 +706,7 @@ class Simulation:
         if self.shift_A > 0:  # from the half-step gradients, before a rebuild reorders the particles
             self.shift_kappa = min(self.shift_A * self.U * dt / self.h, self.shift_kappa_max)
             shift_increments(n, self.kind, self.grad, self.shift_kappa * self.h ** 2, 0.1 * self.h,
-                             self.sdx, self.sdy, self.sdu, self.sdv, self.sdr)
+                             self.shift_taylor_velocity, self.sdx, self.sdy, self.sdu, self.sdv, self.sdq)
         if self.moving_groups:
             self._advance_wall_angles(t + 0.5 * dt, 0.5 * dt)
             self._place_moving_walls(t + dt)
@@ -786,19 +795,53 @@ class Simulation:
         self._update_smoothing_length()
         self.smoothing_energy += before - self.elastic_energy()
 
-    def _fluid_mechanical_energy(self):
+    def _shift(self):
+        """Apply this step's shifting increments (kappa = min(A U dt / h, 0.9 x 2/peak)); book the energy change.
+
+        The kernel sums move with the displacement as continuity (2.5.5) says with dr in place of v dt,
+        K_a = sum_b m_b (dr_a - dr_b) . grad_a W_ab, taken by the trapezoidal rule (the mean of the rate at the old and
+        the shifted positions; the first-order rate alone overshoots, the shift lowering the sums). shift_density
+        kernel_sum moves every rho by K_a, so rho_cont - rho_sum stays what it was particle by particle; mean (the
+        default) moves a fluid particle's rho by dr . grad rho (the field carried along) plus the fluid's mean of
+        K - dr . grad rho, so the mean of rho_cont - rho_sum and the volume sum m/rho stay put while each offset
+        follows the field. Walls (dr = 0) take K_a. A Taylor step alone let sum m/rho drift one way."""
+        n = self.n_real
+        before = self._shift_booked_energy()
+        self._shift_density_rate(self.sdr)  # at the end-of-step positions (the ghosts and list are fresh)
+        for name, inc in (("x", "sdx"), ("y", "sdy"), ("u", "sdu"), ("v", "sdv")):
+            getattr(self, name)[:n] += getattr(self, inc)[:n]
+        self._prepare_pairs()  # may rebuild (the increments are carried with their particle)
+        n = self.n_real
+        self._shift_density_rate(self._tmp_f)
+        drho = 0.5 * (self.sdr[:n] + self._tmp_f[:n])
+        if self.shift_density_mean:
+            f = self.kind[:n] == FLUID
+            taylor = self.sdq[:n]
+            count = self.comm.sum(float(np.count_nonzero(f)))
+            drho[f] = taylor[f] + parallel.rank_invariant_sum(self.comm, drho[f] - taylor[f]) / max(count, 1.0)
+        self.rho[:n] += drho
+        self.shifting_energy += self._shift_booked_energy() - before
+
+    def _shift_booked_energy(self):
+        """The energy a shift can change: the fluid's kinetic energy and every particle's elastic energy (the walls'
+        density follows the fluid's displacement too), summed over ranks."""
         n = self.n_real
         f = self.kind[:n] == FLUID
-        m, u, v, rho = (a[:n][f] for a in (self.m, self.u, self.v, self.rho))
-        return float(np.sum(m * (0.5 * (u * u + v * v) + self.eos.elastic_energy_per_mass(rho, self.rho_fluid))))
+        ke = 0.5 * float(np.sum(self.m[:n][f] * (self.u[:n][f] ** 2 + self.v[:n][f] ** 2)))
+        return self.comm.sum(ke) + self.elastic_energy()
 
-    def _shift(self):
-        """Apply this step's shifting increments (kappa = min(A U dt / h, 0.9 x 2/peak)); book the energy change."""
+    def _shift_density_rate(self, out):
+        """sum_b m_b (dr_a - dr_b) . grad_a W_ab at the current positions into out (owned particles)."""
         n = self.n_real
-        before = self._fluid_mechanical_energy()
-        for name, inc in (("x", "sdx"), ("y", "sdy"), ("u", "sdu"), ("v", "sdv"), ("rho", "sdr")):
-            getattr(self, name)[:n] += getattr(self, inc)[:n]
-        self.shifting_energy += self.comm.sum(self._fluid_mechanical_energy() - before)
+        # the partners' displacements (and h: the end-of-step density has just moved it after the ghost refresh)
+        self.domain.update(n, [self.sdx, self.sdy] + self._ghost_h_arrays())
+        nl = self.nlist
+        rates.density_rate(n, self.x, self.y, self.sdx, self.sdy, self.m, self.n_boundary > 0, self.kind_all,
+                           *nl.pairs(), *nl.chunks(), nl.acc(1), self.h, self.kcode, self.q0, out,
+                           self.variable_h, self.hs)
+        if self.omega_correction:  # (6.3.9), as for D
+            self._omega()
+            rates.divide_by_omega(n, self.omega, out)
 
     def check_guards(self):
         bad, out, derr, vmax, amax, rmax = self._scan
@@ -874,10 +917,27 @@ class Simulation:
             "dt": self.last_dt,
             "pressure_power": float(self.powers[0]),
             "viscous_power": float(self.powers[1]),
-        } | ({"forcing_power": float(self.powers[2]), "forcing_energy": self.forcing_energy}
+        } | self._enstrophy_diagnostics() | ({"shift_kappa": self.shift_kappa} if self.shift_A > 0 else {}) | ({"forcing_power": float(self.powers[2]), "forcing_energy": self.forcing_energy}
              if self.forcing is not None else {}) | self._body_diagnostics() | \
             ({"boundary_power": self.boundary_pow, "boundary_energy": self.boundary_energy}
              if self.bforce is not None else {})
+
+    def _enstrophy_diagnostics(self):
+        """nu sum_fluid m omega^2 (the SPH curl, rates.vorticity): the viscous dissipation of an incompressible flow
+        with periodic or no-slip walls, measured from the velocity field, so it checks the booked viscous power (which
+        the ledger takes from the same accelerations that move the particles) independently. The SPH curl of a mode
+        of wavenumber k reads W^(kh) of the true one, so on a resolved flow this reads W^(kh)^2 of nu int omega^2
+        (Taylor-Green at nx 48: 0.964). 'enstrophy_dissipation' only for viscous runs."""
+        if self.nu <= 0:
+            return {}
+        n = self.n_real
+        nl = self.nlist
+        self._refresh_ghosts(positions=False)  # the end-of-step density and any shift moved after the last refresh
+        rates.vorticity(n, self.x, self.y, self.u, self.v, self.rho, self.m, self.n_boundary > 0, self.kind_all,
+                        *nl.pairs(), self.h, self.kcode, self.q0, self._tmp_f, self.variable_h, self.hs)
+        f = self.kind[:n] == FLUID
+        z = float(self.comm.sum(float(np.sum(self.m[:n][f] * self._tmp_f[:n][f] ** 2))))
+        return {"enstrophy_dissipation": self.nu * z}
 
     def _body_diagnostics(self):
         """The body acceleration's power and work, and the scene's functions of time (e.g. the frame angle)."""
@@ -963,7 +1023,7 @@ class Simulation:
         if n + 64 > self.cap:
             self._resize(_capacity(n))
         for name in self.state_fields:
-            getattr(self, name)[:n] = d[name]
+            getattr(self, name)[:n] = d[name] if name in d else 0.0  # an older layout lacks sdq
         s = d["scalars"]
         self.time, self.n_steps = float(s[0]), int(s[1])
         (self.viscous_energy, self.external_energy, self.smoothing_energy, self.last_dt, self.wall_energy,

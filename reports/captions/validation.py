@@ -467,7 +467,12 @@ def energy_ledger(table, tolerance):
              "residual_rel = max |E_total(t) − E_total(0)| / max KE (forced runs: / the larger of max KE and the "
              "forcing input E_F, the energy that passed through them: the thesis' 'under 0.1 % of the energy input "
              "from the forcing term'; runs driven by moving walls, lids and cams likewise by the walls' work); the "
-             "booked terms are their cumulative values at t_end over the same scale."]
+             "booked terms are their cumulative values at t_end over the same scale. What the residual tests: every "
+             "work term is booked from the same accelerations that move the particles, so it closes by construction "
+             "for each of them (a viscous force 3 times too strong still closes it) and measures only the time "
+             "discretisation of the pressure–continuity pair; the viscous term is checked apart, against the "
+             "dissipation measured from the velocity field, ν Σ m ω² (enstrophy_dissipation). The shifting and "
+             "smoothing columns are non-physical sources (+) and sinks (−)."]
     if table is None or table.empty:
         return " ".join(parts)
     res = pd.to_numeric(table["residual_rel"], errors="coerce")

@@ -19,11 +19,15 @@ class Scene:
     presets: dict = None  # the scene's own keys of a method preset (method -> keys), see params.resolve
 
 
+# the validation scenes' sphmix method: Morris' viscosity (2.5.19), which hits nu without a calibration's lattice floor
+# (Taylor-Green Re 50, nx 80: the signal form with the lattice calibration decays 4.1 % too fast, Morris' 0.01 %)
+VALIDATION_PRESETS = {"sphmix": {"viscosity": "morris"}}
+
 SCENES = {s.name: s for s in [
-    Scene(taylor_green.NAME, taylor_green.DOC, taylor_green.PARAMS, taylor_green.build),
-    Scene(Couette.NAME, Couette.DOC, Couette.PARAMS, Couette.build),
-    Scene(Poiseuille.NAME, Poiseuille.DOC, Poiseuille.PARAMS, Poiseuille.build),
-    Scene(cavity.NAME, cavity.DOC, cavity.PARAMS, cavity.build),
+    Scene(taylor_green.NAME, taylor_green.DOC, taylor_green.PARAMS, taylor_green.build, VALIDATION_PRESETS),
+    Scene(Couette.NAME, Couette.DOC, Couette.PARAMS, Couette.build, VALIDATION_PRESETS),
+    Scene(Poiseuille.NAME, Poiseuille.DOC, Poiseuille.PARAMS, Poiseuille.build, VALIDATION_PRESETS),
+    Scene(cavity.NAME, cavity.DOC, cavity.PARAMS, cavity.build, VALIDATION_PRESETS),
     Scene(decaying_box.NAME, decaying_box.DOC, decaying_box.PARAMS, decaying_box.build, decaying_box.PRESETS),
     Scene(forced_box.NAME, forced_box.DOC, forced_box.PARAMS, forced_box.build, forced_box.PRESETS),
     Scene(spinning_box.NAME, spinning_box.DOC, spinning_box.PARAMS, spinning_box.build),

@@ -58,12 +58,11 @@ from . import fields
 from .base import SceneSetup, lattice, walled_box
 from .params import Param
 
-# the sphmix method's own keys for this scene (params.resolve): the option that came closest to the spectral solver
-# from the same field (config same_field; at n = 120, t = 1 / 2 / 4: -0.4 / -1.2 / -3.4 % in E/E(0), the previous
-# preset -46 % at t = 1): Wendland C2 (it does not clump, Ch. 7), Morris' viscosity (2.5.19), shifting 20 (an even
-# particle distribution) and the mean density held (shifting's uniform drift of the continuity density, +1.5 % by
-# t = 4, fed kinetic energy into elastic energy)
-PRESETS = {"sphmix": {"kernel": "wendland_c2", "viscosity": "morris", "shifting": 20.0, "mean_density": "fixed"}}
+# the sphmix method's own keys for this scene (params.resolve): Wendland C2 (it does not clump, Ch. 7), Morris'
+# viscosity (2.5.19) and shifting 17 (an even particle distribution; kappa = 0.68 per step at this scene's
+# dt = 0.04 h/U, under the cap 0.707, so the strength is per unit time), its density by shift_density mean and its
+# velocity kept (the common defaults): the mean density no longer drifts and the shift feeds no kinetic energy
+PRESETS = {"sphmix": {"kernel": "wendland_c2", "viscosity": "morris", "shifting": 17.0}}
 NAME = "decaying_box"
 DOC = ("decaying 2D turbulence in the no-slip box [-1, 1]^2, Chebyshev random initial field, U_rms = 1, "
        "L = 1 (Robinson 2009 Ch. 5, Clercx et al. 1999)")

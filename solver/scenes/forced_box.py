@@ -25,9 +25,13 @@ from ..forcing import MODE_SETS, LillyForcing
 from .base import FLUID, SceneSetup, lattice, walled_box
 from .params import Param
 
-# the sphmix method's own keys: those that brought the decaying box closest to the spectral solver from the same
-# field (decaying_box.PRESETS; Wendland C2 is already the scene's kernel)
-PRESETS = {"sphmix": {"kernel": "wendland_c2", "viscosity": "morris", "shifting": 20.0, "mean_density": "fixed"}}
+# the sphmix method's own keys for this scene (params.resolve): those of the decaying box (decaying_box.PRESETS:
+# Wendland C2, Morris' viscosity, shifting 17), the zero-mean forcing phase (the printed phase has a steady part that
+# depends on dt) and no background pressure: with shifting to keep the particles ordered, the background pressure's
+# work on the disorder the flow makes is what a shift takes away (n = 48, periodic, t = 3: 26 % of the forcing input
+# with rho0 = 0.995 rho, 2.8 % with rho0 = rho)
+PRESETS = {"sphmix": {"kernel": "wendland_c2", "viscosity": "morris", "shifting": 17.0, "forcing_phase": "uniform",
+                      "rho0_ratio": 1.0}}
 NAME = "forced_box"
 DOC = ("forced 2D turbulence in [-1, 1]^2 from rest, Lilly's random-walk forcing at 7 <= |k| <= 9, walls or "
        "periodic (Robinson 2009 Ch. 6, Molenaar et al. 2004)")
@@ -50,6 +54,10 @@ PARAMS = [
     Param("forcing_kmax", 9, "-", "largest |k| of the forcing shell", int, minimum=1),
     Param("forcing_modes", "full", "-", "full: every integer vector of the shell has its own amplitude (108 for "
           "7..9, the literal sum of (6.1.7)); half_plane: one per pair k, -k (54; half the power)", str, MODE_SETS),
+    Param("forcing_phase", "gaussian", "-", "law of g in the phase exp(i pi g) of (6.1.1): gaussian, g ~ N(0, 1) as "
+          "printed (its mean exp(-pi^2/2) leaves a steady forcing pattern ~ A e^(-pi^2/2) sqrt(4 tau/dt) per mode, so "
+          "the forcing depends on dt); uniform (beyond the thesis), g uniform on [-1, 1): a zero-mean phase", str,
+          ("gaussian", "uniform")),
     Param("forcing_factor", 1.0, "-", "factor on the forcing field (the power scales with its square); 0 = no "
           "forcing (the box stays at rest)", float, minimum=0.0),
     Param("seed", 0, "-", "seed of the forcing's random walk (numpy default_rng; the initial phases, then one "
@@ -68,7 +76,8 @@ def forcing_from(p):
     if p["forcing_factor"] == 0:
         return None
     return LillyForcing(p["forcing_amplitude"], p["forcing_tau"], p["forcing_kmin"], p["forcing_kmax"],
-                        p["forcing_modes"], p["forcing_factor"], p["seed"], half_length=1.0)
+                        p["forcing_modes"], p["forcing_factor"], p["seed"], half_length=1.0,
+                        phase=p["forcing_phase"])
 
 
 def build(p):

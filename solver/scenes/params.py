@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import yaml
 
 from ..errors import InputError
-from ..kernels import KERNEL_SUPPORT
+from ..kernels import KERNEL_SUPPORT, equal_width_h_over_dp
 from .base import default_wall_layers
 
 
@@ -92,7 +92,10 @@ COMMON = [
        ("cubic_spline", "wendland_c2", "generalised_cubic", "wendland_c4", "wendland_c6", "quintic_spline")),
     _p("q0", 1.0, "-", "spline point of generalised_cubic (q = r/h), in (0, 2]: beyond 2 the kernel (7.2.2) is "
        "discontinuous at its support and not normalised", float, minimum=0.0, exclusive_minimum=True, maximum=2.0),
-    _p("h_over_dp", 1.95, "-", "smoothing length over particle spacing", float, minimum=0.5),
+    _p("h_over_dp", 1.95, "-", "smoothing length over particle spacing; unset, the kernels beyond the thesis take the "
+       "h/dp of Wendland C2's width (second moment) at the scene's default: wendland_c4 x 1.145 (2.23 for 1.95), "
+       "wendland_c6 x 1.273 (2.48), quintic_spline x 0.758 (1.48), so every kernel resolves the same scales "
+       "(Taylor-Green Re 100, nx 40: decay-rate errors -0.9 % for C2, C4 and C6, -0.6 % quintic)", float, minimum=0.5),
     _p("viscosity", "monaghan_signal", "-", "viscosity form: monaghan_signal (2.5.18), monaghan_gingold "
        "(2.5.14), cleary (2.5.17, C = 19.8 with nu_c = 16 nu / C so it hits nu), cleary_literal (2.5.17 with "
        "nu_c = nu as printed: 1.24 times too viscous), morris (2.5.19), none", str,
@@ -117,8 +120,9 @@ COMMON = [
        "(0 = never)", int, minimum=0),
     _p("mean_density", "free", "-", "free: the continuity density evolves as it will; fixed (beyond the thesis, closed "
        "boxes): after every step the fluid's (and each wall kind's) mean density sum m / sum(m/rho) is scaled back to "
-       "its initial value, removing a uniform drift (measured under shifting in the decaying box: +1.5 % by t = 4 at "
-       "n = 120); the elastic-energy change is booked in smoothing_energy", str, ("free", "fixed")),
+       "its initial value, removing a uniform drift (measured under the Taylor shift of 40f5b76 in the decaying box: "
+       "+1.5 % by t = 4 at n = 120; the shift's density now keeps the mean, so no preset needs it); the "
+       "elastic-energy change is booked in smoothing_energy", str, ("free", "fixed")),
     _p("rho0_ratio", 1.0, "-", "EOS reference density over fluid density (< 1 adds a background pressure)",
        float, minimum=0.0, exclusive_minimum=True),
     _p("anticlump", 0.0, "-", "anti-clumping strength eps of (2.10.2); thesis 0.01 with the cubic spline; "
@@ -130,9 +134,17 @@ COMMON = [
     _p("anticlump_tension", 0.2, "-", "Monaghan (2000)'s strength under tension (anticlump_form monaghan)", float,
        minimum=0.0),
     _p("shifting", 0.0, "-", "particle shifting strength A (beyond the thesis): each step dr = -D grad C with "
-       "D = A h U dt (U the scene's velocity scale), capped at the kernel's stability bound; rho and v are "
-       "corrected to first order along dr and the energy change is booked (shifting_energy); 0 = off", float,
-       minimum=0.0),
+       "D = A h U dt (U the scene's velocity scale), so kappa = A U dt / h per step, capped at 0.9 x the kernel's "
+       "stability bound 2/peak (0.707 for Wendland C2); rho moves as shift_density says, v as shift_velocity says, and "
+       "the energy change is booked (shifting_energy); 0 = off", float, minimum=0.0),
+    _p("shift_density", "mean", "-", "how a shifted particle's density moves: mean, by dr . grad rho (the field "
+       "carried along) plus the fluid's mean change of the kernel sums the displacement makes (continuity with dr for "
+       "v dt), so the mean of rho_cont - rho_sum and the volume sum m/rho stay put; kernel_sum, by that change itself "
+       "particle by particle (rho_cont - rho_sum stays put per particle, but a disordered start's offsets become "
+       "density noise and Taylor-Green then decays 11-51 % too slowly)", str, ("mean", "kernel_sum")),
+    _p("shift_velocity", "keep", "-", "what a shifted particle's velocity does: taylor, v + dr . grad v (first "
+       "order, changes momentum and kinetic energy); keep, v unchanged (momentum and kinetic energy untouched)",
+       str, ("taylor", "keep")),
     _p("anticlump_n", 4, "-", "exponent n of (2.10.2)", int, minimum=1),
     _p("t_end", 1.0, "time", "end time", float, minimum=0.0, exclusive_minimum=True),
     _p("seed", 0, "-", "seed of every random draw", int, minimum=0),
@@ -212,6 +224,8 @@ def resolve(scene_name, scene_params, overrides, scene_presets=None):
     for key, value in preset(out["method"], out["kernel"]).items():
         if key not in overrides and key in specs:
             out[key] = value
+    if "h_over_dp" not in overrides:  # unset: the kernels beyond the thesis at Wendland C2's width
+        out["h_over_dp"] = equal_width_h_over_dp(out["kernel"], out["h_over_dp"])
     if "wall_layers" in out and out["wall_layers"] is None:  # unset: follows the kernel support
         out["wall_layers"] = default_wall_layers(KERNEL_SUPPORT[out["kernel"]], out["h_over_dp"])
     return out

@@ -17,10 +17,10 @@ DOC = "Taylor-Green vortices in the periodic unit square (U = 1, L = 1, rho = 1)
 PARAMS = [
     Param("nx", 50, "-", "particles per side", int, minimum=4),
     Param("re", 100.0, "-", "Reynolds number U L / nu", float, minimum=0.0, exclusive_minimum=True),
-    Param("shifting", 20.0, "-", "particle shifting strength A of dr = -kappa h^2 grad C, kappa = min(A U dt / h, "
-          "0.9 x the stability bound) (beyond the thesis; 20 keeps kappa at its cap at the default time step; 0 = the "
-          "thesis method, which lets the lattice collapse into lines at the hyperbolic points and decays too fast)",
-          float, minimum=0.0),
+    Param("shifting", 17.0, "-", "particle shifting strength A of dr = -kappa h^2 grad C, kappa = min(A U dt / h, "
+          "0.9 x the stability bound) (beyond the thesis; 17 gives kappa = 0.68 at the default time step, just under "
+          "the cap 0.707 of Wendland C2, so the strength is per unit time; 0 = the thesis method, which lets the "
+          "lattice collapse into lines at the hyperbolic points and decays too fast)", float, minimum=0.0),
     Param("jitter", 0.0, "dp", "random displacement of the initial lattice, uniform in +-jitter/2 (seeded)",
           float, minimum=0.0),
 ]

@@ -1,5 +1,6 @@
 """mean_density fixed (beyond the thesis): in a closed box the fluid's mean density sum m / sum (m/rho) cannot
-change; the constraint scales out a uniform drift of the continuity density and books the elastic energy it
+change; the constraint scales out a uniform drift of the continuity density (the disorder bias of the kernel sums
+that continuity follows; under the Taylor shift of 40f5b76 also a one-way drift) and books the elastic energy it
 removes, so the ledger still closes."""
 import numpy as np
 import pytest

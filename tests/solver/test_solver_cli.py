@@ -121,7 +121,7 @@ def test_existing_output_untouched_after_failed_runs(cli, tmp_path):
     before = _digest(out)
     assert cli("run", "taylor_green", "--set", "foo=1", "--out", out.name).returncode == 2
     assert _digest(out) == before
-    assert cli("run", "taylor_green", "--set", "re=0.01", "--out", out.name).returncode == 2  # stiff refusal
+    assert cli("run", "taylor_green", "--set", "re=0.001", "--out", out.name).returncode == 2  # stiff refusal
     assert _digest(out) == before
     r = cli("run", "taylor_green", "--set", "nx=20", "--set", "dt=0.04", "--set", "t_end=2", "--out", out.name,
             "--quiet")

@@ -145,7 +145,8 @@ def test_scene_runs_a_few_steps_and_conserves_mass():
     assert thesis["shifting"] == 0.0 and thesis["mean_density"] == "free"
     sim = solver.build("decaying_box", {"n": 24, "t_end": 0.05})  # the sphmix preset (decaying_box.PRESETS)
     assert sim.params["kernel"] == "wendland_c2" and sim.params["viscosity"] == "morris"
-    assert sim.params["shifting"] == 20.0 and sim.params["mean_density"] == "fixed"
+    assert sim.params["shifting"] == 17.0 and sim.params["mean_density"] == "free"
+    assert sim.params["shift_density"] == "mean" and sim.params["shift_velocity"] == "keep"
     assert sim.params["density"] == "continuity" and sim.params["h_over_dp"] == 1.95
     assert sim.c_fluid == pytest.approx(10.0 * sim.U)
     p0 = sim.particles()

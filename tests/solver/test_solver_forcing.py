@@ -280,3 +280,43 @@ def test_tracks_are_the_positions_of_their_particles(tmp_path):
     assert np.array_equal(ds["track_y"].values[-1], last["y"].values[ids].astype(np.float32))
     Runner(solver.build("forced_box", dict(cfg, seed=5)), tmp_path / "u.nc", quiet=True).run()
     assert not np.array_equal(_load(tmp_path / "u.nc")["track_particle"].values, ids)
+
+
+def _mean_amplitude(dt, phase, steps, seed):
+    f = LillyForcing(A, TAU, seed=seed, phase=phase)
+    total = np.zeros(f.n_modes, complex)
+    for _ in range(200):  # forget the initial amplitudes
+        f.advance(dt)
+    for _ in range(steps):
+        f.advance(dt)
+        total += f.a
+    return total / steps
+
+
+@pytest.mark.parametrize("steps_per_tau", [20, 80])
+def test_the_printed_phase_has_a_steady_part_that_grows_as_the_step_shrinks(steps_per_tau):
+    """With g ~ N(0, 1) as (6.1.1) prints it, E[exp(i pi g)] = exp(-pi^2/2), so every mode carries the real mean
+    m = A e^(-pi^2/2) sqrt((1 + sigma)/(1 - sigma)) ~ sqrt(4 tau/dt) (a step-dependent pattern); the uniform law has
+    none. The mean over modes and time averages 108 x ~1e4 samples of fluctuations of size A."""
+    dt = TAU / steps_per_tau
+    s = sigma_for(dt, TAU)
+    m = A * math.exp(-math.pi ** 2 / 2) * math.sqrt((1 + s) / (1 - s))
+    steps = 1600 * steps_per_tau
+    noise = 4 * A / math.sqrt(108 * steps / (2 * steps_per_tau))  # ~4 sigma of the mean of correlated samples
+    lit = _mean_amplitude(dt, "gaussian", steps, 11).mean()
+    uni = _mean_amplitude(dt, "uniform", steps, 11).mean()
+    assert m > 2 * noise
+    assert lit.real == pytest.approx(m, abs=noise) and abs(lit.imag) < noise
+    assert abs(uni) < noise
+
+
+def test_the_uniform_phase_keeps_the_mean_square_amplitude():
+    """<|a|^2> = A^2 with the zero-mean phase (no 2 sigma c^2/(1 - sigma) term), so the power bound is unchanged."""
+    dt = TAU / 10
+    f = LillyForcing(A, TAU, seed=4, phase="uniform")
+    acc = []
+    for i in range(20000):
+        f.advance(dt)
+        if i >= 1000:
+            acc.append(np.mean(np.abs(f.a) ** 2))
+    assert np.mean(acc) == pytest.approx(A * A, rel=0.02)

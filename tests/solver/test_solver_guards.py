@@ -59,7 +59,7 @@ def test_blow_up_exit_3_writes_only_finite_failed_file(cli, tmp_path):
 
 
 def test_stiff_case_refused_exit_2(cli, tmp_path):
-    r = cli("run", "taylor_green", "--set", "re=0.01", "--out", "stiff.nc")
+    r = cli("run", "taylor_green", "--set", "re=0.001", "--out", "stiff.nc")
     assert r.returncode == 2
     lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
     assert len(lines) == 1, r.stderr
@@ -70,15 +70,17 @@ def test_stiff_case_refused_exit_2(cli, tmp_path):
 
 
 def test_stiffness_estimate_api():
-    sim = solver.build("taylor_green", {"re": 0.01})
+    sim = solver.build("taylor_green", {"re": 0.001})
     with pytest.raises(solver.InputError, match="stiff"):
         check_stiffness(sim)
-    # the estimate is t_end / dt with the viscous limit (2.7.13) (nu = 1/re = 100, h = 1.95/50; the default
-    # signal form diffuses compressive modes at 3 nu)
+    # the estimate is t_end / dt with the viscous limit (2.7.13) (nu = 1/re = 1000, h = 1.95/50; the sphmix preset's
+    # Morris form diffuses with nu itself, the signal form's compressive modes with 3 nu)
     lim = sim.timestep_limits()
     assert min(lim, key=lim.get).startswith("viscous")
-    assert sim.params["viscosity"] == "monaghan_signal"
-    assert lim["viscous (2.7.13)"] == pytest.approx(VISCOUS * (1.95 / 50) ** 2 / (BULK * 100.0), rel=1e-12)
+    assert sim.params["viscosity"] == "morris"
+    assert lim["viscous (2.7.13)"] == pytest.approx(VISCOUS * (1.95 / 50) ** 2 / 1000.0, rel=1e-12)
+    signal = solver.build("taylor_green", {"re": 0.001, "viscosity": "monaghan_signal"}).timestep_limits()
+    assert signal["viscous (2.7.13)"] == pytest.approx(VISCOUS * (1.95 / 50) ** 2 / (BULK * 1000.0), rel=1e-12)
 
 
 def test_stiff_case_runs_when_allowed(cli, tmp_path):
@@ -102,7 +104,8 @@ def test_density_bound_guard(tmp_path):
 
 
 @pytest.mark.parametrize("scene,overrides,bulk", [
-    ("taylor_green", {"nx": 16}, BULK), ("taylor_green", {"nx": 16, "re": 0.5}, BULK),
+    ("taylor_green", {"nx": 16, "viscosity": "monaghan_signal"}, BULK),
+    ("taylor_green", {"nx": 16, "re": 0.5, "viscosity": "monaghan_signal"}, BULK),
     ("taylor_green", {"nx": 16, "viscosity": "morris", "re": 0.5}, 1.0),
     ("poiseuille", {"ny": 10, "viscosity": "morris"}, BULK)], ids=["signal", "signal-re0.5", "morris", "walled-morris"])
 def test_adaptive_dt_is_the_smallest_limit(scene, overrides, bulk):

@@ -49,8 +49,9 @@ def _geometry(sim):
     return dx, dy, r
 
 
-CASES = [("taylor_green", {"nx": 24, "viscosity": "morris", "shifting": 0.0}),
-         ("forced_box", {"n": 16, "viscosity": "morris", "wall_order": 0, "forcing_factor": 0.0})]
+# at h/dp 1.95 (the quintic's own default is 1.48, Wendland C2's width): its 3h then reaches 5.85 dp
+CASES = [("taylor_green", {"nx": 24, "viscosity": "morris", "shifting": 0.0, "h_over_dp": 1.95}),
+         ("forced_box", {"n": 16, "viscosity": "morris", "wall_order": 0, "forcing_factor": 0.0, "h_over_dp": 1.95})]
 IDS = ["periodic", "walled"]
 
 
@@ -114,7 +115,7 @@ def test_pair_loop_rates_are_the_sums_over_every_pair_within_3h(scene, over):
 @pytest.mark.parametrize("scene,over", [("forced_box", {"n": 16}), ("decaying_box", {"n": 16}),
                                         ("lid_driven_cavity", {"nx": 16}), ("taylor_green", {"nx": 16})])
 def test_scenes_run_with_the_3h_kernel_without_setting_wall_layers(scene, over):
-    sim = solver.build(scene, dict(over, kernel=KERNEL))
+    sim = solver.build(scene, dict(over, kernel=KERNEL, h_over_dp=1.95))
     if sim.n_boundary:
         assert sim.params["wall_layers"] == 6
     sim.advance(3)
@@ -126,15 +127,22 @@ def test_wall_layers_default_and_its_check():
     assert solver.build("lid_driven_cavity", {"nx": 12, "h_over_dp": 1.3}).params["wall_layers"] == 4
     assert solver.build("lid_driven_cavity", {"nx": 12, "h_over_dp": 4.0}).params["wall_layers"] == 8
     with pytest.raises(InputError, match="wall_layers.*3h.*needs wall_layers >= 6"):
-        solver.build("lid_driven_cavity", {"nx": 12, "kernel": KERNEL, "wall_layers": 5})
+        solver.build("lid_driven_cavity", {"nx": 12, "kernel": KERNEL, "h_over_dp": 1.95, "wall_layers": 5})
     with pytest.raises(InputError, match="nx=14 is too small"):  # a periodic side must hold 2 x 3h (1 + skin)
-        solver.build("taylor_green", {"nx": 14, "kernel": KERNEL})
-    solver.build("taylor_green", {"nx": 15, "kernel": KERNEL})
+        solver.build("taylor_green", {"nx": 14, "kernel": KERNEL, "h_over_dp": 1.95})
+    solver.build("taylor_green", {"nx": 15, "kernel": KERNEL, "h_over_dp": 1.95})
+    # unset, the quintic takes Wendland C2's width at 1.95: h/dp 1.48, 3h = 4.44 dp, 5 layers
+    own = solver.build("lid_driven_cavity", {"nx": 12, "kernel": KERNEL}).params
+    assert own["h_over_dp"] == 1.48 and own["wall_layers"] == 5
 
 
-# forced_box with the keys its sphmix preset had when the reference was made (before decaying_box.PRESETS)
-REFERENCE = {"forced_box": ({"n": 16, "viscosity": "monaghan_signal", "shifting": 0.0, "mean_density": "free"}, 20),
-             "taylor_green": ({"nx": 20}, 20)}
+# forced_box with the keys its sphmix preset had when the reference was made (before decaying_box.PRESETS); the
+# taylor_green arrays were made again when the shift's density step changed (dr . grad rho plus the mean kernel-sum
+# change, shift_density mean), with the keys its preset had before Morris' viscosity and shifting 17
+REFERENCE = {"forced_box": ({"n": 16, "viscosity": "monaghan_signal", "shifting": 0.0, "mean_density": "free",
+                             "forcing_phase": "gaussian", "rho0_ratio": 0.995}, 20),
+             "taylor_green": ({"nx": 20, "viscosity": "monaghan_signal", "shifting": 20.0, "shift_velocity": "taylor",
+                               "shift_density": "mean"}, 20)}
 
 
 @pytest.mark.parametrize("scene", list(REFERENCE))

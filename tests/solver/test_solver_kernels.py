@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+import solver
 from solver import kernels
 from solver.kernels import kernel_dwdr, kernel_w
 
@@ -159,3 +160,20 @@ def test_kernel_codes_cover_the_cli_choices():
 
     choices = {p.name: p.choices for p in COMMON}["kernel"]
     assert set(choices) == set(kernels.KERNEL_CODES)
+
+
+def test_the_kernels_beyond_the_thesis_default_to_wendland_c2s_width():
+    """Unset h/dp: C4, C6 and the quintic take the h/dp at which their second moment int r^2 W equals Wendland C2's at
+    the scene's 1.95 (the thesis' kernels keep 1.95; an explicit value wins). The moments against the closed forms
+    for h = 1: C2 int_0^2 2 pi r^3 W = 5/9, the cubic spline 31/49 (these two from the kernels' polynomials)."""
+    from solver.kernels import second_moment
+    assert second_moment("wendland_c2") == pytest.approx(5.0 / 9.0, rel=1e-6)
+    assert second_moment("cubic_spline") == pytest.approx(31.0 / 49.0, rel=1e-6)
+    for kernel in ("wendland_c4", "wendland_c6", "quintic_spline"):
+        h = solver.build("taylor_green", {"nx": 40, "kernel": kernel}).params["h_over_dp"]
+        width = h * h * second_moment(kernel)
+        assert width == pytest.approx(1.95 ** 2 * second_moment("wendland_c2"), rel=0.01)  # 2 decimals
+    for kernel in ("cubic_spline", "wendland_c2", "generalised_cubic"):
+        assert solver.build("taylor_green", {"nx": 40, "kernel": kernel}).params["h_over_dp"] == 1.95
+    assert solver.build("taylor_green", {"nx": 40, "kernel": "wendland_c6", "h_over_dp": 1.95}).params[
+        "h_over_dp"] == 1.95

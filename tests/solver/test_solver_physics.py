@@ -137,7 +137,7 @@ def test_shift_step_amplification_matches_the_bound(kernel, wavelength):
     for kappa, bounded in ((sim.shift_kappa_max, True), (1.05 * 2.0 / shift_peak(kernel), None)):
         sdx = np.zeros(sim.cap)
         z = [np.zeros(sim.cap) for _ in range(4)]
-        shift_increments(n, sim.kind, sim.grad, kappa * sim.h ** 2, 1.0, sdx, *z)
+        shift_increments(n, sim.kind, sim.grad, kappa * sim.h ** 2, 1.0, True, sdx, *z)
         xi = (sim.x[:n] - x0 + 0.5) % 1.0 - 0.5  # the displacement before the shift
         g = float(np.dot(xi + sdx[:n], np.sin(k * x0)) / np.dot(xi, np.sin(k * x0)))
         expected = 1.0 - kappa * kh * kh * fourier_2d(kernel, kh)

@@ -66,6 +66,13 @@ def _frame_bytes(sim):
 
 
 # ------------------------------------------------------------------------------------------ many snapshots
+def _traced_outside_the_neighbour_list():
+    """Traced bytes less the neighbour list's: its scratch buffers grow (once, doubling a chunk that overflows) when
+    the particle arrangement changes, whatever the snapshots do."""
+    snap = tracemalloc.take_snapshot().filter_traces([tracemalloc.Filter(False, "*neighbours.py")])
+    return sum(stat.size for stat in snap.statistics("filename"))
+
+
 def test_checkpoint_and_memory_do_not_grow_with_the_snapshots(tmp_path, monkeypatch):
     """40 snapshots, a checkpoint after each: from the 5th to the 40th the checkpoint grows by less than one frame
     (before the spool it held every frame: 35 frames more) and has the same members; with a budget of 3 frames
@@ -83,7 +90,7 @@ def test_checkpoint_and_memory_do_not_grow_with_the_snapshots(tmp_path, monkeypa
         runner.save_checkpoint()
         with np.load(runner.checkpoint_path) as z:
             members = sorted(z.files) if len(seen) in (4, 39) else None
-        seen.append((runner.checkpoint_path.stat().st_size, members, tracemalloc.get_traced_memory()[0],
+        seen.append((runner.checkpoint_path.stat().st_size, members, _traced_outside_the_neighbour_list(),
                      runner.spool._pending_bytes))
 
     runner._record_snapshot = record_then_checkpoint

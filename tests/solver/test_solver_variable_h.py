@@ -194,7 +194,8 @@ def test_time_step_uses_the_smallest_h():
     hmin = float(np.min(sim.params["h_over_dp"] * np.sqrt(sim.m[:sim.n_real] / sim.rho[:sim.n_real])))
     cmax = float(sim.eos.sound_speed(max(np.max(sim.rho[:sim.n_real]), sim.rho_fluid)))
     assert lim["courant (2.7.12)"] == pytest.approx(sim.params["cfl"] * hmin / (2 * cmax), rel=1e-12)
-    assert lim["viscous (2.7.13)"] == pytest.approx(sim.params["visc_factor"] * hmin ** 2 / (3 * sim.nu), rel=1e-12)
+    bulk = 1.0 if sim.params["viscosity"] == "morris" else 3.0  # the artificial forms diffuse compression with 3 nu
+    assert lim["viscous (2.7.13)"] == pytest.approx(sim.params["visc_factor"] * hmin ** 2 / (bulk * sim.nu), rel=1e-12)
 
 
 # ------------------------------------------------------------------------------------------ Omega (6.3.9)

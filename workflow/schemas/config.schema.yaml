@@ -31,6 +31,8 @@ definitions:
     anticlump_form: {type: string, enum: [thesis, monaghan]}
     anticlump_tension: {type: number, minimum: 0}
     shifting: {type: number, minimum: 0}
+    shift_density: {type: string, enum: [mean, kernel_sum]}
+    shift_velocity: {type: string, enum: [taylor, keep]}
     t_end: {type: number, exclusiveMinimum: 0}
     seed: {type: integer, minimum: 0}
     dt: {type: number, minimum: 0}
@@ -137,6 +139,7 @@ definitions:
       forcing_kmin: {type: integer, minimum: 1}
       forcing_kmax: {type: integer, minimum: 1}
       forcing_modes: {type: string, enum: [full, half_plane]}
+      forcing_phase: {type: string, enum: [gaussian, uniform]}
       forcing_factor: {type: number, minimum: 0}
 
   spinning_box_params:
