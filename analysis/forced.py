@@ -477,6 +477,11 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
                   "cascade_r": cw["total"] / cw["forcing"] if cw["forcing"] else float("nan")})
     ef = float(data["forcing_energy"][1][-1])
     attrs["residual_over_forcing"] = float(data["energy_residual"][1][-1]) / ef if ef else float("nan")
+    # the non-physical sources (+) and sinks (-) of the ledger: shifting and density fixes (smoothing_energy is
+    # booked as removed energy, so its share enters with the minus sign), over the forcing input
+    for key, name, sign in (("shifting_over_forcing", "shifting_energy", 1.0),
+                            ("smoothing_over_forcing", "smoothing_energy", -1.0)):
+        attrs[key] = sign * float(np.asarray(ds[name].values, float)[-1]) / ef if (ef and name in ds) else 0.0
     attrs["mean_forcing_power"] = ef / (float(a["fluid_mass"]) * float(t[-1])) if t[-1] > 0 else float("nan")
     attrs["kinetic_energy_end"] = float(data["kinetic_energy"][1][-1])
     attrs["elastic_energy_mean"] = float(np.mean(data["elastic_energy"][1][t >= 0.5 * t[-1]]))

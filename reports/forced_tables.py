@@ -62,6 +62,8 @@ def forced_table(rows):
             "mean forcing power (whole run)": float(a.get("mean_forcing_power", float("nan"))),
             "r = <f.v>/<f_F.v>": float(a.get("cascade_r", float("nan"))),
             "residual / E_F": float(a.get("residual_over_forcing", float("nan"))),
+            "shifting / E_F": float(a.get("shifting_over_forcing", float("nan"))),
+            "density fix / E_F": float(a.get("smoothing_over_forcing", float("nan"))),
             "E(t_end)": float(a.get("kinetic_energy_end", float("nan"))),
             "path": path,
         })

@@ -205,7 +205,8 @@ def temporary_path(path):
 
 
 def pid_alive(pid):
-    """Whether a process with this id runs on this host (a zombie counts as running)."""
+    """Whether a process with this id runs on this host. A zombie (killed, not yet reaped: an MPI rank whose launcher
+    was killed too waits for init) writes nothing, so where /proc tells, it does not count as running."""
     if pid <= 0:
         return False
     try:
@@ -216,7 +217,11 @@ def pid_alive(pid):
         return True
     except OSError:
         return False
-    return True
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (OSError, IndexError):
+        return True  # no /proc (or it vanished): the signal said it exists
+    return state != "Z"
 
 
 def _temporary_pid(name, target):

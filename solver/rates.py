@@ -86,6 +86,14 @@ def pair_h(hs, a, b):
 
 
 @njit(inline="always", cache=True)
+def pair_scales(varh, kcode, hs, a, b, r2max, invh, fscale):
+    """kernel_scales of the pair a, b: at h_ab (2.8.3) with a variable h, else the run's (r2max, invh, fscale)."""
+    if varh:
+        return kernel_scales(kcode, pair_h(hs, a, b))
+    return r2max, invh, fscale
+
+
+@njit(inline="always", cache=True)
 def viscosity_parameter_at(code, visc_a, href, invh):
     """The form's parameter at a pair's h_ab: the mapping of nu (solver/viscosity.py) gives alpha ~ 1/h for
     monaghan_signal and monaghan_gingold, so alpha(h_ab) = alpha(h_ref) h_ref / h_ab; cleary and morris do not
@@ -447,10 +455,7 @@ def density_rate_loop(walls, varh=False):
                     dx = xa - x[b]
                     dy = ya - y[b]
                     r2 = dx * dx + dy * dy
-                    if varh:
-                        r2cut, invq, fs = kernel_scales(kcode, pair_h(hs, a, b))  # (2.8.3)
-                    else:
-                        r2cut, invq, fs = r2max, invh, fscale
+                    r2cut, invq, fs = pair_scales(varh, kcode, hs, a, b, r2max, invh, fscale)
                     if r2 >= r2cut:
                         continue
                     kb = kind[b] if walls else 0
@@ -623,10 +628,7 @@ def vorticity(n_real, x, y, u, v, rho, m, walls, kind, nbr_start, nbr_index, h, 
             dx = x[a] - x[b]
             dy = y[a] - y[b]
             r2 = dx * dx + dy * dy
-            if varh:
-                r2cut, invq, fs = kernel_scales(kcode, pair_h(hs, a, b))  # (2.8.3)
-            else:
-                r2cut, invq, fs = r2max, invh, fscale
+            r2cut, invq, fs = pair_scales(varh, kcode, hs, a, b, r2max, invh, fscale)
             if r2 >= r2cut:
                 continue
             F = kernel_gradient_factor(kcode, math.sqrt(r2) * invq, q0) * fs  # grad_a W_ab = F r_ab

@@ -154,8 +154,14 @@ def forced_table(runs):
             "= tuned cubic q0 = 0.5, Wendland walls or periodic); runs shorter than the window use what of it they "
             "reach (column 'window'). The thesis' cubic-spline rows only add up with ν = 3e-4, not the 5e-4 the text "
             "states, so ν_eff is shown absolute too. The power bound ⟨|F|²⟩τ of the forcing as "
-            "stated is beside the measured mean power; r = ΔE/ΔE_F over the cascade window (thesis periodic: "
-            f"{L['ch6_r_periodic']}; Tran & Bowman {L['tran_bowman_r']}).")
+            "stated is beside the measured mean power (the bound holds for the zero-mean part of the walk only: the "
+            "printed Gaussian phase adds a steady pattern whose strength grows as Δt^(−1/2); the sphmix preset draws "
+            "a zero-mean phase); r = ΔE/ΔE_F over the cascade window (thesis periodic: "
+            f"{L['ch6_r_periodic']}; Tran & Bowman {L['tran_bowman_r']}). The last columns are the ledger's "
+            "non-physical terms over the forcing input: the energy shifting changed (+ a source, − a sink) and "
+            "the energy a density fix removed (re-initialisation or the mean-density constraint), which ν_eff would "
+            "otherwise count as viscosity; the residual closes by construction for every booked term and tests the "
+            "pressure–continuity pair's time discretisation only.")
 
 
 def _energy_at(summary, t):

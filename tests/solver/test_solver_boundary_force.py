@@ -8,6 +8,7 @@ import numba
 import numpy as np
 import pytest
 
+import solver
 from solver import boundary_force as bfm
 from solver.errors import InputError, NumericalFailure
 from solver.scenes import SCENES
@@ -129,7 +130,7 @@ def _forces_on(xs, ys, wall, h=0.1, c0=10.0, beta=0.02):
     bfm.boundary_loop(n, np.zeros(n, np.int8), xs, ys, z, z, np.ones(n), np.full(n, 0.05 ** 2), np.full(n, c0),
                       False, np.zeros(1), h, bf.x, bf.y, bf.nx, bf.ny, bf.n2x, bf.n2y, bf.btype, bf.width, bf.width2,
                       bf.u, bf.v, bf.ox, bf.oy, bf.cell, bf.ncx, bf.ncy, bf.cstart, bf.order, bf.mass,
-                      beta * c0 * c0, 0, 1.0, 0, 0.0, 0.0, 0.0, 1.0, c0, *out)
+                      bf.viscous_mass, beta * c0 * c0, 0, 1.0, 0, 0.0, 0.0, 0.0, 1.0, c0, *out)
     return out
 
 
@@ -403,3 +404,44 @@ def test_two_ranks_equal_one(tmp_path):
         np.testing.assert_allclose(a[k], b[k], rtol=0, atol=1e-10)
     for k in ("kinetic_energy", "wall_energy", "boundary_energy", "energy_residual"):
         assert a["diag"][k] == pytest.approx(b["diag"][k], rel=1e-8, abs=1e-14), k
+
+
+# ---------------------------------------------------------------- the walls' viscous friction, calibrated (F8)
+def _couette_profile(over, times=(0.225, 0.5), full_mass=False):
+    from analysis.validation import analytic_couette
+
+    sim = solver.build("couette", dict({"ny": 20, "checkpoint_interval": 0}, **over))
+    if full_mass:  # the mass the boundary particles carried before: the fluid particle's rho dp^2 at any spacing
+        sim.bforce.viscous_mass[:] = sim.rho_fluid * sim.dp * sim.dp
+    speed, errors, profiles = sim.params["wall_speed"], [], []
+    for t in times:
+        while sim.time < t - 1e-12:
+            sim.step(min(sim.next_dt(), t - sim.time))
+        p = sim.particles()
+        f = p["kind"] == 0
+        order = np.argsort(p["id"][f]) if "id" in p else slice(None)
+        y, u = p["y"][f][order], p["u"][f][order]
+        exact = analytic_couette(y, sim.time, sim.nu, sim.params["width"], speed)
+        errors.append(float(np.sqrt(np.mean((u - exact) ** 2))) / speed)  # the validation's channel error
+        profiles.append(u)
+    return errors, profiles
+
+
+@pytest.mark.parametrize("over", [{}, {"boundary_spacing": 1.0},
+                                  {"method": "thesis", "kernel": "cubic_spline", "viscosity": "monaghan_signal"}],
+                         ids=["morris-dp/2", "morris-dp", "thesis-signal"])
+def test_couette_between_boundary_force_walls_matches_the_analytic_profile(over):
+    """Start-up Couette flow (Morris et al. 1997) between lines of boundary-force particles: the viscous term takes
+    m_beta = rho dp dp_b, one fluid layer's line mass, so the profile's RMS error is within 2 % of the wall speed at
+    t = 0.225 and 0.5 s (measured 0.46-0.54 %; fixed layers 0.13-0.23 %) and it is within 2 % of the fixed-layer
+    wall's everywhere; with the full fluid mass rho dp^2 per particle at dp/2 (the solver at 40f5b76) the wall is
+    too frictional (1.9-2.4 %)."""
+    errors, profiles = _couette_profile(dict(over, boundary="force"))
+    assert max(errors) < 0.02, errors
+    layer_errors, layer_profiles = _couette_profile({})  # four fixed layers, first order (the sphmix wall)
+    speed = solver.build("couette", {"ny": 20}).params["wall_speed"]
+    assert max(layer_errors) < 0.02
+    assert np.max(np.abs(profiles[-1] - layer_profiles[-1])) < 0.02 * speed
+    if not over:
+        old, _ = _couette_profile({"boundary": "force"}, full_mass=True)
+        assert max(old) > 3 * max(errors), (old, errors)

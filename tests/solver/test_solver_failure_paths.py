@@ -19,6 +19,7 @@ import shlex
 import shutil
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -739,3 +740,19 @@ def test_cli_resume_with_another_configuration_names_the_keys(tmp_path, change, 
     _one_line(r.stderr, f"sphmix: checkpoint run.nc.ckpt.npz was written for a different configuration ({named}); "
                         f"rerun with the checkpoint's values to resume it, or without --resume to start afresh")
     assert _digests(tmp_path) == before
+
+
+def test_a_zombie_writer_counts_as_gone():
+    """A killed process that nobody has reaped yet (a zombie) writes nothing: its temporaries are stale."""
+    from solver.output import pid_alive
+
+    child = subprocess.Popen([sys.executable, "-c", "pass"])
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline:  # exited but not waited for: a zombie
+        if Path(f"/proc/{child.pid}/stat").read_text().rsplit(")", 1)[1].split()[0] == "Z":
+            break
+        time.sleep(0.01)
+    assert not pid_alive(child.pid)
+    child.wait()
+    assert not pid_alive(child.pid)
+    assert pid_alive(os.getpid())

@@ -121,3 +121,22 @@ def test_first_moment_of_kernel(kernel, q0):
     m = float(np.sum(2 * math.pi * q * q * kernel_w(kernel, q, 1.0, q0=q0)) * (s / 30000))
     assert first_moment(kernel, q0) == pytest.approx(m, rel=1e-7)
     assert 0.0 < first_moment(kernel, q0) < s  # a mean distance within the support
+
+
+@pytest.mark.parametrize("re,nx,tol", [(25.0, 40, 0.02), (100.0, 40, 0.02), (200.0, 60, 0.04), (400.0, 60, 0.04)])
+def test_the_cli_sphmix_preset_decays_at_the_exact_rate(re, nx, tol):
+    """`sphmix run taylor_green` as a new user runs it (the scene's sphmix preset: Morris' viscosity, shifting 17, no
+    jitter): the decay rate of KE, fitted over 0.1 <= t <= 1, within 2 % of 16 pi^2 / Re for Re 25-100 at nx 40 and
+    within 4 % for Re 200-400 at nx 60 (measured -1.2 / -0.95 / -0.2 / +0.5 %; at 40f5b76 the CLI preset used the signal
+    viscosity: 4.1 % too fast at Re 50, nx 80, 9.4 % at Re 200, nx 60)."""
+    sim = solver.build("taylor_green", {"re": re, "nx": nx, "checkpoint_interval": 0})
+    t, ke = [], []
+    while sim.time < 1.0 - 1e-12:
+        sim.step(sim.next_dt())
+        if sim.n_steps % 10 == 0:
+            t.append(sim.time)
+            ke.append(sim.diagnostics()["kinetic_energy"])
+    t, ke = np.array(t), np.array(ke)
+    sel = t >= 0.1
+    rate = -np.polyfit(t[sel], np.log(ke[sel]), 1)[0]
+    assert rate == pytest.approx(16.0 * math.pi ** 2 / re, rel=tol)

@@ -87,6 +87,8 @@ definitions:
     ny: {type: integer, minimum: 4}
     nu: {type: number, exclusiveMinimum: 0}
     width: {type: number, exclusiveMinimum: 0}
+    boundary: {type: string, enum: [layers, force]}
+    boundary_spacing: {type: number, minimum: 0.05, maximum: 1.0}
 
   couette_params:
     type: object
