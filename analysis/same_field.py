@@ -274,7 +274,8 @@ def comparison_table(sph_runs, spectral, times=(0.5, 1, 2, 4), radius_factor=2.0
       noise_t<t>     the SPH noise fraction 1 - E_filtered / E at that snapshot;
     and once per run: max_dL_tilde (max |L~_SPH - L~_spec| over the common time range), t_common (its end),
     max_density_error (max over the diagnostics of max |rho/rho0 - 1|), max_energy_residual_rel
-    (max |energy_residual| / KE(0), the ledger's time-discretisation error), step_time_ms (1e3
+    (max |energy_residual| / KE(0), the ledger's time-discretisation error), shifting_rel and density_fix_rel (the
+    energy shifting changed and a density fix removed, at t_end over KE(0), signed as sources), step_time_ms (1e3
     step_time_median_s), cost_cpu_s (loop_time_s * threads), n_steps, t_end (last diagnostics time) and
     cost_per_time_unit_cpu_s (cost_cpu_s / t_end). loop_time_s includes the numba compilation when the run
     started on a cold cache (seconds: it dominates tiny runs); step_time_ms, a median, does not. The spectral
@@ -309,6 +310,11 @@ def comparison_table(sph_runs, spectral, times=(0.5, 1, 2, 4), radius_factor=2.0
         ke0 = float(ds["kinetic_energy"].values[0])
         row["max_energy_residual_rel"] = (float(np.nanmax(np.abs(ds["energy_residual"].values))) / ke0
                                           if "energy_residual" in ds and ke0 > 0 else math.nan)
+        # the ledger's non-physical terms at t_end over E(0): shifting (+ source, - sink) and a density fix (removed)
+        row["shifting_rel"] = (float(ds["shifting_energy"].values[-1]) / ke0
+                               if "shifting_energy" in ds and ke0 > 0 else 0.0)
+        row["density_fix_rel"] = (-float(ds["smoothing_energy"].values[-1]) / ke0
+                                  if "smoothing_energy" in ds and ke0 > 0 else 0.0)
         a = ds.attrs
         row["step_time_ms"] = 1e3 * float(a.get("step_time_median_s", math.nan))
         row["cost_cpu_s"] = float(a.get("loop_time_s", math.nan)) * float(a.get("threads", 1))

@@ -48,6 +48,9 @@ def comparison_table(table, times):
         row["max |ρ/ρ0 − 1|"] = "–" if not np.isfinite(dens) else f"{100 * dens:.2f} %"
         led = r.get("max_energy_residual_rel", math.nan)
         row["ledger |residual|/E(0)"] = "–" if not np.isfinite(led) else f"{led:.1e}"
+        for key, head in (("shifting_rel", "shifting/E(0)"), ("density_fix_rel", "density fix/E(0)")):
+            v = float(r.get(key, math.nan))
+            row[head] = "–" if not np.isfinite(v) else f"{100 * v:+.2f} %"
         st = r.get("step_time_ms", math.nan)
         row["ms per step (1 thread)"] = "–" if not np.isfinite(st) else f"{st:.1f}"
         row["CPU s"] = f"{float(r.get('cost_cpu_s', math.nan)):.0f}"

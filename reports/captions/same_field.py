@@ -153,7 +153,9 @@ def vorticity_caption(table, highlight):
 def table_caption(times, highlight):
     return ("Every same-field run against the spectral reference of its field: the option's keys, the E/E(0) error "
             f"at t = {', '.join(f'{t:g}' for t in times)}, the ⟨k²⟩ errors (thesis measure and resolved), the "
-            "noise fraction, the largest density error, the energy ledger's residual (every run closes it), ms per step on "
+            "noise fraction, the largest density error, the energy ledger's residual (every run closes it; it tests "
+            "the pressure–continuity pair's time discretisation only), the energy shifting changed and a density fix "
+            "removed by t_end over E(0) (non-physical sources +, sinks −: part of each E/E(0) error), ms per step on "
             "one thread and the run's CPU seconds: error against run time. Rows 'spectral' are the coarser spectral "
             "runs against the reference (its own convergence in N).")
 

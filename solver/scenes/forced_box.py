@@ -61,7 +61,7 @@ PARAMS = [
     Param("forcing_factor", 1.0, "-", "factor on the forcing field (the power scales with its square); 0 = no "
           "forcing (the box stays at rest)", float, minimum=0.0),
     Param("seed", 0, "-", "seed of the forcing's random walk (numpy default_rng; the initial phases, then one "
-          "standard normal per mode per step)", int, minimum=0),
+          "draw of g per mode per step, forcing_phase's law)", int, minimum=0),
     Param("rho0_ratio", 0.995, "-", "EOS reference density over fluid density (Section 6.1.3: 995/1000)", float,
           minimum=0.0, exclusive_minimum=True),
     Param("t_end", 60.0, "T", "end time (thesis 375 with walls, about 210 periodic)", float, minimum=0.0,

@@ -3,7 +3,8 @@
 Fluid fills [-1, 1]^2 (rho = 1000, L = 1 the half-width) on a cell-centred n x n lattice (dp = 2/n) inside
 `wall_layers` layers of no-slip wall particles (the four plane groups of base.walled_box). The box turns about its
 centre with the angular velocity (6.6.1) Omega(t) = A sin(f t); the thesis (after Wells et al.) runs A = 0.75,
-f = 1, i.e. the dimensionless frequency F = f/A = 1.25 and Re = A L^2 / nu = 5000 (nu = A/re = 1.5e-4), to
+f = 1, i.e. the dimensionless frequency F = f/A = 1.333 (the thesis writes 1.25, which its A and f do not give;
+the predictions below use f/A) and Re = A L^2 / nu = 5000 (nu = A/re = 1.5e-4), to
 t~ = t f / 2 pi ~ 10 (t ~ 63).
 
 Initial velocity: the chapter-5 field (decaying_box.initial_velocity: the Chebyshev series (5.2.1)-(5.2.2),
@@ -59,7 +60,8 @@ PARAMS = [
     Param("n", 100, "-", "fluid particles per side (dp = 2/n)", int, minimum=8),
     Param("spin_amplitude", 0.75, "1/T", "A of Omega(t) = A sin(f t) (6.6.1); thesis 0.75", float, minimum=0.0,
           exclusive_minimum=True),
-    Param("spin_frequency", 1.0, "1/T", "f of Omega(t) = A sin(f t) (6.6.1); thesis 1 (F = f/A = 1.25)", float,
+    Param("spin_frequency", 1.0, "1/T", "f of Omega(t) = A sin(f t) (6.6.1); thesis 1 (F = f/A = 1.333; the thesis "
+          "writes 1.25)", float,
           minimum=0.0, exclusive_minimum=True),
     Param("re", 5000.0, "-", "Reynolds number A L^2 / nu with L = 1 the half-width: nu = A / re (thesis 5000, "
           "nu = 1.5e-4)", float, minimum=0.0, exclusive_minimum=True),
