@@ -487,5 +487,6 @@ class BoundaryForce:
         boundary_loop(n, sim.kind, sim.x, sim.y, sim.u, sim.v, sim.rho, sim.m, sim.cs, sim.variable_h, sim.hs,
                       sim.h, self.x, self.y, self.nx, self.ny, self.n2x, self.n2y, self.btype, self.width,
                       self.width2, self.u, self.v, self.ox, self.oy, self.cell, self.ncx, self.ncy, self.cstart,
-                      self.order, self.mass, self.viscous_mass, self.beta * e.c0 * e.c0, sim.kcode, sim.q0, sim.vcode, sim.visc_a,
+                      self.order, self.mass, self.viscous_mass, self.beta * e.c0 * e.c0, sim.kcode, sim.q0,
+                      sim.vcode, sim.visc_a,
                       SOFTENING, sim.vsig_w, sim.rho_fluid, e.c0, *out)

@@ -30,7 +30,8 @@ circle with mean zero: the same |a| statistics without the steady part, so the f
 only through (6.1.5). The power bound below holds for the zero-mean part only.
 
 Stationary statistics (used by the tests): |exp(i pi g)| = 1 and E[exp(i pi g)] = exp(-pi^2/2) = c (gaussian; 0 for
-uniform), so the mean amplitude is m = A c sqrt((1 + sigma)/(1 - sigma)) (real) and <|a|^2> = A^2 (1 + 2 sigma c^2/(1 - sigma)),
+uniform), so the mean amplitude is m = A c sqrt((1 + sigma)/(1 - sigma)) (real) and
+<|a|^2> = A^2 (1 + 2 sigma c^2/(1 - sigma)),
 A^2 to 0.5 % at sigma = 0.98; the fluctuation a - m decorrelates as sigma^j = exp(-j dt/tau) to O((dt/tau)^3).
 With stationary |a_k|^2 = A^2 the mean square force is <|F|^2> = sum_k f^2 A^2 L^2 / (2 pi^2 |k|^2) (f the
 amplitude factor), and an Ornstein-Uhlenbeck force of correlation time tau can give a particle at most

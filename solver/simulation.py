@@ -917,7 +917,8 @@ class Simulation:
             "dt": self.last_dt,
             "pressure_power": float(self.powers[0]),
             "viscous_power": float(self.powers[1]),
-        } | self._enstrophy_diagnostics() | ({"shift_kappa": self.shift_kappa} if self.shift_A > 0 else {}) | ({"forcing_power": float(self.powers[2]), "forcing_energy": self.forcing_energy}
+        } | self._enstrophy_diagnostics() | ({"shift_kappa": self.shift_kappa} if self.shift_A > 0 else {}) | \
+            ({"forcing_power": float(self.powers[2]), "forcing_energy": self.forcing_energy}
              if self.forcing is not None else {}) | self._body_diagnostics() | \
             ({"boundary_power": self.boundary_pow, "boundary_energy": self.boundary_energy}
              if self.bforce is not None else {})
