@@ -25,6 +25,8 @@ __all__ = [
     "conservation_summary",
     "energy_ledger",
     "LEDGER_TERMS",
+    "NON_PHYSICAL_TERMS",
+    "non_physical_energy",
     "validation_table",
     "scene_config",
     "is_stopped",
@@ -575,6 +577,20 @@ LEDGER_TERMS = ("viscous_energy", "external_energy", "wall_energy", "anticlump_e
                 "smoothing_energy", "boundary_energy")
 
 
+NON_PHYSICAL_TERMS = ("shifting_energy", "smoothing_energy")
+
+
+def non_physical_energy(ds):
+    """The largest energy the run's non-physical terms moved at any time: max_t |shifting_energy(t)| plus
+    max_t |smoothing_energy(t)| (cumulative work of the shift and of any density fix, which no physical term of
+    the thesis' equations does; a sink that a later source cancels still counts). 0 for a run without them."""
+    total = 0.0
+    for term in NON_PHYSICAL_TERMS:
+        if term in ds and ds[term].size:
+            total += float(np.nanmax(np.abs(np.asarray(ds[term].values, float))))
+    return total
+
+
 def energy_ledger(ds, tolerance=1e-3):
     """The energy ledger of one run (thesis Sec. 2.9) relative to its energy scale.
 
@@ -587,7 +603,8 @@ def energy_ledger(ds, tolerance=1e-3):
     total_energy(0) and total_energy = kinetic + elastic + viscous + smoothing - external - wall - anticlump -
     shifting (runs without the variable: total_energy - total_energy(0)); final_residual_rel is its value at
     t_end. Each booked term (LEDGER_TERMS, cumulative work) and the kinetic and elastic energies are given at t_end
-    over max KE as <term>_rel (nan when the run does not have it). within_tolerance: residual_rel <= tolerance.
+    over max KE as <term>_rel (nan when the run does not have it); non_physical_rel is non_physical_energy over the
+    same scale. within_tolerance: residual_rel <= tolerance.
     A run with no kinetic energy at all has nan ratios.
     """
     time = np.asarray(ds["time"].values, float)
@@ -614,6 +631,7 @@ def energy_ledger(ds, tolerance=1e-3):
     for term in LEDGER_TERMS:
         out[f"{term}_rel"] = (float(np.asarray(ds[term].values, float)[-1] / scale) if term in ds
                               else float("nan"))
+    out["non_physical_rel"] = non_physical_energy(ds) / scale
     out["tolerance"] = float(tolerance)
     out["within_tolerance"] = bool(out["residual_rel"] <= tolerance) if np.isfinite(out["residual_rel"]) else False
     out["failure"] = str(ds.attrs.get("failure", ""))

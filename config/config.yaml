@@ -17,6 +17,7 @@ targets:
   scaling_ghost_fraction: 0.15   # ... and ghost exchange + migration under 15% of the loop ...
   scaling_nx: 700                # ... at 700^2
   energy_residual_rel: 1.0e-3    # every run: max |energy_residual| below 1e-3 of its max kinetic energy
+  non_physical_rel: 0.01         # every run: shifting + density-fix work below 1 % of the same scale
 
 validation:
   # the sphmix method as each scene defines it (solver/scenes: first-order walls, Wendland C2 at h/dp 1.95, Morris'

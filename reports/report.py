@@ -175,7 +175,8 @@ def _validation_sections(p, index):
     t = _read_csv(tabs.get("energy_ledger", {}).get("csv"))
     if t is not None:
         subs.append(Section("Energy ledger (Section 2.9)", [
-            _table("energy_ledger", tabs, rtabs, index, captions.energy_ledger(t, p["ledger_tolerance"]))],
+            _table("energy_ledger", tabs, rtabs, index, captions.energy_ledger(t, p["ledger_tolerance"],
+                                                                               _non_physical_bound(p)))],
             id="validation-ledger"))
 
     rev, cons = p["reversibility"], p["conservation"]
@@ -520,12 +521,18 @@ def _table_csv(p, name):
     return _read_csv(files["csv"]) if files else None
 
 
+def _non_physical_bound(p):
+    """The ledger's bound on non-physical work (targets.non_physical_rel, schema default 0.01)."""
+    return float((p.get("targets") or {}).get("non_physical_rel", 0.01))
+
+
 def _glance_section(p):
     """The first section: every target and published number beside ours (reports.glance)."""
     rows = []
     if not p["errors"].empty:
         rows += glance.validation_rows(p["errors"], p["targets"], p["reference"])
     rows += glance.ledger_row(_table_csv(p, "energy_ledger"), p["ledger_tolerance"], p["run_files"])
+    rows += glance.non_physical_row(_table_csv(p, "energy_ledger"), _non_physical_bound(p), p["run_files"])
     if p["scaling_runs"] is not None:
         rows += glance.scaling_rows(scaling_targets(p["scaling_runs"], p["targets"]), p["run_files"])
     rows += glance.decaying_rows(_table_csv(p, "decaying_comparison"), p["run_files"])

@@ -310,32 +310,40 @@ ANTICLUMP_FORMATS = {"close_fraction": ".3f", "R_close": ".3f", "min_nn_dp": ".3
 
 LEDGER_COLUMNS = ["residual_rel", "kinetic_energy_rel", "elastic_energy_rel", "viscous_energy_rel",
                   "external_energy_rel", "wall_energy_rel", "anticlump_energy_rel", "shifting_energy_rel",
-                  "smoothing_energy_rel", "boundary_energy_rel"]
+                  "smoothing_energy_rel", "boundary_energy_rel", "non_physical_rel"]
 # short HTML headers of the ledger table (the CSV keeps the column names)
 LEDGER_HEADERS = {"residual_rel": "max |residual|", "kinetic_energy_rel": "kinetic", "elastic_energy_rel": "elastic",
                   "viscous_energy_rel": "viscous", "external_energy_rel": "external", "wall_energy_rel": "wall",
                   "anticlump_energy_rel": "anticlump", "shifting_energy_rel": "shifting",
                   "smoothing_energy_rel": "smoothing", "boundary_energy_rel": "boundary force",
+                  "non_physical_rel": "non-physical", "non_physical_ok": "non-physical ≤ bound",
                   "within_tolerance": "ok", "resolution": "res"}
 BUDGET_HEADERS = {"viscosity_calibration": "calibration", "signal_velocity": "v_sig", "total_error_pct": "total %",
                   "operator_error_pct": "operator %", "linear_part_pct": "linear %", "lattice_floor_pct": "floor %",
                   "linear_minus_floor_pct": "linear − floor %", "w_part_pct": "|w| %", "remainder_pct": "remainder %"}
 
 
-def energy_ledger_table(ledger, tolerance):
+def energy_ledger_table(ledger, tolerance, non_physical_bound=0.01):
     """Every run's energy ledger (analysis.validation.energy_ledger) relative to its max kinetic energy, with
-    the check residual_rel <= tolerance (column within_tolerance)."""
+    the checks residual_rel <= tolerance (column within_tolerance) and non_physical_rel <= non_physical_bound
+    (column non_physical_ok: the work of shifting and density fixes; a ledger CSV without the column gets nan)."""
     cols = ["study", "scene", "variant", "method", "resolution"] + LEDGER_COLUMNS
     df = ledger.copy()
     df["tolerance"] = float(tolerance)
     df["within_tolerance"] = (pd.to_numeric(df["residual_rel"], errors="coerce") <= float(tolerance)).astype(object)
+    if "non_physical_rel" not in df.columns:
+        df["non_physical_rel"] = np.nan
+    df["non_physical_bound"] = float(non_physical_bound)
+    df["non_physical_ok"] = (pd.to_numeric(df["non_physical_rel"], errors="coerce").abs()
+                             <= float(non_physical_bound)).astype(object)
     stop = stopped_mask(df)
     if stop.any():  # a stopped run's ledger is never "ok": the stop in place of the verdict
         df.loc[stop, "within_tolerance"] = [run_status(r) for _, r in df[stop].iterrows()]
     order = {"validation": 0, "conservation": 1, "anticlump": 2, "decaying": 3}
     df["_o"] = df["study"].map(order).fillna(9)
     df = df.sort_values(["_o", "scene", "variant", "resolution"], kind="stable").drop(columns="_o")
-    return df[[c for c in cols + ["within_tolerance", "failure", "path"] if c in df.columns]].reset_index(drop=True)
+    return df[[c for c in cols + ["non_physical_ok", "within_tolerance", "failure", "path"]
+               if c in df.columns]].reset_index(drop=True)
 
 
 def channel_profile_errors_table(details, targets, reference=None):

@@ -422,20 +422,25 @@ def full_rates_fields(shift, anticlump):
 
 
 def density_rate(n_real, x, y, u, v, m, walls, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first,
-                 acc, h, kcode, q0, drho, varh=False, hs=NO_H):
+                 acc, h, kcode, q0, drho, varh=False, hs=NO_H, du=None, dv=None, drho2=None):
     """Continuity equation (2.5.5) alone: the end-of-step D(r^1, v^1) of (2.7.11). Wall particles sum over
-    fluid neighbours only; a sliding wall's own continuity sees zero velocity. acc has 1 field. With `varh` the
-    kernel of h_ab (2.8.3)."""
-    density_rate_loop(walls, varh)(n_real, x, y, u, v, m, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off,
-                                   ch_first, acc, h, kcode, q0, drho, hs)
+    fluid neighbours only; a sliding wall's own continuity sees zero velocity. acc has 1 field (2 with a second
+    rate). With `varh` the kernel of h_ab (2.8.3). With du, dv, drho2 the same sum with (du, dv) in place of
+    (u, v) goes into drho2 in the same pass (the shift's kernel-sum change beside D: one walk of the list)."""
+    second = du is not None
+    if not second:
+        du, dv, drho2 = u, v, drho  # not read
+    density_rate_loop(walls, varh, second)(n_real, x, y, u, v, m, kind, nbr_start, nbr_index, ch_lo, ch_top,
+                                           ch_off, ch_first, acc, h, kcode, q0, drho, hs, du, dv, drho2)
 
 
 @specialised
-def density_rate_loop(walls, varh=False):
-    """The compiled loop of density_rate with or without wall particles, with a constant or a variable h."""
+def density_rate_loop(walls, varh=False, second=False):
+    """The compiled loop of density_rate with or without wall particles, with a constant or a variable h, with or
+    without the second rate."""
     @njit(parallel=True, fastmath=False, cache=True)
     def density_rate_variant(n_real, x, y, u, v, m, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off,
-                             ch_first, acc, h, kcode, q0, drho, hs):
+                             ch_first, acc, h, kcode, q0, drho, hs, du, dv, drho2):
         r2max, invh, fscale = kernel_scales(kcode, h)
         nch = ch_lo.shape[0] - 1
         for c in prange(nch):
@@ -444,12 +449,10 @@ def density_rate_loop(walls, varh=False):
             for a in range(ch_lo[c], ch_lo[c + 1]):
                 xa = x[a]
                 ya = y[a]
-                ua = u[a]
-                va = v[a]
                 ma = m[a]
                 ka = kind[a] if walls else 0
-                ua_c, va_c = motion_velocity(ka, ua, va)
                 sd = 0.0
+                sd2 = 0.0
                 for k in range(nbr_start[a], nbr_start[a + 1]):
                     b = nbr_index[k]
                     dx = xa - x[b]
@@ -462,22 +465,38 @@ def density_rate_loop(walls, varh=False):
                     if ka != 0 and kb != 0:
                         continue
                     F = kernel_gradient_factor(kcode, math.sqrt(r2) * invq, q0) * fs
-                    ub = u[b]
-                    vb = v[b]
-                    dda = ((ua - ub) * dx + (va - vb) * dy) * F  # v_ab . grad_a W_ab
-                    ddb = dda
-                    if walls:
-                        dda = ((ua_c - ub) * dx + (va_c - vb) * dy) * F
-                        ub_m, vb_m = motion_velocity(kb, ub, vb)
-                        ddb = ((ua - ub_m) * dx + (va - vb_m) * dy) * F
+                    dda, ddb = continuity_pair(walls, ka, kb, u[a], v[a], u[b], v[b], dx, dy, F)
                     sd += m[b] * dda
                     if b < n_real:
                         acc[off + b, 0] += ma * ddb
+                    if second:
+                        dda, ddb = continuity_pair(walls, ka, kb, du[a], dv[a], du[b], dv[b], dx, dy, F)
+                        sd2 += m[b] * dda
+                        if b < n_real:
+                            acc[off + b, 1] += ma * ddb
                 acc[off + a, 0] += sd
+                if second:
+                    acc[off + a, 1] += sd2
         for c in prange(nch):
             for a in range(ch_lo[c], ch_lo[c + 1]):
                 drho[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 0)
+                if second:
+                    drho2[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 1)
     return density_rate_variant
+
+
+@njit(inline="always")
+def continuity_pair(walls, ka, kb, ua, va, ub, vb, dx, dy, F):
+    """The pair's terms of (2.5.5), v_ab . grad_a W_ab for a and for b (F: grad W over r); with walls, each side sees
+    the other's motion velocity (a sliding wall's own continuity sees zero velocity)."""
+    dda = ((ua - ub) * dx + (va - vb) * dy) * F
+    ddb = dda
+    if walls:
+        ua_c, va_c = motion_velocity(ka, ua, va)
+        dda = ((ua_c - ub) * dx + (va_c - vb) * dy) * F
+        ub_m, vb_m = motion_velocity(kb, ub, vb)
+        ddb = ((ua - ub_m) * dx + (va - vb_m) * dy) * F
+    return dda, ddb
 
 
 def density_sum(n_real, x, y, m, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h, kcode, q0,

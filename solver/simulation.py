@@ -275,6 +275,10 @@ class Simulation:
         self.shift_kappa = 0.0  # of the last step
         self.shift_taylor_velocity = p["shift_velocity"] == "taylor"
         self.shift_density_mean = p["shift_density"] == "mean"
+        # with a constant h and continuity density the shift's kernel-sum changes ride on the D passes at r^1 and
+        # at the shifted positions (rates.density_rate's second rate): two walks of the list in place of four
+        self.shift_fused = (self.shift_A > 0 and not self.variable_h and not self.summation
+                            and not self.omega_correction)
         self.body_force = tuple(float(f) for f in setup.body_force)
         self.forcing = setup.forcing  # an object like forcing.LillyForcing, or None
         self.body = setup.body_acceleration  # an object like frame.SpinningFrame, or None
@@ -587,12 +591,17 @@ class Simulation:
         w = self.comm.sum(np.array([float(np.sum(self.wpp[:n][f])), float(np.sum(self.wpv[:n][f]))]))
         return float(w[0]), float(w[1])
 
-    def _evaluate_density_rate(self):
-        """D(r^1, v^1) of (2.7.11); the ghosts are fresh (the step has just rebuilt or refreshed them)."""
+    def _evaluate_density_rate(self, shift_out=None):
+        """D(r^1, v^1) of (2.7.11); the ghosts are fresh (the step has just rebuilt or refreshed them). With
+        shift_out (shift_fused), the shift's kernel-sum change at these positions goes there in the same pass."""
         nl = self.nlist
+        extra = {}
+        if shift_out is not None:
+            self.domain.update(self.n_real, [self.sdx, self.sdy])  # the partners' displacements
+            extra = {"du": self.sdx, "dv": self.sdy, "drho2": shift_out}
         rates.density_rate(self.n_real, self.x, self.y, self.u, self.v, self.m, self.n_boundary > 0, self.kind_all,
-                           *nl.pairs(), *nl.chunks(), nl.acc(1), self.h, self.kcode, self.q0,
-                           self.drho, self.variable_h, self.hs)
+                           *nl.pairs(), *nl.chunks(), nl.acc(2 if extra else 1), self.h, self.kcode, self.q0,
+                           self.drho, self.variable_h, self.hs, **extra)
         if self.omega_correction:  # (6.3.9) with Omega at these positions
             self._omega()
             rates.divide_by_omega(self.n_real, self.omega, self.drho)
@@ -717,7 +726,8 @@ class Simulation:
         if self.shift_A > 0:
             # after the leapfrog is complete, so that D(r^0) and D(r^1) stay symmetric about the half step
             self._shift()
-            self._end_of_step_density(0.0)  # D at the shifted positions, for the next step's (2.7.8)
+            if not self.shift_fused:
+                self._end_of_step_density(0.0)  # D at the shifted positions, for the next step's (2.7.8)
         every = self.params["reinit_every"]
         if every and self.n_steps % every == 0:
             before = self.elastic_energy()
@@ -769,7 +779,7 @@ class Simulation:
             self._update_smoothing_length(0.5 * dt)
         self._prepare_pairs()
         if not self.summation or self.n_boundary:
-            self._evaluate_density_rate()
+            self._evaluate_density_rate(self.sdr if dt and self.shift_fused else None)
             if dt:
                 add_half_rate(self.n_real, self.rho, self.drho, dt)
         if self.summation:  # the ghosts were just rebuilt or refreshed
@@ -807,12 +817,16 @@ class Simulation:
         follows the field. Walls (dr = 0) take K_a. A Taylor step alone let sum m/rho drift one way."""
         n = self.n_real
         before = self._shift_booked_energy()
-        self._shift_density_rate(self.sdr)  # at the end-of-step positions (the ghosts and list are fresh)
+        if not self.shift_fused:  # else the end-of-step D pass has put it in sdr
+            self._shift_density_rate(self.sdr)  # at the end-of-step positions (the ghosts and list are fresh)
         for name, inc in (("x", "sdx"), ("y", "sdy"), ("u", "sdu"), ("v", "sdv")):
             getattr(self, name)[:n] += getattr(self, inc)[:n]
         self._prepare_pairs()  # may rebuild (the increments are carried with their particle)
         n = self.n_real
-        self._shift_density_rate(self._tmp_f)
+        if self.shift_fused:  # D at the shifted positions (for the next step's (2.7.8)) in the same pass
+            self._evaluate_density_rate(self._tmp_f)
+        else:
+            self._shift_density_rate(self._tmp_f)
         drho = 0.5 * (self.sdr[:n] + self._tmp_f[:n])
         if self.shift_density_mean:
             f = self.kind[:n] == FLUID
@@ -820,6 +834,8 @@ class Simulation:
             count = self.comm.sum(float(np.count_nonzero(f)))
             drho[f] = taylor[f] + parallel.rank_invariant_sum(self.comm, drho[f] - taylor[f]) / max(count, 1.0)
         self.rho[:n] += drho
+        if self.shift_fused:
+            self._refresh_ghosts(positions=False)  # the ghosts' rho after the shift, as the D pass would leave them
         self.shifting_energy += self._shift_booked_energy() - before
 
     def _shift_booked_energy(self):

@@ -458,7 +458,7 @@ def anticlump_table(summary):
                else " (no form prevents it)."))
 
 
-def energy_ledger(table, tolerance):
+def energy_ledger(table, tolerance, non_physical_bound=0.01):
     """Caption of the energy ledger table (tables.energy_ledger_table)."""
     tol = float(tolerance)
     parts = ["Energy ledger of every run (thesis Sec. 2.9: kinetic + elastic energy plus the viscous dissipation "
@@ -492,4 +492,40 @@ def energy_ledger(table, tolerance):
                       + "; ".join(f"{r['study'] if 'study' in r else ''} {r['scene']} {r['variant']} "
                                   f"{r['resolution']} {run_status(r)}" for _, r in table[stop].iterrows()))
     parts[-1] += "."
-    return " ".join(parts)
+    parts.append(_non_physical_sentence(table, float(non_physical_bound)))
+    return " ".join(p for p in parts if p)
+
+
+def _non_physical_sentence(table, bound):
+    """The non-physical work (max_t |shifting| + max_t |smoothing| over the run's scale) against the bound: how many
+    runs stay below it, which do not, and, where the same-field study ran one option on both of its fields at one
+    n, the two values side by side (the quiet field is resolved at every n; the thesis field's 65 modes are not
+    below n ~ 130)."""
+    if "non_physical_rel" not in table.columns:
+        return ""
+    val = pd.to_numeric(table["non_physical_rel"], errors="coerce").abs()
+    have = val.notna()
+    if not have.any():
+        return ""
+    above = table[have & (val > bound)]
+    out = (f"Non-physical work (column non-physical: max_t |shifting| + max_t |smoothing|, over the same scale; "
+           f"no term of the thesis' equations does it): {int(have.sum()) - len(above)} of {int(have.sum())} runs "
+           f"stay at or below {pct(bound)}")
+    if len(above):
+        out += "; ABOVE it: " + ", ".join(f"{r.study} {r.variant} {r.resolution} "
+                                         f"({pct(abs(float(r.non_physical_rel)))})" for r in above.itertuples())
+    out += "."
+    pairs = []
+    same = table[table["study"].astype(str) == "same_field"] if "study" in table.columns else table.iloc[0:0]
+    names = {str(v): float(x) for v, x in zip(same["variant"], pd.to_numeric(same["non_physical_rel"],
+                                                                                errors="coerce").abs())}
+    for name, quiet in names.items():
+        if name.startswith("quiet_") and name[len("quiet_"):] in names and np.isfinite(quiet):
+            base = name[len("quiet_"):]
+            pairs.append(f"{base}: {pct(names[base])} from the thesis field, {pct(quiet)} from the quiet one")
+    if pairs:
+        out += (" Same option and n, the two same-field initial fields: " + "; ".join(pairs) + " (the shift erases "
+                "the particle disorder a flow makes at scales the lattice cannot resolve, so its work grows with "
+                "the energy the field puts there).")
+    return out
+

@@ -74,3 +74,17 @@ def test_a_run_driven_by_walls_is_measured_against_their_work(make_ds):
     assert led["energy_scale"] == pytest.approx(50.0)
     assert led["residual_rel"] == pytest.approx(0.02 / 50.0)
     assert led["boundary_energy_rel"] == pytest.approx(20.0 / 50.0)
+
+
+def test_non_physical_work_counts_a_sink_that_a_later_source_cancels(make_ds):
+    t = np.linspace(0, 1, 5)
+    shift = np.array([0.0, -0.3, -0.4, -0.1, 0.0])  # removed 0.4, then fed it back: still 0.4 of non-physical work
+    smooth = np.array([0.0, 0.0, 0.1, 0.1, 0.1])
+    ds = run(make_ds, {"kinetic_energy": np.full(5, 2.0), "total_energy": np.ones(5)}, time=t)
+    ds["shifting_energy"] = ("time", shift)
+    ds["smoothing_energy"] = ("time", smooth)
+    led = energy_ledger(ds)
+    assert led["shifting_energy_rel"] == pytest.approx(0.0)  # the end value alone would hide it
+    assert led["non_physical_rel"] == pytest.approx((0.4 + 0.1) / 2.0)
+    plain = run(make_ds, {"kinetic_energy": np.full(5, 2.0), "total_energy": np.ones(5)}, time=t)
+    assert energy_ledger(plain)["non_physical_rel"] == 0.0  # a run without shifting or a density fix

@@ -76,6 +76,21 @@ def test_ledger_table_flags_runs_above_the_tolerance():
     assert ok.within_tolerance.all() and "ABOVE" not in captions.energy_ledger(ok, 1e-2)
 
 
+def test_ledger_table_flags_non_physical_work_above_the_bound():
+    led = synthetic_ledger()
+    led["study"] = ["validation", "validation", "same_field", "same_field"]
+    led["variant"] = ["baseline", "thesis", "sphmix_n60", "quiet_sphmix_n60"]
+    led["non_physical_rel"] = [0.0, 0.002, 0.05, 0.004]
+    t = tables.energy_ledger_table(led, 1e-2, non_physical_bound=0.01)
+    assert dict(zip(t.variant, t.non_physical_ok)) == {"baseline": True, "thesis": True, "sphmix_n60": False,
+                                                        "quiet_sphmix_n60": True}
+    cap = captions.energy_ledger(t, 1e-2, 0.01)
+    assert "3 of 4 runs stay at or below 1%" in cap and "ABOVE it: same_field sphmix_n60 40 (5%)" in cap
+    assert "sphmix_n60: 5% from the thesis field, 0.4% from the quiet one" in cap
+    old = tables.energy_ledger_table(synthetic_ledger(), 1e-2)
+    assert "Non-physical" not in captions.energy_ledger(old, 1e-2)  # a ledger without the column says nothing
+
+
 def test_decay_falls_with_resolution_is_said(errors, targets):
     tg = dict(targets, taylor_green_nx=30)
     assert "Its error falls with nx from 20 to 50" in captions.target_sentence(errors, "taylor_green", tg, "baseline")

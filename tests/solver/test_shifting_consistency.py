@@ -90,3 +90,22 @@ def test_shifting_feeds_no_energy_into_the_coarse_decaying_box():
     d = sim.diagnostics()
     assert d["shifting_energy"] < 0.01 * e0
     assert abs(d["energy_residual"]) < 1e-3 * e0
+
+
+@pytest.mark.parametrize("scene, over", [("decaying_box", {"n": 24}),
+                                         ("forced_box", {"n": 24, "boundary": "periodic"})])
+def test_the_fused_shift_passes_give_the_separate_passes_particles_bit_for_bit(scene, over):
+    """The shift's kernel-sum changes computed in the continuity passes (shift_fused: one walk of the list at r^1 and
+    one at the shifted positions) leave every particle where the separate passes do, walls and ghosts included."""
+    state = []
+    for fused in (True, False):
+        sim = solver.build(scene, over | {"method": "sphmix", "checkpoint_interval": 0})
+        assert sim.shift_fused  # constant h, continuity density
+        sim.shift_fused = fused
+        for _ in range(60):
+            sim.step(sim.next_dt())
+        n = sim.n_real
+        o = np.argsort(sim.id[:n])
+        state.append(np.stack([a[:n][o] for a in (sim.x, sim.y, sim.u, sim.v, sim.rho, sim.drho)]))
+        state.append(sim.diagnostics()["shifting_energy"])
+    assert np.array_equal(state[0], state[2]) and state[1] == state[3] != 0.0

@@ -306,5 +306,6 @@ rule table_energy_ledger:
         bench_file("table_energy_ledger")
     params:
         tolerance=TARGETS["energy_residual_rel"],
+        non_physical=TARGETS["non_physical_rel"],
     script:
         "../scripts/table_energy_ledger.py"

@@ -298,6 +298,13 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 1.0e-3
+      non_physical_rel:
+        description: >-
+          non-physical work (max_t |shifting_energy| + max_t |smoothing_energy|) allowed in every run, over the same
+          scale as energy_residual_rel (the ledger table flags a run above it)
+        type: number
+        exclusiveMinimum: 0
+        default: 0.01
 
   validation:
     description: "chapter 2 validation study: every (scene, variant, resolution) is one run"

@@ -11,6 +11,7 @@ from reports import tables
 
 out = snakemake.output
 ledger = pd.read_csv(snakemake.input.ledger)
-tables.write_table(tables.energy_ledger_table(ledger, snakemake.params.tolerance), out.csv, out.html,
+tables.write_table(tables.energy_ledger_table(ledger, snakemake.params.tolerance,
+                                                         snakemake.params.non_physical), out.csv, out.html,
                    formats={c: ".1e" for c in tables.LEDGER_COLUMNS},
                    status_column="within_tolerance", headers=tables.LEDGER_HEADERS)
