@@ -43,6 +43,8 @@ __all__ = [
     "window_mask",
     "mean_std",
     "effective_viscosity",
+    "shell_field",
+    "vorticity_transfer",
     "inverse_cascade_fraction",
     "mean_square_vorticity",
     "structure_function",
@@ -87,6 +89,43 @@ def mean_square_vorticity(omega, kind=None):
     omega = np.asarray(omega, float).ravel()
     f = np.ones(omega.size, bool) if kind is None else np.asarray(kind).ravel() == 0
     return float(np.mean(omega[f] ** 2))
+
+
+def shell_field(x, y, kmin, kmax, half_width, rng):
+    """A field of the forcing's shape on the points: F = sum_k (k_y, -k_x) / |k|^2 Im(b_k e^{i pi k.r/L}) over one of
+    each pair +-k of the integer shell kmin <= |k| <= kmax (as (6.1.7)-(6.1.10)), b_k complex Gaussian from rng.
+    Returns (Fx, Fy, curl F) with the exact curl F = -(pi/L) Re sum_k b_k e^{i pi k.r/L}: every mode's vorticity has
+    the same expected amplitude, as the forcing's |a_k| = A."""
+    r = np.arange(-int(kmax), int(kmax) + 1)
+    kx, ky = (a.ravel() for a in np.meshgrid(r, r, indexing="ij"))
+    k2 = kx * kx + ky * ky
+    keep = (k2 >= kmin * kmin) & (k2 <= kmax * kmax) & ((kx > 0) | ((kx == 0) & (ky > 0)))
+    kx, ky, k2 = kx[keep], ky[keep], k2[keep].astype(float)
+    b = rng.standard_normal(kx.size) + 1j * rng.standard_normal(kx.size)
+    s = math.pi / float(half_width)
+    e = np.exp(1j * s * (np.outer(x, kx) + np.outer(y, ky))) * b  # (points, modes)
+    im = e.imag / k2
+    return im @ ky, -(im @ kx), -s * e.real.sum(axis=1)
+
+
+def vorticity_transfer(x, y, kind, h, kmin, kmax, half_width, radius_factor=2.0, period=None, origin=(0.0, 0.0),
+                       draws=2, seed=0):
+    """The least-squares vorticity's response at the forcing scale on these particle positions: fields of the
+    forcing's shape (shell_field, zero on the walls, as a no-slip wall's velocity) go through the same estimator
+    (turbulence.vorticity with h and radius_factor) and their fitted <omega^2> is set against the exact one over
+    the fluid. Returns (mean, std over the draws) of T = <omega_fit^2> / <(curl F)^2>; <omega^2> / T is then the
+    estimator-corrected enstrophy of a flow whose vorticity lies at the forcing scale (a flow with more enstrophy
+    above the shell is corrected too little)."""
+    x, y = np.asarray(x, float).ravel(), np.asarray(y, float).ravel()
+    fluid = np.asarray(kind).ravel() == 0
+    rng = np.random.default_rng(seed)
+    ts = []
+    for _ in range(int(draws)):
+        fx, fy, curl = shell_field(x, y, kmin, kmax, half_width, rng)
+        fx, fy = np.where(fluid, fx, 0.0), np.where(fluid, fy, 0.0)
+        w = vorticity(x, y, fx, fy, h, radius_factor=radius_factor, period=period, origin=origin)
+        ts.append(float(np.mean(w[fluid] ** 2) / np.mean(curl[fluid] ** 2)))
+    return float(np.mean(ts)), (float(np.std(ts, ddof=1)) if len(ts) > 1 else 0.0)
 
 
 def effective_viscosity(forcing, total, omega2):
@@ -472,6 +511,8 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
                   "nu_eff_std": mean_std(nu_eff[in_s])[1]})
     attrs["nu_eff_over_nu"] = nu_w / float(a["nu"])
     attrs["nu_eff_over_nu_std"] = attrs["nu_eff_std"] / float(a["nu"])
+    attrs.update(_estimator_correction(attrs, cfg, snap, kind, ts, in_s, h_w, radius_factor, half, period, origin,
+                                       float(a["nu"])))
     cw = window_means(ds, *cascade_window)
     attrs.update({"cascade_t0": cw["t0"], "cascade_t1": cw["t1"],
                   "cascade_r": cw["total"] / cw["forcing"] if cw["forcing"] else float("nan")})
@@ -587,6 +628,38 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
         out = add_ragged_fields(out, omega_fields, ("field_x", "field_y", "field_omega", "field_speed"))
         out = out.assign_coords(field_time=("field", ts[sorted(omega_fields)]))
     return out
+
+
+TRANSFER_SNAPSHOTS = 3  # window snapshots (evenly spread) at which the vorticity estimator's transfer is measured
+
+
+def _estimator_correction(attrs, cfg, snap, kind, ts, in_s, h_w, radius_factor, half, period, origin, nu):
+    """The least-squares vorticity's transfer T at the forcing scale on the run's own positions (vorticity_transfer
+    at TRANSFER_SNAPSHOTS window snapshots, two draws each; std over all) and what it corrects: <omega^2> / T,
+    nu_eff T, and nu_eff from the viscous power alone, -<f_v.v> / (<omega^2> / T)."""
+    idx = np.flatnonzero(in_s)
+    if idx.size == 0 or not attrs["omega2_mean"] > 0:
+        return {}
+    pick = idx[np.unique(np.linspace(0, idx.size - 1, min(TRANSFER_SNAPSHOTS, idx.size)).round().astype(int))]
+    kmin, kmax = int(cfg.get("forcing_kmin", 7)), int(cfg.get("forcing_kmax", 9))
+    samples = []
+    for i in pick:
+        x, y = snap(int(i))[:2]
+        mean, std = vorticity_transfer(x, y, kind, h_w, kmin, kmax, half, radius_factor, period, origin,
+                                       draws=2, seed=int(i))
+        samples += [mean - std, mean + std] if std else [mean]
+    T, T_std = float(np.mean(samples)), float(np.std(samples, ddof=1)) if len(samples) > 1 else 0.0
+    w2c = attrs["omega2_mean"] / T
+    nu_c = attrs["nu_eff_mean"] * T
+    # the std of nu_eff T: the window's scatter and T's, in quadrature (relative)
+    rel = math.hypot(attrs["nu_eff_std"] / attrs["nu_eff_mean"] if attrs["nu_eff_mean"] else 0.0,
+                     T_std / T if T else 0.0)
+    return {"omega2_transfer": T, "omega2_transfer_std": T_std, "omega2_transfer_snapshots": int(pick.size),
+            "omega2_corrected_mean": w2c, "omega2_corrected_std": attrs["omega2_std"] / T,
+            "nu_eff_corrected": nu_c, "nu_eff_corrected_std": abs(nu_c) * rel,
+            "nu_eff_corrected_over_nu": nu_c / nu, "nu_eff_corrected_over_nu_std": abs(nu_c) * rel / nu,
+            "nu_viscous_corrected": -attrs["fvv_mean"] / w2c, "nu_viscous_corrected_over_nu": -attrs["fvv_mean"]
+            / w2c / nu}
 
 
 def add_ragged_fields(out, fields, names):

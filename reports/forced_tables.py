@@ -29,6 +29,11 @@ def _thesis(row):
     return {k: L[f"t61_{k}_{row}"].text for k in ("nu_ratio", "fv", "fFv", "w2", "fpv")}
 
 
+def thesis_own_nu_eff(row):
+    """The thesis' nu_eff from its own Table 6.1 columns, (<f_F.v> - <f.v>) / <omega^2> (6.4.5)."""
+    return (L[f"t61_fFv_{row}"].value - L[f"t61_fv_{row}"].value) / L[f"t61_w2_{row}"].value
+
+
 THESIS_ROW_NAMES = {"cubic": "Cubic Spline", "tuned": "Modified Cubic Spline", "walls": "Wendland (no-slip)",
                     "periodic": "Wendland (periodic)"}
 
@@ -52,11 +57,24 @@ def forced_table(rows):
             "window": f"{float(a['window_t0']):g}–{float(a['window_t1']):g} ({int(a['window_snapshots'])} snapshots)",
             "nu_eff/nu": _pm(float(a["nu_eff_over_nu"]), float(a["nu_eff_over_nu_std"])),
             "thesis nu_eff/nu": th["nu_ratio"],
+            "nu_eff/nu corrected": _pm(float(a.get("nu_eff_corrected_over_nu", float("nan"))),
+                                       float(a.get("nu_eff_corrected_over_nu_std", float("nan")))),
+            "estimator transfer T": _pm(float(a.get("omega2_transfer", float("nan"))),
+                                        float(a.get("omega2_transfer_std", float("nan")))),
             "nu_eff": _pm(float(a["nu_eff_mean"]), float(a["nu_eff_std"])),
             "thesis nu_eff": f"{thesis_ratio * nu:.3g} (ν = {nu:g})",
+            "thesis nu_eff (its columns)": f"{thesis_own_nu_eff(row):.3g} (= {thesis_own_nu_eff(row) / nu:.3g} ν)",
+            "nu_eff corrected": _pm(float(a.get("nu_eff_corrected", float("nan"))),
+                                    float(a.get("nu_eff_corrected_std", float("nan")))),
+            "viscous power / <omega^2> corrected, over nu": float(a.get("nu_viscous_corrected_over_nu",
+                                                                         float("nan"))),
+            "power / thesis power": float(a["fFv_mean"]) / L[f"t61_fFv_{row}"].value,
             "<f.v>": _pm(float(a["fv_mean"]), float(a["fv_std"])), "thesis <f.v>": th["fv"],
             "<f_F.v>": _pm(float(a["fFv_mean"]), float(a["fFv_std"])), "thesis <f_F.v>": th["fFv"],
-            "<omega^2>": _pm(float(a["omega2_mean"]), float(a["omega2_std"])), "thesis <omega^2>": th["w2"],
+            "<omega^2>": _pm(float(a["omega2_mean"]), float(a["omega2_std"])),
+            "<omega^2> corrected": _pm(float(a.get("omega2_corrected_mean", float("nan"))),
+                                       float(a.get("omega2_corrected_std", float("nan")))),
+            "thesis <omega^2>": th["w2"],
             "<f_p.v>": _pm(float(a["fpv_mean"]), float(a["fpv_std"])), "thesis <f_p.v>": th["fpv"],
             "power bound <|F|^2> tau": float(a.get("forcing_power_bound", float("nan"))),
             "mean forcing power (whole run)": float(a.get("mean_forcing_power", float("nan"))),

@@ -142,7 +142,7 @@ class LillyForcing:
     the amplitudes and the random generator through checkpoints."""
 
     def __init__(self, amplitude, tau, kmin=7, kmax=9, modes="full", factor=1.0, seed=0, half_length=1.0,
-                 phase="gaussian"):
+                 phase="gaussian", amplitude_length=None):
         if modes not in MODE_SETS:
             raise ValueError(f"modes must be one of {MODE_SETS}")
         if phase not in PHASE_LAWS:
@@ -154,6 +154,9 @@ class LillyForcing:
         self.modes = modes
         self.factor = float(factor)
         self.L = float(half_length)
+        # the length in B_k = |a_k| L / (pi |k|^2) of (6.1.10): the half-width as printed, or a reading (the box
+        # width 2L, the forced box's forcing_length); the wave numbers pi k / L keep the half-width
+        self.La = self.L if amplitude_length is None else float(amplitude_length)
         kx, ky = shell_vectors(self.kmin, self.kmax)
         if modes == "half_plane":
             keep = in_half_plane(kx, ky)
@@ -168,7 +171,7 @@ class LillyForcing:
         self._plus = np.flatnonzero(half)
         self._minus = (np.array([index[(-int(a), -int(b))] for a, b in zip(self.hkx, self.hky)], np.int64)
                        if modes == "full" else None)
-        c = self.factor * self.L / (np.pi * (self.hkx ** 2 + self.hky ** 2))  # (6.1.10)
+        c = self.factor * self.La / (np.pi * (self.hkx ** 2 + self.hky ** 2))  # (6.1.10)
         self.wx = c * self.hky  # (6.1.8)
         self.wy = -c * self.hkx
         self.scale = np.pi / self.L
@@ -203,14 +206,15 @@ class LillyForcing:
                     np.ascontiguousarray(b.imag), self.wx, self.wy, fx, fy)
 
     def vorticity(self, x, y):
-        """Q(r) = Re sum_k a_k e^{i pi k.r/L} (6.1.9, real part), times the amplitude factor: curl F = -Q."""
+        """Q(r) = Re sum_k a_k e^{i pi k.r/L} (6.1.9, real part), times the amplitude factor (and La/L with the
+        width reading of (6.1.10)): curl F = -Q."""
         ph = self.scale * (np.outer(x, self.kx) + np.outer(y, self.ky))
-        return self.factor * np.real(np.exp(1j * ph) @ self.a)
+        return self.factor * (self.La / self.L) * np.real(np.exp(1j * ph) @ self.a)
 
     def mean_square_force(self):
         """<|F|^2> per unit mass with every |a_k|^2 at its stationary A^2."""
         k2 = self.kx ** 2 + self.ky ** 2
-        return float(np.sum(self.factor ** 2 * self.A ** 2 * self.L ** 2 / (2.0 * np.pi ** 2 * k2)))
+        return float(np.sum(self.factor ** 2 * self.A ** 2 * self.La ** 2 / (2.0 * np.pi ** 2 * k2)))
 
     def power_bound(self):
         """<|F|^2> tau: the most power per unit mass this force can give (a fluid at rest, no dissipation)."""
@@ -225,5 +229,6 @@ class LillyForcing:
 
     def describe(self):
         return (f"Lilly forcing: A = {self.A:g}, tau = {self.tau:g}, {self.kmin} <= |k| <= {self.kmax}, "
-                f"{self.n_modes} modes ({self.modes}), {self.phase} phase, factor {self.factor:g}: <|F|^2> = "
+                f"{self.n_modes} modes ({self.modes}), {self.phase} phase, factor {self.factor:g}, length "
+                f"{self.La:g} in (6.1.10): <|F|^2> = "
                 f"{self.mean_square_force():.4g}, power bound <|F|^2> tau = {self.power_bound():.4g} per unit mass")

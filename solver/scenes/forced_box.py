@@ -32,6 +32,8 @@ from .params import Param
 # with rho0 = 0.995 rho, 2.8 % with rho0 = rho)
 PRESETS = {"sphmix": {"kernel": "wendland_c2", "viscosity": "morris", "shifting": 17.0, "forcing_phase": "uniform",
                       "rho0_ratio": 1.0}}
+# the readings of L in (6.1.10)'s amplitude, in units of the half-width
+FORCING_LENGTHS = {"half_width": 1.0, "width": 2.0}
 NAME = "forced_box"
 DOC = ("forced 2D turbulence in [-1, 1]^2 from rest, Lilly's random-walk forcing at 7 <= |k| <= 9, walls or "
        "periodic (Robinson 2009 Ch. 6, Molenaar et al. 2004)")
@@ -58,6 +60,10 @@ PARAMS = [
           "printed (its mean exp(-pi^2/2) leaves a steady forcing pattern ~ A e^(-pi^2/2) sqrt(4 tau/dt) per mode, so "
           "the forcing depends on dt); uniform (beyond the thesis), g uniform on [-1, 1): a zero-mean phase", str,
           ("gaussian", "uniform")),
+    Param("forcing_length", "half_width", "-", "the length L in the amplitude B_k = |a_k| L / (pi |k|^2) of "
+          "(6.1.10): half_width, L = 1 as printed (power bound 0.0535 per unit mass); width, the box width 2L "
+          "(a reading: twice the amplitude, 4 times the power, bound 0.214; the thesis measures 0.185); the wave "
+          "numbers pi k / L keep the half-width", str, tuple(FORCING_LENGTHS)),
     Param("forcing_factor", 1.0, "-", "factor on the forcing field (the power scales with its square); 0 = no "
           "forcing (the box stays at rest)", float, minimum=0.0),
     Param("seed", 0, "-", "seed of the forcing's random walk (numpy default_rng; the initial phases, then one "
@@ -77,7 +83,7 @@ def forcing_from(p):
         return None
     return LillyForcing(p["forcing_amplitude"], p["forcing_tau"], p["forcing_kmin"], p["forcing_kmax"],
                         p["forcing_modes"], p["forcing_factor"], p["seed"], half_length=1.0,
-                        phase=p["forcing_phase"])
+                        phase=p["forcing_phase"], amplitude_length=FORCING_LENGTHS[p["forcing_length"]])
 
 
 def build(p):

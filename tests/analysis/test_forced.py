@@ -222,3 +222,44 @@ def test_longitudinal_structure_function_of_rotation_strain_and_one_mode(square_
     sl, _, _ = longitudinal_structure_function(x, y, np.sin(k * y), np.zeros_like(x), edges, per_bin=6000,
                                                period=(2.0, 2.0))
     assert np.allclose(sl, 0.5 * (1 - 2 * j1(k * rc) / (k * rc)), atol=0.03)
+
+
+def test_shell_field_curl_is_exact():
+    """shell_field's curl against fourth-order differences of its own Fx, Fy (and div F = 0)."""
+    from analysis.forced import shell_field
+    rng = np.random.default_rng(1)
+    x, y = rng.uniform(-1, 1, 200), rng.uniform(-1, 1, 200)
+    e = 1e-4
+
+    def f(dx, dy):
+        return shell_field(x + dx, y + dy, 7, 9, 1.0, np.random.default_rng(5))
+
+    def d(comp, dx, dy):
+        g = [f(s * dx, s * dy)[comp] for s in (-2, -1, 1, 2)]
+        return (g[0] - 8 * g[1] + 8 * g[2] - g[3]) / (12 * e)
+
+    curl = f(0, 0)[2]
+    assert np.max(np.abs(d(1, e, 0) - d(0, 0, e) - curl)) < 1e-6 * np.max(np.abs(curl))
+    assert np.max(np.abs(d(0, e, 0) + d(1, 0, e))) < 1e-6 * np.max(np.abs(curl))
+
+
+@pytest.mark.parametrize("n", [32, 64, 96])
+def test_vorticity_transfer_on_a_lattice_is_the_least_squares_response_squared(n):
+    """On a periodic square lattice the least-squares derivative of sin(kappa x + phi) over the disc of radius R
+    (5.3.1) is rho kappa cos(kappa x + phi), rho = sum_b sin(kappa dx_b) dx_b / (kappa sum_b dx_b^2) (the even part
+    of the difference sums to zero against the odd dx_b): for the shell |k| = 7 (the modes (7, 0), (0, 7)) the
+    transfer is rho^2 exactly, falling towards 0 as the fit's disc covers more of the wavelength."""
+    from analysis.forced import vorticity_transfer
+    dp = 2.0 / n
+    g = -1 + dp * (np.arange(n) + 0.5)
+    X, Y = np.meshgrid(g, g)
+    h, rf = 1.95 * dp, 2.0
+    T, T_std = vorticity_transfer(X.ravel(), Y.ravel(), np.zeros(n * n, int), h, 7, 7, 1.0, radius_factor=rf,
+                                  period=(2.0, 2.0), origin=(-1.0, -1.0), draws=3)
+    i, j = np.meshgrid(np.arange(-8, 9), np.arange(-8, 9))
+    dx, r = i.ravel() * dp, np.hypot(i, j).ravel() * dp
+    dx = dx[(r > 0) & (r < rf * h)]
+    kappa = 7 * np.pi
+    rho = np.sum(np.sin(kappa * dx) * dx) / (kappa * np.sum(dx * dx))
+    assert T == pytest.approx(rho ** 2, rel=1e-9) and T_std < 1e-9
+    assert 0 < T < 1

@@ -320,3 +320,26 @@ def test_the_uniform_phase_keeps_the_mean_square_amplitude():
         if i >= 1000:
             acc.append(np.mean(np.abs(f.a) ** 2))
     assert np.mean(acc) == pytest.approx(A * A, rel=0.02)
+
+
+def test_the_width_reading_doubles_the_field_and_keeps_its_curl_q():
+    """forcing_length width reads L in (6.1.10)'s amplitude as the box width 2L: the same walk gives exactly twice the
+    field (so four times <|F|^2> and the power bound: 0.214 against 0.0535), at the same wave numbers, and its curl
+    is still -Q of the model's vorticity()."""
+    half, width = LillyForcing(A, TAU, seed=3), LillyForcing(A, TAU, seed=3, amplitude_length=2.0)
+    rng = np.random.default_rng(4)
+    x, y = rng.uniform(-0.9, 0.9, 300), rng.uniform(-0.9, 0.9, 300)
+    for f in (half, width):
+        f.advance(0.1 * TAU)
+    fh, fw = field(half, x, y), field(width, x, y)
+    assert np.allclose(fw[0], 2 * fh[0], rtol=0, atol=1e-12 * np.max(np.abs(fh[0])))
+    assert np.allclose(fw[1], 2 * fh[1], rtol=0, atol=1e-12 * np.max(np.abs(fh[1])))
+    assert width.power_bound() == pytest.approx(4 * half.power_bound()) and width.power_bound() == pytest.approx(
+        0.214, abs=5e-4)
+    e = 1e-4
+    curl = ((field(width, x + e, y)[1] - field(width, x - e, y)[1]) - (field(width, x, y + e)[0]
+                                                                     - field(width, x, y - e)[0])) / (2 * e)
+    q = width.vorticity(x, y)
+    assert np.max(np.abs(curl + q)) < 1e-5 * np.max(np.abs(q))
+    sim = solver.build("forced_box", {"n": 16, "forcing_length": "width", "checkpoint_interval": 0})
+    assert sim.forcing.power_bound() == pytest.approx(width.power_bound())
