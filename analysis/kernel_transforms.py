@@ -25,7 +25,8 @@ from scipy.special import j0
 from solver.kernels import KERNEL_CODES, KERNEL_SUPPORT, kernel_breaks, kernel_gradient_factor, kernel_value
 
 __all__ = ["KERNELS", "profile", "profile_derivative", "transform_1d", "transform_2d",
-           "generalised_cubic_transform_1d", "printed_condition", "exact_condition", "sign_maps"]
+           "generalised_cubic_transform_1d", "printed_condition", "exact_condition", "sign_maps",
+           "clumping_length"]
 
 # name -> (solver kernel or None for the Gaussian, q0, support in h); the solver kernels' supports are
 # solver.kernels.KERNEL_SUPPORT (the beyond-the-thesis kernels of Sec. 7.3: Wendland C4, C6 and the quintic, 3h)
@@ -94,6 +95,23 @@ def transform_2d(name, k, q0=None):
     f = np.asarray(profile(name, s, q0_), float) * s * wt
     k = np.atleast_1d(np.asarray(k, float))
     return j0(np.outer(k, s)) @ f / np.sum(f)
+
+
+def clumping_length(name, q0=None, kbar_max=6.0, samples=6000):
+    """The thesis' mechanism of Ch. 7 with the exact 2D transform: a lattice mode whose W^ is negative grows, and
+    the longest such wavelength, lambda/h = 1/k-bar at the first k-bar where the 2D (Hankel) transform turns
+    negative, is the pair separation q* = r/h at which R_rho peaks. nan when W^ stays positive up to kbar_max (the
+    kernel does not clump). k-bar sampled at `samples` points, the crossing refined linearly."""
+    kbar = np.linspace(kbar_max / samples, kbar_max, samples)
+    w = transform_2d(name, 2 * np.pi * kbar, q0)
+    neg = np.flatnonzero(w < 0)
+    if neg.size == 0:
+        return math.nan
+    i = int(neg[0])
+    if i == 0:
+        return float(1.0 / kbar[0])
+    k0 = kbar[i - 1] + (kbar[i] - kbar[i - 1]) * w[i - 1] / (w[i - 1] - w[i])
+    return float(1.0 / k0)
 
 
 def generalised_cubic_transform_1d(k, q0):

@@ -446,7 +446,8 @@ def _kernels_section(p, index):
             id="kernels-derivative"),
         Section("Fourier transforms of the kernels (Section 7.5, Figs. 7.10–7.11)", [b for b in (
             fig("kernels_fig7_10", kc.fig7_10, "Kernel Fourier transforms"),
-            fig("kernels_fig7_11", kc.fig7_11, "Sign maps of the generalised cubic")) if b], id="kernels-fourier"),
+            fig("kernels_fig7_11", lambda: kc.fig7_11(use.get("fig_7_3") or ()),
+                "Sign maps of the generalised cubic")) if b], id="kernels-fourier"),
         Section("Beyond the thesis: Wendland C4, C6 and the quintic spline", [b for b in (
             fig("kernels_beyond", lambda r: kc.beyond(r, cost), "Higher-order kernels", use.get("beyond")),) if b],
             id="kernels-beyond"),

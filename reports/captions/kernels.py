@@ -84,20 +84,51 @@ def fig7_2(run):
             f"{'reproduced' if ok else 'not reproduced'}.")
 
 
+def _q0_of(a):
+    return float(a["q0"]) if a.get("kernel") == "generalised_cubic" else 1.0
+
+
+PREDICTION_TOLERANCE = 0.15  # a measured R_rho peak within this of the predicted q* (in h) counts as predicted
+
+
+def clumping_prediction(a):
+    """(predicted q*, measured q_peak, verdict) of one run: q* = kt.clumping_length of its kernel (nan: W^ > 0, a
+    regular distribution is predicted); the verdict 'predicted' when the peak is within PREDICTION_TOLERANCE of q*
+    or, for a kernel predicted not to clump, when R_rho has no peak above 1.2 or its peak is at the spacing dp/h
+    (regular), else 'not predicted'."""
+    gen = a.get("kernel") == "generalised_cubic"
+    qs = kt.clumping_length("tuned_cubic" if gen else str(a.get("kernel")), _q0_of(a) if gen else None)
+    qp, Rp = float(a.get("q_peak", float("nan"))), float(a.get("R_peak", float("nan")))
+    if not isfinite(qs):  # regular: no peak, or the peak is the particles' own spacing dp/h
+        lattice = float(a.get("dp_over_h", float("nan")))
+        ok = not (isfinite(Rp) and Rp > 1.2) or (isfinite(qp) and abs(qp - lattice) <= PREDICTION_TOLERANCE)
+    else:
+        ok = isfinite(qp) and abs(qp - qs) <= PREDICTION_TOLERANCE
+    return qs, qp, ("predicted" if ok else "not predicted")
+
+
 def fig7_3(runs):
-    parts = []
+    parts, at_q0, pred = [], 0, 0
     for r in runs:
         a = _c(r)
-        q0 = float(a["q0"]) if a.get("kernel") == "generalised_cubic" else 1.0
-        parts.append(f"q0 = {q0:g}: peak at q = {_f(a['q_peak'], '.2f')} (R_ρ = {_f(a['R_peak'], '.2f')})")
-    devs = [abs(float(_c(r)["q_peak"]) - (float(_c(r)["q0"]) if _c(r).get("kernel") == "generalised_cubic" else 1.0))
-            for r in runs]
-    verdict = ("every peak within 0.15 of its q0" if all(d <= 0.15 for d in devs)
-               else f"{sum(d > 0.15 for d in devs)} of {len(devs)} peaks further than 0.15 from q0")
+        q0 = _q0_of(a)
+        qs, qp, verdict = clumping_prediction(a)
+        pred += verdict == "predicted"
+        at_q0 += isfinite(qp) and abs(qp - q0) <= PREDICTION_TOLERANCE
+        want = f"q* = {qs:.2f}" if isfinite(qs) else "no clumping (Ŵ > 0)"
+        parts.append(f"q0 = {q0:g}: peak at q = {_f(a['q_peak'], '.2f')} (R_ρ = {_f(a['R_peak'], '.2f')}), "
+                     f"predicted {want}: {verdict}")
+    n = len(runs)
     return (f"R_ρ of the generalised cubic (7.2.2) at several spline points q0 (cf. Fig. 7.3; dashed: q0; ▼: the "
             f"largest R_ρ at q ≥ 0.15). Thesis: {L['ch7_q0_peak']}, widening with q0, and q0 = Δp/h removes the "
-            f"clumping. Ours ({int(_c(runs[0])['n_side'])}², Δp/h = {float(_c(runs[0])['dp_over_h']):.2f}): "
-            + "; ".join(parts) + f" — {verdict}.")
+            f"clumping. The thesis' own mechanism, taken with the exact 2D (Hankel) transform of each kernel instead "
+            f"of (7.5.2): the longest wavelength at which Ŵ < 0 sets the pair separation, q* = 1/k̄ at Ŵ's first "
+            f"negative k̄ (analysis.kernel_transforms.clumping_length), and a kernel whose Ŵ stays positive does not "
+            f"clump. Ours ({int(_c(runs[0])['n_side'])}², Δp/h = {float(_c(runs[0])['dp_over_h']):.2f}): "
+            + "; ".join(parts) + f". The mechanism predicts {pred} of {n} (peak within {PREDICTION_TOLERANCE:g} h "
+            f"of q*, or, where none is predicted, no peak above 1.2 or the peak at Δp/h: regular); the thesis' observation, a peak at q0, holds for "
+            f"{at_q0} of {n}: what fails is Fig. 7.3's reading, which follows from the printed (7.5.2), not the "
+            f"mechanism.")
 
 
 def attractive_core(q0):
@@ -168,7 +199,7 @@ def fig7_10():
             f"kernels the solver uses (b, c) is not the 1D one: " + "; ".join(parts) + ".")
 
 
-def fig7_11():
+def fig7_11(runs=()):
     q0s = np.linspace(0.05, 1.95, 81)
     kbar = np.linspace(0.02, 4.0, 161)
     Q, K = np.meshgrid(q0s, 2 * np.pi * kbar, indexing="ij")
@@ -183,7 +214,22 @@ def fig7_11():
             f"transform gives q0³ and drops the term q0²(q0 − 1)k²/2 from the cusp of (7.2.2) at q = 0, and its "
             f"inequality is reversed: it agrees with the exact 1D sign on {100 * agree:.0f} % of the (k̄, q0) grid. "
             f"The exact 1D map has zeros only at q0 = 1 and negative regions that grow with |q0 − 1|; in 2D the "
-            f"negative regions are bands, not zeros.")
+            f"negative regions are bands, not zeros. " + _prediction_text(runs))
+
+
+def _prediction_text(runs):
+    """The exact 2D transform's predicted clumping lengths q* (clumping_length) at the thesis' spline points, and
+    beside them the measured R_rho peaks of the q0 sweep (Fig. 7.3) where it ran."""
+    measured = {round(_q0_of(_c(r)), 3): float(_c(r).get("q_peak", float("nan"))) for r in runs}
+    parts = []
+    for q0 in (0.5, 0.75, 1.0, 1.5):
+        qs = kt.clumping_length("tuned_cubic", q0)
+        txt = f"q0 = {q0:g}: " + (f"q* = {qs:.2f}" if isfinite(qs) else "none (Ŵ > 0)")
+        if q0 in measured:
+            txt += f", measured peak {_f(measured[q0], '.2f')}"
+        parts.append(txt)
+    return ("The thesis' mechanism with the 2D transform (the longest wavelength where Ŵ < 0 sets the pair "
+            "separation q* = 1/k̄): " + "; ".join(parts) + " (Fig. 7.3's caption gives each run's verdict).")
 
 
 def fig7_6(run):

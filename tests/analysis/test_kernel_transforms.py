@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 
+import analysis.kernel_transforms as kt
 from analysis.kernel_transforms import (KERNELS, exact_condition, generalised_cubic_transform_1d, printed_condition,
                                         profile, profile_derivative, sign_maps, transform_1d, transform_2d)
 from solver.kernels import fourier_2d
@@ -89,3 +90,22 @@ def test_derivative_minimum_is_the_inflection_point(name, expected):
     from analysis.kernel_transforms import derivative_minimum
 
     assert derivative_minimum(name) == pytest.approx(expected, abs=1e-6)
+
+
+def test_clumping_length_is_where_the_2d_transform_first_turns_negative():
+    """q* = 1/k-bar at the first zero of the cubic spline's Hankel transform, checked by an independent quadrature
+    (scipy quad of f(q) J0(k q) q over the two pieces): positive just below 2 pi / q*, negative just above; the
+    Wendland C2 and the generalised cubic at q0 = 1.5 have none (their transforms stay positive)."""
+    from scipy.integrate import quad
+    from scipy.special import j0 as J0
+
+    qs = kt.clumping_length("cubic_spline")
+    assert 1.0 < qs < 1.2
+
+    def hankel(k):
+        f = lambda q: (1 - 1.5 * q * q + 0.75 * q ** 3 if q < 1 else 0.25 * (2 - q) ** 3) * J0(k * q) * q
+        return quad(f, 0, 1, limit=200)[0] + quad(f, 1, 2, limit=200)[0]
+
+    k0 = 2 * np.pi / qs
+    assert hankel(0.99 * k0) > 0 > hankel(1.01 * k0)
+    assert np.isnan(kt.clumping_length("wendland_c2")) and np.isnan(kt.clumping_length("tuned_cubic", 1.5))

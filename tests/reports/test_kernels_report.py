@@ -98,8 +98,13 @@ def test_captions_state_the_verdicts_from_the_data(runs):
     assert "is reproduced" in kc.fig7_2(_with(cubic, q_peak=1.05, R_peak=1.4))
     assert "not reproduced" in kc.fig7_2(_with(cubic, q_peak=0.55, R_peak=1.4))
     q150 = _r(runs["q150"])
-    assert "every peak within 0.15 of its q0" in kc.fig7_3([_with(q150, q_peak=1.45), _with(cubic, q_peak=1.1)])
-    assert "1 of 2 peaks further" in kc.fig7_3([_with(q150, q_peak=1.0), _with(cubic, q_peak=1.1)])
+    # Fig. 7.3: the exact 2D transform's longest negative wavelength (cubic q* = 1.10, q0 = 0.5: 0.87, q0 = 1.5: none)
+    both = kc.fig7_3([_with(q150, q_peak=1.45, R_peak=1.1), _with(cubic, q_peak=1.1, R_peak=1.4)])
+    assert "predicted q* = 1.10: predicted" in both and "predicted no clumping (Ŵ > 0): predicted" in both
+    assert "The mechanism predicts 2 of 2" in both and "a peak at q0, holds for 2 of 2" in both
+    q05 = kc.fig7_3([_with(q150, q0=0.5, q_peak=0.77, R_peak=1.5)])
+    assert "predicted q* = 0.87: predicted" in q05 and "a peak at q0, holds for 0 of 1" in q05
+    assert "not predicted" in kc.fig7_3([_with(q150, q_peak=1.0, R_peak=1.6, dp_over_h=0.51)])  # a clump at q = 1
     ac = kc.anticlump([_with(cubic, R_inner=0.3), _with(cubic, R_inner=0.1)])
     assert "(lower with it)" in ac and "0.300 without" in ac
     assert "(not lower with it)" in kc.anticlump([_with(cubic, R_inner=0.1), _with(cubic, R_inner=0.2)])
