@@ -9,6 +9,7 @@
 # --config key=value still overrides single keys on top of whichever profile is in use.
 
 import os
+import sys
 
 from snakemake.utils import min_version
 
@@ -18,6 +19,37 @@ min_version("9.0")
 if not workflow.overwrite_configfiles:
 
     configfile: os.path.join(workflow.basedir, "config", "config.yaml")
+
+
+# A profile may start from another: `extends: config.yaml` (a file in config/) takes that profile and lays this one
+# over it, mappings merged key by key, anything else (lists, numbers) replaced (config/workstation.yaml does).
+def _extended(cfg, seen=()):
+    import yaml
+
+    base_name = cfg.pop("extends", None)
+    if not base_name:
+        return cfg
+    path = os.path.join(workflow.basedir, "config", str(base_name))
+    if base_name in seen or not os.path.isfile(path):
+        files = ", ".join(os.path.relpath(str(f)) for f in workflow.configfiles) or "the config"
+        print(f"sphmix: config error in {files}: extends: {base_name!r} is not a profile in config/ (or extends "
+              f"itself)", file=sys.stderr)
+        sys.exit(2)
+    with open(path) as f:
+        base = _extended(yaml.safe_load(f) or {}, seen + (base_name,))
+
+    def merge(a, b):
+        out = dict(a)
+        for k, v in b.items():
+            out[k] = merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+        return out
+
+    return merge(base, cfg)
+
+
+_merged = _extended(dict(config))
+config.clear()
+config.update(_merged)
 
 
 include: "workflow/rules/common.smk"

@@ -157,11 +157,12 @@ same_field:   # Ch. 5 beyond the thesis: SPH and a spectral solver (solver/spect
     wendland: {method: sphmix, viscosity: monaghan_signal, shifting: 0.0, mean_density: free}
     shifted: {method: sphmix, viscosity: monaghan_signal, mean_density: free}   # + shifting 20
     morris: {method: sphmix, mean_density: free}    # + Morris' viscosity (2.5.19)
-    sphmix: {method: sphmix}   # the preset: Wendland C2, Morris, shifting 20 (density by the kernel-sum change)
+    sphmix: {method: sphmix}   # the preset: Wendland C2, Morris, shifting 17 (density by the kernel-sum change)
     wide: {method: sphmix, h_over_dp: 2.3}
     wendland_c4: {method: sphmix, kernel: wendland_c4}
   runs:
     sphmix_n40: {field: thesis, n: 40, t_end: 4, option: sphmix}
+    sphmix_n48: {field: thesis, n: 48, t_end: 4, option: sphmix}
     sphmix_n60: {field: thesis, n: 60, t_end: 4, option: sphmix}
     sphmix_n120: {field: thesis, n: 120, t_end: 4, option: sphmix}
     thesis_n60: {field: thesis, n: 60, t_end: 4, option: thesis}

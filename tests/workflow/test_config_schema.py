@@ -9,7 +9,7 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[2]
 
-PROFILES = ["config.yaml", "smoke.yaml", "thesis.yaml"]
+PROFILES = ["config.yaml", "smoke.yaml", "thesis.yaml", "workstation.yaml"]
 
 
 def load(name="smoke.yaml"):
@@ -289,6 +289,22 @@ def test_default_profile_is_loaded_without_configfile(snakemake_in):
     assert "results/runs/decaying/decaying_box/thesis/s11_hdp1.95_t30/n48.nc" in res.stdout
     assert "results/runs/decaying/decaying_box/sphmix/s0_hdp1.95_t30/n48.nc" in res.stdout
     assert "results/runs/decaying/decaying_box/sphmix/s0_hdp1.95_t10" not in res.stdout
+
+
+def test_the_workstation_profile_extends_the_default_one(snakemake_in, tmp_path):
+    """config/workstation.yaml lays its keys over config.yaml (extends): the default's runs stay, the ladder and the
+    128^2 kernel runs are added or moved, lists replace; a profile that extends a missing one is one line, exit 2."""
+    res = snakemake_in("-n", "--configfile", REPO / "config" / "workstation.yaml")
+    assert res.returncode == 0, res.stderr[-3000:]
+    out = res.stdout
+    for path in ("forced/forced_box/res192/n192.nc", "forced/forced_box/res192_width/n192.nc",
+                 "forced/forced_box/main_width/n96.nc", "forced/forced_box/tuned/n128.nc",
+                 "forced/forced_box/q150/n128.nc", "same_field/decaying_box/thesis_n300/n300.nc",
+                 "forced/forced_box/main/n96.nc", "validation/taylor_green/baseline/nx80.nc"):
+        assert path in out, path
+    assert "forced/forced_box/tuned/n64.nc" not in out
+    cfg = write(tmp_path, {"extends": "no_such.yaml", "profile": "x"})
+    assert_one_line_error(snakemake_in("-n", "--configfile", cfg), "extends", "no_such.yaml")
 
 
 def test_configfile_replaces_the_default_profile(snakemake_in):

@@ -142,6 +142,7 @@ definitions:
       forcing_kmax: {type: integer, minimum: 1}
       forcing_modes: {type: string, enum: [full, half_plane]}
       forcing_phase: {type: string, enum: [gaussian, uniform]}
+      forcing_length: {type: string, enum: [half_width, width]}
       forcing_factor: {type: number, minimum: 0}
 
   spinning_box_params:
