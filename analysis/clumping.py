@@ -17,8 +17,10 @@ import math
 import numpy as np
 from scipy.spatial import cKDTree
 
+from .kernel_transforms import clumping_length
+
 __all__ = ["nearest_neighbour_distances", "radial_density", "pooled_radial_density", "density_peak",
-           "clumping_measure", "kernel_clumping_summary"]
+           "clumping_measure", "kernel_clumping_summary", "clumping_prediction", "PREDICTION_TOLERANCE"]
 
 
 def _tree(x, y, box=None, origin=(0.0, 0.0)):
@@ -197,3 +199,23 @@ def kernel_clumping_summary(ds, from_time=0.0, n_pairs=90_000, region=0.75, bins
         "q_peak": q_peak, "R_peak": R_peak, "R_inner": float(np.mean(R[inner])) if np.any(inner) else math.nan,
         **{f"nn_{k}": v for k, v in measures.items()}})
     return out
+
+
+PREDICTION_TOLERANCE = 0.15  # a measured R_rho peak within this of the predicted q* (in h) counts as predicted
+
+
+def clumping_prediction(a):
+    """(predicted q*, measured q_peak, verdict) of one run: q* = clumping_length of its kernel (nan: W^ > 0, a
+    regular distribution is predicted); the verdict 'predicted' when the peak is within PREDICTION_TOLERANCE of q*
+    or, for a kernel predicted not to clump, when R_rho has no peak above 1.2 or its peak is at the spacing dp/h
+    (regular), else 'not predicted'."""
+    gen = a.get("kernel") == "generalised_cubic"
+    qs = clumping_length("tuned_cubic" if gen else str(a.get("kernel")), float(a.get("q0", 1.0)) if gen else None)
+    qp, Rp = float(a.get("q_peak", float("nan"))), float(a.get("R_peak", float("nan")))
+    if not math.isfinite(qs):  # regular: no peak, or the peak is the particles' own spacing dp/h
+        lattice = float(a.get("dp_over_h", float("nan")))
+        ok = not (math.isfinite(Rp) and Rp > 1.2) or (math.isfinite(qp)
+                                                         and abs(qp - lattice) <= PREDICTION_TOLERANCE)
+    else:
+        ok = math.isfinite(qp) and abs(qp - qs) <= PREDICTION_TOLERANCE
+    return qs, qp, ("predicted" if ok else "not predicted")

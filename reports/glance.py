@@ -185,6 +185,54 @@ def mixer_rows(runs_table, mixing, run_files):
     return rows
 
 
+# chapter 6: (column of Table 6.1's CSV, its thesis column, quantity)
+CH6_ROWS = (("<f_F.v>", "thesis <f_F.v>", "forcing power ⟨f_F·v⟩ per unit mass"),
+            ("nu_eff/nu", "thesis nu_eff/nu", "ν_eff/ν, least-squares vorticity as fitted"),
+            ("nu_eff/nu corrected", "thesis nu_eff/nu", "ν_eff/ν, estimator-corrected (⟨ω²⟩/T)"),
+            ("<omega^2> corrected", "thesis <omega^2>", "⟨ω²⟩, estimator-corrected"))
+
+
+def forced_rows(table, run_files):
+    """Chapter 6: the main run's Table 6.1 numbers beside the thesis' (verdict 'compare'; ± the window scatter),
+    with our power over the thesis' in each row, since every other number depends on it."""
+    if table is None or table.empty or "role" not in table:
+        return []
+    main = table[table["role"] == "main"]
+    if main.empty:
+        return []
+    r = main.iloc[0]
+    runs = _group_paths(run_files, "forced")
+    ratio = float(r.get("power / thesis power", float("nan")))
+    rows = []
+    for col, thesis_col, quantity in CH6_ROWS:
+        if col not in r or thesis_col not in r:
+            continue
+        rows.append({"quantity": f"forced turbulence, main run ({r['setting']}): {quantity}",
+                     "reference": f"thesis Table 6.1 (300²): {r[thesis_col]}", "target": "–",
+                     "ours": f"{r[col]} (power {ratio:.2g} × the thesis')", "verdict": "compare",
+                     "section": "table-forced_table", "runs": runs})
+    return rows
+
+
+def kernel_rows(table, run_files):
+    """Chapter 7: how many R_rho peaks the exact 2D transform's q* predicts, and how many sit at q0 (the thesis'
+    Fig. 7.3 reading), over the runs with a spline point (the q0 sweep and the cubic)."""
+    if table is None or table.empty or "mechanism" not in table:
+        return []
+    sweep = table[pd.to_numeric(table["q0 (spline point)"], errors="coerce").notna()]
+    if sweep.empty:
+        return []
+    q0 = pd.to_numeric(sweep["q0 (spline point)"], errors="coerce")
+    qp = pd.to_numeric(sweep["R_ρ peak q"], errors="coerce")
+    pred = int((sweep["mechanism"] == "predicted").sum())
+    at_q0 = int(((qp - q0).abs() <= 0.15).sum())
+    runs = _group_paths(run_files, "forced")
+    return [{"quantity": "kernels: R_ρ peak where the 2D transform first turns negative (q* = 1/k̄), q0 sweep",
+             "reference": f"thesis Fig. 7.3: {L['ch7_q0_peak']}", "target": "–",
+             "ours": f"{pred} of {len(sweep)} at the predicted q*; {at_q0} of {len(sweep)} at q0",
+             "verdict": "compare", "section": "table-kernels_table", "runs": runs}]
+
+
 def same_field_rows(table, run_files, highlight="sphmix", n=120, t=1.0, tolerance=0.10):
     """Chapter 5 against the spectral solver: the highlighted option's E/E(0) error at t (target 10 % at n = 120,
     issue 14) and the thesis' method beside it (or the largest n of each when no run has n)."""

@@ -6,6 +6,7 @@ import math
 
 import pandas as pd
 
+from analysis.clumping import clumping_prediction
 from analysis.literature import LITERATURE as L
 
 from .forced_tables import _pm
@@ -64,6 +65,8 @@ def kernels_table(runs, cost):
             (1.0 if a["kernel"] == "cubic_spline" else math.nan),
             "Δp/h": float(a["dp_over_h"]),
             "R_ρ peak q": float(a["q_peak"]), "R_ρ peak": float(a["R_peak"]), "mean R_ρ, q < 0.25": float(a["R_inner"]),
+            "predicted q* (2D transform)": clumping_prediction(a)[0],
+            "mechanism": clumping_prediction(a)[2],
             "close pairs (nn < 0.5 Δp)": float(a["nn_close_fraction"]),
             "thesis R_ρ": thesis_clumping(a),
             "ν_eff/ν": _pm(nu, float(sa.get("nu_eff_over_nu_std", math.nan))),

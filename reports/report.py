@@ -538,6 +538,8 @@ def _glance_section(p):
         rows += glance.scaling_rows(scaling_targets(p["scaling_runs"], p["targets"]), p["run_files"])
     rows += glance.decaying_rows(_table_csv(p, "decaying_comparison"), p["run_files"])
     rows += glance.mixer_rows(_table_csv(p, "mixer_table"), _table_csv(p, "mixer_mixing"), p["run_files"])
+    rows += glance.forced_rows(_table_csv(p, "forced_table"), p["run_files"])
+    rows += glance.kernel_rows(_table_csv(p, "kernels_table"), p["run_files"])
     rows += glance.same_field_rows(_read_csv((p.get("same_field") or {}).get("table")), p["run_files"],
                                    (p.get("same_field") or {}).get("highlight", "sphmix"))
     blocks = [Text(stale_warning_html(p["stale"]))] if p["stale"] else []

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from analysis import kernel_transforms as kt
+from analysis.clumping import PREDICTION_TOLERANCE, clumping_prediction
 from analysis.literature import LITERATURE as L
 
 from .common import isfinite
@@ -86,25 +87,6 @@ def fig7_2(run):
 
 def _q0_of(a):
     return float(a["q0"]) if a.get("kernel") == "generalised_cubic" else 1.0
-
-
-PREDICTION_TOLERANCE = 0.15  # a measured R_rho peak within this of the predicted q* (in h) counts as predicted
-
-
-def clumping_prediction(a):
-    """(predicted q*, measured q_peak, verdict) of one run: q* = kt.clumping_length of its kernel (nan: W^ > 0, a
-    regular distribution is predicted); the verdict 'predicted' when the peak is within PREDICTION_TOLERANCE of q*
-    or, for a kernel predicted not to clump, when R_rho has no peak above 1.2 or its peak is at the spacing dp/h
-    (regular), else 'not predicted'."""
-    gen = a.get("kernel") == "generalised_cubic"
-    qs = kt.clumping_length("tuned_cubic" if gen else str(a.get("kernel")), _q0_of(a) if gen else None)
-    qp, Rp = float(a.get("q_peak", float("nan"))), float(a.get("R_peak", float("nan")))
-    if not isfinite(qs):  # regular: no peak, or the peak is the particles' own spacing dp/h
-        lattice = float(a.get("dp_over_h", float("nan")))
-        ok = not (isfinite(Rp) and Rp > 1.2) or (isfinite(qp) and abs(qp - lattice) <= PREDICTION_TOLERANCE)
-    else:
-        ok = isfinite(qp) and abs(qp - qs) <= PREDICTION_TOLERANCE
-    return qs, qp, ("predicted" if ok else "not predicted")
 
 
 def fig7_3(runs):

@@ -91,3 +91,25 @@ def test_a_fresh_report_has_no_stale_marks(runs, errors, tmp_path):
     fresh = errors[errors.variant == "other"].assign(variant="baseline")
     page = _build(tmp_path, {"other": runs["other"]}, fresh)
     assert "— STALE" not in page and 'class="stale' not in page and '<span class="stale-mark"' not in page
+
+
+def test_chapter_6_and_7_rows_set_ours_beside_the_thesis():
+    """The main run's Table 6.1 numbers (with our power over the thesis') and the q0 sweep's count of R_rho peaks at
+    the 2D transform's q* and at q0, from the two tables' CSV columns."""
+    import pandas as pd
+
+    forced = pd.DataFrame([{"role": "main", "setting": "96², walls, t ≤ 60", "<f_F.v>": "0.055 ± 0.01",
+                            "thesis <f_F.v>": "0.185 ± 0.107", "nu_eff/nu": "9.7 ± 1", "thesis nu_eff/nu": "1.6",
+                            "nu_eff/nu corrected": "4.1 ± 0.5", "<omega^2> corrected": "50 ± 5",
+                            "thesis <omega^2>": "211.9", "power / thesis power": 0.297},
+                           {"role": "sweep", "setting": "64²", "<f_F.v>": "1", "thesis <f_F.v>": "2",
+                            "power / thesis power": 1.0}])
+    rows = glance.forced_rows(forced, [])
+    assert len(rows) == 4 and all(r["verdict"] == "compare" for r in rows)
+    assert "0.055 ± 0.01 (power 0.3 × the thesis')" == rows[0]["ours"] and "0.185" in rows[0]["reference"]
+    assert "estimator-corrected" in rows[2]["quantity"] and rows[2]["ours"].startswith("4.1 ± 0.5")
+    kern = pd.DataFrame({"q0 (spline point)": [0.5, 0.75, 1.0, 1.5, float("nan")],
+                         "R_ρ peak q": [0.77, 1.06, 1.02, 0.51, 0.5],
+                         "mechanism": ["predicted", "predicted", "predicted", "predicted", "predicted"]})
+    k = glance.kernel_rows(kern, [])
+    assert k[0]["ours"] == "4 of 4 at the predicted q*; 1 of 4 at q0"  # only the cubic's peak sits at its q0
