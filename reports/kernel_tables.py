@@ -9,7 +9,7 @@ import pandas as pd
 from analysis.clumping import clumping_prediction
 from analysis.literature import LITERATURE as L
 
-from .forced_tables import _pm
+from .forced_tables import _pm, thesis_own_nu_eff
 
 
 def thesis_clumping(a):
@@ -24,6 +24,16 @@ def thesis_clumping(a):
         return ("peaks at Δp and 2Δp, q = " + f"{1 / hdp:.2f}, {2 / hdp:.2f} (Fig. 7.6)" if abs(hdp - 1.95) < 1e-9
                 else f"{L['ch7_hdp4']} (Fig. 7.9d)")
     return "– (beyond the thesis)"
+
+
+THESIS_ROW_OF_RATIO = {"t61_nu_ratio_cubic": "cubic", "t61_nu_ratio_tuned": "tuned", "t61_nu_ratio_walls": "walls"}
+
+
+def thesis_nu_eff_over_wendland(ratio_ref):
+    """The thesis' absolute nu_eff of a Table 6.1 row (from its own columns, (<f_F.v> - <f.v>) / <omega^2>) over
+    its Wendland row's: cubic 1.27, tuned 0.96 (the nu_eff/nu ratios 3.4 / 1.6 mix nu = 3e-4 and 5e-4)."""
+    row = next(k for k, v in L.items() if v is ratio_ref)
+    return thesis_own_nu_eff(THESIS_ROW_OF_RATIO[row]) / thesis_own_nu_eff("walls")
 
 
 def thesis_nu_ratio(a):
@@ -42,7 +52,7 @@ def thesis_nu_ratio(a):
 
 # shorter column names for the HTML table (the CSV keeps the long ones)
 HEADERS = {"q0 (spline point)": "q0", "mean R_ρ, q < 0.25": "R_ρ, q < 0.25", "close pairs (nn < 0.5 Δp)": "nn < 0.5 Δp",
-           "ν_eff/ν ÷ Wendland C2": "ν_eff/ν ÷ C2", "thesis ÷ Wendland C2": "thesis ÷ C2",
+           "ν_eff ÷ Wendland C2": "ν_eff ÷ C2", "thesis ν_eff ÷ Wendland C2": "thesis ÷ C2",
            "ns per particle-step": "ns / particle-step", "step cost ÷ Wendland C2": "step ÷ C2",
            "cost per unit time ÷ Wendland C2": "per unit time ÷ C2"}
 
@@ -52,7 +62,7 @@ def kernels_table(runs, cost):
     run at h/dp 1.95 is the reference of the ratios, ours and the thesis'."""
     base = cost.get("baseline")
     ref = next((s for n, _, _, s, _ in runs if n == base), None)
-    ref_nu = float(ref.attrs["nu_eff_over_nu"]) if ref is not None else math.nan
+    ref_nu = float(ref.attrs["nu_eff_mean"]) if ref is not None else math.nan
     out = []
     for name, label, c, s, path in runs:
         a, sa = c.attrs, s.attrs
@@ -73,8 +83,8 @@ def kernels_table(runs, cost):
             "thesis ν_eff/ν": th.text if th is not None else "–",
             "ν_eff": _pm(float(sa.get("nu_eff_mean", math.nan)), float(sa.get("nu_eff_std", math.nan))),
             "thesis ν_eff": f"{th.value * float(sa['nu']):.3g} (ν = {float(sa['nu']):g})" if th is not None else "–",
-            "ν_eff/ν ÷ Wendland C2": nu / ref_nu if ref_nu > 0 else math.nan,
-            "thesis ÷ Wendland C2": (th.value / L["t61_nu_ratio_walls"].value) if th is not None else math.nan,
+            "ν_eff ÷ Wendland C2": float(sa.get("nu_eff_mean", math.nan)) / ref_nu if ref_nu > 0 else math.nan,
+            "thesis ν_eff ÷ Wendland C2": thesis_nu_eff_over_wendland(th) if th is not None else math.nan,
             "ns per particle-step": float(cr.get("ns_per_particle_step", math.nan)),
             "step cost ÷ Wendland C2": float(cr.get("ratio", math.nan)),
             "cost per unit time ÷ Wendland C2": float(cr.get("time_ratio", math.nan)),

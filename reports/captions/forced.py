@@ -200,15 +200,15 @@ SWEEP_THESIS = {
 def _kernel_ratio(s, runs):
     """A run's nu_eff/nu over that of the Wendland run of the same sweep (resolution and window cancel), beside
     the same ratio of Table 6.1's rows."""
-    from ..forced_tables import thesis_row
+    from ..forced_tables import thesis_own_nu_eff, thesis_row
 
     ref = next((r for _, r in runs if r.attrs.get("kernel") == "wendland_c2"), None)
     row = thesis_row(s.attrs)
     if ref is None or row not in ("cubic", "tuned"):
         return ""
-    ours = float(s.attrs.get("nu_eff_over_nu", float("nan"))) / float(ref.attrs.get("nu_eff_over_nu", float("nan")))
-    thesis = L[f"t61_nu_ratio_{row}"].value / L["t61_nu_ratio_walls"].value
-    return f", {ours:.2g} times the Wendland run's ν_eff/ν (thesis {thesis:.2g})"
+    ours = float(s.attrs.get("nu_eff_mean", float("nan"))) / float(ref.attrs.get("nu_eff_mean", float("nan")))
+    thesis = thesis_own_nu_eff(row) / thesis_own_nu_eff("walls")
+    return f", {ours:.2g} times the Wendland run's ν_eff (thesis, from its own columns: {thesis:.2g})"
 
 
 def forced_sweep(sweep, runs):

@@ -9,6 +9,7 @@ from analysis import kernel_transforms as kt
 from analysis.clumping import PREDICTION_TOLERANCE, clumping_prediction
 from analysis.literature import LITERATURE as L
 
+from ..kernel_tables import thesis_nu_eff_over_wendland
 from .common import isfinite
 
 FIG_7_9_THESIS = (f"thesis (Fig. 7.9c): {L['ch7_hdp13']}", f"thesis (Fig. 7.9d): {L['ch7_hdp4']}")
@@ -328,7 +329,11 @@ def table_caption(runs, cost):
     return (f"Each run the chapter shows: the peak of R_ρ (7.1.1) beside the spline point q0 and Δp/h, the mean R_ρ "
             f"below q = 0.25 (what anti-clumping lowers) and the fraction of particles with a neighbour closer "
             f"than 0.5 Δp; ν_eff/ν over Table 6.1's window of each run (ours at this profile's resolution, the thesis' "
-            f"at 300², so compare the ratios to the Wendland C2 run); the cost of one step at {n}², one thread, "
+            f"at 300², so compare the ratios to the Wendland C2 run: on absolute ν_eff, ours and the thesis' from "
+            f"its own columns, cubic {thesis_nu_eff_over_wendland(L['t61_nu_ratio_cubic']):.3g} and tuned "
+            f"{thesis_nu_eff_over_wendland(L['t61_nu_ratio_tuned']):.2g}, since its rows mix ν = 3e-4 and 5e-4); "
+            f"the predicted q* of "
+            f"R_ρ's peak from the kernel's 2D transform (Fig. 7.3's caption); the cost of one step at {n}², one thread, "
             f"median of {cost.get('rounds', '?')} interleaved rounds of {cost.get('steps', '?')} steps in one "
             f"process, against the run {base}, and per unit simulated time (the tuned cubic's and q0 = 0.75's halved "
             f"dt doubles it). The thesis' columns are Table 6.1's and Secs. 7.1–7.4's statements." + best)

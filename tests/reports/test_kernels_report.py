@@ -75,13 +75,14 @@ def test_table_puts_the_thesis_beside_ours(runs):
     df = kernels_table(rows, COST).set_index("run")
     assert df.loc["cubic_noac", "thesis ν_eff/ν"] == "3.4 ± 0.105" and df.loc["wendland", "thesis ν_eff/ν"] == "1.6 ± 0.042"
     assert df.loc["q150", "thesis ν_eff/ν"] == "–" and df.loc["hdp4", "thesis ν_eff/ν"] == "–"  # no Table 6.1 row
-    assert df.loc["cubic_noac", "thesis ÷ Wendland C2"] == pytest.approx(3.4 / 1.6)
+    # on absolute nu_eff from Table 6.1's own columns: (0.1802 - 0.0074)/169.6 over (0.1849 - 0.0155)/211.9
+    assert df.loc["cubic_noac", "thesis ν_eff ÷ Wendland C2"] == pytest.approx(1.275, abs=0.005)
     nu = runs["wendland"][3].attrs["nu"]
     assert df.loc["wendland", "thesis ν_eff"] == f"{1.6 * nu:.3g} (ν = {nu:g})"
     assert df.loc["wendland", "ν_eff"].startswith(f"{runs['wendland'][3].attrs['nu_eff_mean']:.4g}")
-    ours = runs["cubic_noac"][3].attrs["nu_eff_over_nu"] / runs["wendland"][3].attrs["nu_eff_over_nu"]
-    assert df.loc["cubic_noac", "ν_eff/ν ÷ Wendland C2"] == pytest.approx(ours)
-    assert df.loc["wendland", "ν_eff/ν ÷ Wendland C2"] == pytest.approx(1.0)
+    ours = runs["cubic_noac"][3].attrs["nu_eff_mean"] / runs["wendland"][3].attrs["nu_eff_mean"]
+    assert df.loc["cubic_noac", "ν_eff ÷ Wendland C2"] == pytest.approx(ours)
+    assert df.loc["wendland", "ν_eff ÷ Wendland C2"] == pytest.approx(1.0)
     assert df.loc["q150", "q0 (spline point)"] == 1.5 and "peak at q0 = 1.5" in df.loc["q150", "thesis R_ρ"]
     assert df.loc["q150", "step cost ÷ Wendland C2"] == 0.95 and np.isnan(df.loc["hdp4", "step cost ÷ Wendland C2"])
     assert df.loc["wendland", "R_ρ peak q"] == pytest.approx(runs["wendland"][2].attrs["q_peak"])
