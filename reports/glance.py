@@ -99,15 +99,17 @@ def non_physical_row(ledger, bound, run_files):
     """One row: the largest non-physical work (shifting, density fixes) over every run, against the bound."""
     if ledger is None or ledger.empty or "non_physical_rel" not in ledger:
         return []
+    if "method" in ledger:  # the sphmix method's bound (the thesis' density smoothing is a study of its own)
+        ledger = ledger[ledger["method"].astype(str) == "sphmix"]
     val = pd.to_numeric(ledger["non_physical_rel"], errors="coerce").abs()
     if not val.notna().any():
         return []
     worst = ledger.loc[val.idxmax()]
     above = int((val > float(bound)).sum())
     ours = (f"{_pct(float(val.max()))} ({worst['study']} {worst['variant']} {worst['resolution']}); "
-            f"{above} of {int(val.notna().sum())} runs above")
+            f"{above} of {int(val.notna().sum())} sphmix runs above")
     return [{"quantity": "non-physical work: max |shifting| + max |density fix| / max KE (forced: / max(KE, E_F)), "
-             "every run", "reference": "no such term in the thesis' equations", "target": f"≤ {_pct(float(bound))}",
+             "every sphmix run", "reference": "no such term in the thesis' equations", "target": f"≤ {_pct(float(bound))}",
              "ours": ours, "verdict": _verdict(above == 0, ""), "section": "table-energy_ledger",
              "runs": list(run_files)}]
 

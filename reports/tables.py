@@ -326,7 +326,8 @@ BUDGET_HEADERS = {"viscosity_calibration": "calibration", "signal_velocity": "v_
 def energy_ledger_table(ledger, tolerance, non_physical_bound=0.01):
     """Every run's energy ledger (analysis.validation.energy_ledger) relative to its max kinetic energy, with
     the checks residual_rel <= tolerance (column within_tolerance) and non_physical_rel <= non_physical_bound
-    (column non_physical_ok: the work of shifting and density fixes; a ledger CSV without the column gets nan)."""
+    (column non_physical_ok: the work of shifting and density fixes, bounded for the sphmix method's runs only; the
+    thesis method's density re-initialisation is one of its studies; a ledger CSV without the column gets nan)."""
     cols = ["study", "scene", "variant", "method", "resolution"] + LEDGER_COLUMNS
     df = ledger.copy()
     df["tolerance"] = float(tolerance)
@@ -336,6 +337,9 @@ def energy_ledger_table(ledger, tolerance, non_physical_bound=0.01):
     df["non_physical_bound"] = float(non_physical_bound)
     df["non_physical_ok"] = (pd.to_numeric(df["non_physical_rel"], errors="coerce").abs()
                              <= float(non_physical_bound)).astype(object)
+    if "method" in df.columns:  # the bound is the sphmix method's; the thesis' own density smoothing is a study
+        other = df["method"].astype(str) != "sphmix"
+        df.loc[other, "non_physical_ok"] = "not bounded (thesis method)"
     stop = stopped_mask(df)
     if stop.any():  # a stopped run's ledger is never "ok": the stop in place of the verdict
         df.loc[stop, "within_tolerance"] = [run_status(r) for _, r in df[stop].iterrows()]

@@ -504,13 +504,15 @@ def _non_physical_sentence(table, bound):
     if "non_physical_rel" not in table.columns:
         return ""
     val = pd.to_numeric(table["non_physical_rel"], errors="coerce").abs()
-    have = val.notna()
+    ours = table["method"].astype(str) == "sphmix" if "method" in table.columns else val.notna()
+    have = val.notna() & ours
     if not have.any():
         return ""
     above = table[have & (val > bound)]
     out = (f"Non-physical work (column non-physical: max_t |shifting| + max_t |smoothing|, over the same scale; "
-           f"no term of the thesis' equations does it): {int(have.sum()) - len(above)} of {int(have.sum())} runs "
-           f"stay at or below {pct(bound)}")
+           f"no term of the thesis' equations does it; bounded for the sphmix method, while the thesis method's "
+           f"density re-initialisation is a study of its own, Sec. 6.3.4): {int(have.sum()) - len(above)} of "
+           f"{int(have.sum())} sphmix runs stay at or below {pct(bound)}")
     if len(above):
         out += "; ABOVE it: " + ", ".join(f"{r.study} {r.variant} {r.resolution} "
                                          f"({pct(abs(float(r.non_physical_rel)))})" for r in above.itertuples())

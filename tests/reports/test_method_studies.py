@@ -85,8 +85,13 @@ def test_ledger_table_flags_non_physical_work_above_the_bound():
     assert dict(zip(t.variant, t.non_physical_ok)) == {"baseline": True, "thesis": True, "sphmix_n60": False,
                                                         "quiet_sphmix_n60": True}
     cap = captions.energy_ledger(t, 1e-2, 0.01)
-    assert "3 of 4 runs stay at or below 1%" in cap and "ABOVE it: same_field sphmix_n60 40 (5%)" in cap
+    assert "3 of 4 sphmix runs stay at or below 1%" in cap and "ABOVE it: same_field sphmix_n60 40 (5%)" in cap
     assert "sphmix_n60: 5% from the thesis field, 0.4% from the quiet one" in cap
+    thesis = led.copy()
+    thesis.loc[:, "method"] = "thesis"  # the thesis' density smoothing study is not bounded
+    t = tables.energy_ledger_table(pd.concat([led, thesis.iloc[[2]]], ignore_index=True), 1e-2, 0.01)
+    assert (t.non_physical_ok == "not bounded (thesis method)").sum() == 1
+    assert "3 of 4 sphmix runs" in captions.energy_ledger(t, 1e-2, 0.01)
     old = tables.energy_ledger_table(synthetic_ledger(), 1e-2)
     assert "Non-physical" not in captions.energy_ledger(old, 1e-2)  # a ledger without the column says nothing
 
