@@ -45,6 +45,7 @@ __all__ = [
     "effective_viscosity",
     "shell_field",
     "vorticity_transfer",
+    "parseval_enstrophy",
     "inverse_cascade_fraction",
     "mean_square_vorticity",
     "structure_function",
@@ -106,6 +107,27 @@ def shell_field(x, y, kmin, kmax, half_width, rng):
     e = np.exp(1j * s * (np.outer(x, kx) + np.outer(y, ky))) * b  # (points, modes)
     im = e.imag / k2
     return im @ ky, -(im @ kx), -s * e.real.sum(axis=1)
+
+
+def parseval_enstrophy(x, y, u, v, m, rho, k_max, half_width=1.0, centre=(0.0, 0.0), kind=None):
+    """<omega^2> per unit mass of a periodic divergence-free field from its SPH Fourier transform (4.5.2), the same
+    normalisation as energy_spectrum (sum over wave vectors of E = rho L^2/8 (|F_u|^2 + |F_v|^2) is the kinetic
+    energy): omega_k = (pi |k|/L) |v_k|, so <omega^2> = (2/M) sum_{|k| <= k_max} (pi |k|/L)^2 E_k with the exact
+    |k| of every vector (not its shell's). k_max caps the sum where the particle transform stops being accurate."""
+    from .spectra import wavenumber_grid
+
+    x, y, u, v = (np.asarray(a, float).ravel() for a in (x, y, u, v))
+    n = x.size
+    m = np.broadcast_to(np.asarray(m, float).ravel(), (n,))
+    rho = np.broadcast_to(np.asarray(rho, float).ravel(), (n,))
+    f = np.ones(n, bool) if kind is None else np.asarray(kind).ravel() == 0
+    F = sph_fourier_transform(x[f], y[f], np.stack([u[f], v[f]]), m[f], rho[f], int(k_max), half_width, centre)
+    dens = m[f].sum() / (m[f] / rho[f]).sum()
+    kx, ky = wavenumber_grid(int(k_max))
+    k2 = (kx * kx + ky * ky).astype(float)
+    e = dens * float(half_width) ** 2 / 8.0 * (np.abs(F) ** 2).sum(axis=0)
+    keep = k2 <= float(k_max) ** 2
+    return float(2.0 / m[f].sum() * np.sum((math.pi / half_width) ** 2 * k2[keep] * e[keep]))
 
 
 def vorticity_transfer(x, y, kind, h, kmin, kmax, half_width, radius_factor=2.0, period=None, origin=(0.0, 0.0),
@@ -513,6 +535,14 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
     attrs["nu_eff_over_nu_std"] = attrs["nu_eff_std"] / float(a["nu"])
     attrs.update(_estimator_correction(attrs, cfg, snap, kind, ts, in_s, h_w, radius_factor, half, period, origin,
                                        float(a["nu"])))
+    if periodic and np.any(in_s):  # the cross-check: <omega^2> from the Parseval spectrum up to k = n/4
+        n_side = int(round(2 * half / dp))
+        w2p = []
+        for i in np.flatnonzero(in_s)[::max(1, int(np.count_nonzero(in_s)) // TRANSFER_SNAPSHOTS)]:
+            x, y, u, v, rho = snap(int(i))
+            w2p.append(parseval_enstrophy(x, y, u, v, m, rho, n_side // 4, half, (xc, yc), kind))
+        attrs["omega2_parseval_mean"], attrs["omega2_parseval_std"] = mean_std(np.asarray(w2p))
+        attrs["omega2_parseval_kmax"] = n_side // 4
     cw = window_means(ds, *cascade_window)
     attrs.update({"cascade_t0": cw["t0"], "cascade_t1": cw["t1"],
                   "cascade_r": cw["total"] / cw["forcing"] if cw["forcing"] else float("nan")})

@@ -74,6 +74,8 @@ def forced_table(rows):
             "<omega^2>": _pm(float(a["omega2_mean"]), float(a["omega2_std"])),
             "<omega^2> corrected": _pm(float(a.get("omega2_corrected_mean", float("nan"))),
                                        float(a.get("omega2_corrected_std", float("nan")))),
+            "<omega^2> Parseval (periodic, k ≤ n/4)": _pm(float(a.get("omega2_parseval_mean", float("nan"))),
+                                                          float(a.get("omega2_parseval_std", float("nan")))),
             "thesis <omega^2>": th["w2"],
             "<f_p.v>": _pm(float(a["fpv_mean"]), float(a["fpv_std"])), "thesis <f_p.v>": th["fpv"],
             "power bound <|F|^2> tau": float(a.get("forcing_power_bound", float("nan"))),

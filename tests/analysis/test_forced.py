@@ -263,3 +263,25 @@ def test_vorticity_transfer_on_a_lattice_is_the_least_squares_response_squared(n
     rho = np.sum(np.sin(kappa * dx) * dx) / (kappa * np.sum(dx * dx))
     assert T == pytest.approx(rho ** 2, rel=1e-9) and T_std < 1e-9
     assert 0 < T < 1
+
+
+def test_parseval_enstrophy_of_a_sum_of_modes_is_its_mean_square_vorticity():
+    """A periodic divergence-free field of a few modes (|k| <= 12, in units of pi/L) on a 64^2 lattice: the Parseval
+    enstrophy (2/M) sum (pi k/L)^2 E(k) up to k = 16 equals the mean of the analytic omega^2 = (-lap psi)^2."""
+    from analysis.forced import parseval_enstrophy
+    n, L = 64, 1.0
+    dp = 2 * L / n
+    g = -L + dp * (np.arange(n) + 0.5)
+    X, Y = (a.ravel() for a in np.meshgrid(g, g))
+    modes = [((3, 4), 0.7, 0.3), ((8, 0), 0.4, 1.1), ((5, 11), 0.2, 2.0), ((0, 2), 1.0, 0.5)]
+    u, v, w = (np.zeros(X.size) for _ in range(3))
+    for (kx, ky), a, ph in modes:
+        s = np.pi / L
+        arg = s * (kx * X + ky * Y) + ph
+        # psi = a cos(arg): u = d psi/dy, v = -d psi/dx, omega = -lap psi
+        u += -a * s * ky * np.sin(arg)
+        v += a * s * kx * np.sin(arg)
+        w += a * s * s * (kx * kx + ky * ky) * np.cos(arg)
+    rho, m = 1000.0, 1000.0 * dp * dp
+    assert parseval_enstrophy(X, Y, u, v, m, rho, 16, L) == pytest.approx(np.mean(w ** 2), rel=1e-6)
+    assert parseval_enstrophy(X, Y, u, v, m, rho, 10, L) < 0.9 * np.mean(w ** 2)  # |k| = 12.1 left out
