@@ -239,7 +239,13 @@ def forced_sweep(sweep, runs):
             rho = s["mean_density"].values
             text += f", ⟨ρ⟩ {float(rho[0]):.6g} → {float(rho[-1]):.6g}"
         ours.append(text)
+    why = (" In a closed box ⟨ρ⟩ would stay put; the continuity density follows the kernel sum particle by particle, "
+           "and the mean kernel sum rises as the flow disorders the starting lattice, so the rise measures disorder "
+           "at the particle scale, not mass: it saturates within a few time units, does not depend on Δt, and "
+           "falls as n grows."
+           if sweep == "smoothing_length" else "")
     return (f"{SWEEP_THESIS[sweep]()} Ours, each run to its own end, compared at t = {tc:g}: " + "; ".join(ours)
+            + (("." + why) if why else "")
             + ("" if sweep == "smoothing_length" else
                ". The spectra (c) are the Parseval E(k) at the snapshot nearest that time")
             + (f"; (d) the viscous-power co-spectra −P_v(k) of the runs that stored their accelerations"
