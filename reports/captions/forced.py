@@ -65,6 +65,10 @@ def forced_energy(runs):
     if float(main["t_end"]) >= 60 and isfinite(e_end):
         ratio = e_end / L["ch6_E_t60"].value
         parts.append(f"At t = 60 our main run holds {ratio:.2g} times the thesis' kinetic energy.")
+    parts.append("With a background pressure (ρ0 < ρ, the thesis preset) much of the elastic energy is that pressure "
+                 "times the volume error of the continuity density, which follows the kernel sum of a lattice the flow "
+                 "has disordered (Fig. 6.26(b)'s ⟨ρ⟩): it measures particle disorder more than compression, and a run "
+                 "without the background pressure (the sphmix preset) holds much less.")
     return " ".join(parts)
 
 
