@@ -45,6 +45,7 @@ __all__ = [
     "effective_viscosity",
     "shell_field",
     "vorticity_transfer",
+    "transfer_draws",
     "parseval_enstrophy",
     "inverse_cascade_fraction",
     "mean_square_vorticity",
@@ -141,13 +142,19 @@ def vorticity_transfer(x, y, kind, h, kmin, kmax, half_width, radius_factor=2.0,
     x, y = np.asarray(x, float).ravel(), np.asarray(y, float).ravel()
     fluid = np.asarray(kind).ravel() == 0
     rng = np.random.default_rng(seed)
-    ts = []
+    ts = transfer_draws(x, y, fluid, h, kmin, kmax, half_width, radius_factor, period, origin, draws, rng)
+    return float(np.mean(ts)), (float(np.std(ts, ddof=1)) if len(ts) > 1 else 0.0)
+
+
+def transfer_draws(x, y, fluid, h, kmin, kmax, half_width, radius_factor, period, origin, draws, rng):
+    """T = <omega_fit^2> / <(curl F)^2> over the fluid for each of `draws` shell fields (vorticity_transfer)."""
+    out = []
     for _ in range(int(draws)):
         fx, fy, curl = shell_field(x, y, kmin, kmax, half_width, rng)
         fx, fy = np.where(fluid, fx, 0.0), np.where(fluid, fy, 0.0)
         w = vorticity(x, y, fx, fy, h, radius_factor=radius_factor, period=period, origin=origin)
-        ts.append(float(np.mean(w[fluid] ** 2) / np.mean(curl[fluid] ** 2)))
-    return float(np.mean(ts)), (float(np.std(ts, ddof=1)) if len(ts) > 1 else 0.0)
+        out.append(float(np.mean(w[fluid] ** 2) / np.mean(curl[fluid] ** 2)))
+    return out
 
 
 def effective_viscosity(forcing, total, omega2):
@@ -538,7 +545,7 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
     if periodic and np.any(in_s):  # the cross-check: <omega^2> from the Parseval spectrum up to k = n/4
         n_side = int(round(2 * half / dp))
         w2p = []
-        for i in np.flatnonzero(in_s)[::max(1, int(np.count_nonzero(in_s)) // TRANSFER_SNAPSHOTS)]:
+        for i in window_picks(in_s):  # the snapshots the transfer is measured at
             x, y, u, v, rho = snap(int(i))
             w2p.append(parseval_enstrophy(x, y, u, v, m, rho, n_side // 4, half, (xc, yc), kind))
         attrs["omega2_parseval_mean"], attrs["omega2_parseval_std"] = mean_std(np.asarray(w2p))
@@ -663,21 +670,28 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
 TRANSFER_SNAPSHOTS = 3  # window snapshots (evenly spread) at which the vorticity estimator's transfer is measured
 
 
+def window_picks(in_s, count=TRANSFER_SNAPSHOTS):
+    """Up to `count` snapshot indices spread evenly over the window mask in_s."""
+    idx = np.flatnonzero(in_s)
+    if idx.size == 0:
+        return idx
+    return idx[np.unique(np.linspace(0, idx.size - 1, min(count, idx.size)).round().astype(int))]
+
+
 def _estimator_correction(attrs, cfg, snap, kind, ts, in_s, h_w, radius_factor, half, period, origin, nu):
     """The least-squares vorticity's transfer T at the forcing scale on the run's own positions (vorticity_transfer
     at TRANSFER_SNAPSHOTS window snapshots, two draws each; std over all) and what it corrects: <omega^2> / T,
     nu_eff T, and nu_eff from the viscous power alone, -<f_v.v> / (<omega^2> / T)."""
-    idx = np.flatnonzero(in_s)
-    if idx.size == 0 or not attrs["omega2_mean"] > 0:
+    pick = window_picks(in_s)
+    if pick.size == 0 or not attrs["omega2_mean"] > 0:
         return {}
-    pick = idx[np.unique(np.linspace(0, idx.size - 1, min(TRANSFER_SNAPSHOTS, idx.size)).round().astype(int))]
     kmin, kmax = int(cfg.get("forcing_kmin", 7)), int(cfg.get("forcing_kmax", 9))
-    samples = []
+    fluid = np.asarray(kind).ravel() == 0
+    samples = []  # every draw at every picked snapshot
     for i in pick:
         x, y = snap(int(i))[:2]
-        mean, std = vorticity_transfer(x, y, kind, h_w, kmin, kmax, half, radius_factor, period, origin,
-                                       draws=2, seed=int(i))
-        samples += [mean - std, mean + std] if std else [mean]
+        samples += transfer_draws(x, y, fluid, h_w, kmin, kmax, half, radius_factor, period, origin, 2,
+                                  np.random.default_rng(int(i)))
     T, T_std = float(np.mean(samples)), float(np.std(samples, ddof=1)) if len(samples) > 1 else 0.0
     w2c = attrs["omega2_mean"] / T
     nu_c = attrs["nu_eff_mean"] * T

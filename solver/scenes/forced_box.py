@@ -14,7 +14,8 @@ t = 375.
 
 The thesis' forcing numbers do not add up: with A = 6, tau = 0.01683 and 7 <= |k| <= 9 the force can inject at
 most <|F|^2> tau = 0.054 per unit mass (0.027 with the half-plane mode set), but Table 6.1 measures
-<f_F . v> = 0.18. `forcing_modes` and `forcing_factor` (power ~ factor^2) are keys so that the report can say
+<f_F . v> = 0.18. `forcing_modes`, `forcing_length` (L in (6.1.10)'s amplitude: the half-width as printed, or
+the box width, 4 times the power) and `forcing_factor` (power ~ factor^2) are keys so that the report can say
 which setting, if any, reproduces the thesis' power; each run records the bound (attribute
 `forcing_power_bound`).
 """
