@@ -176,7 +176,8 @@ same_field:   # Ch. 5 beyond the thesis: SPH and a spectral solver (solver/spect
     quiet_sphmix_n60: {field: quiet, n: 60, t_end: 2, option: sphmix}
     quiet_thesis_n60: {field: quiet, n: 60, t_end: 2, option: thesis}
 
-forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instead of 375 (periodic 50 instead of ~210)
+forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instead of 375 (periodic 50 instead of ~210);
+          # the forcing is our width reading of (6.1.10) (the scene default; forcing_length: half_width is the literal one)
   method: thesis
   runs:
     main: {role: main, n: 96, t_end: 60, sweeps: [resolution], label: "96²"}   # Figs. 6.3-6.11, Table 6.1
@@ -214,13 +215,17 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
     # Sec. 6.3.4 density smoothing: the 150^2, tau = 1, rho0 = rho, nu = 3e-4 runs "for the first few seconds" (at
     # 48^2 to t = 4; without a background pressure and with tau = 1 they run close to the 10 % density guard (at
     # half the dt one of them crosses it) and their ledger closes to 0.2-0.25 % of the forcing input), and the main
-    # parameters with the Shepard re-initialisation every 50 steps (beside base64)
+    # parameters with the Shepard re-initialisation every 50 steps (beside base64). The tau = 1 runs keep the literal
+    # forcing (half_width, a deviation the report names): at the width reading they cross the density guard by
+    # t ~ 0.6, and the literal one's kinetic energy (1300-1600) already exceeds the thesis' ~1000
     smooth_none: {role: sweep, n: 48, t_end: 4, sweeps: [smoothing], label: "τ = 1, ν = 3e-4, no smoothing",
-                  overrides: {forcing_tau: 1.0, nu: 3.0e-4, rho0_ratio: 1.0}}
+                  overrides: {forcing_tau: 1.0, nu: 3.0e-4, rho0_ratio: 1.0, forcing_length: half_width}}
     smooth_inviscid: {role: sweep, n: 48, t_end: 4, sweeps: [smoothing], label: "τ = 1, ν = 0, smoothing / 50 steps",
-                      overrides: {forcing_tau: 1.0, viscosity: none, rho0_ratio: 1.0, reinit_every: 50}}
+                      overrides: {forcing_tau: 1.0, viscosity: none, rho0_ratio: 1.0, reinit_every: 50,
+                                  forcing_length: half_width}}
     smooth_both: {role: sweep, n: 48, t_end: 4, sweeps: [smoothing], label: "τ = 1, ν = 3e-4, smoothing / 50 steps",
-                  overrides: {forcing_tau: 1.0, nu: 3.0e-4, rho0_ratio: 1.0, reinit_every: 50}}
+                  overrides: {forcing_tau: 1.0, nu: 3.0e-4, rho0_ratio: 1.0, reinit_every: 50,
+                              forcing_length: half_width}}
     smooth_main: {role: sweep, n: 64, t_end: 30, sweeps: [smoothing], label: "main parameters, smoothing / 50 steps",
                   overrides: {reinit_every: 50}}
   snapshot_every: 1.0

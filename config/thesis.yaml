@@ -182,11 +182,13 @@ forced:   # thesis Ch. 6: 300^2 to t = 375 walled (1.44 million steps, ~17 h on 
     c40: {role: sweep, n: 300, t_end: 60, sweeps: [sound_speed], label: "c = 40 v_m",
           overrides: {dt_factor: 100, sound_speed: 40}}
     smooth_none: {role: sweep, n: 150, t_end: 10, sweeps: [smoothing], label: "150², τ = 1, ν = 3e-4, no smoothing",
-                  overrides: {forcing_tau: 1.0, nu: 3.0e-4, rho0_ratio: 1.0}}
+                  overrides: {forcing_tau: 1.0, nu: 3.0e-4, rho0_ratio: 1.0, forcing_length: half_width}}
     smooth_inviscid: {role: sweep, n: 150, t_end: 10, sweeps: [smoothing], label: "150², τ = 1, ν = 0, smoothing",
-                      overrides: {forcing_tau: 1.0, viscosity: none, rho0_ratio: 1.0, reinit_every: 50}}
+                      overrides: {forcing_tau: 1.0, viscosity: none, rho0_ratio: 1.0, reinit_every: 50,
+                                  forcing_length: half_width}}
     smooth_both: {role: sweep, n: 150, t_end: 10, sweeps: [smoothing], label: "150², τ = 1, ν = 3e-4, smoothing",
-                  overrides: {forcing_tau: 1.0, nu: 3.0e-4, rho0_ratio: 1.0, reinit_every: 50}}
+                  overrides: {forcing_tau: 1.0, nu: 3.0e-4, rho0_ratio: 1.0, reinit_every: 50,
+                              forcing_length: half_width}}
     smooth_main: {role: sweep, n: 300, t_end: 60, sweeps: [smoothing], label: "300², smoothing every 50 steps",
                   overrides: {reinit_every: 50}}
   snapshot_every: 2.0       # snapshots stream to a spool beside the checkpoint (190 of 94,864 particles ~ 0.9 GB)

@@ -1,6 +1,6 @@
 # Workstation profile: the default profile (config.yaml) plus what it cannot afford, overnight on 2 cores (about
 # 6 h with `snakemake --cores 2`; <= 10 h): chapter 6's main run as a resolution ladder to t = 60 (48^2 ... 192^2,
-# and the width reading of the forcing (6.1.10) at 96^2 and 192^2 beside the literal one), Table 6.1's kernel rows
+# and the literal reading of the forcing (6.1.10) at 96^2 and 192^2 beside our width reading), Table 6.1's kernel rows
 # and chapter 7's q0 sweep at 128^2 (the forcing at 16 dp instead of 8), the oscillating box at 200^2 and the
 # same-field study with the thesis' method at n = 300 (the thesis' resolution). Everything else is the default's.
 #   snakemake --cores 2 --configfile config/workstation.yaml      (-n: what it would run)
@@ -15,10 +15,11 @@ forced:
     res64: {role: sweep, n: 64, t_end: 60, sweeps: [resolution], label: "64²"}
     res128: {t_end: 60, sweeps: [resolution, kernel]}        # and the Wendland row of the kernel sweep at 128^2
     res192: {role: sweep, n: 192, t_end: 60, sweeps: [resolution], label: "192²"}
-    # the width reading of (6.1.10) (4 times the power), beside the literal main run and the 192^2 rung
-    main_width: {role: sweep, n: 96, t_end: 60, label: "96², width reading", overrides: {forcing_length: width}}
-    res192_width: {role: sweep, n: 192, t_end: 60, label: "192², width reading",
-                   overrides: {forcing_length: width}}
+    # the literal reading of (6.1.10) (a quarter of the power), beside the main run and the 192^2 rung (width)
+    main_literal: {role: sweep, n: 96, t_end: 60, label: "96², literal forcing",
+                   overrides: {forcing_length: half_width}}
+    res192_literal: {role: sweep, n: 192, t_end: 60, label: "192², literal forcing",
+                     overrides: {forcing_length: half_width}}
     # Table 6.1's kernel rows at 128^2 to t = 50 (the window 20-50): base64 keeps the other 64^2 sweeps
     base64: {sweeps: [h_over_dp, viscosity, smoothing, smoothing_length]}
     cubic: {n: 128, t_end: 50}

@@ -287,7 +287,8 @@ class Runner:
         if f is None or not hasattr(f, "power_bound"):
             return {}
         return {"forcing": f.describe(), "forcing_power_bound": f.power_bound(),
-                "forcing_mean_square": f.mean_square_force(), "forcing_modes_count": f.n_modes}
+                "forcing_mean_square": f.mean_square_force(), "forcing_modes_count": f.n_modes,
+                "forcing_amplitude_length": f.La}  # L in (6.1.10)'s amplitude: 2 = the width reading, 1 = literal
 
     # ---------------------------------------------------------- checkpoint
     def save_checkpoint(self):

@@ -29,18 +29,28 @@ def forced_reduction(main):
     return "Reduced for this profile: " + "; ".join(parts) + "."
 
 
+def forcing_reading(attrs):
+    """'width' (our reading, L = 2 in (6.1.10)'s amplitude) or 'literal' (L = 1 as printed) from a run's attrs."""
+    return "literal" if float(attrs.get("forcing_amplitude_length", 2.0)) < 1.5 else "width"
+
+
 def forcing_power_bound_text(main):
     a = main.attrs
     bound, mean = float(a.get("forcing_power_bound", math.nan)), float(a.get("mean_forcing_power", math.nan))
     thesis = L["t61_fFv_walls"].value
-    text = (f"With A = {L['ch6_A']}, τ = {L['ch6_tau']} and the 108 integer vectors 7 ≤ |k| ≤ 9 the forcing can "
-            f"give at most ⟨|F|²⟩τ = {bound:.3g} per unit mass (a fluid at rest, no dissipation); our main run took "
-            f"{mean:.3g} on average, the thesis measured ⟨f_F·v⟩ = {thesis:g} (Table 6.1), "
-            f"{thesis / bound:.1f} times the bound. ")
-    if isfinite(mean) and mean <= 1.05 * bound:
-        text += ("The thesis' forcing power cannot come from the forcing as the text states it; its amplitudes, mode "
-                 "set or normalisation must have differed (the keys forcing_modes and forcing_factor, power ∝ "
-                 "factor², let a profile try: a factor √(0.185/bound) would match the power).")
+    literal = forcing_reading(a) == "literal"
+    printed = bound if literal else bound / 4.0
+    text = (f"With A = {L['ch6_A']}, τ = {L['ch6_tau']} and the 108 integer vectors 7 ≤ |k| ≤ 9 the forcing as "
+            f"printed (L = 1 in the amplitude of (6.1.10)) can give at most ⟨|F|²⟩τ = {printed:.3g} per unit mass (a "
+            f"fluid at rest, no dissipation), {thesis / printed:.1f} times less than the thesis measured "
+            f"(⟨f_F·v⟩ = {thesis:g}, Table 6.1): the printed forcing cannot deliver the thesis' power. ")
+    if literal:
+        text += (f"This run takes the forcing as printed (forcing_length: half_width, bound {bound:.3g}) and took "
+                 f"{mean:.3g} on average, {mean / thesis:.2f} times the thesis' power.")
+    else:
+        text += (f"Our reading takes L in the amplitude as the box width 2 (forcing_length: width, twice the "
+                 f"amplitude, bound {bound:.3g}); with it our main run took {mean:.3g} on average, "
+                 f"{mean / thesis:.2f} times the thesis' power, so chapter 6 compares at matched power.")
     return text
 
 
@@ -274,6 +284,12 @@ def forced_smoothing(runs):
         parts.append(f"{name}: max E = {float(s['kinetic_energy'].max()):.3g}; of the input E_F = {ef:.3g} by "
                      f"t = {float(s.attrs['t_end']):g}, {100 * share['D']:.0f} % went to viscosity, "
                      f"{100 * share['S']:.0f} % to smoothing, {100 * share['E']:.0f} % is kinetic.")
+    literal = [(name, float(s["kinetic_energy"].max())) for name, s in runs if forcing_reading(s.attrs) == "literal"]
+    if literal:
+        parts.append(f"Deviation: {', '.join(n for n, _ in literal)} take the forcing as printed (forcing_length: "
+                     f"half_width, a quarter of our reading's power): with τ = 1 and our width reading these runs "
+                     f"cross the 10 % density guard by t ≈ 0.6 at 48², and with the printed forcing their kinetic "
+                     f"energy reaches max E = {max(e for _, e in literal):.3g} (thesis {L['ch6_smooth_sat']}).")
     return " ".join(parts)
 
 

@@ -12,12 +12,12 @@ velocity scale v_m = 2 with c0 = 10 v_m, nu = 5e-4, a fixed dt = h / (25 v_m) (t
 `dt_factor` 100 for the sound-speed sweep of Section 6.3.1, 0 for the adaptive step). The thesis ran 300^2 to
 t = 375.
 
-The thesis' forcing numbers do not add up: with A = 6, tau = 0.01683 and 7 <= |k| <= 9 the force can inject at
-most <|F|^2> tau = 0.054 per unit mass (0.027 with the half-plane mode set), but Table 6.1 measures
-<f_F . v> = 0.18. `forcing_modes`, `forcing_length` (L in (6.1.10)'s amplitude: the half-width as printed, or
-the box width, 4 times the power) and `forcing_factor` (power ~ factor^2) are keys so that the report can say
-which setting, if any, reproduces the thesis' power; each run records the bound (attribute
-`forcing_power_bound`).
+The thesis' forcing numbers do not add up as printed: with A = 6, tau = 0.01683, 7 <= |k| <= 9 and L = 1 in
+(6.1.10) the force can inject at most <|F|^2> tau = 0.054 per unit mass (0.027 with the half-plane mode set), but
+Table 6.1 measures <f_F . v> = 0.185. Our reading, the default (`forcing_length: width`), takes L in the amplitude
+as the box width 2: bound 0.214, and the main run at 96^2 takes 0.203 (t = 20-50), within 10 % of the thesis.
+`forcing_length: half_width` is the literal variant; `forcing_modes` and `forcing_factor` (power ~ factor^2) are
+keys too. Each run records the bound (attribute `forcing_power_bound`) and the reading (`forcing_length`).
 """
 import numpy as np
 
@@ -61,10 +61,10 @@ PARAMS = [
           "printed (its mean exp(-pi^2/2) leaves a steady forcing pattern ~ A e^(-pi^2/2) sqrt(4 tau/dt) per mode, so "
           "the forcing depends on dt); uniform (beyond the thesis), g uniform on [-1, 1): a zero-mean phase", str,
           ("gaussian", "uniform")),
-    Param("forcing_length", "half_width", "-", "the length L in the amplitude B_k = |a_k| L / (pi |k|^2) of "
-          "(6.1.10): half_width, L = 1 as printed (power bound 0.0535 per unit mass); width, the box width 2L "
-          "(a reading: twice the amplitude, 4 times the power, bound 0.214; the thesis measures 0.185); the wave "
-          "numbers pi k / L keep the half-width", str, tuple(FORCING_LENGTHS)),
+    Param("forcing_length", "width", "-", "the length L in the amplitude B_k = |a_k| L / (pi |k|^2) of "
+          "(6.1.10): width, the box width 2 (our reading of the thesis: power bound 0.214 per unit mass, the "
+          "thesis measures 0.185); half_width, L = 1 as printed (half the amplitude, a quarter of the power, bound "
+          "0.0535); the wave numbers pi k / L keep the half-width", str, tuple(FORCING_LENGTHS)),
     Param("forcing_factor", 1.0, "-", "factor on the forcing field (the power scales with its square); 0 = no "
           "forcing (the box stays at rest)", float, minimum=0.0),
     Param("seed", 0, "-", "seed of the forcing's random walk (numpy default_rng; the initial phases, then one "

@@ -64,11 +64,25 @@ def test_every_figure_builds(summaries, tmp_path):
         assert save_figure(fig, tmp_path / f"{name}.png").stat().st_size > 2000
 
 
-def test_power_caption_states_the_bound_and_the_factor_to_the_thesis(summaries):
-    main = summaries[0][1]
+def test_power_caption_states_the_reading_its_bound_and_the_ratio_to_the_thesis(summaries):
+    """The default forcing is the width reading (4 times the printed bound); a literal run says it is literal."""
+    main = summaries[0][1].copy()
+    bound, mean = main.attrs["forcing_power_bound"], main.attrs["mean_forcing_power"]
     text = fc.forcing_power_bound_text(main)
-    bound = main.attrs["forcing_power_bound"]
-    assert f"{bound:.3g}" in text and f"{0.1849 / bound:.1f} times the bound" in text
+    assert "forcing_length: width" in text and f"{bound:.3g}" in text and f"{bound / 4:.3g}" in text
+    assert f"{mean / 0.1849:.2f} times the thesis' power" in text
+    main.attrs.update(forcing_amplitude_length=1.0, forcing_power_bound=bound / 4)
+    literal = fc.forcing_power_bound_text(main)
+    assert "forcing_length: half_width" in literal and f"{0.1849 / (bound / 4):.1f} times less" in literal
+
+
+def test_smoothing_caption_names_the_runs_at_the_printed_forcing(summaries):
+    runs = [(n, s.copy()) for n, s, _, _ in summaries]
+    assert "Deviation" not in fc.forced_smoothing(runs)
+    runs[1][1].attrs["forcing_amplitude_length"] = 1.0
+    text = fc.forced_smoothing(runs)
+    assert f"Deviation: {runs[1][0]} take the forcing as printed" in text
+    assert f"max E = {float(runs[1][1]['kinetic_energy'].max()):.3g}" in text
 
 
 def test_spectrum_caption_says_which_reading_the_thesis_plotted(summaries):

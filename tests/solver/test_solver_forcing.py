@@ -217,7 +217,7 @@ def test_forced_run_resumes_exactly(tmp_path):
     for bit, so the amplitudes and the random generator went through the checkpoint."""
     cfg = dict(SMALL, t_end=0.3, checkpoint_interval=1e-9, tracks_every=3, tracks_start=0.05, tracks_particles=40)
     a, b = reference_and_resumed("forced_box", cfg, tmp_path, 20)
-    assert "forcing_energy" in a and a.attrs["forcing_power_bound"] == pytest.approx(0.0535, abs=1e-3)
+    assert "forcing_energy" in a and a.attrs["forcing_power_bound"] == pytest.approx(0.214, abs=1e-3)  # width reading
     assert a.sizes["track_particle"] == 40 and a.sizes["frame"] > 10  # the tracks went through the checkpoint too
     for name in list(a.data_vars) + list(a.coords):
         assert np.array_equal(a[name].values, b[name].values), name

@@ -297,8 +297,8 @@ def test_the_workstation_profile_extends_the_default_one(snakemake_in, tmp_path)
     res = snakemake_in("-n", "--configfile", REPO / "config" / "workstation.yaml")
     assert res.returncode == 0, res.stderr[-3000:]
     out = res.stdout
-    for path in ("forced/forced_box/res192/n192.nc", "forced/forced_box/res192_width/n192.nc",
-                 "forced/forced_box/main_width/n96.nc", "forced/forced_box/tuned/n128.nc",
+    for path in ("forced/forced_box/res192/n192.nc", "forced/forced_box/res192_literal/n192.nc",
+                 "forced/forced_box/main_literal/n96.nc", "forced/forced_box/tuned/n128.nc",
                  "forced/forced_box/q150/n128.nc", "same_field/decaying_box/thesis_n300/n300.nc",
                  "forced/forced_box/main/n96.nc", "validation/taylor_green/baseline/nx80.nc"):
         assert path in out, path
