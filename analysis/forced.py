@@ -42,6 +42,9 @@ __all__ = [
     "powers_per_mass",
     "window_mask",
     "mean_std",
+    "block_nu_eff",
+    "standard_error",
+    "extrapolate_in_resolution",
     "effective_viscosity",
     "shell_field",
     "vorticity_transfer",
@@ -84,6 +87,52 @@ def mean_std(values):
     if v.size == 0:
         return float("nan"), float("nan")
     return float(np.mean(v)), float(np.std(v))
+
+
+NU_EFF_BLOCKS = 5  # blocks of the window whose nu_eff scatter gives the standard error of the window's nu_eff
+
+
+def block_nu_eff(t, forcing_energy, kinetic_energy, ts, omega2, mass, t0, t1, blocks=NU_EFF_BLOCKS):
+    """nu_eff (6.4.5) of each of `blocks` equal parts of t0 <= t <= t1: (dE_F - dE) / (M span <omega^2>) with the
+    block's exact energy changes (nearest diagnostic rows) and the mean <omega^2> of its snapshots; blocks without a
+    snapshot or a span are left out. Their scatter is the uncertainty of the window's mean (standard_error)."""
+    t, F, E = (np.asarray(a, float) for a in (t, forcing_energy, kinetic_energy))
+    ts, omega2 = np.asarray(ts, float), np.asarray(omega2, float)
+    edges = np.linspace(t0, t1, blocks + 1)
+    out = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        i0, i1 = nearest_index(t, lo), nearest_index(t, hi)
+        sel = window_mask(ts, lo, hi)
+        span = t[i1] - t[i0]
+        if span > 0 and np.any(sel) and np.mean(omega2[sel]) > 0:
+            out.append(((F[i1] - F[i0]) - (E[i1] - E[i0])) / (mass * span * float(np.mean(omega2[sel]))))
+    return np.asarray(out)
+
+
+def standard_error(values):
+    """std / sqrt(count) of block values (ddof 1; nan with fewer than two)."""
+    v = np.asarray(values, float)
+    return float(np.std(v, ddof=1) / math.sqrt(v.size)) if v.size > 1 else float("nan")
+
+
+def extrapolate_in_resolution(n, y, se, n_target=300):
+    """(value, standard error) at n_target of the weighted least-squares line y = a + b/n (first order in dp) through
+    the rungs (n, y +- se) of a resolution ladder; the covariance is scaled by the reduced chi^2 when that exceeds 1.
+    nan with fewer than three finite rungs."""
+    n, y, se = (np.asarray(a, float) for a in (n, y, se))
+    ok = np.isfinite(n) & np.isfinite(y) & (n > 0)
+    if np.count_nonzero(ok) < 3:
+        return float("nan"), float("nan")
+    n, y, se = n[ok], y[ok], se[ok]
+    w = np.where(np.isfinite(se) & (se > 0), 1.0 / np.where(se > 0, se, 1.0) ** 2, np.nan)
+    w = np.where(np.isfinite(w), w, np.nanmean(w) if np.any(np.isfinite(w)) else 1.0)
+    X = np.column_stack([np.ones_like(n), 1.0 / n])
+    cov = np.linalg.inv(X.T @ (w[:, None] * X))
+    beta = cov @ X.T @ (w * y)
+    chi2 = float(np.sum(w * (y - X @ beta) ** 2)) / (n.size - 2)
+    cov = cov * max(1.0, chi2)
+    x = np.array([1.0, 1.0 / float(n_target)])
+    return float(x @ beta), float(math.sqrt(x @ cov @ x))
 
 
 def mean_square_vorticity(omega, kind=None):
@@ -540,6 +589,11 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
                   "nu_eff_std": mean_std(nu_eff[in_s])[1]})
     attrs["nu_eff_over_nu"] = nu_w / float(a["nu"])
     attrs["nu_eff_over_nu_std"] = attrs["nu_eff_std"] / float(a["nu"])
+    blocks = block_nu_eff(t, data["forcing_energy"][1], data["kinetic_energy"][1], ts, omega2, float(a["fluid_mass"]),
+                          wm["t0"], wm["t1"])
+    attrs["nu_eff_blocks"] = int(blocks.size)
+    attrs["nu_eff_se"] = standard_error(blocks)  # the uncertainty of the window's nu_eff (block means)
+    attrs["nu_eff_over_nu_se"] = attrs["nu_eff_se"] / float(a["nu"])
     attrs.update(_estimator_correction(attrs, cfg, snap, kind, ts, in_s, h_w, radius_factor, half, period, origin,
                                        float(a["nu"])))
     if periodic and np.any(in_s):  # the cross-check: <omega^2> from the Parseval spectrum up to k = n/4
@@ -695,13 +749,17 @@ def _estimator_correction(attrs, cfg, snap, kind, ts, in_s, h_w, radius_factor, 
     T, T_std = float(np.mean(samples)), float(np.std(samples, ddof=1)) if len(samples) > 1 else 0.0
     w2c = attrs["omega2_mean"] / T
     nu_c = attrs["nu_eff_mean"] * T
-    # the std of nu_eff T: the window's scatter and T's, in quadrature (relative)
-    rel = math.hypot(attrs["nu_eff_std"] / attrs["nu_eff_mean"] if attrs["nu_eff_mean"] else 0.0,
-                     T_std / T if T else 0.0)
+
+    def rel(nu_err, T_err):  # relative error of nu_eff T: nu_eff's and T's in quadrature
+        return math.hypot(nu_err / attrs["nu_eff_mean"] if attrs["nu_eff_mean"] else 0.0, T_err / T if T else 0.0)
+
+    se = rel(attrs.get("nu_eff_se", float("nan")), T_std / math.sqrt(len(samples)))  # of the mean
     return {"omega2_transfer": T, "omega2_transfer_std": T_std, "omega2_transfer_snapshots": int(pick.size),
+            "nu_eff_corrected_se": abs(nu_c) * se, "nu_eff_corrected_over_nu_se": abs(nu_c) * se / nu,
             "omega2_corrected_mean": w2c, "omega2_corrected_std": attrs["omega2_std"] / T,
-            "nu_eff_corrected": nu_c, "nu_eff_corrected_std": abs(nu_c) * rel,
-            "nu_eff_corrected_over_nu": nu_c / nu, "nu_eff_corrected_over_nu_std": abs(nu_c) * rel / nu,
+            "nu_eff_corrected": nu_c, "nu_eff_corrected_std": abs(nu_c) * rel(attrs["nu_eff_std"], T_std),
+            "nu_eff_corrected_over_nu": nu_c / nu,
+            "nu_eff_corrected_over_nu_std": abs(nu_c) * rel(attrs["nu_eff_std"], T_std) / nu,
             "nu_viscous_corrected": -attrs["fvv_mean"] / w2c, "nu_viscous_corrected_over_nu": -attrs["fvv_mean"]
             / w2c / nu}
 

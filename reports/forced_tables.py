@@ -5,6 +5,7 @@ import math
 
 import pandas as pd
 
+from analysis.forced import extrapolate_in_resolution
 from analysis.literature import LITERATURE as L
 
 
@@ -38,10 +39,71 @@ THESIS_ROW_NAMES = {"cubic": "Cubic Spline", "tuned": "Modified Cubic Spline", "
                     "periodic": "Wendland (periodic)"}
 
 
-def forced_table(rows):
+def _finite(x):
+    try:
+        return math.isfinite(float(x))
+    except (TypeError, ValueError):
+        return False
+
+
+def uncertainty_verdict(ours, se, thesis, k=2.0):
+    """'reproduced' only when ours lies within k standard errors (of our mean) of the thesis' value; the thesis
+    gives no uncertainty of its means (its ± is the window's scatter), so the bound is ours alone."""
+    if not (_finite(ours) and _finite(thesis)) or not thesis:
+        return "–"
+    d = float(ours) - float(thesis)
+    if _finite(se) and se > 0 and abs(d) <= k * se:
+        return f"reproduced (within {k:g} s.e. = {k * se:.2g})"
+    apart = f", {abs(d) / se:.1f} s.e. apart" if _finite(se) and se > 0 else " (no s.e.)"
+    return f"not reproduced: ours {ours / thesis:.2f} × the thesis'{apart}"
+
+
+LADDER_WINDOW_TOLERANCE = 0.5  # time units: a rung compares with the main run only over the same window
+
+
+def ladder_rungs(rows, ladder, main):
+    """(n, nu_eff corrected, s.e., name) of the resolution ladder's runs (names in ``ladder``) with the main run's
+    window, by n."""
+    a0 = main.attrs
+    out = []
+    for name, _, s, _ in rows:
+        a = s.attrs
+        if name not in ladder or "nu_eff_corrected" not in a:
+            continue
+        if max(abs(float(a["window_t0"]) - float(a0["window_t0"])),
+               abs(float(a["window_t1"]) - float(a0["window_t1"]))) > LADDER_WINDOW_TOLERANCE:
+            continue
+        out.append((int(a["n_side"]), float(a["nu_eff_corrected"]), float(a.get("nu_eff_corrected_se", math.nan)),
+                    name))
+    return sorted(out)
+
+
+def ladder_columns(rows, ladder, main, thesis_nu_eff):
+    """The main row's ladder columns: the largest rung's corrected nu_eff/nu (± s.e.), the a + b/n extrapolation to
+    the thesis' 300² and its verdict against the thesis' own columns."""
+    rungs = ladder_rungs(rows, ladder, main)
+    nu = float(main.attrs["nu"])
+    if not rungs:
+        return {}
+    n, y, se, _ = rungs[-1]
+    cols = {"ladder: largest n, nu_eff/nu corrected ± s.e.": f"{_pm(y / nu, se / nu)} ({n}², {len(rungs)} rungs "
+                                                             f"with the window)"}
+    if len(rungs) < 3:
+        cols["ladder: a + b/n at 300², nu_eff/nu corrected"] = (f"– (needs 3 rungs with the window; this profile has "
+                                                                f"{len(rungs)}: the workstation profile runs 48²–192²)")
+        return cols
+    v, v_se = extrapolate_in_resolution([r[0] for r in rungs], [r[1] for r in rungs], [r[2] for r in rungs])
+    cols["ladder: a + b/n at 300², nu_eff/nu corrected"] = f"{_pm(v / nu, v_se / nu)} ({len(rungs)} rungs)"
+    cols["ladder verdict (vs the thesis' columns)"] = uncertainty_verdict(v, v_se, thesis_nu_eff)
+    return cols
+
+
+def forced_table(rows, ladder=()):
     """``rows``: (name, role, summary, path) per run. One row per run: ours (mean ± std over the window) beside the
     thesis' Wendland row of the same boundary; nu_eff absolute too, because Table 6.1's cubic rows only add up
-    with nu = 3e-4 (chapter inventory); the forcing's analytic power bound beside the measured mean power."""
+    with nu = 3e-4 (chapter inventory); the forcing's analytic power bound beside the measured mean power; the
+    corrected nu_eff's verdict against the thesis' own columns (within 2 s.e. of block means); on the main row the
+    resolution ladder (``ladder``: the names of its runs) at its largest n and extrapolated to 300²."""
     out = []
     for name, role, s, path in rows:
         a = s.attrs
@@ -66,6 +128,13 @@ def forced_table(rows):
             "thesis nu_eff (its columns)": f"{thesis_own_nu_eff(row):.3g} (= {thesis_own_nu_eff(row) / nu:.3g} ν)",
             "nu_eff corrected": _pm(float(a.get("nu_eff_corrected", float("nan"))),
                                     float(a.get("nu_eff_corrected_std", float("nan")))),
+            "nu_eff/nu ± s.e. (block means)": _pm(float(a["nu_eff_over_nu"]),
+                                                  float(a.get("nu_eff_over_nu_se", float("nan")))),
+            "nu_eff/nu corrected ± s.e.": _pm(float(a.get("nu_eff_corrected_over_nu", float("nan"))),
+                                              float(a.get("nu_eff_corrected_over_nu_se", float("nan")))),
+            "verdict, corrected nu_eff vs the thesis' columns": uncertainty_verdict(
+                float(a.get("nu_eff_corrected", float("nan"))), float(a.get("nu_eff_corrected_se", float("nan"))),
+                thesis_own_nu_eff(row)),
             "viscous power / <omega^2> corrected, over nu": float(a.get("nu_viscous_corrected_over_nu",
                                                                          float("nan"))),
             "power / thesis power": float(a["fFv_mean"]) / L[f"t61_fFv_{row}"].value,
@@ -86,5 +155,5 @@ def forced_table(rows):
             "density fix / E_F": float(a.get("smoothing_over_forcing", float("nan"))),
             "E(t_end)": float(a.get("kinetic_energy_end", float("nan"))),
             "path": path,
-        })
+        } | (ladder_columns(rows, ladder, s, thesis_own_nu_eff(row)) if role == "main" else {}))
     return pd.DataFrame(out)

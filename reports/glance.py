@@ -190,8 +190,19 @@ def mixer_rows(runs_table, mixing, run_files):
 # chapter 6: (column of Table 6.1's CSV, its thesis column, quantity)
 CH6_ROWS = (("<f_F.v>", "thesis <f_F.v>", "forcing power ⟨f_F·v⟩ per unit mass"),
             ("nu_eff/nu", "thesis nu_eff/nu", "ν_eff/ν, least-squares vorticity as fitted"),
-            ("nu_eff/nu corrected", "thesis nu_eff/nu", "ν_eff/ν, estimator-corrected (⟨ω²⟩/T)"),
-            ("<omega^2> corrected", "thesis <omega^2>", "⟨ω²⟩, estimator-corrected"))
+            ("nu_eff/nu corrected ± s.e.", "thesis nu_eff/nu", "ν_eff/ν, estimator-corrected (⟨ω²⟩/T)"),
+            ("<omega^2> corrected", "thesis <omega^2>", "⟨ω²⟩, estimator-corrected"),
+            ("ladder: a + b/n at 300², nu_eff/nu corrected", "thesis nu_eff/nu",
+             "ν_eff/ν corrected, the resolution ladder extrapolated to 300²"))
+# the Table 6.1 column whose verdict a glance row shows (the others compare without one)
+CH6_VERDICTS = {"nu_eff/nu corrected ± s.e.": "verdict, corrected nu_eff vs the thesis' columns",
+                "ladder: a + b/n at 300², nu_eff/nu corrected": "ladder verdict (vs the thesis' columns)"}
+
+
+def _ch6_verdict(row, col):
+    """The Table 6.1 verdict of a glance row's column (CH6_VERDICTS), or 'compare' where it has none."""
+    v = row.get(CH6_VERDICTS.get(col, ""), None)
+    return v if isinstance(v, str) and v not in ("", "–") else "compare"
 
 
 def forced_rows(table, run_files):
@@ -211,7 +222,8 @@ def forced_rows(table, run_files):
             continue
         rows.append({"quantity": f"forced turbulence, main run ({r['setting']}): {quantity}",
                      "reference": f"thesis Table 6.1 (300²): {r[thesis_col]}", "target": "–",
-                     "ours": f"{r[col]} (power {ratio:.2g} × the thesis')", "verdict": "compare",
+                     "ours": f"{r[col]} (power {ratio:.2g} × the thesis')",
+                     "verdict": _ch6_verdict(r, col),
                      "section": "table-forced_table", "runs": runs})
     return rows
 
@@ -297,8 +309,10 @@ def verdict_class(verdict):
     v = str(verdict)
     if "STALE" in v:
         return "stale"
-    if v == "met":
+    if v == "met" or v.startswith("reproduced"):
         return "pass"
+    if v.startswith("not reproduced"):
+        return "fail"
     if v in ("missed",) or v.startswith("stopped") or "stopped" in v:
         return "fail"
     return "info"

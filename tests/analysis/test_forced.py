@@ -285,3 +285,32 @@ def test_parseval_enstrophy_of_a_sum_of_modes_is_its_mean_square_vorticity():
     rho, m = 1000.0, 1000.0 * dp * dp
     assert parseval_enstrophy(X, Y, u, v, m, rho, 16, L) == pytest.approx(np.mean(w ** 2), rel=1e-6)
     assert parseval_enstrophy(X, Y, u, v, m, rho, 10, L) < 0.9 * np.mean(w ** 2)  # |k| = 12.1 left out
+
+
+def test_block_nu_eff_recovers_a_steady_budget_and_its_standard_error_its_scatter():
+    """Constant forcing power p, kinetic-energy rate e and <omega^2> w: every block has nu_eff = (p - e)/(M w)
+    (6.4.5) and the standard error is zero; alternating block enstrophies give a scatter, the mean's error
+    std/sqrt(B)."""
+    from analysis.forced import block_nu_eff, standard_error
+    t = np.linspace(0.0, 10.0, 1001)
+    M, p, e, w = 2.0, 0.3, 0.1, 50.0
+    ts = np.linspace(0.0, 10.0, 41)
+    nu = block_nu_eff(t, M * p * t, M * e * t, ts, np.full(ts.size, w), M, 0.0, 10.0, blocks=5)
+    assert nu.size == 5 and np.allclose(nu, (p - e) / w, rtol=1e-12)
+    assert standard_error(nu) == pytest.approx(0.0, abs=1e-15)
+    w_alt = np.where((ts // 2).astype(int) % 2 == 0, 40.0, 60.0)  # each block of 2 time units has one enstrophy
+    nu2 = block_nu_eff(t, M * p * t, M * e * t, ts, w_alt, M, 0.0, 10.0, blocks=5)
+    assert nu2.size == 5 and standard_error(nu2) == pytest.approx(np.std(nu2, ddof=1) / np.sqrt(5))
+    assert standard_error(nu2) > 0 and math.isnan(standard_error([1.0]))
+
+
+def test_resolution_extrapolation_is_exact_on_a_first_order_ladder_and_widens_with_scatter():
+    from analysis.forced import extrapolate_in_resolution
+    n = np.array([48.0, 64.0, 96.0, 128.0, 192.0])
+    y = 2.0 + 30.0 / n
+    v, se = extrapolate_in_resolution(n, y, np.full(n.size, 0.01))
+    assert v == pytest.approx(2.1, rel=1e-10) and se < 0.02
+    noisy = y + np.array([0.2, -0.2, 0.2, -0.2, 0.2])
+    v2, se2 = extrapolate_in_resolution(n, noisy, np.full(n.size, 0.01))
+    assert se2 > 5 * se and abs(v2 - 2.1) < 3 * se2  # the reduced chi^2 scales the error up
+    assert all(map(math.isnan, extrapolate_in_resolution(n[:2], y[:2], [0.1, 0.1])))

@@ -162,3 +162,35 @@ def test_spinning_figures_and_captions(tmp_path):
     assert "ω_max = 25" in text and "0.10 < r < 0.15" in text and "1.25" in text and "factor A" in text
     assert f"{float(s.attrs['boundary_layer']):.3g}" in text
     assert fc.spinning([], "measures") == ""
+
+
+def test_uncertainty_verdict_reproduces_only_within_two_standard_errors():
+    from reports.forced_tables import uncertainty_verdict
+    assert uncertainty_verdict(1.05, 0.03, 1.0).startswith("reproduced")
+    assert uncertainty_verdict(1.1, 0.03, 1.0) == "not reproduced: ours 1.10 × the thesis', 3.3 s.e. apart"
+    assert "no s.e." in uncertainty_verdict(1.1, float("nan"), 1.0)
+
+
+def test_main_row_carries_the_ladder_at_its_largest_n_and_its_extrapolation(summaries):
+    """Three rungs with the main run's window (copies of main at other n, nu_eff = 2e-3 + 0.3/n): the main row shows
+    the largest rung and the a + b/n value at 300²; a rung of another window is left out."""
+    from reports.forced_tables import thesis_own_nu_eff
+    main = summaries[0][1]
+    rows = [("main", "main", main, "m.nc")]
+    for n in (32, 48, 64):
+        s = main.copy()
+        s.attrs.update(n_side=n, nu_eff_corrected=2e-3 + 0.3 / n, nu_eff_corrected_se=1e-5)
+        rows.append((f"res{n}", "sweep", s, f"r{n}.nc"))
+    other = main.copy()
+    other.attrs.update(n_side=200, window_t0=float(main.attrs["window_t0"]) + 5)
+    rows.append(("res200", "sweep", other, "r200.nc"))
+    names = ("res32", "res48", "res64", "res200")  # the main run is not in this ladder
+    df = forced_table(rows, ladder=names)
+    nu = float(main.attrs["nu"])
+    assert df.loc[0, "ladder: largest n, nu_eff/nu corrected ± s.e."].startswith(f"{(2e-3 + 0.3 / 64) / nu:.4g}")
+    assert "(64², 3 rungs" in df.loc[0, "ladder: largest n, nu_eff/nu corrected ± s.e."]
+    assert df.loc[0, "ladder: a + b/n at 300², nu_eff/nu corrected"].startswith(f"{(2e-3 + 0.001) / nu:.4g}")
+    assert df.loc[0, "ladder verdict (vs the thesis' columns)"].startswith(
+        "reproduced" if abs(3e-3 - thesis_own_nu_eff("walls")) < 2e-5 else "not reproduced")
+    short = forced_table(rows[:2], ladder=names)
+    assert "needs 3 rungs" in short.loc[0, "ladder: a + b/n at 300², nu_eff/nu corrected"]

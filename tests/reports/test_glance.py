@@ -100,12 +100,16 @@ def test_chapter_6_and_7_rows_set_ours_beside_the_thesis():
 
     forced = pd.DataFrame([{"role": "main", "setting": "96², walls, t ≤ 60", "<f_F.v>": "0.055 ± 0.01",
                             "thesis <f_F.v>": "0.185 ± 0.107", "nu_eff/nu": "9.7 ± 1", "thesis nu_eff/nu": "1.6",
-                            "nu_eff/nu corrected": "4.1 ± 0.5", "<omega^2> corrected": "50 ± 5",
+                            "nu_eff/nu corrected ± s.e.": "4.1 ± 0.5", "<omega^2> corrected": "50 ± 5",
+                            "verdict, corrected nu_eff vs the thesis' columns": "not reproduced: ours 2.5 × the "
+                            "thesis', 5.0 s.e. apart",
                             "thesis <omega^2>": "211.9", "power / thesis power": 0.297},
                            {"role": "sweep", "setting": "64²", "<f_F.v>": "1", "thesis <f_F.v>": "2",
                             "power / thesis power": 1.0}])
     rows = glance.forced_rows(forced, [])
-    assert len(rows) == 4 and all(r["verdict"] == "compare" for r in rows)
+    assert len(rows) == 4 and [r["verdict"] for r in rows] == ["compare", "compare", "not reproduced: ours 2.5 × "
+                                                                "the thesis', 5.0 s.e. apart", "compare"]
+    assert glance.verdict_class(rows[2]["verdict"]) == "fail" and glance.verdict_class("reproduced (w") == "pass"
     assert "0.055 ± 0.01 (power 0.3 × the thesis')" == rows[0]["ours"] and "0.185" in rows[0]["reference"]
     assert "estimator-corrected" in rows[2]["quantity"] and rows[2]["ours"].startswith("4.1 ± 0.5")
     kern = pd.DataFrame({"q0 (spline point)": [0.5, 0.75, 1.0, 1.5, float("nan")],

@@ -67,6 +67,7 @@ rule table_forced:
         names=[r["name"] for r in chapter6_runs()],
         roles=[r["role"] for r in chapter6_runs()],
         paths=[r["path"] for r in chapter6_runs()],
+        ladder=[r["name"] for r in chapter6_runs() if r["role"] == "main" or "resolution" in r["sweeps"]],
     script:
         "../scripts/table_forced.py"
 

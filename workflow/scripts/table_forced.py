@@ -11,4 +11,4 @@ from reports.forced_tables import forced_table
 
 p = snakemake.params
 rows = [(n, r, load(s), path) for n, r, s, path in zip(p.names, p.roles, snakemake.input.summaries, p.paths)]
-tables.write_table(forced_table(rows), snakemake.output.csv, snakemake.output.html)
+tables.write_table(forced_table(rows, p.ladder), snakemake.output.csv, snakemake.output.html)
