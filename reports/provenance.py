@@ -71,29 +71,9 @@ RERUN_RULES = ("simulate", "simulate_decaying")
 
 
 def current_solver_hash():
-    """solver.output.solver_hash() of the solver as it is now, without importing xarray (a third of a second at
-    every `snakemake` start): when solver.output is not imported yet, its solver_hash function alone is compiled
-    from its source with the names it uses; if that ever fails, solver.output is imported after all."""
-    import sys
-
-    if "solver.output" not in sys.modules:
-        try:
-            import ast
-            import functools
-            import hashlib
-            from importlib.util import find_spec
-
-            src = Path(find_spec("solver").origin).parent / "output.py"
-            tree = ast.parse(src.read_text())
-            keep = [n for n in tree.body if (isinstance(n, ast.FunctionDef) and n.name == "solver_hash")
-                    or (isinstance(n, ast.Assign) and any(getattr(t, "id", "") in ("SOLVER_DIR", "SOLVER_HASH_DIGITS")
-                                                           for t in n.targets))]
-            ns = {"__file__": str(src), "functools": functools, "hashlib": hashlib, "Path": Path}
-            exec(compile(ast.Module(body=keep, type_ignores=[]), str(src), "exec"), ns)
-            return ns["solver_hash"]()
-        except Exception:
-            pass
-    from solver.output import solver_hash
+    """solver.output.solver_hash() of the solver as it is now, from solver.source_hash (standard library only:
+    no xarray import at every `snakemake` start)."""
+    from solver.source_hash import solver_hash
 
     return solver_hash()
 

@@ -10,6 +10,20 @@ import os as _os
 # a quiet machine (benchmarks/bench_load.py). Set before numba starts its OpenMP pool; the user's value wins.
 _os.environ.setdefault("GOMP_SPINCOUNT", "10000")
 
+# numba's on-disk cache (cache=True) keys a function by its own file only: after an edit of an inlined helper in
+# another file (a kernel in kernels.py inlined into the pair loops of rates.py) it would load stale machine code.
+# Keyed by the solver's source hash, every edit compiles afresh (old folders can be deleted). The user's value wins.
+if "NUMBA_CACHE_DIR" not in _os.environ:
+    from .source_hash import SOLVER_DIR as _DIR, solver_hash as _hash
+
+    _os.environ["NUMBA_CACHE_DIR"] = str(_DIR / "__pycache__" / f"numba-{_hash()}")
+    import sys as _sys
+
+    if "numba" in _sys.modules:  # imported before us: its config has read the environment already
+        from numba.core import config as _config
+
+        _config.reload_config()
+
 from .errors import InputError, NumericalFailure  # noqa: E402
 
 

@@ -17,7 +17,9 @@ each is right as given); the tests check every kernel's normalisation numericall
 
 For (7.2.2) the thesis prints beta = 10/(pi (32 + 4 q0^3)); that value does not normalise the kernel
 (at q0 = 1 it gives 10/(36 pi), not the cubic spline's 5/(14 pi)). Integrating 2 pi q W dq gives
-beta = 5 / (pi (16 - 2 q0^2)), which we use; tests check the normalisation numerically.
+beta = 5 / (pi (16 - 2 q0^2)), which we use; tests check the normalisation numerically. The printed beta is
+the code GENERALISED_CUBIC_PRINTED (no name of its own: the key generalised_cubic_beta: printed selects it in
+the simulation), whose integral is (32 - 4 q0^2)/(32 + 4 q0^3): 0.78 at q0 = 1, 0.51 at q0 = 1.5.
 
 ``kernel_value(code, q, q0)`` returns h^2 W and ``kernel_gradient_factor(code, q, q0)`` returns
 h^4 F, where grad_a W_ab = F(r) r_ab, F = (1/r) dW/dr (2.4.7), so the pair loops need one sqrt per pair.
@@ -36,10 +38,11 @@ GENERALISED_CUBIC = 2
 WENDLAND_C4 = 3
 WENDLAND_C6 = 4
 QUINTIC_SPLINE = 5
+GENERALISED_CUBIC_PRINTED = 6  # (7.2.2) with the thesis' printed beta (not normalised)
 KERNEL_CODES = {"cubic_spline": CUBIC_SPLINE, "wendland_c2": WENDLAND_C2, "generalised_cubic": GENERALISED_CUBIC,
                 "wendland_c4": WENDLAND_C4, "wendland_c6": WENDLAND_C6, "quintic_spline": QUINTIC_SPLINE}
 
-_SUPPORTS = (2.0, 2.0, 2.0, 2.0, 2.0, 3.0)  # support radius / h, indexed by code: the one copy of these numbers
+_SUPPORTS = (2.0, 2.0, 2.0, 2.0, 2.0, 3.0, 2.0)  # support radius / h, indexed by code: the one copy of these numbers
 KERNEL_SUPPORT = {name: _SUPPORTS[code] for name, code in KERNEL_CODES.items()}
 
 
@@ -71,8 +74,16 @@ def quad_points(name, q0=1.0):
 
 
 @njit(inline="always", cache=True)
-def _generalised_beta(q0):
+def _generalised_beta(code, q0):
+    """beta of (7.2.2): the normalising 5/(pi (16 - 2 q0^2)), or the thesis' printed 10/(pi (32 + 4 q0^3))."""
+    if code == GENERALISED_CUBIC_PRINTED:
+        return 10.0 / (math.pi * (32.0 + 4.0 * q0 * q0 * q0))
     return 5.0 / (math.pi * (16.0 - 2.0 * q0 * q0))
+
+
+def generalised_cubic_code(beta):
+    """The kernel code of generalised_cubic with beta 'exact' (normalised) or 'printed' (the thesis' (7.2.2))."""
+    return GENERALISED_CUBIC_PRINTED if beta == "printed" else GENERALISED_CUBIC
 
 
 @njit(inline="always", cache=True)
@@ -136,7 +147,7 @@ def _beyond_gradient(code, q):
 @njit(inline="always", cache=True)
 def kernel_value(code, q, q0):
     """h^2 W(q): the 2D-normalised kernel without its 1/h^2 factor; zero for q >= kernel_support(code)."""
-    if code >= WENDLAND_C4:
+    if WENDLAND_C4 <= code <= QUINTIC_SPLINE:
         return _beyond_value(code, q)
     if q >= 2.0:
         return 0.0
@@ -155,13 +166,13 @@ def kernel_value(code, q, q0):
     if q < q0:
         s = q0 - q
         w -= 4.0 / (q0 * q0 * q0) * s * s * s
-    return _generalised_beta(q0) * w
+    return _generalised_beta(code, q0) * w
 
 
 @njit(inline="always", cache=True)
 def kernel_gradient_factor(code, q, q0):
     """h^4 F(q) with F = (1/r) dW/dr, so that grad_a W_ab = F r_ab (2.4.7). Finite at q = 0."""
-    if code >= WENDLAND_C4:
+    if WENDLAND_C4 <= code <= QUINTIC_SPLINE:
         return _beyond_gradient(code, q)
     if q >= 2.0:
         return 0.0
@@ -175,7 +186,7 @@ def kernel_gradient_factor(code, q, q0):
             # -3(4 - 4q + q^2) + 12(1 - 2q + q^2) = -12q + 9q^2  ->  /q = -12 + 9q
             return 5.0 / (14.0 * math.pi) * (-12.0 + 9.0 * q)
         return 5.0 / (14.0 * math.pi) * (-3.0 * t * t / q)
-    beta = _generalised_beta(q0)
+    beta = _generalised_beta(code, q0)
     if q < q0:
         # dW/dq = -3(2-q)^2 + 12/q0^3 (q0-q)^2, divided by q. For q0 != 1 dW/dq(0) = 12/q0 - 12 != 0:
         # the kernel has a cusp at the origin and F ~ 1/q; the self pair (q = 0) contributes nothing.

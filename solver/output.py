@@ -82,23 +82,7 @@ SNAP_META = {
 }
 
 
-SOLVER_DIR = Path(__file__).resolve().parent
-SOLVER_HASH_DIGITS = 12
-
-
-@functools.lru_cache(maxsize=None)
-def solver_hash():
-    """The solver a run came from: the first 12 hex digits of a sha256 over every .py file under solver/
-    (subfolders included, __pycache__ left out), in the order of their POSIX paths relative to solver/; each
-    file adds its relative path (UTF-8), a NUL byte, its content bytes and a NUL byte. Computed once per process
-    (the Runner calls it when it is created, before the run, so an edit during a run does not change it)."""
-    files = sorted((p.relative_to(SOLVER_DIR).as_posix(), p) for p in SOLVER_DIR.rglob("*.py")
-                   if "__pycache__" not in p.relative_to(SOLVER_DIR).parts)
-    h = hashlib.sha256()
-    for rel, p in files:
-        h.update(rel.encode("utf-8") + b"\0")
-        h.update(p.read_bytes() + b"\0")
-    return h.hexdigest()[:SOLVER_HASH_DIGITS]
+from .source_hash import SOLVER_DIR, SOLVER_HASH_DIGITS, solver_hash  # noqa: E402,F401  (re-exported)
 
 
 def git_commit():

@@ -39,7 +39,7 @@ from . import rates
 from .boundary_force import BoundaryForce
 from .eos import Tait, eos_fields
 from .errors import InputError, NumericalFailure
-from .kernels import KERNEL_CODES, KERNEL_SUPPORT, kernel_value
+from .kernels import KERNEL_CODES, KERNEL_SUPPORT, generalised_cubic_code, kernel_value
 from . import parallel
 from .kernels import shift_peak
 from .neighbours import SKIN, CellList, NeighbourList, max_displacement2, permute, wrap_periodic
@@ -254,7 +254,8 @@ class Simulation:
         c0 = p["sound_speed"] * self.U
         self.eos = Tait(rho0=p["rho0_ratio"] * self.rho_fluid, c0=c0)
         self.c_fluid = float(self.eos.sound_speed(self.rho_fluid))
-        self.kcode = KERNEL_CODES[p["kernel"]]
+        self.kcode = (generalised_cubic_code(p["generalised_cubic_beta"]) if p["kernel"] == "generalised_cubic"
+                      else KERNEL_CODES[p["kernel"]])
         self.support = KERNEL_SUPPORT[p["kernel"]]  # kernel radius / h: every support test below scales with it
         self.q0 = float(p["q0"]) if p["kernel"] == "generalised_cubic" else 1.0
         self.vcode = VISCOSITY_CODES[p["viscosity"]]

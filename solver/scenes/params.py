@@ -92,6 +92,10 @@ COMMON = [
        ("cubic_spline", "wendland_c2", "generalised_cubic", "wendland_c4", "wendland_c6", "quintic_spline")),
     _p("q0", 1.0, "-", "spline point of generalised_cubic (q = r/h), in (0, 2]: beyond 2 the kernel (7.2.2) is "
        "discontinuous at its support and not normalised", float, minimum=0.0, exclusive_minimum=True, maximum=2.0),
+    _p("generalised_cubic_beta", "exact", "-", "beta of generalised_cubic (7.2.2): exact, 5/(pi (16 - 2 q0^2)), "
+       "which normalises it; printed, the thesis' 10/(pi (32 + 4 q0^3)), whose kernel integrates to 0.78 at q0 = 1 "
+       "and 0.51 at q0 = 1.5 (every SPH sum and gradient scaled by that; the viscosity mapping keeps the exact "
+       "kernel)", str, ("exact", "printed")),
     _p("h_over_dp", 1.95, "-", "smoothing length over particle spacing; unset, the kernels beyond the thesis take the "
        "h/dp of Wendland C2's width (second moment) at the scene's default: wendland_c4 x 1.145 (2.23 for 1.95), "
        "wendland_c6 x 1.273 (2.48), quintic_spline x 0.758 (1.48), so every kernel resolves the same scales "

@@ -590,18 +590,11 @@ def test_run_file_records_the_solver_hash(tmp_path):
 def test_solver_hash_covers_every_solver_source(tmp_path):
     """Recomputed on a copy of solver/: equal for the copy, different after a one-byte edit of a scene file
     or of rates.py, and the same whatever __pycache__ holds."""
+    from solver.source_hash import folder_hash as hash_of
+
     copy = tmp_path / "solver"
     shutil.copytree(output.SOLVER_DIR, copy, ignore=shutil.ignore_patterns("__pycache__"))
     real = output.SOLVER_DIR
-
-    def hash_of(folder):
-        output.solver_hash.cache_clear()
-        output.SOLVER_DIR = folder
-        try:
-            return output.solver_hash()
-        finally:
-            output.SOLVER_DIR = real
-            output.solver_hash.cache_clear()
 
     here = hash_of(real)
     assert hash_of(copy) == here
@@ -616,6 +609,21 @@ def test_solver_hash_covers_every_solver_source(tmp_path):
     rates.write_bytes(rates.read_bytes() + b"#")
     assert hash_of(copy) not in (here, edited)
     assert output.solver_hash() == here
+
+
+def test_numba_cache_is_keyed_by_the_solver_hash_unless_the_user_sets_one():
+    """numba's cache only tracks a function's own file, so an edit of an inlined helper elsewhere would load stale
+    code: importing solver points NUMBA_CACHE_DIR at a folder named by the source hash (a user's value wins)."""
+    code = "import os, solver; print(os.environ['NUMBA_CACHE_DIR'])"
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
+    assert out.strip().endswith(f"numba-{output.solver_hash()}")
+    code = "import numba, os, solver; from numba.core import config; print(config.CACHE_DIR)"
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
+    assert out.strip().endswith(f"numba-{output.solver_hash()}")  # numba imported first: its config re-read
+    out = subprocess.run([sys.executable, "-c", code], env=dict(env, NUMBA_CACHE_DIR="/tmp/mine"),
+                         capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "/tmp/mine"
 
 
 def _checkpoint(tmp_path, after=2):

@@ -177,3 +177,33 @@ def test_the_kernels_beyond_the_thesis_default_to_wendland_c2s_width():
         assert solver.build("taylor_green", {"nx": 40, "kernel": kernel}).params["h_over_dp"] == 1.95
     assert solver.build("taylor_green", {"nx": 40, "kernel": "wendland_c6", "h_over_dp": 1.95}).params[
         "h_over_dp"] == 1.95
+
+
+@pytest.mark.parametrize("q0", [0.5, 1.0, 1.5])
+def test_the_printed_beta_of_7_2_2_integrates_to_its_ratio_to_the_normalising_one(q0):
+    """generalised_cubic_beta: printed is (7.2.2) with the thesis' beta = 10/(pi (32 + 4 q0^3)): the same shape, so
+    its 2D integral is (32 - 4 q0^2)/(32 + 4 q0^3) (0.51 at q0 = 1.5), value and gradient scaled alike."""
+    printed = kernels.generalised_cubic_code("printed")
+    exact = kernels.generalised_cubic_code("exact")
+    assert exact == kernels.KERNEL_CODES["generalised_cubic"] and printed != exact
+    total, _ = quad(lambda q: 2.0 * math.pi * q * kernels.kernel_value(printed, q, q0), 0.0, 2.0, points=[q0],
+                    epsabs=1e-13, epsrel=1e-12)
+    ratio = (32.0 - 4.0 * q0 ** 2) / (32.0 + 4.0 * q0 ** 3)
+    assert total == pytest.approx(ratio, rel=1e-10)
+    if q0 == 1.5:
+        assert total == pytest.approx(0.51, abs=0.005)
+    for q in (0.3, 0.9, 1.7):
+        assert kernels.kernel_gradient_factor(printed, q, q0) == pytest.approx(
+            ratio * kernels.kernel_gradient_factor(exact, q, q0), rel=1e-12)
+    assert kernels.kernel_support(printed) == 2.0
+
+
+def test_the_printed_beta_scales_the_summation_density_of_a_lattice():
+    """In a simulation the key selects the printed kernel: the kernel sum of a uniform lattice drops by the ratio."""
+    cfg = {"n": 24, "kernel": "generalised_cubic", "q0": 1.5, "checkpoint_interval": 0, "boundary": "periodic"}
+    sims = {b: solver.build("forced_box", dict(cfg, generalised_cubic_beta=b)) for b in ("exact", "printed")}
+    assert sims["printed"].kcode == kernels.generalised_cubic_code("printed")
+    w = {b: kernels.kernel_value(s.kcode, 0.0, 1.5) for b, s in sims.items()}
+    assert w["printed"] / w["exact"] == pytest.approx((32 - 9.0) / (32 + 13.5), rel=1e-12)
+    with pytest.raises(solver.InputError, match="generalised_cubic_beta"):
+        solver.build("forced_box", dict(cfg, generalised_cubic_beta="typo"))

@@ -15,6 +15,7 @@ definitions:
     method: {type: string, enum: [sphmix, thesis]}
     kernel: {type: string, enum: [cubic_spline, wendland_c2, generalised_cubic, wendland_c4, wendland_c6, quintic_spline]}
     q0: {type: number, exclusiveMinimum: 0, maximum: 2}
+    generalised_cubic_beta: {type: string, enum: [exact, printed]}
     h_over_dp: {type: number, minimum: 0.5}
     smoothing_length: {type: string, enum: [constant, variable]}
     omega_correction: {type: boolean}
