@@ -61,6 +61,7 @@ __all__ = [
     "co_spectrum",
     "neighbour_pressure_jumps",
     "power_law_slope",
+    "spectrum_slopes",
     "sample_pairs",
     "exit_times",
     "run_summary",
@@ -341,6 +342,28 @@ def neighbour_pressure_jumps(x, y, p, dp, kind=None, radius=1.5):
         return float("nan"), float("nan")
     jump = np.abs(p[pairs[:, 0]] - p[pairs[:, 1]])
     return float(np.percentile(jump, 95)), float(np.mean(jump > 1000.0))
+
+
+NOISE_SPACINGS = 8.3  # the wavelength (in dp) below which the thesis' spectra flatten (k~ = 4.5 at 300^2)
+THESIS_SLOPE_RANGE = (1.0, 4.5)  # k~ range of the thesis' k^-3.4 (Sec. 6.2.4)
+
+
+def spectrum_slopes(k_tilde, spectra, noise_k_tilde):
+    """Power-law slopes of each spectrum ({name: shells on k_tilde}) over the thesis' range 1 <= k~ <= 4.5, over
+    the resolved cascade 1 <= k~ <= max(noise, 2) and above the noise scale (8.3 dp at this n) to the last shell:
+    attrs slope_<name>_thesis_range, _cascade, _noise. For a random-phase velocity field the shell mean of
+    |F[v^2/2]| at high k is dominated by one large-scale mode times |v(k)|, so its slope p and E(k)'s s obey
+    s = 2p + 1 (attr slope_E_from_literal, from the thesis' range)."""
+    kt = np.asarray(k_tilde, float)
+    lo, hi = THESIS_SLOPE_RANGE
+    out = {"slope_noise_k_tilde": float(noise_k_tilde)}
+    for name, sp in spectra.items():
+        out[f"slope_{name}_thesis_range"] = power_law_slope(kt, sp, lo, hi)
+        out[f"slope_{name}_cascade"] = power_law_slope(kt, sp, 1.0, max(noise_k_tilde, 2.0))
+        out[f"slope_{name}_noise"] = power_law_slope(kt, sp, max(noise_k_tilde, 1.0), kt[-1])
+    if "literal" in spectra:
+        out["slope_E_from_literal"] = 2.0 * out["slope_literal_thesis_range"] + 1.0
+    return out
 
 
 def power_law_slope(k, spectrum, lo, hi):
@@ -657,6 +680,9 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
         attrs["first_spectrum_peak_E"] = peak_wavenumber(first, FORCING_K) / FORCING_K
         attrs["first_spectrum_peak_literal"] = peak_wavenumber(np.asarray(rows["literal"][0]), FORCING_K) / FORCING_K
         attrs["final_departure_k_tilde"] = departure_wavenumber(np.asarray(rows["E"][-1])) / FORCING_K
+        attrs.update(spectrum_slopes(np.arange(kmax + 1) / FORCING_K,
+                                     {k_: np.asarray(rows[f"{k_}_avg"][-1]) for k_ in ("E", "literal", "pressure")},
+                                     n_side / NOISE_SPACINGS / FORCING_K))
 
     # S2 over every fluid pair at the snapshot nearest structure_time
     if structure_time is not None and structure_time <= ts[-1] + 1e-9:
@@ -709,7 +735,7 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
             attrs["forcing_field_mean_square"] = float(np.mean(fx * fx + fy * fy))
     if "spectrum_viscous_avg" in data:
         kk = np.arange(kmax + 1) / FORCING_K
-        noise = n_side / 8.3 / FORCING_K  # k~ of 8.3 particle spacings, where the thesis' noise band begins
+        noise = n_side / NOISE_SPACINGS / FORCING_K  # k~ of 8.3 particle spacings, the thesis' noise band
         pv = np.asarray(data["spectrum_viscous_avg"][1][-1])
         attrs["viscous_slope_noise"] = power_law_slope(kk, pv, max(noise, 1.0), kk[-1])
         attrs["viscous_slope_cascade"] = power_law_slope(kk, pv, 1.0, max(noise, 2.0))

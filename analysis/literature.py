@@ -152,6 +152,8 @@ LITERATURE = {
                         "The peak at  $\\tilde{k} = 2$  quickly disappears"),
     "ch6_spectrum_slope": Ref(-3.4, "k^−3.4 for 1 < k̃ < 4.5", THESIS, "Sec. 6.2.4",
                               "approximately  $k^{-3.4}$  for  $1 < \\tilde{k} < 4.5$"),
+    "ch6_spectrum_flat": Ref(-0.3, "k^−0.3 above k̃ = 4.5 (8.3 Δp)", THESIS, "Sec. 6.2.4",
+                             "the spectrum starts to flatten to approximately  $k^{-0.3}$"),
     "ch6_Pv_slope": Ref(1.0, "k^1.0 above k̃ = 4.5", THESIS, "Sec. 6.2.4, Fig. 6.8",
                         "the spectrum approximately scales as  $k^{1.0}$"),
     "ch6_P_jump": Ref(1000, "changes of over 1000 between neighbours not uncommon", THESIS, "Sec. 6.2.5, Fig. 6.9",

@@ -111,7 +111,26 @@ def forced_spectra(main):
             f"{L['ch6_peak_t02']}'. At t = {t0:g} ours peaks (for k̃ ≥ 1) at k̃ = {_f(pE, '.3g')} in E(k) and at "
             f"k̃ = {_f(pL, '.3g')} in (b): the thesis' figure matches {which}. The thesis finds "
             f"{L['ch6_spectrum_slope']} at t = 47.3 and a flattening above k̃ = 4.5 (8.3 Δp); at {int(a['n_side'])}² "
-            f"8.3 Δp is k̃ = {int(a['n_side']) / 8.3 / 8:.2g}.")
+            f"8.3 Δp is k̃ = {int(a['n_side']) / 8.3 / 8:.2g}." + spectrum_slopes_text(main))
+
+
+def spectrum_slopes_text(main):
+    """The late spectrum's slopes in both estimators beside the thesis' (analysis.forced.spectrum_slopes)."""
+    a = main.attrs
+    if "slope_literal_thesis_range" not in a:
+        return ""
+    t = float(main["spectrum_time"].values[-1])
+    nk = float(a["slope_noise_k_tilde"])
+    return (f" Slopes of the spectra averaged around t = {t:g}: over the thesis' 1 ≤ k̃ ≤ 4.5, "
+            f"{_f(a['slope_literal_thesis_range'], '.2f')} in (b), the thesis' estimator (thesis "
+            f"{L['ch6_spectrum_slope'].value:g}), and {_f(a['slope_E_thesis_range'], '.2f')} in E(k); a random-phase "
+            f"field has s_E = 2 p_(b) + 1 (within about 0.3 on synthetic fields), here "
+            f"{_f(a['slope_E_from_literal'], '.2f')}, so the thesis' {L['ch6_spectrum_slope'].value:g} in (b) would "
+            f"be about {2 * L['ch6_spectrum_slope'].value + 1:.1f} in E(k). Over the resolved cascade "
+            f"1 ≤ k̃ ≤ {max(nk, 2.0):.2g}: {_f(a['slope_literal_cascade'], '.2f')} in (b), "
+            f"{_f(a['slope_E_cascade'], '.2f')} in E(k); above 8.3 Δp (k̃ ≥ {max(nk, 1.0):.2g}, where the thesis "
+            f"finds {L['ch6_spectrum_flat']}): {_f(a['slope_literal_noise'], '.2f')} in (b), "
+            f"{_f(a['slope_E_noise'], '.2f')} in E(k).")
 
 
 def forced_structure(main):
@@ -324,7 +343,10 @@ def forced_pressure(main):
             f"{100 * float(a.get('pressure_jump_above_1000', float('nan'))):.2g} % by more than 1000. (b) The pressure "
             f"spectrum, the shell mean of |F[P − ⟨P⟩]| (Hann window in the walled box), averaged as the late energy "
             f"spectrum; thesis (Fig. 6.10): near k^−7/3 and k^−5 (Jun 2006) around the forcing, a rise above "
-            f"{L['ch6_P_rise']}, which at {n}² is k̃ = {n / 10.7 / 8:.2g}.")
+            f"{L['ch6_P_rise']}, which at {n}² is k̃ = {n / 10.7 / 8:.2g}."
+            + (f" Ours: slope {_f(a['slope_pressure_cascade'], '.2f')} over 1 ≤ k̃ ≤ "
+               f"{max(float(a['slope_noise_k_tilde']), 2.0):.2g} and {_f(a['slope_pressure_noise'], '.2f')} above."
+               if "slope_pressure_cascade" in a else ""))
 
 
 def forced_viscous_power(main):

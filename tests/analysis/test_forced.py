@@ -314,3 +314,32 @@ def test_resolution_extrapolation_is_exact_on_a_first_order_ladder_and_widens_wi
     v2, se2 = extrapolate_in_resolution(n, noisy, np.full(n.size, 0.01))
     assert se2 > 5 * se and abs(v2 - 2.1) < 3 * se2  # the reduced chi^2 scales the error up
     assert all(map(math.isnan, extrapolate_in_resolution(n[:2], y[:2], [0.1, 0.1])))
+
+
+def test_spectrum_slopes_of_a_random_phase_field_relate_the_two_estimators():
+    """A random-phase velocity field with E(k) ~ k^-3 on a lattice: E(k)'s fitted slope is near -3 and the shell
+    mean of |F[v^2/2]| (the thesis' transform) is shallower, with s = 2p + 1 within 0.5 (spectrum_slopes)."""
+    from analysis.forced import spectrum_slopes
+    n, kmax = 96, 40
+    dp = 2.0 / n
+    x1 = -1 + dp * (np.arange(n) + 0.5)
+    X, Y = np.meshgrid(x1, x1)
+    x, y = X.ravel(), Y.ravel()
+    rng = np.random.default_rng(3)
+    u, v = np.zeros_like(x), np.zeros_like(x)
+    for kx in range(-kmax, kmax + 1):
+        for ky in range(0, kmax + 1):
+            k = math.hypot(kx, ky)
+            if k < 1 or k > kmax or (ky == 0 and kx <= 0):
+                continue
+            a = k ** ((-3.0 - 3.0) / 2) * rng.normal()  # streamfunction: E(k) ~ |psi|^2 k^2 k ~ k^-3
+            arg = np.pi * (kx * x + ky * y) + rng.uniform(0, 2 * np.pi)
+            u += a * np.pi * ky * np.cos(arg)
+            v -= a * np.pi * kx * np.cos(arg)
+    m, rho = np.full(x.size, dp * dp), np.ones(x.size)
+    _, E = energy_spectrum(x, y, u, v, m, rho, n // 2)
+    _, lit = literal_energy_spectrum(x, y, u, v, m, rho, n // 2)
+    s = spectrum_slopes(np.arange(n // 2 + 1) / 8.0, {"E": E, "literal": lit}, n / 8.3 / 8.0)
+    assert -3.4 < s["slope_E_thesis_range"] < -2.7
+    assert s["slope_literal_thesis_range"] > s["slope_E_thesis_range"] + 0.5
+    assert abs(s["slope_E_from_literal"] - s["slope_E_thesis_range"]) < 0.5

@@ -194,3 +194,13 @@ def test_main_row_carries_the_ladder_at_its_largest_n_and_its_extrapolation(summ
         "reproduced" if abs(3e-3 - thesis_own_nu_eff("walls")) < 2e-5 else "not reproduced")
     short = forced_table(rows[:2], ladder=names)
     assert "needs 3 rungs" in short.loc[0, "ladder: a + b/n at 300², nu_eff/nu corrected"]
+
+
+def test_spectrum_caption_sets_both_estimators_slopes_beside_the_thesis(summaries):
+    main = summaries[0][1]
+    a = main.attrs
+    text = fc.forced_spectra(main)
+    assert f"{fc._f(a['slope_literal_thesis_range'], '.2f')} in (b), the thesis' estimator (thesis -3.4)" in text
+    assert f"{fc._f(a['slope_E_thesis_range'], '.2f')} in E(k)" in text and "about -5.8 in E(k)" in text
+    assert f"{fc._f(a['slope_pressure_noise'], '.2f')} above" in fc.forced_pressure(main)
+    assert f"{fc._f(a['slope_E_noise'], '.2f')} in E(k)." in text
