@@ -197,7 +197,23 @@ def kernel_clumping_summary(ds, from_time=0.0, n_pairs=90_000, region=0.75, bins
         "dp": dp, "h": h, "dp_over_h": dp / h, "from_time": float(ts[use[0]]), "last_time": float(ts[use[-1]]),
         "frames": int(use.size), "pairs_used": int(H.sum()), "region": float(region), "seed": int(seed),
         "q_peak": q_peak, "R_peak": R_peak, "R_inner": float(np.mean(R[inner])) if np.any(inner) else math.nan,
+        **sampling_errors(qc, R, H, q_peak, inner),
         **{f"nn_{k}": v for k, v in measures.items()}})
+    return out
+
+
+def sampling_errors(qc, R, H, q_peak, inner):
+    """Poisson sampling errors of R_rho's peak and inner mean from the pair counts behind them (R / sqrt(count)):
+    R_peak_se (the bin nearest q_peak), R_inner_se (the bins q < 0.25 pooled). A difference between two runs
+    counts only outside their errors in quadrature (the anti-clumping caption)."""
+    H = np.asarray(H, float)
+    out = {"R_peak_se": math.nan, "R_inner_se": math.nan}
+    if math.isfinite(q_peak):
+        i = int(np.argmin(np.abs(np.asarray(qc) - q_peak)))
+        out["R_peak_se"] = float(R[i] / math.sqrt(H[i])) if H[i] > 0 else math.nan
+    n_inner = float(H[inner].sum())
+    if n_inner > 0:
+        out["R_inner_se"] = float(np.mean(R[inner]) / math.sqrt(n_inner))
     return out
 
 

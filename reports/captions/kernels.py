@@ -3,6 +3,8 @@ the R_rho summaries (analysis.clumping.kernel_clumping_summary), the forced-run 
 themselves. ``run``: (name, label, clumping, summary)."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from analysis import kernel_transforms as kt
@@ -251,12 +253,27 @@ def fig7_9(runs):
             f"0.5 Δp; Wendland {_peak(w4)}, {100 * float(_c(w4)['nn_close_fraction']):.1f} %.")
 
 
+def difference_verdict(a, a_se, b, b_se, k=2.0):
+    """'b lower/higher than a by d ± e' only outside k combined Poisson errors, else 'no difference outside ...'."""
+    e = math.hypot(a_se, b_se) if isfinite(a_se) and isfinite(b_se) else math.nan
+    d = b - a
+    if isfinite(e) and abs(d) <= k * e:
+        return f"no difference outside the sampling noise (Δ = {d:+.3f}, {k:g}σ = {k * e:.3f})"
+    word = "lower" if d < 0 else "higher"
+    return f"{word} by {abs(d):.3f} ± {e:.3f}" + (f" ({abs(d) / e:.1f}σ)" if isfinite(e) and e > 0 else "")
+
+
 def anticlump(runs):
     off, on = runs[:2]
-    ra, rb = float(_c(off)["R_inner"]), float(_c(on)["R_inner"])
+    co, cn = _c(off), _c(on)
+    ra, rb = float(co["R_inner"]), float(cn["R_inner"])
+    inner = difference_verdict(ra, float(co.get("R_inner_se", math.nan)), rb, float(cn.get("R_inner_se", math.nan)))
+    peak = difference_verdict(float(co["R_peak"]), float(co.get("R_peak_se", math.nan)), float(cn["R_peak"]),
+                              float(cn.get("R_peak_se", math.nan)))
     return (f"R_ρ without ({_setting(off)}) and with ({_setting(on)}) the anti-clumping term (2.10.2) (Sec. 7.2; the "
             f"thesis has no figure). Thesis: {L['ch7_anticlump']}. Ours: mean R_ρ at q < 0.25 {ra:.3f} without, "
-            f"{rb:.3f} with ({'lower' if rb < ra else 'not lower'} with it); {_peak(off)} without, {_peak(on)} with.")
+            f"{rb:.3f} with: {inner}; {_peak(off)} without, {_peak(on)} with, the peak height {peak} (errors: "
+            f"Poisson, R/√count of the sampled pairs).")
 
 
 def tensile(runs):

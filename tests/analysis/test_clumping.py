@@ -150,3 +150,15 @@ def test_kernel_clumping_summary_of_a_lattice_with_pairs(make_ds):
     lattice = kernel_clumping_summary(ds, from_time=0.0, n_pairs=None, bins=39)  # all three frames pooled
     assert lattice.attrs["frames"] == 3 and lattice.attrs["R_inner"] < s.attrs["R_inner"]
     assert int(s["H"].sum()) == s.attrs["pairs_used"] and s["x"].shape == (n * n,)
+
+
+def test_sampling_errors_are_poisson_on_the_pair_counts():
+    """R / sqrt(count): the peak's bin alone, the inner bins pooled; a bin without pairs has no error."""
+    from analysis.clumping import sampling_errors
+
+    qc = np.array([0.1, 0.2, 0.5, 1.0])
+    R = np.array([0.5, 0.7, 1.0, 1.4])
+    H = np.array([25, 75, 400, 100])
+    e = sampling_errors(qc, R, H, 0.98, qc < 0.25)
+    assert e["R_peak_se"] == pytest.approx(1.4 / 10.0) and e["R_inner_se"] == pytest.approx(0.6 / 10.0)
+    assert np.isnan(sampling_errors(qc, R, np.array([0, 0, 4, 0]), 1.0, qc < 0.25)["R_inner_se"])

@@ -106,9 +106,11 @@ def test_captions_state_the_verdicts_from_the_data(runs):
     q05 = kc.fig7_3([_with(q150, q0=0.5, q_peak=0.77, R_peak=1.5)])
     assert "predicted q* = 0.87: predicted" in q05 and "a peak at q0, holds for 0 of 1" in q05
     assert "not predicted" in kc.fig7_3([_with(q150, q_peak=1.0, R_peak=1.6, dp_over_h=0.51)])  # a clump at q = 1
-    ac = kc.anticlump([_with(cubic, R_inner=0.3), _with(cubic, R_inner=0.1)])
-    assert "(lower with it)" in ac and "0.300 without" in ac
-    assert "(not lower with it)" in kc.anticlump([_with(cubic, R_inner=0.1), _with(cubic, R_inner=0.2)])
+    # anti-clumping: a difference counts only outside 2 combined Poisson errors (the thesis' '-2 %' vs +-3.5 %)
+    ac = kc.anticlump([_with(cubic, R_inner=0.3, R_inner_se=0.02), _with(cubic, R_inner=0.1, R_inner_se=0.02)])
+    assert "lower by 0.200 ± 0.028 (7.1σ)" in ac and "0.300 without" in ac
+    near = kc.anticlump([_with(cubic, R_inner=0.98, R_inner_se=0.035), _with(cubic, R_inner=0.96, R_inner_se=0.0)])
+    assert "no difference outside the sampling noise (Δ = -0.020, 2σ = 0.070)" in near
     # the tensile control: q_m h/dp from the kernels (cubic 2/3 x 1.4625 = Wendland 1/2 x 1.95 = 0.975)
     t = kc.tensile([_with(cubic, h_over_dp=1.4625), _with(_r(runs["wendland"]), h_over_dp=1.95)])
     assert t.count("0.975") == 2
