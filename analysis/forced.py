@@ -62,6 +62,7 @@ __all__ = [
     "neighbour_pressure_jumps",
     "power_law_slope",
     "spectrum_slopes",
+    "mean_kernel_sum",
     "sample_pairs",
     "exit_times",
     "run_summary",
@@ -342,6 +343,37 @@ def neighbour_pressure_jumps(x, y, p, dp, kind=None, radius=1.5):
         return float("nan"), float("nan")
     jump = np.abs(p[pairs[:, 0]] - p[pairs[:, 1]])
     return float(np.percentile(jump, 95)), float(np.mean(jump > 1000.0))
+
+
+def mean_kernel_sum(x, y, m, h, kernel, q0=1.0, kind=None, period=None, origin=(0.0, 0.0)):
+    """Mean over the fluid of the summation density (2.5.3) sum_b m_b W(r_ab, h_ab) at the given positions, every
+    particle (walls too) a neighbour; ``h`` a number or per particle (then h_ab = (h_a + h_b)/2, 2.8.3); periodic
+    with ``period`` (box lengths from ``origin``). The continuity density of a run drifts with this sum when the
+    flow disorders the starting lattice (the smoothing_length sweep's caption compares the two)."""
+    from solver.kernels import KERNEL_SUPPORT, kernel_w
+
+    pts = np.column_stack([np.asarray(x, float) - origin[0], np.asarray(y, float) - origin[1]])
+    hs = np.broadcast_to(np.asarray(h, float), (pts.shape[0],)).astype(float)
+    m = np.broadcast_to(np.asarray(m, float), (pts.shape[0],)).astype(float)
+    if period is not None:
+        box = np.asarray(period, float)
+        pts = np.mod(pts, box)
+        tree = cKDTree(pts, boxsize=box)
+    else:
+        tree = cKDTree(pts)
+    pairs = tree.query_pairs(KERNEL_SUPPORT[kernel] * float(hs.max()), output_type="ndarray")
+    a, b = pairs[:, 0], pairs[:, 1]
+    d = pts[a] - pts[b]
+    if period is not None:
+        d -= np.round(d / box) * box
+    w = kernel_w(kernel, np.hypot(d[:, 0], d[:, 1]), 0.5 * (hs[a] + hs[b]), q0)
+    n = pts.shape[0]
+    rho = m * kernel_w(kernel, np.zeros(n), hs, q0) + np.bincount(a, m[b] * w, n) + np.bincount(b, m[a] * w, n)
+    fluid = np.ones(n, bool) if kind is None else np.asarray(kind).ravel() == 0
+    return float(np.mean(rho[fluid]))
+
+
+DENSITY_CHECKS = 8  # snapshots (evenly spread, first and last included) at which the kernel sum is measured
 
 
 NOISE_SPACINGS = 8.3  # the wavelength (in dp) below which the thesis' spectra flatten (k~ = 4.5 at 300^2)
@@ -627,6 +659,20 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
             w2p.append(parseval_enstrophy(x, y, u, v, m, rho, n_side // 4, half, (xc, yc), kind))
         attrs["omega2_parseval_mean"], attrs["omega2_parseval_std"] = mean_std(np.asarray(w2p))
         attrs["omega2_parseval_kmax"] = n_side // 4
+    # the continuity density against the kernel sum of the same positions (the closed box's drift of <rho>)
+    checks = np.unique(np.linspace(0, ts.size - 1, min(DENSITY_CHECKS, ts.size)).round().astype(int))
+    ksum, rcont = [], []
+    for i in checks:
+        x, y, u, v, rho = snap(int(i))
+        hh = np.asarray(ds["h"].values[i], float) if "h" in ds else h
+        ksum.append(mean_kernel_sum(x, y, m, hh, attrs["kernel"] if attrs["kernel"] != "?" else "wendland_c2",
+                                    attrs["q0"], kind, period, origin))
+        rcont.append(float(np.mean(rho[fluid])))
+    data["density_check_kernel_sum"] = ("density_check", np.asarray(ksum))
+    data["density_check_continuity"] = ("density_check", np.asarray(rcont))
+    coords["density_check_time"] = ("density_check", ts[checks])
+    attrs["kernel_sum_rise"] = ksum[-1] / ksum[0] - 1.0
+    attrs["continuity_density_rise"] = rcont[-1] / rcont[0] - 1.0
     cw = window_means(ds, *cascade_window)
     attrs.update({"cascade_t0": cw["t0"], "cascade_t1": cw["t1"],
                   "cascade_r": cw["total"] / cw["forcing"] if cw["forcing"] else float("nan")})
@@ -733,6 +779,17 @@ def run_summary(ds, window=(20.0, 50.0), cascade_window=(10.0, 30.0), spectrum_t
             fx, fy = (np.asarray(ds[k].values[i], float)[fluid] for k in ("afx", "afy"))
             data["forcing_fx"], data["forcing_fy"] = ("pressure_particle", fx), ("pressure_particle", fy)
             attrs["forcing_field_mean_square"] = float(np.mean(fx * fx + fy * fy))
+        if "ax" in ds and "avx" in ds:  # Fig. 6.9(c): -grad P / rho (+ anti-clumping) = a - a_v - a_F
+            pa = []
+            for c in "xy":
+                acc = np.asarray(ds[f"a{c}"].values[i], float) - np.asarray(ds[f"av{c}"].values[i], float)
+                if f"af{c}" in ds:
+                    acc = acc - np.asarray(ds[f"af{c}"].values[i], float)
+                pa.append(acc[fluid])
+            for c, acc in zip("xy", pa):
+                data[f"pressure_a{c}"] = xr.Variable(
+                    "pressure_particle", acc, {"long_name": f"{c} pressure acceleration -grad P / rho (+ anti-clumping)"
+                                               " = a - a_v - a_F, last half step", "units": "1 (scene units)"})
     if "spectrum_viscous_avg" in data:
         kk = np.arange(kmax + 1) / FORCING_K
         noise = n_side / NOISE_SPACINGS / FORCING_K  # k~ of 8.3 particle spacings, the thesis' noise band

@@ -53,24 +53,46 @@ def forced_power(runs):
     return fig
 
 
-def forced_energy(runs):
-    """Fig. 6.5: kinetic, elastic, forcing and viscous energies and the ledger's residual."""
-    fig, ax = new_figure(WIDE, 1, 2)
+EARLY_T = 3.0  # Fig. 6.5(a): the energies over 0 < t < 3
+
+
+def early_window(s, t_early=EARLY_T):
+    """(t1, t0) of Fig. 6.5(a)'s numbers: t1 = min(3, t_end), and the last third of it [t0, t1]."""
+    t1 = min(t_early, float(_t(s)[-1]))
+    return t1, t1 - t1 / 3.0
+
+
+def forced_energy(runs, t_early=EARLY_T):
+    """Fig. 6.5: (a) kinetic, elastic, forcing input E_F and viscous D over 0 < t < 3; (b) forcing in, viscous out
+    and the ledger's residual; (c) kinetic and elastic energy over the whole run."""
+    from matplotlib.lines import Line2D
+
+    fig, ax = new_figure((14.0, 4.2), 1, 3, layout="constrained")
     st = _styles(runs)
+    qty = (("kinetic_energy", "kinetic E", "-"), ("elastic_energy", "elastic", ":"),
+           ("forcing_energy", "forcing E_F", "--"), ("viscous_energy", "viscous D", "-."))
     for name, s in runs:
         t, c = _t(s), st[name]["color"]
-        ax[0, 0].plot(t, s["kinetic_energy"].values, color=c, label=f"{_label(name, s)}: kinetic")
-        ax[0, 0].plot(t, s["elastic_energy"].values, color=c, ls="--", lw=1, label="elastic")
+        early = t <= t_early + 1e-9
+        for var, _, ls in qty:
+            ax[0, 0].plot(t[early], np.asarray(s[var].values, float)[early], color=c, ls=ls)
+        ax[0, 2].plot(t, s["kinetic_energy"].values, color=c, label=f"{_label(name, s)}: kinetic")
+        ax[0, 2].plot(t, s["elastic_energy"].values, color=c, ls="--", lw=1, label="elastic")
         ax[0, 1].plot(t, s["forcing_energy"].values, color=c, label=f"{name}: forcing E_F")
         ax[0, 1].plot(t, s["viscous_energy"].values, color=c, ls="--", label=f"{name}: viscous D")
         ax[0, 1].plot(t, 100 * np.asarray(s["energy_residual"].values), color=c, ls=":", label=f"{name}: residual × 100")
-    ax[0, 0].axhline(L["ch6_E_steady"].value, color="0.4", ls=":", label=f"thesis E {L['ch6_E_steady']}")
-    ax[0, 0].plot([60.0], [L["ch6_E_t60"].value], "k*", ms=9, label=f"thesis E(60) {L['ch6_E_t60']}")
-    ax[0, 0].set(xlabel="t", ylabel="energy", title="(a) kinetic and elastic energy (cf. Fig. 6.5c)")
+    handles = [Line2D([], [], color="k", ls=ls, label=lab) for _, lab, ls in qty]
+    handles += [Line2D([], [], color=st[name]["color"], label=name) for name, _ in runs] if len(runs) > 1 else []
+    ax[0, 0].legend(handles=handles, loc="upper left", fontsize=7)
+    ax[0, 0].set(xlabel="t", ylabel="energy", xlim=(0, min(t_early, max(float(_t(s)[-1]) for _, s in runs))),
+                 title=f"(a) early times, 0 < t < {t_early:g} (cf. Fig. 6.5a)")
+    ax[0, 2].axhline(L["ch6_E_steady"].value, color="0.4", ls=":", label=f"thesis E {L['ch6_E_steady']}")
+    ax[0, 2].plot([60.0], [L["ch6_E_t60"].value], "k*", ms=9, label=f"thesis E(60) {L['ch6_E_t60']}")
+    ax[0, 2].set(xlabel="t", ylabel="energy", title="(c) kinetic and elastic energy (cf. Fig. 6.5c)")
     ax[0, 1].set(xlabel="t", ylabel="energy", title="(b) forcing in, viscous out (cf. Fig. 6.5b)")
-    lo, hi = ax[0, 0].get_ylim()
-    ax[0, 0].set_ylim(lo, hi + 0.6 * (hi - lo))  # room for the legend above the thesis' line
-    for a in ax[0]:
+    lo, hi = ax[0, 2].get_ylim()
+    ax[0, 2].set_ylim(lo, hi + 0.6 * (hi - lo))  # room for the legend above the thesis' line
+    for a in ax[0, 1:]:
         a.legend(loc="upper left", fontsize=7)
     return fig
 
@@ -96,18 +118,30 @@ def forced_angular_momentum(runs):
     return fig
 
 
-def forced_vorticity(summary, clip=10.0):
-    """Fig. 6.4: vorticity (clipped at +-clip as the thesis) of the main run at the field times."""
+SPEED_PANELS = 3  # Figs. 6.4 / 6.27 (g)-(i): |v| at the last three field times
+
+
+def forced_vorticity(summary, clip=10.0, speed_panels=SPEED_PANELS):
+    """Figs. 6.4 / 6.27: (a)-(f) vorticity (clipped at +-clip as the thesis) at the field times, and (g)-(i) the
+    particle speed |v| at the last `speed_panels` of them, on one colour scale."""
     times = np.asarray(summary["field_time"].values, float)
     n = times.size
     ncols = min(n, 3)
     nrows = int(np.ceil(n / ncols))
-    fig, ax = new_figure((3.2 * ncols, 3.0 * nrows), nrows, ncols)
+    speed = list(range(n))[-speed_panels:] if "field_speed" in summary else []
+    srows = int(np.ceil(len(speed) / ncols)) if speed else 0
+    fig, ax = new_figure((3.2 * ncols + 0.6, 3.0 * (nrows + srows)), nrows + srows, ncols, layout="constrained")
     npart = int(summary.attrs.get("n_side", 100)) ** 2
     size = max(0.3, 4000.0 / npart)
+    letters = iter("abcdefghijklmnopqrstuvwxyz")
+
+    def frame(a, title):
+        a.set(xlim=(-1, 1), ylim=(-1, 1), xticks=[], yticks=[], aspect="equal", title=title)
+        a.spines[:].set_visible(True)
+        a.grid(False)
+
     for i in range(nrows * ncols):
         a = ax[i // ncols, i % ncols]
-        a.set_aspect("equal")
         if i >= n:
             a.axis("off")
             continue
@@ -115,9 +149,21 @@ def forced_vorticity(summary, clip=10.0):
         ok = np.isfinite(x)
         sc = a.scatter(x[ok], y[ok], c=np.clip(w[ok], -clip, clip), s=size, cmap="RdBu_r", vmin=-clip, vmax=clip,
                        linewidths=0, rasterized=True)
-        a.set(xlim=(-1, 1), ylim=(-1, 1), title=f"t = {times[i]:.3g}", xticks=[], yticks=[])
-        a.grid(False)
-    fig.colorbar(sc, ax=ax.ravel().tolist(), shrink=0.8, label=f"ω (clipped at ±{clip:g})")
+        frame(a, f"({next(letters)}) ω, t = {times[i]:.3g}")
+    fig.colorbar(sc, ax=ax[:nrows].ravel().tolist(), shrink=0.8, label=f"vorticity ω (clipped at ±{clip:g})")
+    if speed:
+        sp = np.asarray(summary["field_speed"].values, float)[speed]
+        top = float(np.nanmax(sp)) if np.any(np.isfinite(sp)) else 1.0
+        for j, i in enumerate(speed):
+            a = ax[nrows + j // ncols, j % ncols]
+            x, y = (np.asarray(summary[k].values[i], float) for k in ("field_x", "field_y"))
+            ok = np.isfinite(x)
+            sc = a.scatter(x[ok], y[ok], c=sp[j][ok], s=size, cmap="viridis", vmin=0.0, vmax=top, linewidths=0,
+                           rasterized=True)
+            frame(a, f"({next(letters)}) |v|, t = {times[i]:.3g}")
+        for j in range(len(speed), srows * ncols):
+            ax[nrows + j // ncols, j % ncols].axis("off")
+        fig.colorbar(sc, ax=ax[nrows:].ravel().tolist(), shrink=0.8, label="speed |v| (scene units, box [−1, 1]²)")
     return fig
 
 
@@ -324,11 +370,58 @@ def forced_sweep(sweep, runs, clip=10.0):
     return fig
 
 
+# config keys that set what a run records, not its physics: runs differing only in these and reinit_every are the
+# with / without density smoothing pairs of Fig. 6.25
+RECORDING_KEYS = ("t_end", "snapshot_times", "n_snapshots", "snapshot_accelerations", "tracks_every", "tracks_start",
+                  "tracks_end", "tracks_particles", "diag_every", "checkpoint_interval", "max_steps")
+
+
+def _physics(s):
+    import yaml
+
+    cfg = dict(yaml.safe_load(s.attrs.get("config", "")) or {})
+    for k in RECORDING_KEYS:
+        cfg.pop(k, None)
+    return int(cfg.pop("reinit_every", 0) or 0), cfg
+
+
+def smoothing_pairs(runs):
+    """[((name, summary) without smoothing, (name, summary) with the Shepard re-initialisation)] of the runs whose
+    solver configs differ only by reinit_every (and what they record); each run in at most one pair."""
+    keyed = [(r, *_physics(r[1])) for r in runs]
+    pairs, used = [], set()
+    for r1, every1, cfg1 in keyed:
+        if not every1:
+            continue
+        for r0, every0, cfg0 in keyed:
+            if not every0 and r0[0] not in used and cfg0 == cfg1:
+                pairs.append((r0, r1))
+                used.add(r0[0])
+                break
+    return pairs
+
+
+def smoothing_difference(s0, s1):
+    """Largest |E_1(t) - E_0(t)| over the pair's common times (E_1 interpolated to run 0's times up to the earlier
+    end), relative to run 0's largest E there: dict(rel, t, t_common, e_max)."""
+    tc = min(float(_t(s0)[-1]), float(_t(s1)[-1]))
+    t = _t(s0)
+    keep = t <= tc + 1e-9
+    t, e0 = t[keep], np.asarray(s0["kinetic_energy"].values, float)[keep]
+    e1 = np.interp(t, _t(s1), np.asarray(s1["kinetic_energy"].values, float))
+    d = np.abs(e1 - e0)
+    k = int(np.argmax(d))
+    e_max = float(np.max(e0))
+    return {"rel": float(d[k]) / e_max if e_max > 0 else float("nan"), "t": float(t[k]), "t_common": tc,
+            "e_max": e_max}
+
+
 def forced_smoothing(runs):
     """Figs. 6.21-6.25: the energy budget of each run of the density-smoothing sweep (one panel each): kinetic,
     elastic, forcing input E_F, viscous dissipation D and the elastic energy the Shepard re-initialisation (6.3.4)
-    removed, S."""
-    fig, axes = panel_grid(len(runs))
+    removed, S; the last panel (Fig. 6.25) overlays the kinetic energy of the runs that differ only by the
+    smoothing (every run's when no such pair is in the sweep)."""
+    fig, axes = panel_grid(len(runs) + 1)
     for a, (name, s) in zip(axes, runs):
         t = np.asarray(s["time"].values, float)
         for var, label, style in (("kinetic_energy", "kinetic", "-"), ("elastic_energy", "elastic", "-"),
@@ -337,35 +430,139 @@ def forced_smoothing(runs):
             a.plot(t, s[var].values, ls=style, label=label)
         a.set(xlabel="t", ylabel="energy", title=name)
         a.legend(loc="upper left", fontsize=7)
+    a = axes[-1]
+    pairs = smoothing_pairs(runs)
+    st = variant_styles([str(i) for i in range(max(len(pairs), len(runs)))])
+    if pairs:
+        for i, ((n0, s0), (n1, s1)) in enumerate(pairs):
+            c = st[str(i)]["color"]
+            rel = smoothing_difference(s0, s1)["rel"]
+            a.plot(_t(s0), s0["kinetic_energy"].values, color=c, label=f"{n0}")
+            a.plot(_t(s1), s1["kinetic_energy"].values, color=c, ls="--", label=f"{n1} (max |ΔE| {100 * rel:.2g} %)")
+        title = "E without (solid) and with smoothing (dashed)"
+    else:
+        for i, (name, s) in enumerate(runs):
+            a.plot(_t(s), s["kinetic_energy"].values, color=st[str(i)]["color"], label=name)
+        title = "E of every run (no pair differs only by smoothing)"
+    a.set(xlabel="t", ylabel="kinetic energy E", title=f"(cf. Fig. 6.25) {title}")
+    a.legend(loc="upper left", fontsize=7)
     return fig
 
 
+REGION_SPACINGS = 12.0  # Fig. 6.9(b, c): width of the close-up in particle spacings
+CORE_SMOOTHING = 3.0  # the pressure averaged over this many spacings picks the low-pressure vortex core
+NEIGHBOUR_SPACINGS = 1.5  # neighbour pairs: closer than this many spacings (as analysis.forced's pressure jumps)
+
+
+def pressure_region(summary, spacings=REGION_SPACINGS, smooth=CORE_SMOOTHING):
+    """The close-up square of Fig. 6.9(b, c), `spacings` particle spacings wide (at most half the box), centred on
+    the lowest pressure averaged over `smooth` spacings among the particles far enough from the walls for the square
+    to fit (a low-pressure vortex core, Sec. 6.2.5), else on the box centre: dict(xc, yc, half, spacings, centre,
+    p_core, p_mean)."""
+    from scipy.spatial import cKDTree
+
+    x, y, p = (np.asarray(summary[k].values, float) for k in ("pressure_x", "pressure_y", "pressure_p"))
+    dp = float(summary.attrs["dp"])
+    half = min(0.5 * spacings * dp, 0.5)
+    pairs = cKDTree(np.c_[x, y]).query_pairs(smooth * dp, output_type="ndarray")
+    total, count = p.copy(), np.ones_like(p)
+    for i, j in ((0, 1), (1, 0)):
+        np.add.at(total, pairs[:, i], p[pairs[:, j]])
+        np.add.at(count, pairs[:, i], 1.0)
+    ps = total / count
+    fits = (np.abs(x) <= 1 - half - dp) & (np.abs(y) <= 1 - half - dp)
+    out = {"half": half, "spacings": 2 * half / dp, "p_mean": float(np.mean(p))}
+    if np.any(fits):
+        k = int(np.flatnonzero(fits)[np.argmin(ps[fits])])
+        out.update(xc=float(x[k]), yc=float(y[k]), centre="core", p_core=float(ps[k]))
+    else:
+        out.update(xc=0.0, yc=0.0, centre="box centre", p_core=float("nan"))
+    return out
+
+
+def _in_region(x, y, r):
+    return (np.abs(x - r["xc"]) <= r["half"]) & (np.abs(y - r["yc"]) <= r["half"])
+
+
+def pressure_acceleration_stats(summary, region=None):
+    """Numbers of Fig. 6.9(c) from the summary's pressure acceleration (pressure_ax, pressure_ay = a - a_v - a_F), or
+    None without it: RMS over the fluid and in the close-up, the forcing's RMS of the same half step, and between
+    neighbours (closer than 1.5 spacings) the median angle and the median relative difference of the magnitudes."""
+    from scipy.spatial import cKDTree
+
+    if "pressure_ax" not in summary:
+        return None
+    region = region or pressure_region(summary)
+    x, y, ax, ay = (np.asarray(summary[k].values, float) for k in ("pressure_x", "pressure_y", "pressure_ax",
+                                                                     "pressure_ay"))
+    mag = np.hypot(ax, ay)
+    sel = _in_region(x, y, region)
+    pairs = cKDTree(np.c_[x, y]).query_pairs(NEIGHBOUR_SPACINGS * float(summary.attrs["dp"]), output_type="ndarray")
+    i, j = pairs[:, 0], pairs[:, 1]
+    ok = (mag[i] > 0) & (mag[j] > 0)
+    i, j = i[ok], j[ok]
+    cos = np.clip((ax[i] * ax[j] + ay[i] * ay[j]) / (mag[i] * mag[j]), -1.0, 1.0)
+    rms_f = (float(np.sqrt(np.mean(np.asarray(summary["forcing_fx"].values) ** 2
+                                   + np.asarray(summary["forcing_fy"].values) ** 2)))
+             if "forcing_fx" in summary else float("nan"))
+    return {"rms": float(np.sqrt(np.mean(mag ** 2))), "rms_region": float(np.sqrt(np.mean(mag[sel] ** 2))),
+            "rms_forcing": rms_f, "n_region": int(np.count_nonzero(sel)), "pairs": int(i.size),
+            "median_angle": float(np.degrees(np.median(np.arccos(cos)))) if i.size else float("nan"),
+            "median_strength": float(np.median(np.abs(mag[i] - mag[j]) / (0.5 * (mag[i] + mag[j]))))
+            if i.size else float("nan")}
+
+
 def forced_pressure(summary):
-    """Figs. 6.9-6.10: (a) the pressure field at the summary's pressure time, (b) the pressure spectrum averaged
-    around the last spectrum time, with Jun's (2006) k^-7/3 below and k^-5 above the forcing scale."""
-    fig, ax = new_figure(WIDE, 1, 2)
-    fig.subplots_adjust(wspace=0.5)  # room for the colour bar between the panels
+    """Figs. 6.9-6.10: (a) the pressure field at the summary's pressure time with the close-up square (dashed),
+    (b) the close-up of the pressure, (c) the pressure acceleration -grad P / rho = a - a_v - a_F over the same
+    square (when the run stored its accelerations), (d) the pressure spectrum averaged around the last spectrum
+    time, with Jun's (2006) k^-7/3 below and k^-5 above the forcing scale."""
+    fig, ax = new_figure(PANEL_2x2, 2, 2, layout="constrained")
     a = ax[0, 0]
     x, y, p = (np.asarray(summary[k].values, float) for k in ("pressure_x", "pressure_y", "pressure_p"))
     npart = max(x.size, 1)
+    reg = pressure_region(summary)
+    xc, yc, hw = reg["xc"], reg["yc"], reg["half"]
     sc = a.scatter(x, y, c=p, s=max(0.3, 4000.0 / npart), cmap="viridis", linewidths=0, rasterized=True)
+    a.add_patch(Rectangle((xc - hw, yc - hw), 2 * hw, 2 * hw, fill=False, ec="r", ls="--", lw=1.2))
     a.set(xlim=(-1, 1), ylim=(-1, 1), xticks=[], yticks=[], aspect="equal",
           title=f"(a) pressure at t = {summary.attrs.get('pressure_time', float('nan')):g}")
     a.grid(False)
-    fig.colorbar(sc, ax=a, shrink=0.8, label="P")
+    fig.colorbar(sc, ax=a, shrink=0.85, label="P")
+    sel = _in_region(x, y, reg)
+    lim = dict(xlim=(xc - hw, xc + hw), ylim=(yc - hw, yc + hw), aspect="equal", xlabel="x", ylabel="y")
+    dot = (0.75 * 220.0 / reg["spacings"]) ** 2  # marker area (pt²) of about 3/4 of a spacing on a ~3 in panel
     b = ax[0, 1]
+    sc = b.scatter(x[sel], y[sel], c=p[sel], s=dot, cmap="viridis", linewidths=0)
+    b.set(**lim, title=f"(b) close-up, {reg['spacings']:.3g} Δp wide (dashed in a)")
+    b.grid(False)
+    fig.colorbar(sc, ax=b, shrink=0.85, label="P (close-up scale)")
+    c = ax[1, 0]
+    c.set(**lim)
+    c.set_title("(c) pressure acceleration −∇P/ρ", loc="left")
+    if "pressure_ax" in summary:
+        pax, pay = (np.asarray(summary[k].values, float)[sel] for k in ("pressure_ax", "pressure_ay"))
+        q = c.quiver(x[sel], y[sel], pax, pay, angles="xy", color="0.15", width=0.005)
+        rms = float(np.sqrt(np.mean(pax ** 2 + pay ** 2))) if pax.size else 1.0
+        c.quiverkey(q, 0.97, 1.04, rms, f"RMS {rms:.3g}", labelpos="W", coordinates="axes",
+                    fontproperties={"size": 7.5})
+    else:
+        c.text(0.5, 0.5, "no accelerations stored in this run\n(snapshot_accelerations: false)", ha="center",
+               va="center", transform=c.transAxes)
+    c.grid(False)
+    d = ax[1, 1]
     kt = np.asarray(summary["k"].values, float) / FORCING_K
     ps = np.asarray(summary["spectrum_pressure_avg"].values[-1], float)
     t = float(summary["spectrum_time"].values[-1])
-    b.loglog(kt[1:], ps[1:], label=f"|F[P]| around t = {t:g}")
+    d.loglog(kt[1:], ps[1:], label=f"|F[P]| around t = {t:g}")
     y1 = ps[FORCING_K] if ps[FORCING_K] > 0 else np.nanmax(ps)
-    _power_line(b, 0.125, 1.0, y1 * 8 ** (7 / 3), -7 / 3, kt[-1], color="k", ls="--", lw=1, label="k^−7/3 (Jun 2006)")
-    _power_line(b, 1.0, 8.0, y1, -5.0, kt[-1], color="k", ls="-.", lw=1, label="k^−5 (Jun 2006)")
+    _power_line(d, 0.125, 1.0, y1 * 8 ** (7 / 3), -7 / 3, kt[-1], color="k", ls="--", lw=1, label="k^−7/3 (Jun 2006)")
+    _power_line(d, 1.0, 8.0, y1, -5.0, kt[-1], color="k", ls="-.", lw=1, label="k^−5 (Jun 2006)")
     if kt[-1] >= L["ch6_P_rise"].value:
-        b.axvline(L["ch6_P_rise"].value, color="0.6", ls=":", label=f"thesis rise above {L['ch6_P_rise']}")
-    b.set(xlabel="k̃ = k/8", ylabel="|F[P − ⟨P⟩]| (shell mean)", title="(b) pressure spectrum (cf. Fig. 6.10)")
-    _k_ticks(b, kt[-1])
-    b.legend(loc="lower left", fontsize=7)
+        d.axvline(L["ch6_P_rise"].value, color="0.6", ls=":", label=f"thesis rise above {L['ch6_P_rise']}")
+    d.set(xlabel="k̃ = k/8", ylabel="|F[P − ⟨P⟩]| (shell mean)", title="(d) pressure spectrum (cf. Fig. 6.10)")
+    _k_ticks(d, kt[-1])
+    d.legend(loc="best", fontsize=7)
     return fig
 
 

@@ -61,11 +61,40 @@ def forced_power(runs):
             "significant', with a steady mean). " + forcing_power_bound_text(main))
 
 
+def early_energy_text(runs):
+    """Fig. 6.5(a): each run's energies at t1 = min(3, t_end) and the shares of the forcing input over the last
+    third of [0, t1] that went to viscosity and to kinetic energy."""
+    import numpy as np
+
+    from ..forced_figures import EARLY_T, early_window
+
+    parts = [f"(a) 0 < t < {EARLY_T:g}: thesis: at first all the forcing energy becomes kinetic energy; once the "
+             f"particles move and viscous stresses grow the kinetic energy's rise slows and most of the forcing power "
+             f"is dissipated by the viscous term."]
+    for name, s in runs:
+        t1, t0 = early_window(s)
+        t = np.asarray(s["time"].values, float)
+        at = {v: [float(np.interp(x, t, np.asarray(s[v].values, float))) for x in (t0, t1)]
+              for v in ("kinetic_energy", "elastic_energy", "forcing_energy", "viscous_energy")}
+        d_in = at["forcing_energy"][1] - at["forcing_energy"][0]
+        share = {v: (at[v][1] - at[v][0]) / d_in if d_in else float("nan")
+                 for v in ("viscous_energy", "kinetic_energy")}
+        parts.append(f"{name} at t = {t1:.3g}: E = {_f(at['kinetic_energy'][1])}, elastic "
+                     f"{_f(at['elastic_energy'][1])}, E_F = {_f(at['forcing_energy'][1])}, D = {_f(at['viscous_energy'][1])}; over {t0:.3g} < t < "
+                     f"{t1:.3g}, {100 * share['viscous_energy']:.0f} % of the forcing input went to viscosity and "
+                     f"{100 * share['kinetic_energy']:.0f} % to kinetic energy"
+                     + (f" (the run ends before t = {EARLY_T:g})." if t1 < EARLY_T else "."))
+    return " ".join(parts)
+
+
 def forced_energy(runs):
     main = runs[0][1].attrs
-    parts = [f"Energy budget (cf. Fig. 6.5). The thesis' main run has E(60) {L['ch6_E_t60']}, levels off at E "
+    parts = [f"Energy budget (cf. Fig. 6.5): (a) kinetic, elastic, forcing input E_F and viscous loss D at early "
+             f"times, (b) E_F and D with the ledger's residual × 100 over the whole run, (c) kinetic and elastic energy. "
+             f"The thesis' main run has E(60) {L['ch6_E_t60']}, levels off at E "
              f"{L['ch6_E_steady']} (Molenaar et al.'s pseudo-spectral runs: E = {L['molenaar_E']}), an elastic energy "
              f"{L['ch6_elastic']} and loses {L['ch6_energy_loss']}."]
+    parts.append(early_energy_text(runs))
     for name, s in runs:
         a = s.attrs
         parts.append(f"{name}: E({float(a['t_end']):g}) = {_f(a['kinetic_energy_end'])}, mean elastic energy over the "
@@ -91,11 +120,31 @@ def forced_angular_momentum(runs):
             f"{L['molenaar_L']}. Ours at t = {float(a.attrs['t_end']):g}: L̃ = {late:.2f} (thesis normalisation).")
 
 
+def speed_text(s):
+    """The |v| panels (Figs. 6.4 / 6.27 g-i): RMS and largest speed at each, and the thesis' v_rms of its steady
+    E, sqrt(2 E / M)."""
+    import numpy as np
+
+    from ..forced_figures import SPEED_PANELS
+
+    if "field_speed" not in s:
+        return ""
+    times = np.asarray(s["field_time"].values, float)
+    idx = list(range(times.size))[-SPEED_PANELS:]
+    sp = np.asarray(s["field_speed"].values, float)[idx]
+    ours = ", ".join(f"{math.sqrt(np.nanmean(v ** 2)):.3g} (largest {np.nanmax(v):.3g}) at t = {times[i]:.3g}"
+                     for i, v in zip(idx, sp))
+    v_thesis = math.sqrt(2 * L["ch6_E_steady"].value / float(s.attrs["fluid_mass"]))
+    return (f" The last row is the particle speed |v| on one colour scale; ours: RMS |v| {ours}; the thesis' steady "
+            f"E {L['ch6_E_steady'].value:g} is v_rms = {v_thesis:.2g}.")
+
+
 def forced_vorticity(main):
     return ("Vorticity of the main run, clipped at ±10 as the thesis' Fig. 6.4, at the snapshot nearest each figure "
-            "time. Thesis: eddies grow over 0–30 and level off; three to four rotating sections over 30–70; one large "
-            "velocity structure from t ≈ 65–70; no monopole (Molenaar et al.: a monopole by t ≈ 10). "
-            + forced_reduction(main))
+            "time. Thesis: eddies grow over 0–30 and level off; three to four rotating sections over 30–70, seen in "
+            "the speed |v| of its panels (g)–(i) more than in ω; one large velocity structure from t ≈ 65–70, ½ × ½ "
+            "of the box growing to ⅔ × ⅔ by t ≈ 100; no monopole (Molenaar et al.: a monopole by t ≈ 10)."
+            + speed_text(main) + " " + forced_reduction(main))
 
 
 def forced_spectra(main):
@@ -275,13 +324,13 @@ def forced_sweep(sweep, runs):
             text += f", ν_eff/ν = {_f(s.attrs.get('nu_eff_over_nu'), '.3g')} ({s.attrs.get('kernel', '?')})"
             text += _kernel_ratio(s, runs)
         if sweep == "smoothing_length":
-            rho = s["mean_density"].values
-            text += f", ⟨ρ⟩ {float(rho[0]):.6g} → {float(rho[-1]):.6g}"
+            text += density_drift_text(s)
         ours.append(text)
-    why = (" In a closed box ⟨ρ⟩ would stay put; the continuity density follows the kernel sum particle by particle, "
-           "and the mean kernel sum rises as the flow disorders the starting lattice, so the rise measures disorder "
-           "at the particle scale, not mass: it saturates within a few time units, does not depend on Δt, and "
-           "falls as n grows."
+    why = (" In a closed box of fixed mass and area ⟨ρ⟩ would stay put if the continuity density kept the volume; it "
+           "follows instead the kernel sum (2.5.3) of the particles' positions, whose mean rises as the flow "
+           "disorders the starting lattice (a disordered set has a larger mean kernel sum than a lattice), so the "
+           "rise measures disorder at the particle scale, not mass. The kernel sum above is computed at the "
+           "snapshot positions (analysis.forced.mean_kernel_sum)."
            if sweep == "smoothing_length" else "")
     return (f"{SWEEP_THESIS[sweep]()} Ours, each run to its own end, compared at t = {tc:g}: " + "; ".join(ours)
             + (("." + why) if why else "")
@@ -291,6 +340,40 @@ def forced_sweep(sweep, runs):
                if sweep != "smoothing_length" and any("spectrum_viscous" in s for _, s in runs) else "")
             + ". The bottom row is each run's vorticity (clipped at ±10) at its field time nearest that time (cf. "
               "Figs. 6.14, 6.18; the field times are forced.figure_times and each run's end).")
+
+
+def density_drift_text(s):
+    """A run's rise of the mean continuity density beside the rise of the mean kernel sum of the same positions,
+    and what of the rise was there by t = 5 (saturation)."""
+    import numpy as np
+
+    rho, t = np.asarray(s["mean_density"].values, float), np.asarray(s["time"].values, float)
+    text = f", ⟨ρ⟩ {rho[0]:.6g} → {rho[-1]:.6g} ({100 * (rho[-1] / rho[0] - 1):+.2f} %"
+    if t[-1] > 5.0 and rho[-1] != rho[0]:
+        text += f"; {100 * (np.interp(5.0, t, rho) - rho[0]) / (rho[-1] - rho[0]):.0f} % of it by t = 5"
+    text += ")"
+    if "kernel_sum_rise" in s.attrs:
+        text += (f", the mean kernel sum of its snapshot positions {100 * float(s.attrs['kernel_sum_rise']):+.2f} % "
+                 f"(continuity density at the same snapshots {100 * float(s.attrs['continuity_density_rise']):+.2f} %)")
+    return text
+
+
+def smoothing_overlay_text(runs):
+    """Fig. 6.25: the largest kinetic-energy difference of each run pair that differs only by the smoothing."""
+    from ..forced_figures import smoothing_difference, smoothing_pairs
+
+    text = ("The last panel overlays the kinetic energy with and without smoothing (cf. Fig. 6.25); thesis (300², "
+            "none against every 50 steps): the differences are minor, 'the addition of density smoothing does not "
+            "change the simulation significantly', and the spectra agree.")
+    pairs = smoothing_pairs(runs)
+    if not pairs:
+        return text + " No two runs of this sweep differ only by the smoothing, so it shows every run's E."
+    ours = []
+    for (n0, s0), (n1, s1) in pairs:
+        d = smoothing_difference(s0, s1)
+        ours.append(f"{n1} against {n0}: the largest |ΔE| over 0 ≤ t ≤ {d['t_common']:g} is {100 * d['rel']:.2g} % of "
+                    f"{n0}'s largest E ({d['e_max']:.3g}), at t = {d['t']:.3g}")
+    return text + " Ours: " + "; ".join(ours) + "."
 
 
 def forced_smoothing(runs):
@@ -309,6 +392,7 @@ def forced_smoothing(runs):
         parts.append(f"{name}: max E = {float(s['kinetic_energy'].max()):.3g}; of the input E_F = {ef:.3g} by "
                      f"t = {float(s.attrs['t_end']):g}, {100 * share['D']:.0f} % went to viscosity, "
                      f"{100 * share['S']:.0f} % to smoothing, {100 * share['E']:.0f} % is kinetic.")
+    parts.append(smoothing_overlay_text(runs))
     literal = [(name, float(s["kinetic_energy"].max())) for name, s in runs if forcing_reading(s.attrs) == "literal"]
     if literal:
         parts.append(f"Deviation: {', '.join(n for n, _ in literal)} take the forcing as printed (forcing_length: "
@@ -326,12 +410,41 @@ def forced_periodic(runs, which):
     a = per.attrs
     if which == "vorticity":
         return (f"Vorticity of the periodic box (cf. Fig. 6.27), clipped at ±10: thesis: eddies grow to t ≈ 15 and "
-                f"level off at t ≈ 30, elongated 'grain', a dipole from t ≈ 70, formed by t ≈ 100. Ours runs to "
-                f"t = {float(a['t_end']):g} at {int(a['n_side'])}².")
+                f"level off at t ≈ 30, elongated 'grain', a dipole from t ≈ 70 (like-signed eddies gathering and "
+                f"large roughly circular structures in the speed |v| of its panels (g)–(i)), formed by t ≈ 100. Ours "
+                f"runs to t = {float(a['t_end']):g} at {int(a['n_side'])}²." + speed_text(per))
     return (f"Kinetic-energy spectra of the periodic box (cf. Fig. 6.29; no window): thesis: k⁻³ by t = 6.6, "
             f"k^−5/3 below k̃ = 1 by t = 202, no condensation into k = 1; r = {L['ch6_r_periodic']}. Ours: r = "
             f"{_f(a.get('cascade_r'))} over {_f(a.get('cascade_t0'), 'g')} < t < {_f(a.get('cascade_t1'), 'g')}. "
             + forced_spectra(per).split(". ", 1)[1])
+
+
+def pressure_closeup_text(main):
+    """Fig. 6.9(b, c): the close-up square and the pressure acceleration's numbers (forced_figures)."""
+    import yaml
+
+    from ..forced_figures import CORE_SMOOTHING, NEIGHBOUR_SPACINGS, pressure_acceleration_stats, pressure_region
+
+    r = pressure_region(main)
+    where = (f"centred on ({r['xc']:.2f}, {r['yc']:.2f}), the lowest pressure averaged over {CORE_SMOOTHING:g} Δp "
+             f"({r['p_core']:.3g} against the mean {r['p_mean']:.3g}), where a low-pressure vortex core would sit"
+             if r["centre"] == "core" else "centred on the box centre (no square of that width fits off the walls)")
+    text = (f" (b) Close-up of the pressure in the dashed square, {r['spacings']:.3g} Δp wide, {where}; thesis: the "
+            f"pressure is quite variable between close particles. (c) The SPH pressure acceleration −∇P/ρ (Section "
+            f"2.5.2) over the same square; thesis: the noisy pressure gives a large variation in the direction and strength of "
+            f"−∇P/ρ between neighbours, likely behind the velocity fluctuations of the spectra.")
+    st = pressure_acceleration_stats(main, r)
+    if st is None:
+        return text + " This run stored no accelerations (snapshot_accelerations: false), so (c) is empty."
+    cfg = yaml.safe_load(main.attrs.get("config", "")) or {}
+    clump = float(cfg.get("anticlump", 0.0) or 0.0)
+    return text + (f" Ours is a − a_v − a_F of the snapshot's last half step (the stored total, viscous and forcing "
+                   f"accelerations)" + (f", which includes the anti-clumping term (anticlump = {clump:g})" if clump
+                                        else "; the run has no anti-clumping term") +
+                   f": RMS |∇P/ρ| = {st['rms']:.3g} over the fluid and {st['rms_region']:.3g} in the square, against "
+                   f"RMS |F| = {_f(st['rms_forcing'])} of the forcing; neighbours closer than "
+                   f"{NEIGHBOUR_SPACINGS:g} Δp differ in direction by a median {st['median_angle']:.0f}° (0° for a smooth field, 90° for an "
+                   f"uncorrelated one) and in magnitude by a median {100 * st['median_strength']:.0f} % of their mean.")
 
 
 def forced_pressure(main):
@@ -340,10 +453,11 @@ def forced_pressure(main):
     return (f"(a) The pressure field at t = {_f(a.get('pressure_time'), 'g')} (thesis Fig. 6.9 at t = 37.7: low-pressure "
             f"vortex cores and small-scale fluctuations, {L['ch6_P_jump']}); ours: 95 % of the neighbour pairs "
             f"(closer than 1.5 Δp) differ by less than {_f(a.get('pressure_jump_p95'), '.3g')}, and "
-            f"{100 * float(a.get('pressure_jump_above_1000', float('nan'))):.2g} % by more than 1000. (b) The pressure "
-            f"spectrum, the shell mean of |F[P − ⟨P⟩]| (Hann window in the walled box), averaged as the late energy "
-            f"spectrum; thesis (Fig. 6.10): near k^−7/3 and k^−5 (Jun 2006) around the forcing, a rise above "
-            f"{L['ch6_P_rise']}, which at {n}² is k̃ = {n / 10.7 / 8:.2g}."
+            f"{100 * float(a.get('pressure_jump_above_1000', float('nan'))):.2g} % by more than 1000."
+            + pressure_closeup_text(main) +
+            f" (d) The pressure spectrum, the shell mean of |F[P − ⟨P⟩]| (Hann window in the walled box), averaged as "
+            f"the late energy spectrum; thesis (Fig. 6.10): near k^−7/3 and k^−5 (Jun 2006) around the forcing, a rise "
+            f"above {L['ch6_P_rise']}, which at {n}² is k̃ = {n / 10.7 / 8:.2g}."
             + (f" Ours: slope {_f(a['slope_pressure_cascade'], '.2f')} over 1 ≤ k̃ ≤ "
                f"{max(float(a['slope_noise_k_tilde']), 2.0):.2g} and {_f(a['slope_pressure_noise'], '.2f')} above."
                if "slope_pressure_cascade" in a else ""))

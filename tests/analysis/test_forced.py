@@ -343,3 +343,31 @@ def test_spectrum_slopes_of_a_random_phase_field_relate_the_two_estimators():
     assert -3.4 < s["slope_E_thesis_range"] < -2.7
     assert s["slope_literal_thesis_range"] > s["slope_E_thesis_range"] + 0.5
     assert abs(s["slope_E_from_literal"] - s["slope_E_thesis_range"]) < 0.5
+
+
+def test_mean_kernel_sum_is_the_solvers_summation_density_and_rises_with_disorder():
+    """mean_kernel_sum reproduces the solver's own (2.5.3) sum on a periodic box and on a walled one (wall particles
+    as neighbours), and a jittered lattice has a larger mean kernel sum than the ordered one (the closed box's rise
+    of <rho> as the flow disorders the lattice)."""
+    import solver
+    from analysis.forced import mean_kernel_sum
+    rng = np.random.default_rng(1)
+    means = []
+    for jitter in (0.0, 0.2):
+        sim = solver.build("forced_box", {"n": 24, "boundary": "periodic", "checkpoint_interval": 0})
+        n = sim.n_real
+        sim.x[:n] += jitter * rng.uniform(-1, 1, n) * sim.setup.dp
+        sim.y[:n] += jitter * rng.uniform(-1, 1, n) * sim.setup.dp
+        sim._prepare_pairs()
+        sim._summation_density(False)
+        ours = mean_kernel_sum(sim.x[:n], sim.y[:n], sim.m[:n], sim.h, "wendland_c2", period=(2.0, 2.0),
+                               origin=(-1.0, -1.0))
+        assert ours == pytest.approx(float(np.mean(sim.rho[:n])), rel=1e-12)
+        means.append(ours)
+    assert means[1] > means[0] * 1.001
+    w = solver.build("forced_box", {"n": 24, "checkpoint_interval": 0})
+    n = w.n_real
+    w._summation_density(False)
+    kind = w.kind[:n]
+    assert mean_kernel_sum(w.x[:n], w.y[:n], w.m[:n], w.h, "wendland_c2", kind=kind) == pytest.approx(
+        float(np.mean(w.rho[:n][kind == 0])), rel=1e-12)

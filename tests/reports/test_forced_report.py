@@ -204,3 +204,125 @@ def test_spectrum_caption_sets_both_estimators_slopes_beside_the_thesis(summarie
     assert f"{fc._f(a['slope_E_thesis_range'], '.2f')} in E(k)" in text and "about -5.8 in E(k)" in text
     assert f"{fc._f(a['slope_pressure_noise'], '.2f')} above" in fc.forced_pressure(main)
     assert f"{fc._f(a['slope_E_noise'], '.2f')} in E(k)." in text
+
+
+def test_variable_h_caption_sets_the_density_rise_beside_the_kernel_sums(summaries):
+    s = summaries[0][1]
+    text = fc.density_drift_text(s)
+    rho = s["mean_density"].values
+    assert f"({100 * (rho[-1] / rho[0] - 1):+.2f} %" in text
+    assert f"{100 * float(s.attrs['kernel_sum_rise']):+.2f} %" in text
+    k = s["density_check_kernel_sum"].values
+    assert float(s.attrs["kernel_sum_rise"]) == pytest.approx(k[-1] / k[0] - 1)
+
+
+def _titles(fig):
+    return [a.get_title() or a.get_title(loc="left") for a in fig.axes]
+
+
+def test_vorticity_figures_carry_a_speed_row_with_its_colour_bar(summaries):
+    """Figs. 6.4 / 6.27 (g)-(i): a |v| panel per field time (up to three) below the ω panels, for the walled and
+    the periodic run, with a labelled colour bar; the caption gives the RMS speed of the stored field."""
+    for s in (summaries[0][1], summaries[1][1]):
+        n = s.sizes["field"]
+        titles = _titles(ff.forced_vorticity(s))
+        assert sum(t.startswith("(") and "ω" in t for t in titles) == n
+        assert [t for t in titles if "|v|" in t] == [f"({'abcd'[n + i]}) |v|, t = {ft:.3g}"
+                                                     for i, ft in enumerate(s["field_time"].values[-3:])]
+    fig = ff.forced_vorticity(summaries[0][1])
+    assert any("speed |v|" in a.get_ylabel() for a in fig.axes) and any("ω" in a.get_ylabel() for a in fig.axes)
+    bare = ff.forced_vorticity(summaries[0][1].drop_vars("field_speed"))
+    assert not any("|v|" in t for t in _titles(bare))
+    sp = np.asarray(summaries[0][1]["field_speed"].values[-1], float)
+    assert f"{math.sqrt(np.nanmean(sp ** 2)):.3g} (largest {np.nanmax(sp):.3g})" in fc.forced_vorticity(summaries[0][1])
+    assert "|v|" in fc.forced_periodic([(n, s) for n, s, _, _ in summaries], "vorticity")
+
+
+def test_energy_figure_has_the_early_panel_and_its_caption_numbers(summaries):
+    """Fig. 6.5(a): the four energies up to t_early only; the caption's E at min(3, t_end) is the series'."""
+    runs = [(n, s) for n, s, _, _ in summaries]
+    fig = ff.forced_energy(runs, t_early=0.2)
+    assert len(fig.axes) == 3 and _titles(fig)[0].startswith("(a) early times, 0 < t < 0.2")
+    lines = fig.axes[0].get_lines()
+    assert len(lines) == 4 * len(runs) and all(np.max(ln.get_xdata()) <= 0.2 + 1e-9 for ln in lines)
+    assert max(np.max(ln.get_xdata()) for ln in fig.axes[1].get_lines()) == pytest.approx(0.4)
+    main = summaries[0][1]
+    text = fc.forced_energy(runs)
+    assert f"main at t = 0.4: E = {fc._f(main['kinetic_energy'].values[-1])}" in text
+    assert "(the run ends before t = 3)" in text and "most of the forcing power" in text
+
+
+def test_pressure_acceleration_is_the_run_files_a_minus_viscous_minus_forcing(summaries):
+    """Fig. 6.9(c): pressure_ax, pressure_ay of the summary are a - a_v - a_F of the fluid at the pressure
+    snapshot of the run file; a run without accelerations stores none."""
+    _, s, path, _ = summaries[0]
+    ds = load_nc(path)
+    i = int(np.argmin(np.abs(ds["snapshot_time"].values - s.attrs["pressure_time"])))
+    fluid = np.asarray(ds["kind"].values) == 0
+    for c in "xy":
+        a, av, af = (np.asarray(ds[f"{k}{c}"].values[i], float)[fluid] for k in ("a", "av", "af"))
+        np.testing.assert_allclose(s[f"pressure_a{c}"].values, a - av - af, rtol=1e-12, atol=1e-12)
+        assert not np.allclose(s[f"pressure_a{c}"].values, a)  # the forcing was taken off
+    assert "pressure_ax" not in summaries[1][1]
+
+
+def test_pressure_figure_has_the_close_up_and_the_arrow_plot(summaries, tmp_path):
+    """Fig. 6.9(b, c): the dashed square on (a) is the close-up's region, (c) is a quiver of the stored pressure
+    acceleration over it with the caption's RMS; a run without accelerations still plots and says so."""
+    from matplotlib.patches import Rectangle
+    from matplotlib.quiver import Quiver
+
+    main = summaries[0][1]
+    fig = ff.forced_pressure(main)
+    titles = _titles(fig)
+    assert any(t.startswith("(b) close-up") for t in titles) and any(t.startswith("(c) pressure acc") for t in titles)
+    assert any(t.startswith("(d) pressure spectrum") for t in titles)
+    r = ff.pressure_region(main)
+    sq = [p for p in fig.axes[0].patches if isinstance(p, Rectangle) and p.get_linestyle() == "--"]
+    assert len(sq) == 1 and sq[0].get_x() == pytest.approx(r["xc"] - r["half"])
+    assert fig.axes[0].get_xlim() == (-1, 1) and abs(r["xc"]) + r["half"] <= 1 and abs(r["yc"]) + r["half"] <= 1
+    c = next(a for a in fig.axes if a.get_title(loc="left").startswith("(c)"))
+    assert any(isinstance(q, Quiver) for q in c.collections)
+    ax, ay = (np.asarray(main[k].values, float) for k in ("pressure_ax", "pressure_ay"))
+    text = fc.forced_pressure(main)
+    assert f"RMS |∇P/ρ| = {math.sqrt(np.mean(ax ** 2 + ay ** 2)):.3g} over the fluid" in text
+    assert f"RMS |F| = {math.sqrt(main.attrs['forcing_field_mean_square']):.3g}" in text
+    assert f"{r['spacings']:.3g} Δp wide" in text
+    flat = summaries[1][1]
+    fig = ff.forced_pressure(flat)
+    c = next(a for a in fig.axes if a.get_title(loc="left").startswith("(c)"))
+    assert "no accelerations" in c.texts[0].get_text() and not any(isinstance(q, Quiver) for q in c.collections)
+    assert save_figure(fig, tmp_path / "p.png").stat().st_size > 2000
+    assert "so (c) is empty" in fc.forced_pressure(flat)
+
+
+def test_smoothing_overlay_pairs_the_runs_that_differ_only_by_smoothing(summaries):
+    """Fig. 6.25: a copy of the main run with reinit_every set (and other recording keys) pairs with it, one that
+    also changes nu does not; the caption's largest |dE| / max E is the data's."""
+    import yaml
+
+    runs = [(n, s) for n, s, _, _ in summaries]
+    main = summaries[0][1]
+    cfg = yaml.safe_load(main.attrs["config"])
+    smooth = main.copy()
+    smooth.attrs["config"] = yaml.safe_dump({**cfg, "reinit_every": 5, "snapshot_accelerations": False,
+                                             "tracks_every": 0, "t_end": 0.3})
+    t = np.asarray(main["time"].values, float)
+    e0 = np.asarray(main["kinetic_energy"].values, float)
+    smooth["kinetic_energy"] = ("time", e0 * (1 + 0.3 * t / t[-1]))
+    other = smooth.copy()
+    other.attrs["config"] = yaml.safe_dump({**cfg, "reinit_every": 5, "nu": 1e-3})
+    sweep = runs + [("smooth", smooth), ("other", other)]
+    pairs = ff.smoothing_pairs(sweep)
+    assert [(a[0], b[0]) for a, b in pairs] == [("main", "smooth")]
+    rel = np.max(0.3 * t / t[-1] * e0) / np.max(e0)
+    text = fc.forced_smoothing(sweep)
+    assert f"smooth against main: the largest |ΔE| over 0 ≤ t ≤ 0.4 is {100 * rel:.2g} % of main's largest E" in text
+    fig = ff.forced_smoothing(sweep)
+    assert len(fig.axes) == len(sweep) + 1 + (len(sweep) + 1) % 2  # the spare of the 2-column grid is off
+    last = fig.axes[len(sweep)]
+    assert "Fig. 6.25" in last.get_title() and len(last.get_lines()) == 2
+    assert f"{100 * rel:.2g} %" in last.get_lines()[1].get_label()
+    alone = ff.forced_smoothing(runs)
+    assert "no pair" in alone.axes[len(runs)].get_title() and len(alone.axes[len(runs)].get_lines()) == len(runs)
+    assert "No two runs of this sweep differ only by the smoothing" in fc.forced_smoothing(runs)
