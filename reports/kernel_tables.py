@@ -9,7 +9,7 @@ import pandas as pd
 from analysis.clumping import clumping_prediction
 from analysis.literature import LITERATURE as L
 
-from .forced_tables import _pm, thesis_own_nu_eff
+from .forced_tables import _pm, thesis_own_nu_eff, uncertainty_verdict
 
 
 def thesis_clumping(a):
@@ -52,7 +52,8 @@ def thesis_nu_ratio(a):
 
 # shorter column names for the HTML table (the CSV keeps the long ones)
 HEADERS = {"q0 (spline point)": "q0", "mean R_ρ, q < 0.25": "R_ρ, q < 0.25", "close pairs (nn < 0.5 Δp)": "nn < 0.5 Δp",
-           "ν_eff ÷ Wendland C2": "ν_eff ÷ C2", "thesis ν_eff ÷ Wendland C2": "thesis ÷ C2",
+           "ν_eff ÷ Wendland C2": "ν_eff ÷ C2", "ν_eff ÷ Wendland C2 s.e.": "s.e.",
+           "thesis ν_eff ÷ Wendland C2": "thesis ÷ C2", "verdict, ratio vs the thesis'": "verdict",
            "ns per particle-step": "ns / particle-step", "step cost ÷ Wendland C2": "step ÷ C2",
            "cost per unit time ÷ Wendland C2": "per unit time ÷ C2"}
 
@@ -63,12 +64,18 @@ def kernels_table(runs, cost):
     base = cost.get("baseline")
     ref = next((s for n, _, _, s, _ in runs if n == base), None)
     ref_nu = float(ref.attrs["nu_eff_mean"]) if ref is not None else math.nan
+    ref_rel = float(ref.attrs.get("nu_eff_se", math.nan)) / ref_nu if ref is not None and ref_nu > 0 else math.nan
     out = []
     for name, label, c, s, path in runs:
         a, sa = c.attrs, s.attrs
         th = thesis_nu_ratio(a)
         cr = cost.get("runs", {}).get(name, {})
         nu = float(sa.get("nu_eff_over_nu", math.nan))
+        ratio = float(sa.get("nu_eff_mean", math.nan)) / ref_nu if ref_nu > 0 else math.nan
+        # the s.e. of the ratio: both runs' block errors (analysis.forced.block_nu_eff), relative, in quadrature
+        ratio_se = abs(ratio) * math.hypot(float(sa.get("nu_eff_se", math.nan)) / float(sa["nu_eff_mean"]), ref_rel) \
+            if float(sa.get("nu_eff_mean", 0.0) or 0.0) else math.nan
+        thesis_ratio = thesis_nu_eff_over_wendland(th) if th is not None else math.nan
         out.append({
             "run": name, "label": label,
             "q0 (spline point)": float(a["q0"]) if a["kernel"] == "generalised_cubic" else
@@ -85,8 +92,11 @@ def kernels_table(runs, cost):
             "thesis ν_eff/ν": th.text if th is not None else "–",
             "ν_eff": _pm(float(sa.get("nu_eff_mean", math.nan)), float(sa.get("nu_eff_std", math.nan))),
             "thesis ν_eff": f"{th.value * float(sa['nu']):.3g} (ν = {float(sa['nu']):g})" if th is not None else "–",
-            "ν_eff ÷ Wendland C2": float(sa.get("nu_eff_mean", math.nan)) / ref_nu if ref_nu > 0 else math.nan,
-            "thesis ν_eff ÷ Wendland C2": thesis_nu_eff_over_wendland(th) if th is not None else math.nan,
+            "ν_eff ÷ Wendland C2": ratio,
+            "ν_eff ÷ Wendland C2 s.e.": ratio_se,
+            "thesis ν_eff ÷ Wendland C2": thesis_ratio,
+            "verdict, ratio vs the thesis'": (uncertainty_verdict(ratio, ratio_se, thesis_ratio)
+                                              if name != base else "– (the reference)"),
             "ns per particle-step": float(cr.get("ns_per_particle_step", math.nan)),
             "step cost ÷ Wendland C2": float(cr.get("ratio", math.nan)),
             "cost per unit time ÷ Wendland C2": float(cr.get("time_ratio", math.nan)),

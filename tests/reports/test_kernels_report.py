@@ -83,6 +83,13 @@ def test_table_puts_the_thesis_beside_ours(runs):
     ours = runs["cubic_noac"][3].attrs["nu_eff_mean"] / runs["wendland"][3].attrs["nu_eff_mean"]
     assert df.loc["cubic_noac", "ν_eff ÷ Wendland C2"] == pytest.approx(ours)
     assert df.loc["wendland", "ν_eff ÷ Wendland C2"] == pytest.approx(1.0)
+    # the ratio's s.e.: both runs' block errors, relative, in quadrature; the verdict uses it
+    c, w = runs["cubic_noac"][3].attrs, runs["wendland"][3].attrs
+    se = ours * np.hypot(c["nu_eff_se"] / c["nu_eff_mean"], w["nu_eff_se"] / w["nu_eff_mean"])
+    assert df.loc["cubic_noac", "ν_eff ÷ Wendland C2 s.e."] == pytest.approx(se)
+    verdict = df.loc["cubic_noac", "verdict, ratio vs the thesis'"]
+    assert verdict.startswith("reproduced" if abs(ours - 1.275) <= 2 * se else "not reproduced")
+    assert df.loc["wendland", "verdict, ratio vs the thesis'"] == "– (the reference)"
     assert df.loc["q150", "q0 (spline point)"] == 1.5 and "peak at q0 = 1.5" in df.loc["q150", "thesis R_ρ"]
     assert df.loc["q150", "step cost ÷ Wendland C2"] == 0.95 and np.isnan(df.loc["hdp4", "step cost ÷ Wendland C2"])
     assert df.loc["wendland", "R_ρ peak q"] == pytest.approx(runs["wendland"][2].attrs["q_peak"])
