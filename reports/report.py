@@ -455,7 +455,9 @@ def _kernels_section(p, index):
             _table("kernels_table", tabs, rtabs, index, kc.table_caption(list(runs.values()), cost)),) if b],
             id="kernels-table"),
     ]
-    intro = [Text(f"<p>{html.escape(kc.reduction(list(runs.values())))}</p>")]
+    intro = [Text(f"<p>{html.escape(kc.reduction(list(runs.values())))}</p>")] + (
+        [Text(f"<p><strong>{html.escape(kc.headline(list(runs.values())))}</strong></p>")]
+        if kc.headline(list(runs.values())) else [])
     return Section("Kernels and particle clumping (Chapter 7)", intro, subsections=[s_ for s_ in subs if s_.blocks],
                    id="kernels")
 

@@ -157,6 +157,7 @@ def test_section_is_in_the_report(runs, tmp_path):
     page = index.read_text()
     assert 'id="kernels"' in page and "Kernels and particle clumping (Chapter 7)" in page
     assert "clumps of two or more particles" in page and "zeros at k̄ = n" in page
+    assert "<strong>Headline: the thesis&#x27; mechanism" in page  # the chapter's finding opens the section
     assert (tmp_path / "report" / "figures" / "kernels_fig7_1.png").exists()
 
 
@@ -165,3 +166,15 @@ def test_attractive_core_of_the_tuned_cubic():
     93 q^2 - 84 q + 12 = 0, q = (84 - sqrt 2592)/186; q0 >= 1 has none."""
     assert kc.attractive_core(0.5) == pytest.approx((84 - np.sqrt(2592.0)) / 186, abs=1e-3)
     assert kc.attractive_core(1.0) == 0.0 and kc.attractive_core(1.5) == 0.0
+
+
+def test_headline_counts_predicted_and_q0_peaks_per_resolution(runs):
+    """Per n: runs whose R_rho peak sits at the 2D transform's q* (or none for Wendland), and spline runs at q0."""
+    q150, cubic, wend = _r(runs["q150"]), _r(runs["cubic_noac"]), _r(runs["wendland"])
+    low = [_with(cubic, q_peak=1.1, R_peak=1.4, n_side=64), _with(q150, q0=0.5, q_peak=0.87, R_peak=1.5, n_side=64),
+           _with(wend, q_peak=0.51, R_peak=1.1, n_side=64)]
+    high = [_with(q150, q0=0.5, q_peak=0.5, R_peak=1.5, n_side=128)]  # a peak moved to q0 at 128^2
+    text = kc.headline(low + high)
+    assert "at 64² (forcing wavelength 8 Δp) 3 of 3 runs clump where the exact 2D transform predicts" in text
+    assert "and 1 of 2 with a spline point peak at q0" in text  # the cubic's q* = 1.10 is near its q0 = 1
+    assert "at 128² (forcing wavelength 16 Δp) 0 of 1 runs" in text and "1 of 1 with a spline point peak at q0" in text
