@@ -35,8 +35,8 @@ kernels:
     # chapter 7's q0 sweep at 128^2 (with tuned, q0 = 0.5, above): does R_rho's peak move to q0 as the forcing
     # wavelength goes from 8 dp to 16 dp (the regime), or stay at the 2D transform's q* (the kernel)?
     cubic_noac: {n: 128}
-    q075: {n: 128, t_end: 30}
-    q150: {n: 128, t_end: 30}
+    q075: {n: 128}   # to t = 15 as in the default profile (R_rho from t = 10)
+    q150: {n: 128}
   use:
     fig_7_7: [cubic_noac, tuned, res128]
 
