@@ -124,7 +124,7 @@ def check_target(errors, scene, targets, reference):
         out.met = False
         return out
     out.value = verdict_value(row, scene)
-    out.met = bool(out.value <= tol) if math.isfinite(out.value) else False
+    out.met = meets(out.value, tol)
     if not math.isfinite(out.value):
         out.reason = "no finite error"
     return out

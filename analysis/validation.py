@@ -14,6 +14,8 @@ import yaml
 from scipy.spatial import cKDTree
 from scipy.special import erfc
 
+from .targets import meets
+
 __all__ = [
     "taylor_green_velocity",
     "analytic_couette",
@@ -633,7 +635,7 @@ def energy_ledger(ds, tolerance=1e-3):
                               else float("nan"))
     out["non_physical_rel"] = non_physical_energy(ds) / scale
     out["tolerance"] = float(tolerance)
-    out["within_tolerance"] = bool(out["residual_rel"] <= tolerance) if np.isfinite(out["residual_rel"]) else False
+    out["within_tolerance"] = meets(out["residual_rel"], tolerance)
     out["failure"] = str(ds.attrs.get("failure", ""))
     out["stopped"] = is_stopped(out["failure"])
     out["stopped_at"] = _stopped_at(ds) if out["stopped"] else float("nan")

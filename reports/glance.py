@@ -15,7 +15,7 @@ from pathlib import Path
 import pandas as pd
 
 from analysis.literature import LITERATURE as L
-from analysis.targets import TARGET_SCENES, check_target
+from analysis.targets import TARGET_SCENES, check_target, meets
 
 from .style import scene_title
 
@@ -263,7 +263,7 @@ def same_field_rows(table, run_files, highlight="sphmix", n=120, t=1.0, toleranc
         at = sub[sub["n"] == n]
         r = at.iloc[0] if not at.empty else sub.iloc[-1]
         err = float(r[col])
-        met = abs(err) <= tolerance if err == err else None
+        met = meets(abs(err), tolerance) if err == err else None
         rows.append({"quantity": f"same field as the spectral solver: E/E(0) error at t = {t:g}, {option}, "
                                  f"n = {int(r['n'])}",
                      "reference": "spectral solver from the same field (the thesis: excess numerical dissipation)",

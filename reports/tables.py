@@ -331,12 +331,13 @@ def energy_ledger_table(ledger, tolerance, non_physical_bound=0.01):
     cols = ["study", "scene", "variant", "method", "resolution"] + LEDGER_COLUMNS
     df = ledger.copy()
     df["tolerance"] = float(tolerance)
-    df["within_tolerance"] = (pd.to_numeric(df["residual_rel"], errors="coerce") <= float(tolerance)).astype(object)
+    df["within_tolerance"] = pd.to_numeric(df["residual_rel"], errors="coerce").map(
+        lambda v: meets(v, tolerance)).astype(object)
     if "non_physical_rel" not in df.columns:
         df["non_physical_rel"] = np.nan
     df["non_physical_bound"] = float(non_physical_bound)
     df["non_physical_ok"] = (pd.to_numeric(df["non_physical_rel"], errors="coerce").abs()
-                             <= float(non_physical_bound)).astype(object)
+                             .map(lambda v: meets(v, non_physical_bound))).astype(object)
     if "method" in df.columns:  # the bound is the sphmix method's; the thesis' own density smoothing is a study
         other = df["method"].astype(str) != "sphmix"
         df.loc[other, "non_physical_ok"] = "not bounded (thesis method)"

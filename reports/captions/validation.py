@@ -477,7 +477,7 @@ def energy_ledger(table, tolerance, non_physical_bound=0.01):
         return " ".join(parts)
     res = pd.to_numeric(table["residual_rel"], errors="coerce")
     stop = stopped_mask(table)
-    bad = table[~(res <= tol) & ~stop]
+    bad = table[~res.map(lambda v: meets(v, tol)) & ~stop]
     res = res.where(~stop)
     worst = table.loc[res.idxmax()] if res.notna().any() else None
     parts.append(f"{len(table) - len(bad) - int(stop.sum())} of {len(table)} runs stay below {tol:g}")
