@@ -770,7 +770,7 @@ properties:
               default: []
             label: {description: the run's name in a sweep figure (default the run name), type: string}
             n: {description: fluid particles per side (thesis 300), type: integer, minimum: 8}
-            t_end: {description: end time (thesis 375 walled, about 210 periodic), type: number, exclusiveMinimum: 0}
+            t_end: {description: "end time (thesis 375 walled, about 210 periodic)", type: number, exclusiveMinimum: 0}
             method: {type: string, enum: [thesis, sphmix]}
             overrides:
               description: forced_box keys of this run only
@@ -905,7 +905,7 @@ properties:
         properties:
           fig_7_1: {description: "the cubic spline without anti-clumping (Figs. 7.1-7.2)", type: string}
           fig_7_3: {description: the generalised cubic at several q0 (Fig. 7.3), type: array, minItems: 1, items: {type: string, pattern: '^[a-z][a-z0-9_]*$'}}
-          fig_7_4: {description: the tuned cubic, q0 = dp/h (Fig. 7.4), type: string}
+          fig_7_4: {description: "the tuned cubic, q0 = dp/h (Fig. 7.4)", type: string}
           fig_7_6: {description: the Wendland kernel at h/dp 1.95 (Fig. 7.6), type: string}
           fig_7_7: {description: "cubic, tuned cubic, Wendland: E(t) and spectra (Fig. 7.7)", type: array, minItems: 1, items: {type: string, pattern: '^[a-z][a-z0-9_]*$'}}
           fig_7_9: {description: the cubic at h/dp 1.3 and the Wendland at h/dp 4 (Fig. 7.9), type: array, minItems: 2, maxItems: 2, items: {type: string, pattern: '^[a-z][a-z0-9_]*$'}}
@@ -913,7 +913,7 @@ properties:
           tensile: {description: "the tensile-instability control: cubic at h/dp 1.4625 and Wendland at 1.95, equal q_m h/dp (Sec. 7.4)", type: array, minItems: 2, maxItems: 2, items: {type: string, pattern: '^[a-z][a-z0-9_]*$'}}
           beyond: {description: "Wendland C2 beside the higher-order kernels (beyond the thesis, Sec. 7.3)", type: array, minItems: 1, items: {type: string, pattern: '^[a-z][a-z0-9_]*$'}}
       from_time: {description: R_rho pools the snapshots at t >= from_time (a statistically steady flow), type: number, minimum: 0, default: 15}
-      pairs: {description: pairs drawn for R_rho (thesis 90,000), type: integer, minimum: 1, default: 90000}
+      pairs: {description: "pairs drawn for R_rho (thesis 90,000)", type: integer, minimum: 1, default: 90000}
       region: {description: "half-width of the central region both particles of a pair lie in (thesis 0.75: 0.25 from the walls)", type: number, exclusiveMinimum: 0, default: 0.75}
       bins: {description: bins of R_rho over 0 <= q < 2, type: integer, minimum: 4, default: 40}
       seed: {description: seed of the pair draw, type: integer, minimum: 0, default: 7}
@@ -1017,7 +1017,7 @@ properties:
                 others at its n_across), long (Fig. 3.12's long curves), compare (the other method beside main)
               type: string
               enum: [main, counter, resolution, viscosity, long, compare]
-            n_across: {description: fluid particles across the width (thesis 160, 240, 400), type: integer, minimum: 20}
+            n_across: {description: "fluid particles across the width (thesis 160, 240, 400)", type: integer, minimum: 20}
             t_end: {description: end time in s (one revolution is 120 s at 0.5 rpm), type: number, exclusiveMinimum: 0}
             method: {type: string, enum: [thesis, sphmix]}
             label: {description: legend label (default the run's name), type: string}
