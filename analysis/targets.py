@@ -38,10 +38,40 @@ def resolution_key(scene):
     return RESOLUTION_KEY[scene]
 
 
+def is_stopped(failure):
+    """True when ``failure`` (a run's ``failure`` attribute / column) names why a guard stopped the run.
+
+    Missing values (NaN, None, the empty string a finished run carries or a CSV round trip makes of it) are not."""
+    if failure is None:
+        return False
+    if isinstance(failure, float) and math.isnan(failure):
+        return False
+    import pandas as pd
+
+    try:
+        if pd.isna(failure):
+            return False
+    except (TypeError, ValueError):
+        pass
+    return bool(str(failure).strip()) and str(failure).strip().lower() != "nan"
+
+
+def stop_status(failure, stopped_at=None):
+    """'stopped at t = T: cause' for a guard-stopped run (``failure`` is the cause), '' for a finished one.
+
+    This text stands in every table and caption in place of a stopped run's number and verdict."""
+    if not is_stopped(failure):
+        return ""
+    try:
+        t = float(stopped_at)
+    except (TypeError, ValueError):
+        t = float("nan")
+    when = f"{t:.4g}" if math.isfinite(t) else "?"
+    return f"stopped at t = {when}: {str(failure).strip()}"
+
+
 def row_status(row):
     """'stopped at t = T: cause' of a stopped run's error-table row, '' for a finished one."""
-    from .validation import is_stopped, stop_status
-
     status = row.get("status") if hasattr(row, "get") else None
     if isinstance(status, str) and status.startswith("stopped at"):
         return status

@@ -14,7 +14,7 @@ import yaml
 from scipy.spatial import cKDTree
 from scipy.special import erfc
 
-from .targets import meets
+from .targets import is_stopped, meets, stop_status  # is_stopped, stop_status: defined there, exported here too
 
 __all__ = [
     "taylor_green_velocity",
@@ -428,36 +428,6 @@ def cavity_centreline(ds, variant, n_line=101):
     df["resolution"] = int(err["resolution"])
     df["status"] = err.get("status", "")
     return df
-
-
-def is_stopped(failure):
-    """True when ``failure`` (a run's ``failure`` attribute / column) names why a guard stopped the run.
-
-    Missing values (NaN, None, the empty string a finished run carries or a CSV round trip makes of it) are not."""
-    if failure is None:
-        return False
-    if isinstance(failure, float) and math.isnan(failure):
-        return False
-    try:
-        if pd.isna(failure):
-            return False
-    except (TypeError, ValueError):
-        pass
-    return bool(str(failure).strip()) and str(failure).strip().lower() != "nan"
-
-
-def stop_status(failure, stopped_at=None):
-    """'stopped at t = T: cause' for a guard-stopped run (``failure`` is the cause), '' for a finished one.
-
-    This text stands in every table and caption in place of a stopped run's number and verdict."""
-    if not is_stopped(failure):
-        return ""
-    try:
-        t = float(stopped_at)
-    except (TypeError, ValueError):
-        t = float("nan")
-    when = f"{t:.4g}" if math.isfinite(t) else "?"
-    return f"stopped at t = {when}: {str(failure).strip()}"
 
 
 def _stopped_at(ds):

@@ -75,7 +75,7 @@ def _table(name, table_files, report_tables, index, caption):
 def targets_summary(errors, targets, reference):
     """One row per scene: the target, our number, and whether it is met (the report's at-a-glance table); a
     guard-stopped run shows "stopped at t = T: cause" instead (reports.tables.targets_table)."""
-    return tables.targets_table(errors, targets, reference)
+    return tables.targets_table(errors, targets, reference, note=captions.target_sentence)
 
 
 def design_table(config):

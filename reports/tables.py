@@ -12,47 +12,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from analysis.targets import TARGET_SCENES, check_target, meets, row_status, scene_tolerance
+from analysis.targets import TARGET_SCENES, check_target, meets, scene_tolerance
 from analysis.literature import LITERATURE
-from analysis.validation import is_stopped, stop_status
+
+# the shared cell helpers (also importable from here, as reports.tables.format_value etc.); this module never
+# imports reports.captions: caption text in a cell is handed in by the caller (tests/test_layers.py)
+from .format import _is_missing, format_value, is_met, pct, preset_columns, preset_label, run_status, stopped_mask
 
 # ----------------------------------------------------------------------------------------------- formatting
-
-
-def _is_missing(value):
-    if value is None:
-        return True
-    try:
-        return bool(pd.isna(value))
-    except (TypeError, ValueError):
-        return False
-
-
-def format_value(value, fmt=None):
-    """Human-readable cell text: floats to 3 significant digits unless ``fmt`` says otherwise."""
-    if isinstance(value, (list, tuple, dict)):
-        return str(value)
-    if _is_missing(value):
-        return "–"
-    if isinstance(value, (bool, np.bool_)):
-        return "yes" if value else "no"
-    if fmt is not None:
-        try:
-            return format(value, fmt)
-        except (TypeError, ValueError):
-            return str(value)
-    if isinstance(value, (int, np.integer)):
-        return f"{int(value)}"
-    if isinstance(value, (float, np.floating)):
-        v = float(value)
-        if math.isinf(v):
-            return "∞" if v > 0 else "−∞"
-        if v != 0 and (abs(v) < 1e-3 or abs(v) >= 1e5):
-            return f"{v:.3e}"
-        if float(v).is_integer() and abs(v) < 1e5:
-            return f"{int(v)}"
-        return f"{v:.4g}"
-    return str(value)
 
 
 RUN_COLUMN = "path"  # the run file a row came from: not shown, carried as the row's data-run attribute
@@ -128,26 +95,6 @@ def write_table(df, csv_path, html_path, formats=None, caption=None, status_colu
 # ----------------------------------------------------------------------------------------------- validation
 
 
-def is_met(value):
-    """True only for a real 'met' verdict (True, or 'True' after a CSV round trip); a stopped run's
-    'stopped at t = …' text, False, missing values are not."""
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    return isinstance(value, str) and value.strip() == "True"
-
-
-def run_status(row):
-    """'stopped at t = T: cause' for a row of a guard-stopped run (columns failure, stopped_at), else ''."""
-    return row_status(row) if hasattr(row, "get") else ""
-
-
-def stopped_mask(df):
-    """Boolean Series: which rows of an errors / ledger table are runs a guard stopped."""
-    if "failure" not in df.columns:
-        return pd.Series(False, index=df.index)
-    return df["failure"].map(is_stopped).astype(bool)
-
-
 def _statuses(df):
     return [run_status(r) for _, r in df.iterrows()]
 
@@ -178,24 +125,6 @@ def validation_errors_table(errors, reference=None):
             df["error"] = df["error"].astype(object)
             df.loc[stop, "error"] = df.loc[stop, "status"]
     return df[[c for c in cols if c in df.columns]]
-
-
-def preset_columns(errors, reference=None):
-    """Variant names in display order: the reference, then the variants run with method thesis, then the rest;
-    with each one's method preset (from the runs' resolved config, column `method`)."""
-    names = list(dict.fromkeys(errors["variant"].astype(str)))
-    method = {}
-    for name in names:
-        vals = errors.loc[errors["variant"].astype(str) == name, "method"] if "method" in errors else []
-        vals = [str(v) for v in vals if not _is_missing(v)]
-        method[name] = vals[0] if vals else "?"
-    rank = {n: (0 if n == str(reference) else (1 if method[n] == "thesis" else 2), i) for i, n in enumerate(names)}
-    ordered = sorted(names, key=rank.get)
-    return [(n, method[n]) for n in ordered]
-
-
-def preset_label(variant, method):
-    return f"{variant} ({method} preset)"
 
 
 def validation_presets_table(errors, reference=None):
@@ -257,21 +186,23 @@ def decay_table(errors, targets, reference=None):
 
 
 
-def targets_table(errors, targets, reference):
+def targets_table(errors, targets, reference, note=None):
     """The validation rows of the at-a-glance table: one per scene with the target, our number and the verdict
     (analysis.targets.check_target: met True / False; a stopped run's "stopped at t = T: cause" stands in place
-    of both the number and the verdict), the run file it came from (path) and the caption's sentence (note)."""
-    from . import captions
+    of both the number and the verdict), the run file it came from (path) and the caption's sentence (note).
+
+    ``note``: the caption's sentence of a scene, called as note(errors, scene, targets, reference) (the report
+    passes captions.target_sentence); without it the note column is empty."""
     from .style import scene_title
 
     rows = []
     for scene in [s for s in TARGET_SCENES if s in set(errors["scene"])]:
         c = check_target(errors, scene, targets, reference)
-        ours = c.status or captions.pct(c.value)
+        ours = c.status or pct(c.value)
         met = c.status or c.met
-        rows.append({"scene": scene_title(scene), "target": captions.pct(c.tolerance), "ours": ours,
+        rows.append({"scene": scene_title(scene), "target": pct(c.tolerance), "ours": ours,
                      "run": f"{reference}, {c.where}", "meets_target": met, "path": c.path or "",
-                     "note": captions.target_sentence(errors, scene, targets, reference)})
+                     "note": note(errors, scene, targets, reference) if note is not None else ""})
     return pd.DataFrame(rows, columns=["scene", "target", "ours", "run", "meets_target", "path", "note"])
 
 
@@ -468,14 +399,6 @@ def scaling_model_table(model):
 L = LITERATURE  # the published numbers (analysis.literature), each with its source
 
 
-def decaying_h(attrs):
-    """The smoothing length of a decaying-box ensemble: h/dp * dp with dp = 2/n on [-1, 1]^2 (nan if unknown)."""
-    if "h" in attrs:
-        return float(attrs["h"])
-    if "h_over_dp" in attrs and "n" in attrs:
-        return float(attrs["h_over_dp"]) * 2.0 / int(attrs["n"])
-    return math.nan
-
 def time_or_not_reached(value, t_end, fmt=".3g"):
     """A crossing time as text, or "not reached by t = ..." when the run ended first (nan)."""
     if _is_missing(value) or not np.isfinite(float(value)):
@@ -523,21 +446,21 @@ def _ours_cells(ens, runs, acc=None):
     return cells
 
 
-def decaying_comparison_table(ens, runs, acc=None, others=None):
+def decaying_comparison_table(ens, runs, acc=None, others=None, notes=None):
     """Ours beside the thesis' SPH ensemble and Clercx et al. (1999): spin-up counts, crossing times, <k^2>
     exponents, spectrum accuracy. ``ens``, ``runs``: the main ensemble (column ours_<method>); ``others``: a list
     of (ensemble, runs) of other presets, one more column each. The note column says why the main ensemble
-    differs from the thesis where it does (from the data; the wording is captions.decaying.comparison_notes)."""
-    from .captions.decaying import comparison_notes
-
+    differs from the thesis where it does, from the data; its wording is the caller's ``notes``, called as
+    notes(ens.attrs, reach, accurate_over_n) -> {row key: note} (the workflow passes
+    captions.decaying.comparison_notes); without it the note column is empty."""
     a = ens.attrs
     level, strong_by = float(a.get("strong_level", 0.6)), float(a.get("strong_by", 60.0))
     e_level = float(a.get("energy_level", 1e-3))
     ours = {ours_column(ens): _ours_cells(ens, runs, acc)}
     for o_ens, o_runs in others or []:
         ours.setdefault(ours_column(o_ens), _ours_cells(o_ens, o_runs))
-    notes = comparison_notes(a, {col: _median_time(runs, col) for col in ("t_L", "t_L_thesis")},
-                             None if acc is None else acc.attrs["k_accurate_over_n"])
+    notes = {} if notes is None else notes(a, {col: _median_time(runs, col) for col in ("t_L", "t_L_thesis")},
+                                           None if acc is None else acc.attrs["k_accurate_over_n"])
     rows = []
 
     def row(key, quantity, thesis, clercx):

@@ -1,5 +1,5 @@
 """sphmix solver: 2D weakly-compressible SPH (Robinson 2009, chapter 2), numba-compiled."""
-__version__ = "0.1.0"
+from .version import __version__
 
 import os as _os
 

@@ -35,7 +35,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from . import __version__
+from .version import __version__
 from .errors import InputError, Interrupted, NumericalFailure, OutputError
 from .output import (check_writable, config_yaml, git_commit, remove_stale_temporaries, solver_hash,
                      write_npz_atomic, write_run_file)

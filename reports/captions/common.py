@@ -1,6 +1,6 @@
-"""Shared pieces of the captions: percentages, the target verdict, the method-preset sentences (wall treatment,
-kernel, anti-clumping, viscosity) that the validation and chapter 5 captions both print, and the report-wide
-solver wall time."""
+"""Shared pieces of the captions: percentages (pct, from reports.format, shared with the tables), the target
+verdict, the method-preset sentences (wall treatment, kernel, anti-clumping, viscosity) that the validation and
+chapter 5 captions both print, and the report-wide solver wall time."""
 from __future__ import annotations
 
 import math
@@ -9,12 +9,7 @@ import numpy as np
 
 from analysis.targets import meets
 
-
-def pct(x):
-    """0.0123 -> '1.23%' (3 significant digits)."""
-    if x is None or not np.isfinite(x):
-        return "n/a"
-    return f"{100 * float(x):.3g}%"
+from ..format import pct
 
 
 def _verdict(value, target):

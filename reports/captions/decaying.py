@@ -9,7 +9,7 @@ import pandas as pd
 
 from analysis.literature import LITERATURE as L
 
-from ..tables import decaying_h
+from ..format import decaying_h
 from .common import anticlump_text, isfinite, preset_text, wall_text
 
 

@@ -5,7 +5,7 @@ import math
 
 from analysis.literature import LITERATURE as L
 
-from ..tables import format_value as fv
+from ..format import format_value as fv
 from .common import isfinite, pct
 
 THESIS_SCALING = (f"The thesis (Sec. 2.12, Fig. 2.5) decomposes the periodic {L['scaling_n']} lattice into square "

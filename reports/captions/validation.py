@@ -11,8 +11,8 @@ import pandas as pd
 from analysis.targets import RESOLUTION_KEY, check_target, meets
 
 from ..style import scene_title
-from ..tables import format_value as fv
-from ..tables import is_met, preset_columns, preset_label, run_status, stopped_mask
+from ..format import format_value as fv
+from ..format import is_met, preset_columns, preset_label, run_status, stopped_mask
 from .common import _num_text, _verdict, anticlump_text, isfinite, pct, wall_text
 
 REFERENCE = {

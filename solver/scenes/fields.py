@@ -11,8 +11,9 @@ checked as stored (xarray would infer coordinates), and reports every defect as 
 `initial_field PATH: ...`. interpolate is the bicubic interpolating spline of the grid at scattered points.
 
 Two fields to make files from:
-* thesis_field: the thesis' random field of Section 5.2, (5.2.1)-(5.2.5), exactly as decaying_box builds it on
-  its n x n lattice (RMS speed 1 there), with u = v = 0 added on the wall lines x = +-1, y = +-1;
+* thesis_field: the thesis' random field of Section 5.2, (5.2.1)-(5.2.5), exactly as decaying_box starts from
+  it (random_field.initial_velocity) on its n x n lattice (RMS speed 1 there), with u = v = 0 added on the wall
+  lines x = +-1, y = +-1;
 * quiet_field: an analytic divergence-free field with no-slip walls, the curl of the stream function
   psi = (1 - x^2)^2 (1 - y^2)^2 sum_{j,k <= degree} a_jk P_j(x) P_k(y) (Legendre P), scaled to area RMS speed 1
   (<u^2 + v^2> over [-1, 1]^2 by Gauss-Legendre quadrature, exact for the polynomial); quiet_velocity /
@@ -25,6 +26,7 @@ import numpy as np
 from numpy.polynomial import legendre
 
 from ..errors import InputError
+from .random_field import initial_velocity
 
 SPAN_TOL = 1e-6  # how close the first and last grid point must be to the walls -1 and 1
 MIN_POINTS = 4  # the bicubic spline needs more points than its degree 3 in each direction
@@ -48,8 +50,8 @@ def _attr_value(value):
 
 def provenance():
     """Attributes naming the code a field came from."""
-    from .. import __version__
     from ..output import git_commit, solver_hash
+    from ..version import __version__
 
     return {"sphmix_version": __version__, "solver_hash": solver_hash(), "git_commit": git_commit()}
 
@@ -184,8 +186,6 @@ def thesis_field(n, modes, seed, projection="taper"):
     grid x = y = [-1, lattice centres..., 1], with u = v = 0 on the wall lines (the taper (5.2.3) makes the field
     vanish there; with projection neumann the walls keep the no-slip 0, not the field's slip). Returns (x, y, u, v),
     u and v of shape (n + 2, n + 2), indexed [j (y), i (x)]."""
-    from .decaying_box import initial_velocity
-
     _, _, ul, vl = initial_velocity(n, modes, seed, projection)
     centres = -1.0 + (np.arange(n) + 0.5) * (2.0 / n)
     grid = np.concatenate([[-1.0], centres, [1.0]])

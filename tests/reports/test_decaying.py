@@ -70,6 +70,11 @@ def test_classes_times_and_exponents_reach_the_table(ensemble):
     assert float(comp.loc[e_row, "ours"]) == pytest.approx(55.3, abs=0.05)
     # the thesis' sqrt(4 rho E) reads sqrt(4/3) higher: the weak run (0.45 -> 0.52) stays weak, none stays none
     assert ens.attrs["counts_strong_thesis"] == 3
+    # the note column's wording is the caller's (the workflow passes captions.comparison_notes)
+    assert (comp["note"] == "").all()
+    noted = tables.decaying_comparison_table(ens, table, notes=captions.comparison_notes).set_index("quantity")
+    assert noted.loc["ensemble", "note"] in ("reduced from the thesis", "the thesis' settings")
+    assert noted.drop(columns="note").equals(comp.drop(columns="note"))
 
 
 def test_not_reached_is_printed_when_a_threshold_is_not_crossed():

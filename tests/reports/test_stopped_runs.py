@@ -106,13 +106,13 @@ def test_tables_show_the_stop_in_place_of_number_and_verdict(source, request, ta
     assert any(isinstance(v, float) and np.isclose(v, other_err) for v in t["error"])
 
     # at-a-glance targets table: stopped, never met
-    g = tables.targets_table(err, targets, "ref")
+    g = tables.targets_table(err, targets, "ref", note=captions.target_sentence)
     row = g.iloc[0]
     assert row["ours"] == text and row["meets_target"] == text and not tables.is_met(row["meets_target"])
     gh = tables.html_table(g.drop(columns="note"), status_column="meets_target")
     assert text in gh and 'class="pass"' not in gh and ">yes<" not in gh
     assert "does NOT meet" in row["note"] and text in row["note"]
-    g_other = tables.targets_table(err, targets, "other").iloc[0]
+    g_other = tables.targets_table(err, targets, "other", note=captions.target_sentence).iloc[0]
     assert tables.is_met(g_other["meets_target"]) and g_other["ours"] == captions.pct(other_err)
 
     # decay table: stopped row's verdict is the stop; the caption does not count it

@@ -10,6 +10,7 @@ import pandas as pd
 
 from analysis.io import load_nc as load
 from reports import tables
+from reports.captions.decaying import comparison_notes
 
 inp, out = snakemake.input, snakemake.output
 # decaying.method first, then the compare preset (common.smk DECAYING_METHODS)
@@ -17,7 +18,8 @@ ensembles = [load(p) for p in inp.ensembles]
 runs = [pd.read_csv(p) for p in inp.runs]
 acc = load(inp.accuracy)
 tables.write_table(tables.decaying_comparison_table(ensembles[0], runs[0], acc,
-                                                    others=list(zip(ensembles[1:], runs[1:]))),
+                                                    others=list(zip(ensembles[1:], runs[1:])),
+                                                    notes=comparison_notes),
                    out.decaying_comparison_csv, out.decaying_comparison_html)
 tables.write_table(tables.decaying_runs_table(pd.concat(runs, ignore_index=True)), out.decaying_runs_csv,
                    out.decaying_runs_html)
