@@ -23,9 +23,10 @@ With x in mm, Phi is in Pa mm^2/s = 1e-6 W/m and T in Pa mm^2 = 1e-6 N m/m: the 
 N m/m (per metre of depth).
 
 Time. The cams turn at omega = 2 pi rpm / 60; the left cam's tip is at cam_angle + omega t, the right one's at the
-same angle (rotation co) or at -(cam_angle + omega t) (counter: mirrored about the line through the barrel
-centres, turning clockwise). An equilateral cam repeats after 1/3 turn, so the flow is periodic with T = 20/rpm
-s (40 s at 0.5 rpm). The scene's sin^2 spin-up is not modelled: after it, the cams lag the impulsive start by
+same angle (rotation co), at -(cam_angle + omega t) (counter: mirrored about the line through the barrel
+centres, turning clockwise) or at pi - (cam_angle + omega t) (mirrored: the mirror image about x = W/2, turning
+clockwise; it needs cam_radius below W/2 - R = 26.24 mm, which the scene checks and this module does not).
+An equilateral cam repeats after 1/3 turn, so the flow is periodic with T = 20/rpm s (40 s at 0.5 rpm). The scene's sin^2 spin-up is not modelled: after it, the cams lag the impulsive start by
 spin_up/2, so compare the scene at t with these fields at t - spin_up/2.
 
 Advection (`advect`) through the quasi-static sequence uses fields solved on n_angles equally spaced angles over
@@ -34,14 +35,15 @@ by their rigid rotation and outside the casing by zero (continuous, as the bound
 meets a hole. The interpolation error is O(dtheta^2) max|d^2 u/dtheta^2| / 8 away from the cams, but first order,
 O(|grad u| omega r_cam dt_grid), in the band a cam edge sweeps between two grid angles; `angle_interpolation_error`
 measures it. Measured at h = 2 mm, rotation co, first interval, the RMS over the fluid (1 mm lattice) of the
-mid-angle error over the RMS speed: 6.0 % at 12 angles (10 deg), 2.3 % at 24 (5 deg), 0.77 % at 48 (2.5 deg),
-an observed order of about 1.5 between the two.
+mid-angle error over the RMS speed (cam_radius 27.5 mm): 5.6 % at 12 angles (10 deg), 2.1 % at 24 (5 deg),
+0.71 % at 48 (2.5 deg), an observed order of about 1.5 between the two.
 
-Meshes (`twin_cam_mesh`): element size h far from the walls, h/4 in the cams' closest approach (~4 mm) and ~h/3 in
-the 5.76 mm tip gaps (GAP_*), h/10 at the cam tips and cusps (CORNER_*), the casing's vertices on its arcs.
-Measured at t = 0 (0.5 rpm, mu = 50 Pa s, co): cams' power 4.9169e-3, 4.9127e-3, 4.9132e-3 W/m at h = 4, 2, 1 mm
-(3674, 13 752, 55 778 elements; mesh and solve 0.5, 2.2, 18 s on one core); over a period it varies between 4.9e-3
-and 6.3e-3 W/m, mean 5.77e-3.
+Meshes (`twin_cam_mesh`): element size h far from the walls, h/4 in the cams' closest approach (4.85 mm) and ~h/3
+in the 6.26 mm tip gaps (GAP_*), h/10 at the cam tips and cusps (CORNER_*), the casing's vertices on its arcs.
+Measured at t = 0 (0.5 rpm, mu = 50 Pa s, co, cam_radius 27.5 mm): cams' power 4.4608e-3, 4.4558e-3, 4.4564e-3
+W/m at h = 4, 2, 1 mm (3780, 14 048, 55 835 elements; mesh and solve 0.8, 2.2, 20 s on one core); over a period
+(24 angles, h = 2 mm) it varies between 4.46e-3 and 5.56e-3 W/m, mean 5.14e-3 (at 28 mm: 4.9e-3 to 6.3e-3,
+mean 5.77e-3).
 """
 from __future__ import annotations
 
@@ -58,7 +60,7 @@ __all__ = ["StokesSolution", "stokes_solve", "annulus_mesh", "couette_velocity",
            "advect", "angle_interpolation_error", "casing_area", "cam_area"]
 
 # scene defaults (solver/scenes/twin_cam.py, docs/twin_cam.md); mu is the experiment's 50 Pa s, not the scene's
-TWIN_CAM = dict(width=120.0, barrel_radius=33.76, cam_radius=28.0, cam_angle=90.0, rotation="co", rpm=0.5, mu=50.0)
+TWIN_CAM = dict(width=120.0, barrel_radius=33.76, cam_radius=27.5, cam_angle=90.0, rotation="co", rpm=0.5, mu=50.0)
 UNIT_POWER = 1e-6  # Pa mm^2/s -> W/m (per metre of depth)
 UNIT_TORQUE = 1e-6  # Pa mm^2 -> N m/m
 
@@ -309,20 +311,20 @@ def casing_area(width=120.0, barrel_radius=33.76):
     return 2 * math.pi * R ** 2 - (2 * R ** 2 * math.acos(d / (2 * R)) - 0.5 * d * math.sqrt(4 * R ** 2 - d ** 2))
 
 
-def cam_area(cam_radius=28.0):
+def cam_area(cam_radius=27.5):
     """Area of an equilateral triangle of circumradius r: 3 sqrt(3) r^2 / 4."""
     return 3.0 * math.sqrt(3.0) / 4.0 * cam_radius ** 2
 
 
-def twin_cam_geometry(angle, width=120.0, barrel_radius=33.76, cam_radius=28.0, cam_angle=90.0, rotation="co",
+def twin_cam_geometry(angle, width=120.0, barrel_radius=33.76, cam_radius=27.5, cam_angle=90.0, rotation="co",
                       rpm=0.5):
     """The cams after turning by `angle` (rad, the left cam's rotation since t = 0): dict with 'centres' (2, 2),
     'cams' (two (3, 2) counter-clockwise vertex arrays), 'omegas' (rad/s, counter-clockwise positive)."""
-    if rotation not in ("co", "counter"):
-        raise ValueError(f"rotation: {rotation!r} is not co or counter")
+    if rotation not in ("co", "counter", "mirrored"):
+        raise ValueError(f"rotation: {rotation!r} is not co, counter or mirrored")
     c = _barrel_centres(width, barrel_radius)
     a = math.radians(cam_angle) + angle
-    tips = (a, a) if rotation == "co" else (a, -a)
+    tips = {"co": (a, a), "counter": (a, -a), "mirrored": (a, math.pi - a)}[rotation]
     om = 2.0 * math.pi * rpm / 60.0
     th = 2.0 * math.pi * np.arange(3) / 3.0
     cams = [np.column_stack([c[i, 0] + cam_radius * np.cos(tips[i] + th), c[i, 1] + cam_radius * np.sin(tips[i] + th)])
@@ -356,13 +358,13 @@ def _inside_casing(x, width, barrel_radius):
 
 
 # the size field: h far away, down to GAP_MIN h where the local width (the sum of the two smallest wall distances)
-# falls below GAP_LENGTH (tip gaps 5.76 mm, cams' closest approach ~4 mm), and to CORNER_MIN h at the cam tips
+# falls below GAP_LENGTH (tip gaps 6.26 mm, cams' closest approach 4.85 mm), and to CORNER_MIN h at the cam tips
 # and cusps (the corner singularities), growing linearly over CORNER_LENGTH
 GAP_LENGTH, GAP_MIN = 16.0, 0.25
 CORNER_LENGTH, CORNER_MIN = 10.0, 0.1
 
 
-def twin_cam_mesh(angle, h=2.0, width=120.0, barrel_radius=33.76, cam_radius=28.0, cam_angle=90.0, rotation="co"):
+def twin_cam_mesh(angle, h=2.0, width=120.0, barrel_radius=33.76, cam_radius=27.5, cam_angle=90.0, rotation="co"):
     """Mesh of the fluid at cam rotation `angle` (rad): the casing polygon (two arcs, vertices on the circles,
     meeting at the cusps) minus the two triangular cams; element size h far from the walls, refined in the gaps and
     at the corners (GAP_*, CORNER_*). Boundaries 'casing', 'cam_left', 'cam_right'."""
@@ -443,7 +445,7 @@ def _extended(fem_velocity, geometry, points):
     return u
 
 
-def twin_cam_solve(angle, h=2.0, width=120.0, barrel_radius=33.76, cam_radius=28.0, cam_angle=90.0, rotation="co",
+def twin_cam_solve(angle, h=2.0, width=120.0, barrel_radius=33.76, cam_radius=27.5, cam_angle=90.0, rotation="co",
                    rpm=0.5, mu=50.0):
     """The quasi-static Stokes field after the cams turned by `angle` (rad): cams in rigid rotation at rpm, no slip
     on the casing, viscosity mu (Pa s)."""
@@ -461,7 +463,7 @@ def twin_cam_solve(angle, h=2.0, width=120.0, barrel_radius=33.76, cam_radius=28
     return TwinCamField(angle, geo, sol, params, torques, UNIT_POWER * sol.dissipation())
 
 
-def twin_cam_velocity(t, h=2.0, width=120.0, barrel_radius=33.76, cam_radius=28.0, cam_angle=90.0, rotation="co",
+def twin_cam_velocity(t, h=2.0, width=120.0, barrel_radius=33.76, cam_radius=27.5, cam_angle=90.0, rotation="co",
                       rpm=0.5, mu=50.0):
     """The quasi-static Stokes field at time t (s): angle omega t (one solve in the instantaneous geometry).
     Returns a TwinCamField: .velocity(points), .power (W/m), .torques (N m/m), .solution."""
@@ -478,7 +480,7 @@ def _angle_field(k, n_angles, h, width, barrel_radius, cam_radius, cam_angle, ro
     return lambda points: _extended(interp, geometry, points)
 
 
-def twin_cam_flow(n_angles=24, h=2.0, width=120.0, barrel_radius=33.76, cam_radius=28.0, cam_angle=90.0,
+def twin_cam_flow(n_angles=24, h=2.0, width=120.0, barrel_radius=33.76, cam_radius=27.5, cam_angle=90.0,
                   rotation="co", rpm=0.5, mu=50.0):
     """velocity(points, t): the quasi-static field at time t, interpolated linearly in time between cached solves at
     n_angles angles over 1/3 turn (the flow's period; see the module docstring for the error)."""

@@ -213,10 +213,26 @@ def counter_caption(runs):
             f"of those {_f(y)} mm (the top cusp is at {top[1]:.1f} mm); a forward-FTLE ridge within 3 mm of "
             f"x = {mid:g} mm runs along {_f(100 * cover[0], '.0f')} % and a backward one along "
             f"{_f(100 * cover[1], '.0f')} % of the opening between the cusps (y = {bottom[1]:.1f}-{top[1]:.1f} mm). "
-            f"Our cams are not mirror images about x = {mid:g} mm: at the inferred cam radius mirror-image "
-            f"counter-rotating cams would collide (their tips meet head-on; that needs a radius below half the centre "
-            f"distance, {0.5 * (p['width'] - 2 * p['barrel_radius']):.2f} mm), so ours are mirrored about the line "
-            f"through the centres, 60° out of phase, and the flow has no exact left/right symmetry.")
+            + _mirror_note(p))
+
+
+def _mirror_note(p):
+    """Why the counter-rotating cams are out of phase: the mirrored arrangement's collision radius against the
+    particle counts (computed from the scene's geometry)."""
+    mid, rc = 0.5 * p["width"], p["cam_radius"]
+    r_max = geometry.mirrored_collision_radius(p["width"], p["barrel_radius"])
+    counts = geometry.THESIS_FLUID_COUNTS
+    n = min(counts)
+    ours = geometry.fluid_count(p, n)
+    at_max = geometry.fluid_count(dict(p, cam_radius=r_max), n)
+    return (f"Our cams are not mirror images about x = {mid:g} mm: mirror-image counter-rotating cams collide for "
+            f"any cam radius above half the centre distance, {r_max:.2f} mm (their tips meet at x = {mid:g} mm once a "
+            f"turn), and no such radius fits the thesis' particle counts: at {n} across the lattice holds "
+            f"{ours} fluid particles at our {rc:g} mm ({100 * (ours / counts[n] - 1):+.1f} % against the thesis' "
+            f"{counts[n]}) but {at_max} at {r_max:.2f} mm ({100 * (at_max / counts[n] - 1):+.1f} %). So the thesis' "
+            f"counter-rotating cams must have been out of phase, like ours (`rotation: counter`: mirrored about the "
+            f"line through the centres, 60° out of phase, symmetric about x = {mid:g} mm only after half a flow "
+            f"period), and the flow has no exact left/right symmetry.")
 
 
 def mixing_map_caption(runs):

@@ -7,22 +7,30 @@ horizontal line R above the casing's lower-left corner (the origin), (R, R) and 
 the centres are W - 2R apart. With W = 120 mm (the text's L = 0.8125 mm = W/150 and 15 mm = W/8) and the upper
 cusp at (60, 55) mm (Sec. 3.6.2's "top corner of the outside chamber"), R + sqrt(R^2 - (W/2 - R)^2) = 55 gives
 R = 33.76 mm and centres 52.48 mm apart; the cusps are at (60, 55) and (60, 12.52) mm. The cams are equilateral
-triangles of circumradius `cam_radius` centred on the barrel centres; 28 mm leaves a tip gap of 5.76 mm and
-gives 7888, 18 078 and 50 918 fluid particles at 160, 240 and 400 across (clearance 0.5 dp), 1.3-2.3 % below
-the thesis' 7995, 18 500 and 52 000 (Sec. 3.5.2-3.5.3). `cam_angle` is the direction of one tip of the left cam at t = 0 (the thesis does not give it).
+triangles of circumradius `cam_radius` centred on the barrel centres; 27.5 mm leaves a tip gap of 6.26 mm and
+gives 7978, 18 468 and 51 782 fluid particles at 160, 240 and 400 across (clearance 0.5 dp, measured), 0.2, 0.2
+and 0.4 % below the thesis' 7995, 18 500 and 52 000 (Sec. 3.5.2-3.5.3; 28 mm gives 7888, 18 078 and 50 918,
+1.3-2.3 % below). `cam_angle` is the direction of one tip of the left cam at t = 0 (the thesis does not give it).
 
 Motion: both cams turn at `rpm` (0.5 rpm: one revolution in 120 s) counter-clockwise (`rotation: co`, the
-thesis' standard case), or the left counter-clockwise and the right clockwise (`rotation: counter`, Sec. 3.6.2).
-The right cam starts as the left one translated (co) or mirrored about the line through the barrel centres
-(counter): co-rotating cams of the same orientation keep >= 3.98 mm apart over a turn at cam_radius 28, the
-mirrored counter-rotating ones >= 10.48 mm (mirrored about x = W/2 instead they would collide).
+thesis' standard case), or the left counter-clockwise and the right clockwise (`rotation: counter` and
+`rotation: mirrored`, Sec. 3.6.2). The right cam starts as the left one translated (co), mirrored about the line
+through the barrel centres (counter) or mirrored about the vertical x = W/2 (mirrored). At cam_radius 27.5
+co-rotating cams of the same orientation keep >= 4.85 mm apart over a turn (3.98 mm at 28), counter-rotating
+ones >= 11.23 mm (10.48 at 28). `counter` is not mirror-symmetric about x = W/2: it is the `mirrored`
+arrangement shifted by 60 degrees, a space-time symmetry (the reflection about x = W/2 followed by half a flow period). In the `mirrored`
+arrangement the cams are mirror images about x = W/2 at every time and their least distance over a turn is
+exactly (W - 2R) - 2 cam_radius (a tip of each on the centres' line), so they collide for any cam_radius above
+half the centre distance, W/2 - R = 26.24 mm (`mirrored_collision_radius`), which every radius that fits the
+particle counts exceeds: `mirrored` needs smaller cams, at most W/2 - R - dp/2 (the build refuses cams closer than
+a particle spacing; e.g. 25.5 mm, 1.48 mm apart) and is refused otherwise.
 The flow is time-periodic with period 1/3 revolution (the cams' three-fold symmetry).
 
 Fluid: rho = 1500 kg/m^3, mu = `mu` (the experiment's 50 Pa s; the thesis ran 0.005 Pa s and checked 0.05,
 Sec. 3.5.1), nu = mu/rho in mm^2/s. Fluid particles start at rest on the square lattice of spacing
 dp = W / `n_across` inside the casing and outside the cams, at least `clearance` dp from every wall.
-The velocity scale is the cam-tip speed omega * cam_radius (1.47 mm/s at 0.5 rpm, 28 mm), so `sound_speed` (30)
-sets c0 = 30 tip speeds = 44 mm/s (the thesis does not state its sound speed; 10 tip speeds compress the fluid by
+The velocity scale is the cam-tip speed omega * cam_radius (1.44 mm/s at 0.5 rpm, 27.5 mm), so `sound_speed` (30)
+sets c0 = 30 tip speeds = 43 mm/s (the thesis does not state its sound speed; 10 tip speeds compress the fluid by
 10 % in the tip gaps, see the key's documentation).
 
 Walls (`boundary`): `force` (the thesis, Sec. 2.6 and 3.3): one layer of Monaghan boundary-force particles along
@@ -43,7 +51,7 @@ NAME = "twin_cam"
 DOC = ("the twin-cam mixer of Chapter 3: two triangular cams turning at 0.5 rpm in a double-barrelled casing, "
        "viscous glucose-like fluid, millimetres and seconds (Robinson 2009 Sec. 3.5; Avalosse & Crochet 1997)")
 RHO = 1500.0  # kg/m^3 (Sec. 3.5)
-ROTATIONS = ("co", "counter")
+ROTATIONS = ("co", "counter", "mirrored")
 BOUNDARIES = ("force", "layers")
 PARAMS = [
     Param("n_across", 160, "-", "fluid particles across the casing's width (dp = width / n_across); the thesis "
@@ -52,12 +60,19 @@ PARAMS = [
           float, minimum=0.0, exclusive_minimum=True),
     Param("barrel_radius", 33.76, "mm", "radius R of each barrel; the centres are W - 2R apart (inferred from "
           "the upper cusp at (60, 55) mm, Sec. 3.6.2)", float, minimum=0.0, exclusive_minimum=True),
-    Param("cam_radius", 28.0, "mm", "circumradius of each triangular cam (inferred from the particle counts; "
-          "tip gap R - cam_radius)", float, minimum=0.0, exclusive_minimum=True),
+    Param("cam_radius", 27.5, "mm", "circumradius of each triangular cam (inferred from the particle counts: "
+          "7978 / 18 468 / 51 782 fluid particles at 160 / 240 / 400 across, thesis 7995 / 18 500 / 52 000; "
+          "tip gap R - cam_radius = 6.26 mm; co-rotating cams keep >= 4.85 mm apart over a turn). rotation "
+          "mirrored needs cam_radius below half the centre distance, W/2 - R = 26.24 mm, less half a spacing",
+          float, minimum=0.0, exclusive_minimum=True),
     Param("cam_angle", 90.0, "deg", "direction of one tip of the left cam at t = 0, counter-clockwise from +x "
           "(not given by the thesis)", float),
-    Param("rotation", "co", "-", "co: both cams counter-clockwise (the thesis' standard case); counter: left "
-          "counter-clockwise, right clockwise (Sec. 3.6.2)", str, ROTATIONS),
+    Param("rotation", "co", "-", "co: both cams counter-clockwise, the right one the left translated (the "
+          "thesis' standard case); counter: left counter-clockwise, right clockwise, the right cam the left one "
+          "mirrored about the line through the centres (Sec. 3.6.2; not mirror-symmetric about x = W/2); mirrored: "
+          "left counter-clockwise, right clockwise, the right cam the left one's mirror image about x = W/2 at "
+          "every time (the cams collide unless cam_radius < W/2 - R = 26.24 mm, less half a spacing: e.g. 25.5)", str,
+          ROTATIONS),
     Param("rpm", 0.5, "1/min", "cam speed (Sec. 3.5: 0.5 rpm, one revolution in 120 s)", float, minimum=0.0,
           exclusive_minimum=True),
     Param("spin_up", 4.0, "s", "the cams' speed rises as sin^2 from rest to rpm over this time (an impulsive start "
@@ -82,9 +97,10 @@ PARAMS = [
     Param("smoothing_length", "variable", "-", "variable (Sec. 3.3: h_a = 1.3 (m_a/rho_a)^(1/2), 2.8.1) or "
           "constant", str, ("constant", "variable")),
     Param("sound_speed", 30.0, "tip speeds", "sound speed c0 in cam-tip speeds (not stated by the thesis). At 10 the "
-          "viscous pressure that drives the fluid through the 5.8 mm tip gaps, of order 6 nu U L / d^2 = 40 mm^2/s^2 "
-          "against c0^2 = 215, compresses the fluid by 10 % and the density guard stops the run at t ~ 11 s; 30 keeps "
-          "max |rho/rho0 - 1| at 2-3 % (measured, 160 across, fixed-layer walls)", float, minimum=0.0,
+          "viscous pressure that drives the fluid through the tip gaps (5.8 mm at cam_radius 28, where this was "
+          "measured), of order 6 nu U L / d^2 = 40 mm^2/s^2 against c0^2 = 215, compresses the fluid by 10 % and "
+          "the density guard stops the run at t ~ 11 s; 30 keeps max |rho/rho0 - 1| at 2-3 % (measured, 160 across, "
+          "fixed-layer walls)", float, minimum=0.0,
           exclusive_minimum=True),
     Param("t_end", 120.0, "s", "end time (120 s = one revolution at 0.5 rpm)", float, minimum=0.0,
           exclusive_minimum=True),
@@ -120,17 +136,33 @@ def cusps(width, radius):
 
 
 def cam_angles(p):
-    """Tip direction of each cam at t = 0: the right cam is the left one translated (co) or mirrored about the
-    line through the barrel centres (counter: a tip up on the left, a tip down on the right). Mirrored about the
-    vertical x = W/2 instead, counter-rotating tips meet head-on at the cusps' line and the cams collide."""
+    """Tip direction of each cam at t = 0: the right cam is the left one translated (co), mirrored about the
+    line through the barrel centres (counter: a tip up on the left, a tip down on the right) or mirrored about the
+    vertical x = W/2 (mirrored: a tip at pi - cam_angle; the triangle's vertex set is then the mirror image)."""
     a = math.radians(p["cam_angle"])
-    return (a, a) if p["rotation"] == "co" else (a, -a)
+    return {"co": (a, a), "counter": (a, -a), "mirrored": (a, math.pi - a)}[p["rotation"]]
 
 
 def cam_omegas(p):
     """Angular velocity of each cam (rad/s, counter-clockwise positive)."""
     om = 2.0 * math.pi * p["rpm"] / 60.0
     return (om, om) if p["rotation"] == "co" else (om, -om)
+
+
+# the thesis' fluid particle counts by n_across (Secs. 3.5.2-3.5.3)
+THESIS_FLUID_COUNTS = {160: 7995, 240: 18500, 400: 52000}
+
+
+def fluid_count(p, n_across):
+    """Fluid particles of the scene's lattice at n_across for the parameters p (no build, no walls)."""
+    return int(fluid_lattice(p, p["width"] / n_across)[0].size)
+
+
+def mirrored_collision_radius(width, radius):
+    """The largest cam_radius for which cams mirrored about x = W/2 (rotation mirrored) do not collide: half the
+    centre distance, W/2 - R. Mirror images touch at x = W/2 as soon as a tip reaches it, which every tip does
+    once a turn (26.24 mm at the default geometry)."""
+    return 0.5 * width - radius
 
 
 def triangle(centre, radius, angle):
@@ -218,6 +250,15 @@ def check_geometry(p):
     barrel_centres(W, R)
     if rc >= R:
         raise InputError(f"cam_radius: {rc:g} mm does not fit the barrel of radius {R:g} mm")
+    if p["rotation"] == "mirrored":
+        # mirror images about x = W/2: the least distance is W - 2 max(x) of the left cam, least when a tip points
+        # along +x, i.e. (W - 2R) - 2 cam_radius, exactly
+        r_max = mirrored_collision_radius(W, R)
+        if rc >= r_max:
+            raise InputError(f"cam_radius: {rc:g} mm collides in the mirrored arrangement (cams mirrored about "
+                             f"x = {0.5 * W:g} mm meet there once a turn); it needs cam_radius below half the centre "
+                             f"distance, {r_max:.4g} mm, less half a particle spacing (e.g. 25.5)")
+        return 2.0 * (r_max - rc)
     # the least distance between the two cams over one period of the motion (1/3 turn)
     c = barrel_centres(W, R)
     a0 = cam_angles(p)
@@ -303,8 +344,12 @@ def build(p):
     W = p["width"]
     dp = W / p["n_across"]
     if gap < dp:
+        hint = ""
+        if p["rotation"] == "mirrored":
+            hint = (f"; mirrored needs cam_radius <= {mirrored_collision_radius(W, p['barrel_radius']) - 0.5 * dp:.4g}"
+                    f" mm here")
         raise InputError(f"cam_radius/cam_angle: the cams come {gap:.3g} mm close within a turn, less than a particle "
-                         f"spacing ({dp:.3g} mm at n_across {p['n_across']})")
+                         f"spacing ({dp:.3g} mm at n_across {p['n_across']}){hint}")
     xf, yf = fluid_lattice(p, dp)
     if p["boundary"] == "layers":
         xw, yw, gw = layer_walls(p, dp, p["wall_layers"])

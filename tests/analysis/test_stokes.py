@@ -32,6 +32,14 @@ def cams():
     return {h: st.twin_cam_velocity(0.0, h=h) for h in (4.0, 2.0)}
 
 
+RC = st.TWIN_CAM["cam_radius"]  # the scene's default, 27.5 mm
+MIRRORED_RC = 25.5  # mirrored about x = 60 mm the cams collide above 26.24 mm
+
+
+def cam_radius(rotation):
+    return MIRRORED_RC if rotation == "mirrored" else RC
+
+
 def exact(x):
     return st.couette_velocity(x, R_IN, R_OUT, OMEGA)
 
@@ -78,10 +86,11 @@ def test_advect_follows_a_couette_circle(couette):
     assert np.hypot(x[0] + r0, x[1]) < 1e-2 * math.pi * r0
 
 
-@pytest.mark.parametrize("rotation", ["co", "counter"])
+@pytest.mark.parametrize("rotation", ["co", "counter", "mirrored"])
 def test_twin_cam_mesh_area_is_casing_minus_cams(rotation):
     angle = 0.4
-    mesh = st.twin_cam_mesh(angle, h=4.0, rotation=rotation)
+    rc = cam_radius(rotation)
+    mesh = st.twin_cam_mesh(angle, h=4.0, rotation=rotation, cam_radius=rc)
     v = mesh.p[:, mesh.t]
     area = 0.5 * np.sum(np.abs((v[0, 1] - v[0, 0]) * (v[1, 2] - v[1, 0]) - (v[0, 2] - v[0, 0]) * (v[1, 1] - v[1, 0])))
     # the casing polygon's vertices lie on the arcs: it misses the circular segment R^2/2 (th - sin th) of each chord
@@ -91,8 +100,8 @@ def test_twin_cam_mesh_area_is_casing_minus_cams(rotation):
     missing = np.sum(0.5 * R ** 2 * (th - np.sin(th)))
     d = 120.0 - 2 * R  # the union of two discs d apart (minus their lens) minus two equilateral triangles
     lens = 2 * R ** 2 * math.acos(d / (2 * R)) - 0.5 * d * math.sqrt(4 * R ** 2 - d ** 2)
-    exact_area = 2 * math.pi * R ** 2 - lens - 2 * (3 * math.sqrt(3) / 4 * 28.0 ** 2)
-    assert st.casing_area(120.0, R) - 2.0 * st.cam_area(28.0) == pytest.approx(exact_area, rel=1e-14)
+    exact_area = 2 * math.pi * R ** 2 - lens - 2 * (3 * math.sqrt(3) / 4 * rc ** 2)
+    assert st.casing_area(120.0, R) - 2.0 * st.cam_area(rc) == pytest.approx(exact_area, rel=1e-14)
     assert area + missing == pytest.approx(exact_area, rel=1e-9)
     assert 0.0 < missing < 1e-2 * exact_area
     tagged = np.concatenate([mesh.boundaries[k] for k in ("casing", "cam_left", "cam_right")])
@@ -100,24 +109,29 @@ def test_twin_cam_mesh_area_is_casing_minus_cams(rotation):
     # each cam's boundary is the triangle's perimeter, 3 sqrt(3) r
     for name in ("cam_left", "cam_right"):
         edges = np.hypot(*np.diff(mesh.p[:, mesh.facets[:, mesh.boundaries[name]]], axis=1)[:, 0])
-        assert edges.sum() == pytest.approx(3.0 * math.sqrt(3.0) * 28.0, rel=1e-12)
+        assert edges.sum() == pytest.approx(3.0 * math.sqrt(3.0) * rc, rel=1e-12)
 
 
-@pytest.mark.parametrize("rotation", ["co", "counter"])
+@pytest.mark.parametrize("rotation", ["co", "counter", "mirrored"])
 def test_twin_cam_velocity_is_the_rigid_rotation_on_the_cams(rotation):
     t = 7.0
-    field = st.twin_cam_velocity(t, h=4.0, rotation=rotation)
+    rc = cam_radius(rotation)
+    field = st.twin_cam_velocity(t, h=4.0, rotation=rotation, cam_radius=rc)
     geo = field.geometry
     omega = 2 * math.pi * 0.5 / 60
-    tip_speed = omega * 28.0
-    # where the cams are at t: the left tip at 90 deg + omega t; the right one the same (co) or mirrored in the
-    # centres' line and turning clockwise (counter)
+    tip_speed = omega * rc
+    # where the cams are at t: the left tip at 90 deg + omega t; the right one the same (co), mirrored in the
+    # centres' line (counter) or in x = 60 mm (mirrored), the last two turning clockwise
     sign = 1.0 if rotation == "co" else -1.0
+    a = math.pi / 2 + omega * t
+    right = {"co": a, "counter": -a, "mirrored": math.pi - a}[rotation]
     assert geo["omegas"] == pytest.approx((omega, sign * omega), rel=1e-14)
-    for verts, c, s0 in zip(geo["cams"], ((33.76, 33.76), (86.24, 33.76)), (1.0, sign)):
-        tip = np.array(c) + 28.0 * np.array([math.cos(s0 * (math.pi / 2 + omega * t)),
-                                             math.sin(s0 * (math.pi / 2 + omega * t))])
+    for verts, c, ang in zip(geo["cams"], ((33.76, 33.76), (86.24, 33.76)), (a, right)):
+        tip = np.array(c) + rc * np.array([math.cos(ang), math.sin(ang)])
         assert np.min(np.hypot(*(verts - tip).T)) < 1e-12
+    if rotation == "mirrored":  # the right cam is the left one's mirror image about x = 60 mm
+        mirror = np.column_stack([120.0 - geo["cams"][0][:, 0], geo["cams"][0][:, 1]])
+        assert np.max(np.min(np.hypot(*(mirror[:, None] - geo["cams"][1][None]).transpose(2, 0, 1)), axis=1)) < 1e-12
     s = np.linspace(0.02, 0.98, 25)
     for verts, c, om in zip(geo["cams"], geo["centres"], geo["omegas"]):
         for k in range(3):
@@ -172,7 +186,7 @@ def test_advect_one_period_stays_in_the_fluid_and_reverses():
     centres = np.array([[33.76, 33.76], [120.0 - 33.76, 33.76]])
     assert np.all(np.min(np.hypot(p1[:, None, 0] - centres[:, 0], p1[:, None, 1] - centres[:, 1]), axis=1) < 33.76)
     for c in centres:  # after one period the cams are where they started: tips at 90, 210 and 330 deg
-        tips = c + 28.0 * np.column_stack([np.cos(np.radians([90, 210, 330])), np.sin(np.radians([90, 210, 330]))])
+        tips = c + RC * np.column_stack([np.cos(np.radians([90, 210, 330])), np.sin(np.radians([90, 210, 330]))])
         inside = np.ones(len(p1), bool)
         for k in range(3):
             a, b = tips[k], tips[(k + 1) % 3]

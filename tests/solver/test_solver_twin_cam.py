@@ -1,6 +1,7 @@
 """The twin-cam scene (Chapter 3): the inferred geometry against what the thesis states (the cusp at (60, 55) mm, the
 particle counts), the cams' clearance over a turn, the spin-up's angle, the walls holding the fluid, and bad input
-(a colliding cam, the experiment's stiff 50 Pa s) refused with one line."""
+(a colliding cam, the experiment's stiff 50 Pa s) refused with one line, and the arrangement mirrored about x = W/2
+(`rotation: mirrored`): mirror-symmetric at every time, refused above half the centre distance."""
 import math
 
 import numpy as np
@@ -51,19 +52,32 @@ def test_triangle_distance_inside_is_the_inradius_at_the_centre():
         assert abs(tc.triangle_signed_distance(np.array([v[0]]), np.array([v[1]]), verts)[0]) < 1e-9
 
 
-@pytest.mark.parametrize("n, thesis", [(160, 7995), (240, 18500)])
-def test_particle_counts_are_near_the_thesis(n, thesis):
-    # Secs. 3.5.2-3.5.3: 7995 particles at 160 across, 18 500 at 240; the inferred cams (28 mm) give a fluid area
-    # 1-3 % smaller than the counts imply, never more
+@pytest.mark.parametrize("n, thesis", [(160, 7995), (240, 18500), (400, 52000)])
+def test_particle_counts_are_the_thesis(n, thesis):
+    # Secs. 3.5.2-3.5.3: 7995 particles at 160 across, 18 500 at 240, 52 000 at 400; the default cams (27.5 mm)
+    # give 7978, 18 468 and 51 782 fluid particles (the scene's own build, no stepping; the fluid lattice is the
+    # same for either wall model)
+    sim = solver.build("twin_cam", {"n_across": n, "checkpoint_interval": 0})
+    s = sim.particles()
+    fluid = s["kind"] == 0
+    assert abs(int(fluid.sum()) / thesis - 1.0) < 0.005
     p = params(n_across=n)
-    x, y = tc.fluid_lattice(p, p["width"] / n)
-    assert 0.97 * thesis < x.size < 1.0 * thesis
-    assert np.min(tc.wall_distance(x, y, p)) >= 0.5 * p["width"] / n - 1e-9
+    assert np.min(tc.wall_distance(s["x"][fluid], s["y"][fluid], p)) >= 0.5 * p["width"] / n - 1e-9
+
+
+def test_28_mm_cams_are_short_of_the_thesis_counts():
+    # the former default: 1.3-2.3 % fewer fluid particles than the thesis at 160 and 240 across
+    for n, thesis in ((160, 7995), (240, 18500)):
+        p = params(n_across=n, cam_radius=28.0)
+        x, _ = tc.fluid_lattice(p, p["width"] / n)
+        assert 0.97 * thesis < x.size < 0.99 * thesis
 
 
 def test_cams_keep_clear_over_a_turn_and_a_bigger_cam_is_refused():
-    assert tc.check_geometry(params()) == pytest.approx(3.98, abs=0.02)  # same orientation, co-rotating
-    assert tc.check_geometry(params(rotation="counter")) == pytest.approx(10.48, abs=0.02)  # mirrored
+    assert tc.check_geometry(params()) == pytest.approx(4.85, abs=0.02)  # same orientation, co-rotating
+    assert tc.check_geometry(params(rotation="counter")) == pytest.approx(11.23, abs=0.02)  # mirrored in y
+    assert tc.check_geometry(params(cam_radius=28.0)) == pytest.approx(3.98, abs=0.02)
+    assert tc.check_geometry(params(rotation="counter", cam_radius=28.0)) == pytest.approx(10.48, abs=0.02)
     with pytest.raises(InputError, match="collide"):
         tc.check_geometry(params(cam_radius=31.0))
     with pytest.raises(InputError, match="less than a particle spacing"):  # 0.52 mm apart at 30 mm
@@ -109,3 +123,69 @@ def test_the_experiments_viscosity_is_refused_as_stiff(tmp_path):
 def test_bad_geometry_is_one_line_and_exit_2(tmp_path):
     r = run_cli(["run", "twin_cam", "--set", "cam_radius=31", "--set", "boundary=layers", "--out", "x.nc"], tmp_path)
     assert r.returncode == 2 and "collide" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def mirror_x(points, width=120.0):
+    return np.column_stack([width - points[:, 0], points[:, 1]])
+
+
+def same_set(a, b):
+    """Largest distance from a point of a to the nearest of b (a and b the same size)."""
+    assert len(a) == len(b)
+    return float(np.max(np.min(np.hypot(a[:, None, 0] - b[None, :, 0], a[:, None, 1] - b[None, :, 1]), axis=1)))
+
+
+def test_mirrored_cams_are_mirror_images_about_the_middle_at_every_time():
+    p = params(rotation="mirrored", cam_radius=25.5)
+    c = tc.barrel_centres(p["width"], p["barrel_radius"])
+    for t in (0.0, 1.3, 4.0, 11.0, 27.5, 60.0, 97.0):
+        a = tc.cam_angles_at(p, t)
+        left, right = (tc.triangle(c[i], p["cam_radius"], a[i]) for i in range(2))
+        assert same_set(mirror_x(left), right) < 1e-12, t
+    # the least distance over a turn is exact: (W - 2R) - 2 cam_radius, with a tip of each on the centres' line
+    gap = tc.check_geometry(p)
+    assert gap == pytest.approx(52.48 - 51.0, abs=1e-9)
+    # and the generic sampled distance (the co/counter check) agrees
+    sampled = tc.check_geometry({**p, "rotation": "counter", "cam_angle": p["cam_angle"] + 60.0})
+    assert sampled > 0.0
+    assert tc.mirrored_collision_radius(p["width"], p["barrel_radius"]) == pytest.approx(26.24)
+    # counter is not mirror-symmetric about x = W/2; it is so after half a flow period (20 s at 0.5 rpm)
+    q = params(rotation="counter")
+    a0, a1 = tc.cam_angles_at(q, 30.0), tc.cam_angles_at(q, 50.0)
+    left, right = tc.triangle(c[0], q["cam_radius"], a0[0]), tc.triangle(c[1], q["cam_radius"], a0[1])
+    assert same_set(mirror_x(right), left) > 1.0
+    assert same_set(mirror_x(right), tc.triangle(c[0], q["cam_radius"], a1[0])) < 1e-9
+
+
+@pytest.mark.parametrize("boundary", ["layers", "force"])
+def test_mirrored_walls_stay_mirror_symmetric_while_turning(boundary):
+    sim = solver.build("twin_cam", {"rotation": "mirrored", "cam_radius": 24.0, "boundary": boundary,
+                                    "n_across": 40, "rpm": 6.0, "spin_up": 0.5, "checkpoint_interval": 0})
+    dp = 3.0
+    for steps in (0, 60, 60):
+        sim.advance(steps)
+        s = sim.particles()
+        xy = np.column_stack([s["x"], s["y"]])
+        if boundary == "force":  # the boundary-force particles, placed at the cams' angles
+            wall = np.column_stack([sim.bforce.x, sim.bforce.y])
+        else:  # the fixed wall layers
+            wall = xy[s["kind"] != 0]
+        assert len(wall) > 100
+        assert same_set(mirror_x(wall), wall) < 1e-9 * dp, sim.time
+        if boundary == "layers":  # the fluid too (with boundary-force walls it is not: the cam-tip corner
+            # particles' forces are not reflection-equivariant, 1e-3 mm off after one step near the tips)
+            fluid = s["kind"] == 0
+            assert same_set(mirror_x(xy[fluid]), xy[fluid]) < 1e-6 * dp, sim.time
+    assert sim.time > 0.0
+
+
+def test_mirrored_cams_above_half_the_centre_distance_are_refused_with_one_line(tmp_path):
+    with pytest.raises(InputError, match="collides in the mirrored arrangement") as e:
+        tc.check_geometry(params(rotation="mirrored"))  # the default 27.5 mm
+    assert "26.24 mm" in str(e.value) and "\n" not in str(e.value)
+    with pytest.raises(InputError, match="less than a particle spacing.*mirrored needs cam_radius <= 25.87 mm"):
+        tc.build(params(rotation="mirrored", cam_radius=26.0))  # 0.48 mm apart at 0.75 mm spacing
+    r = run_cli(["run", "twin_cam", "--set", "rotation=mirrored", "--set", "n_across=40", "--out", "x.nc"], tmp_path)
+    assert r.returncode == 2 and "collides in the mirrored arrangement" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "x.nc").exists()
