@@ -59,16 +59,22 @@ def uncertainty_verdict(ours, se, thesis, k=2.0):
 
 
 LADDER_WINDOW_TOLERANCE = 0.5  # time units: a rung compares with the main run only over the same window
+# a rung whose estimator keeps less than this share of the forcing-scale enstrophy is left out of the ladder: the
+# correction <omega^2>/T is exact only for enstrophy in the forcing shell, and below it the smaller scales, which the
+# fit damps even more, dominate (measured: T = 0.035 at 48^2, 0.17 at 64^2, 0.46 at 96^2, 0.82 at 192^2)
+LADDER_MIN_TRANSFER = 0.3
 
 
 def ladder_rungs(rows, ladder, main):
     """(n, nu_eff corrected, s.e., name) of the resolution ladder's runs (names in ``ladder``) with the main run's
-    window, by n."""
+    window and an estimator transfer of at least LADDER_MIN_TRANSFER, by n."""
     a0 = main.attrs
     out = []
     for name, _, s, _ in rows:
         a = s.attrs
         if name not in ladder or "nu_eff_corrected" not in a:
+            continue
+        if float(a.get("omega2_transfer", 1.0)) < LADDER_MIN_TRANSFER:
             continue
         if max(abs(float(a["window_t0"]) - float(a0["window_t0"])),
                abs(float(a["window_t1"]) - float(a0["window_t1"]))) > LADDER_WINDOW_TOLERANCE:
@@ -87,10 +93,11 @@ def ladder_columns(rows, ladder, main, thesis_nu_eff):
         return {}
     n, y, se, _ = rungs[-1]
     cols = {"ladder: largest n, nu_eff/nu corrected ± s.e.": f"{_pm(y / nu, se / nu)} ({n}², {len(rungs)} rungs "
-                                                             f"with the window)"}
+                                                             f"with the window and T ≥ {LADDER_MIN_TRANSFER:g})"}
     if len(rungs) < 3:
-        cols["ladder: a + b/n at 300², nu_eff/nu corrected"] = (f"– (needs 3 rungs with the window; this profile has "
-                                                                f"{len(rungs)}: the workstation profile runs 48²–192²)")
+        cols["ladder: a + b/n at 300², nu_eff/nu corrected"] = (f"– (needs 3 rungs with the window and T ≥ "
+                                                                f"{LADDER_MIN_TRANSFER:g}; this profile has {len(rungs)}: "
+                                                                f"the workstation profile runs 48²–192²)")
         return cols
     v, v_se = extrapolate_in_resolution([r[0] for r in rungs], [r[1] for r in rungs], [r[2] for r in rungs])
     cols["ladder: a + b/n at 300², nu_eff/nu corrected"] = f"{_pm(v / nu, v_se / nu)} ({len(rungs)} rungs)"

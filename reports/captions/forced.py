@@ -6,6 +6,7 @@ import math
 
 from analysis.literature import LITERATURE as L
 
+from ..forced_tables import LADDER_MIN_TRANSFER
 from .common import isfinite
 
 
@@ -249,8 +250,10 @@ def forced_table(runs):
             "from the window's five blocks (the spread of ν_eff block by block, over √5; T's own error in "
             "quadrature for the corrected value); a verdict says 'reproduced' only when the thesis' value, from its "
             "own columns, lies within 2 s.e. of ours (the thesis gives no error of its means). The main row also "
-            "carries the resolution ladder: the corrected ν_eff of the largest n with the same window and, with "
-            "three rungs or more, its weighted fit ν_eff = a + b/n evaluated at the thesis' 300² (± the fit's "
+            "carries the resolution ladder: the corrected ν_eff of the largest n with the same window (rungs whose "
+            f"transfer T is below {LADDER_MIN_TRANSFER:g} are left out: the correction is exact only for enstrophy "
+            "in the forcing shell, and at T ≪ 1 the smaller scales, damped even more, dominate) and, with three "
+            "rungs or more, its weighted fit ν_eff = a + b/n evaluated at the thesis' 300² (± the fit's "
             "error, scaled by the reduced χ² when above 1). The power bound ⟨|F|²⟩τ of the forcing as "
             "stated is beside the measured mean power (the bound holds for the zero-mean part of the walk only: the "
             "printed Gaussian phase adds a steady pattern whose strength grows as Δt^(−1/2); the sphmix preset draws "

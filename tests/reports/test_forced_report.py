@@ -184,7 +184,12 @@ def test_main_row_carries_the_ladder_at_its_largest_n_and_its_extrapolation(summ
     other = main.copy()
     other.attrs.update(n_side=200, window_t0=float(main.attrs["window_t0"]) + 5)
     rows.append(("res200", "sweep", other, "r200.nc"))
-    names = ("res32", "res48", "res64", "res200")  # the main run is not in this ladder
+    blind = main.copy()  # an estimator that keeps too little of the forcing-scale enstrophy: left out
+    blind.attrs.update(n_side=24, nu_eff_corrected=1.0, nu_eff_corrected_se=1e-5, omega2_transfer=0.1)
+    rows.append(("res24", "sweep", blind, "r24.nc"))
+    for r in rows[1:4]:
+        r[2].attrs["omega2_transfer"] = 0.5
+    names = ("res24", "res32", "res48", "res64", "res200")  # the main run is not in this ladder
     df = forced_table(rows, ladder=names)
     nu = float(main.attrs["nu"])
     assert df.loc[0, "ladder: largest n, nu_eff/nu corrected ± s.e."].startswith(f"{(2e-3 + 0.3 / 64) / nu:.4g}")
