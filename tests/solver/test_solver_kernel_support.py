@@ -140,7 +140,8 @@ def test_wall_layers_default_and_its_check():
 # taylor_green arrays were made again when the shift's density step changed (dr . grad rho plus the mean kernel-sum
 # change, shift_density mean), with the keys its preset had before Morris' viscosity and shifting 17
 REFERENCE = {"forced_box": ({"n": 16, "viscosity": "monaghan_signal", "shifting": 0.0, "mean_density": "free",
-                             "forcing_phase": "gaussian", "rho0_ratio": 0.995}, 20),
+                             "forcing_phase": "gaussian", "rho0_ratio": 0.995,
+                             "forcing_length": "half_width"}, 20),  # the forcing the reference was made with
              "taylor_green": ({"nx": 20, "viscosity": "monaghan_signal", "shifting": 20.0, "shift_velocity": "taylor",
                                "shift_density": "mean"}, 20)}
 

@@ -170,7 +170,7 @@ definitions:
       barrel_radius: {type: number, exclusiveMinimum: 0}
       cam_radius: {type: number, exclusiveMinimum: 0}
       cam_angle: {type: number}
-      rotation: {type: string, enum: [co, counter]}
+      rotation: {type: string, enum: [co, counter, mirrored]}
       rpm: {type: number, exclusiveMinimum: 0}
       spin_up: {type: number, minimum: 0}
       mu: {type: number, exclusiveMinimum: 0}
