@@ -27,7 +27,7 @@ from scipy import ndimage
 
 from solver.frame import rotate, spin_angle, spin_omega, to_rotating
 
-from .forced import add_ragged_fields
+from .forced_summary import add_ragged_fields
 from .turbulence import vorticity
 
 __all__ = ["wall_distance", "lab_vorticity", "wall_profile", "stokes_thickness", "vortex_radii", "spinning_summary"]

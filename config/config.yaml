@@ -184,8 +184,10 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
     main_sphmix: {role: compare, n: 96, t_end: 60, method: sphmix}
     periodic: {role: periodic, n: 96, t_end: 50, overrides: {boundary: periodic}}   # Sec. 6.5, Table 6.1
     # Sec. 6.3 sweeps at 64^2 (thesis 300^2); the base point serves three of them
+    # (and the sound-speed sweep's time-step pair with c10: the same c at four times the step)
     base64: {role: sweep, n: 64, t_end: 30, sweeps: [resolution, h_over_dp, viscosity, smoothing, kernel,
-                                                      smoothing_length], overrides: {snapshot_accelerations: true},
+                                                      smoothing_length, sound_speed],
+             overrides: {snapshot_accelerations: true},
              label: "64², h/Δp 1.95, Monaghan"}
     res48: {role: sweep, n: 48, t_end: 15, sweeps: [resolution], label: "48²"}
     res128: {role: sweep, n: 128, t_end: 15, sweeps: [resolution], label: "128²"}
@@ -296,5 +298,13 @@ mixer:   # thesis Ch. 3, the twin-cam mixer (scene twin_cam, mm and s): 160 acro
     mu005: {role: viscosity, n_across: 80, t_end: 160, label: "μ = 0.005 Pa s"}
     mu05: {role: viscosity, n_across: 80, t_end: 160, label: "μ = 0.05 Pa s", overrides: {mu: 0.05, sound_speed: 95}}
     co_sphmix: {role: compare, n_across: 160, t_end: 160, method: sphmix, label: "sphmix method"}
+    # one flow period (40 s) beside the viscosity runs, for the Stokes comparison only (mixer.reference)
+    mu005_c60: {role: transport, n_across: 80, t_end: 40, overrides: {sound_speed: 60}}
+    mu05_c190: {role: transport, n_across: 80, t_end: 40, overrides: {mu: 0.05, sound_speed: 190}}
+    mu005_layers: {role: transport, n_across: 80, t_end: 40, overrides: {boundary: layers}}
+  reference:   # the quasi-static Stokes flow (analysis.stokes) beside the SPH transport, particle by particle
+    enabled: true
+    runs: [mu005, mu005_c60, mu05, mu05_c190, mu005_layers]
+    pairs: [[mu005_c60, mu005], [mu05_c190, mu05], [mu05, mu005], [mu005_layers, mu005]]
   snapshot_every: 10
   map_time: 400      # Figs. 3.10-3.11's M maps at 400 s (thesis 500 s): the main run ends there

@@ -5,7 +5,7 @@ step wrote (results/analysis/). Each builder returns the Figure; ``reports.style
 
 Input layouts
 -------------
-errors : one row per run (analysis.validation.validation_table plus our ``variant`` name): scene, variant,
+errors : one row per run (analysis.validation_tables.validation_table plus our ``variant`` name): scene, variant,
          resolution, error, wall_time_s.
 orders : one row per (scene, variant): scene, variant, order, C (error ~ C resolution^-order).
 channel profiles (Dataset): y_sph, u_sph on (snapshot, particle) and u_exact on (snapshot, y_line), both

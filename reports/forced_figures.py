@@ -1,4 +1,4 @@
-"""Chapter-6 figure builders: run summaries of analysis.forced.run_summary in, matplotlib Figures out.
+"""Chapter-6 figure builders: run summaries of analysis.forced_summary.run_summary in, matplotlib Figures out.
 
 ``runs`` is a list of (name, summary Dataset) with the main run first. Every figure draws the thesis' numbers
 (analysis.literature) beside ours: reference lines or markers labelled "thesis".
@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.patches import Rectangle
 
-from analysis.forced import FORCING_K
+from analysis.forced_spectra import FORCING_K
 from analysis.literature import LITERATURE as L
 
 from .style import PANEL_2x2, SINGLE, WIDE, new_figure, panel_grid, variant_styles
@@ -451,7 +451,7 @@ def forced_smoothing(runs):
 
 REGION_SPACINGS = 12.0  # Fig. 6.9(b, c): width of the close-up in particle spacings
 CORE_SMOOTHING = 3.0  # the pressure averaged over this many spacings picks the low-pressure vortex core
-NEIGHBOUR_SPACINGS = 1.5  # neighbour pairs: closer than this many spacings (as analysis.forced's pressure jumps)
+NEIGHBOUR_SPACINGS = 1.5  # neighbour pairs: closer than this many spacings (as analysis.forced_pairs' pressure jumps)
 
 
 def pressure_region(summary, spacings=REGION_SPACINGS, smooth=CORE_SMOOTHING):

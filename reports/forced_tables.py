@@ -5,7 +5,7 @@ import math
 
 import pandas as pd
 
-from analysis.forced import extrapolate_in_resolution
+from analysis.forced_statistics import extrapolate_in_resolution, resolution_ratio
 from analysis.literature import LITERATURE as L
 
 
@@ -95,14 +95,41 @@ def ladder_columns(rows, ladder, main, thesis_nu_eff):
     cols = {"ladder: largest n, nu_eff/nu corrected ± s.e.": f"{_pm(y / nu, se / nu)} ({n}², {len(rungs)} rungs "
                                                              f"with the window and T ≥ {LADDER_MIN_TRANSFER:g})"}
     if len(rungs) < 3:
-        cols["ladder: a + b/n at 300², nu_eff/nu corrected"] = (f"– (needs 3 rungs with the window and T ≥ "
+        cols[LADDER_AT_300] = (f"– (needs 3 rungs with the window and T ≥ "
                                                                 f"{LADDER_MIN_TRANSFER:g}; this profile has {len(rungs)}: "
                                                                 f"the workstation profile runs 48²–192²)")
         return cols
     v, v_se = extrapolate_in_resolution([r[0] for r in rungs], [r[1] for r in rungs], [r[2] for r in rungs])
-    cols["ladder: a + b/n at 300², nu_eff/nu corrected"] = f"{_pm(v / nu, v_se / nu)} ({len(rungs)} rungs)"
-    cols["ladder verdict (vs the thesis' columns)"] = uncertainty_verdict(v, v_se, thesis_nu_eff)
+    cols[LADDER_AT_300] = f"{_pm(v / nu, v_se / nu)} ({len(rungs)} rungs)"
+    cols[LADDER_VERDICT] = uncertainty_verdict(v, v_se, thesis_nu_eff)
     return cols
+
+
+LADDER_AT_300 = "ladder: a + b/n at 300², nu_eff/nu corrected"
+LADDER_VERDICT = "ladder verdict (vs the thesis' columns)"
+
+
+def scaled_ladder_columns(rows, ladder, main, run, thesis_nu_eff):
+    """A row off the main run's ladder at 300²: its own corrected nu_eff moved by the main ladder's ratio
+    f(300)/f(n) at its n (an assumption named in the cell: its kernel or boundary converges as the main run's
+    does), the errors in quadrature; '–' with the reason where the ladder or the row's transfer cannot carry it."""
+    a = run.attrs
+    nu, n = float(a["nu"]), int(a["n_side"])
+    if float(a.get("omega2_transfer", 1.0)) < LADDER_MIN_TRANSFER:
+        return {LADDER_AT_300: f"– (T = {float(a['omega2_transfer']):.2f} < {LADDER_MIN_TRANSFER:g} at {n}²)"}
+    if main is None:
+        return {}
+    rungs = ladder_rungs(rows, ladder, main)
+    ratio, ratio_se = resolution_ratio([r[0] for r in rungs], [r[1] for r in rungs], [r[2] for r in rungs], n)
+    if not _finite(ratio):
+        return {LADDER_AT_300: f"– (the main run's ladder has {len(rungs)} rungs with the window and "
+                               f"T ≥ {LADDER_MIN_TRANSFER:g}; 3 needed)"}
+    y, y_se = float(a["nu_eff_corrected"]), float(a.get("nu_eff_corrected_se", math.nan))
+    v = y * ratio
+    v_se = abs(v) * math.sqrt((y_se / y) ** 2 + (ratio_se / ratio) ** 2) if y else math.nan
+    return {LADDER_AT_300: f"{_pm(v / nu, v_se / nu)} (this {n}² row × the main ladder's f(300)/f({n}) = "
+                           f"{ratio:.3f} ± {ratio_se:.2g}: assumes it converges as the main run)",
+            LADDER_VERDICT: uncertainty_verdict(v, v_se, thesis_nu_eff)}
 
 
 def forced_table(rows, ladder=()):
@@ -110,7 +137,9 @@ def forced_table(rows, ladder=()):
     thesis' Wendland row of the same boundary; nu_eff absolute too, because Table 6.1's cubic rows only add up
     with nu = 3e-4 (chapter inventory); the forcing's analytic power bound beside the measured mean power; the
     corrected nu_eff's verdict against the thesis' own columns (within 2 s.e. of block means); on the main row the
-    resolution ladder (``ladder``: the names of its runs) at its largest n and extrapolated to 300²."""
+    resolution ladder (``ladder``: the names of its runs) at its largest n and extrapolated to 300², on every other row
+    its value moved along the main ladder's line to 300² (``scaled_ladder_columns``)."""
+    main = next((s for _, role, s, _ in rows if role == "main"), None)
     out = []
     for name, role, s, path in rows:
         a = s.attrs
@@ -162,5 +191,6 @@ def forced_table(rows, ladder=()):
             "density fix / E_F": float(a.get("smoothing_over_forcing", float("nan"))),
             "E(t_end)": float(a.get("kinetic_energy_end", float("nan"))),
             "path": path,
-        } | (ladder_columns(rows, ladder, s, thesis_own_nu_eff(row)) if role == "main" else {}))
+        } | (ladder_columns(rows, ladder, s, thesis_own_nu_eff(row)) if role == "main"
+             else scaled_ladder_columns(rows, ladder, main, s, thesis_own_nu_eff(row))))
     return pd.DataFrame(out)

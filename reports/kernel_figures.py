@@ -2,15 +2,15 @@
 
 The analytic figures (7.5, 7.8, 7.10, 7.11) take kernel names (analysis.kernel_transforms); the run figures take
 ``runs``, a list of (name, label, clumping summary, forced summary) with the summaries of
-analysis.clumping.kernel_clumping_summary and analysis.forced.run_summary. Every panel draws what the thesis found
-(analysis.literature) beside ours.
+analysis.clumping.kernel_clumping_summary and analysis.forced_summary.run_summary. Every panel draws what the thesis
+found (analysis.literature) beside ours.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from analysis import kernel_transforms as kt
-from analysis.forced import FORCING_K
+from analysis.forced_spectra import FORCING_K
 from analysis.literature import LITERATURE as L
 
 from .forced_figures import _k_ticks, spectrum_at

@@ -72,7 +72,8 @@ def kernels_table(runs, cost):
         cr = cost.get("runs", {}).get(name, {})
         nu = float(sa.get("nu_eff_over_nu", math.nan))
         ratio = float(sa.get("nu_eff_mean", math.nan)) / ref_nu if ref_nu > 0 else math.nan
-        # the s.e. of the ratio: both runs' block errors (analysis.forced.block_nu_eff), relative, in quadrature
+        # the s.e. of the ratio: both runs' block errors (analysis.forced_statistics.block_nu_eff), relative, in
+        # quadrature
         ratio_se = abs(ratio) * math.hypot(float(sa.get("nu_eff_se", math.nan)) / float(sa["nu_eff_mean"]), ref_rel) \
             if float(sa.get("nu_eff_mean", 0.0) or 0.0) else math.nan
         thesis_ratio = thesis_nu_eff_over_wendland(th) if th is not None else math.nan

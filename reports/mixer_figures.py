@@ -68,7 +68,7 @@ def colour_panel(ax, summary, colour, t, title=None, dye=None):
     k = int(np.argmin(np.abs(summary["panel_time"].values - t)))
     x, y = summary["panel_x"].values[k], summary["panel_y"].values[k]
     col = summary[f"colour_{colour}"].values
-    s = marker_size(x.size)
+    s = marker_size(int(summary.attrs.get("panel_marker_n", x.size)))  # a thinned set keeps the full set's size
     for c in (0, 1):
         sel = col == c
         ax.scatter(x[sel], y[sel], s=s, color=dye if (c == 1 and dye) else COLOURS[c], linewidths=0,
@@ -107,13 +107,12 @@ def geometry_figure(params):
     return fig
 
 
-def blob_figure(summary, times, colour="blob", label=None):
-    """Figs. 3.4 / 3.5: the dyed blob (or rectangle) at the figure times, SPH only."""
-    times = panel_times(summary, times)
-    fig, ax = new_figure((4.0 * len(times), 3.0), 1, len(times))
-    for j, t in enumerate(times):
-        colour_panel(ax[0, j], summary, colour, t, f"{label + ', ' if label else ''}t = {t:g} s")
-    return fig
+def blob_figure(summary, times, colour="blob", label=None, reference=None):
+    """Figs. 3.4 / 3.5: the dyed blob (or rectangle) at the figure times, SPH (top) and, given the reference
+    panels (analysis.mixer_reference.reference_panels), the same colouring carried by the Stokes flow below."""
+    rows = [(f"SPH{', ' + label if label else ''}", summary)] + (
+        [("Stokes reference", reference)] if reference is not None else [])
+    return rows_figure(rows, times, colour)
 
 
 def rows_figure(rows, times, colour="blob"):
@@ -268,7 +267,7 @@ def _fmt_time(t):
     return "not reached" if not np.isfinite(t) else f"{t:.0f} s"
 
 
-def all_figures(runs):
+def all_figures(runs, reference=None):
     """Every chapter-3 figure the runs allow, keyed as the plot rule's outputs (common.smk MIXER_FIGURE_NAMES
     without the mixer_ prefix)."""
     by_role = {}
@@ -279,8 +278,8 @@ def all_figures(runs):
     blob_times = _figure_times(main)
     out = {
         "geometry": geometry_figure(params_of(main)),
-        "blob": blob_figure(main, blob_times, "blob", main_r["label"]),
-        "rectangle": blob_figure(main, blob_times, "rectangle", main_r["label"]),
+        "blob": blob_figure(main, blob_times, "blob", main_r["label"], reference),
+        "rectangle": blob_figure(main, blob_times, "rectangle", main_r["label"], reference),
         "ftle": ftle_figure(main),
         "manifolds": manifold_figure(main, [t for t in ftimes if t > 0]),
         "mixing_maps": mixing_map_figure(main),

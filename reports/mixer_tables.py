@@ -105,3 +105,40 @@ def mixing_table(runs):
                     "slope order (ours)": order, "thesis": thesis_order,
                 })
     return pd.DataFrame(out)
+
+
+TRANSPORT_CRITERION = 0.02  # issue 26: doubling c0 should move particles by < 2 % of their displacement per period
+
+
+def transport_table(ref):
+    """The Stokes comparison (mixer_reference's dataset): per run its mu, Reynolds number, c0, walls and the
+    particle-by-particle SPH - Stokes difference over one period, and beside it each pair the run heads (a
+    against b: a's positions over b's displacement) with its verdict against the 2 % criterion where only c0
+    differs."""
+    names = [str(n) for n in ref["run_run"].values]
+    pairs = {}
+    for a, b, d in zip(ref["pair_run_a"].values if "pair_run_a" in ref else [],
+                       ref["pair_run_b"].values if "pair_run_b" in ref else [],
+                       ref["pair_difference"].values if "pair_difference" in ref else []):
+        pairs.setdefault(str(a), []).append((str(b), float(d)))
+    c0 = dict(zip(names, (float(v) for v in ref["run_sound_speed"].values)))
+    rows = []
+    for i, name in enumerate(names):
+        cells = []
+        for b, d in pairs.get(name, []):
+            only_c0 = c0[b] != c0[name] and all(
+                ref[f"run_{k}"].values[i] == ref[f"run_{k}"].values[names.index(b)] for k in ("mu", "boundary"))
+            verdict = ((" meets" if d < TRANSPORT_CRITERION else " misses") + f" the {100 * TRANSPORT_CRITERION:g} % "
+                       f"c0 criterion" if only_c0 else "")
+            cells.append(f"{100 * d:.1f} % against {b}{verdict}")
+        rows.append({"run": name, "μ (Pa s)": float(ref["run_mu"].values[i]),
+                     "Re (ρ ω r² / μ)": float(ref["run_reynolds"].values[i]),
+                     "c0 (tip speeds)": float(ref["run_sound_speed"].values[i]),
+                     "walls": str(ref["run_boundary"].values[i]), "n across": int(ref["run_n_across"].values[i]),
+                     "Stokes RMS displacement (mm)": float(ref["run_displacement_mm"].values[i]),
+                     "SPH − Stokes (% of displacement)": 100 * float(ref["run_stokes_difference"].values[i]),
+                     "median particle (% of displacement)": 100 * float(
+                         ref["run_stokes_difference_median"].values[i]) if "run_stokes_difference_median" in ref
+                     else float("nan"),
+                     "SPH − SPH pair": "; ".join(cells) or "–"})
+    return pd.DataFrame(rows)

@@ -599,6 +599,7 @@ def _mixer_section(p, index):
     if not any(r["role"] == "main" for r, _ in runs):
         return None
     roles = {r["role"] for r, _ in runs}
+    reference = _open_nc(m["reference"]) if m.get("reference") else None
     figs, rfigs, tabs, rtabs = p["figures"], p["report_figures"], p["tables"], p["report_tables"]
 
     def fig(name, caption_fn, alt):
@@ -609,8 +610,10 @@ def _mixer_section(p, index):
     subs = [
         Section("Geometry and validation against the experiment (Sections 3.5.1-3.5.3, Figs. 3.3-3.6)", [b for b in (
             fig("mixer_geometry", mc.geometry_caption, "Twin-cam geometry"),
-            fig("mixer_blob", lambda r: mc.blob_caption(r, "blob"), "Dyed blob at 0, 120, 160 s"),
-            fig("mixer_rectangle", lambda r: mc.blob_caption(r, "rectangle"), "Dyed rectangle"),
+            fig("mixer_blob", lambda r: mc.blob_caption(r, "blob", reference), "Dyed blob at 0, 120, 160 s"),
+            fig("mixer_rectangle", lambda r: mc.blob_caption(r, "rectangle", reference), "Dyed rectangle"),
+            _table("mixer_transport", tabs, rtabs, index, mc.transport_caption(_table_csv(p, "mixer_transport")))
+            if "mixer_transport" in tabs else None,
             fig("mixer_resolution", mc.resolution_caption, "Blob at three resolutions") if "resolution" in roles
             else None,
             fig("mixer_viscosity", mc.viscosity_caption, "Blob at two viscosities") if "viscosity" in roles

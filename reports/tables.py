@@ -255,7 +255,7 @@ BUDGET_HEADERS = {"viscosity_calibration": "calibration", "signal_velocity": "v_
 
 
 def energy_ledger_table(ledger, tolerance, non_physical_bound=0.01):
-    """Every run's energy ledger (analysis.validation.energy_ledger) relative to its max kinetic energy, with
+    """Every run's energy ledger (analysis.validation_ledger.energy_ledger) relative to its max kinetic energy, with
     the checks residual_rel <= tolerance (column within_tolerance) and non_physical_rel <= non_physical_bound
     (column non_physical_ok: the work of shifting and density fixes, bounded for the sphmix method's runs only; the
     thesis method's density re-initialisation is one of its studies; a ledger CSV without the column gets nan)."""

@@ -83,17 +83,26 @@ def _scenes(name):
     return 0
 
 
-def _run(a):
-    from .errors import InputError, Interrupted, NumericalFailure, OutputError
+def _bad_out(out, what):
+    """True (after one line on stderr) when --out is not a .nc path or cannot be written, judged without touching
+    the disk."""
     from .output import output_problem
 
-    out = a.out
     if not out.endswith(".nc"):
-        print(f"sphmix: --out {out}: the output must be a .nc file", file=sys.stderr)
-        return 2
-    problem = output_problem(out)  # without touching the disk; the runner probes the folder before the run
+        print(f"sphmix: --out {out}: {what} must be a .nc file", file=sys.stderr)
+        return True
+    problem = output_problem(out)
     if problem is not None:
         print(f"sphmix: cannot write {out}: {problem}", file=sys.stderr)
+        return True
+    return False
+
+
+def _run(a):
+    from .errors import InputError, Interrupted, NumericalFailure, OutputError
+
+    out = a.out
+    if _bad_out(out, "the output"):  # without touching the disk; the runner probes the folder before the run
         return 2
     root = True
     try:
@@ -139,16 +148,11 @@ def _run(a):
 
 
 def _field(a):
-    from .output import check_writable, output_problem
+    from .output import check_writable
     from .scenes import fields
 
     out = a.out
-    if not out.endswith(".nc"):
-        print(f"sphmix: --out {out}: the field file must be a .nc file", file=sys.stderr)
-        return 2
-    problem = output_problem(out)
-    if problem is not None:
-        print(f"sphmix: cannot write {out}: {problem}", file=sys.stderr)
+    if _bad_out(out, "the field file"):
         return 2
 
     def work():

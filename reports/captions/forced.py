@@ -1,5 +1,5 @@
 """Chapter 6 captions (forced turbulence): what this profile reduced, and each figure's thesis numbers beside ours,
-computed from the run summaries (analysis.forced.run_summary). ``runs``: list of (name, summary), main first."""
+computed from the run summaries (analysis.forced_summary.run_summary). ``runs``: list of (name, summary), main first."""
 from __future__ import annotations
 
 import math
@@ -105,11 +105,32 @@ def forced_energy(runs):
     if float(main["t_end"]) >= 60 and isfinite(e_end):
         ratio = e_end / L["ch6_E_t60"].value
         parts.append(f"At t = 60 our main run holds {ratio:.2g} times the thesis' kinetic energy.")
+        parts.append(energy_gap_text(runs[0][1]))
     parts.append("With a background pressure (ρ0 < ρ, the thesis preset) much of the elastic energy is that pressure "
                  "times the volume error of the continuity density, which follows the kernel sum of a lattice the flow "
                  "has disordered (Fig. 6.26(b)'s ⟨ρ⟩): it measures particle disorder more than compression, and a run "
                  "without the background pressure (the sphmix preset) holds much less.")
     return " ".join(parts)
+
+
+def energy_gap_text(s):
+    """The main run's E(t >= 20) with its scatter and trend, beside the thesis' two E(60) values: its main run at
+    dt = h/(25 v_m) and its quarter-step run of Sec. 6.3.1, which the thesis says strengthens the inverse cascade."""
+    from analysis.forced_statistics import energy_window
+
+    mean, std, trend = energy_window(s["time"].values, s["kinetic_energy"].values)
+    if not isfinite(mean):
+        return ""
+    e60 = float(s.attrs["kinetic_energy_end"])
+    near = min((("its main run", L["ch6_E_t60"].value), ("its quarter-step run", L["ch6_cs_E60"].value)),
+               key=lambda x: abs(e60 - x[1]))
+    return (f"Over t ≥ 20 our E is {mean:.4g} ± {std:.2g} (the run's scatter about its mean) with a trend of "
+            f"{trend:+.3g} per unit time, so E(60) = {e60:.4g} lies {abs(e60 - L['ch6_E_t60'].value) / std:.1f} "
+            f"scatters from the thesis' {L['ch6_E_t60']} at Δt = h/(25 v_m) and "
+            f"{abs(e60 - L['ch6_cs_E60'].value) / std:.1f} from its {L['ch6_cs_E60']}: nearer {near[0]}'s. The thesis "
+            f"itself found E(60) nearly doubled by a four times shorter step (Sec. 6.3.1, 'the change in timestep "
+            f"size is improving the accuracy'), so its main-run E(60) carries a time-step effect: the "
+            f"sound-speed sweep's time-step pair measures ours, the resolution sweep gives E against n.")
 
 
 def forced_angular_momentum(runs):
@@ -165,7 +186,7 @@ def forced_spectra(main):
 
 
 def spectrum_slopes_text(main):
-    """The late spectrum's slopes in both estimators beside the thesis' (analysis.forced.spectrum_slopes)."""
+    """The late spectrum's slopes in both estimators beside the thesis' (analysis.forced_spectra.spectrum_slopes)."""
     a = main.attrs
     if "slope_literal_thesis_range" not in a:
         return ""
@@ -235,7 +256,8 @@ def forced_table(runs):
             "order of magnitude, while ratios between runs at one resolution compare (the kernel sweep's caption). "
             "The estimator's transfer T is measured on each run's own positions: fields of the forcing's shape "
             "(the shell 7 ≤ |k| ≤ 9, whose curl is known exactly) go through the same fit at three window snapshots, "
-            "and T = ⟨ω_fit²⟩/⟨ω²⟩ (analysis.forced.vorticity_transfer); the corrected columns are ⟨ω²⟩/T and "
+            "and T = ⟨ω_fit²⟩/⟨ω²⟩ (analysis.forced_viscosity.vorticity_transfer); the corrected columns are "
+            "⟨ω²⟩/T and "
             "ν_eff T (± the window scatter and T's in quadrature), exact for a flow whose enstrophy sits in the "
             "forcing shell and too small a correction for one with enstrophy above it. 'viscous power / ⟨ω²⟩ "
             "corrected' is −⟨f_v·v⟩/(⟨ω²⟩/T), ν_eff from the viscous term alone; in the periodic box ⟨ω²⟩ is also "
@@ -254,7 +276,9 @@ def forced_table(runs):
             f"transfer T is below {LADDER_MIN_TRANSFER:g} are left out: the correction is exact only for enstrophy "
             "in the forcing shell, and at T ≪ 1 the smaller scales, damped even more, dominate) and, with three "
             "rungs or more, its weighted fit ν_eff = a + b/n evaluated at the thesis' 300² (± the fit's "
-            "error, scaled by the reduced χ² when above 1). The power bound ⟨|F|²⟩τ of the forcing as "
+            "error, scaled by the reduced χ² when above 1). Every other row is moved to 300² along the main ladder's line, "
+            "its own corrected ν_eff × f(300)/f(n) at its n: an assumption named in its cell (that its kernel or "
+            "boundary converges as the main run does), with no value where its own T is below the bound. The power bound ⟨|F|²⟩τ of the forcing as "
             "stated is beside the measured mean power (the bound holds for the zero-mean part of the walk only: the "
             "printed Gaussian phase adds a steady pattern whose strength grows as Δt^(−1/2); the sphmix preset draws "
             "a zero-mean phase); r = ΔE/ΔE_F over the cascade window (thesis periodic: "
@@ -306,7 +330,7 @@ def _kernel_ratio(s, runs):
 
 def forced_sweep(sweep, runs):
     """Caption of one sweep figure: the thesis' finding, then ours at the runs' common end time."""
-    from analysis.forced import departure_wavenumber
+    from analysis.forced_spectra import departure_wavenumber
 
     if sweep == "smoothing":
         return forced_smoothing(runs)
@@ -329,11 +353,13 @@ def forced_sweep(sweep, runs):
         if sweep == "smoothing_length":
             text += density_drift_text(s)
         ours.append(text)
+    if sweep == "sound_speed":
+        ours += time_step_pairs(runs, tc)
     why = (" In a closed box of fixed mass and area ⟨ρ⟩ would stay put if the continuity density kept the volume; it "
            "follows instead the kernel sum (2.5.3) of the particles' positions, whose mean rises as the flow "
            "disorders the starting lattice (a disordered set has a larger mean kernel sum than a lattice), so the "
            "rise measures disorder at the particle scale, not mass. The kernel sum above is computed at the "
-           "snapshot positions (analysis.forced.mean_kernel_sum)."
+           "snapshot positions (analysis.forced_density.mean_kernel_sum)."
            if sweep == "smoothing_length" else "")
     return (f"{SWEEP_THESIS[sweep]()} Ours, each run to its own end, compared at t = {tc:g}: " + "; ".join(ours)
             + (("." + why) if why else "")
@@ -343,6 +369,27 @@ def forced_sweep(sweep, runs):
                if sweep != "smoothing_length" and any("spectrum_viscous" in s for _, s in runs) else "")
             + ". The bottom row is each run's vorticity (clipped at ±10) at its field time nearest that time (cf. "
               "Figs. 6.14, 6.18; the field times are forced.figure_times and each run's end).")
+
+
+def time_step_pairs(runs, tc):
+    """Runs with the same n and sound speed but steps at least twice apart: E(tc) at the short step over the long
+    one, the measured counterpart of the thesis' 'E(60) ~ 700 at h/(25 v_m), ~ 1300 at h/(100 v_m)'."""
+    def dt(s):
+        return float(s.attrs["t_end"]) / max(int(s.attrs["n_steps"]), 1)
+
+    out = []
+    for i, (na, a) in enumerate(runs):
+        for nb, b in runs[i + 1:]:
+            same = (int(a.attrs["n_side"]) == int(b.attrs["n_side"])
+                    and abs(float(a.attrs["sound_speed"]) / float(b.attrs["sound_speed"]) - 1) < 1e-6)
+            if not same or max(dt(a), dt(b)) < 2 * min(dt(a), dt(b)):
+                continue
+            (nl, long_), (ns, short) = sorted(((na, a), (nb, b)), key=lambda r: -dt(r[1]))
+            el, es = _energy_at(long_, tc), _energy_at(short, tc)
+            out.append(f"time-step pair {nl} → {ns} (Δt × {dt(short) / dt(long_):.2g}, same c): E({tc:g}) "
+                       f"{el:.3g} → {es:.3g} ({100 * (es / el - 1):+.0f} %; the thesis' pair at t = 60: "
+                       f"{100 * (L['ch6_cs_E60'].value / L['ch6_E_t60'].value - 1):+.0f} %)")
+    return out
 
 
 def density_drift_text(s):

@@ -10,7 +10,7 @@ from solver.scenes import twin_cam as geometry
 
 NOT_AVAILABLE = ("The thesis shows the experiment of Avalosse & Crochet (1997) and the FEM results of Avalosse & "
                  "Crochet and Bertrand et al. (2003) beside its SPH panels; those images are not available here, "
-                 "so only our SPH panels are drawn, with what the thesis says of the comparison.")
+                 "so our SPH panels are drawn with what the thesis says of the comparison.")
 
 
 def _f(v, fmt=".3g"):
@@ -74,7 +74,28 @@ def geometry_caption(runs):
             f"initial orientation is not given (a tip at {p['cam_angle']:g}°).")
 
 
-def blob_caption(runs, colour="blob"):
+def reference_sentence(s, reference, times, colour="blob"):
+    """Our Stokes reference's panels beside the SPH ones: their settings, the share in the left barrel and the
+    dyed patches' mismatch (mm) at each time both have."""
+    if reference is None:
+        return (" Our own Stokes reference (mixer.reference) is off in this profile, so only SPH is drawn.")
+    a = reference.attrs
+    W = tw.run_params_from_summary(reference)["width"]
+    parts = []
+    for t in times:
+        sph, ref = tw.panel_positions(s, t, colour), tw.panel_positions(reference, t, colour)
+        if sph is None or ref is None or ref[0].size == 0:
+            continue
+        parts.append(f"t = {t:g} s: {100 * float(np.mean(ref[0] < 0.5 * W)):.0f} % left, mismatch "
+                     f"{tw.blob_mismatch(*sph, *ref):.2g} mm")
+    return (f" The bottom row is our own reference in their place: the same particles carried from t = 0 by the "
+            f"quasi-static Stokes flow of the experiment (Taylor–Hood FEM, element size {float(a['reference_h']):g} "
+            f"mm, {int(a['reference_n_angles'])} solves per period, the spin-up included; analysis.stokes): "
+            + ("; ".join(parts) or "no common time") + " (mismatch: mean distance of each dyed particle to the "
+            "nearest of the other set; two samplings of one shape give about half a spacing).")
+
+
+def blob_caption(runs, colour="blob", reference=None):
     m = by_role(runs)
     r, s = m["main"][0]
     times = [float(t) for t in np.atleast_1d(s.attrs["figure_times"])]
@@ -89,7 +110,8 @@ def blob_caption(runs, colour="blob"):
               "them.")
     return (f"{fig}, the dyed {shape} ({n} particles; its shape and place are not given: ours is chosen between the "
             f"cams) at the figure times, {setting(r, s)}. {NOT_AVAILABLE} {thesis} Ours: the share of the dyed "
-            f"particles in the left barrel, {split} — a value away from 0 and 100 % is the split into two segments.")
+            f"particles in the left barrel, {split} — a value away from 0 and 100 % is the split into two segments."
+            + reference_sentence(s, reference, times, colour))
 
 
 def mismatches(ref, s, times, colour="blob"):
@@ -313,3 +335,37 @@ def mixing_table_caption(runs):
             "time the curve has made its plateau fraction of the rise to its maximum; 'not reached' while it "
             "still rises over the last quarter of the run) and the early slope, beside the thesis' statements "
             "(Sec. 3.6.3).")
+
+
+def transport_caption(table):
+    """The Stokes comparison table (reports.mixer_tables.transport_table): what it measures, and whether SPH
+    approaches the Stokes transport as mu and as c0 rise, from its own rows."""
+    if table is None or not len(table):
+        return ""
+    from reports.mixer_tables import TRANSPORT_CRITERION
+
+    col = "SPH − Stokes (% of displacement)"
+    trends = []
+    for (c0, walls), g in table.groupby(["c0 (tip speeds)", "walls"]):
+        if len(g) > 1:
+            g = g.sort_values("μ (Pa s)")
+            d = g[col].to_numpy()
+            word = "falls" if np.all(np.diff(d) < 0) else ("rises" if np.all(np.diff(d) > 0) else "is not monotonic")
+            trends.append(f"at c0 = {c0:g} ({walls} walls) it {word} with μ: " + ", ".join(
+                f"{v:.1f} % at {m:g} Pa s" for m, v in zip(g["μ (Pa s)"], d)))
+    for (mu, walls), g in table.groupby(["μ (Pa s)", "walls"]):
+        if len(g) > 1:
+            g = g.sort_values("c0 (tip speeds)")
+            trends.append(f"at μ = {mu:g} Pa s ({walls} walls) with c0: " + ", ".join(
+                f"{v:.1f} % at {c:g}" for c, v in zip(g["c0 (tip speeds)"], g[col])))
+    return ("Transport particle by particle against our Stokes reference (the experiment's creeping flow: "
+            "Re = ρωr²/μ ≈ 1e-3 at 50 Pa s). Every run starts from the same lattice as the reference's tracers; "
+            "after one flow period (a third of a turn) the RMS distance between each particle's SPH and Stokes "
+            "positions over the Stokes RMS displacement is given (0: the same transport; two unrelated ones of "
+            "the same displacement give about 1.4), the median particle's distance over the same displacement "
+            "(the RMS is dominated by the few particles a small error carries across a separatrix, as in any "
+            "chaotic flow), and beside them the pairs of SPH runs that differ in one "
+            f"setting (the issue's criterion: doubling c0 moves particles by less than {100 * TRANSPORT_CRITERION:g} "
+            "% of their displacement per period). The thesis ran μ = 0.005 Pa s (Re ≈ 12, not creeping) and "
+            f"states that higher viscosities up to {L['ch3_mu_check']} show no distinguishable effect (Sec. 3.5.1). Ours: "
+            + ("; ".join(trends) + "." if trends else ""))

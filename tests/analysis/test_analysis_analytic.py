@@ -6,7 +6,7 @@ import pytest
 from scipy.integrate import quad
 from scipy.special import erfc
 
-from analysis.validation import analytic_couette, analytic_poiseuille, taylor_green_velocity
+from analysis.validation_reference import analytic_couette, analytic_poiseuille, taylor_green_velocity
 
 NU, L, V0, F = 1e-6, 1e-3, 1.25e-5, 1e-4
 

@@ -1,11 +1,11 @@
-"""The energy ledger of a run (analysis.validation.energy_ledger): residual and booked terms relative to the
+"""The energy ledger of a run (analysis.validation_ledger.energy_ledger): residual and booked terms relative to the
 largest kinetic energy, the tolerance check, and the fallback for files without energy_residual."""
 import math
 
 import numpy as np
 import pytest
 
-from analysis.validation import energy_ledger
+from analysis.validation_ledger import energy_ledger
 
 
 def run(make_ds, series, time=None):

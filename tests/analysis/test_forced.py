@@ -1,12 +1,15 @@
-"""Chapter-6 diagnostics (analysis.forced) on fields with known answers."""
+"""Chapter-6 diagnostics (analysis.forced_viscosity, forced_statistics, forced_spectra, forced_pairs,
+forced_density, forced_summary) on fields with known answers."""
 import math
 
 import numpy as np
 import pytest
 from scipy.special import j0
 
-from analysis.forced import (effective_viscosity, inverse_cascade_fraction, literal_energy_spectrum,
-                             mean_square_vorticity, mean_std, peak_wavenumber, structure_function)
+from analysis.forced_pairs import structure_function
+from analysis.forced_spectra import literal_energy_spectrum, peak_wavenumber
+from analysis.forced_statistics import mean_std
+from analysis.forced_viscosity import effective_viscosity, inverse_cascade_fraction, mean_square_vorticity
 from analysis.spectra import energy_spectrum
 from analysis.turbulence import vorticity
 
@@ -94,7 +97,7 @@ def test_run_summary_pressure_power_is_the_elastic_exchange(forced_run):
     """<f_p.v> over the window (what the kinetic-energy change leaves after forcing and viscosity) equals minus the
     elastic energy's rate: the pressure work and the continuity equation's elastic energy are the two halves of
     one exchange (2.9.6), closed up to the ledger's residual."""
-    from analysis.forced import run_summary
+    from analysis.forced_summary import run_summary
 
     s = run_summary(forced_run, window=(0.2, 1.0), cascade_window=(0.2, 1.0))
     t = forced_run["time"].values
@@ -110,7 +113,7 @@ def test_run_summary_pressure_power_is_the_elastic_exchange(forced_run):
 
 
 def test_run_summary_layout(forced_run):
-    from analysis.forced import run_summary
+    from analysis.forced_summary import run_summary
 
     s = run_summary(forced_run, window=(0.2, 1.0), spectrum_times=[0.2, 0.8], spectrum_average=0.4,
                     structure_time=0.8, figure_times=[0.4, 1.0, 9.0])
@@ -124,7 +127,7 @@ def test_run_summary_layout(forced_run):
 
 
 def test_departure_wavenumber_finds_where_a_k_minus_3_range_ends():
-    from analysis.forced import departure_wavenumber
+    from analysis.forced_spectra import departure_wavenumber
 
     k = np.arange(60, dtype=float)
     e = np.zeros_like(k)
@@ -137,7 +140,7 @@ def test_departure_wavenumber_finds_where_a_k_minus_3_range_ends():
 
 def test_co_spectrum_shells_sum_to_the_power(square_lattice):
     """Parseval: the viscous co-spectrum's shells sum to sum m a . v (a periodic, band-limited field on a lattice)."""
-    from analysis.forced import co_spectrum
+    from analysis.forced_spectra import co_spectrum
 
     x, y, dp = square_lattice(64)
     k = 3 * math.pi
@@ -150,7 +153,8 @@ def test_co_spectrum_shells_sum_to_the_power(square_lattice):
 
 
 def test_scalar_spectrum_and_pressure_jumps(square_lattice):
-    from analysis.forced import neighbour_pressure_jumps, power_law_slope, scalar_spectrum
+    from analysis.forced_pairs import neighbour_pressure_jumps
+    from analysis.forced_spectra import power_law_slope, scalar_spectrum
 
     x, y, dp = square_lattice(48)
     m, rho = np.full(x.size, 1000 * dp * dp), np.full(x.size, 1000.0)
@@ -167,7 +171,7 @@ def test_scalar_spectrum_and_pressure_jumps(square_lattice):
 def test_exit_times_of_a_uniform_strain_are_ln_p_over_the_strain_rate(square_lattice):
     """Points carried by the stretching flow u = s x, v = -s y separate as |dr| ~ e^(s t) for pairs along x, so
     lambda = s and the exit time (corrected 6.2.6) is ln p / s at every scale; the thesis' printed form is half."""
-    from analysis.forced import exit_times, sample_pairs
+    from analysis.forced_pairs import exit_times, sample_pairs
 
     x0, y0, dp = square_lattice(40)
     s = 2.0
@@ -187,7 +191,7 @@ def test_exit_times_of_a_uniform_strain_are_ln_p_over_the_strain_rate(square_lat
 
 
 def test_exit_times_count_pairs_that_never_separate_as_censored(square_lattice):
-    from analysis.forced import exit_times
+    from analysis.forced_pairs import exit_times
 
     x0, y0, dp = square_lattice(30)
     t = np.linspace(0, 1, 11)
@@ -201,7 +205,7 @@ def test_longitudinal_structure_function_of_rotation_strain_and_one_mode(square_
     S2_L = a^2 r^2 / 2 and S2 = a^2 r^2; u = sin(k y) on the periodic box has S2_L = (1 - 2 J1(kr)/(kr)) / 2."""
     from scipy.special import j1
 
-    from analysis.forced import longitudinal_structure_function
+    from analysis.forced_pairs import longitudinal_structure_function
 
     x, y, dp = square_lattice(64)
     edges = dp * np.geomspace(1.0, 40.0, 9)
@@ -226,7 +230,7 @@ def test_longitudinal_structure_function_of_rotation_strain_and_one_mode(square_
 
 def test_shell_field_curl_is_exact():
     """shell_field's curl against fourth-order differences of its own Fx, Fy (and div F = 0)."""
-    from analysis.forced import shell_field
+    from analysis.forced_viscosity import shell_field
     rng = np.random.default_rng(1)
     x, y = rng.uniform(-1, 1, 200), rng.uniform(-1, 1, 200)
     e = 1e-4
@@ -249,7 +253,7 @@ def test_vorticity_transfer_on_a_lattice_is_the_least_squares_response_squared(n
     (5.3.1) is rho kappa cos(kappa x + phi), rho = sum_b sin(kappa dx_b) dx_b / (kappa sum_b dx_b^2) (the even part
     of the difference sums to zero against the odd dx_b): for the shell |k| = 7 (the modes (7, 0), (0, 7)) the
     transfer is rho^2 exactly, falling towards 0 as the fit's disc covers more of the wavelength."""
-    from analysis.forced import vorticity_transfer
+    from analysis.forced_viscosity import vorticity_transfer
     dp = 2.0 / n
     g = -1 + dp * (np.arange(n) + 0.5)
     X, Y = np.meshgrid(g, g)
@@ -268,7 +272,7 @@ def test_vorticity_transfer_on_a_lattice_is_the_least_squares_response_squared(n
 def test_parseval_enstrophy_of_a_sum_of_modes_is_its_mean_square_vorticity():
     """A periodic divergence-free field of a few modes (|k| <= 12, in units of pi/L) on a 64^2 lattice: the Parseval
     enstrophy (2/M) sum (pi k/L)^2 E(k) up to k = 16 equals the mean of the analytic omega^2 = (-lap psi)^2."""
-    from analysis.forced import parseval_enstrophy
+    from analysis.forced_viscosity import parseval_enstrophy
     n, L = 64, 1.0
     dp = 2 * L / n
     g = -L + dp * (np.arange(n) + 0.5)
@@ -291,7 +295,7 @@ def test_block_nu_eff_recovers_a_steady_budget_and_its_standard_error_its_scatte
     """Constant forcing power p, kinetic-energy rate e and <omega^2> w: every block has nu_eff = (p - e)/(M w)
     (6.4.5) and the standard error is zero; alternating block enstrophies give a scatter, the mean's error
     std/sqrt(B)."""
-    from analysis.forced import block_nu_eff, standard_error
+    from analysis.forced_statistics import block_nu_eff, standard_error
     t = np.linspace(0.0, 10.0, 1001)
     M, p, e, w = 2.0, 0.3, 0.1, 50.0
     ts = np.linspace(0.0, 10.0, 41)
@@ -305,7 +309,7 @@ def test_block_nu_eff_recovers_a_steady_budget_and_its_standard_error_its_scatte
 
 
 def test_resolution_extrapolation_is_exact_on_a_first_order_ladder_and_widens_with_scatter():
-    from analysis.forced import extrapolate_in_resolution
+    from analysis.forced_statistics import extrapolate_in_resolution
     n = np.array([48.0, 64.0, 96.0, 128.0, 192.0])
     y = 2.0 + 30.0 / n
     v, se = extrapolate_in_resolution(n, y, np.full(n.size, 0.01))
@@ -316,10 +320,24 @@ def test_resolution_extrapolation_is_exact_on_a_first_order_ladder_and_widens_wi
     assert all(map(math.isnan, extrapolate_in_resolution(n[:2], y[:2], [0.1, 0.1])))
 
 
+def test_resolution_ratio_moves_a_run_along_the_ladders_line():
+    """On an exact ladder y = a + b/n, the ratio f(300)/f(128) is that of the line itself, its error shrinks with the
+    rungs' and grows with their scatter; nan without three rungs."""
+    from analysis.forced_statistics import resolution_ratio
+    n = np.array([96.0, 128.0, 192.0])
+    y = 2.0 + 60.0 / n
+    r, se = resolution_ratio(n, y, np.full(3, 1e-4), 128)
+    assert r == pytest.approx((2.0 + 60.0 / 300) / (2.0 + 60.0 / 128), rel=1e-10) and se < 1e-3
+    r2, se2 = resolution_ratio(n, y + np.array([0.1, -0.1, 0.1]), np.full(3, 1e-4), 128)
+    assert se2 > 100 * se and abs(r2 - r) < 3 * se2
+    assert resolution_ratio(n, y, np.full(3, 1e-4), 300)[0] == pytest.approx(1.0, rel=1e-12)
+    assert all(map(math.isnan, resolution_ratio(n[:2], y[:2], [0.1, 0.1], 128)))
+
+
 def test_spectrum_slopes_of_a_random_phase_field_relate_the_two_estimators():
     """A random-phase velocity field with E(k) ~ k^-3 on a lattice: E(k)'s fitted slope is near -3 and the shell
     mean of |F[v^2/2]| (the thesis' transform) is shallower, with s = 2p + 1 within 0.5 (spectrum_slopes)."""
-    from analysis.forced import spectrum_slopes
+    from analysis.forced_spectra import spectrum_slopes
     n, kmax = 96, 40
     dp = 2.0 / n
     x1 = -1 + dp * (np.arange(n) + 0.5)
@@ -350,7 +368,7 @@ def test_mean_kernel_sum_is_the_solvers_summation_density_and_rises_with_disorde
     as neighbours), and a jittered lattice has a larger mean kernel sum than the ordered one (the closed box's rise
     of <rho> as the flow disorders the lattice)."""
     import solver
-    from analysis.forced import mean_kernel_sum
+    from analysis.forced_density import mean_kernel_sum
     rng = np.random.default_rng(1)
     means = []
     for jitter in (0.0, 0.2):
@@ -371,3 +389,13 @@ def test_mean_kernel_sum_is_the_solvers_summation_density_and_rises_with_disorde
     kind = w.kind[:n]
     assert mean_kernel_sum(w.x[:n], w.y[:n], w.m[:n], w.h, "wendland_c2", kind=kind) == pytest.approx(
         float(np.mean(w.rho[:n][kind == 0])), rel=1e-12)
+
+
+def test_energy_window_gives_the_mean_scatter_and_trend_after_t0():
+    from analysis.forced_statistics import energy_window
+    t = np.linspace(0.0, 60.0, 601)
+    e = np.where(t < 20, 0.0, 1000.0 + 3.0 * (t - 40.0))
+    mean, std, trend = energy_window(t, e, 20.0)
+    assert mean == pytest.approx(1000.0, rel=1e-9) and trend == pytest.approx(3.0, rel=1e-9)
+    assert std == pytest.approx(3.0 * 40.0 / math.sqrt(12), rel=0.01)  # a uniform ramp over 40 time units
+    assert all(map(math.isnan, energy_window(t[:5], e[:5], 20.0)))

@@ -3,7 +3,7 @@
 Each run is made exactly as the workflow makes it: `sphmix run <scene>` with the overrides of
 workflow/rules/common.smk:run_overrides (validation.baseline, then the scene's validation params, then the reference
 variant's keys, then the resolution), formatted as its cli_sets does. The error is the workflow's own
-(analysis.validation.run_error, as analyse_validation / extract_cavity_centreline use it), and the verdict is the
+(analysis.validation_errors.run_error, as analyse_validation / extract_cavity_centreline use it), and the verdict is the
 report's rule for "meets target" (analysis.targets: scene_tolerance, verdict_value and meets, which every report
 table uses): value <= tolerance, where the value is `error` for Taylor-Green and the channels and the largest
 pointwise deviation `max_error` for the cavity.
@@ -24,7 +24,8 @@ import xarray as xr
 import yaml
 
 from analysis.targets import meets, scene_tolerance, verdict_value
-from analysis.validation import run_error, scene_config
+from analysis.validation_errors import run_error
+from analysis.validation_fields import scene_config
 
 pytestmark = pytest.mark.slow
 

@@ -24,7 +24,7 @@ def errors():
 
 @pytest.fixture
 def orders(errors):
-    from analysis.validation import fit_orders
+    from analysis.validation_tables import fit_orders
 
     return fit_orders(errors)
 

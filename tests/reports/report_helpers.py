@@ -63,7 +63,7 @@ def synthetic_profiles(scene="couette"):
 
 
 def synthetic_centreline():
-    from analysis.validation import ghia_table
+    from analysis.validation_reference import ghia_table
 
     g = ghia_table()
     rows = []
@@ -189,7 +189,7 @@ def synthetic_ledger():
 
 def write_synthetic_report(root):
     """Lay out results/ like the workflow does, from synthetic data, and build the report. Returns index path."""
-    from analysis.validation import fit_orders
+    from analysis.validation_tables import fit_orders
     from reports import figures, tables
     from reports.report import build_report
     from reports.style import save_figure

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import solver
-from analysis.forced import run_summary
+from analysis.forced_summary import run_summary
 from analysis.io import load_nc
 from reports import forced_figures as ff
 from reports import report
@@ -199,6 +199,17 @@ def test_main_row_carries_the_ladder_at_its_largest_n_and_its_extrapolation(summ
         "reproduced" if abs(3e-3 - thesis_own_nu_eff("walls")) < 2e-5 else "not reproduced")
     short = forced_table(rows[:2], ladder=names)
     assert "needs 3 rungs" in short.loc[0, "ladder: a + b/n at 300², nu_eff/nu corrected"]
+    # a kernel row off the ladder at 48^2 moves along the ladder's line: x (f(300) / f(48))
+    cubic = main.copy()
+    cubic.attrs.update(n_side=48, kernel="cubic_spline", nu_eff_corrected=4e-3, nu_eff_corrected_se=0.0,
+                       omega2_transfer=0.5)
+    df2 = forced_table(rows + [("cubic", "sweep", cubic, "c.nc")], ladder=names)
+    ratio = 3e-3 / (2e-3 + 0.3 / 48)
+    cell = df2.iloc[-1]["ladder: a + b/n at 300², nu_eff/nu corrected"]
+    assert cell.startswith(f"{4e-3 * ratio / nu:.4g}") and f"f(300)/f(48) = {ratio:.3f}" in cell
+    cubic.attrs["omega2_transfer"] = 0.2  # the correction cannot hold: no value
+    df3 = forced_table(rows + [("cubic", "sweep", cubic, "c.nc")], ladder=names)
+    assert df3.iloc[-1]["ladder: a + b/n at 300², nu_eff/nu corrected"].startswith("– (T = 0.20")
 
 
 def test_spectrum_caption_sets_both_estimators_slopes_beside_the_thesis(summaries):
@@ -331,3 +342,26 @@ def test_smoothing_overlay_pairs_the_runs_that_differ_only_by_smoothing(summarie
     alone = ff.forced_smoothing(runs)
     assert "no pair" in alone.axes[len(runs)].get_title() and len(alone.axes[len(runs)].get_lines()) == len(runs)
     assert "No two runs of this sweep differ only by the smoothing" in fc.forced_smoothing(runs)
+
+
+def test_time_step_pair_and_energy_gap_set_ours_beside_the_thesis_pair(summaries):
+    """Two runs at the same n and c, steps four times apart: the sound-speed caption gives E's change beside the
+    thesis' +86 %; the energy caption gives E's scatter and which thesis E(60) ours lies nearer."""
+    import numpy as np
+    from reports.captions.forced import energy_gap_text, time_step_pairs
+    main = summaries[0][1]
+    short = main.copy(deep=True)
+    short.attrs["n_steps"] = 4 * int(main.attrs["n_steps"])
+    short["kinetic_energy"] = 1.5 * main["kinetic_energy"]
+    tc = float(main.attrs["t_end"])
+    (text,) = time_step_pairs([("long", main), ("short", short)], tc)
+    assert "long → short (Δt × 0.25, same c)" in text and "(+50 %;" in text and "+86 %" in text
+    other_c = short.copy()
+    other_c.attrs["sound_speed"] = 2 * float(main.attrs["sound_speed"])
+    assert time_step_pairs([("long", main), ("c", other_c)], tc) == []
+    e = np.asarray(main["kinetic_energy"].values, float)
+    t = np.asarray(main["time"].values, float)
+    if np.count_nonzero(t >= 20) >= 3:
+        assert f"E(60) = {float(main.attrs['kinetic_energy_end']):.4g}" in energy_gap_text(main)
+    else:
+        assert energy_gap_text(main) == ""

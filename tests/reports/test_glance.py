@@ -6,7 +6,7 @@ import netCDF4
 import pytest
 
 import solver
-from analysis.validation import validation_table
+from analysis.validation_tables import validation_table
 from reports import glance, report, tables
 from solver.runner import Runner
 

@@ -7,7 +7,7 @@ import pytest
 
 import solver
 from analysis.clumping import kernel_clumping_summary
-from analysis.forced import run_summary
+from analysis.forced_summary import run_summary
 from analysis.io import load_nc
 from reports import kernel_figures as kf
 from reports import report

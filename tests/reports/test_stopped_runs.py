@@ -9,7 +9,8 @@ import pytest
 import xarray as xr
 
 import solver
-from analysis.validation import energy_ledger, fit_orders, validation_table
+from analysis.validation_ledger import energy_ledger
+from analysis.validation_tables import fit_orders, validation_table
 from reports import captions, tables
 from solver.errors import NumericalFailure
 from solver.runner import Runner

@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis.validation import fit_orders
+from analysis.validation_tables import fit_orders
 from reports import tables
 
 

@@ -408,7 +408,7 @@ def test_two_ranks_equal_one(tmp_path):
 
 # ---------------------------------------------------------------- the walls' viscous friction, calibrated (F8)
 def _couette_profile(over, times=(0.225, 0.5), full_mass=False):
-    from analysis.validation import analytic_couette
+    from analysis.validation_reference import analytic_couette
 
     sim = solver.build("couette", dict({"ny": 20, "checkpoint_interval": 0}, **over))
     if full_mass:  # the mass the boundary particles carried before: the fluid particle's rho dp^2 at any spacing

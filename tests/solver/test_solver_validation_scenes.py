@@ -9,7 +9,8 @@ import xarray as xr
 import yaml
 
 import solver
-from analysis.validation import analytic_couette, analytic_poiseuille, run_error
+from analysis.validation_errors import run_error
+from analysis.validation_reference import analytic_couette, analytic_poiseuille
 from solver.runner import Runner
 
 REPO = Path(__file__).resolve().parents[2]

@@ -9,7 +9,7 @@ import xarray as xr
 import yaml
 
 import solver
-from analysis.validation import run_error
+from analysis.validation_errors import run_error
 from solver.runner import Runner
 from solver.viscosity import first_moment, lattice_ratio, viscosity_parameter
 

@@ -81,13 +81,15 @@ def test_simulate_without_mpi_by_default(snakemake_in):
 
 
 def test_slurm_profile_replaces_the_launcher_with_srun(tmp_path):
-    """Without the plugin installed, check the profile's keys: executor slurm, srun for every MPI rule."""
+    """The profile's keys: executor slurm, srun (with PMIx, which the PyPI Open MPI 5 needs) as the launcher of
+    every MPI rule through the config key mpiexec, and no `mpi` resource forced onto a rule: on a 1-rank
+    simulate the plugin would refuse an `mpi` job without `tasks` (a real submission: tests/workflow/test_slurm.py)."""
     prof = yaml.safe_load((REPO / "workflow" / "profiles" / "slurm" / "config.yaml").read_text())
     assert prof["executor"] == "slurm"
     assert {"slurm_account", "slurm_partition", "runtime", "mem_mb_per_cpu", "cpus_per_task"} <= set(
         prof["default-resources"])
-    for rule in ("simulate", "simulate_scaling", "mpi_pingpong"):
-        assert prof["set-resources"][rule]["mpi"] == "srun"
+    assert prof["config"]["mpiexec"] == "srun --mpi=pmix"
+    assert all("mpi" not in res for res in prof["set-resources"].values())
 
 
 def test_slurm_profile_resources_resolve(snakemake_in):
@@ -98,6 +100,8 @@ def test_slurm_profile_resources_resolve(snakemake_in):
     runs = [j for j in jobs(res.stdout) if j["rule"] in ("simulate_scaling", "mpi_pingpong")]
     assert runs
     for j in runs:
-        assert j["res"]["mpi"] == "srun" and "slurm_partition" in j["res"]
+        assert j["res"]["mpi"] == "srun --mpi=pmix" and "slurm_partition" in j["res"]
         if int(j["res"]["tasks"]) > 1:
-            assert f"srun -n {j['res']['tasks']} " in j["shell"]
+            assert f"srun --mpi=pmix -n {j['res']['tasks']} " in j["shell"]
+    sims = [j for j in jobs(res.stdout) if j["rule"] == "simulate"]
+    assert sims and all("mpi" not in j["res"] and "srun" not in j["shell"] for j in sims)

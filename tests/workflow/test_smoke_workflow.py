@@ -298,7 +298,7 @@ def _resolved_config(smoke):
 
 def _validation_errors_from_runs(smoke):
     """run_error of every validation run file, with the variant from its path runs/validation/SCENE/VARIANT/."""
-    from analysis.validation import validation_table
+    from analysis.validation_tables import validation_table
 
     runs = sorted((smoke["dir"] / "results" / "runs" / "validation").rglob("*.nc"))
     df = validation_table(runs)
@@ -313,7 +313,8 @@ def test_report_numbers_equal_what_analysis_computes_from_the_runs(smoke):
     import yaml
 
     from analysis.targets import TARGET_SCENES, check_target
-    from analysis.validation import energy_ledger, run_error
+    from analysis.validation_errors import run_error
+    from analysis.validation_ledger import energy_ledger
     from reports.style import scene_title
 
     tables = _report_tables(smoke)

@@ -858,15 +858,26 @@ if MIXER_ON:
         raise ValueError("config mixer.runs: more than one run with role main")
 
 
-def mixer_runs(role=None):
-    """The twin-cam runs as dicts (config order): name, role, n, t_end, method, label, path, summary."""
+def mixer_runs(role=None, summarised=False):
+    """The twin-cam runs as dicts (config order): name, role, n, t_end, method, label, path, summary. With
+    summarised, only those with a chapter summary (not the transport runs, which only the Stokes comparison reads)."""
     if not MIXER_ON:
         return []
     out = [{"name": name, "role": r["role"], "n": int(r["n_across"]), "t_end": float(r["t_end"]),
             "method": r.get("method", MIXER["method"]), "label": r.get("label", name),
             "path": MIXER_NC.format(mrun=name, n=int(r["n_across"])), "summary": MIXER_SUMMARY.format(mrun=name)}
            for name, r in MIXER["runs"].items()]
-    return [r for r in out if role is None or r["role"] == role]
+    return [r for r in out if (role is None or r["role"] == role) and not (summarised and r["role"] == "transport")]
+
+
+# ---- the Stokes reference beside the SPH transport (analysis.mixer_reference): one job for every listed run
+MIXER_REFERENCE = MIXER.get("reference", {})
+MIXER_REFERENCE_ON = MIXER_ON and bool(MIXER_REFERENCE.get("enabled"))
+MIXER_REFERENCE_NC = "results/analysis/mixer/reference.nc"
+if MIXER_REFERENCE_ON:
+    for _name in list(MIXER_REFERENCE["runs"]) + [n for pair in MIXER_REFERENCE["pairs"] for n in pair]:
+        if _name not in MIXER["runs"]:
+            raise ValueError(f"config mixer.reference: no run named {_name} in mixer.runs")
 
 
 def mixer_run(name):
@@ -877,6 +888,8 @@ def mixer_snapshot_times(t_end):
     """Every snapshot_every s, the figure times, and t0 - T, t0, t0 + T of each FTLE time (within the run)."""
     T = float(MIXER["ftle"]["horizon"])
     extra = list(MIXER["figure_times"]) + [MIXER["map_time"], MIXER["counter_time"]]
+    if MIXER.get("reference", {}).get("enabled"):  # the Stokes comparison reads every run at one flow period
+        extra.append(20.0 / float(MIXER["params"].get("rpm", 0.5)))
     for t0 in [0.0] + list(MIXER["ftle"]["times"]):
         extra += [t0 - T, t0, t0 + T]
     return snapshot_grid(MIXER["snapshot_every"], [round(float(t), 6) for t in extra if t >= 0], t_end)
@@ -912,6 +925,7 @@ MIXER_FIGURE_NAMES = (["mixer_geometry", "mixer_blob", "mixer_rectangle", "mixer
                       if MIXER_ON else [])
 MIXER_FIGURES = {name: figure_file(name) for name in MIXER_FIGURE_NAMES}
 MIXER_TABLES = ({"mixer_table": table_files("mixer_table"), "mixer_mixing": table_files("mixer_mixing")}
+                | ({"mixer_transport": table_files("mixer_transport")} if MIXER_REFERENCE_ON else {})
                 if MIXER_ON else {})
 
 # ---- energy ledger (Sec. 2.9): every validation, conservation, anti-clumping and chapter 5 and 6 run

@@ -1,6 +1,6 @@
 # forced.smk: chapter 6, forced turbulence in the box (scene forced_box). Each named run of config forced.runs is
-# one `simulate_forced` job and one summary (analysis.forced.run_summary: energies, powers, nu_eff, L~, spectra,
-# S2, vorticity fields); Table 6.1 and the figures come from the summaries, the main run first.
+# one `simulate_forced` job and one summary (analysis.forced_summary.run_summary: energies, powers, nu_eff, L~,
+# spectra, S2, vorticity fields); Table 6.1 and the figures come from the summaries, the main run first.
 
 FORCED_MPI = FORCED["ranks"] > 1
 FORCED_ANALYSIS_PARAMS = {k: FORCED[k] for k in ("window", "cascade_window", "spectrum_average", "structure_time",

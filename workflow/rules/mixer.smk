@@ -45,9 +45,31 @@ rule analyse_mixer:
         "../scripts/analyse_mixer.py"
 
 
+rule mixer_reference:
+    input:
+        runs=[mixer_run(n)["path"] for n in MIXER_REFERENCE.get("runs", [])],
+        main=[r["path"] for r in mixer_runs("main")],
+        code=ANALYSIS_CODE,
+    output:
+        MIXER_REFERENCE_NC,
+    log:
+        log_file("mixer_reference"),
+    benchmark:
+        bench_file("mixer_reference")
+    params:
+        names=MIXER_REFERENCE.get("runs", []),
+        pairs=MIXER_REFERENCE.get("pairs", []),
+        settings={k: MIXER_REFERENCE.get(k) for k in ("h", "n_angles", "dt", "background_every")},
+        colourings=MIXER["colourings"],
+        figure_times=MIXER["figure_times"],
+    script:
+        "../scripts/mixer_reference.py"
+
+
 rule plot_mixer:
     input:
-        summaries=[r["summary"] for r in mixer_runs()],
+        summaries=[r["summary"] for r in mixer_runs(summarised=True)],
+        reference=MIXER_REFERENCE_NC if MIXER_REFERENCE_ON else [],
         code=REPORTS_CODE,
     output:
         **{name.replace("mixer_", ""): report(path, caption="../report/mixer_figure.rst", category="Twin-cam mixer")
@@ -57,14 +79,15 @@ rule plot_mixer:
     benchmark:
         bench_file("plot_mixer")
     params:
-        runs=mixer_runs(),
+        runs=mixer_runs(summarised=True),
     script:
         "../scripts/plot_mixer.py"
 
 
 rule table_mixer:
     input:
-        summaries=[r["summary"] for r in mixer_runs()],
+        summaries=[r["summary"] for r in mixer_runs(summarised=True)],
+        reference=MIXER_REFERENCE_NC if MIXER_REFERENCE_ON else [],
         code=REPORTS_CODE,
     output:
         csv=report(table_files("mixer_table")["csv"], caption="../report/mixer_table.rst", category="Twin-cam mixer"),
@@ -72,11 +95,14 @@ rule table_mixer:
         mixing_csv=report(table_files("mixer_mixing")["csv"], caption="../report/mixer_table.rst",
                           category="Twin-cam mixer"),
         mixing_html=table_files("mixer_mixing")["html"],
+        **({"transport_csv": report(table_files("mixer_transport")["csv"], caption="../report/mixer_table.rst",
+                                    category="Twin-cam mixer"),
+            "transport_html": table_files("mixer_transport")["html"]} if MIXER_REFERENCE_ON else {}),
     log:
         log_file("table_mixer"),
     benchmark:
         bench_file("table_mixer")
     params:
-        runs=mixer_runs(),
+        runs=mixer_runs(summarised=True),
     script:
         "../scripts/table_mixer.py"

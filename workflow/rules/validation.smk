@@ -1,5 +1,5 @@
 # validation.smk: chapter 2 validation study. Every (scene, variant, resolution) of config `validation` is one
-# `simulate` job; the analysis tables every run's error (analysis.validation.run_error) and fits convergence
+# `simulate` job; the analysis tables every run's error (analysis.validation_errors.run_error) and fits convergence
 # orders; figures and tables are built from those analysis files only.
 
 

@@ -1014,14 +1014,32 @@ properties:
               description: >-
                 main (co-rotating: Figs. 3.4, 3.5, 3.7, 3.8, 3.10-3.12), counter (Fig. 3.9), resolution (Fig. 3.6,
                 beside main), viscosity (the mu check of Sec. 3.5.1: every viscosity run is compared with the
-                others at its n_across), long (Fig. 3.12's long curves), compare (the other method beside main)
+                others at its n_across), long (Fig. 3.12's long curves), compare (the other method beside main),
+                transport (simulated only for the Stokes comparison, mixer.reference: no chapter summary)
               type: string
-              enum: [main, counter, resolution, viscosity, long, compare]
+              enum: [main, counter, resolution, viscosity, long, compare, transport]
             n_across: {description: "fluid particles across the width (thesis 160, 240, 400)", type: integer, minimum: 20}
             t_end: {description: end time in s (one revolution is 120 s at 0.5 rpm), type: number, exclusiveMinimum: 0}
             method: {type: string, enum: [thesis, sphmix]}
             label: {description: legend label (default the run's name), type: string}
             overrides: {description: twin_cam keys of this run, $ref: "#/definitions/twin_cam_params", default: {}}
+      reference:
+        description: >-
+          the quasi-static Stokes reference (analysis.stokes, extra `stokes`) beside the SPH transport: every listed
+          run's fluid positions after one flow period (20/rpm s) against tracers carried from the same t = 0
+          positions by the Stokes flow, the listed pairs against each other, and the main run's blob and rectangle
+          carried by it to the figure times (Figs. 3.4-3.5)
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          enabled: {type: boolean, default: false}
+          runs: {description: names in mixer.runs compared with the reference, type: array, items: {type: string}, default: []}
+          pairs: {description: "[a, b] pairs of those (same n_across): a's positions against b's, over b's displacement", type: array, items: {type: array, minItems: 2, maxItems: 2, items: {type: string}}, default: []}
+          h: {description: "element size far from the walls (mm; finer near the cams, analysis.stokes.twin_cam_mesh)", type: number, exclusiveMinimum: 0, default: 2.0}
+          n_angles: {description: "Stokes solves per period, interpolated linearly in time between them (24: 2.1 % RMS error at mid-interval)", type: integer, minimum: 2, default: 24}
+          dt: {description: "the tracers' RK4 step (s)", type: number, exclusiveMinimum: 0, default: 0.5}
+          background_every: {description: "every k-th undyed particle is carried too, as the figures' background", type: integer, minimum: 1, default: 8}
       snapshot_every: {description: "time between snapshots (s); the FTLE and figure times are added", type: number, exclusiveMinimum: 0, default: 10}
       figure_times: {description: "times of the blob panels (Figs. 3.4-3.6: 0, 120, 160 s)", type: array, minItems: 1, items: {type: number, minimum: 0}, default: [0, 120, 160]}
       ftle:

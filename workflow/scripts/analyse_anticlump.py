@@ -11,7 +11,9 @@ import pandas as pd
 import xarray as xr
 
 from analysis.clumping import run_clumping
-from analysis.validation import energy_ledger, run_error, scene_config
+from analysis.validation_errors import run_error
+from analysis.validation_fields import scene_config
+from analysis.validation_ledger import energy_ledger
 
 p = snakemake.params
 rows, maps = [], []

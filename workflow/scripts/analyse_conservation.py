@@ -1,4 +1,4 @@
-"""analyse_conservation: the inviscid periodic Taylor-Green run -> analysis.validation.conservation_summary."""
+"""analyse_conservation: the inviscid periodic Taylor-Green run -> analysis.validation_ledger.conservation_summary."""
 # ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
 snakemake = globals()["snakemake"]  # injected by the script: directive
 import json
@@ -8,7 +8,8 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 import xarray as xr
 
-from analysis.validation import conservation_summary, scene_config
+from analysis.validation_fields import scene_config
+from analysis.validation_ledger import conservation_summary
 
 with xr.open_dataset(snakemake.input.run) as ds:
     ds.load()

@@ -1,4 +1,4 @@
-"""analyse_energy_ledger: the energy ledger of every run (analysis.validation.energy_ledger): max |energy_residual|
+"""analyse_energy_ledger: the energy ledger of every run (analysis.validation_ledger.energy_ledger): max |energy_residual|
 and each booked term at t_end, relative to the run's energy scale (max kinetic energy; with forcing, the larger of
 that and the forcing input)."""
 # ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
@@ -10,7 +10,8 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 import pandas as pd
 import xarray as xr
 
-from analysis.validation import LEDGER_TERMS, energy_ledger, scene_config
+from analysis.validation_fields import scene_config
+from analysis.validation_ledger import LEDGER_TERMS, energy_ledger
 
 # forcing_energy: a forced run's ledger is relative to the larger of max KE and the forcing input (energy_ledger)
 SERIES = ("kinetic_energy", "elastic_energy", "total_energy", "energy_residual", "forcing_energy") + LEDGER_TERMS

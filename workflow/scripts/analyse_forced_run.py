@@ -1,4 +1,4 @@
-"""analyse_forced_run: one forced_box run -> its chapter 6 summary (analysis.forced.run_summary)."""
+"""analyse_forced_run: one forced_box run -> its chapter 6 summary (analysis.forced_summary.run_summary)."""
 # ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
 snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
@@ -7,7 +7,7 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 import xarray as xr
 
-from analysis.forced import run_summary
+from analysis.forced_summary import run_summary
 
 p = snakemake.params
 with xr.open_dataset(snakemake.input.run) as ds:

@@ -14,7 +14,8 @@ import pandas as pd
 import xarray as xr
 
 from analysis.error_budget import budget_row, exact_decay_rate, initial_decay_rates, lattice_floor
-from analysis.validation import run_error, scene_config
+from analysis.validation_errors import run_error
+from analysis.validation_fields import scene_config
 
 rows = []
 for r in snakemake.params.runs:

@@ -1,5 +1,5 @@
 """analyse_validation: every validation run -> error table, fitted orders and the per-run extras (profile errors,
-centreline samples) as JSON (analysis.validation: validation_table, split_details, fit_orders)."""
+centreline samples) as JSON (analysis.validation_tables: validation_table, split_details, fit_orders)."""
 # ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
 snakemake = globals()["snakemake"]  # injected by the script: directive
 import json
@@ -8,7 +8,7 @@ import sys
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
-from analysis.validation import fit_orders, split_details, validation_table
+from analysis.validation_tables import fit_orders, split_details, validation_table
 
 runs = snakemake.params.runs
 variant_of = {os.path.normpath(r["path"]): r["variant"] for r in runs}

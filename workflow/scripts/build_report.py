@@ -49,6 +49,7 @@ build_report(
     same_field={"table": one(inp.same_field), "times": list(p.same_field["times"]),
                 "highlight": p.same_field["highlight"], "re": p.same_field["re"]},
     mixer={"runs": [dict(r) for r in p.mixer_runs],
-           "summaries": [inp.mixer_summaries] if isinstance(inp.mixer_summaries, str) else list(inp.mixer_summaries)},
+           "summaries": [inp.mixer_summaries] if isinstance(inp.mixer_summaries, str) else list(inp.mixer_summaries),
+           "reference": one(inp.mixer_reference)},
 )
 print("report written:", snakemake.output.index)

@@ -1,5 +1,5 @@
 """extract_cavity_centreline: the finest reference cavity run -> SPH centreline velocities (dense line and at the
-Ghia et al. 1982 points, with the published values; analysis.validation.cavity_centreline), one CSV for the figure
+Ghia et al. 1982 points, with the published values; analysis.validation_errors.cavity_centreline), one CSV for the figure
 and the table."""
 # ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
 snakemake = globals()["snakemake"]  # injected by the script: directive
@@ -9,7 +9,7 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 import xarray as xr
 
-from analysis.validation import cavity_centreline
+from analysis.validation_errors import cavity_centreline
 
 with xr.open_dataset(snakemake.input.run) as ds:
     ds.load()

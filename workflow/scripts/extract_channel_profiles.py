@@ -1,5 +1,5 @@
 """extract_channel_profiles: the finest reference Couette / Poiseuille run -> particle and analytic velocity
-profiles at each snapshot time (analysis.validation.channel_profiles) for the profile figure."""
+profiles at each snapshot time (analysis.validation_errors.channel_profiles) for the profile figure."""
 # ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
 snakemake = globals()["snakemake"]  # injected by the script: directive
 import sys
@@ -8,7 +8,7 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 import xarray as xr
 
-from analysis.validation import channel_profiles
+from analysis.validation_errors import channel_profiles
 
 with xr.open_dataset(snakemake.input.run) as ds:
     ds.load()

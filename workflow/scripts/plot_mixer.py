@@ -10,5 +10,6 @@ from reports import mixer_figures as mf
 from reports.style import save_figure
 
 runs = [(r, load_nc(p)) for r, p in zip(snakemake.params.runs, snakemake.input.summaries)]
-for name, fig in mf.all_figures(runs).items():
+reference = load_nc(snakemake.input.reference) if snakemake.input.reference else None
+for name, fig in mf.all_figures(runs, reference).items():
     save_figure(fig, getattr(snakemake.output, name))

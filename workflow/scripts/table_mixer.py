@@ -7,7 +7,7 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 from analysis.io import load_nc
 from reports import tables
-from reports.mixer_tables import HEADERS, mixing_table, runs_table
+from reports.mixer_tables import HEADERS, mixing_table, runs_table, transport_table
 
 runs = [(r, load_nc(p)) for r, p in zip(snakemake.params.runs, snakemake.input.summaries)]
 o = snakemake.output
@@ -17,3 +17,5 @@ main = next(s for r, s in runs if r["role"] == "main")
 times = [float(t) for t in np.atleast_1d(main.attrs["figure_times"]) if t > 0]
 tables.write_table(runs_table(runs, at=times[0] if times else 120.0), o.csv, o.html, headers=HEADERS)
 tables.write_table(mixing_table(runs), o.mixing_csv, o.mixing_html)
+if snakemake.input.reference:
+    tables.write_table(transport_table(load_nc(snakemake.input.reference)), o.transport_csv, o.transport_html)

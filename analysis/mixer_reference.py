@@ -1,0 +1,163 @@
+"""SPH transport in the twin-cam mixer beside the quasi-static Stokes reference (Chapter 3), particle by particle.
+
+The reference flow (analysis.stokes) is the creeping flow of the cams turning steadily at omega. Stokes flow is
+linear in the wall speed and has no memory, so the scene's sin^2 spin-up enters only through the cams' angle:
+u(x, t) = (theta'(t) / omega) U(x, theta(t) / omega), with theta(t) the scene's own cam_angle_at and U the steady
+field at that angle (`reference_velocity`). Tracers start at the SPH run's t = 0 fluid positions and are advected
+by RK4 through it (`reference_positions`); the SPH positions at the same times, over the reference's displacement,
+give the transport difference (`transport_difference`), the measure of the review at 40f5b76 (RMS over particles).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from solver.scenes import twin_cam as geometry
+
+from . import stokes
+
+# the scene keys the Stokes geometry takes (same names and units in both)
+GEOMETRY_KEYS = ("width", "barrel_radius", "cam_radius", "cam_angle", "rotation", "rpm")
+
+
+def geometry_of(params):
+    """The Stokes keyword arguments of a twin_cam run's resolved keys."""
+    return {k: params[k] for k in GEOMETRY_KEYS}
+
+
+def spin_up_clock(t, omega, spin_up):
+    """(tau, rate) of the spin-up: the steady flow's time tau = theta(t)/omega the cams have reached, and the speed
+    ratio theta'(t)/omega = sin^2(pi t / (2 spin_up)) during the ramp, 1 after it."""
+    tau = geometry.cam_angle_at(t, omega, spin_up) / omega if omega else t
+    if spin_up <= 0.0 or t >= spin_up:
+        return tau, 1.0
+    return tau, math.sin(0.5 * math.pi * max(t, 0.0) / spin_up) ** 2
+
+
+def reference_velocity(params, h=2.0, n_angles=24):
+    """velocity(points, t) of the Stokes reference for a run's keys (`params`), the spin-up included."""
+    flow = stokes.twin_cam_flow(n_angles=n_angles, h=h, **geometry_of(params))
+    omega = 2.0 * math.pi * float(params["rpm"]) / 60.0
+    spin_up = float(params.get("spin_up", 0.0))
+
+    def velocity(points, t):
+        tau, rate = spin_up_clock(t, omega, spin_up)
+        return rate * flow(points, tau) if rate > 0.0 else np.zeros_like(points)
+    return velocity
+
+
+def reference_positions(params, x0, times, h=2.0, n_angles=24, dt=0.5):
+    """(len(times), N, 2) positions of tracers that start at x0 (N, 2) at t = 0, advected through the Stokes
+    reference (RK4, steps <= dt s) and read at each of the increasing `times`."""
+    velocity = reference_velocity(params, h, n_angles)
+    x, t, out = np.asarray(x0, float).reshape(-1, 2), 0.0, []
+    for t1 in times:
+        if t1 > t:
+            x = stokes.advect(x, t, float(t1), dt, velocity=velocity)
+            t = float(t1)
+        out.append(x.copy())
+    return np.array(out)
+
+
+def rms_distance(a, b):
+    """RMS over particles of |a - b| (N, 2)."""
+    return float(np.sqrt(np.mean(np.sum((np.asarray(a, float) - np.asarray(b, float)) ** 2, axis=1))))
+
+
+def median_transport_difference(x0, x, x_ref):
+    """Median over particles of |x - x_ref| over the reference's RMS displacement: the typical particle, where the
+    RMS is dominated by the few that a small error puts on the other side of a separatrix (chaotic transport)."""
+    d = rms_distance(x_ref, x0)
+    gap = np.sqrt(np.sum((np.asarray(x, float) - np.asarray(x_ref, float)) ** 2, axis=1))
+    return float(np.median(gap)) / d if d > 0 else float("nan")
+
+
+def transport_difference(x0, x, x_ref):
+    """RMS |x - x_ref| over the RMS displacement |x_ref - x0| of the reference: 0 for identical transport, ~1.4 for
+    two uncorrelated ones of the same displacement."""
+    d = rms_distance(x_ref, x0)
+    return rms_distance(x, x_ref) / d if d > 0 else float("nan")
+
+
+def reynolds_number(params, rho=geometry.RHO):
+    """rho U r / mu with U the cam tip speed omega r and r the cam circumradius (mm -> m): 1.2e-3 at the
+    experiment's 50 Pa s (Sec. 3.5), 12 at the thesis' 0.005 Pa s."""
+    r = float(params["cam_radius"]) * 1e-3
+    omega = 2.0 * math.pi * float(params["rpm"]) / 60.0
+    return rho * omega * r * r / float(params["mu"])
+
+
+def _lattice_key(params):
+    """Runs with the same key start from the same fluid lattice and geometry: one reference advection serves them."""
+    return (int(params["n_across"]), float(params["clearance"])) + tuple(geometry_of(params).values())
+
+
+def transport_table(runs, period, pairs=(), h=2.0, n_angles=24, dt=0.5):
+    """Per run (name -> (params, x0, x at `period`)): the SPH - Stokes transport difference over one period, and
+    per pair (names a, b) the SPH - SPH difference over b's displacement. Returns (rows, pair_rows) of dicts."""
+    refs = {}
+    rows = []
+    for name, (params, x0, x1) in runs.items():
+        key = _lattice_key(params)
+        if key not in refs:
+            refs[key] = reference_positions(params, x0, [period], h, n_angles, dt)[0]
+        ref = refs[key]
+        rows.append({"run": name, "mu": float(params["mu"]), "sound_speed": float(params["sound_speed"]),
+                     "boundary": str(params["boundary"]), "n_across": int(params["n_across"]),
+                     "reynolds": reynolds_number(params), "displacement_mm": rms_distance(ref, x0),
+                     "stokes_difference": transport_difference(x0, x1, ref),
+                     "stokes_difference_median": median_transport_difference(x0, x1, ref)})
+    pair_rows = []
+    for a, b in pairs:
+        (pa, xa0, xa), (pb, xb0, xb) = runs[a], runs[b]
+        if _lattice_key(pa) != _lattice_key(pb):
+            raise ValueError(f"mixer reference pair {a}, {b}: the runs start from different lattices")
+        pair_rows.append({"run_a": a, "run_b": b, "difference": transport_difference(xb0, xa, xb)})
+    return rows, pair_rows
+
+
+def reference_panels(params, x0, spec, figure_times, background_every=8, h=2.0, n_angles=24, dt=0.5):
+    """The blob and rectangle of Figs. 3.4-3.5 carried by the Stokes reference, as a dataset shaped like a mixer
+    summary's panels (panel_time, panel_x, panel_y, colour_blob, colour_rectangle): the dyed particles of both and
+    every `background_every`-th other particle as the undyed background (the figures need no more)."""
+    import xarray as xr
+    import yaml
+
+    from .twin_cam import colour_fields
+
+    x0 = np.asarray(x0, float)
+    colours = colour_fields(x0[:, 0], x0[:, 1], params, spec)
+    dyed = (colours["blob"] == 1) | (colours["rectangle"] == 1)
+    keep = dyed | (np.arange(x0.shape[0]) % max(int(background_every), 1) == 0)
+    times = sorted(float(t) for t in figure_times)
+    pos = reference_positions(params, x0[keep], times, h, n_angles, dt)
+    return xr.Dataset(
+        {"panel_x": (("panel", "particle"), pos[:, :, 0]), "panel_y": (("panel", "particle"), pos[:, :, 1]),
+         "colour_blob": ("particle", colours["blob"][keep]),
+         "colour_rectangle": ("particle", colours["rectangle"][keep])},
+        coords={"panel_time": ("panel", np.array(times))},
+        attrs={"scene_config": yaml.safe_dump(dict(params)), "figure_times": np.array(times),
+               "reference_h": h, "reference_n_angles": n_angles, "reference_dt": dt,
+               "panel_marker_n": int(x0.shape[0])})
+
+
+def flow_period(params):
+    """The flow's period (s): an equilateral cam repeats after a third of a turn, 20 / rpm."""
+    return 20.0 / float(params["rpm"])
+
+
+def run_positions(ds, t):
+    """(params, x at t = 0, x at the snapshot nearest t) of a twin_cam run's fluid particles (N, 2)."""
+    import yaml
+
+    params = yaml.safe_load(ds.attrs["config"])
+    fluid = np.asarray(ds["kind"].values) == 0
+    ts = np.asarray(ds["snapshot_time"].values, float)
+    k = int(np.argmin(np.abs(ts - t)))
+    if abs(ts[k] - t) > 1e-6 * max(1.0, t):
+        raise ValueError(f"run has no snapshot at t = {t:g} s (nearest {ts[k]:g})")
+
+    def at(i):
+        return np.column_stack([ds["x"].values[i], ds["y"].values[i]])[fluid]
+    return params, at(0), at(k)

@@ -1,0 +1,39 @@
+"""mixer_reference: the Stokes reference beside the SPH transport (analysis.mixer_reference): one period's
+particle-by-particle difference per listed run and pair, and the main run's blob and rectangle carried by the
+Stokes flow to the figure times (Figs. 3.4-3.5)."""
+# ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
+snakemake = globals()["snakemake"]  # injected by the script: directive
+import sys
+
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")
+
+import time
+
+import numpy as np
+import xarray as xr
+
+from analysis.io import load_nc
+from analysis.mixer_reference import flow_period, reference_panels, run_positions, transport_table
+
+p = snakemake.params
+settings = {k: v for k, v in dict(p.settings).items() if k != "background_every"}
+start = time.time()
+main_ds = load_nc(snakemake.input.main[0])
+params, x0 = run_positions(main_ds, 0.0)[:2]
+period = flow_period(params)
+runs = {}
+for name, path in zip(p.names, snakemake.input.runs):
+    prm, a0, a1 = run_positions(load_nc(path), period)
+    runs[name] = (prm, a0, a1)
+    print(f"{name}: {a0.shape[0]} fluid particles, positions at t = {period:g} s", flush=True)
+rows, pair_rows = transport_table(runs, period, [tuple(x) for x in p.pairs], **settings)
+for r in rows:
+    print(r, flush=True)
+panels = reference_panels(params, x0, dict(p.colourings), list(p.figure_times),
+                          background_every=int(p.settings["background_every"]), **settings)
+ds = panels.assign(
+    {f"run_{k}": ("run", np.array([r[k] for r in rows])) for k in (rows[0] if rows else {})}
+    | {f"pair_{k}": ("pair", np.array([r[k] for r in pair_rows])) for k in (pair_rows[0] if pair_rows else {})})
+ds.attrs.update(period=period, wall_time_s=time.time() - start)
+ds.to_netcdf(snakemake.output[0])
+print(f"done in {time.time() - start:.0f} s")
