@@ -3,14 +3,19 @@
 * ``mixing_measure``: M_a of (3.4.10)-(3.4.13) at every particle a for a length scale L;
 * ``mean_mixing``: the mean of M over all particles for several L (the curves of Fig. 3.12 at one time);
 * ``plateau_time``: the first time a curve <M>(t) reaches a given fraction of its maximum;
-* ``initial_slope``: the least-squares slope of <M>(t) over t <= t_max.
+* ``initial_slope``: the least-squares slope of <M>(t) over t <= t_max;
+* ``mixing_ceiling``: the <M> a perfectly mixed state of the same colours reads (a random permutation of the
+  colouring over the same particles): at small L it is far below 1, so curves are judged on
+* ``headroom_used``: (M - M0) / (M_ceil - M0), the part of the rise available at that L that a curve has made;
+* ``resolved_lengths``: the length scales a run's spacing resolves (L >= a multiple of dp).
 """
 from __future__ import annotations
 
 import numpy as np
 from scipy.spatial import cKDTree
 
-__all__ = ["colour_counts", "mixing_measure", "mean_mixing", "plateau_time", "initial_slope"]
+__all__ = ["colour_counts", "mixing_measure", "mean_mixing", "plateau_time", "initial_slope", "mixing_ceiling",
+           "headroom_used", "resolved_lengths"]
 
 
 def _colours(colour, n_colours):
@@ -98,3 +103,26 @@ def initial_slope(t, m, t_max):
     if sel.sum() < 2:
         raise ValueError("fewer than two samples with t <= t_max")
     return float(np.polyfit(t[sel], m[sel], 1)[0])
+
+
+def mixing_ceiling(x, y, colour, lengths, seed, n_colours=None):
+    """The mean M (3.4.10) of a perfectly mixed state with the same colour counts at each L: the colouring randomly
+    permuted (numpy's default generator, ``seed``) over the same positions. Below 1 where a disc of radius L holds
+    too few particles to carry every colour in its global ratio; 0 where it holds the particle alone."""
+    shuffled = np.random.default_rng(int(seed)).permutation(np.asarray(colour))
+    return mean_mixing(x, y, shuffled, lengths, n_colours)
+
+
+def headroom_used(m, m0, ceiling):
+    """(M - M0) / (M_ceil - M0) along the last axis' length scales: 0 at the start, 1 at the ceiling. NaN where the
+    ceiling is not above the start (a scale at which no rise can show). ``m`` (..., length); m0, ceiling (length,)."""
+    m0 = np.asarray(m0, float)
+    room = np.asarray(ceiling, float) - m0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(room > 1e-12, (np.asarray(m, float) - m0) / np.where(room > 1e-12, room, 1.0), np.nan)
+
+
+def resolved_lengths(lengths, dp, factor=1.5):
+    """True for the length scales L >= factor * dp: below it a disc of radius L holds a handful of particles and
+    its M measures the lattice, not the mixing."""
+    return np.asarray(lengths, float) >= float(factor) * float(dp) - 1e-12

@@ -15,7 +15,8 @@ import yaml
 from solver.scenes import twin_cam as geometry
 
 from .ftle import ftle_from_particles
-from .mixing import initial_slope, mean_mixing, mixing_measure, plateau_time
+from .mixing import (headroom_used, initial_slope, mean_mixing, mixing_ceiling, mixing_measure, plateau_time,
+                     resolved_lengths)
 from .ridges import gaussian_to_grid, polyline_intersections, ridge_lines
 
 COLOURINGS = ("blob", "rectangle", "chambers", "inner")
@@ -112,7 +113,7 @@ def still_rising(t, m, tail=0.25, ratio=0.1):
 
 
 def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_length, map_time, counter_time,
-                  plateau_fraction, slope_window):
+                  plateau_fraction, slope_window, ceiling_seed=2009, min_length_dp=1.5):
     """Everything the chapter's figures and tables read from one run (see the module docstring)."""
     params = run_params(ds)
     fluid = ds["kind"].values == 0
@@ -204,6 +205,7 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
     out["initial_slope"] = (("colouring", "length"),
                             np.array([[initial_slope(st, curves[a, :, j], t_slope)
                                        for j in range(lengths.size)] for a in range(len(MIXING_COLOURINGS))]))
+    out = _judged_curves(out, curves, st, x0, y0, colours, lengths, dp, t_slope, ceiling_seed, min_length_dp)
 
     # the run's own health: density error, ledger, cost
     ke = ds["kinetic_energy"].values
@@ -225,7 +227,26 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
         "ridge_smooth": float(ftle.get("smooth", 0.0)),
         "ftle_horizon": T, "ftle_radius": radius, "map_length": float(map_length), "map_time": float(map_time),
         "counter_time": float(counter_time), "plateau_fraction": float(plateau_fraction),
+        "ceiling_seed": int(ceiling_seed), "min_length_dp": float(min_length_dp),
     })
+    return out
+
+
+def _judged_curves(out, curves, st, x0, y0, colours, lengths, dp, t_slope, seed, min_length_dp):
+    """What the verdicts read: each colouring's ceiling M_ceil (a random permutation of it over the t = 0
+    positions), the headroom used (M - M0) / (M_ceil - M0) against time, its early slope, and which L the run's
+    spacing resolves (L >= min_length_dp * dp); unresolved scales get NaN slopes and plateaus."""
+    ceiling = np.array([mixing_ceiling(x0, y0, colours[c], lengths, seed) for c in MIXING_COLOURINGS])
+    used = np.array([headroom_used(curves[a], curves[a, 0], ceiling[a]) for a in range(len(MIXING_COLOURINGS))])
+    ok = resolved_lengths(lengths, dp, min_length_dp)
+    out["mixing_ceiling"] = (("colouring", "length"), ceiling)
+    out["headroom_used"] = (("colouring", "time", "length"), used)
+    out["resolved"] = ("length", ok)
+    out["headroom_slope"] = (("colouring", "length"),
+                             np.array([[initial_slope(st, used[a, :, j], t_slope) if ok[j] and np.isfinite(
+                                 used[a, :, j]).all() else np.nan for j in range(lengths.size)]
+                                       for a in range(len(MIXING_COLOURINGS))]))
+    out["plateau_time"] = out["plateau_time"].where(xr.DataArray(ok, dims="length"))
     return out
 
 

@@ -247,8 +247,12 @@ def mixing_curves_figure(main, long=None):
         a = ax[0, i]
         for j, Lm in enumerate(lengths):
             c = cmap(j / max(len(lengths) - 1, 1))
-            a.plot(main["time"].values, main["mean_mixing"].values[i, :, j], color=c,
-                   label=f"L = {Lm:g} mm, plateau {_fmt_time(main['plateau_time'].values[i, j])}")
+            judged = "resolved" not in main or bool(main["resolved"].values[j])
+            a.plot(main["time"].values, main["mean_mixing"].values[i, :, j], color=c, ls="-" if judged else ":",
+                   label=f"L = {Lm:g} mm, plateau {_fmt_time(main['plateau_time'].values[i, j])}" if judged
+                   else f"L = {Lm:g} mm, below {main.attrs['min_length_dp']:g} Δp: not judged")
+            if "mixing_ceiling" in main:  # what a perfectly mixed colouring reads at this L
+                a.axhline(float(main["mixing_ceiling"].values[i, j]), color=c, lw=0.6, ls=(0, (1, 3)))
             if long is not None and Lm in long["length"].values:
                 jl = int(np.flatnonzero(long["length"].values == Lm)[0])
                 a.plot(long["time"].values, long["mean_mixing"].values[i, :, jl], color=c, ls="--", lw=1.0)
@@ -258,8 +262,8 @@ def mixing_curves_figure(main, long=None):
         a.title.set_fontsize(9)
         a.legend(fontsize=7, loc="lower right")
     if long is not None:
-        fig.text(0.5, 0.005, f"dashed: the long run at {long.attrs['n_fluid']} particles (coarser)", ha="center",
-                 fontsize=8)
+        fig.text(0.5, 0.005, f"dashed: the long run at {long.attrs['n_fluid']} particles (coarser); dotted "
+                 "horizontal lines: M_ceil, a random permutation of the colouring", ha="center", fontsize=8)
     return fig
 
 

@@ -83,6 +83,15 @@ def slope_order(slopes):
 ORDER_TEXT = {1: "rises with L", -1: "falls with L", 0: "not monotonic in L"}
 
 
+def judged_order(s, i):
+    """The slope order of colouring i judged on the headroom used, (M - M0) / (M_ceil - M0), over the length
+    scales the run resolves; the raw order where a summary predates the ceilings."""
+    if "headroom_slope" not in s:
+        return slope_order(s["initial_slope"].values[i])
+    ok = np.asarray(s["resolved"].values, bool)
+    return slope_order(s["headroom_slope"].values[i][ok])
+
+
 def mixing_table(runs):
     """One row per (run with a mixing curve, colouring, L): plateau time and early slope, the thesis' statement."""
     out = []
@@ -91,19 +100,28 @@ def mixing_table(runs):
             continue
         for i, c in enumerate(MIXING_COLOURINGS):
             slopes = s["initial_slope"].values[i]
-            order = ORDER_TEXT[slope_order(slopes)]
+            order = ORDER_TEXT[judged_order(s, i)]
             thesis_plateau = L["ch3_plateau"].text if c == "chambers" else L["ch3_inner_slow"].text
             thesis_order = L["ch3_slope_chambers"].text if c == "chambers" else L["ch3_slope_inner"].text
+            judged = "headroom_slope" in s
             for j, Lm in enumerate(s["length"].values):
                 pt = float(s["plateau_time"].values[i, j])
-                out.append({
-                    "run": r["name"], "colouring": c, "L (mm)": float(Lm),
-                    "mean M at the end": float(s["mean_mixing"].values[i, -1, j]),
-                    "plateau time (s)": round(pt, 1) if np.isfinite(pt) else "not reached",
+                ok = bool(s["resolved"].values[j]) if judged else True
+                row = {"run": r["name"], "colouring": c, "L (mm)": float(Lm),
+                       "mean M at the end": float(s["mean_mixing"].values[i, -1, j])}
+                if judged:
+                    row["M_ceil"] = float(s["mixing_ceiling"].values[i, j])
+                    row["headroom used at the end"] = float(s["headroom_used"].values[i, -1, j]) if ok else math.nan
+                row.update({
+                    "plateau time (s)": round(pt, 1) if np.isfinite(pt) else (
+                        "not reached" if ok else f"L < {s.attrs.get('min_length_dp', 0):g} Δp: not judged"),
                     "thesis plateau": thesis_plateau,
                     f"slope 0-{s.attrs['slope_window']:g} s (1/s)": float(slopes[j]),
                     "slope order (ours)": order, "thesis": thesis_order,
                 })
+                if judged:
+                    row[f"headroom slope 0-{s.attrs['slope_window']:g} s (1/s)"] = float(s["headroom_slope"].values[i, j])
+                out.append(row)
     return pd.DataFrame(out)
 
 

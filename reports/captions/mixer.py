@@ -276,16 +276,17 @@ def mixing_map_caption(runs):
 def curves_caption(runs):
     m = by_role(runs)
     r, s = m["main"][0]
-    from reports.mixer_tables import ORDER_TEXT, slope_order
+    from reports.mixer_tables import ORDER_TEXT, judged_order
     lengths = s["length"].values
     parts = []
     orders = {}
     for i, c in enumerate(tw.MIXING_COLOURINGS):
-        pl = ", ".join(f"L = {Lm:g}: {'not reached' if not np.isfinite(t) else f'{t:.0f} s'}"
-                       for Lm, t in zip(lengths, s["plateau_time"].values[i]))
-        orders[c] = slope_order(s["initial_slope"].values[i])
-        parts.append(f"{c}: plateau ({100 * s.attrs['plateau_fraction']:.0f} % of the rise) {pl}; the slope over "
-                     f"0-{s.attrs['slope_window']:g} s {ORDER_TEXT[orders[c]]}")
+        ok = s["resolved"].values if "resolved" in s else np.ones(lengths.size, bool)
+        pl = ", ".join(f"L = {Lm:g}: " + ("not judged" if not k else "not reached" if not np.isfinite(t) else
+                                         f"{t:.0f} s") for Lm, t, k in zip(lengths, s["plateau_time"].values[i], ok))
+        orders[c] = judged_order(s, i)
+        parts.append(f"{c}: plateau ({100 * s.attrs['plateau_fraction']:.0f} % of the rise) {pl}; the slope of the "
+                     f"headroom used over 0-{s.attrs['slope_window']:g} s {ORDER_TEXT[orders[c]]}")
     verdict = (("The chambers' slope rises with L as in the thesis; " if orders["chambers"] == 1 else
                 "The chambers' slope does not rise with L at every step as in the thesis; ") +
                ("the inner region's order is reversed as in the thesis." if orders["inner"] == -1 else
@@ -309,7 +310,23 @@ def curves_caption(runs):
     return (f"Fig. 3.12, mean M over all particles against time for L = {', '.join(f'{v:g}' for v in lengths)} mm "
             f"(thesis {L['ch3_lengths']}), the chamber and the inner colourings, {setting(r, s)}. Thesis: chambers "
             f"plateau {L['ch3_plateau']} and {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
-            + "; ".join(parts) + ". " + verdict + long)
+            + "; ".join(parts) + ". " + ceiling_sentence(s) + verdict + long)
+
+
+def ceiling_sentence(s):
+    """How the curves are judged: the ceiling a perfectly mixed colouring reads at each L, and the scales the
+    run's spacing leaves out."""
+    if "mixing_ceiling" not in s:
+        return ""
+    lengths = s["length"].values
+    ceil = ", ".join(f"{Lm:g}: {v:.2f}" for Lm, v in zip(lengths, s["mixing_ceiling"].values[0]))
+    dropped = [f"{Lm:g}" for Lm, ok in zip(lengths, s["resolved"].values) if not ok]
+    return (f"A perfectly mixed colouring (a random permutation of the chambers' one, seed {s.attrs['ceiling_seed']}) "
+            f"reads M_ceil = {ceil} at these L, so slopes and plateaus are judged on the headroom used, "
+            f"(M − M0)/(M_ceil − M0)"
+            + (f", and L = {', '.join(dropped)} mm (below {s.attrs['min_length_dp']:g} Δp = "
+               f"{s.attrs['min_length_dp'] * s.attrs['dp']:.3g} mm) is drawn but judged on nothing" if dropped else "")
+            + ". ")
 
 
 def table_caption(runs):

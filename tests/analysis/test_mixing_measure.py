@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from analysis.mixing import colour_counts, initial_slope, mean_mixing, mixing_measure, plateau_time
+from analysis.mixing import (colour_counts, headroom_used, initial_slope, mean_mixing, mixing_ceiling, mixing_measure,
+                            plateau_time, resolved_lengths)
 
 
 def lattice(n, width=2.0):
@@ -140,3 +141,47 @@ def test_initial_slope_of_a_saturating_exponential():
     assert initial_slope(t, m, t_max) > initial_slope(t, 1 - np.exp(-t / (2 * tau)), t_max)
     with pytest.raises(ValueError):
         initial_slope(t, m, -1.0)
+
+
+def exact_random_mean(x, y, L):
+    """E[mean M] of two equal colours drawn at random: a disc of n particles holds k ~ Binomial(n, 1/2) of colour 0,
+    s_L.s_g = n / (sqrt 2 sqrt(k^2 + (n - k)^2)) (N_0 = N_1 cancels), averaged over the particles' own n."""
+    from scipy.stats import binom
+    n = cKDTree(np.c_[x, y]).query_ball_point(np.c_[x, y], L, return_length=True)
+    total = 0.0
+    for nn, count in zip(*np.unique(n, return_counts=True)):
+        k = np.arange(nn + 1)
+        dot = nn / (math.sqrt(2) * np.sqrt(k ** 2 + (nn - k) ** 2))
+        total += count * np.sum(binom.pmf(k, nn, 0.5) * (dot - 1 / math.sqrt(2)) / (1 - 1 / math.sqrt(2)))
+    return total / n.size
+
+
+def test_ceiling_is_what_a_perfectly_mixed_colouring_reads():
+    """M_ceil of a segregated colouring is the mean M of the same colours shuffled: 1 once a disc spans the domain,
+    0 when it holds the particle alone, and in between short of 1 by the binomial noise of a random colouring
+    (the shortfall of the test above), whatever the colouring's arrangement; the same seed gives the same value."""
+    x, y, dp = lattice(120)
+    block = (x > 0).astype(int)
+    lengths = [0.4 * dp, 3 * dp, 6 * dp, 3.0]
+    ceil = mixing_ceiling(x, y, block, lengths, seed=7)
+    assert ceil[0] == pytest.approx(0.0, abs=1e-14) and ceil[-1] == pytest.approx(1.0, abs=1e-12)
+    assert 1 - ceil[1] == pytest.approx(1 - exact_random_mean(x, y, 3 * dp), rel=0.12)  # seed scatter ~5 %
+    assert 0 < ceil[1] < ceil[2] < 1  # a larger disc samples the global ratio better
+    np.testing.assert_array_equal(ceil, mixing_ceiling(x, y, block, lengths, seed=7))
+    stripes = np.floor((x + 1) / dp).astype(int) % 2  # another arrangement of the same counts
+    np.testing.assert_allclose(mixing_ceiling(x, y, stripes, lengths[1:3], seed=8), ceil[1:3], atol=0.01)
+
+
+def test_headroom_used_runs_from_the_start_to_the_ceiling():
+    m0, ceil = np.array([0.1, 0.2, 0.3]), np.array([0.5, 0.2, 0.9])
+    m = np.array([m0, [0.3, 0.2, 0.6], ceil])
+    h = headroom_used(m, m0, ceil)
+    np.testing.assert_allclose(h[0], [0.0, np.nan, 0.0])
+    np.testing.assert_allclose(h[1, [0, 2]], [0.5, 0.5])
+    np.testing.assert_allclose(h[2, [0, 2]], [1.0, 1.0])
+    assert np.isnan(h[:, 1]).all()  # no room to rise at this L: nothing to judge
+
+
+def test_resolved_lengths_start_at_the_factor():
+    dp = 0.8
+    np.testing.assert_array_equal(resolved_lengths([1.19, 1.2, 1.21, 0.5], dp, 1.5), [False, True, True, False])

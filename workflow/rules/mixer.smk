@@ -41,6 +41,8 @@ rule analyse_mixer:
         counter_time=MIXER["counter_time"],
         plateau_fraction=MIXER["plateau_fraction"],
         slope_window=MIXER["slope_window"],
+        ceiling_seed=MIXER["ceiling_seed"],
+        min_length_dp=MIXER["min_length_dp"],
     script:
         "../scripts/analyse_mixer.py"
 

@@ -1068,6 +1068,8 @@ properties:
       counter_time: {description: "time of the counter-rotating colouring panel (s; thesis 245)", type: number, minimum: 0, default: 245}
       slope_window: {description: "the slope of mean M is fitted over 0 <= t <= this (s): the early rise whose order in L the thesis compares", type: number, exclusiveMinimum: 0, default: 250}
       plateau_fraction: {description: "a curve of mean M has reached its plateau when it first reaches this fraction of its final value", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.95}
+      ceiling_seed: {description: "seed of the random permutation of each colouring whose mean M is the ceiling M_ceil a perfectly mixed state reads at each L; curves are judged on (M - M0) / (M_ceil - M0)", type: integer, minimum: 0, default: 2009}
+      min_length_dp: {description: "length scales below this many particle spacings are not resolved by a run: its curves at them are drawn but judged on nothing", type: number, minimum: 0, default: 1.5}
   report:
     type: object
     additionalProperties: false

@@ -12,6 +12,7 @@ p = snakemake.params
 s = mixer_summary(load_nc(snakemake.input.run), role=p.role, figure_times=list(p.figure_times), ftle=dict(p.ftle),
                   colourings=dict(p.colourings), mixing_lengths=list(p.mixing_lengths), map_length=p.map_length,
                   map_time=p.map_time, counter_time=p.counter_time, plateau_fraction=p.plateau_fraction,
-                  slope_window=p.slope_window)
+                  slope_window=p.slope_window, ceiling_seed=p.ceiling_seed,
+                  min_length_dp=p.min_length_dp)
 s.to_netcdf(snakemake.output[0])
 print({k: s.attrs[k] for k in ("role", "n_fluid", "max_density_error", "energy_residual_rel", "wall_time_s")})
