@@ -6,6 +6,8 @@ u(x, t) = (theta'(t) / omega) U(x, theta(t) / omega), with theta(t) the scene's 
 field at that angle (`reference_velocity`). Tracers start at the SPH run's t = 0 fluid positions and are advected
 by RK4 through it (`reference_positions`); the SPH positions at the same times, over the reference's displacement,
 give the transport difference (`transport_difference`), the measure of the review at 40f5b76 (RMS over particles).
+The reference's stroboscopic map over one period locates the flow's periodic points (`periodic_points`): the
+hyperbolic one is where Fig. 3.8's stable and unstable manifolds meet.
 """
 from __future__ import annotations
 
@@ -16,6 +18,7 @@ import numpy as np
 from solver.scenes import twin_cam as geometry
 
 from . import stokes
+from .stroboscopic import fixed_points, period_map, seed_minima
 
 # the scene keys the Stokes geometry takes (same names and units in both)
 GEOMETRY_KEYS = ("width", "barrel_radius", "cam_radius", "cam_angle", "rotation", "rpm")
@@ -161,3 +164,40 @@ def run_positions(ds, t):
     def at(i):
         return np.column_stack([ds["x"].values[i], ds["y"].values[i]])[fluid]
     return params, at(0), at(k)
+
+
+def periodic_points(params, t0s, h=2.0, n_angles=24, dt=0.5, grid=3.0, margin=2.0, keep=12):
+    """The fixed points of the Stokes reference's period map from each t0 in `t0s` (after the spin-up: the steady
+    rate), found by Newton from the smallest local residuals |P(x) - x| over a `grid`-mm lattice of seeds in the
+    fluid (at least `margin` mm from every wall) at the first t0; at the later ones Newton starts where the flow
+    carries the points found (a periodic orbit's multiplier is the same at every phase), and searches the lattice
+    again if that fails. Only points that lie in the fluid at least margin / 4 from the
+    walls and move (a wall point is fixed trivially) are kept. Returns rows (t0, x, y, kind, lam, residual)."""
+    geo = geometry_of(params)
+    flow = stokes.twin_cam_flow(n_angles=n_angles, h=h, **geo)  # the same cached solves as reference_velocity
+    omega = 2.0 * math.pi * float(params["rpm"]) / 60.0
+    period = flow_period(params)
+    width, radius = float(params["width"]), float(params["barrel_radius"])
+    X, Y = np.meshgrid(np.arange(0.5 * grid, width, grid), np.arange(0.5 * grid, 2 * radius, grid))
+    lattice = np.column_stack([X.ravel(), Y.ravel()])
+    rows, orbit, t_prev = [], None, None
+    for t0 in sorted(float(t) for t in t0s):
+        angle = omega * t0
+        P = period_map(flow, period, dt, t0=t0)
+
+        def search(guesses):
+            found = fixed_points(P, guesses, eps=1e-3, tol=1e-6, step_cap=grid, merge=0.05)
+            ok = stokes.fluid_mask(found["x"], angle, 0.25 * margin, **geo)
+            if ok.any():  # a wall point is fixed trivially: keep the ones that move
+                ok &= np.linalg.norm(flow(found["x"], t0), axis=1) > 1e-9
+            return found, ok
+        found, ok = (None, None) if orbit is None or not len(orbit) else search(
+            stokes.advect(orbit, t_prev, t0, dt, velocity=flow))  # later phases first follow the orbits found
+        if found is None or not ok.any():
+            found, ok = search(seed_minima(P, lattice[stokes.fluid_mask(lattice, angle, margin, **geo)], keep=keep))
+        inside = moving = ok
+        orbit, t_prev = found["x"][inside & moving], t0
+        for k in np.flatnonzero(inside & moving):
+            rows.append((float(t0), float(found["x"][k, 0]), float(found["x"][k, 1]), str(found["kind"][k]),
+                         float(found["lam"][k]), float(found["residual"][k])))
+    return rows

@@ -357,6 +357,18 @@ def _inside_casing(x, width, barrel_radius):
     return (np.hypot(*(x - c[0]).T) < barrel_radius) | (np.hypot(*(x - c[1]).T) < barrel_radius)
 
 
+def fluid_mask(points, angle, margin=0.0, width=120.0, barrel_radius=33.76, cam_radius=27.5, cam_angle=90.0,
+               rotation="co", rpm=0.5):
+    """True for points (N, 2) in the fluid at cam rotation `angle` (rad) and at least `margin` mm from the casing's
+    circles and from both cams."""
+    x = np.asarray(points, float).reshape(-1, 2)
+    c = _barrel_centres(width, barrel_radius)
+    ok = (np.hypot(*(x - c[0]).T) < barrel_radius - margin) | (np.hypot(*(x - c[1]).T) < barrel_radius - margin)
+    for verts in twin_cam_geometry(angle, width, barrel_radius, cam_radius, cam_angle, rotation, rpm)["cams"]:
+        ok &= ~_inside_polygon(x, verts) & (_polygon_distance(x, verts) > margin)
+    return ok
+
+
 # the size field: h far away, down to GAP_MIN h where the local width (the sum of the two smallest wall distances)
 # falls below GAP_LENGTH (tip gaps 6.26 mm, cams' closest approach 4.85 mm), and to CORNER_MIN h at the cam tips
 # and cusps (the corner singularities), growing linearly over CORNER_LENGTH

@@ -177,9 +177,19 @@ def crossings(summary, t0):
     return summary["crossing_x"].values[sel], summary["crossing_y"].values[sel]
 
 
-def manifold_figure(summary, times, colour="blob"):
+def periodic_points_at(reference, t, kind="hyperbolic"):
+    """(x, y) arrays of the Stokes reference's periodic points of `kind` for the period map from t (none without
+    a reference or before the reference found any)."""
+    if reference is None or "periodic_t0" not in reference:
+        return np.zeros(0), np.zeros(0)
+    sel = (np.abs(reference["periodic_t0"].values - t) < 1e-3 * max(1.0, t)) & (
+        reference["periodic_kind"].values == kind)
+    return reference["periodic_x"].values[sel], reference["periodic_y"].values[sel]
+
+
+def manifold_figure(summary, times, colour="blob", reference=None):
     """Fig. 3.8: stable (forward-FTLE ridges) and unstable (backward-FTLE ridges) manifolds over the blob at each
-    manifold time, with their crossings (homoclinic points)."""
+    manifold time, with their crossings (homoclinic points) and the Stokes reference's hyperbolic point."""
     times = [t for t in times if ftle_case(summary, t, 1) is not None and ftle_case(summary, t, -1) is not None
              and np.min(np.abs(summary["panel_time"].values - t)) < 1e-3 * max(1.0, t)]
     n = max(len(times), 1)
@@ -192,6 +202,10 @@ def manifold_figure(summary, times, colour="blob"):
                 a.plot(ln[:, 0], ln[:, 1], color=c, lw=1.0, label=lab if j == 0 else None)
         cx, cy = crossings(summary, t)
         a.plot(cx, cy, "k.", ms=3, label=f"{cx.size} crossings")
+        hx, hy = periodic_points_at(reference, t)
+        if hx.size:
+            a.plot(hx, hy, marker="*", color="gold", mec="k", ms=10, ls="none",
+                   label="Stokes period map's hyperbolic point")
         a.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.01), ncol=3, frameon=False)
         a.set_title(f"manifolds at t = {t:g} s (FTLE over ±{summary.attrs['ftle_horizon']:g} s)", fontsize=9)
     return fig
@@ -285,7 +299,7 @@ def all_figures(runs, reference=None):
         "blob": blob_figure(main, blob_times, "blob", main_r["label"], reference),
         "rectangle": blob_figure(main, blob_times, "rectangle", main_r["label"], reference),
         "ftle": ftle_figure(main),
-        "manifolds": manifold_figure(main, [t for t in ftimes if t > 0]),
+        "manifolds": manifold_figure(main, [t for t in ftimes if t > 0], reference=reference),
         "mixing_maps": mixing_map_figure(main),
         "mixing_curves": mixing_curves_figure(main, by_role.get("long", [(None, None)])[0][1]),
     }

@@ -203,7 +203,33 @@ def ftle_caption(runs):
             + "; ".join(parts) + ".")
 
 
-def manifold_caption(runs):
+def hyperbolic_sentence(s, reference):
+    """Where the Stokes reference's period map has its hyperbolic point at each manifold time, and how far the
+    SPH crossing nearest to it lies."""
+    if reference is None or "periodic_t0" not in reference:
+        return ""
+    t0 = reference["periodic_t0"].values
+    hyp = reference["periodic_kind"].values == "hyperbolic"
+    if not hyp.any():
+        return (f" The Stokes reference's period map ({reference.attrs['period']:g} s) has no hyperbolic point in the "
+                f"fluid at this profile's reference resolution.")
+    parts = []
+    for k in np.flatnonzero(hyp):
+        pt = (float(reference["periodic_x"].values[k]), float(reference["periodic_y"].values[k]))
+        d = tw.nearest_crossing(s, float(t0[k]), pt)
+        parts.append(f"t0 = {t0[k]:g} s: ({pt[0]:.1f}, {pt[1]:.1f}) mm, multiplier "
+                     f"{float(reference['periodic_lambda'].values[k]):.1f}, the nearest SPH crossing "
+                     + (f"{d:.2g} mm from it" if np.isfinite(d) else "none"))
+    lam = reference["periodic_lambda"].values[hyp]
+    spread = (f" The multipliers (the period map's stretching eigenvalue, the same at every phase for one periodic "
+              f"orbit) spread by {100 * (lam.max() - lam.min()) / lam.mean():.1f} %: the reference's own time "
+              f"resolution." if lam.size > 1 else "")
+    return (f" The hyperbolic point, located as the periodic point of the Stokes reference's stroboscopic map over "
+            f"one flow period ({reference.attrs['period']:g} s; Newton's method from the smallest |P(x) − x|, "
+            f"gold star): " + "; ".join(parts) + "." + spread)
+
+
+def manifold_caption(runs, reference=None):
     r, s = by_role(runs)["main"][0]
     p = _p(s)
     centre = (0.5 * p["width"], p["barrel_radius"])
@@ -216,7 +242,7 @@ def manifold_caption(runs):
             f"{s.attrs['ridge_smooth']:g} Δp, heights above the field's {s.attrs['ridge_quantile']:g} quantile; the thesis extracted them by eye and names automatic "
             f"extraction as future work, Sec. 8.1.1): stable manifolds (forward-FTLE ridges, blue), unstable "
             f"(backward, red) and their crossings (black). Thesis: {L['ch3_homoclinic']}. Ours: "
-            + ("; ".join(parts) if parts else "no crossings found") + ".")
+            + ("; ".join(parts) if parts else "no crossings found") + "." + hyperbolic_sentence(s, reference))
 
 
 def counter_caption(runs):

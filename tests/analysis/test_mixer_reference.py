@@ -42,3 +42,22 @@ def test_a_tracer_inside_a_cam_turns_rigidly_by_the_scenes_cam_angle():
         rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
         expect = (x0 - c) @ rot.T + c
         assert np.max(np.abs(x - expect)) < 1e-6
+
+
+def test_period_map_of_the_co_rotating_cams_has_one_hyperbolic_orbit_with_one_multiplier():
+    """The co-rotating Stokes flow's period map has a hyperbolic fixed point in the gap between the cams (the
+    manifolds' crossing); following it to later phases gives the same orbit, so its multiplier (an invariant of a
+    periodic orbit: the period maps of two phases are conjugate) agrees at every phase, and at t0 + T it is where
+    the orbit started."""
+    pytest.importorskip("skfem")
+    pytest.importorskip("triangle")
+    p = {"width": 120.0, "barrel_radius": 33.76, "cam_radius": 27.5, "cam_angle": 90.0, "rotation": "co",
+         "rpm": 0.5}
+    T = mr.flow_period(p)
+    rows = mr.periodic_points(p, [120.0, 120.0 + T / 3, 120.0 + T], h=4.0, n_angles=24, dt=0.5, grid=4.0)
+    hyp = [r for r in rows if r[3] == "hyperbolic"]
+    assert [r[0] for r in hyp] == [120.0, 120.0 + T / 3, 120.0 + T]
+    first, third, again = hyp
+    assert 55.0 < first[1] < 65.0 and 25.0 < first[2] < 45.0  # between the cams, about the barrels' centre line
+    assert third[4] == pytest.approx(first[4], rel=0.03) and first[4] > 2.0
+    assert np.hypot(again[1] - first[1], again[2] - first[2]) < 1e-3

@@ -64,6 +64,7 @@ rule mixer_reference:
         settings={k: MIXER_REFERENCE.get(k) for k in ("h", "n_angles", "dt", "background_every")},
         colourings=MIXER["colourings"],
         figure_times=MIXER["figure_times"],
+        manifold_times=MIXER["ftle"]["times"],
     script:
         "../scripts/mixer_reference.py"
 

@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 from analysis.io import load_nc
-from analysis.mixer_reference import flow_period, reference_panels, run_positions, transport_table
+from analysis.mixer_reference import flow_period, periodic_points, reference_panels, run_positions, transport_table
 
 p = snakemake.params
 settings = {k: v for k, v in dict(p.settings).items() if k != "background_every"}
@@ -31,7 +31,14 @@ for r in rows:
     print(r, flush=True)
 panels = reference_panels(params, x0, dict(p.colourings), list(p.figure_times),
                           background_every=int(p.settings["background_every"]), **settings)
+periodic = periodic_points(params, list(p.manifold_times), **settings)
+for row in periodic:
+    print("periodic point", row, flush=True)
+columns = ("t0", "x", "y", "kind", "lambda", "residual")
 ds = panels.assign(
+    {f"periodic_{k}": ("periodic", np.array([r[i] for r in periodic], dtype=str if k == "kind" else float))
+     for i, k in enumerate(columns)})
+ds = ds.assign(
     {f"run_{k}": ("run", np.array([r[k] for r in rows])) for k in (rows[0] if rows else {})}
     | {f"pair_{k}": ("pair", np.array([r[k] for r in pair_rows])) for k in (pair_rows[0] if pair_rows else {})})
 ds.attrs.update(period=period, wall_time_s=time.time() - start)
