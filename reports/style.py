@@ -12,6 +12,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib import cycler  # noqa: E402
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
 
 DPI = 130
 SINGLE = (5.6, 4.0)   # one panel
@@ -93,3 +94,23 @@ def save_figure(fig, path):
     fig.savefig(path, format="png", metadata={"Software": None})
     plt.close(fig)
     return path
+
+
+# ------------------------------------------------------------------------- axis helpers the figure modules share
+def _log_axes(ax):
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.grid(True, which="both", alpha=0.25)
+
+
+def _plain_log_ticks(axis):
+    """Major ticks at 1, 2, 5 x 10^k labelled as plain numbers, unlabelled minor ticks: readable at any range."""
+    axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    axis.set_minor_formatter(NullFormatter())
+
+
+def _marker_size(n_fluid, ax_inches=2.4, dpi=130):
+    """Scatter marker area (points^2) that tiles a panel with ~sqrt(n) particles per side."""
+    per_side = max(np.sqrt(max(n_fluid, 1)), 1.0)
+    return max((72.0 * ax_inches / per_side) ** 2 * 0.9, 0.3)

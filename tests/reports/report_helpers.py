@@ -190,7 +190,7 @@ def synthetic_ledger():
 def write_synthetic_report(root):
     """Lay out results/ like the workflow does, from synthetic data, and build the report. Returns index path."""
     from analysis.validation_tables import fit_orders
-    from reports import figures, tables
+    from reports import scaling_figures, tables, validation_figures
     from reports.report import build_report
     from reports.style import save_figure
 
@@ -203,22 +203,24 @@ def write_synthetic_report(root):
     orders.to_csv(root / "analysis/validation_orders.csv", index=False)
     figs = {}
     for scene in SCENES:
-        for kind, fn in (("resolution", lambda s: figures.error_vs_resolution(errors, orders, s, "baseline", 0.05)),
-                         ("runtime", lambda s: figures.error_vs_runtime(errors, s, "baseline", 0.05))):
+        for kind, fn in (("resolution",
+                          lambda s: validation_figures.error_vs_resolution(errors, orders, s, "baseline", 0.05)),
+                         ("runtime", lambda s: validation_figures.error_vs_runtime(errors, s, "baseline", 0.05))):
             name = f"validation_{scene}_error_vs_{kind}"
             figs[name] = str(save_figure(fn(scene), root / f"figures/{name}.png"))
-    figs["validation_error_vs_runtime_panel"] = str(save_figure(figures.runtime_panel(errors, SCENES, "baseline"),
+    panel = validation_figures.runtime_panel(errors, SCENES, "baseline")
+    figs["validation_error_vs_runtime_panel"] = str(save_figure(panel,
                                                                 root / "figures/validation_error_vs_runtime_panel.png"))
     prof_paths = {}
     for scene in ("couette", "poiseuille"):
         prof = synthetic_profiles(scene)
         prof_paths[scene] = str(root / f"analysis/{scene}_profiles.nc")
         prof.to_netcdf(prof_paths[scene])
-        figs[f"validation_{scene}_profiles"] = str(save_figure(figures.channel_profiles(prof),
+        figs[f"validation_{scene}_profiles"] = str(save_figure(validation_figures.channel_profiles(prof),
                                                                root / f"figures/validation_{scene}_profiles.png"))
     cl = synthetic_centreline()
     cl.to_csv(root / "analysis/cavity_centreline.csv", index=False)
-    figs["validation_cavity_centreline"] = str(save_figure(figures.cavity_centreline(cl),
+    figs["validation_cavity_centreline"] = str(save_figure(validation_figures.cavity_centreline(cl),
                                                            root / "figures/validation_cavity_centreline.png"))
     tabs = {}
 
@@ -238,7 +240,7 @@ def write_synthetic_report(root):
     ac_summary, ac_maps = synthetic_anticlump()
     ac_summary.to_csv(root / "analysis/anticlump.csv", index=False)
     tab("anticlump", tables.anticlump_table(ac_summary))
-    figs["anticlump_particles"] = str(save_figure(figures.anticlump_particles(ac_maps, ac_summary),
+    figs["anticlump_particles"] = str(save_figure(validation_figures.anticlump_particles(ac_maps, ac_summary),
                                                   root / "figures/anticlump_particles.png"))
     tab("energy_ledger", tables.energy_ledger_table(synthetic_ledger(), 1e-3), status_column="within_tolerance")
     rev = {"nx": 20, "dt": 0.001, "n_steps": 100, "max_distance_dp": 3e-13, "rms_distance_dp": 1e-13,
@@ -253,7 +255,7 @@ def write_synthetic_report(root):
     sc_runs.to_csv(root / "analysis/scaling_runs.csv", index=False)
     sc_model.to_csv(root / "analysis/scaling_model.csv", index=False)
     (root / "analysis/scaling_model.json").write_text(json.dumps({"model": sc_params}))
-    figs["scaling_speedup"] = str(save_figure(figures.scaling_speedup(sc_runs, sc_model, TARGETS_SCALING),
+    figs["scaling_speedup"] = str(save_figure(scaling_figures.scaling_speedup(sc_runs, sc_model, TARGETS_SCALING),
                                               root / "figures/scaling_speedup.png"))
     tab("scaling_runs", tables.scaling_runs_table(sc_runs))
     tab("scaling_model", tables.scaling_model_table(sc_model))

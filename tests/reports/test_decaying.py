@@ -10,7 +10,7 @@ import xarray as xr
 
 from analysis.decaying import ensemble_summary, fit_window, runs_table, series_summary
 from analysis.literature import LITERATURE
-from reports import captions, figures, tables
+from reports import captions, decaying_figures, tables
 from reports.check import png_size
 from reports.style import save_figure
 
@@ -175,7 +175,7 @@ def test_captions_on_synthetic_data(ensemble):
 def test_energy_figure_shows_the_ensemble_mean_on_a_log_axis(ensemble, tmp_path):
     """Fig. 5.5: six faint runs, the mean E/E(0) = exp(-t/8) fed in, the 1e-3 level of the table; log y."""
     _, ens, _ = ensemble
-    fig = figures.decaying_energy(ens)
+    fig = decaying_figures.decaying_energy(ens)
     (ax,) = plot_axes(fig)
     assert len(ax.get_lines()) == 6 + 1 + 1
     mean = line(ax, "ensemble mean (6 runs)")
@@ -199,7 +199,7 @@ def test_k2_figure_has_the_mean_and_the_literature_exponents(ensemble):
     """Fig. 5.6: the mean <k^2> built into the runs, Clercx's t^-0.63 over 0.7-10 and the thesis' t^-0.5 over
     20-60 (dashed, exponents from analysis.literature), our fits over the same windows (dotted); log-log."""
     _, ens, _ = ensemble
-    fig = figures.decaying_k2(ens)
+    fig = decaying_figures.decaying_k2(ens)
     (ax,) = plot_axes(fig)
     assert len(ax.get_lines()) == 6 + 1 + 2 + 2
     mean = line(ax, r"ensemble mean $\langle k^2\rangle$")
@@ -225,7 +225,7 @@ def test_angular_momentum_figure_has_every_run_and_the_spin_up_level(ensemble):
     """Fig. 5.3: both normalisations, one line per run (L_final tanh(t/15), and sqrt(4/3) of it as the thesis
     prints it), the +-0.6 level of the thesis, one legend entry per class."""
     runs, _, _ = ensemble
-    fig = figures.decaying_angular_momentum(runs)
+    fig = decaying_figures.decaying_angular_momentum(runs)
     axes = plot_axes(fig)
     assert len(axes) == 2
     finals = sorted([0.8, -0.8, 0.8, 0.45, 0.1, -0.1])
@@ -248,7 +248,7 @@ def test_angular_momentum_figure_has_every_run_and_the_spin_up_level(ensemble):
 
 def test_spectra_figure_is_the_ensemble_mean_spectrum(ensemble):
     runs, _, _ = ensemble
-    fig = figures.decaying_spectra(with_spectra(runs))
+    fig = decaying_figures.decaying_spectra(with_spectra(runs))
     (ax,) = plot_axes(fig)
     assert len(ax.get_lines()) == 2 + 1
     for t in ("t = 1", "t = 5"):
@@ -265,7 +265,7 @@ def test_spectrum_accuracy_figure_has_both_transforms_and_both_limits():
     """Figs. 4.4-4.5: F_sph and F_exact as fed in (log-log), the 2 % error inside the +-10 % band, our k = 20 and
     the thesis' 0.26 N (analysis.literature) as vertical lines."""
     acc = synthetic_accuracy()
-    fig = figures.decaying_spectrum_accuracy(acc)
+    fig = decaying_figures.decaying_spectrum_accuracy(acc)
     left, right = plot_axes(fig)
     k = np.arange(1, 21.0)
     np.testing.assert_allclose(line(left, "SPH Fourier transform (4.5.2)").get_ydata(), 4 * k ** -3 * 1.02)
@@ -287,7 +287,7 @@ def test_spectrum_accuracy_figure_has_both_transforms_and_both_limits():
 
 def test_convergence_figure_has_one_line_per_resolution():
     runs = [synthetic_run(0, 0.8, n=n, tau=2.0 * n) for n in (40, 24, 32)]
-    fig = figures.decaying_convergence(runs, by="n")
+    fig = decaying_figures.decaying_convergence(runs, by="n")
     (ax,) = plot_axes(fig)
     assert [ln.get_label() for ln in ax.get_lines()] == ["n = 24", "n = 32", "n = 40"]  # sorted by n
     for ln, n in zip(ax.get_lines(), (24, 32, 40)):
@@ -304,7 +304,7 @@ def test_field_figures_draw_every_fluid_particle():
     kind = fields["initial_kind"].values
     fluid = kind == 0
     x, y = fields["initial_x"].values[0], fields["initial_y"].values[0]
-    fig = figures.decaying_initial_field(fields)
+    fig = decaying_figures.decaying_initial_field(fields)
     (ax,) = plot_axes(fig)
     quiver, walls = ax.collections
     np.testing.assert_allclose(quiver.get_offsets(), np.c_[x[fluid], y[fluid]])
@@ -314,7 +314,7 @@ def test_field_figures_draw_every_fluid_particle():
     assert (ax.get_xlabel(), ax.get_ylabel()) == ("x", "y") and "12² fluid particles" in ax.get_title()
     assert [c.get_ylabel() for c in fig.axes if c.get_label() == "<colorbar>"] == [r"vorticity $\omega$"]
     for group, cls in (("strong", "(strong spin-up)"), ("other", "(no spin-up)")):
-        fig = figures.decaying_vorticity(fields, group)
+        fig = decaying_figures.decaying_vorticity(fields, group)
         panels = plot_axes(fig)
         assert [a.get_title().split()[2] for a in panels] == ["0", "1", "2"]  # "t = 0 ..."
         for a in panels:
@@ -328,7 +328,7 @@ def test_missing_class_is_said_in_the_caption_and_the_figure_still_renders():
     fields = synthetic_fields(groups=("initial", "strong"))
     cap = captions.decaying_vorticity(fields, "other")
     assert "none of our 3 ensemble runs is in that class" in cap
-    fig = figures.decaying_vorticity(fields, "other")
+    fig = decaying_figures.decaying_vorticity(fields, "other")
     (ax,) = fig.axes
     assert not ax.axison and not ax.collections
     assert [t.get_text() for t in ax.texts] == ["No run of the ensemble shows no or weak spin-up\n"

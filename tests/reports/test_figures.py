@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from reports import figures
+from reports import validation_figures
 from reports.check import png_size
 from reports.style import save_figure, variant_styles
 
@@ -18,7 +18,7 @@ def _saved(fig, tmp_path, name="f.png"):
 
 @pytest.mark.parametrize("scene", SCENES)
 def test_error_vs_resolution_lines_and_fitted_orders(errors, orders, scene, tmp_path):
-    fig = figures.error_vs_resolution(errors, orders, scene, reference="baseline", target=0.05)
+    fig = validation_figures.error_vs_resolution(errors, orders, scene, reference="baseline", target=0.05)
     ax = fig.axes[0]
     assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
@@ -37,14 +37,14 @@ def test_error_vs_resolution_lines_and_fitted_orders(errors, orders, scene, tmp_
 def test_error_vs_resolution_survives_missing_orders_and_nan(errors, tmp_path):
     df = errors.copy()
     df.loc[0, "error"] = np.nan
-    fig = figures.error_vs_resolution(df, None, "taylor_green")
+    fig = validation_figures.error_vs_resolution(df, None, "taylor_green")
     assert any("p: n/a" in t.get_text() for t in fig.axes[0].get_legend().get_texts())
     _saved(fig, tmp_path)
 
 
 @pytest.mark.parametrize("scene", SCENES)
 def test_error_vs_runtime_uses_wall_time(errors, scene, tmp_path):
-    fig = figures.error_vs_runtime(errors, scene, reference="baseline")
+    fig = validation_figures.error_vs_runtime(errors, scene, reference="baseline")
     ax = fig.axes[0]
     assert "wall time" in ax.get_xlabel()
     line = [ln for ln in ax.get_lines() if ln.get_label() == "baseline"][0]
@@ -55,7 +55,7 @@ def test_error_vs_runtime_uses_wall_time(errors, scene, tmp_path):
 
 
 def test_runtime_panel_two_by_two(errors, tmp_path):
-    fig = figures.runtime_panel(errors, SCENES, reference="baseline")
+    fig = validation_figures.runtime_panel(errors, SCENES, reference="baseline")
     visible = [ax for ax in fig.axes if ax.get_visible()]
     assert len(visible) == 4
     assert {ax.get_title() for ax in visible} == {
@@ -64,13 +64,13 @@ def test_runtime_panel_two_by_two(errors, tmp_path):
 
 
 def test_runtime_panel_hides_spare_axes(errors, tmp_path):
-    fig = figures.runtime_panel(errors, SCENES[:3])
+    fig = validation_figures.runtime_panel(errors, SCENES[:3])
     assert sum(ax.get_visible() for ax in fig.axes) == 3
     _saved(fig, tmp_path)
 
 
 def test_channel_profiles_one_curve_per_snapshot(profiles, tmp_path):
-    fig = figures.channel_profiles(profiles)
+    fig = validation_figures.channel_profiles(profiles)
     ax = fig.axes[0]
     curves = [ln for ln in ax.get_lines() if ln.get_label().startswith("t = ")]
     assert len(curves) == profiles.sizes["snapshot"]
@@ -79,7 +79,7 @@ def test_channel_profiles_one_curve_per_snapshot(profiles, tmp_path):
 
 
 def test_cavity_centreline_panels(centreline, tmp_path):
-    fig = figures.cavity_centreline(centreline, re=100)
+    fig = validation_figures.cavity_centreline(centreline, re=100)
     assert len(fig.axes) == 2
     for ax in fig.axes:
         labels = [t.get_text() for t in ax.get_legend().get_texts()]
@@ -95,8 +95,8 @@ def test_variant_styles_stable_and_distinct():
 
 
 def test_saved_png_is_reproducible(errors, orders, tmp_path):
-    p1 = save_figure(figures.error_vs_resolution(errors, orders, "couette"), tmp_path / "a.png")
-    p2 = save_figure(figures.error_vs_resolution(errors, orders, "couette"), tmp_path / "b.png")
+    p1 = save_figure(validation_figures.error_vs_resolution(errors, orders, "couette"), tmp_path / "a.png")
+    p2 = save_figure(validation_figures.error_vs_resolution(errors, orders, "couette"), tmp_path / "b.png")
     assert p1.read_bytes() == p2.read_bytes()
 
 
@@ -105,12 +105,12 @@ def test_variant_colours_agree_across_scenes(errors, orders):
     some = errors[~((errors.scene == "lid_driven_cavity") & (errors.variant == "cubic_spline"))]
     colour = {}
     for scene in ["taylor_green", "lid_driven_cavity"]:
-        fig = figures.error_vs_resolution(some, orders, scene, reference="baseline")
+        fig = validation_figures.error_vs_resolution(some, orders, scene, reference="baseline")
         for ln in fig.axes[0].get_lines():
             name = ln.get_label().split(" (")[0]
             if name in ("baseline", "cubic_spline", "h1.3"):
                 colour.setdefault(name, set()).add(ln.get_color())
-        fig = figures.runtime_panel(some, ["taylor_green", "lid_driven_cavity"], reference="baseline")
+        fig = validation_figures.runtime_panel(some, ["taylor_green", "lid_driven_cavity"], reference="baseline")
         for ax in fig.axes:
             for ln in ax.get_lines():
                 if ln.get_label() in ("baseline", "cubic_spline", "h1.3"):

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from reports import captions, figures, tables
+from reports import captions, tables, validation_figures
 from reports.style import save_figure
 
 from report_helpers import synthetic_anticlump, synthetic_budget, synthetic_ledger
@@ -62,7 +62,7 @@ def test_anticlump_verdict_comes_from_the_data(tmp_path):
     assert "no form prevents clumping here" in cap and "thesis increases clumping" in cap
     assert "no form prevents it" in captions.anticlump_table(worse)
     path = tmp_path / "ac.png"
-    save_figure(figures.anticlump_particles(maps, summary), path)
+    save_figure(validation_figures.anticlump_particles(maps, summary), path)
     assert path.stat().st_size > 5000
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from analysis import scaling
-from reports import captions, figures, tables
+from reports import captions, scaling_figures, tables
 
 # plain helper module of this folder (not conftest: `from conftest import` may resolve to another folder's)
 from report_helpers import SCALING_T, TARGETS_SCALING
@@ -114,7 +114,7 @@ def test_targets_missed_are_said_plainly(scaling_data):
 
 def test_figure_has_ideal_line_and_measured_points(scaling_data):
     runs, model, _ = scaling_data
-    fig = figures.scaling_speedup(runs, model, TARGETS_SCALING)
+    fig = scaling_figures.scaling_speedup(runs, model, TARGETS_SCALING)
     ax, bx = fig.axes[:2]
     lines = {ln.get_label(): ln for ln in ax.get_lines()}
     ideal = lines["ideal (linear)"]

@@ -8,9 +8,9 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 import pandas as pd
 import xarray as xr
 
-from reports import figures
+from reports import validation_figures
 from reports.style import save_figure
 
 with xr.open_dataset(snakemake.input.nc) as d:
     maps = d.load()
-save_figure(figures.anticlump_particles(maps, pd.read_csv(snakemake.input.csv)), snakemake.output[0])
+save_figure(validation_figures.anticlump_particles(maps, pd.read_csv(snakemake.input.csv)), snakemake.output[0])

@@ -7,10 +7,10 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 import pandas as pd
 
-from reports import figures
+from reports import validation_figures
 from reports.style import save_figure
 
 cl = pd.read_csv(snakemake.input.centreline)
 first = cl.iloc[0]
 extra = f"({first['variant']}, nx = {int(first['resolution'])}, t = {float(first['time']):.4g})"
-save_figure(figures.cavity_centreline(cl, re=float(first["re"]), title_extra=extra), snakemake.output[0])
+save_figure(validation_figures.cavity_centreline(cl, re=float(first["re"]), title_extra=extra), snakemake.output[0])

@@ -7,9 +7,9 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 import xarray as xr
 
-from reports import figures
+from reports import validation_figures
 from reports.style import save_figure
 
 with xr.open_dataset(snakemake.input.profiles) as prof:
     prof.load()
-save_figure(figures.channel_profiles(prof), snakemake.output[0])
+save_figure(validation_figures.channel_profiles(prof), snakemake.output[0])

@@ -6,9 +6,9 @@ import sys
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 from analysis.io import load_nc as load
-from reports import figures
+from reports import decaying_figures
 from reports.style import save_figure
 
 inp, out = snakemake.input, snakemake.output
-save_figure(figures.decaying_convergence([load(p) for p in inp.resolution], by="n"), out.resolution)
-save_figure(figures.decaying_convergence([load(p) for p in inp.h_over_dp], by="h_over_dp"), out.h_over_dp)
+save_figure(decaying_figures.decaying_convergence([load(p) for p in inp.resolution], by="n"), out.resolution)
+save_figure(decaying_figures.decaying_convergence([load(p) for p in inp.h_over_dp], by="h_over_dp"), out.h_over_dp)

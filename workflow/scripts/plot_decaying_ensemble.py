@@ -6,14 +6,14 @@ import sys
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 from analysis.io import load_nc as load
-from reports import figures
+from reports import decaying_figures
 from reports.style import save_figure
 
 inp, out = snakemake.input, snakemake.output
 runs = [load(p) for p in inp.summaries]
 ens, acc = load(inp.ensemble), load(inp.accuracy)
-save_figure(figures.decaying_angular_momentum(runs), out.angular_momentum)
-save_figure(figures.decaying_energy(ens), out.energy)
-save_figure(figures.decaying_k2(ens), out.k2)
-save_figure(figures.decaying_spectra(runs, int(acc.attrs['k_accurate'])), out.spectra)
-save_figure(figures.decaying_spectrum_accuracy(acc), out.accuracy)
+save_figure(decaying_figures.decaying_angular_momentum(runs), out.angular_momentum)
+save_figure(decaying_figures.decaying_energy(ens), out.energy)
+save_figure(decaying_figures.decaying_k2(ens), out.k2)
+save_figure(decaying_figures.decaying_spectra(runs, int(acc.attrs['k_accurate'])), out.spectra)
+save_figure(decaying_figures.decaying_spectrum_accuracy(acc), out.accuracy)

@@ -8,12 +8,12 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 import xarray as xr
 
-from reports import figures
+from reports import decaying_figures
 from reports.style import save_figure
 
 out = snakemake.output
 with xr.open_dataset(snakemake.input.fields) as f:
     f.load()
-save_figure(figures.decaying_initial_field(f), out.initial)
-save_figure(figures.decaying_vorticity(f, "strong"), out.strong)
-save_figure(figures.decaying_vorticity(f, "other"), out.weak)
+save_figure(decaying_figures.decaying_initial_field(f), out.initial)
+save_figure(decaying_figures.decaying_vorticity(f, "strong"), out.strong)
+save_figure(decaying_figures.decaying_vorticity(f, "other"), out.weak)

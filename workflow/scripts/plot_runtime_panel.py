@@ -8,12 +8,12 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 import pandas as pd
 
 from analysis.targets import scene_targets
-from reports import figures
+from reports import validation_figures
 from reports.style import save_figure
 
 targets = scene_targets(snakemake.config["targets"])
 errors = pd.read_csv(snakemake.input.errors)
-fig = figures.runtime_panel(errors, snakemake.params.scenes,
+fig = validation_figures.runtime_panel(errors, snakemake.params.scenes,
                             reference=snakemake.config["validation"]["reference_variant"],
                             targets=targets)
 save_figure(fig, snakemake.output[0])

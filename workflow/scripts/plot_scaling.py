@@ -7,9 +7,9 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 import pandas as pd
 
-from reports import figures
+from reports import scaling_figures
 from reports.style import save_figure
 
 runs = pd.read_csv(snakemake.input.runs)
 model = pd.read_csv(snakemake.input.model)
-save_figure(figures.scaling_speedup(runs, model, snakemake.params.targets), snakemake.output[0])
+save_figure(scaling_figures.scaling_speedup(runs, model, snakemake.params.targets), snakemake.output[0])

@@ -8,7 +8,7 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 import pandas as pd
 
 from analysis.targets import scene_tolerance
-from reports import figures
+from reports import validation_figures
 from reports.style import save_figure
 
 scene = snakemake.wildcards.scene
@@ -16,7 +16,7 @@ errors = pd.read_csv(snakemake.input.errors)
 orders = pd.read_csv(snakemake.input.orders)
 ref = snakemake.config["validation"]["reference_variant"]
 target = scene_tolerance(scene, snakemake.config["targets"])
-save_figure(figures.error_vs_resolution(errors, orders, scene, reference=ref, target=target),
+save_figure(validation_figures.error_vs_resolution(errors, orders, scene, reference=ref, target=target),
             snakemake.output.resolution)
-save_figure(figures.error_vs_runtime(errors, scene, reference=ref, target=target),
+save_figure(validation_figures.error_vs_runtime(errors, scene, reference=ref, target=target),
             snakemake.output.runtime)
