@@ -13,7 +13,7 @@ from analysis import kernel_transforms as kt
 from analysis.forced_spectra import FORCING_K
 from analysis.literature import LITERATURE as L
 
-from .forced_figures import _k_ticks, spectrum_at
+from .forced_spectra_figures import _k_ticks, spectrum_at
 from .style import PANEL_2x2, SINGLE, WIDE, new_figure, panel_grid, variant_styles
 
 THESIS_KERNELS = ("cubic_spline", "tuned_cubic", "gaussian", "wendland_c2")  # Figs. 7.5, 7.8, 7.10

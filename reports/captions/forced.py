@@ -410,7 +410,7 @@ def density_drift_text(s):
 
 def smoothing_overlay_text(runs):
     """Fig. 6.25: the largest kinetic-energy difference of each run pair that differs only by the smoothing."""
-    from ..forced_figures import smoothing_difference, smoothing_pairs
+    from ..forced_sweep_figures import smoothing_difference, smoothing_pairs
 
     text = ("The last panel overlays the kinetic energy with and without smoothing (cf. Fig. 6.25); thesis (300², "
             "none against every 50 steps): the differences are minor, 'the addition of density smoothing does not "
@@ -470,10 +470,11 @@ def forced_periodic(runs, which):
 
 
 def pressure_closeup_text(main):
-    """Fig. 6.9(b, c): the close-up square and the pressure acceleration's numbers (forced_figures)."""
+    """Fig. 6.9(b, c): the close-up square and the pressure acceleration's numbers (forced_spectra_figures)."""
     import yaml
 
-    from ..forced_figures import CORE_SMOOTHING, NEIGHBOUR_SPACINGS, pressure_acceleration_stats, pressure_region
+    from ..forced_spectra_figures import (CORE_SMOOTHING, NEIGHBOUR_SPACINGS, pressure_acceleration_stats,
+                                          pressure_region)
 
     r = pressure_region(main)
     where = (f"centred on ({r['xc']:.2f}, {r['yc']:.2f}), the lowest pressure averaged over {CORE_SMOOTHING:g} Δp "

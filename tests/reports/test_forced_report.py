@@ -9,6 +9,8 @@ import solver
 from analysis.forced_summary import run_summary
 from analysis.io import load_nc
 from reports import forced_figures as ff
+from reports import forced_spectra_figures as fsp
+from reports import forced_sweep_figures as fsw
 from reports import report
 from reports.captions import forced as fc
 from reports.forced_tables import forced_table
@@ -52,15 +54,15 @@ def test_every_figure_builds(summaries, tmp_path):
     runs = [(n, s) for n, s, _, _ in summaries]
     for name, fig in (("power", ff.forced_power(runs)), ("energy", ff.forced_energy(runs)),
                       ("L", ff.forced_angular_momentum(runs)), ("w", ff.forced_vorticity(runs[0][1])),
-                      ("spectra", ff.forced_spectra(runs[0][1])), ("s2", ff.forced_structure(runs[0][1])),
-                      ("sweep", ff.forced_sweep("h_over_dp", [runs[0], runs[2]])),
-                      ("smoothing", ff.forced_smoothing(runs)), ("pressure", ff.forced_pressure(runs[0][1])),
-                      ("viscous", ff.forced_viscous_power(runs[0][1])), ("exit", ff.forced_exit_time(runs[0][1])),
+                      ("spectra", fsp.forced_spectra(runs[0][1])), ("s2", ff.forced_structure(runs[0][1])),
+                      ("sweep", fsw.forced_sweep("h_over_dp", [runs[0], runs[2]])),
+                      ("smoothing", fsw.forced_smoothing(runs)), ("pressure", fsp.forced_pressure(runs[0][1])),
+                      ("viscous", fsp.forced_viscous_power(runs[0][1])), ("exit", ff.forced_exit_time(runs[0][1])),
                       ("no_tracks", ff.forced_exit_time(runs[1][1])),
                       ("forcing", ff.forced_forcing_field(runs[0][1])),
                       ("periodic_energy", ff.forced_periodic_energy(runs)),
-                      ("kernel", ff.forced_sweep("kernel", [runs[0], runs[3]])),
-                      ("variable_h", ff.forced_sweep("smoothing_length", [runs[0], runs[2]]))):
+                      ("kernel", fsw.forced_sweep("kernel", [runs[0], runs[3]])),
+                      ("variable_h", fsw.forced_sweep("smoothing_length", [runs[0], runs[2]]))):
         assert save_figure(fig, tmp_path / f"{name}.png").stat().st_size > 2000
 
 
@@ -289,11 +291,11 @@ def test_pressure_figure_has_the_close_up_and_the_arrow_plot(summaries, tmp_path
     from matplotlib.quiver import Quiver
 
     main = summaries[0][1]
-    fig = ff.forced_pressure(main)
+    fig = fsp.forced_pressure(main)
     titles = _titles(fig)
     assert any(t.startswith("(b) close-up") for t in titles) and any(t.startswith("(c) pressure acc") for t in titles)
     assert any(t.startswith("(d) pressure spectrum") for t in titles)
-    r = ff.pressure_region(main)
+    r = fsp.pressure_region(main)
     sq = [p for p in fig.axes[0].patches if isinstance(p, Rectangle) and p.get_linestyle() == "--"]
     assert len(sq) == 1 and sq[0].get_x() == pytest.approx(r["xc"] - r["half"])
     assert fig.axes[0].get_xlim() == (-1, 1) and abs(r["xc"]) + r["half"] <= 1 and abs(r["yc"]) + r["half"] <= 1
@@ -305,7 +307,7 @@ def test_pressure_figure_has_the_close_up_and_the_arrow_plot(summaries, tmp_path
     assert f"RMS |F| = {math.sqrt(main.attrs['forcing_field_mean_square']):.3g}" in text
     assert f"{r['spacings']:.3g} Δp wide" in text
     flat = summaries[1][1]
-    fig = ff.forced_pressure(flat)
+    fig = fsp.forced_pressure(flat)
     c = next(a for a in fig.axes if a.get_title(loc="left").startswith("(c)"))
     assert "no accelerations" in c.texts[0].get_text() and not any(isinstance(q, Quiver) for q in c.collections)
     assert save_figure(fig, tmp_path / "p.png").stat().st_size > 2000
@@ -329,17 +331,17 @@ def test_smoothing_overlay_pairs_the_runs_that_differ_only_by_smoothing(summarie
     other = smooth.copy()
     other.attrs["config"] = yaml.safe_dump({**cfg, "reinit_every": 5, "nu": 1e-3})
     sweep = runs + [("smooth", smooth), ("other", other)]
-    pairs = ff.smoothing_pairs(sweep)
+    pairs = fsw.smoothing_pairs(sweep)
     assert [(a[0], b[0]) for a, b in pairs] == [("main", "smooth")]
     rel = np.max(0.3 * t / t[-1] * e0) / np.max(e0)
     text = fc.forced_smoothing(sweep)
     assert f"smooth against main: the largest |ΔE| over 0 ≤ t ≤ 0.4 is {100 * rel:.2g} % of main's largest E" in text
-    fig = ff.forced_smoothing(sweep)
+    fig = fsw.forced_smoothing(sweep)
     assert len(fig.axes) == len(sweep) + 1 + (len(sweep) + 1) % 2  # the spare of the 2-column grid is off
     last = fig.axes[len(sweep)]
     assert "Fig. 6.25" in last.get_title() and len(last.get_lines()) == 2
     assert f"{100 * rel:.2g} %" in last.get_lines()[1].get_label()
-    alone = ff.forced_smoothing(runs)
+    alone = fsw.forced_smoothing(runs)
     assert "no pair" in alone.axes[len(runs)].get_title() and len(alone.axes[len(runs)].get_lines()) == len(runs)
     assert "No two runs of this sweep differ only by the smoothing" in fc.forced_smoothing(runs)
 

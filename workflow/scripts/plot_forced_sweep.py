@@ -7,9 +7,9 @@ import sys
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 
 from analysis.io import load_nc as load
-from reports import forced_figures as ff
+from reports import forced_sweep_figures as fsw
 from reports.style import save_figure
 
 runs = list(zip(snakemake.params.labels, [load(p) for p in snakemake.input.summaries]))
 sweep = snakemake.wildcards.sweep
-save_figure(ff.forced_smoothing(runs) if sweep == "smoothing" else ff.forced_sweep(sweep, runs), snakemake.output[0])
+save_figure(fsw.forced_smoothing(runs) if sweep == "smoothing" else fsw.forced_sweep(sweep, runs), snakemake.output[0])
