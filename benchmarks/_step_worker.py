@@ -72,6 +72,7 @@ def _profile_steps(sim, n_steps):
     """Run n_steps real steps with the methods and kernels of the step wrapped by timers.
     Returns per-step mean seconds per call path and per category."""
     import solver.density as D
+    import solver.density_rates as DR
     import solver.guards as G
     import solver.rates as R
     import solver.simulation as S
@@ -80,7 +81,7 @@ def _profile_steps(sim, n_steps):
     # each kernel where it is called: the step's in solver/simulation.py, the end-of-step density's in density.py
     module_patches = [(S, name) for name in ("first_half", "second_half", "shift_increments", "eos_fields",
                                              "step_powers", "wrap_periodic")]
-    module_patches += [(D, "add_half_rate"), (G, "guard_scan"), (R, "full_rates"), (R, "density_rate")]
+    module_patches += [(D, "add_half_rate"), (G, "guard_scan"), (R, "full_rates"), (DR, "density_rate")]
     saved = [(mod, name, getattr(mod, name)) for mod, name in module_patches]
     inst = [(sim, m) for m in ("step", "next_dt", "_evaluate_full", "_evaluate_density_rate", "_rebuild",
                                "_reorder", "_refresh_ghosts", "_needs_rebuild", "check_guards")]

@@ -9,7 +9,7 @@ import math
 import numpy as np
 from numba import njit
 
-from . import parallel, rates
+from . import density_rates, parallel
 from .integrator import add_half_rate
 from .scenes.base import FLUID
 
@@ -130,9 +130,9 @@ def shift_density_rate(sim, out):
     # the partners' displacements (and h: the end-of-step density has just moved it after the ghost refresh)
     sim.domain.update(n, [sim.sdx, sim.sdy] + sim._ghost_h_arrays())
     nl = sim.nlist
-    rates.density_rate(n, sim.x, sim.y, sim.sdx, sim.sdy, sim.m, sim.n_boundary > 0, sim.kind_all,
-                       *nl.pairs(), *nl.chunks(), nl.acc(1), sim.h, sim.kcode, sim.q0, out,
-                       sim.variable_h, sim.hs)
+    density_rates.density_rate(n, sim.x, sim.y, sim.sdx, sim.sdy, sim.m, sim.n_boundary > 0, sim.kind_all,
+                               *nl.pairs(), *nl.chunks(), nl.acc(1), sim.h, sim.kcode, sim.q0, out,
+                               sim.variable_h, sim.hs)
     if sim.omega_correction:  # (6.3.9), as for D
         sim._omega()
-        rates.divide_by_omega(n, sim.omega, out)
+        density_rates.divide_by_omega(n, sim.omega, out)

@@ -3,7 +3,7 @@ snapshot sees them. Every sum is over all ranks (collective); `particles` gather
 """
 import numpy as np
 
-from . import rates
+from . import density_rates
 from .checkpoint import gather_sorted
 from .particle_arrays import SNAPSHOT_ACCELERATIONS
 from .scenes.base import FLUID
@@ -58,7 +58,7 @@ def diagnostics(sim):
 
 
 def enstrophy_diagnostics(sim):
-    """nu sum_fluid m omega^2 (the SPH curl, rates.vorticity): the viscous dissipation of an incompressible flow
+    """nu sum_fluid m omega^2 (the SPH curl, density_rates.vorticity): the viscous dissipation of an incompressible flow
     with periodic or no-slip walls, measured from the velocity field, so it checks the booked viscous power (which
     the ledger takes from the same accelerations that move the particles) independently. The SPH curl of a mode
     of wavenumber k reads W^(kh) of the true one, so on a resolved flow this reads W^(kh)^2 of nu int omega^2
@@ -68,8 +68,8 @@ def enstrophy_diagnostics(sim):
     n = sim.n_real
     nl = sim.nlist
     sim._refresh_ghosts(positions=False)  # the end-of-step density and any shift moved after the last refresh
-    rates.vorticity(n, sim.x, sim.y, sim.u, sim.v, sim.rho, sim.m, sim.n_boundary > 0, sim.kind_all,
-                    *nl.pairs(), sim.h, sim.kcode, sim.q0, sim._tmp_f, sim.variable_h, sim.hs)
+    density_rates.vorticity(n, sim.x, sim.y, sim.u, sim.v, sim.rho, sim.m, sim.n_boundary > 0, sim.kind_all,
+                            *nl.pairs(), sim.h, sim.kcode, sim.q0, sim._tmp_f, sim.variable_h, sim.hs)
     f = sim.kind[:n] == FLUID
     z = float(sim.comm.sum(float(np.sum(sim.m[:n][f] * sim._tmp_f[:n][f] ** 2))))
     return {"enstrophy_dissipation": sim.nu * z}

@@ -1,4 +1,8 @@
-"""SPH rates: small inline pair terms and fused neighbour loops in symmetric (half-pair) form.
+"""SPH rates: small inline pair terms and the fused neighbour loop of full_rates in symmetric (half-pair) form.
+
+Here: the viscosity codes, the pair terms, the chunked accumulators every pair loop shares (zero_window, gather_row,
+specialised) and full_rates. The other neighbour loops (the continuity rate alone, the density sum, Omega, the
+smoothing lengths, the vorticity) are in solver/density_rates.py, the boundary-force loop in solver/boundary_force.py.
 
 The loops walk the half Verlet list of solver.neighbours.NeighbourList, a's partners being
 nbr_index[nbr_start[a]:nbr_start[a + 1]] (NeighbourList.pairs()): each pair a < b once, its terms added
@@ -25,15 +29,15 @@ the mapping of nu divides by h (monaghan_signal, monaghan_gingold: alpha ~ 1/h) 
 alpha_ab = alpha(h_ref) h_ref / h_ab, so every pair realises the same nu. Anti-clumping's W(dp) is taken at the
 local spacing h_ab / sigma (2.8.1: dp = h / sigma at every density), so W(r_ab, h_ab) / W(h_ab/sigma, h_ab) =
 w(q_ab) / w(1/sigma), the same constant ac_winv as with a constant h. The Omega factors of (6.3.9)-(6.3.11)
-(omega_factor) are folded in outside the loops: P_a/(Omega_a rho_a^2) replaces P_a/rho_a^2 and the density rate
-is divided by Omega_a (solver/simulation.py).
+(omega_factor, solver/density_rates.py) are folded in outside the loops: P_a/(Omega_a rho_a^2) replaces P_a/rho_a^2
+and the density rate is divided by Omega_a (solver/simulation.py).
 """
 import math
 
 import numpy as np
 from numba import njit, prange
 
-from .kernels import kernel_gradient_factor, kernel_h_derivative, kernel_support, kernel_value
+from .kernels import kernel_gradient_factor, kernel_support, kernel_value
 
 NO_H = np.zeros(1)  # the per-particle h handed to the loops of a constant-h run (never read)
 
@@ -155,6 +159,20 @@ def add_shift_gradients(acc, row, vol, csign, du, dv, dr, gx, gy):
     acc[row, 14] += vol * dv * gy
     acc[row, 15] += vol * dr * gx
     acc[row, 16] += vol * dr * gy
+
+
+@njit(inline="always")
+def continuity_pair(walls, ka, kb, ua, va, ub, vb, dx, dy, F):
+    """The pair's terms of (2.5.5), v_ab . grad_a W_ab for a and for b (F: grad W over r); with walls, each side sees
+    the other's motion velocity (a sliding wall's own continuity sees zero velocity)."""
+    dda = ((ua - ub) * dx + (va - vb) * dy) * F
+    ddb = dda
+    if walls:
+        ua_c, va_c = motion_velocity(ka, ua, va)
+        dda = ((ua_c - ub) * dx + (va_c - vb) * dy) * F
+        ub_m, vb_m = motion_velocity(kb, ub, vb)
+        ddb = ((ua - ub_m) * dx + (va - vb_m) * dy) * F
+    return dda, ddb
 
 
 @njit(inline="always", cache=True)
@@ -420,238 +438,3 @@ def full_rates_fields(shift, anticlump):
     """acc fields full_rates needs (8 make a row one cache line)."""
     return 17 if shift else (9 if anticlump else 8)
 
-
-def density_rate(n_real, x, y, u, v, m, walls, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first,
-                 acc, h, kcode, q0, drho, varh=False, hs=NO_H, du=None, dv=None, drho2=None):
-    """Continuity equation (2.5.5) alone: the end-of-step D(r^1, v^1) of (2.7.11). Wall particles sum over
-    fluid neighbours only; a sliding wall's own continuity sees zero velocity. acc has 1 field (2 with a second
-    rate). With `varh` the kernel of h_ab (2.8.3). With du, dv, drho2 the same sum with (du, dv) in place of
-    (u, v) goes into drho2 in the same pass (the shift's kernel-sum change beside D: one walk of the list)."""
-    second = du is not None
-    if not second:
-        du, dv, drho2 = u, v, drho  # not read
-    density_rate_loop(walls, varh, second)(n_real, x, y, u, v, m, kind, nbr_start, nbr_index, ch_lo, ch_top,
-                                           ch_off, ch_first, acc, h, kcode, q0, drho, hs, du, dv, drho2)
-
-
-@specialised
-def density_rate_loop(walls, varh=False, second=False):
-    """The compiled loop of density_rate with or without wall particles, with a constant or a variable h, with or
-    without the second rate."""
-    @njit(parallel=True, fastmath=False, cache=True)
-    def density_rate_variant(n_real, x, y, u, v, m, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off,
-                             ch_first, acc, h, kcode, q0, drho, hs, du, dv, drho2):
-        r2max, invh, fscale = kernel_scales(kcode, h)
-        nch = ch_lo.shape[0] - 1
-        for c in prange(nch):
-            zero_window(acc, ch_lo, ch_top, ch_off, c)
-            off = ch_off[c] - ch_lo[c]
-            for a in range(ch_lo[c], ch_lo[c + 1]):
-                xa = x[a]
-                ya = y[a]
-                ma = m[a]
-                ka = kind[a] if walls else 0
-                sd = 0.0
-                sd2 = 0.0
-                for k in range(nbr_start[a], nbr_start[a + 1]):
-                    b = nbr_index[k]
-                    dx = xa - x[b]
-                    dy = ya - y[b]
-                    r2 = dx * dx + dy * dy
-                    r2cut, invq, fs = pair_scales(varh, kcode, hs, a, b, r2max, invh, fscale)
-                    if r2 >= r2cut:
-                        continue
-                    kb = kind[b] if walls else 0
-                    if ka != 0 and kb != 0:
-                        continue
-                    F = kernel_gradient_factor(kcode, math.sqrt(r2) * invq, q0) * fs
-                    dda, ddb = continuity_pair(walls, ka, kb, u[a], v[a], u[b], v[b], dx, dy, F)
-                    sd += m[b] * dda
-                    if b < n_real:
-                        acc[off + b, 0] += ma * ddb
-                    if second:
-                        dda, ddb = continuity_pair(walls, ka, kb, du[a], dv[a], du[b], dv[b], dx, dy, F)
-                        sd2 += m[b] * dda
-                        if b < n_real:
-                            acc[off + b, 1] += ma * ddb
-                acc[off + a, 0] += sd
-                if second:
-                    acc[off + a, 1] += sd2
-        for c in prange(nch):
-            for a in range(ch_lo[c], ch_lo[c + 1]):
-                drho[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 0)
-                if second:
-                    drho2[a] = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 1)
-    return density_rate_variant
-
-
-@njit(inline="always")
-def continuity_pair(walls, ka, kb, ua, va, ub, vb, dx, dy, F):
-    """The pair's terms of (2.5.5), v_ab . grad_a W_ab for a and for b (F: grad W over r); with walls, each side sees
-    the other's motion velocity (a sliding wall's own continuity sees zero velocity)."""
-    dda = ((ua - ub) * dx + (va - vb) * dy) * F
-    ddb = dda
-    if walls:
-        ua_c, va_c = motion_velocity(ka, ua, va)
-        dda = ((ua_c - ub) * dx + (va_c - vb) * dy) * F
-        ub_m, vb_m = motion_velocity(kb, ub, vb)
-        ddb = ((ua - ub_m) * dx + (va - vb_m) * dy) * F
-    return dda, ddb
-
-
-def density_sum(n_real, x, y, m, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h, kcode, q0,
-                shepard, fluid_only, kind, rho, varh=False, hs=NO_H):
-    """rho_a = sum_b m_b W_ab (2.5.3 / 6.3.3), or its Shepard-corrected form (6.3.4) divided by
-    sum_b (m_b/rho_b) W_ab -- with the old rho_b as the volume estimate, which is what makes the
-    correction restore a uniform density exactly. The self term b = a is included; wall-wall pairs too.
-    With fluid_only, rows of wall particles (kind != 0) are left alone: their kernel sums are truncated at
-    the outer layers, so they keep their continuity density. acc has 2 fields. With `varh` W_ab is the kernel of
-    h_ab (2.8.3; the self term's is h_a)."""
-    density_sum_loop(varh)(n_real, x, y, m, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h, kcode,
-                           q0, shepard, fluid_only, kind, rho, hs)
-
-
-@specialised
-def density_sum_loop(varh):
-    """The compiled loop of density_sum with a constant or a variable h."""
-    @njit(parallel=True, fastmath=False, cache=True)
-    def density_sum_variant(n_real, x, y, m, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc, h, kcode,
-                            q0, shepard, fluid_only, kind, rho, hs):
-        r2max, invh, _ = kernel_scales(kcode, h)
-        wscale = 1.0 / (h * h)
-        w0 = kernel_value(kcode, 0.0, q0) * wscale
-        nch = ch_lo.shape[0] - 1
-        for c in prange(nch):
-            zero_window(acc, ch_lo, ch_top, ch_off, c)
-            off = ch_off[c] - ch_lo[c]
-            for a in range(ch_lo[c], ch_lo[c + 1]):
-                xa = x[a]
-                ya = y[a]
-                ma = m[a]
-                va = ma / rho[a]
-                wself = kernel_value(kcode, 0.0, q0) / (hs[a] * hs[a]) if varh else w0  # W(0, h_a)
-                s = ma * wself
-                sw = va * wself
-                for k in range(nbr_start[a], nbr_start[a + 1]):
-                    b = nbr_index[k]
-                    dx = xa - x[b]
-                    dy = ya - y[b]
-                    r2 = dx * dx + dy * dy
-                    if varh:
-                        hab = pair_h(hs, a, b)  # (2.8.3)
-                        r2cut, invq, _ = kernel_scales(kcode, hab)
-                        ws = 1.0 / (hab * hab)
-                    else:
-                        r2cut, invq, ws = r2max, invh, wscale
-                    if r2 >= r2cut:
-                        continue
-                    w = kernel_value(kcode, math.sqrt(r2) * invq, q0) * ws
-                    s += m[b] * w
-                    sw += m[b] / rho[b] * w
-                    if b < n_real:
-                        acc[off + b, 0] += ma * w
-                        acc[off + b, 1] += va * w
-                acc[off + a, 0] += s
-                acc[off + a, 1] += sw
-        for c in prange(nch):
-            for a in range(ch_lo[c], ch_lo[c + 1]):
-                s = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 0)
-                sw = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 1)
-                if not (fluid_only and kind[a] != 0):
-                    rho[a] = s / sw if shepard else s
-    return density_sum_variant
-
-
-@njit(cache=True)
-def smoothing_lengths(n, m, rho, drho, hdt, sigma, hs):
-    """h_a = sigma (m_a / rho_a)^(1/d), d = 2 (2.8.1, 6.3.5), at the density rho_a + hdt drho_a (hdt = 0: the
-    current one; else a prediction)."""
-    for i in range(n):
-        hs[i] = sigma * math.sqrt(m[i] / (rho[i] + hdt * drho[i]))
-
-
-@njit(cache=True)
-def divide_by_omega(n, omega, f):
-    """f_i / Omega_i for i < n: P_a/rho_a^2 -> P_a/(Omega_a rho_a^2) in (6.3.11), drho_a -> drho_a/Omega_a in
-    (6.3.9)."""
-    for i in range(n):
-        f[i] /= omega[i]
-
-
-def omega_factor(n_real, x, y, m, rho, hs, walls, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first,
-                 acc, kcode, q0, omega):
-    """Omega_a = 1 - (dh_a/drho_a) sum_b m_b dW(r_ab, h_a)/dh_a (6.3.10) with dh_a/drho_a = -h_a/(d rho_a) from
-    (2.8.1), d = 2: the kernel of a's own h_a, as in the density sum (6.3.7) it is the derivative of; the self term
-    b = a included. Wall particles get Omega = 1 (their sums are truncated at the outer layers; they keep the
-    plain continuity). acc has 1 field."""
-    omega_loop(walls)(n_real, x, y, m, rho, hs, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc,
-                      kcode, q0, omega)
-
-
-@specialised
-def omega_loop(walls):
-    """The compiled loop of omega_factor with or without wall particles."""
-    @njit(parallel=True, fastmath=False, cache=True)
-    def omega_variant(n_real, x, y, m, rho, hs, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first, acc,
-                      kcode, q0, omega):
-        dw0 = kernel_h_derivative(kcode, 0.0, q0)
-        support = kernel_support(kcode)
-        nch = ch_lo.shape[0] - 1
-        for c in prange(nch):
-            zero_window(acc, ch_lo, ch_top, ch_off, c)
-            off = ch_off[c] - ch_lo[c]
-            for a in range(ch_lo[c], ch_lo[c + 1]):
-                xa = x[a]
-                ya = y[a]
-                ma = m[a]
-                ha = hs[a]
-                ka = kind[a] if walls else 0
-                s = ma * dw0 / (ha * ha * ha)
-                for k in range(nbr_start[a], nbr_start[a + 1]):
-                    b = nbr_index[k]
-                    kb = kind[b] if walls else 0
-                    if ka != 0 and kb != 0:
-                        continue
-                    dx = xa - x[b]
-                    dy = ya - y[b]
-                    r = math.sqrt(dx * dx + dy * dy)
-                    if r < support * ha:  # a's sum, W(r_ab, h_a)
-                        s += m[b] * kernel_h_derivative(kcode, r / ha, q0) / (ha * ha * ha)
-                    hb = hs[b]
-                    if b < n_real and r < support * hb:  # b's sum, W(r_ab, h_b)
-                        acc[off + b, 0] += ma * kernel_h_derivative(kcode, r / hb, q0) / (hb * hb * hb)
-                acc[off + a, 0] += s
-        for c in prange(nch):
-            for a in range(ch_lo[c], ch_lo[c + 1]):
-                s = gather_row(acc, ch_lo, ch_top, ch_off, ch_first, c, a, 0)
-                fluid = not walls or kind[a] == 0
-                omega[a] = 1.0 + hs[a] / (2.0 * rho[a]) * s if fluid else 1.0  # (6.3.10), d = 2
-    return omega_variant
-
-
-@njit(cache=True)
-def vorticity(n_real, x, y, u, v, rho, m, walls, kind, nbr_start, nbr_index, h, kcode, q0, out, varh=False,
-              hs=NO_H):
-    """omega_a = sum_b V_b ((v_b - v_a) dW/dx_a - (u_b - u_a) dW/dy_a), V_b = m_b/rho_b: the first-order SPH curl
-    (exact for a linear field on a full support), for the owned particles into out. Wall partners enter with their
-    velocity, wall-wall pairs are skipped. Serial (a diagnostic, evaluated at diagnostic times only); the pair sums
-    are in the list's fixed order, so the result does not depend on the thread count."""
-    r2max, invh, fscale = kernel_scales(kcode, h)
-    for a in range(n_real):
-        out[a] = 0.0
-    for a in range(n_real):
-        for k in range(nbr_start[a], nbr_start[a + 1]):
-            b = nbr_index[k]
-            if walls and kind[a] != 0 and kind[b] != 0:
-                continue
-            dx = x[a] - x[b]
-            dy = y[a] - y[b]
-            r2 = dx * dx + dy * dy
-            r2cut, invq, fs = pair_scales(varh, kcode, hs, a, b, r2max, invh, fscale)
-            if r2 >= r2cut:
-                continue
-            F = kernel_gradient_factor(kcode, math.sqrt(r2) * invq, q0) * fs  # grad_a W_ab = F r_ab
-            c = (v[b] - v[a]) * dx - (u[b] - u[a]) * dy  # (v_ab x grad_a W_ab) / F with v_ab = v_b - v_a
-            out[a] += m[b] / rho[b] * F * c
-            if b < n_real:  # grad_b W_ba = -F r_ab and v_a - v_b = -(v_b - v_a): the same product
-                out[b] += m[a] / rho[a] * F * c

@@ -39,7 +39,7 @@ import math
 
 import numpy as np
 
-from . import checkpoint, density, guards, parallel, rates, timestep, wall_motion
+from . import checkpoint, density, density_rates, guards, parallel, rates, timestep, wall_motion
 from . import diagnostics as diag
 from .boundary_force import BoundaryForce
 from .density import shift_increments
@@ -135,7 +135,7 @@ class Simulation:
         self.shift_taylor_velocity = p["shift_velocity"] == "taylor"
         self.shift_density_mean = p["shift_density"] == "mean"
         # with a constant h and continuity density the shift's kernel-sum changes ride on the D passes at r^1 and
-        # at the shifted positions (rates.density_rate's second rate): two walks of the list in place of four
+        # at the shifted positions (density_rates.density_rate's second rate): two walks of the list in place of four
         self.shift_fused = (self.shift_A > 0 and not self.variable_h and not self.summation
                             and not self.omega_correction)
 
@@ -339,7 +339,7 @@ class Simulation:
         "the smoothing length for every particle can be updated after the new density is calculated". With hdt > 0,
         h at the density predicted hdt later with the current rate (see _end_of_step_density)."""
         if self.variable_h:
-            rates.smoothing_lengths(self.n_real, self.m, self.rho, self.drho, hdt, self.sigma, self.hs)
+            density_rates.smoothing_lengths(self.n_real, self.m, self.rho, self.drho, hdt, self.sigma, self.hs)
 
     def _local_h_range(self):
         n = self.n_real
@@ -368,8 +368,8 @@ class Simulation:
     def _omega(self):
         """Omega_a (6.3.10) of the owned particles at the current positions and h (ghost h fresh)."""
         nl = self.nlist
-        rates.omega_factor(self.n_real, self.x, self.y, self.m, self.rho, self.hs, self.n_boundary > 0,
-                           self.kind_all, *nl.pairs(), *nl.chunks(), nl.acc(1), self.kcode, self.q0, self.omega)
+        density_rates.omega_factor(self.n_real, self.x, self.y, self.m, self.rho, self.hs, self.n_boundary > 0,
+                                   self.kind_all, *nl.pairs(), *nl.chunks(), nl.acc(1), self.kcode, self.q0, self.omega)
 
     def _prepare_pairs(self, rebuild_check=True):
         """Ghosts and list for a pair loop at the current positions: a rebuild when due, else fresh ghosts."""
@@ -385,9 +385,9 @@ class Simulation:
         """(2.5.3) for the fluid (wall particles keep their continuity density: their sums are truncated), or
         the Shepard re-initialisation (6.3.4) of every particle."""
         nl = self.nlist
-        rates.density_sum(self.n_real, self.x, self.y, self.m, *nl.pairs(), *nl.chunks(), nl.acc(2),
-                          self.h, self.kcode, self.q0, shepard, not shepard and self.n_boundary > 0,
-                          self.kind, self.rho, self.variable_h, self.hs)
+        density_rates.density_sum(self.n_real, self.x, self.y, self.m, *nl.pairs(), *nl.chunks(), nl.acc(2),
+                                  self.h, self.kcode, self.q0, shepard, not shepard and self.n_boundary > 0,
+                                  self.kind, self.rho, self.variable_h, self.hs)
         self._update_smoothing_length()
 
     def _evaluate_full(self, initial=False):
@@ -405,7 +405,7 @@ class Simulation:
         if self.omega_correction:  # (6.3.11): P/(Omega rho^2) for owned and ghost particles
             self._omega()
             self.domain.update(n, [self.omega])
-            rates.divide_by_omega(nt, self.omega, self.pr2)
+            density_rates.divide_by_omega(nt, self.omega, self.pr2)
         nl = self.nlist
         shift = self.shift_A > 0
         self.n_pairs = rates.full_rates(
@@ -416,7 +416,7 @@ class Simulation:
             self.plane_c, self.params["wall_beta_max"], self.wallpow, self.drho, self.ax, self.ay,
             self.avx, self.avy, self.acx, self.acy, self.wpp, self.wpv, self.grad, self.variable_h, self.hs)
         if self.omega_correction:
-            rates.divide_by_omega(n, self.omega, self.drho)  # (6.3.9)
+            density_rates.divide_by_omega(n, self.omega, self.drho)  # (6.3.9)
         if not self.wallpow:
             return 0.0, 0.0
         f = self.kind[:n] == FLUID
@@ -431,12 +431,12 @@ class Simulation:
         if shift_out is not None:
             self.domain.update(self.n_real, [self.sdx, self.sdy])  # the partners' displacements
             extra = {"du": self.sdx, "dv": self.sdy, "drho2": shift_out}
-        rates.density_rate(self.n_real, self.x, self.y, self.u, self.v, self.m, self.n_boundary > 0, self.kind_all,
-                           *nl.pairs(), *nl.chunks(), nl.acc(2 if extra else 1), self.h, self.kcode, self.q0,
-                           self.drho, self.variable_h, self.hs, **extra)
+        density_rates.density_rate(self.n_real, self.x, self.y, self.u, self.v, self.m, self.n_boundary > 0,
+                                   self.kind_all, *nl.pairs(), *nl.chunks(), nl.acc(2 if extra else 1), self.h,
+                                   self.kcode, self.q0, self.drho, self.variable_h, self.hs, **extra)
         if self.omega_correction:  # (6.3.9) with Omega at these positions
             self._omega()
-            rates.divide_by_omega(self.n_real, self.omega, self.drho)
+            density_rates.divide_by_omega(self.n_real, self.omega, self.drho)
 
     # -------------------------------------------------------------- walls (solver/wall_motion.py)
     _place_moving_walls = wall_motion.place_moving_walls

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import solver
-from solver import rates
+from solver import density_rates
 from solver.scenes.base import FLUID
 
 
@@ -20,8 +20,8 @@ def _kernel_sum_offset(sim):
     nl = sim.nlist
     n = sim.n_real
     r = sim.rho.copy()
-    rates.density_sum(n, sim.x, sim.y, sim.m, *nl.pairs(), *nl.chunks(), nl.acc(2), sim.h, sim.kcode, sim.q0,
-                      False, sim.n_boundary > 0, sim.kind, r, sim.variable_h, sim.hs)
+    density_rates.density_sum(n, sim.x, sim.y, sim.m, *nl.pairs(), *nl.chunks(), nl.acc(2), sim.h, sim.kcode, sim.q0,
+                              False, sim.n_boundary > 0, sim.kind, r, sim.variable_h, sim.hs)
     f = sim.kind[:n] == FLUID
     return float(np.mean(sim.rho[:n][f] - r[:n][f])), float(np.sum(sim.m[:n][f] / sim.rho[:n][f]))
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import solver
-from solver import rates
+from solver import density_rates
 from solver.eos import eos_fields
 from solver.errors import InputError
 from solver.kernels import KERNEL_SUPPORT
@@ -78,8 +78,8 @@ def test_density_sum_is_the_sum_over_every_pair_within_3h(scene, over):
     m = sim.m[:n]
     ref = np.sum(m[None, :] * np.where(r < 3.0 * h, w(r, h), 0.0), axis=1)  # self term included (r = 0)
     got = sim.rho.copy()
-    rates.density_sum(n, sim.x, sim.y, sim.m, *nl.pairs(), *nl.chunks(), nl.acc(2), h, sim.kcode, sim.q0, False,
-                      False, sim.kind, got)
+    density_rates.density_sum(n, sim.x, sim.y, sim.m, *nl.pairs(), *nl.chunks(), nl.acc(2), h, sim.kcode, sim.q0, False,
+                              False, sim.kind, got)
     assert np.max(np.abs(got[:n] / ref - 1.0)) < REL
     # the pairs between 2h and 3h carry a part that a 2h search would lose
     ref2 = np.sum(m[None, :] * np.where(r < 2.0 * h, w(r, h), 0.0), axis=1)

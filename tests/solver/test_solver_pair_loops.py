@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import solver
-from solver import rates
+from solver import density_rates, rates
 from solver.eos import eos_fields
 from solver.kernels import KERNEL_CODES, KERNEL_SUPPORT, kernel_dwdr, kernel_value
 from neighbour_oracles import brute_force_pairs
@@ -198,8 +198,8 @@ def _compare_density(sim):
     gather_density_rate(n, sim.x, sim.y, sim.u, sim.v, sim.m, sim.kind_all, c.cell_of, c.cell_start, c.cell_order,
                         c.ncx, c.ncy, sim.h, sim.kcode, sim.q0, ref)
     got = np.full(n, np.nan)
-    rates.density_rate(n, sim.x, sim.y, sim.u, sim.v, sim.m, sim.n_boundary > 0, sim.kind_all, *nl.pairs(),
-                       *nl.chunks(), nl.acc(1), sim.h, sim.kcode, sim.q0, got)
+    density_rates.density_rate(n, sim.x, sim.y, sim.u, sim.v, sim.m, sim.n_boundary > 0, sim.kind_all, *nl.pairs(),
+                               *nl.chunks(), nl.acc(1), sim.h, sim.kcode, sim.q0, got)
     _agree(got, ref, "density rate", _term_sums(sim)["drho"])
     walls = sim.kind[:n] != 0
     for shepard in (False, True):
@@ -208,8 +208,8 @@ def _compare_density(sim):
             gather_density_sum(n, sim.x, sim.y, sim.m, c.cell_of, c.cell_start, c.cell_order, c.ncx, c.ncy, sim.h,
                                sim.kcode, sim.q0, shepard, fluid_only, sim.kind, r_ref)
             r_got = sim.rho.copy()
-            rates.density_sum(n, sim.x, sim.y, sim.m, *nl.pairs(), *nl.chunks(), nl.acc(2), sim.h,
-                              sim.kcode, sim.q0, shepard, fluid_only, sim.kind, r_got)
+            density_rates.density_sum(n, sim.x, sim.y, sim.m, *nl.pairs(), *nl.chunks(), nl.acc(2), sim.h,
+                                      sim.kcode, sim.q0, shepard, fluid_only, sim.kind, r_got)
             what = f"density sum shepard={shepard} fluid_only={fluid_only}"
             _agree(r_got[:n], r_ref[:n], what)
             assert np.array_equal(r_got[n:], sim.rho[n:]), what  # ghosts untouched
@@ -346,8 +346,8 @@ def test_results_do_not_depend_on_the_thread_count():
             got, _ = _new_full(sim)
             r = sim.rho.copy()
             nl = sim.nlist
-            rates.density_sum(sim.n_real, sim.x, sim.y, sim.m, *nl.pairs(), *nl.chunks(), nl.acc(2),
-                              sim.h, sim.kcode, sim.q0, True, False, sim.kind, r)
+            density_rates.density_sum(sim.n_real, sim.x, sim.y, sim.m, *nl.pairs(), *nl.chunks(), nl.acc(2),
+                                      sim.h, sim.kcode, sim.q0, True, False, sim.kind, r)
             res.append((got, r))
     finally:
         numba.set_num_threads(old)
