@@ -1,14 +1,23 @@
 """The neighbour loops beside the full rates: the continuity rate alone (density_rate, 2.5.5), the density sum
 (density_sum, 2.5.3 / 6.3.3-6.3.4), the variable-h smoothing lengths (2.8.1) and Omega factors (6.3.10) and the SPH
-vorticity of the diagnostics. The pair terms and the chunked accumulators they share, and the fused loop of the full
-rates, are in solver/rates.py (whose module doc describes the half-pair form and the chunk order used here too).
+vorticity of the diagnostics. The walk of the half list, the pair terms and the chunk accumulators they share, and
+the fused loop of the full rates, are in solver/rates.py (whose module doc describes the half-pair form and the chunk
+order used here too).
 """
 import math
 
 from numba import njit, prange
 
 from .kernels import kernel_gradient_factor, kernel_h_derivative, kernel_support, kernel_value
-from .rates import NO_H, continuity_pair, gather_row, kernel_scales, pair_h, pair_scales, specialised, zero_window
+from .rates import (NO_H, continuity_pair, gather_row, kernel_scales, neighbour_pair, pair_h, pair_offset, particle_at,
+                    partner, specialised, zero_window)
+
+
+@njit(inline="always", cache=True)
+def continuity_rate_pair(walls, ka, kb, ua, va, ub, vb, dx, dy, F):
+    """continuity_pair (2.5.5) along r_ab, times F after the dot product (the order this loop has always used)."""
+    dda, ddb = continuity_pair(walls, ka, kb, ua, va, ub, vb, dx, dy)
+    return dda * F, ddb * F
 
 
 def density_rate(n_real, x, y, u, v, m, walls, kind, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch_first,
@@ -34,33 +43,23 @@ def density_rate_loop(walls, varh=False, second=False):
         r2max, invh, fscale = kernel_scales(kcode, h)
         nch = ch_lo.shape[0] - 1
         for c in prange(nch):
-            zero_window(acc, ch_lo, ch_top, ch_off, c)
-            off = ch_off[c] - ch_lo[c]
+            off = zero_window(acc, ch_lo, ch_top, ch_off, c)
             for a in range(ch_lo[c], ch_lo[c + 1]):
-                xa = x[a]
-                ya = y[a]
-                ma = m[a]
-                ka = kind[a] if walls else 0
+                xa, ya, ma, ka = particle_at(walls, x, y, m, kind, a)
                 sd = 0.0
                 sd2 = 0.0
                 for k in range(nbr_start[a], nbr_start[a + 1]):
-                    b = nbr_index[k]
-                    dx = xa - x[b]
-                    dy = ya - y[b]
-                    r2 = dx * dx + dy * dy
-                    r2cut, invq, fs = pair_scales(varh, kcode, hs, a, b, r2max, invh, fscale)
-                    if r2 >= r2cut:
-                        continue
-                    kb = kind[b] if walls else 0
-                    if ka != 0 and kb != 0:
+                    near, b, kb, dx, dy, r2, invq, fs = neighbour_pair(walls, varh, kcode, x, y, kind, hs, nbr_index,
+                                                                       k, a, xa, ya, ka, r2max, invh, fscale)
+                    if not near:
                         continue
                     F = kernel_gradient_factor(kcode, math.sqrt(r2) * invq, q0) * fs
-                    dda, ddb = continuity_pair(walls, ka, kb, u[a], v[a], u[b], v[b], dx, dy, F)
+                    dda, ddb = continuity_rate_pair(walls, ka, kb, u[a], v[a], u[b], v[b], dx, dy, F)
                     sd += m[b] * dda
                     if b < n_real:
                         acc[off + b, 0] += ma * ddb
                     if second:
-                        dda, ddb = continuity_pair(walls, ka, kb, du[a], dv[a], du[b], dv[b], dx, dy, F)
+                        dda, ddb = continuity_rate_pair(walls, ka, kb, du[a], dv[a], du[b], dv[b], dx, dy, F)
                         sd2 += m[b] * dda
                         if b < n_real:
                             acc[off + b, 1] += ma * ddb
@@ -87,6 +86,15 @@ def density_sum(n_real, x, y, m, nbr_start, nbr_index, ch_lo, ch_top, ch_off, ch
                            q0, shepard, fluid_only, kind, rho, hs)
 
 
+@njit(inline="always", cache=True)
+def value_scale(varh, hs, a, b, wscale):
+    """1/h^2, the factor of kernel_value, at the pair's h_ab (2.8.3) with a variable h, else the run's wscale."""
+    if varh:
+        hab = pair_h(hs, a, b)
+        return 1.0 / (hab * hab)
+    return wscale
+
+
 @specialised
 def density_sum_loop(varh):
     """The compiled loop of density_sum with a constant or a variable h."""
@@ -98,30 +106,19 @@ def density_sum_loop(varh):
         w0 = kernel_value(kcode, 0.0, q0) * wscale
         nch = ch_lo.shape[0] - 1
         for c in prange(nch):
-            zero_window(acc, ch_lo, ch_top, ch_off, c)
-            off = ch_off[c] - ch_lo[c]
+            off = zero_window(acc, ch_lo, ch_top, ch_off, c)
             for a in range(ch_lo[c], ch_lo[c + 1]):
-                xa = x[a]
-                ya = y[a]
-                ma = m[a]
+                xa, ya, ma, _ka = particle_at(False, x, y, m, kind, a)
                 va = ma / rho[a]
                 wself = kernel_value(kcode, 0.0, q0) / (hs[a] * hs[a]) if varh else w0  # W(0, h_a)
                 s = ma * wself
                 sw = va * wself
-                for k in range(nbr_start[a], nbr_start[a + 1]):
-                    b = nbr_index[k]
-                    dx = xa - x[b]
-                    dy = ya - y[b]
-                    r2 = dx * dx + dy * dy
-                    if varh:
-                        hab = pair_h(hs, a, b)  # (2.8.3)
-                        r2cut, invq, _ = kernel_scales(kcode, hab)
-                        ws = 1.0 / (hab * hab)
-                    else:
-                        r2cut, invq, ws = r2max, invh, wscale
-                    if r2 >= r2cut:
+                for k in range(nbr_start[a], nbr_start[a + 1]):  # wall-wall pairs too: the walk without walls
+                    near, b, _kb, dx, dy, r2, invq, _fs = neighbour_pair(False, varh, kcode, x, y, kind, hs,
+                                                                         nbr_index, k, a, xa, ya, 0, r2max, invh, 0.0)
+                    if not near:
                         continue
-                    w = kernel_value(kcode, math.sqrt(r2) * invq, q0) * ws
+                    w = kernel_value(kcode, math.sqrt(r2) * invq, q0) * value_scale(varh, hs, a, b, wscale)
                     s += m[b] * w
                     sw += m[b] / rho[b] * w
                     if b < n_real:
@@ -174,23 +171,17 @@ def omega_loop(walls):
         support = kernel_support(kcode)
         nch = ch_lo.shape[0] - 1
         for c in prange(nch):
-            zero_window(acc, ch_lo, ch_top, ch_off, c)
-            off = ch_off[c] - ch_lo[c]
+            off = zero_window(acc, ch_lo, ch_top, ch_off, c)
             for a in range(ch_lo[c], ch_lo[c + 1]):
-                xa = x[a]
-                ya = y[a]
-                ma = m[a]
+                xa, ya, ma, ka = particle_at(walls, x, y, m, kind, a)
                 ha = hs[a]
-                ka = kind[a] if walls else 0
                 s = ma * dw0 / (ha * ha * ha)
                 for k in range(nbr_start[a], nbr_start[a + 1]):
-                    b = nbr_index[k]
-                    kb = kind[b] if walls else 0
-                    if ka != 0 and kb != 0:
-                        continue
-                    dx = xa - x[b]
-                    dy = ya - y[b]
-                    r = math.sqrt(dx * dx + dy * dy)
+                    b, _kb, carries = partner(walls, kind, nbr_index, k, ka)
+                    if not carries:
+                        continue  # wall-wall
+                    _dx, _dy, r2 = pair_offset(x, y, b, xa, ya)
+                    r = math.sqrt(r2)
                     if r < support * ha:  # a's sum, W(r_ab, h_a)
                         s += m[b] * kernel_h_derivative(kcode, r / ha, q0) / (ha * ha * ha)
                     hb = hs[b]
@@ -216,18 +207,14 @@ def vorticity(n_real, x, y, u, v, rho, m, walls, kind, nbr_start, nbr_index, h, 
     for a in range(n_real):
         out[a] = 0.0
     for a in range(n_real):
+        xa, ya, ma, ka = particle_at(walls, x, y, m, kind, a)
         for k in range(nbr_start[a], nbr_start[a + 1]):
-            b = nbr_index[k]
-            if walls and kind[a] != 0 and kind[b] != 0:
-                continue
-            dx = x[a] - x[b]
-            dy = y[a] - y[b]
-            r2 = dx * dx + dy * dy
-            r2cut, invq, fs = pair_scales(varh, kcode, hs, a, b, r2max, invh, fscale)
-            if r2 >= r2cut:
+            near, b, _kb, dx, dy, r2, invq, fs = neighbour_pair(walls, varh, kcode, x, y, kind, hs, nbr_index, k, a,
+                                                                xa, ya, ka, r2max, invh, fscale)
+            if not near:
                 continue
             F = kernel_gradient_factor(kcode, math.sqrt(r2) * invq, q0) * fs  # grad_a W_ab = F r_ab
             c = (v[b] - v[a]) * dx - (u[b] - u[a]) * dy  # (v_ab x grad_a W_ab) / F with v_ab = v_b - v_a
             out[a] += m[b] / rho[b] * F * c
             if b < n_real:  # grad_b W_ba = -F r_ab and v_a - v_b = -(v_b - v_a): the same product
-                out[b] += m[a] / rho[a] * F * c
+                out[b] += ma / rho[a] * F * c
