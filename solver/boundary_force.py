@@ -42,6 +42,10 @@ mass, at the kernel of h_a; the fluid gets that acceleration only (the wall is d
 
 Energy (docs/energy.md): the loop returns, per fluid particle, the repulsion, the viscous acceleration and the
 wall's viscous power m_a sum_beta f_visc . v_beta.
+
+Here: the particles (BoundaryParticles and its builders), the pair terms as inline functions (repulsion_F,
+repulsion_G, side_repulsion, side_push, tip_push and boundary_push for the corner rule, boundary_viscous), the loop
+that calls them (boundary_loop), and BoundaryForce, which places and bins the particles and runs the loop.
 """
 import math
 from dataclasses import dataclass
@@ -217,7 +221,7 @@ def arc_particles(centre, radius, theta0, theta1, spacing, group, fluid_inside=T
                              width=np.full(th.size, radius * abs(span) / m))
 
 
-# ------------------------------------------------------------------ pair terms (2.6.2)-(2.6.4)
+# ------------------------------------------------------------------ pair terms (2.6.1)-(2.6.4), Fig. 2.2
 @njit(inline="always", cache=True)
 def repulsion_F(y, h, beta_c2, yfloor):
     """F(y) of (2.6.4) with q = y/h and Monaghan & Kos's beta = boundary_beta c0^2 / y (beta_c2 = boundary_beta
@@ -256,12 +260,82 @@ def side_repulsion(dx, dy, nx, ny, width, h, beta_c2, yfloor):
 
 
 @njit(inline="always", cache=True)
-def side_push(dx, dy, nx, ny, width, h, beta_c2, yfloor, ratio):
-    """One side's share of (2.6.1): (ratio B n_x, ratio B n_y, N floored), N = 1e300 where it does not act."""
+def side_push(srx, sry, nm, dx, dy, nx, ny, width, h, beta_c2, yfloor, ratio):
+    """One side's share of (2.6.1), ratio B n, added to the sums (srx, sry) and its N (floored) to their minimum nm,
+    where it acts; returns the sums."""
     bb, nd, act = side_repulsion(dx, dy, nx, ny, width, h, beta_c2, yfloor)
     if act:
-        return ratio * bb * nx, ratio * bb * ny, nd
-    return 0.0, 0.0, 1e300
+        return srx + ratio * bb * nx, sry + ratio * bb * ny, min(nm, nd)
+    return srx, sry, nm
+
+
+@njit(inline="always", cache=True)
+def tip_push(srx, sry, nm, dx, dy, nax, nay, nbx, nby, h, beta_c2, yfloor, ratio):
+    """Region 1 of a convex corner (Fig. 2.2), beyond the tip: (2.6.1) along the unit radial vector with N = |r|,
+    T = 0 (on the corner itself along the bisector), added to the sums as in side_push."""
+    rr = math.sqrt(dx * dx + dy * dy)
+    if rr < 2.0 * h:
+        if rr > 0.0:
+            ex = dx / rr
+            ey = dy / rr
+        else:
+            ex = nax + nbx
+            ey = nay + nby
+            en = math.sqrt(ex * ex + ey * ey)
+            ex /= en
+            ey /= en
+        bb = repulsion_F(rr, h, beta_c2, yfloor)
+        return srx + ratio * bb * ex, sry + ratio * bb * ey, min(nm, max(rr, yfloor))
+    return srx, sry, nm
+
+
+@njit(inline="always", cache=True)
+def boundary_push(srx, sry, nm, dx, dy, b, btype, bnx, bny, bn2x, bn2y, bw, bw2, h, beta_c2, yfloor, ratio):
+    """The repulsion (2.6.1) of boundary particle b, added to the sums as in side_push: along its normal n_a (PLAIN),
+    or by the corner rule (Fig. 2.2; module doc) with n_a, n_b and the widths w, w2 of the two sides (read only for a
+    corner)."""
+    kb = btype[b]
+    nax = bnx[b]
+    nay = bny[b]
+    w = bw[b]
+    if kb == PLAIN:
+        return side_push(srx, sry, nm, dx, dy, nax, nay, w, h, beta_c2, yfloor, ratio)
+    nbx = bn2x[b]
+    nby = bn2y[b]
+    w2 = bw2[b]
+    if kb == CONCAVE:  # the end particle of both sides
+        srx, sry, nm = side_push(srx, sry, nm, dx, dy, nax, nay, w, h, beta_c2, yfloor, ratio)
+        return side_push(srx, sry, nm, dx, dy, nbx, nby, w2, h, beta_c2, yfloor, ratio)
+    if dx * nay - dy * nax < 0.0:  # region 2: r . t_2 < 0, t_2 = (n_a,y, -n_a,x) along side a towards the corner
+        return side_push(srx, sry, nm, dx, dy, nax, nay, w, h, beta_c2, yfloor, ratio)
+    if -dx * nby + dy * nbx < 0.0:  # region 3: r . t_3 < 0, t_3 = (-n_b,y, n_b,x) along side b towards the corner
+        return side_push(srx, sry, nm, dx, dy, nbx, nby, w2, h, beta_c2, yfloor, ratio)
+    return tip_push(srx, sry, nm, dx, dy, nax, nay, nbx, nby, h, beta_c2, yfloor, ratio)
+
+
+# ------------------------------------------------------------------ viscosity (Sec. 2.6: the run's pair term)
+@njit(inline="always", cache=True)
+def boundary_viscous(vcode, F, dx, dy, r, r2, ua, va, ub, vb, rhoa, rho_b, ca, c_b, h, vpar, visc_eps, vsig_w, mbv):
+    """The viscous acceleration of fluid particle a from boundary particle beta: the run's pair term (solver/rates.py,
+    2.5.14-2.5.19) with v_beta the wall's velocity (zeroth order), rho_beta, c_beta and the line mass mbv."""
+    dvx = ua - ub
+    dvy = va - vb
+    if vcode == VISC_MORRIS:
+        f = mbv * morris_coefficient(vpar, rhoa, rho_b, F)
+        return f * dvx, f * dvy
+    pi = artificial_viscosity(vcode, dvx * dx + dvy * dy, r, r2, rhoa, rho_b, ca, c_b, h, vpar, visc_eps, vsig_w)
+    return -mbv * pi * F * dx, -mbv * pi * F * dy
+
+
+@njit(inline="always", cache=True)
+def boundary_cell(xa, ya, ox, oy, cell, ncx, ncy):
+    """(near, ix, iy): the cell of (xa, ya) among the boundary particles' cells, and whether its 3 x 3 block meets
+    them."""
+    fx = (xa - ox) / cell
+    fy = (ya - oy) / cell
+    if fx < -1.0 or fy < -1.0 or fx >= ncx + 1.0 or fy >= ncy + 1.0:
+        return False, 0, 0
+    return True, int(math.floor(fx)), int(math.floor(fy))
 
 
 @njit(parallel=True, cache=True)
@@ -276,7 +350,6 @@ def boundary_loop(n, kind, x, y, u, v, rho, m, cs, varh, hs, h,
     Boundary particles are binned in cells of side `cell` (>= their reach) from (ox, oy), cstart/corder the
     cell-sorted lists; each fluid particle sums in a fixed order, so the thread count does not change results."""
     visc = vcode != VISC_NONE
-    morris = vcode == VISC_MORRIS
     sup = kernel_support(kcode)
     for a in prange(n):
         rx[a] = 0.0
@@ -293,12 +366,9 @@ def boundary_loop(n, kind, x, y, u, v, rho, m, cs, varh, hs, h,
         ma = m[a]
         ratio = mb / (ma + mb)  # Monaghan (2005): m_beta / (m_a + m_beta)
         yfloor = N_FLOOR * ha
-        fx = (xa - ox) / cell
-        fy = (ya - oy) / cell
-        if fx < -1.0 or fy < -1.0 or fx >= ncx + 1.0 or fy >= ncy + 1.0:
+        near, ix, iy = boundary_cell(xa, ya, ox, oy, cell, ncx, ncy)
+        if not near:
             continue
-        ix = int(math.floor(fx))
-        iy = int(math.floor(fy))
         invh = 1.0 / ha
         fscale = invh * invh * invh * invh
         rcut2 = (sup * ha) * (sup * ha)
@@ -321,54 +391,8 @@ def boundary_loop(n, kind, x, y, u, v, rho, m, cs, varh, hs, h,
                     dx = xa - bx[b]
                     dy = ya - by[b]
                     # ---- repulsion (2.6.1): direction n_beta (into the fluid), or the corner rule (Fig. 2.2)
-                    kb = btype[b]
-                    nax = bnx[b]
-                    nay = bny[b]
-                    if kb == 0:
-                        fx, fy, nd = side_push(dx, dy, nax, nay, bw[b], ha, beta_c2, yfloor, ratio)
-                        srx += fx
-                        sry += fy
-                        nm = min(nm, nd)
-                    else:
-                        nbx = bn2x[b]
-                        nby = bn2y[b]
-                        s2 = dx * nay - dy * nax  # r . t_2, t_2 = (n_a,y, -n_a,x): side a towards the corner
-                        s3 = -dx * nby + dy * nbx  # r . t_3, t_3 = (-n_b,y, n_b,x): side b towards the corner
-                        if kb == 2:  # concave: the end particle of both sides
-                            fx, fy, nd = side_push(dx, dy, nax, nay, bw[b], ha, beta_c2, yfloor, ratio)
-                            srx += fx
-                            sry += fy
-                            nm = min(nm, nd)
-                            fx, fy, nd = side_push(dx, dy, nbx, nby, bw2[b], ha, beta_c2, yfloor, ratio)
-                            srx += fx
-                            sry += fy
-                            nm = min(nm, nd)
-                        elif s2 < 0.0:  # region 2
-                            fx, fy, nd = side_push(dx, dy, nax, nay, bw[b], ha, beta_c2, yfloor, ratio)
-                            srx += fx
-                            sry += fy
-                            nm = min(nm, nd)
-                        elif s3 < 0.0:  # region 3
-                            fx, fy, nd = side_push(dx, dy, nbx, nby, bw2[b], ha, beta_c2, yfloor, ratio)
-                            srx += fx
-                            sry += fy
-                            nm = min(nm, nd)
-                        else:  # region 1, beyond the tip: unit radial vector, N = |r|, T = 0
-                            rr = math.sqrt(dx * dx + dy * dy)
-                            if rr < 2.0 * ha:
-                                if rr > 0.0:
-                                    ex = dx / rr
-                                    ey = dy / rr
-                                else:  # on the corner itself: the bisector
-                                    ex = nax + nbx
-                                    ey = nay + nby
-                                    en = math.sqrt(ex * ex + ey * ey)
-                                    ex /= en
-                                    ey /= en
-                                bb = repulsion_F(rr, ha, beta_c2, yfloor)
-                                srx += ratio * bb * ex
-                                sry += ratio * bb * ey
-                                nm = min(nm, max(rr, yfloor))
+                    srx, sry, nm = boundary_push(srx, sry, nm, dx, dy, b, btype, bnx, bny, bn2x, bn2y, bw, bw2, ha,
+                                                 beta_c2, yfloor, ratio)
                     # ---- viscosity through the run's pair term, v_beta the wall's velocity (zeroth order)
                     if visc:
                         r2 = dx * dx + dy * dy
@@ -377,17 +401,8 @@ def boundary_loop(n, kind, x, y, u, v, rho, m, cs, varh, hs, h,
                             F = kernel_gradient_factor(kcode, r * invh, q0) * fscale
                             ub = bu[b]
                             vb = bv[b]
-                            dvx = ua - ub
-                            dvy = va - vb
-                            if morris:
-                                f = mbv[b] * morris_coefficient(vpar, rhoa, rho_b, F)
-                                avx = f * dvx
-                                avy = f * dvy
-                            else:
-                                pi = artificial_viscosity(vcode, dvx * dx + dvy * dy, r, r2, rhoa, rho_b, ca, c_b,
-                                                          ha, vpar, visc_eps, vsig_w)
-                                avx = -mbv[b] * pi * F * dx
-                                avy = -mbv[b] * pi * F * dy
+                            avx, avy = boundary_viscous(vcode, F, dx, dy, r, r2, ua, va, ub, vb, rhoa, rho_b, ca, c_b,
+                                                        ha, vpar, visc_eps, vsig_w, mbv[b])
                             svx += avx
                             svy += avy
                             spw += ma * (avx * ub + avy * vb)
