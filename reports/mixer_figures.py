@@ -193,7 +193,7 @@ def manifold_figure(summary, times, colour="blob", reference=None):
     times = [t for t in times if ftle_case(summary, t, 1) is not None and ftle_case(summary, t, -1) is not None
              and np.min(np.abs(summary["panel_time"].values - t)) < 1e-3 * max(1.0, t)]
     n = max(len(times), 1)
-    fig, ax = new_figure((6.0, 3.4 * n), n, 1)
+    fig, ax = new_figure((6.0, 3.9 * n), n, 1, layout="constrained")
     for i, t in enumerate(times):
         a = ax[i, 0]
         colour_panel(a, summary, colour, t, dye=MANIFOLD_DYE)
