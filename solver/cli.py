@@ -1,4 +1,4 @@
-"""Command line: `sphmix scenes [NAME]`, `sphmix run SCENE [--set k=v ...] --out FILE.nc [--quiet] [--resume]`,
+"""Command line: `sphmix scenes [NAME]`, `sphmix run SCENE [--set k=v ...] --out FILE.nc [--quiet] [--progress-every S] [--resume]`,
 `sphmix field {thesis,quiet} --out F.nc [--n N] [--modes M] [--seed S] [--projection taper|neumann] [--degree D]`.
 
 `sphmix field` writes a velocity field file for decaying_box's `initial_field` (solver/scenes/fields.py): thesis
@@ -22,6 +22,18 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
+def _positive_seconds(text):
+    """argparse type: a number of seconds above 0 (argparse turns the error into its one-line exit 2)."""
+    import argparse
+    try:
+        v = float(text)
+    except ValueError:
+        v = float("nan")
+    if not v > 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds above 0")
+    return v
+
+
 def _parser():
     ap = _Parser(prog="sphmix", description="2D weakly-compressible SPH solver of the sphmix pipeline")
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -32,6 +44,8 @@ def _parser():
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a scene key")
     r.add_argument("--out", required=True, help="output netCDF file")
     r.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    r.add_argument("--progress-every", type=_positive_seconds, default=2.0, metavar="SECONDS",
+                   help="wall seconds between progress lines on stderr (2)")
     r.add_argument("--resume", action="store_true", help="continue from the checkpoint beside --out")
     f = sub.add_parser("field", help="write a velocity field file (decaying_box's initial_field)")
     f.add_argument("kind", choices=("thesis", "quiet"), help="thesis: Section 5.2's random field; quiet: analytic")
@@ -115,7 +129,7 @@ def _run(a):
         if comm.size > 1:
             _share_cores()
         sim = build(a.scene, parse_set(a.set))
-        runner = Runner(sim, out, quiet=a.quiet)
+        runner = Runner(sim, out, quiet=a.quiet, progress_every=a.progress_every)
         runner.run(resume=a.resume)
     except InputError as e:
         if root:

@@ -109,6 +109,19 @@ def test_bad_values(tmp_path, capsys, monkeypatch, setting, key):
 def test_malformed_set_and_out(cli):
     _one_line_error(cli("run", "taylor_green", "--set", "nx", "--out", "x.nc"), "nx")
     _one_line_error(cli("run", "taylor_green", "--out", "x.txt"), "x.txt")
+    for bad in ("0", "-1", "soon"):
+        _one_line_error(cli("run", "taylor_green", "--progress-every", bad, "--out", "x.nc"), "--progress-every", bad)
+
+
+def test_progress_lines_at_the_asked_interval(cli, tmp_path):
+    """A line per interval with the simulated time, the step and the ETA (one per loop pass at a tiny interval);
+    none with --quiet."""
+    args = ("run", "taylor_green", "--set", "nx=10", "--set", "t_end=0.05")
+    r = cli(*args, "--progress-every", "1e-6", "--out", "a.nc")
+    lines = [ln for ln in r.stderr.splitlines() if ln.startswith("[taylor_green] t = ")]
+    assert r.returncode == 0 and len(lines) >= 3 and all("ETA" in ln and "step" in ln for ln in lines)
+    q = cli(*args, "--quiet", "--out", "b.nc")
+    assert q.returncode == 0 and "[taylor_green] t = " not in q.stderr
 
 
 def _digest(p):

@@ -242,9 +242,11 @@ def sphmix_run_shell(mpi, scene):
     stopped (exit 3) is a result of the study, not a broken DAG: its last good state (attribute `failure` names
     the cause) becomes the output, and the report shows it as stopped. A job that was stopped (Ctrl-C, a wall-time
     limit: the solver checkpoints on SIGTERM and every checkpoint_interval) continues from its checkpoint when rerun
-    (--resume; without a checkpoint it starts afresh). ``scene``: shell text (may be a {wildcards...} placeholder)."""
+    (--resume; without a checkpoint it starts afresh). The job's log has a progress line (simulated time, step,
+    rate, ETA) every 30 s of wall time. ``scene``: shell text (may be a {wildcards...} placeholder)."""
     launch = "{resources.mpi} -n {resources.tasks} " if mpi else ""
-    return (f"{MPI_SIM_ENV} {launch}{shlex.quote(SPHMIX)} run {scene} {{params.sets}} --out {{output}} --quiet"
+    return (f"{MPI_SIM_ENV} {launch}{shlex.quote(SPHMIX)} run {scene} {{params.sets}} --out {{output}}"
+            " --progress-every 30"
             " --resume"
             " > {log} 2>&1 || {{ rc=$?; if [ $rc -eq 3 ] && [ -f {params.failed} ]; then"
             " mv {params.failed} {output}; else exit $rc; fi; }}")
