@@ -3,6 +3,7 @@
 #   snakemake --cores 2 --configfile config/smoke.yaml
 profile: smoke
 threads_per_run: 1
+jit: serial   # its toy runs are mostly numba compiling: serial loops compile in half the time (solver/jit.py)
 
 validation:
   baseline: {method: sphmix}   # the sphmix method as each scene defines it (solver/scenes)

@@ -2,6 +2,7 @@
 from .version import __version__
 
 import os as _os
+import sys as _sys
 
 # numba's parallel loops run on OpenMP threads, which spin GOMP_SPINCOUNT times after each parallel region before
 # they sleep (libgomp's default 300,000). Beside other busy processes that spinning takes the CPU from the thread
@@ -13,16 +14,23 @@ _os.environ.setdefault("GOMP_SPINCOUNT", "10000")
 # numba's on-disk cache (cache=True) keys a function by its own file only: after an edit of an inlined helper in
 # another file (a kernel in kernels.py inlined into the pair loops of rates.py) it would load stale machine code.
 # Keyed by the solver's source hash, every edit compiles afresh (old folders can be deleted). The user's value wins.
+# SPHMIX_JIT=serial compiles the parallel loops serially (solver/jit.py), and numba's cache key does not say so:
+# that machine code goes to a `serial` folder inside the cache folder (the user's one too).
+_SERIAL_CACHE = "serial"
+_jit = _os.environ.get("SPHMIX_JIT", "")
+if _jit not in ("", "parallel", "serial"):
+    print(f"sphmix: SPHMIX_JIT must be 'parallel' or 'serial', not {_jit!r}", file=_sys.stderr)
+    raise SystemExit(2)
 if "NUMBA_CACHE_DIR" not in _os.environ:
     from .source_hash import SOLVER_DIR as _DIR, solver_hash as _hash
 
     _os.environ["NUMBA_CACHE_DIR"] = str(_DIR / "__pycache__" / f"numba-{_hash()}")
-    import sys as _sys
+if _jit == "serial" and _os.path.basename(_os.environ["NUMBA_CACHE_DIR"]) != _SERIAL_CACHE:
+    _os.environ["NUMBA_CACHE_DIR"] = _os.path.join(_os.environ["NUMBA_CACHE_DIR"], _SERIAL_CACHE)
+if "numba" in _sys.modules:  # imported before us: its config has read the environment already
+    from numba.core import config as _config
 
-    if "numba" in _sys.modules:  # imported before us: its config has read the environment already
-        from numba.core import config as _config
-
-        _config.reload_config()
+    _config.reload_config()
 
 from .errors import InputError, NumericalFailure  # noqa: E402
 

@@ -51,9 +51,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
 from .errors import InputError
+from .jit import njit
 from .kernels import kernel_gradient_factor, kernel_support
 from .viscosity import SOFTENING
 from .rates import VISC_MORRIS, VISC_NONE, artificial_viscosity, morris_coefficient, viscosity_parameter_at

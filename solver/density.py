@@ -7,10 +7,10 @@ smoothing_energy, shift in shifting_energy.
 import math
 
 import numpy as np
-from numba import njit
 
 from . import density_rates, parallel
 from .integrator import add_half_rate
+from .jit import njit
 from .scenes.base import FLUID
 
 

@@ -6,8 +6,9 @@ order used here too).
 """
 import math
 
-from numba import njit, prange
+from numba import prange
 
+from .jit import njit
 from .kernels import kernel_gradient_factor, kernel_h_derivative, kernel_support, kernel_value
 from .rates import (NO_H, continuity_pair, gather_row, kernel_scales, neighbour_pair, pair_h, pair_offset, particle_at,
                     partner, specialised, zero_window)

@@ -6,7 +6,8 @@ rho0 may be set below the fluid density (rho0_ratio < 1) to add a background pre
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+
+from .jit import njit
 
 GAMMA = 7.0
 

@@ -42,7 +42,9 @@ import json
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
+
+from .jit import njit
 
 MODE_SETS = ("full", "half_plane")
 PHASE_LAWS = ("gaussian", "uniform")  # the law of g in exp(i pi g): as printed (6.1.1), or uniform on [-1, 1)

@@ -20,7 +20,9 @@ slot, evaluate(n, x, y, u, v, kind, t, ax, ay) at r^1/2, v^1/2, t + dt/2) and bo
 time-centred velocity (docs/energy.md). `to_lab` turns a rotating-frame state into the lab frame.
 """
 import numpy as np
-from numba import njit, prange
+from numba import prange
+
+from .jit import njit
 
 
 @njit(cache=True, parallel=True)

@@ -8,9 +8,9 @@ the key.
 import math
 
 import numpy as np
-from numba import njit
 
 from .errors import InputError, NumericalFailure
+from .jit import njit
 from .scenes.base import FLUID, wall_layers_needed
 
 

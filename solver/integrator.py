@@ -5,7 +5,7 @@ step_powers (and body_power), then add_half_rate after the end-of-step density r
 or body acceleration to the half-step accelerations (6.1.6). Each works on the owned particles [0, n) and moves
 only the fluid (kind 0) unless it says otherwise.
 """
-from numba import njit
+from .jit import njit
 
 
 @njit(cache=True)

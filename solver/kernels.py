@@ -30,7 +30,8 @@ support test (pair loops, cells, neighbour lists, ghost margins, wall layers) ta
 import math
 
 import numpy as np
-from numba import njit
+
+from .jit import njit
 
 CUBIC_SPLINE = 0
 WENDLAND_C2 = 1

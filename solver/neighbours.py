@@ -19,7 +19,9 @@ tried: the filtering cost what the shorter loops saved; benchmarks/README.md.)
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
+
+from .jit import njit
 
 REACH = 2  # cells per interaction radius
 SKIN = 0.2  # neighbour-list skin: cells of side S h (1 + SKIN) / REACH, list radius S h (1 + SKIN)

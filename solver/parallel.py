@@ -14,9 +14,9 @@ import os
 import time
 
 import numpy as np
-from numba import njit
 
 from .errors import InputError
+from .jit import njit
 
 # environment variables set by mpiexec / srun launchers
 LAUNCHER_SIZE_VARS = ("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "MPI_LOCALNRANKS")

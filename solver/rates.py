@@ -39,8 +39,9 @@ and the density rate is divided by Omega_a (solver/simulation.py).
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
+from .jit import njit
 from .kernels import kernel_gradient_factor, kernel_support, kernel_value
 
 NO_H = np.zeros(1)  # the per-particle h handed to the loops of a constant-h run (never read)

@@ -231,10 +231,15 @@ STABILITY_CASES = list(STABILITY["cases"]) if STABILITY["enabled"] else []
 # The solver CLI that belongs to the Python running Snakemake (the venv's), else whatever is on PATH.
 _SPHMIX = Path(sys.executable).parent / "sphmix"
 SPHMIX = str(_SPHMIX) if _SPHMIX.exists() else "sphmix"
+# How the solver compiles its parallel loops (config `jit`, solver/jit.py): every job inherits it, the script jobs
+# that run the solver in-process too; the scaling study's timing runs always compile them parallel.
+JIT = config["jit"]
+os.environ["SPHMIX_JIT"] = JIT
 # Thread pinning of every simulation job: numba gets the job's threads, BLAS/OpenMP one each (no fighting).
-SIM_ENV = "NUMBA_NUM_THREADS={threads} OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1"
+SIM_ENV = f"SPHMIX_JIT={JIT} NUMBA_NUM_THREADS={{threads}} OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1"
 # ... and for MPI jobs, whose Snakemake threads cover all ranks: numba threads per rank from params.
 MPI_SIM_ENV = SIM_ENV.replace("{threads}", "{params.threads_per_rank}")
+TIMING_ENV = MPI_SIM_ENV.replace(f"SPHMIX_JIT={JIT}", "SPHMIX_JIT=parallel")
 
 
 def sphmix_run_shell(mpi, scene):

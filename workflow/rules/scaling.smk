@@ -23,7 +23,7 @@ rule simulate_scaling:
         # 1 rank: a plain run, no launcher (and no MPI start-up in T(1))
         launch=lambda w, resources: f"{resources.mpi} -n {resources.tasks}" if int(w.ranks) > 1 else "",
     shell:
-        f"{MPI_SIM_ENV} {{params.launch}} {shlex.quote(SPHMIX)} run taylor_green {{params.sets}}"
+        f"{TIMING_ENV} {{params.launch}} {shlex.quote(SPHMIX)} run taylor_green {{params.sets}}"
         " --out {output} --quiet > {log} 2>&1"
 
 

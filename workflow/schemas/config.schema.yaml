@@ -226,6 +226,16 @@ properties:
     minimum: 1
     default: 1
 
+  jit:
+    description: >-
+      how the solver compiles its parallel loops (environment variable SPHMIX_JIT of every job, solver/jit.py):
+      parallel (numba's parallel=True) or serial (plain loops: about half the compile time, steps about 20 %
+      slower, one thread only; the smoke profile's choice, whose toy runs are mostly compile). The scaling
+      study's timing runs compile parallel whatever this says. Results are the same bits either way
+    type: string
+    enum: [parallel, serial]
+    default: parallel
+
   ranks_per_run:
     description: >-
       MPI ranks of every `simulate` job (1 = a plain `sphmix run`, no launcher); the job reserves
