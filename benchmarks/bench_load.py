@@ -1,15 +1,17 @@
 #!/usr/bin/env python
 """A run beside busy processes: ns per particle-step of `sphmix run taylor_green` on 1 and 2 numba threads, on a
-quiet machine and beside N processes that burn a CPU each, for several OpenMP spin counts.
+quiet machine and beside N processes that burn a CPU each, for several OpenMP spin counts
+(and, with --auto, with the solver's default thread count, the free cores).
 
     python benchmarks/bench_load.py [--sizes 50 300] [--burners 0 2] [--spins 300000 10000 1000]
-                                    [--repeats 3] [--out benchmarks/results/load.json]
+                                    [--chunksizes 0] [--auto] [--repeats 3] [--out benchmarks/results/load.json]
 
 numba's parallel loops run on OpenMP threads (GNU libgomp). After a parallel region a thread spins
 GOMP_SPINCOUNT times (libgomp's default: 300,000) before it sleeps. Beside other busy processes the spinning
 thread takes the CPU from the one still working, so a 2-thread run can be several times slower than a 1-thread
 run. The solver sets a shorter spin (solver/__init__.py) unless GOMP_SPINCOUNT is set; this benchmark measures
-the trade-off. Each figure is the median of --repeats runs of the solver's loop time / (steps x particles); the runs
+the trade-off, and --chunksizes numba's parallel chunk size (SPHMIX_PARALLEL_CHUNKSIZE, solver/jit.py: 0 splits a
+loop evenly over the threads, n > 0 hands out n chunks of particles at a time to whichever thread is free). Each figure is the median of --repeats runs of the solver's loop time / (steps x particles); the runs
 are interleaved (each round runs every thread count and spin once), so a slow spell of the machine hits all alike.
 """
 import argparse
@@ -30,6 +32,7 @@ from _machine import machine_info  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 SPHMIX = ROOT / ".venv" / "bin" / "sphmix"
 T_END = {50: 0.1, 100: 0.05, 300: 0.04}  # about 100-300 steps each
+AUTO = 0  # "threads" of a run without NUMBA_NUM_THREADS (--auto)
 
 
 def _burn(stop):
@@ -58,20 +61,23 @@ class Burners:
             p.join()
 
 
-def ns_per_particle_step(nx, threads, spin, workdir):
-    """One run; its loop time over steps x fluid particles, in ns."""
+def ns_per_particle_step(nx, threads, spin, workdir, chunksize=0):
+    """One run: its loop time over steps x fluid particles in ns, and the threads it ran on."""
     import netCDF4
 
-    out = Path(workdir) / f"tg{nx}_{threads}_{spin}.nc"
+    out = Path(workdir) / f"tg{nx}_{threads}_{spin}_{chunksize}.nc"
     out.unlink(missing_ok=True)
     env = dict(os.environ, NUMBA_NUM_THREADS=str(threads), OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1",
-               GOMP_SPINCOUNT=str(spin))
+               GOMP_SPINCOUNT=str(spin), SPHMIX_PARALLEL_CHUNKSIZE=str(chunksize))
+    if threads == AUTO:  # the solver's default: the cores other processes leave free (solver/cores.py)
+        env.pop("NUMBA_NUM_THREADS")
+    env.pop("SPHMIX_JIT", None)  # numba's parallel compile
     t_end = T_END.get(nx, 0.04)
     subprocess.run([str(SPHMIX), "run", "taylor_green", "--set", f"nx={nx}", "--set", f"t_end={t_end}",
                     "--set", "checkpoint_interval=0", "--set", "n_snapshots=1", "--quiet", "--out", str(out)],
                    env=env, check=True)
     with netCDF4.Dataset(out) as ds:
-        return 1e9 * float(ds.loop_time_s) / (int(ds.n_steps) * int(ds.n_fluid))
+        return 1e9 * float(ds.loop_time_s) / (int(ds.n_steps) * int(ds.n_fluid)), int(ds.threads)
 
 
 def main(argv=None):
@@ -79,6 +85,9 @@ def main(argv=None):
     ap.add_argument("--sizes", type=int, nargs="+", default=[50, 300])
     ap.add_argument("--burners", type=int, nargs="+", default=[0, 2])
     ap.add_argument("--spins", type=int, nargs="+", default=[300000, 10000, 1000])
+    ap.add_argument("--chunksizes", type=int, nargs="+", default=[0])
+    ap.add_argument("--auto", action="store_true", help="also runs without NUMBA_NUM_THREADS (threads 0 in the"
+                    " table: the solver's default, the free cores)")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--out", default="benchmarks/results/load.json")
     args = ap.parse_args(argv)
@@ -87,15 +96,21 @@ def main(argv=None):
         for burners in args.burners:
             with Burners(burners):
                 for nx in args.sizes:
-                    configs = [(1, args.spins[0])] + [(2, spin) for spin in args.spins]
+                    configs = [(1, args.spins[0], 0)] + [(2, spin, cs) for spin in args.spins
+                                                         for cs in args.chunksizes]
+                    configs += [(AUTO, args.spins[0], 0)] if args.auto else []
                     runs = {c: [] for c in configs}
+                    used = {c: [] for c in configs}
                     for _ in range(args.repeats):  # interleaved rounds: every configuration once per round
-                        for threads, spin in configs:
-                            runs[(threads, spin)].append(ns_per_particle_step(nx, threads, spin, work))
-                    for (threads, spin), r in runs.items():
+                        for threads, spin, cs in configs:
+                            ns, ran_on = ns_per_particle_step(nx, threads, spin, work, cs)
+                            runs[(threads, spin, cs)].append(ns)
+                            used[(threads, spin, cs)].append(ran_on)
+                    for (threads, spin, cs), r in runs.items():
                         rows.append({"burners": burners, "nx": nx, "threads": threads, "spin": spin,
-                                     "runs_ns": r, "median_ns": statistics.median(r)})
-                        print(f"burners {burners} nx {nx} threads {threads} spin {spin}: "
+                                     "chunksize": cs, "runs_ns": r, "threads_used": used[(threads, spin, cs)],
+                                     "median_ns": statistics.median(r)})
+                        print(f"burners {burners} nx {nx} threads {threads} spin {spin} chunksize {cs}: "
                               f"{rows[-1]['median_ns']:.0f} ns/particle-step", file=sys.stderr, flush=True)
     one = {(r["burners"], r["nx"]): r["median_ns"] for r in rows if r["threads"] == 1}
     for r in rows:
@@ -105,10 +120,12 @@ def main(argv=None):
     out = ROOT / args.out
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(result, indent=1))
-    print("| burners | N | threads | GOMP_SPINCOUNT | ns/particle-step (median) | runs | / 1 thread |")
-    print("|---|---|---|---|---|---|---|")
+    print("| burners | N | threads (0: default) | ran on | GOMP_SPINCOUNT | chunk size | ns/particle-step (median) | runs |"
+          " / 1 thread |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r['burners']} | {r['nx']}² | {r['threads']} | {r['spin']} | {r['median_ns']:.0f} | "
+        print(f"| {r['burners']} | {r['nx']}² | {r['threads']} | {', '.join(map(str, r['threads_used']))} | {r['spin']} | "
+              f"{r['chunksize']} | {r['median_ns']:.0f} | "
               f"{', '.join(f'{v:.0f}' for v in r['runs_ns'])} | {r['over_1_thread']:.2f} |")
     return 0
 

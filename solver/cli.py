@@ -128,6 +128,8 @@ def _run(a):
         root = comm.is_root  # under mpiexec only rank 0 speaks
         if comm.size > 1:
             _share_cores()
+        else:
+            _free_cores(a.quiet)
         sim = build(a.scene, parse_set(a.set))
         runner = Runner(sim, out, quiet=a.quiet, progress_every=a.progress_every)
         runner.run(resume=a.resume)
@@ -250,6 +252,23 @@ def _share_cores():
                   if os.environ.get(k, "").isdigit()), 1)
     n = int(per_task) if per_task.isdigit() else max(1, (os.cpu_count() or 1) // local)
     numba.set_num_threads(max(1, min(n, numba.config.NUMBA_NUM_THREADS)))
+
+
+def _free_cores(quiet):
+    """Without NUMBA_NUM_THREADS, run on the cores other processes leave free (solver/cores.py)."""
+    if "NUMBA_NUM_THREADS" in os.environ:
+        return
+    import numba
+
+    from .cores import busy_cores, free_thread_count
+
+    limit = numba.config.NUMBA_NUM_THREADS
+    busy = busy_cores()
+    n = free_thread_count(limit, os.cpu_count() or 1, busy)
+    numba.set_num_threads(n)
+    if n < limit and not quiet:
+        print(f"sphmix: other processes keep {busy:.1f} of {os.cpu_count()} cores busy: running on {n} thread(s)"
+              f" of {limit} (NUMBA_NUM_THREADS sets the count)", file=sys.stderr)
 
 
 def main(argv=None):

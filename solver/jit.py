@@ -20,3 +20,24 @@ def njit(*args, **options):
     if SERIAL:
         options.pop("parallel", None)
     return _numba_njit(*args, **options)
+
+
+def parallel_chunksize():
+    """SPHMIX_PARALLEL_CHUNKSIZE (default 0): numba's chunk size for parallel loops. 0 splits each loop's range
+    evenly over the threads once (static); n > 0 hands out n iterations at a time to whichever thread is free, so a
+    thread whose core another process shares takes fewer. The pair loops' iterations are chunks of particles with
+    their own rows, reduced in a fixed order, so the bits do not depend on which thread ran which."""
+    value = os.environ.get("SPHMIX_PARALLEL_CHUNKSIZE", "0")
+    if not value.isdigit():
+        from .errors import InputError
+
+        raise InputError(f"SPHMIX_PARALLEL_CHUNKSIZE must be a whole number >= 0, not {value!r}")
+    return int(value)
+
+
+def apply_parallel_chunksize():
+    """Set numba's parallel chunk size (parallel_chunksize) for loops launched from this thread."""
+    if not SERIAL:
+        from numba import set_parallel_chunksize
+
+        set_parallel_chunksize(parallel_chunksize())

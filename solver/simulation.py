@@ -46,6 +46,7 @@ from .density import shift_increments
 from .eos import Tait, eos_fields
 from .errors import NumericalFailure
 from .integrator import add_forcing, body_power, first_half, second_half, step_powers
+from .jit import apply_parallel_chunksize
 from .kernels import KERNEL_CODES, KERNEL_SUPPORT, generalised_cubic_code, kernel_value
 from .kernels import shift_peak
 from .particle_arrays import (BFORCE_FLOAT, CARRIED_FOR_SNAPSHOTS, FORCING_FLOAT, REAL_FLOAT, SHARED_FLOAT,
@@ -67,6 +68,7 @@ class Simulation:
     collective (all ranks call it) and diagnostics, guards and the time step are global."""
 
     def __init__(self, setup, params, comm=None):
+        apply_parallel_chunksize()
         self.params = dict(params)
         self.setup = setup
         self.comm = comm if comm is not None else parallel.world()

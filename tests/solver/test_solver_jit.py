@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sph_helpers import REPO, run_cli
+from sph_helpers import REPO, run_cli, sphmix_cmd
 
 # a walled scene with the sphmix preset (shifting, Morris, first-order walls) and the forced box (its forcing
 # loop is compiled with FMA contraction), a few dozen steps each
@@ -67,3 +67,31 @@ def test_a_bad_jit_mode_is_one_line_and_exit_2(tmp_path):
     r = _probe({"SPHMIX_JIT": "fast"})
     assert r.returncode == 2 and r.stdout == ""
     assert r.stderr.strip().splitlines() == ["sphmix: SPHMIX_JIT must be 'parallel' or 'serial', not 'fast'"]
+
+
+def _run_env(tmp_path, scene, name, env):
+    out = tmp_path / f"{scene}_{name}.nc"
+    full = {**os.environ, "NUMBA_NUM_THREADS": "2", **env}
+    full.pop("SPHMIX_JIT", None)
+    r = subprocess.run(sphmix_cmd() + ["run", scene, *CASES[scene], "--out", str(out), "--quiet"], cwd=tmp_path,
+                       env=full, capture_output=True, text=True, timeout=600)
+    return out, r
+
+
+def test_dynamic_chunks_give_the_same_bits_as_the_static_split(tmp_path):
+    """SPHMIX_PARALLEL_CHUNKSIZE=1 hands the pair loops' chunks to whichever of 2 threads is free."""
+    runs = {}
+    for name, size in (("static", "0"), ("dynamic", "1")):
+        out, r = _run_env(tmp_path, "couette", name, {"SPHMIX_PARALLEL_CHUNKSIZE": size})
+        assert r.returncode == 0, r.stderr
+        runs[name] = xr.open_dataset(out)
+    assert int(runs["static"].attrs["threads"]) == 2
+    for name in runs["static"].data_vars:
+        assert np.array_equal(runs["static"][name].values, runs["dynamic"][name].values, equal_nan=True), name
+
+
+def test_a_bad_chunk_size_is_one_line_and_exit_2(tmp_path):
+    out, r = _run_env(tmp_path, "couette", "bad", {"SPHMIX_PARALLEL_CHUNKSIZE": "-3"})
+    assert r.returncode == 2 and not out.exists()
+    assert r.stderr.strip().splitlines() == [
+        "sphmix: SPHMIX_PARALLEL_CHUNKSIZE must be a whole number >= 0, not '-3'"]
