@@ -53,6 +53,7 @@ config.update(_merged)
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/jit.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/checks.smk"

@@ -5,7 +5,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 SOLVER_RULES = {"simulate", "simulate_decaying", "simulate_forced", "simulate_scaling", "stability_case", "reversibility",
-                "mpi_pingpong", "analyse_tg_budget"}
+                "mpi_pingpong", "analyse_tg_budget", "warm_jit"}
 
 
 def _rules_and_local():

@@ -4,6 +4,8 @@
 
 
 rule simulate_mixer:
+    input:
+        jit=lambda w: warm_flag("mixer", mixer_overrides(w.mrun)),
     output:
         MIXER_NC,
     log:

@@ -5,6 +5,8 @@
 
 
 rule simulate_scaling:
+    input:
+        jit=lambda w: warm_flag("scaling", scaling_overrides(int(w.n))),
     output:
         SCALING_NC,
     log:
