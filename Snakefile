@@ -94,5 +94,47 @@ def _warn_stale_runs():
               file=sys.stderr)
 
 
+# Short jobs hand themselves to a warm interpreter that has imported numpy, xarray, numba, scipy, matplotlib and our
+# packages once (solver/warm.py, config `warm_scripts`): one for the Python scripts, one for `sphmix run` with the
+# simulation jobs' environment; in a local run only, never in a cluster's jobs. Loaded by path: the Snakemake
+# process does not import the solver (whose import sets numba's cache folder for the jit mode it sees).
+def _warm_module():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("_sphmix_warm", os.path.join(workflow.basedir, "solver", "warm.py"))
+    warm = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(warm)
+    return warm
+
+
+_WARM = []
+
+
+def _start_warm_servers():
+    if not (config["warm_scripts"] and workflow.local_exec and workflow.is_main_process):
+        return
+    try:
+        warm = _warm_module()
+        _WARM.append(warm.start_server(warm.SCRIPTS, WARM_SCRIPT_MODULES, env={**os.environ, **WARM_JOB_ENV}))
+        _WARM.append(warm.start_server(warm.SOLVER, WARM_SOLVER_MODULES,
+                                       env={**os.environ, **WARM_JOB_ENV, **SIM_ENV_VARS}))
+    except Exception as exc:  # no server: every job runs in its own Python, as it would anyway
+        print(f"sphmix: no warm interpreter ({type(exc).__name__}: {exc})", file=sys.stderr)
+
+
+def _stop_warm_servers():
+    while _WARM:
+        _warm_module().stop_server(_WARM.pop())
+
+
 onstart:
     _warn_stale_runs()
+    _start_warm_servers()
+
+
+onsuccess:
+    _stop_warm_servers()
+
+
+onerror:
+    _stop_warm_servers()

@@ -25,8 +25,13 @@ if "NUMBA_CACHE_DIR" not in _os.environ:
     from .source_hash import SOLVER_DIR as _DIR, solver_hash as _hash
 
     _os.environ["NUMBA_CACHE_DIR"] = str(_DIR / "__pycache__" / f"numba-{_hash()}")
-if _jit == "serial" and _os.path.basename(_os.environ["NUMBA_CACHE_DIR"]) != _SERIAL_CACHE:
+_in_serial_folder = _os.path.basename(_os.path.normpath(_os.environ["NUMBA_CACHE_DIR"])) == _SERIAL_CACHE
+if _jit == "serial" and not _in_serial_folder:
     _os.environ["NUMBA_CACHE_DIR"] = _os.path.join(_os.environ["NUMBA_CACHE_DIR"], _SERIAL_CACHE)
+elif _jit != "serial" and _in_serial_folder:
+    # inherited from a serial-mode process (a workflow that imported us for another job): parallel code goes to
+    # the folder above, never among the serial machine code
+    _os.environ["NUMBA_CACHE_DIR"] = _os.path.dirname(_os.path.normpath(_os.environ["NUMBA_CACHE_DIR"]))
 if "numba" in _sys.modules:  # imported before us: its config has read the environment already
     from numba.core import config as _config
 

@@ -272,6 +272,10 @@ def _free_cores(quiet):
 
 
 def main(argv=None):
+    if argv is None:   # a command: run it in the workflow's warm interpreter when there is one (solver/warm.py)
+        from .warm import SOLVER, hand_over
+
+        hand_over(SOLVER, "solver.cli:main")
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     a = _parser().parse_args(argv)
     if a.cmd == "scenes":

@@ -63,6 +63,14 @@ def test_serial_mode_compiles_without_parallel_and_caches_apart(tmp_path):
     assert parallel.stdout.split() == ["False", cache, "True"]
 
 
+def test_parallel_mode_never_uses_an_inherited_serial_folder(tmp_path):
+    # a serial-mode process's NUMBA_CACHE_DIR passed on to a parallel job (the scaling study's timing runs)
+    cache = str(tmp_path / "cache")
+    r = _probe({"SPHMIX_JIT": "parallel", "NUMBA_CACHE_DIR": os.path.join(cache, "serial")})
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split() == ["False", cache, "True"]
+
+
 def test_a_bad_jit_mode_is_one_line_and_exit_2(tmp_path):
     r = _probe({"SPHMIX_JIT": "fast"})
     assert r.returncode == 2 and r.stdout == ""

@@ -236,10 +236,24 @@ SPHMIX = str(_SPHMIX) if _SPHMIX.exists() else "sphmix"
 JIT = config["jit"]
 os.environ["SPHMIX_JIT"] = JIT
 # Thread pinning of every simulation job: numba gets the job's threads, BLAS/OpenMP one each (no fighting).
-SIM_ENV = f"SPHMIX_JIT={JIT} NUMBA_NUM_THREADS={{threads}} OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1"
+_SIM_ENV = {"SPHMIX_JIT": JIT, "NUMBA_NUM_THREADS": "{threads}", "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
+            "MKL_NUM_THREADS": "1"}
+SIM_ENV = " ".join(f"{k}={v}" for k, v in _SIM_ENV.items())
+# the warm solver server's (Snakefile): jobs with another thread count run in their own Python
+SIM_ENV_VARS = dict(_SIM_ENV, NUMBA_NUM_THREADS=str(config["threads_per_run"]))
 # ... and for MPI jobs, whose Snakemake threads cover all ranks: numba threads per rank from params.
 MPI_SIM_ENV = SIM_ENV.replace("{threads}", "{params.threads_per_rank}")
 TIMING_ENV = MPI_SIM_ENV.replace(f"SPHMIX_JIT={JIT}", "SPHMIX_JIT=parallel")
+# What the warm interpreters import once (Snakefile, solver/warm.py): the scripts' server and `sphmix run`'s; and
+# the thread variables Snakemake gives every 1-thread job, which both servers start with (a job with another
+# thread count runs in its own Python)
+WARM_JOB_ENV = {f"{lib}_{'MAXIMUM_THREADS' if lib == 'VECLIB' else 'NUM_THREADS'}": "1"
+                for lib in ("OMP", "GOTO", "OPENBLAS", "MKL", "VECLIB", "NUMEXPR")}
+WARM_SCRIPT_MODULES = ("analysis.*", "reports.*", "numpy", "pandas", "xarray", "netCDF4", "scipy.optimize",
+                       "scipy.interpolate", "scipy.signal", "scipy.spatial", "scipy.ndimage", "scipy.special",
+                       "scipy.stats", "scipy.fft", "scipy.integrate", "scipy.linalg", "matplotlib.pyplot",
+                       "snakemake.iocontainers", "snakemake.logging")
+WARM_SOLVER_MODULES = ("solver.*", "numpy", "xarray", "netCDF4")
 
 
 def sphmix_run_shell(mpi, scene):
@@ -522,6 +536,12 @@ def decaying_run(seed, n, h_over_dp, t_end, role, method=None, cfl=0):
             "summary": DECAYING_SUMMARY.format(method=method, dvariant=variant, n=int(n))}
 
 
+def decaying_priority(method, dvariant, n):
+    run = next((r for r in decaying_unique_runs() if (r["method"], r["variant"], r["n"]) == (method, dvariant, int(n))),
+               None)
+    return expected_seconds("decaying", run["n"] ** 3 * run["t_end"]) if run else 0
+
+
 def fixed_h_n(h_over_dp, h):
     """(Fig. 5.8) n = round(2 h_over_dp / h): particles per side that keep h = h_over_dp * 2 / n at h."""
     return int(round(2.0 * float(h_over_dp) / float(h)))
@@ -642,6 +662,28 @@ def same_overrides(name):
             "initial_field": SAME_FIELD_NC.format(field=r["field"]), "snapshot_times": same_snapshot_times(t_end)}
 
 
+# ---- scheduling: the longest simulations first, across all studies (Snakemake's schedulers, ILP and greedy, take
+# the highest priorities among the jobs that are ready). A run's priority is its expected seconds on
+# one core: particles x steps, times a constant per scene family measured once on the reference 2-core machine
+# (fresh clone of the default profile, 2026-12-24): the twin cam at 160 across to t = 400 took 371 s, the forced
+# box at 64^2 to t = 15 with dt_factor 100 300 s, the decaying box at 48^2 to t = 30 125 s. Only the order matters:
+# a long run that starts last ends the DAG alone on one core.
+SECONDS_PER_UNIT = {"mixer": 371.0 / (160**3 * 400), "forced": 300.0 / (64**3 * 15 * 4),
+                    "decaying": 125.0 / (48**3 * 30)}
+WARM_PRIORITY = 10**9   # above every run's (workflow/rules/jit.smk)
+
+
+def expected_seconds(family, units):
+    return int(round(SECONDS_PER_UNIT[family] * float(units)))
+
+
+def fixed_step_units(n, t_end, keys):
+    """n^2 particles x steps for a scene with the fixed step dt = h / (dt_factor v_m) (dt_factor 25 is 1 unit; 0,
+    the adaptive step, counts as 25): n^3 t_end dt_factor / 25."""
+    factor = float(keys.get("dt_factor", 25.0) or 25.0) / 25.0
+    return float(n) ** 3 * float(t_end) * factor
+
+
 def same_cost(name):
     """Relative cost of a run for the scheduling priority: n^3 t_end (particles x steps)."""
     r = SAME["runs"][name]
@@ -649,8 +691,7 @@ def same_cost(name):
 
 
 def same_priority(name):
-    top = max(same_cost(k) for k in SAME["runs"])
-    return int(round(50 * same_cost(name) / top))
+    return expected_seconds("decaying", same_cost(name))
 
 
 SAME_FIGURE_NAMES = ["same_field_energy", "same_field_k2", "same_field_angular_momentum", "same_field_errors",
@@ -764,6 +805,12 @@ def forced_overrides(name):
             "method": r.get("method", FORCED["method"]), "snapshot_times": forced_snapshot_times(t_end)}
 
 
+def forced_priority(name):
+    r = FORCED_RUN_CONFIGS[name]
+    keys = {**FORCED["params"], **r.get("overrides", {})}
+    return expected_seconds("forced", fixed_step_units(r["n"], r["t_end"], keys))
+
+
 # ---- Section 6.6: the oscillating box (scene spinning_box), thesis method first, each run one simulation
 SPINNING = FORCED["spinning"]
 SPINNING_ON = FORCED_ON and SPINNING["enabled"]
@@ -778,6 +825,12 @@ def spinning_runs():
     return [{"name": name, "n": int(r["n"]), "t_end": float(r["t_end"]), "method": r.get("method", SPINNING["method"]),
              "path": SPINNING_NC.format(srun=name, n=int(r["n"])), "summary": SPINNING_SUMMARY.format(srun=name)}
             for name, r in SPINNING["runs"].items()]
+
+
+def spinning_priority(name):
+    r = SPINNING["runs"][name]
+    keys = {**SPINNING["params"], **r.get("overrides", {})}
+    return expected_seconds("forced", fixed_step_units(r["n"], r["t_end"], keys))
 
 
 def spinning_overrides(name):
@@ -911,9 +964,7 @@ def mixer_cost(name):
 
 
 def mixer_priority(name):
-    """0-10 by cost, so that the longest twin-cam runs start first and do not end the DAG alone."""
-    top = max(mixer_cost(n) for n in MIXER["runs"])
-    return round(10.0 * mixer_cost(name) / top, 3)
+    return expected_seconds("mixer", mixer_cost(name))
 
 
 def mixer_overrides(name):

@@ -24,6 +24,7 @@ rule simulate_decaying:
         log_file("simulate_decaying", "{method}/{dvariant}/n{n}"),
     benchmark:
         bench_file("simulate_decaying", "{method}/{dvariant}/n{n}")
+    priority: lambda w: decaying_priority(w.method, w.dvariant, w.n)
     threads: DECAYING["ranks"] * DECAYING["threads"]
     resources:
         **(mpi_resources(DECAYING["ranks"], DECAYING["threads"]) if DECAYING_MPI else {}),

@@ -19,6 +19,7 @@ rule simulate_forced:
         log_file("simulate_forced", "{frun}/n{n}"),
     benchmark:
         bench_file("simulate_forced", "{frun}/n{n}")
+    priority: lambda w: forced_priority(w.frun)
     threads: FORCED["ranks"] * FORCED["threads"]
     resources:
         **(mpi_resources(FORCED["ranks"], FORCED["threads"]) if FORCED_MPI else {}),
@@ -116,6 +117,7 @@ rule simulate_spinning:
         log_file("simulate_spinning", "{srun}/n{n}"),
     benchmark:
         bench_file("simulate_spinning", "{srun}/n{n}")
+    priority: lambda w: spinning_priority(w.srun)
     threads: FORCED["ranks"] * FORCED["threads"]
     resources:
         **(mpi_resources(FORCED["ranks"], FORCED["threads"]) if FORCED_MPI else {}),

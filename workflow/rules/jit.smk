@@ -49,7 +49,7 @@ rule warm_jit:
     wildcard_constraints:
         family="mixer|scaling",
         index=r"\d+",
-    priority: 1000
+    priority: WARM_PRIORITY
     params:
         env=lambda w: WARM[w.family][int(w.index)][2],
         scene=lambda w: WARM[w.family][int(w.index)][0],

@@ -236,6 +236,18 @@ properties:
     enum: [parallel, serial]
     default: parallel
 
+  warm_scripts:
+    description: >-
+      in a local run, short jobs hand themselves to a warm interpreter that has imported the heavy modules once,
+      instead of each importing them anew (solver/warm.py): the Python scripts to one that has numpy, xarray,
+      scipy, matplotlib and the analysis and report packages (1.2-1.5 s of a typical 2 s job), `sphmix run` to one
+      with the solver and the simulation jobs' environment (1 s of a toy run's 1.7 s). Never in a cluster's jobs;
+      a job with another thread count or jit mode, or an MPI rank, runs in its own Python. Same code, same bits
+      either way; a handed-over job's benchmark record has its wall time but not its memory or CPU time (its log
+      ends with those)
+    type: boolean
+    default: true
+
   ranks_per_run:
     description: >-
       MPI ranks of every `simulate` job (1 = a plain `sphmix run`, no launcher); the job reserves
@@ -1063,6 +1075,20 @@ properties:
           grid: {description: grid spacing of the ridge extraction in particle spacings, type: number, exclusiveMinimum: 0, default: 0.5}
           ridge_quantile: {description: "least FTLE height of a ridge, as a quantile of the field", type: number, minimum: 0, maximum: 1, default: 0.8}
           smooth: {description: "Gaussian smoothing of the gridded FTLE before the ridge search, in particle spacings (joins the fragments the particle noise breaks a ridge into)", type: number, minimum: 0, default: 0.75}
+          persistence:
+            description: >-
+              the other ridge settings a stable/unstable crossing of the main run must survive to count as
+              persistent (each list changes one setting at a time; tolerance_dp: how near, in particle spacings, a
+              crossing under another setting must lie). The count of all crossings depends on these settings (4-26
+              at t0 = 120 s in the default profile), so the chapter's verdicts read the persistent ones
+            type: object
+            additionalProperties: false
+            default: {}
+            properties:
+              ridge_quantile: {type: array, items: {type: number, minimum: 0, maximum: 1}, default: [0.75, 0.85]}
+              smooth: {type: array, items: {type: number, minimum: 0}, default: [0.5, 1.0]}
+              grid: {type: array, items: {type: number, exclusiveMinimum: 0}, default: [1.0]}
+              tolerance_dp: {type: number, exclusiveMinimum: 0, default: 3.0}
       colourings:
         type: object
         additionalProperties: false

@@ -2,6 +2,10 @@
 centreline samples) as JSON (analysis.validation_tables: validation_table, split_details, fit_orders)."""
 # ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
 snakemake = globals()["snakemake"]  # injected by the script: directive
+from solver.warm import SCRIPTS, hand_over  # noqa: I001  (first: run in the warm interpreter, solver/warm.py)
+
+hand_over(SCRIPTS, __file__, {"snakemake": snakemake})
+
 import json
 import os
 import sys

@@ -3,6 +3,10 @@ particle-by-particle difference per listed run and pair, and the main run's blob
 Stokes flow to the figure times (Figs. 3.4-3.5)."""
 # ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
 snakemake = globals()["snakemake"]  # injected by the script: directive
+from solver.warm import SCRIPTS, hand_over  # noqa: I001  (first: run in the warm interpreter, solver/warm.py)
+
+hand_over(SCRIPTS, __file__, {"snakemake": snakemake})
+
 import sys
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")

@@ -2,6 +2,10 @@
 the per-run table of every preset and the convergence runs (CSV + HTML fragment)."""
 # ruff: noqa: E402  (imports follow the redirect of stdout/stderr to the job log)
 snakemake = globals()["snakemake"]  # injected by the script: directive
+from solver.warm import SCRIPTS, hand_over  # noqa: I001  (first: run in the warm interpreter, solver/warm.py)
+
+hand_over(SCRIPTS, __file__, {"snakemake": snakemake})
+
 import sys
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")

@@ -12,6 +12,9 @@
 # rerun-triggers: no software-env (the workflow uses the pinned venv, no conda/container environments).
 executor: local
 cores: 2
+# jobs selected greedily by priority: the default ILP scheduler solves a CBC problem per selection, which held the
+# smoke profile's first job back 10 s (145 jobs) and takes CPU from the jobs (fresh clone, 2 cores: 163 s against 181)
+scheduler: greedy
 printshellcmds: true
 show-failed-logs: true
 rerun-incomplete: true
