@@ -87,6 +87,46 @@ def ridges_of(params, x, y, sigma, t, dp, spec):
     return ridge_lines(xg, yg, field, min_height=height, min_length=4.0 * dp)
 
 
+def ridge_variants(spec):
+    """The other ridge settings a crossing must survive (spec["persistence"]: lists of ridge_quantile, smooth and
+    grid), each changing one setting of the nominal spec at a time."""
+    per = spec.get("persistence") or {}
+    return [{**spec, key: float(v)} for key in ("ridge_quantile", "smooth", "grid")
+            for v in per.get(key, []) if float(v) != float(spec.get(key, 0.0))]
+
+
+def persistent_crossings(points, variant_points, tolerance):
+    """For each crossing (x, y) of the nominal ridges, whether every variant's ridges cross within `tolerance` of
+    it (crossing counts change with the ridge settings; their positions, where they persist, do not)."""
+    points = np.asarray(points, float).reshape(-1, 2)
+    keep = np.ones(len(points), bool)
+    for other in variant_points:
+        other = np.asarray(other, float).reshape(-1, 2)
+        if other.size == 0:
+            return np.zeros(len(points), bool)
+        d = np.hypot(points[:, None, 0] - other[None, :, 0], points[:, None, 1] - other[None, :, 1])
+        keep &= d.min(axis=1) <= tolerance
+    return keep
+
+
+def _crossings(params, x, y, sigmas, t0, dp, spec):
+    """Crossings of the forward (stable) and backward (unstable) ridges at t0 under the ridge settings spec."""
+    lines = {d: ridges_of(params, x, y, sig, t0, dp, spec) for d, sig in sigmas.items()}
+    if not (lines.get(1) and lines.get(-1)):
+        return np.zeros((0, 2))
+    return np.asarray(polyline_intersections(lines[1], lines[-1]), float).reshape(-1, 2)
+
+
+def _store_ridges(out, parts, cross, persists):
+    """The ridge points (x, y, line id, t0, direction: lists of arrays) and the crossings (t0, x, y) into out."""
+    empty = (np.zeros(0), np.zeros(0), np.zeros(0, np.int32), np.zeros(0), np.zeros(0, np.int8))
+    for name, chunks, none in zip(("x", "y", "line", "t0", "direction"), parts, empty):
+        out[f"ridge_{name}"] = ("ridge_point", np.concatenate(chunks) if chunks else none)
+    for k, name in enumerate(("t0", "x", "y")):
+        out[f"crossing_{name}"] = ("crossing", np.array([c[k] for c in cross]))
+    out["crossing_persistent"] = ("crossing", np.array(persists, bool))
+
+
 def _ragged(lines, key):
     """Polylines -> (x, y, line id) arrays with the id offset by key."""
     if not lines:
@@ -142,13 +182,15 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
     radius = float(ftle["radius"]) * h
     t0s = sorted({0.0, T, *map(float, ftle["times"])})
     rows, rx, ry, rid, rt0, rdir = [], [], [], [], [], []
-    cross = []
+    cross, persists = [], []
+    variants = ridge_variants(ftle) if role == "main" else []
+    tolerance = float((ftle.get("persistence") or {}).get("tolerance_dp", 3.0)) * dp
     key = 0
     for t0 in t0s:
         i0 = snapshot_at(st, t0)
         if i0 is None:
             continue
-        lines = {}
+        lines, sigmas = {}, {}
         for direction in (1, -1):
             i1 = snapshot_at(st, t0 + direction * T)
             if i1 is None or t0 + direction * T < -1e-9:
@@ -156,6 +198,7 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
             sig = ftle_from_particles(X[i0], Y[i0], X[i1], Y[i1], direction * T, radius)
             sig = sig[0] if isinstance(sig, tuple) else sig
             rows.append((t0, direction, sig))
+            sigmas[direction] = sig
             lines[direction] = ridges_of(params, X[i0], Y[i0], sig, t0, dp, ftle)
             xs, ys, ids = _ragged(lines[direction], key)
             key += len(lines[direction])
@@ -165,8 +208,10 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
             rt0.append(np.full(xs.size, t0))
             rdir.append(np.full(xs.size, direction, np.int8))
         if 1 in lines and -1 in lines and lines[1] and lines[-1]:
-            pts = polyline_intersections(lines[1], lines[-1])
-            cross += [(t0, px, py) for px, py in np.asarray(pts).reshape(-1, 2)]
+            pts = np.asarray(polyline_intersections(lines[1], lines[-1]), float).reshape(-1, 2)
+            cross += [(t0, px, py) for px, py in pts]
+            others = [_crossings(params, X[i0], Y[i0], sigmas, t0, dp, v) for v in variants]
+            persists += list(persistent_crossings(pts, others, tolerance)) if variants else [False] * len(pts)
     if rows:
         out = out.assign_coords(ftle_case=np.arange(len(rows)))
         out["ftle_t0"] = ("ftle_case", np.array([r[0] for r in rows]))
@@ -174,14 +219,7 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
         out["ftle"] = (("ftle_case", "particle"), np.array([r[2] for r in rows]))
         out["ftle_x"] = (("ftle_case", "particle"), np.array([X[snapshot_at(st, r[0])] for r in rows]))
         out["ftle_y"] = (("ftle_case", "particle"), np.array([Y[snapshot_at(st, r[0])] for r in rows]))
-    out["ridge_x"] = ("ridge_point", np.concatenate(rx) if rx else np.zeros(0))
-    out["ridge_y"] = ("ridge_point", np.concatenate(ry) if ry else np.zeros(0))
-    out["ridge_line"] = ("ridge_point", np.concatenate(rid) if rid else np.zeros(0, np.int32))
-    out["ridge_t0"] = ("ridge_point", np.concatenate(rt0) if rt0 else np.zeros(0))
-    out["ridge_direction"] = ("ridge_point", np.concatenate(rdir) if rdir else np.zeros(0, np.int8))
-    out["crossing_t0"] = ("crossing", np.array([c[0] for c in cross]))
-    out["crossing_x"] = ("crossing", np.array([c[1] for c in cross]))
-    out["crossing_y"] = ("crossing", np.array([c[2] for c in cross]))
+    _store_ridges(out, (rx, ry, rid, rt0, rdir), cross, persists)
 
     # the mean mixing measure against time for both colourings (Fig. 3.12) and the maps at map_time
     lengths = np.asarray(mixing_lengths, float)
@@ -228,6 +266,9 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
         "ftle_horizon": T, "ftle_radius": radius, "map_length": float(map_length), "map_time": float(map_time),
         "counter_time": float(counter_time), "plateau_fraction": float(plateau_fraction),
         "ceiling_seed": int(ceiling_seed), "min_length_dp": float(min_length_dp),
+        "persistence_variants": "; ".join(f"{k} {v[k]:g}" for v in variants
+                                          for k in ("ridge_quantile", "smooth", "grid") if v[k] != ftle.get(k)),
+        "persistence_tolerance": tolerance,
     })
     return out
 
@@ -305,6 +346,13 @@ def side_changes(summary, t, band=0.0):
     return float(crossed.mean()), float(np.mean(pos[1][crossed])) if crossed.any() else math.nan
 
 
+def crossing_persistent(summary):
+    """Which crossings persist over the ridge settings (all False in a summary without that check)."""
+    if "crossing_persistent" in summary:
+        return summary["crossing_persistent"].values.astype(bool)
+    return np.zeros(summary["crossing_t0"].size, bool)
+
+
 def ridge_points(summary, t0, direction):
     sel = (np.abs(summary["ridge_t0"].values - t0) < 1e-3 * max(1.0, t0)) & \
           (summary["ridge_direction"].values == direction)
@@ -323,9 +371,12 @@ def ridge_cover_near(summary, t0, direction, x_line, band, y_lo, y_hi, step=1.0)
     return float(hit.mean())
 
 
-def nearest_crossing(summary, t0, point):
-    """Distance (mm) from `point` to the nearest stable/unstable crossing at t0."""
+def nearest_crossing(summary, t0, point, persistent=False):
+    """Distance (mm) from `point` to the nearest stable/unstable crossing at t0 (only those that persist over the
+    ridge settings, with `persistent`)."""
     sel = np.abs(summary["crossing_t0"].values - t0) < 1e-3 * max(1.0, t0)
+    if persistent:
+        sel &= crossing_persistent(summary)
     if not sel.any():
         return math.nan
     return float(np.min(np.hypot(summary["crossing_x"].values[sel] - point[0],

@@ -11,6 +11,7 @@ import math
 import numpy as np
 import yaml
 
+from analysis import twin_cam as tw
 from analysis.literature import LITERATURE as L
 from analysis.twin_cam import MIXING_COLOURINGS, cam_vertices
 from solver.scenes import twin_cam as geometry
@@ -172,8 +173,10 @@ def ridges(summary, t0, direction):
     return [np.column_stack([x[ids == i], y[ids == i]]) for i in np.unique(ids)]
 
 
-def crossings(summary, t0):
+def crossings(summary, t0, persistent=False):
     sel = np.abs(summary["crossing_t0"].values - t0) < 1e-3 * max(1.0, t0)
+    if persistent:
+        sel &= tw.crossing_persistent(summary)
     return summary["crossing_x"].values[sel], summary["crossing_y"].values[sel]
 
 
@@ -202,6 +205,10 @@ def manifold_figure(summary, times, colour="blob", reference=None):
                 a.plot(ln[:, 0], ln[:, 1], color=c, lw=1.0, label=lab if j == 0 else None)
         cx, cy = crossings(summary, t)
         a.plot(cx, cy, "k.", ms=3, label=f"{cx.size} crossings")
+        if summary.attrs.get("persistence_variants"):
+            px, py = crossings(summary, t, persistent=True)
+            a.plot(px, py, "o", mfc="none", mec="k", ms=6, ls="none",
+                   label=f"{px.size} persistent over the ridge settings")
         hx, hy = periodic_points_at(reference, t)
         if hx.size:
             a.plot(hx, hy, marker="*", color="gold", mec="k", ms=10, ls="none",

@@ -217,9 +217,11 @@ def hyperbolic_sentence(s, reference):
     for k in np.flatnonzero(hyp):
         pt = (float(reference["periodic_x"].values[k]), float(reference["periodic_y"].values[k]))
         d = tw.nearest_crossing(s, float(t0[k]), pt)
+        dp_ = tw.nearest_crossing(s, float(t0[k]), pt, persistent=True)
         parts.append(f"t0 = {t0[k]:g} s: ({pt[0]:.1f}, {pt[1]:.1f}) mm, multiplier "
                      f"{float(reference['periodic_lambda'].values[k]):.1f}, the nearest SPH crossing "
-                     + (f"{d:.2g} mm from it" if np.isfinite(d) else "none"))
+                     + (f"{d:.2g} mm from it" if np.isfinite(d) else "none")
+                     + (f" (the nearest persistent one {dp_:.2g} mm)" if s.attrs.get("persistence_variants") else ""))
     lam = reference["periodic_lambda"].values[hyp]
     spread = (f" The multipliers (the period map's stretching eigenvalue, the same at every phase for one periodic "
               f"orbit) spread by {100 * (lam.max() - lam.min()) / lam.mean():.1f} %: the reference's own time "
@@ -234,15 +236,32 @@ def manifold_caption(runs, reference=None):
     p = _p(s)
     centre = (0.5 * p["width"], p["barrel_radius"])
     times = sorted({float(t) for t in s["crossing_t0"].values}) if s["crossing_t0"].size else []
-    parts = [f"t = {t:g} s: {int(np.sum(np.abs(s['crossing_t0'].values - t) < 1e-3 * max(t, 1)))} crossings, the "
-             f"nearest {tw.nearest_crossing(s, t, centre):.2g} mm from the centre ({centre[0]:g}, {centre[1]:g})"
-             for t in times]
+    persistent = tw.crossing_persistent(s)
+    checked = bool(s.attrs.get("persistence_variants"))
+
+    def at(t):
+        sel = np.abs(s["crossing_t0"].values - t) < 1e-3 * max(t, 1)
+        text = f"t = {t:g} s: {int(sel.sum())} crossings"
+        if checked:
+            d = tw.nearest_crossing(s, t, centre, persistent=True)
+            text += (f", {int((sel & persistent).sum())} of them persistent, the nearest persistent one "
+                     + (f"{d:.2g} mm" if np.isfinite(d) else "none") + " from the centre")
+        else:
+            text += f", the nearest {tw.nearest_crossing(s, t, centre):.2g} mm from the centre"
+        return text + f" ({centre[0]:g}, {centre[1]:g})"
+
+    parts = [at(t) for t in times]
+    persistence = (f" A crossing counts as persistent when the ridges cross within "
+                   f"{s.attrs['persistence_tolerance']:.2g} mm of it under every other ridge setting too "
+                   f"({s.attrs['persistence_variants']}, one at a time): the count of all crossings depends on "
+                   f"those settings, the persistent ones' positions do not." if checked else "")
     return (f"Fig. 3.8, beyond the thesis: the ridges extracted automatically (height-and-Hessian criterion on the "
             f"FTLE interpolated to a grid of {s.attrs['ridge_grid']:g} Δp and smoothed over "
             f"{s.attrs['ridge_smooth']:g} Δp, heights above the field's {s.attrs['ridge_quantile']:g} quantile; the thesis extracted them by eye and names automatic "
             f"extraction as future work, Sec. 8.1.1): stable manifolds (forward-FTLE ridges, blue), unstable "
             f"(backward, red) and their crossings (black). Thesis: {L['ch3_homoclinic']}. Ours: "
-            + ("; ".join(parts) if parts else "no crossings found") + "." + hyperbolic_sentence(s, reference))
+            + ("; ".join(parts) if parts else "no crossings found") + "." + persistence
+            + hyperbolic_sentence(s, reference))
 
 
 def counter_caption(runs):

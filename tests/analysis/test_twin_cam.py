@@ -49,3 +49,22 @@ def test_cams_drawn_where_the_solver_turns_them():
     a0 = np.arctan2(v0[0, 1] - c[1], v0[0, 0] - c[0])
     a1 = np.arctan2(v1[0, 1] - c[1], v1[0, 0] - c[0])
     assert np.angle(np.exp(1j * (a1 - a0))) == pytest.approx(np.angle(np.exp(1j * om * (60.0 - 2.0))), abs=1e-12)
+
+
+def test_ridge_variants_change_one_setting_at_a_time():
+    spec = {"ridge_quantile": 0.8, "smooth": 0.75, "grid": 0.5, "horizon": 120,
+            "persistence": {"ridge_quantile": [0.75, 0.8, 0.85], "smooth": [1.0], "grid": []}}
+    got = tw.ridge_variants(spec)
+    assert [(v["ridge_quantile"], v["smooth"], v["grid"]) for v in got] == [(0.75, 0.75, 0.5), (0.85, 0.75, 0.5),
+                                                                         (0.8, 1.0, 0.5)]
+    assert tw.ridge_variants({**spec, "persistence": {}}) == []
+
+
+def test_a_crossing_persists_only_where_every_variant_crosses_near_it():
+    nominal = [(0.0, 0.0), (10.0, 0.0), (20.0, 5.0)]
+    variants = [[(0.4, -0.3), (10.0, 2.5), (30.0, 0.0)],     # near the 1st; the 2nd 2.5 away; not the 3rd
+                [(-0.2, 0.1), (9.0, 0.0)]]
+    assert tw.persistent_crossings(nominal, variants, tolerance=1.0).tolist() == [True, False, False]
+    assert tw.persistent_crossings(nominal, variants, tolerance=3.0).tolist() == [True, True, False]
+    assert tw.persistent_crossings(nominal, [[]], tolerance=3.0).tolist() == [False, False, False]
+    assert tw.persistent_crossings(nominal, [], tolerance=3.0).tolist() == [True, True, True]
