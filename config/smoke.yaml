@@ -1,4 +1,4 @@
-# Smoke profile (CI): the whole DAG at toy size (4 minutes on 2 cores from a fresh clone, most of it compiling). The numbers it produces
+# Smoke profile (CI): the whole DAG at toy size (3 minutes on 2 cores from a fresh clone, most of it compiling). The numbers it produces
 # are NOT converged and the report will say that targets fail; the point is that every rule runs.
 #   snakemake --cores 2 --configfile config/smoke.yaml
 profile: smoke

@@ -18,9 +18,9 @@ PROFILES = """\
 The profiles in this directory (`snakemake --configfile config/<profile>.yaml`; a `--configfile` replaces
 `config.yaml` rather than merging with it, `--config key=value` overrides single keys of whichever profile is used):
 
-- `config.yaml`: the default profile (no `--configfile`), every study at laptop scale (about 20 minutes with
-  `snakemake --cores 2`).
-- `smoke.yaml`: the CI profile, the whole DAG at toy size in well under 3 minutes on 2 cores; its numbers are not
+- `config.yaml`: the default profile (no `--configfile`), every study at laptop scale (about 90 minutes with
+  `snakemake --cores 2`, budget 75; README has the measured timings).
+- `smoke.yaml`: the CI profile, the whole DAG at toy size in about 3 minutes on 2 cores; its numbers are not
   converged and the report says the targets fail.
 - `workstation.yaml`: `extends: config.yaml` (mappings laid over it key by key, lists and numbers replaced) plus
   what the default cannot afford, overnight on 2 cores (about 6 h).
