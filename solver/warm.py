@@ -15,8 +15,10 @@ The job runs in its own Python, exactly as before, when there is no server (a cl
 MPI rank, or an environment that differs from the server's in a variable read at import time (NUMBA_*, numba's
 thread count among them, SPHMIX_JIT, the BLAS and OpenMP thread counts). The same code runs
 either way, so the results are the same bits. A handed-over job's resources are the child's: Snakemake's benchmark
-record of it has the right wall time but not its memory or CPU time, so the child ends its standard error with one
-line, `warm: cpu S s, max RSS M MB`. A server exits when the run ends (stop_server) or its starter is gone.
+record of it has the right wall time but not its memory or CPU time, so a script's child ends its standard error
+(the job's log) with one line, `warm: cpu S s, max RSS M MB`; `sphmix run`'s stderr stays its own (its last line is
+what a failed run says, which the stability study reads; SPHMIX_WARM_REPORT=1 adds the line there too). A server
+exits when the run ends (stop_server) or its starter is gone.
 """
 import os
 import pickle
@@ -29,6 +31,7 @@ SCRIPTS = "SPHMIX_WARM_SCRIPTS"   # the variable naming the socket of the workfl
 SOLVER = "SPHMIX_WARM_SOLVER"     # ... and of `sphmix run`'s
 IMPORT_TIME_PREFIXES = ("NUMBA_", "SPHMIX_JIT", "OPENBLAS_", "OMP_", "MKL_", "GOMP_", "GOTO_", "VECLIB_", "NUMEXPR_")
 MPI_MARKERS = ("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS", "I_MPI_RANK")
+REPORT_ENV = "SPHMIX_WARM_REPORT"   # set: a `module:function` job's stderr ends with the usage line too
 _HEADER = struct.Struct("!Q")
 _PID = struct.Struct("!q")
 _STATUS = struct.Struct("!i")
@@ -193,7 +196,8 @@ def _serve_one(conn):
         _become(request, fds)
         conn.sendall(_PID.pack(os.getpid()))
         status = _run_target(request["target"], request["globals"])
-        print(_usage_line(), file=sys.stderr)
+        if request["target"].endswith(".py") or os.environ.get(REPORT_ENV):   # a script's stderr is its log
+            print(_usage_line(), file=sys.stderr)
         for stream in (sys.stdout, sys.stderr, sys.__stdout__, sys.__stderr__):
             try:
                 stream.flush()

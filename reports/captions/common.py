@@ -32,8 +32,8 @@ def runtime_total(benchmarks):
     total = float(benchmarks["s"].sum())
     return (f"Wall time of every solver job as Snakemake measured it ({len(benchmarks)} jobs, "
             f"{total:.4g} s in total, {total / 60:.3g} min). A job that ran in the workflow's warm interpreter "
-            "(solver/warm.py) has its memory measured on the process that handed it over, not on the job; its "
-            "log's last line has the job's own CPU time and peak memory.")
+            "(solver/warm.py) has its memory measured on the process that handed it over, not on the job; a "
+            "script's log ends with the job's own CPU time and peak memory.")
 
 
 # ----------------------------------------------------------------------------------------------- method presets

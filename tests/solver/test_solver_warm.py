@@ -1,7 +1,7 @@
 """The warm interpreter (solver/warm.py): a job handed to it runs in a forked child with the job's streams,
 directory and environment and exits with the child's status; without a server, or declined (another import-time
 environment, an MPI rank), it runs in its own Python; signals reach the child; the server goes when its starter
-goes; and `sphmix run` through it writes the same bits as without it."""
+goes; and `sphmix run` through it writes the same bits and the same stderr as without it."""
 import os
 import signal
 import subprocess
@@ -132,6 +132,29 @@ def alive(pid):
         return False
 
 
+def test_a_handed_over_sphmix_run_keeps_its_stderr_its_own(tmp_path):
+    # a bad key: one line and exit 2, as without the server (the stability study reads a run's last stderr line)
+    sphmix = str(Path(sys.executable).parent / "sphmix")
+    args = [sphmix, "run", "couette", "--set", "no_such_key=1", "--out", str(tmp_path / "x.nc")]
+    saved = dict(os.environ)
+    try:
+        os.environ.pop(warm.REPORT_ENV, None)
+        proc = warm.start_server(warm.SOLVER, ("solver.*",))
+        wait_listening(proc, os.environ[warm.SOLVER])
+        handed = subprocess.run(args, env=dict(os.environ), capture_output=True, text=True, timeout=300)
+        shown = subprocess.run(args, env=dict(os.environ, **{warm.REPORT_ENV: "1"}), capture_output=True, text=True,
+                               timeout=300)
+        warm.stop_server(proc)
+    finally:
+        os.environ.clear()
+        os.environ.update(saved)
+    own = subprocess.run(args, env={k: v for k, v in os.environ.items() if k != warm.SOLVER}, capture_output=True,
+                         text=True, timeout=300)
+    assert handed.returncode == own.returncode == shown.returncode == 2
+    assert shown.stderr.splitlines()[-1].startswith("warm: cpu ")   # the same command did go to the server
+    assert handed.stderr == own.stderr and len(own.stderr.strip().splitlines()) == 1, handed.stderr
+
+
 def test_server_exits_when_its_starter_is_gone():
     # a short-lived process starts a server and exits without stopping it (a Snakemake killed with -9)
     code = textwrap.dedent(f"""
@@ -156,7 +179,7 @@ def test_sphmix_run_through_the_solver_server_writes_the_same_bits(tmp_path):
     sphmix = str(Path(sys.executable).parent / "sphmix")
     args = ["run", "couette", "--set", "ny=8", "--set", "t_end=0.02", "--quiet"]
     env = dict(os.environ, SPHMIX_JIT="serial", OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1",
-               NUMBA_NUM_THREADS="1", NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+               NUMBA_NUM_THREADS="1", NUMBA_CACHE_DIR=str(tmp_path / "cache"), SPHMIX_WARM_REPORT="1")
     env.pop(warm.SOLVER, None)
     saved = dict(os.environ)
     os.environ.clear()

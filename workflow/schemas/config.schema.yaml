@@ -243,8 +243,8 @@ properties:
       scipy, matplotlib and the analysis and report packages (1.2-1.5 s of a typical 2 s job), `sphmix run` to one
       with the solver and the simulation jobs' environment (1 s of a toy run's 1.7 s). Never in a cluster's jobs;
       a job with another thread count or jit mode, or an MPI rank, runs in its own Python. Same code, same bits
-      either way; a handed-over job's benchmark record has its wall time but not its memory or CPU time (its log
-      ends with those)
+      either way; a handed-over job's benchmark record has its wall time but not its memory or CPU time (a script's
+      log ends with those)
     type: boolean
     default: true
 
