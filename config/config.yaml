@@ -197,10 +197,11 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
     cleary: {role: sweep, n: 64, t_end: 30, sweeps: [viscosity], label: "Cleary (literal)",
              overrides: {viscosity: cleary_literal}}
     morris: {role: sweep, n: 64, t_end: 30, sweeps: [viscosity], label: "Morris", overrides: {viscosity: morris}}
-    c10: {role: sweep, n: 64, t_end: 15, sweeps: [sound_speed], label: "c = 10 v_m", overrides: {dt_factor: 100}}
-    c20: {role: sweep, n: 64, t_end: 15, sweeps: [sound_speed], label: "c = 20 v_m",
+    # to t = 10 (E has levelled off by t ~ 5; 3 x 200 CPU-s at four times the thesis' step; the workstation: t = 15)
+    c10: {role: sweep, n: 64, t_end: 10, sweeps: [sound_speed], label: "c = 10 v_m", overrides: {dt_factor: 100}}
+    c20: {role: sweep, n: 64, t_end: 10, sweeps: [sound_speed], label: "c = 20 v_m",
           overrides: {dt_factor: 100, sound_speed: 20}}
-    c40: {role: sweep, n: 64, t_end: 15, sweeps: [sound_speed], label: "c = 40 v_m",
+    c40: {role: sweep, n: 64, t_end: 10, sweeps: [sound_speed], label: "c = 40 v_m",
           overrides: {dt_factor: 100, sound_speed: 40}}
     # Table 6.1's other kernels beside base64 (Wendland), with the thesis method's anti-clumping for the cubic
     # spline; nu = 3e-4 is the viscosity with which the thesis' cubic row adds up (the text states 5e-4)
@@ -261,13 +262,14 @@ kernels:   # thesis Ch. 7 on the forced box of Ch. 6 at 64^2 to t = 30 (thesis 3
     # Sec. 7.4: q_m h/dp of the cubic (q_m = 2/3) at h/dp 1.4625 equals the Wendland's (q_m = 1/2) at 1.95
     cubic_tensile: {n: 64, t_end: 15,
                     overrides: {kernel: cubic_spline, anticlump: 0.0, h_over_dp: 1.4625}}
-    # beyond the thesis (Sec. 7.3 suggests the higher Wendland orders); the quintic spline reaches 3h
-    wendland_c4: {n: 64, t_end: 30, overrides: {kernel: wendland_c4}}
-    wendland_c6: {n: 64, t_end: 30, overrides: {kernel: wendland_c6}}
-    quintic: {n: 64, t_end: 15, overrides: {kernel: quintic_spline}}   # 2.4x a step: R_rho only
+    # beyond the thesis (Sec. 7.3 suggests the higher Wendland orders); the quintic spline reaches 3h. R_rho only,
+    # to t = 15 (their nu_eff needs the window 20-30: the workstation profile runs them to t = 30)
+    wendland_c4: {n: 64, t_end: 15, overrides: {kernel: wendland_c4}}
+    wendland_c6: {n: 64, t_end: 15, overrides: {kernel: wendland_c6}}
+    quintic: {n: 64, t_end: 15, overrides: {kernel: quintic_spline}}   # 2.4x a step
     # the quintic's 3h at h/dp 1.3 reaches as far as the Wendland's 2h at 1.95: the same neighbours (1.2x the step
     # measured, 1.8x per unit time: h/dp 1.3 also shortens the fixed dt)
-    quintic_h13: {n: 64, t_end: 30, overrides: {kernel: quintic_spline, h_over_dp: 1.3}}
+    quintic_h13: {n: 64, t_end: 15, overrides: {kernel: quintic_spline, h_over_dp: 1.3}}
   use:
     fig_7_1: cubic_noac
     fig_7_3: [tuned, q075, cubic_noac, q150]

@@ -22,6 +22,10 @@ forced:
                      overrides: {forcing_length: half_width}}
     # Table 6.1's kernel rows at 128^2 to t = 50 (the window 20-50): base64 keeps the other 64^2 sweeps
     base64: {sweeps: [h_over_dp, viscosity, smoothing, smoothing_length]}
+    # the sound-speed sweep to t = 15 (the default profile: t = 10)
+    c10: {t_end: 15}
+    c20: {t_end: 15}
+    c40: {t_end: 15}
     cubic: {n: 128, t_end: 50}
     tuned: {n: 128, t_end: 50}
     cubic_nu3: {n: 128, t_end: 50}
@@ -37,6 +41,10 @@ kernels:
     cubic_noac: {n: 128}
     q075: {n: 128}   # to t = 15 as in the default profile (R_rho from t = 10)
     q150: {n: 128}
+    # the higher-order kernels to t = 30, so that they have nu_eff (the default profile: R_rho only, to t = 15)
+    wendland_c4: {t_end: 30}
+    wendland_c6: {t_end: 30}
+    quintic_h13: {t_end: 30}
   use:
     fig_7_7: [cubic_noac, tuned, res128]
 
