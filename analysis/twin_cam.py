@@ -1,6 +1,7 @@
 """The summary of one twin-cam run (Chapter 3): colourings of the t = 0 positions, positions at the figure times,
 forward and backward FTLE (3.4.1-3.4.9) and their ridges (the stable and unstable manifolds), their crossings,
-and the mixing measure (3.4.10-3.4.13) over time for several length scales.
+and the mixing measure (3.4.10-3.4.13) with Danckwerts' intensity of segregation over time for several length
+scales.
 
 Colourings are functions of the t = 0 positions (chapters-3-6-7 inventory, item 7): one co-rotating run serves
 every figure of the co-rotating case. The FTLE of t0 forward needs the snapshots at t0 and t0 + T, backward the
@@ -15,8 +16,8 @@ import yaml
 from solver.scenes import twin_cam as geometry
 
 from .ftle import ftle_from_particles
-from .mixing import (headroom_used, initial_slope, mean_mixing, mixing_ceiling, mixing_measure, plateau_time,
-                     resolved_lengths)
+from .mixing import (headroom_used, initial_slope, mixing_and_segregation, mixing_measure, permuted_colouring,
+                     plateau_time, resolved_lengths, segregation_removed)
 from .ridges import gaussian_to_grid, polyline_intersections, ridge_lines
 
 COLOURINGS = ("blob", "rectangle", "chambers", "inner")
@@ -224,9 +225,11 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
     # the mean mixing measure against time for both colourings (Fig. 3.12) and the maps at map_time
     lengths = np.asarray(mixing_lengths, float)
     out = out.assign_coords(length=lengths, colouring=list(MIXING_COLOURINGS), time=st)
-    curves = np.array([[mean_mixing(X[k], Y[k], colours[c], lengths) for k in range(st.size)]
-                       for c in MIXING_COLOURINGS])
+    both = np.array([[mixing_and_segregation(X[k], Y[k], colours[c], lengths) for k in range(st.size)]
+                     for c in MIXING_COLOURINGS])   # (colouring, time, [M, I], length)
+    curves = both[:, :, 0]
     out["mean_mixing"] = (("colouring", "time", "length"), curves)
+    out["segregation"] = (("colouring", "time", "length"), both[:, :, 1])   # Danckwerts' I, beyond the thesis
     im = snapshot_at(st, map_time)
     if im is not None:
         out["mixing_map"] = (("colouring", "particle"),
@@ -276,11 +279,21 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
 def _judged_curves(out, curves, st, x0, y0, colours, lengths, dp, t_slope, seed, min_length_dp):
     """What the verdicts read: each colouring's ceiling M_ceil (a random permutation of it over the t = 0
     positions), the headroom used (M - M0) / (M_ceil - M0) against time, its early slope, and which L the run's
-    spacing resolves (L >= min_length_dp * dp); unresolved scales get NaN slopes and plateaus."""
-    ceiling = np.array([mixing_ceiling(x0, y0, colours[c], lengths, seed) for c in MIXING_COLOURINGS])
+    spacing resolves (L >= min_length_dp * dp); unresolved scales get NaN slopes and plateaus. The same
+    permutation gives Danckwerts' I its floor and the part of its fall made, (I - I0) / (I_floor - I0)."""
+    mixed = np.array([mixing_and_segregation(x0, y0, permuted_colouring(colours[c], seed), lengths)
+                      for c in MIXING_COLOURINGS])   # (colouring, [M, I], length) of the permuted colourings
+    ceiling = mixed[:, 0]
     used = np.array([headroom_used(curves[a], curves[a, 0], ceiling[a]) for a in range(len(MIXING_COLOURINGS))])
     ok = resolved_lengths(lengths, dp, min_length_dp)
     out["mixing_ceiling"] = (("colouring", "length"), ceiling)
+    # Danckwerts' I falls from I0 towards the I of the same permutation (its floor, ~1/n per disc); the part of
+    # that fall made, judged like M's headroom
+    seg = out["segregation"].values
+    out["segregation_floor"] = (("colouring", "length"), mixed[:, 1])
+    out["segregation_removed"] = (("colouring", "time", "length"),
+                                  np.array([segregation_removed(seg[a], seg[a, 0], mixed[a, 1])
+                                            for a in range(len(MIXING_COLOURINGS))]))
     out["headroom_used"] = (("colouring", "time", "length"), used)
     out["resolved"] = ("length", ok)
     out["headroom_slope"] = (("colouring", "length"),

@@ -260,8 +260,10 @@ def mixing_map_figure(summary):
 
 
 def mixing_curves_figure(main, long=None):
-    """Fig. 3.12: mean M against time for each L, both colourings; the long run (coarser) dashed."""
-    fig, ax = new_figure((12.0, 4.2), 1, 2)
+    """Fig. 3.12: mean M against time for each L, both colourings; the long run (coarser) dashed. Below, beyond the
+    thesis, Danckwerts' intensity of segregation from the same discs, with its floor (the permuted colouring)."""
+    seg = "segregation" in main
+    fig, ax = new_figure((12.0, 8.0 if seg else 4.2), 2 if seg else 1, 2)
     lengths = main["length"].values
     cmap = __import__("matplotlib").colormaps["viridis"]
     for i, name in enumerate(MIXING_COLOURINGS):
@@ -282,10 +284,33 @@ def mixing_curves_figure(main, long=None):
               title=f"{name} colouring — thesis: {'plateau ' if name == 'chambers' else ''}{thesis}")
         a.title.set_fontsize(9)
         a.legend(fontsize=7, loc="lower right")
+        if seg:
+            segregation_panel(ax[1, i], main, i, name, long, cmap)
     if long is not None:
         fig.text(0.5, 0.005, f"dashed: the long run at {long.attrs['n_fluid']} particles (coarser); dotted "
-                 "horizontal lines: M_ceil, a random permutation of the colouring", ha="center", fontsize=8)
+                 "horizontal lines: M_ceil (and I's floor), a random permutation of the colouring", ha="center",
+                 fontsize=8)
     return fig
+
+
+def segregation_panel(a, main, i, name, long, cmap):
+    """Danckwerts' I(t) per L for colouring i (log scale), its floor dotted, the long run dashed."""
+    lengths = main["length"].values
+    for j, Lm in enumerate(lengths):
+        c = cmap(j / max(len(lengths) - 1, 1))
+        judged = "resolved" not in main or bool(main["resolved"].values[j])
+        done = float(main["segregation_removed"].values[i, -1, j])
+        a.semilogy(main["time"].values, main["segregation"].values[i, :, j], color=c, ls="-" if judged else ":",
+                   label=f"L = {Lm:g} mm: {100 * done:.0f} % of the fall to the floor" if judged and np.isfinite(done)
+                   else f"L = {Lm:g} mm: not judged")
+        a.axhline(float(main["segregation_floor"].values[i, j]), color=c, lw=0.6, ls=(0, (1, 3)))
+        if long is not None and "segregation" in long and Lm in long["length"].values:
+            jl = int(np.flatnonzero(long["length"].values == Lm)[0])
+            a.semilogy(long["time"].values, long["segregation"].values[i, :, jl], color=c, ls="--", lw=1.0)
+    a.set(xlabel="t (s)", ylabel="Danckwerts' I",
+          title=f"{name} colouring: intensity of segregation (beyond the thesis)")
+    a.title.set_fontsize(9)
+    a.legend(fontsize=7, loc="lower left")
 
 
 def _fmt_time(t):

@@ -112,6 +112,10 @@ def mixing_table(runs):
                 if judged:
                     row["M_ceil"] = float(s["mixing_ceiling"].values[i, j])
                     row["headroom used at the end"] = float(s["headroom_used"].values[i, -1, j]) if ok else math.nan
+                if "segregation" in s:   # Danckwerts' I (beyond the thesis) and the part of its fall to the floor
+                    row["Danckwerts I at the end"] = float(s["segregation"].values[i, -1, j])
+                    row["I floor"] = float(s["segregation_floor"].values[i, j])
+                    row["fall of I made"] = float(s["segregation_removed"].values[i, -1, j]) if ok else math.nan
                 row.update({
                     "plateau time (s)": round(pt, 1) if np.isfinite(pt) else (
                         "not reached" if ok else f"L < {s.attrs.get('min_length_dp', 0):g} Δp: not judged"),

@@ -355,7 +355,28 @@ def curves_caption(runs):
     return (f"Fig. 3.12, mean M over all particles against time for L = {', '.join(f'{v:g}' for v in lengths)} mm "
             f"(thesis {L['ch3_lengths']}), the chamber and the inner colourings, {setting(r, s)}. Thesis: chambers "
             f"plateau {L['ch3_plateau']} and {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
-            + "; ".join(parts) + ". " + ceiling_sentence(s) + verdict + long)
+            + "; ".join(parts) + ". " + ceiling_sentence(s) + verdict + long + segregation_sentence(s))
+
+
+def segregation_sentence(s):
+    """Beyond the thesis: Danckwerts' intensity of segregation from the same discs, where it ends and how much of
+    its fall to the permuted colouring's floor it has made, and whether it orders the scales as M's headroom does."""
+    if "segregation" not in s:
+        return ""
+    lengths = s["length"].values
+    ok = s["resolved"].values if "resolved" in s else np.ones(lengths.size, bool)
+    parts = []
+    for i, c in enumerate(tw.MIXING_COLOURINGS):
+        seg, rem, used = s["segregation"].values[i], s["segregation_removed"].values[i], s["headroom_used"].values[i]
+        vals = ", ".join(f"L = {Lm:g}: I {seg[0, j]:.3g} → {seg[-1, j]:.3g} (floor "
+                         f"{float(s['segregation_floor'].values[i, j]):.3g}; {100 * rem[-1, j]:.0f} % of the fall, "
+                         f"M's headroom {100 * used[-1, j]:.0f} %)" for j, Lm in enumerate(lengths) if ok[j])
+        parts.append(f"{c}: {vals}")
+    return (" Beyond the thesis (which has no such measure): Danckwerts' intensity of segregation I, the variance of "
+            "the local colour fractions over the same discs of radius L divided by its value for fully segregated "
+            "colours (1 segregated, ~1/n for colours placed at random among n particles; the dotted floors are "
+            f"the permuted colouring's), at t = 0 and {s.attrs['t_end']:g} s for the judged scales: "
+            + "; ".join(parts) + ".")
 
 
 def ceiling_sentence(s):
@@ -396,7 +417,9 @@ def mixing_table_caption(runs):
     return ("Mean mixing measure per length scale: the value at the end of the run, the plateau time (the first "
             "time the curve has made its plateau fraction of the rise to its maximum; 'not reached' while it "
             "still rises over the last quarter of the run) and the early slope, beside the thesis' statements "
-            "(Sec. 3.6.3).")
+            "(Sec. 3.6.3); beyond the thesis, Danckwerts' intensity of segregation I at the end, its floor (the "
+            "permuted colouring) and the part of its fall from t = 0 to that floor made (the thesis has no such "
+            "measure).")
 
 
 def transport_caption(table):

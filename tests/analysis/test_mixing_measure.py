@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from analysis.mixing import (colour_counts, headroom_used, initial_slope, mean_mixing, mixing_ceiling, mixing_measure,
-                            plateau_time, resolved_lengths)
+from analysis.mixing import (colour_counts, headroom_used, initial_slope, intensity_of_segregation, mean_mixing,
+                            mixing_and_segregation, mixing_ceiling, mixing_measure, plateau_time, resolved_lengths,
+                            segregation_removed)
 
 
 def lattice(n, width=2.0):
@@ -185,3 +186,50 @@ def test_headroom_used_runs_from_the_start_to_the_ceiling():
 def test_resolved_lengths_start_at_the_factor():
     dp = 0.8
     np.testing.assert_array_equal(resolved_lengths([1.19, 1.2, 1.21, 0.5], dp, 1.5), [False, True, True, False])
+
+
+# ---- Danckwerts' intensity of segregation (beyond the thesis), on the same discs as M
+def test_segregation_is_one_for_separate_colours_and_zero_when_a_disc_spans_the_domain():
+    x, y, dp = lattice(40)
+    far = np.where(x > 0, x + 10.0, x)   # the two halves 10 apart: a disc of radius < 10 holds one colour
+    colour = (x > 0).astype(int)
+    assert intensity_of_segregation(far, y, colour, 5 * dp) == pytest.approx(1.0, abs=1e-14)
+    assert intensity_of_segregation(x, y, colour, 3.0) == pytest.approx(0.0, abs=1e-14)   # diagonal 2 sqrt 2 < 3
+    three = np.floor((x + 1) * 1.5).astype(int)   # three bands: still 1 at a scale below the band width
+    assert intensity_of_segregation(x, y, three, 0.4 * dp) == pytest.approx(1.0, abs=1e-14)
+
+
+def test_segregation_of_a_random_colouring_is_one_over_the_disc_count():
+    """Colours drawn independently with probabilities p_i: a disc of n particles (itself included) has local
+    fractions with variance p_i (1 - p_i) / n, so I = <1/n> for any number of colours. Within 10 %."""
+    x, y, dp = lattice(120)
+    tree = cKDTree(np.c_[x, y])
+    rng = np.random.default_rng(3)
+    for colour in (rng.integers(0, 2, x.size), rng.choice(3, x.size, p=[0.2, 0.3, 0.5])):
+        for L in (2 * dp, 5 * dp):
+            n = tree.query_ball_point(np.c_[x, y], L, return_length=True)
+            assert intensity_of_segregation(x, y, colour, L) == pytest.approx(np.mean(1.0 / n), rel=0.1)
+
+
+def test_two_colour_segregation_is_the_textbook_variance_ratio():
+    """Two colours: I = <(c - cbar)^2> / (cbar (1 - cbar)) with c the fraction of colour 1 in each disc, counted
+    here by brute-force distances; M from the same pass equals mean_mixing."""
+    rng = np.random.default_rng(8)
+    x, y = rng.uniform(0, 1, 400), rng.uniform(0, 1, 400)
+    colour = (x + 0.3 * y > 0.6).astype(int)
+    L = 0.13
+    inside = np.hypot(x[:, None] - x[None, :], y[:, None] - y[None, :]) <= L
+    c = (inside * colour[None, :]).sum(axis=1) / inside.sum(axis=1)
+    cbar = colour.mean()
+    expected = np.mean((c - cbar) ** 2) / (cbar * (1 - cbar))
+    assert intensity_of_segregation(x, y, colour, L) == pytest.approx(expected, rel=1e-12)
+    both = mixing_and_segregation(x, y, colour, [L, 0.3])
+    np.testing.assert_allclose(both[0], mean_mixing(x, y, colour, [L, 0.3]), rtol=1e-14)
+    assert both[1, 0] == pytest.approx(expected, rel=1e-12) and both[1, 1] < both[1, 0]
+
+
+def test_segregation_removed_runs_from_the_start_to_the_floor():
+    i0, floor = np.array([0.9, 0.5]), np.array([0.1, 0.5])
+    r = segregation_removed(np.array([i0, [0.5, 0.5], floor]), i0, floor)
+    np.testing.assert_allclose(r[:, 0], [0.0, 0.5, 1.0])
+    assert np.isnan(r[:, 1]).all()   # no room to fall at this L
