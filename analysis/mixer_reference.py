@@ -7,7 +7,9 @@ field at that angle (`reference_velocity`). Tracers start at the SPH run's t = 0
 by RK4 through it (`reference_positions`); the SPH positions at the same times, over the reference's displacement,
 give the transport difference (`transport_difference`), the measure of the review at 40f5b76 (RMS over particles).
 The reference's stroboscopic map over one period locates the flow's periodic points (`periodic_points`): the
-hyperbolic one is where Fig. 3.8's stable and unstable manifolds meet.
+hyperbolic one is where Fig. 3.8's stable and unstable manifolds meet. The cams' power of a run (`power_row`: the
+work its moving walls booked, over its last period after the spin-up) stands beside the Stokes power at the same
+angles and mu (Stokes: P = mu integral |grad u|^2 dA, proportional to mu omega^2).
 """
 from __future__ import annotations
 
@@ -148,6 +150,39 @@ def reference_panels(params, x0, spec, figure_times, background_every=8, h=2.0, 
 def flow_period(params):
     """The flow's period (s): an equilateral cam repeats after a third of a turn, 20 / rpm."""
     return 20.0 / float(params["rpm"])
+
+
+# the scene's energy unit: mass RHO dp^2 (kg/m^3 mm^2, per unit depth) times (mm/s)^2 = 1e-12 J per metre of depth
+ENERGY_TO_J_PER_M = 1e-12
+
+
+def _booked(ds, names):
+    return sum(np.asarray(ds[n].values, float) for n in names if n in ds)
+
+
+def power_row(ds, params, h=2.0, n_angles=24, samples=400):
+    """The cams' mean power (W/m) over the last flow period of a run after its spin-up (shorter if the run is): the
+    work the moving walls booked on the fluid (wall_energy, and boundary_energy for boundary-force walls), the
+    viscous dissipation over the same time, and the Stokes power at the same cam angles and speeds (P scales with
+    the speed squared during the spin-up) and the run's mu (P is linear in mu)."""
+    t = np.asarray(ds["time"].values, float)
+    spin_up = float(params.get("spin_up", 0.0))
+    t1 = float(t[-1])
+    t0 = max(t1 - flow_period(params), spin_up, float(t[0]))
+    if t1 - t0 <= 0.0:
+        raise ValueError(f"run ends at {t1:g} s, before its spin-up ends ({spin_up:g} s): no power window")
+
+    def mean_rate(names):
+        e = _booked(ds, names)
+        return ENERGY_TO_J_PER_M * (np.interp(t1, t, e) - np.interp(t0, t, e)) / (t1 - t0)
+    omega = 2.0 * math.pi * float(params["rpm"]) / 60.0
+    ts = np.linspace(t0, t1, samples)
+    clock = np.array([spin_up_clock(x, omega, spin_up) for x in ts])
+    p50 = stokes.twin_cam_power(clock[:, 0], n_angles=n_angles, h=h, **geometry_of(params))   # at mu = 50 Pa s
+    stokes_power = float(np.mean(clock[:, 1] ** 2 * p50)) * float(params["mu"]) / stokes.TWIN_CAM["mu"]
+    sph = mean_rate(("wall_energy", "boundary_energy"))
+    return {"power_t0": t0, "power_t1": t1, "sph_power": sph, "sph_dissipation": mean_rate(("viscous_energy",)),
+            "stokes_power": stokes_power, "power_ratio": sph / stokes_power if stokes_power > 0 else math.nan}
 
 
 def run_positions(ds, t):

@@ -55,7 +55,7 @@ import numpy as np
 from scipy import sparse
 from scipy.spatial import cKDTree
 
-__all__ = ["StokesSolution", "stokes_solve", "annulus_mesh", "couette_velocity", "couette_torque",
+__all__ = ["StokesSolution", "stokes_solve", "annulus_mesh", "couette_velocity", "couette_torque", "twin_cam_power",
            "twin_cam_geometry", "twin_cam_mesh", "twin_cam_solve", "twin_cam_velocity", "twin_cam_flow",
            "advect", "angle_interpolation_error", "casing_area", "cam_area"]
 
@@ -485,11 +485,24 @@ def twin_cam_velocity(t, h=2.0, width=120.0, barrel_radius=33.76, cam_radius=27.
 
 @lru_cache(maxsize=1024)
 def _angle_field(k, n_angles, h, width, barrel_radius, cam_radius, cam_angle, rotation, rpm, mu):
-    """The extended velocity of grid angle k (only the interpolation tables are kept: ~2 MB at h = 2 mm)."""
+    """(extended velocity, power in W/m) of grid angle k (only the interpolation tables are kept: ~2 MB at
+    h = 2 mm)."""
     f = twin_cam_solve(2.0 * math.pi / 3.0 * k / n_angles, h, width, barrel_radius, cam_radius, cam_angle,
                        rotation, rpm, mu)
     interp, geometry = P2Interpolator(f.solution.mesh, f.solution.basis_u, f.solution.u), f.geometry
-    return lambda points: _extended(interp, geometry, points)
+    return (lambda points: _extended(interp, geometry, points)), f.power
+
+
+def twin_cam_power(t, n_angles=24, h=2.0, width=120.0, barrel_radius=33.76, cam_radius=27.5, cam_angle=90.0,
+                   rotation="co", rpm=0.5, mu=50.0):
+    """The cams' power (W/m, = the viscous dissipation) of the quasi-static flow at times t (s, an array), linear in
+    the angle between the solves of twin_cam_flow (the same cache: no solve twice)."""
+    key = (n_angles, h, width, barrel_radius, cam_radius, cam_angle, rotation, rpm, mu)
+    grid = np.array([_angle_field(k, *key)[1] for k in range(n_angles)])
+    s = (2.0 * math.pi * rpm / 60.0 * np.asarray(t, float)) % (2.0 * math.pi / 3.0) / (2.0 * math.pi / 3.0 / n_angles)
+    k = np.minimum(s.astype(int), n_angles - 1)
+    w = s - k
+    return (1.0 - w) * grid[k] + w * grid[(k + 1) % n_angles]
 
 
 def twin_cam_flow(n_angles=24, h=2.0, width=120.0, barrel_radius=33.76, cam_radius=27.5, cam_angle=90.0,
@@ -504,9 +517,9 @@ def twin_cam_flow(n_angles=24, h=2.0, width=120.0, barrel_radius=33.76, cam_radi
         s = (om * t) % (2.0 * math.pi / 3.0) / step
         k = min(int(s), n_angles - 1)
         w = s - k
-        u = (1.0 - w) * _angle_field(k, *key)(points)
+        u = (1.0 - w) * _angle_field(k, *key)[0](points)
         if w > 0.0:
-            u = u + w * _angle_field((k + 1) % n_angles, *key)(points)
+            u = u + w * _angle_field((k + 1) % n_angles, *key)[0](points)
         return u
     return velocity
 

@@ -163,4 +163,10 @@ def transport_table(ref):
                          ref["run_stokes_difference_median"].values[i]) if "run_stokes_difference_median" in ref
                      else float("nan"),
                      "SPH − SPH pair": "; ".join(cells) or "–"})
+        if "run_sph_power" in ref:   # the cams' power over the run's last period after the spin-up
+            rows[-1].update({"cams' power, SPH (W/m)": float(ref["run_sph_power"].values[i]),
+                             "Stokes power (W/m)": float(ref["run_stokes_power"].values[i]),
+                             "SPH / Stokes power": float(ref["run_power_ratio"].values[i]),
+                             "power window (s)": f"{float(ref['run_power_t0'].values[i]):g}–"
+                                                 f"{float(ref['run_power_t1'].values[i]):g}"})
     return pd.DataFrame(rows)

@@ -453,4 +453,21 @@ def transport_caption(table):
             f"setting (the issue's criterion: doubling c0 moves particles by less than {100 * TRANSPORT_CRITERION:g} "
             "% of their displacement per period). The thesis ran μ = 0.005 Pa s (Re ≈ 12, not creeping) and "
             f"states that higher viscosities up to {L['ch3_mu_check']} show no distinguishable effect (Sec. 3.5.1). Ours: "
-            + ("; ".join(trends) + "." if trends else ""))
+            + ("; ".join(trends) + "." if trends else "") + power_sentence(table))
+
+
+def power_sentence(table):
+    """The cams' power against mu: each run's SPH power over the Stokes power at its mu and angles, and between the
+    lowest and highest mu with the same walls the SPH power ratio beside the Stokes one (P proportional to mu)."""
+    if "SPH / Stokes power" not in table:
+        return ""
+    each = ", ".join(f"{r['run']} {r['SPH / Stokes power']:.3g}" for _, r in table.iterrows())
+    scaling, power = [], "cams' power, SPH (W/m)"
+    for walls, g in table.groupby("walls"):
+        lo, hi = g.loc[g["μ (Pa s)"].idxmin()], g.loc[g["μ (Pa s)"].idxmax()]
+        if hi["μ (Pa s)"] > lo["μ (Pa s)"]:
+            scaling.append(f"{hi['run']} over {lo['run']} ({walls} walls): SPH {hi[power] / lo[power]:.3g}, Stokes "
+                           f"{hi['μ (Pa s)'] / lo['μ (Pa s)']:.3g}")
+    return (" The cams' power (the work the moving walls book on the fluid, over each run's last period after the "
+            "spin-up; the thesis gives none) over the Stokes power at the same angles and μ (P = μ∫|∇u|² dA ∝ μω²): "
+            + each + (". Power against μ, " + "; ".join(scaling) if scaling else "") + ".")

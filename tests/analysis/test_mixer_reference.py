@@ -61,3 +61,46 @@ def test_period_map_of_the_co_rotating_cams_has_one_hyperbolic_orbit_with_one_mu
     assert 55.0 < first[1] < 65.0 and 25.0 < first[2] < 45.0  # between the cams, about the barrels' centre line
     assert third[4] == pytest.approx(first[4], rel=0.03) and first[4] > 2.0
     assert np.hypot(again[1] - first[1], again[2] - first[2]) < 1e-3
+
+
+def _run_with_work(t_end, power_w_per_m, dissipation_w_per_m, **params):
+    """A twin_cam run's diagnostics whose walls book work at a constant rate (W/m, in the scene's energy unit)."""
+    import xarray as xr
+
+    t = np.linspace(0.0, t_end, 121)
+    scale = 1.0 / mr.ENERGY_TO_J_PER_M
+    ds = xr.Dataset({"wall_energy": ("time", power_w_per_m * scale * t),
+                     "viscous_energy": ("time", dissipation_w_per_m * scale * t)}, coords={"time": t})
+    p = dict(width=120.0, barrel_radius=33.76, cam_radius=27.5, cam_angle=90.0, rotation="co", rpm=0.5,
+             spin_up=4.0, mu=0.005)
+    p.update(params)
+    return ds, p
+
+
+def test_power_row_books_the_walls_work_and_scales_the_stokes_power_with_mu():
+    """Over the last period after the spin-up (20-60 s of a 60 s run at 0.5 rpm): the SPH power is the booked work's
+    rate; the Stokes power is linear in mu (exactly 10x from 0.005 to 0.05 Pa s) and over a whole period is the mean
+    of the solves' powers (the linear interpolation between them averages to their mean)."""
+    pytest.importorskip("skfem")
+    pytest.importorskip("triangle")
+    from analysis import stokes
+
+    ds, p = _run_with_work(60.0, 3e-3, 2e-3)
+    row = mr.power_row(ds, p, h=4.0, n_angles=2, samples=2001)
+    assert (row["power_t0"], row["power_t1"]) == (20.0, 60.0)
+    assert row["sph_power"] == pytest.approx(3e-3, rel=1e-12)
+    assert row["sph_dissipation"] == pytest.approx(2e-3, rel=1e-12)
+    grid = [stokes.twin_cam_solve(2.0 * math.pi / 3.0 * k / 2, h=4.0, **mr.geometry_of(p)).power for k in range(2)]
+    assert row["stokes_power"] == pytest.approx(np.mean(grid) * 0.005 / 50.0, rel=2e-3)
+    assert row["power_ratio"] == pytest.approx(row["sph_power"] / row["stokes_power"], rel=1e-12)
+    row10 = mr.power_row(ds, dict(p, mu=0.05), h=4.0, n_angles=2, samples=2001)
+    assert row10["stokes_power"] == pytest.approx(10.0 * row["stokes_power"], rel=1e-12)
+    # at the grid angles the interpolated power is the solve's own
+    tk = np.array([0.0, 20.0])   # 0 and 1/6 turn at 0.5 rpm: grid angles 0 and 1 of 2
+    np.testing.assert_allclose(stokes.twin_cam_power(tk, n_angles=2, h=4.0, **mr.geometry_of(p)), grid, rtol=1e-12)
+
+
+def test_power_row_refuses_a_run_that_ends_in_its_spin_up():
+    ds, p = _run_with_work(3.0, 1e-3, 1e-3)
+    with pytest.raises(ValueError, match="spin-up"):
+        mr.power_row(ds, p)

@@ -17,7 +17,8 @@ import numpy as np
 import xarray as xr
 
 from analysis.io import load_nc
-from analysis.mixer_reference import flow_period, periodic_points, reference_panels, run_positions, transport_table
+from analysis.mixer_reference import (flow_period, periodic_points, power_row, reference_panels, run_positions,
+                                      transport_table)
 
 p = snakemake.params
 settings = {k: v for k, v in dict(p.settings).items() if k != "background_every"}
@@ -25,12 +26,15 @@ start = time.time()
 main_ds = load_nc(snakemake.input.main[0])
 params, x0 = run_positions(main_ds, 0.0)[:2]
 period = flow_period(params)
-runs = {}
+runs, datasets = {}, {}
 for name, path in zip(p.names, snakemake.input.runs):
-    prm, a0, a1 = run_positions(load_nc(path), period)
+    datasets[name] = load_nc(path)
+    prm, a0, a1 = run_positions(datasets[name], period)
     runs[name] = (prm, a0, a1)
     print(f"{name}: {a0.shape[0]} fluid particles, positions at t = {period:g} s", flush=True)
 rows, pair_rows = transport_table(runs, period, [tuple(x) for x in p.pairs], **settings)
+for row in rows:   # the cams' power beside the Stokes power (the same solves, cached)
+    row.update(power_row(datasets[row["run"]], runs[row["run"]][0], settings["h"], settings["n_angles"]))
 for r in rows:
     print(r, flush=True)
 panels = reference_panels(params, x0, dict(p.colourings), list(p.figure_times),
