@@ -21,6 +21,7 @@ from solver.scenes import twin_cam as geometry
 
 from . import stokes
 from .stroboscopic import fixed_points, period_map, seed_minima
+from .twin_cam import flow_period
 
 # the scene keys the Stokes geometry takes (same names and units in both)
 GEOMETRY_KEYS = ("width", "barrel_radius", "cam_radius", "cam_angle", "rotation", "rpm")
@@ -145,11 +146,6 @@ def reference_panels(params, x0, spec, figure_times, background_every=8, h=2.0, 
         attrs={"scene_config": yaml.safe_dump(dict(params)), "figure_times": np.array(times),
                "reference_h": h, "reference_n_angles": n_angles, "reference_dt": dt,
                "panel_marker_n": int(x0.shape[0])})
-
-
-def flow_period(params):
-    """The flow's period (s): an equilateral cam repeats after a third of a turn, 20 / rpm."""
-    return 20.0 / float(params["rpm"])
 
 
 # the scene's energy unit: mass RHO dp^2 (kg/m^3 mm^2, per unit depth) times (mm/s)^2 = 1e-12 J per metre of depth

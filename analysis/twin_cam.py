@@ -39,15 +39,25 @@ def cam_vertices(params, t):
                      for i in range(2)])
 
 
+def flow_period(params):
+    """The flow's period (s): an equilateral cam repeats after a third of a turn, 20 / rpm."""
+    return 20.0 / float(params["rpm"])
+
+
+def in_inner_region(x, y, params, radius):
+    """True within `radius` of either cam centre (the inner region of Fig. 3.11)."""
+    inner = np.zeros(np.shape(x), bool)
+    for cx, cy in geometry.barrel_centres(params["width"], params["barrel_radius"]):
+        inner |= np.hypot(x - cx, y - cy) < radius
+    return inner
+
+
 def colour_fields(x0, y0, params, spec):
     """Integer colour per fluid particle from its t = 0 position: blob (a disc), rectangle, chambers (left/right
     of x = W/2, Figs. 3.9-3.10), inner (within inner_radius of a cam centre, Fig. 3.11)."""
     bx, by = spec["blob_centre"]
     x_lo, y_lo, x_hi, y_hi = spec["rectangle"]
-    c = geometry.barrel_centres(params["width"], params["barrel_radius"])
-    inner = np.zeros(x0.shape, bool)
-    for cx, cy in c:
-        inner |= np.hypot(x0 - cx, y0 - cy) < spec["inner_radius"]
+    inner = in_inner_region(x0, y0, params, spec["inner_radius"])
     return {
         "blob": (np.hypot(x0 - bx, y0 - by) < spec["blob_radius"]).astype(np.int8),
         "rectangle": ((x0 > x_lo) & (x0 < x_hi) & (y0 > y_lo) & (y0 < y_hi)).astype(np.int8),
@@ -136,6 +146,28 @@ def _ragged(lines, key):
     ys = np.concatenate([ln[:, 1] for ln in lines])
     ids = np.concatenate([np.full(len(ln), key + k, np.int32) for k, ln in enumerate(lines)])
     return xs, ys, ids
+
+
+def inner_exchange(st, X, Y, params, radius):
+    """What leaves and stays in the inner region, read at the snapshots (an excursion between two is not seen):
+    `exchange`, per pair of snapshots one flow period apart after the spin-up, the fraction of the particles inside
+    at the first that are outside at the second; `survival`, at every snapshot the fraction of the particles inside
+    at t = 0 never yet seen outside; `residence`, its integral over the run (the mean residence time, a lower
+    bound while survival has not reached 0); `half_life`, the first time survival is at most 1/2 (NaN: not by the
+    run's end)."""
+    inside = np.array([in_inner_region(X[k], Y[k], params, radius) for k in range(st.size)])
+    period, spin_up = flow_period(params), float(params.get("spin_up", 0.0))
+    exchange = []
+    for k in range(st.size):
+        j = snapshot_at(st, st[k] + period)
+        if st[k] >= spin_up - 1e-9 and j is not None and inside[k].any():
+            exchange.append(float(np.mean(~inside[j][inside[k]])))
+    stayed = np.logical_and.accumulate(inside[:, inside[0]], axis=0) if inside[0].any() else np.zeros((st.size, 0))
+    survival = stayed.mean(axis=1) if stayed.shape[1] else np.full(st.size, np.nan)
+    below = np.flatnonzero(survival <= 0.5)
+    return {"exchange": np.array(exchange), "survival": survival,
+            "residence": float(np.trapezoid(survival, st)) if st.size > 1 else float("nan"),
+            "half_life": float(st[below[0]]) if below.size else float("nan")}
 
 
 def still_rising(t, m, tail=0.25, ratio=0.1):
@@ -247,6 +279,12 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
                             np.array([[initial_slope(st, curves[a, :, j], t_slope)
                                        for j in range(lengths.size)] for a in range(len(MIXING_COLOURINGS))]))
     out = _judged_curves(out, curves, st, x0, y0, colours, lengths, dp, t_slope, ceiling_seed, min_length_dp)
+    ex = inner_exchange(st, X, Y, params, float(colourings["inner_radius"]))   # beyond the thesis
+    out["inner_survival"] = ("time", ex["survival"])
+    out.attrs.update({"inner_exchange_mean": float(np.mean(ex["exchange"])) if ex["exchange"].size else math.nan,
+                      "inner_exchange_std": float(np.std(ex["exchange"])) if ex["exchange"].size else math.nan,
+                      "inner_exchange_pairs": int(ex["exchange"].size), "inner_residence_s": ex["residence"],
+                      "inner_half_life_s": ex["half_life"], "flow_period": flow_period(params)})
 
     # the run's own health: density error, ledger, cost
     ke = ds["kinetic_energy"].values

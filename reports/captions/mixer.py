@@ -355,7 +355,31 @@ def curves_caption(runs):
     return (f"Fig. 3.12, mean M over all particles against time for L = {', '.join(f'{v:g}' for v in lengths)} mm "
             f"(thesis {L['ch3_lengths']}), the chamber and the inner colourings, {setting(r, s)}. Thesis: chambers "
             f"plateau {L['ch3_plateau']} and {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
-            + "; ".join(parts) + ". " + ceiling_sentence(s) + verdict + long + segregation_sentence(s))
+            + "; ".join(parts) + ". " + ceiling_sentence(s) + verdict + long + segregation_sentence(s)
+            + exchange_sentence(s))
+
+
+def exchange_sentence(s):
+    """Beyond the thesis: how fast the inner regions trade particles with the rest (analysis.twin_cam.inner_exchange)."""
+    if "inner_exchange_mean" not in s.attrs:
+        return ""
+    a = s.attrs
+    half = a["inner_half_life_s"]
+    survival = float(s["inner_survival"].values[-1])
+    lose = (f"lose {100 * a['inner_exchange_mean']:.0f} ± {100 * a['inner_exchange_std']:.0f} % of their particles "
+            f"per flow period ({a['flow_period']:g} s; mean ± scatter over {a['inner_exchange_pairs']} periods after "
+            "the spin-up)" if a["inner_exchange_pairs"] else
+            f"have no two snapshots one flow period ({a['flow_period']:.3g} s) apart, so no exchange per period")
+    return (f" Exchange and residence (beyond the thesis), read at the {_snapshot_step(s):g} s snapshots: the inner "
+            f"regions (radius {a['inner_radius']:g} mm about each cam centre) {lose}; of the particles inside at "
+            f"t = 0, {100 * survival:.0f} % have never been seen outside by {a['t_end']:g} s, "
+            + (f"half had left by {half:g} s" if np.isfinite(half) else "fewer than half have left")
+            + f", and their mean residence time is {'at least ' if survival > 0 else ''}{a['inner_residence_s']:.0f} s.")
+
+
+def _snapshot_step(s):
+    t = np.asarray(s["time"].values, float)
+    return float(np.median(np.diff(t))) if t.size > 1 else float("nan")
 
 
 def segregation_sentence(s):

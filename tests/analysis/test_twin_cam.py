@@ -1,5 +1,6 @@
 """The chapter-3 summary's measures on cases with known answers: the blob mismatch of a shifted lattice is the
-shift, a saturating curve has stopped rising and a linear one has not, the colourings split where they say."""
+shift, a saturating curve has stopped rising and a linear one has not, the colourings split where they say, the
+inner region's exchange and residence of flows that keep, release or swap its particles."""
 import numpy as np
 import pytest
 
@@ -68,3 +69,38 @@ def test_a_crossing_persists_only_where_every_variant_crosses_near_it():
     assert tw.persistent_crossings(nominal, variants, tolerance=3.0).tolist() == [True, True, False]
     assert tw.persistent_crossings(nominal, [[]], tolerance=3.0).tolist() == [False, False, False]
     assert tw.persistent_crossings(nominal, [], tolerance=3.0).tolist() == [True, True, True]
+
+
+def _inner_params():
+    return {"width": 120.0, "barrel_radius": 33.76, "rpm": 0.5, "spin_up": 4.0}
+
+
+def test_inner_exchange_of_a_rigid_turn_and_of_a_known_exit():
+    """Particles turning rigidly about a cam centre never leave (survival 1, no exchange); particles carried out
+    radially at a known snapshot leave then (survival drops there; the half-life is that time); a flow that swaps
+    the inside and the outside every period exchanges everything."""
+    p = _inner_params()
+    (cx, cy), _ = tw.geometry.barrel_centres(p["width"], p["barrel_radius"])
+    st = np.arange(0.0, 121.0, 10.0)
+    r = np.linspace(3.0, 31.0, 15)            # 20 mm region: 3 ... 19 inside, 21 ... 31 outside (none on the edge)
+    phase = 0.3 * st[:, None]
+    X, Y = cx + r * np.cos(phase), cy + r * np.sin(phase)
+    ex = tw.inner_exchange(st, X, Y, p, 20.0)
+    np.testing.assert_allclose(ex["survival"], 1.0)
+    np.testing.assert_allclose(ex["exchange"], 0.0)
+    assert ex["residence"] == pytest.approx(120.0) and np.isnan(ex["half_life"])
+    # the two innermost stay; the rest of the inside is carried out (away from the other cam) at t = 50
+    leave = (st[:, None] >= 50.0) & (r[None, :] > 6.0) & (r[None, :] < 20.0)
+    x_t = np.where(leave, cx - (r[None, :] + 25.0), cx + r[None, :])
+    ex = tw.inner_exchange(st, x_t, np.full_like(x_t, cy), p, 20.0)
+    stay = np.sum(r < 6.0) / np.sum(r < 20.0)
+    np.testing.assert_allclose(ex["survival"], np.where(st >= 50.0, stay, 1.0))
+    assert ex["half_life"] == 50.0
+    assert ex["residence"] == pytest.approx(45.0 + 75.0 * stay)   # trapezoid: 40 s at 1, the drop, 70 s at stay
+    # a swap every 40 s period: what is inside at t is outside at t + 40
+    swap = (np.floor(st / 40.0) % 2).astype(bool)[:, None]
+    r = np.linspace(1.0, 39.0, 20)            # 40 - r maps the 10 inside onto the 10 outside and back
+    r_s = np.where(swap, 40.0 - r[None, :], r[None, :])
+    ex = tw.inner_exchange(st, cx - r_s, np.full_like(r_s, cy), p, 20.0)   # away from the other cam
+    assert ex["exchange"].size == st[(st >= 4.0) & (st + 40.0 <= st[-1])].size
+    np.testing.assert_allclose(ex["exchange"], 1.0)
