@@ -9,7 +9,9 @@ give the transport difference (`transport_difference`), the measure of the revie
 The reference's stroboscopic map over one period locates the flow's periodic points (`periodic_points`): the
 hyperbolic one is where Fig. 3.8's stable and unstable manifolds meet. The cams' power of a run (`power_row`: the
 work its moving walls booked, over its last period after the spin-up) stands beside the Stokes power at the same
-angles and mu (Stokes: P = mu integral |grad u|^2 dA, proportional to mu omega^2).
+angles and mu (Stokes: P = mu integral |grad u|^2 dA, proportional to mu omega^2). Its Poincare section
+(`poincare_section`: the period map iterated from a lattice of seeds, each with a twin a hair away) tells the
+chaotic sea, where the twins part exponentially, from the regular islands that do not mix.
 """
 from __future__ import annotations
 
@@ -232,3 +234,34 @@ def periodic_points(params, t0s, h=2.0, n_angles=24, dt=0.5, grid=3.0, margin=2.
             rows.append((float(t0), float(found["x"][k, 0]), float(found["x"][k, 1]), str(found["kind"][k]),
                          float(found["lam"][k]), float(found["residual"][k])))
     return rows
+
+
+# twins that part by more than this factor over the section's periods are chaotic: a regular orbit's twin drifts
+# apart linearly by the shear (~10^2-10^3 over 100 periods), a chaotic one's by the multiplier per period (~17 at
+# the hyperbolic point) until it saturates at the flow's size (~10^7 from 1e-6 mm)
+CHAOS_GROWTH = 1e5
+
+
+def poincare_section(params, t0, spacing=6.0, n_periods=100, margin=2.0, h=2.0, n_angles=24, dt=0.5, d0=1e-6):
+    """The Stokes reference's period map iterated n_periods times from t0 (after the spin-up: the steady rate)
+    for seeds on a `spacing`-mm lattice in the fluid (at least `margin` mm from every wall), each with a twin d0 mm
+    away in x. Returns (points (n_periods + 1, N, 2), growth (N,): the twins' separation after the last period over
+    d0, chaotic (N,): growth above CHAOS_GROWTH). The lattice is uniform, so the regular seeds' share is the
+    islands' share of the fluid area."""
+    geo = geometry_of(params)
+    flow = stokes.twin_cam_flow(n_angles=n_angles, h=h, **geo)  # the same cached solves as reference_velocity
+    period = flow_period(params)
+    width, radius = float(params["width"]), float(params["barrel_radius"])
+    X, Y = np.meshgrid(np.arange(0.5 * spacing, width, spacing), np.arange(0.5 * spacing, 2 * radius, spacing))
+    lattice = np.column_stack([X.ravel(), Y.ravel()])
+    omega = 2.0 * math.pi * float(params["rpm"]) / 60.0
+    seeds = lattice[stokes.fluid_mask(lattice, omega * t0, margin, **geo)]
+    n = len(seeds)
+    x = np.concatenate([seeds, seeds + np.array([d0, 0.0])])
+    P = period_map(flow, period, dt, t0=t0)   # the flow is periodic: one map serves every iterate
+    out = [seeds]
+    for _ in range(int(n_periods)):
+        x = P(x)
+        out.append(x[:n])
+    growth = np.linalg.norm(x[n:] - x[:n], axis=1) / d0
+    return np.array(out), growth, growth > CHAOS_GROWTH

@@ -176,7 +176,8 @@ mixer:   # toy size: 40 across, a faster cam (6 rpm: one revolution in 10 s) for
     counter: {role: counter, n_across: 40, t_end: 10, overrides: {rotation: counter}}
     res60: {role: resolution, n_across: 60, t_end: 5}
     c60: {role: transport, n_across: 40, t_end: 3.4, overrides: {sound_speed: 60}}
-  reference: {enabled: true, runs: [co, c60], pairs: [[c60, co]], h: 8.0, n_angles: 4, dt: 0.25}
+  reference: {enabled: true, runs: [co, c60], pairs: [[c60, co]], h: 8.0, n_angles: 4, dt: 0.25, poincare_periods: 5,
+              poincare_spacing: 15.0}
   snapshot_every: 2.5
   figure_times: [0, 5]
   ftle: {horizon: 5, times: [5, 7.5]}

@@ -218,6 +218,32 @@ def manifold_figure(summary, times, colour="blob", reference=None):
     return fig
 
 
+def poincare_figure(summary, reference):
+    """Beyond the thesis: the Poincare section of the Stokes reference (its period map iterated from a seed lattice)
+    at the first manifold time, chaotic orbits grey, regular ones (the islands) coloured, with the periodic points."""
+    t0 = float(reference.attrs["poincare_t0"])
+    px, py = reference["poincare_x"].values, reference["poincare_y"].values
+    chaotic = reference["poincare_chaotic"].values.astype(bool)
+    fig, ax = new_figure((7.0, 3.6), 1, 1, layout="constrained")
+    a = ax[0, 0]
+    a.plot(px[:, chaotic].ravel(), py[:, chaotic].ravel(), ",", color="0.55", ls="none")
+    cmap = __import__("matplotlib").colormaps["tab20"]
+    for j, k in enumerate(np.flatnonzero(~chaotic)):
+        a.plot(px[:, k], py[:, k], ".", ms=1.5, color=cmap(j % 20), ls="none")
+    draw_walls(a, params_of(summary), t0)
+    for kind, style in (("hyperbolic", dict(marker="x", color="k", ms=8, mew=2)),
+                        ("elliptic", dict(marker="o", mfc="none", mec="k", ms=8, mew=1.5))):
+        hx, hy = periodic_points_at(reference, t0, kind)
+        a.plot(hx, hy, ls="none", label=f"{kind} periodic point ({hx.size})", **style)
+    a.plot([], [], ".", color="0.55", label=f"chaotic seeds ({chaotic.sum()})")
+    a.plot([], [], ".", color=cmap(0), label=f"regular seeds ({(~chaotic).sum()})")
+    a.set_aspect("equal")
+    a.set_title(f"Stokes reference, Poincaré section from t = {t0:g} s ({px.shape[0] - 1} periods of "
+                f"{reference.attrs['period']:g} s)", fontsize=9)
+    a.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.02), ncol=2, frameon=False)
+    return fig
+
+
 def counter_figure(summary):
     """Fig. 3.9: counter-rotating cams, left/right colouring at 0 and counter_time, FTLE over +-T."""
     tc = summary.attrs["counter_time"]
@@ -345,6 +371,8 @@ def all_figures(runs, reference=None):
         out["viscosity"] = rows_figure([(r["label"], s) for r, s in rows], blob_times)
     if "counter" in by_role:
         out["counter"] = counter_figure(by_role["counter"][0][1])
+    if reference is not None and "poincare_x" in reference:
+        out["poincare"] = poincare_figure(main, reference)
     if "compare" in by_role:
         out["compare"] = rows_figure([(main_r["label"] + " (thesis method)", main)]
                                      + [(r["label"], s) for r, s in by_role["compare"]], blob_times)

@@ -264,6 +264,30 @@ def manifold_caption(runs, reference=None):
             + hyperbolic_sentence(s, reference))
 
 
+def poincare_caption(reference):
+    """The Poincare section: what it is, how many seeds are chaotic, and where the regular islands lie against the
+    inner region the mixing measure uses (a key)."""
+    if reference is None or "poincare_x" not in reference:
+        return ""
+    from analysis.mixer_reference import CHAOS_GROWTH
+
+    chaotic = reference["poincare_chaotic"].values.astype(bool)
+    x0, y0 = reference["poincare_x"].values[0], reference["poincare_y"].values[0]
+    n, m = chaotic.size, int((~chaotic).sum())
+    where = ""
+    if m:
+        where = (f"; the regular seeds start between x = {x0[~chaotic].min():.0f} and {x0[~chaotic].max():.0f} mm, "
+                 f"y = {y0[~chaotic].min():.0f} and {y0[~chaotic].max():.0f} mm")
+    return (f"Beyond the thesis: the Poincaré section of our Stokes reference flow, its period map "
+            f"({reference.attrs['period']:g} s) iterated {reference['poincare_x'].shape[0] - 1} times from "
+            f"t = {float(reference.attrs['poincare_t0']):g} s for seeds on a {reference.attrs['poincare_spacing']:g} mm "
+            f"lattice in the fluid, each with a twin 1e-6 mm away; a seed whose twin parts by more than "
+            f"{CHAOS_GROWTH:.0e} times is chaotic (grey), the others are regular (coloured: the islands, which do not "
+            f"mix). {n - m} of {n} seeds are chaotic, so the islands take about {100 * m / max(n, 1):.0f} % of the "
+            f"fluid area{where}. The periodic points are the period map's fixed points (Fig. 3.8's hyperbolic one: "
+            f"a cross). The thesis has no Poincaré section; it reads the mixing from the FTLE (Fig. 3.7) and M.")
+
+
 def counter_caption(runs):
     r, s = by_role(runs)["counter"][0]
     tc = s.attrs["counter_time"]

@@ -41,7 +41,9 @@ def _mixer_section(p, index):
         Section("Finite-time Lyapunov exponents and manifolds (Section 3.6.1, Figs. 3.7-3.8)", [b for b in (
             fig("mixer_ftle", mc.ftle_caption, "Forward and backward FTLE"),
             fig("mixer_manifolds", lambda r: mc.manifold_caption(r, reference),
-                "Stable and unstable manifolds over the blob")) if b],
+                "Stable and unstable manifolds over the blob"),
+            fig("mixer_poincare", lambda r: mc.poincare_caption(reference),
+                "Poincaré section of the Stokes reference")) if b],
             id="mixer-ftle"),
         Section("Counter-rotating cams (Section 3.6.2, Fig. 3.9)", [b for b in (
             fig("mixer_counter", mc.counter_caption, "Counter-rotating cams") if "counter" in roles else None,)

@@ -104,3 +104,36 @@ def test_power_row_refuses_a_run_that_ends_in_its_spin_up():
     ds, p = _run_with_work(3.0, 1e-3, 1e-3)
     with pytest.raises(ValueError, match="spin-up"):
         mr.power_row(ds, p)
+
+
+def test_poincare_section_tells_a_regular_flow_from_a_stretching_one(monkeypatch):
+    """With the Stokes flow replaced by known ones: a rigid turn of one revolution per period about a cam centre
+    maps every seed onto itself (twins stay 1e-6 apart: regular); a saddle flow about the same centre that stretches
+    by e^(a T) per period parts every twin beyond the chaos threshold within the section's periods."""
+    pytest.importorskip("skfem")
+    pytest.importorskip("triangle")
+    from analysis import stokes
+
+    p = {"width": 120.0, "barrel_radius": 33.76, "cam_radius": 27.5, "cam_angle": 90.0, "rotation": "co",
+         "rpm": 0.5}
+    (cx, cy), _ = geometry.barrel_centres(p["width"], p["barrel_radius"])
+    T = mr.flow_period(p)
+
+    def rigid(**_):
+        om = 2.0 * math.pi / T
+        return lambda x, t: om * np.column_stack([-(x[:, 1] - cy), x[:, 0] - cx])
+
+    def saddle(**_):
+        a = math.log(50.0) / T   # a stretch of 50 per period, area-preserving
+        return lambda x, t: a * np.column_stack([x[:, 0] - cx, -(x[:, 1] - cy)])
+
+    monkeypatch.setattr(stokes, "twin_cam_flow", rigid)
+    pts, growth, chaotic = mr.poincare_section(p, 120.0, spacing=12.0, n_periods=4, dt=0.25)
+    assert pts.shape[0] == 5 and pts.shape[1] > 10
+    np.testing.assert_allclose(pts[-1], pts[0], atol=1e-4)   # RK4 at dt = 0.25 s over four turns
+    np.testing.assert_allclose(growth, 1.0, rtol=1e-3)
+    assert not chaotic.any()
+    monkeypatch.setattr(stokes, "twin_cam_flow", saddle)
+    pts, growth, chaotic = mr.poincare_section(p, 120.0, spacing=12.0, n_periods=4, dt=0.25)
+    np.testing.assert_allclose(growth, 50.0 ** 4, rtol=1e-3)   # the twins are offset along the stretching x
+    assert chaotic.all()

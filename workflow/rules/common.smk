@@ -980,6 +980,7 @@ MIXER_FIGURE_NAMES = (["mixer_geometry", "mixer_blob", "mixer_rectangle", "mixer
                       + (["mixer_viscosity"] if mixer_runs("viscosity") else [])
                       + (["mixer_counter"] if mixer_runs("counter") else [])
                       + (["mixer_compare"] if mixer_runs("compare") else [])
+                      + (["mixer_poincare"] if MIXER_REFERENCE_ON and MIXER_REFERENCE.get("poincare_periods") else [])
                       if MIXER_ON else [])
 MIXER_FIGURES = {name: figure_file(name) for name in MIXER_FIGURE_NAMES}
 MIXER_TABLES = ({"mixer_table": table_files("mixer_table"), "mixer_mixing": table_files("mixer_mixing")}

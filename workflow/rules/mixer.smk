@@ -64,6 +64,8 @@ rule mixer_reference:
         names=MIXER_REFERENCE.get("runs", []),
         pairs=MIXER_REFERENCE.get("pairs", []),
         settings={k: MIXER_REFERENCE.get(k) for k in ("h", "n_angles", "dt", "background_every")},
+        poincare={"n_periods": MIXER_REFERENCE.get("poincare_periods"),
+                  "spacing": MIXER_REFERENCE.get("poincare_spacing")},
         colourings=MIXER["colourings"],
         figure_times=MIXER["figure_times"],
         manifold_times=MIXER["ftle"]["times"],

@@ -1062,6 +1062,8 @@ properties:
           n_angles: {description: "Stokes solves per period, interpolated linearly in time between them (24: 2.1 % RMS error at mid-interval)", type: integer, minimum: 2, default: 24}
           dt: {description: "the tracers' RK4 step (s)", type: number, exclusiveMinimum: 0, default: 0.5}
           background_every: {description: "every k-th undyed particle is carried too, as the figures' background", type: integer, minimum: 1, default: 8}
+          poincare_periods: {description: "iterates of the period map in the Poincare section (from the first manifold time; 0 = no section)", type: integer, minimum: 0, default: 100}
+          poincare_spacing: {description: "spacing of the Poincare section's seed lattice in the fluid (mm)", type: number, exclusiveMinimum: 0, default: 6.0}
       snapshot_every: {description: "time between snapshots (s); the FTLE and figure times are added", type: number, exclusiveMinimum: 0, default: 10}
       figure_times: {description: "times of the blob panels (Figs. 3.4-3.6: 0, 120, 160 s)", type: array, minItems: 1, items: {type: number, minimum: 0}, default: [0, 120, 160]}
       ftle:

@@ -17,8 +17,8 @@ import numpy as np
 import xarray as xr
 
 from analysis.io import load_nc
-from analysis.mixer_reference import (flow_period, periodic_points, power_row, reference_panels, run_positions,
-                                      transport_table)
+from analysis.mixer_reference import (flow_period, periodic_points, poincare_section, power_row, reference_panels,
+                                      run_positions, transport_table)
 
 p = snakemake.params
 settings = {k: v for k, v in dict(p.settings).items() if k != "background_every"}
@@ -49,6 +49,15 @@ ds = panels.assign(
 ds = ds.assign(
     {f"run_{k}": ("run", np.array([r[k] for r in rows])) for k in (rows[0] if rows else {})}
     | {f"pair_{k}": ("pair", np.array([r[k] for r in pair_rows])) for k in (pair_rows[0] if pair_rows else {})})
+if p.poincare["n_periods"]:   # the section from the first manifold time, beside its periodic points
+    t_sec = min(float(t) for t in p.manifold_times)
+    pts, growth, chaotic = poincare_section(params, t_sec, float(p.poincare["spacing"]), int(p.poincare["n_periods"]),
+                                            **settings)
+    ds = ds.assign(poincare_x=(("iterate", "seed"), pts[..., 0]), poincare_y=(("iterate", "seed"), pts[..., 1]),
+                   poincare_growth=("seed", growth), poincare_chaotic=("seed", chaotic))
+    ds.attrs.update(poincare_t0=t_sec, poincare_spacing=float(p.poincare["spacing"]))
+    print(f"Poincare section: {chaotic.sum()} of {chaotic.size} seeds chaotic over {pts.shape[0] - 1} periods",
+          flush=True)
 ds.attrs.update(period=period, wall_time_s=time.time() - start)
 ds.to_netcdf(snakemake.output[0])
 print(f"done in {time.time() - start:.0f} s")
