@@ -279,6 +279,8 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
                             np.array([[initial_slope(st, curves[a, :, j], t_slope)
                                        for j in range(lengths.size)] for a in range(len(MIXING_COLOURINGS))]))
     out = _judged_curves(out, curves, st, x0, y0, colours, lengths, dp, t_slope, ceiling_seed, min_length_dp)
+    if role == "main":   # beyond the thesis: the FTLE's distribution and its growth with the horizon
+        out = _ftle_growth(out, st, X, Y, radius, ftle.get("growth_horizons", ()))
     ex = inner_exchange(st, X, Y, params, float(colourings["inner_radius"]))   # beyond the thesis
     out["inner_survival"] = ("time", ex["survival"])
     out.attrs.update({"inner_exchange_mean": float(np.mean(ex["exchange"])) if ex["exchange"].size else math.nan,
@@ -311,6 +313,27 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
                                           for k in ("ridge_quantile", "smooth", "grid") if v[k] != ftle.get(k)),
         "persistence_tolerance": tolerance,
     })
+    return out
+
+
+def _ftle_growth(out, st, X, Y, radius, horizons, bins=40):
+    """The forward FTLE (3.4.5) from t0 = 0 over each horizon T the snapshots reach: its histogram, and the median
+    and 90th percentile of sigma T, the log-stretch ln s_max (linear in T where the flow stretches at a steady
+    rate, flat where it is regular or where the neighbourhood fit saturates at the flow's size)."""
+    hs = sorted({float(T) for T in horizons if float(T) > 0 and snapshot_at(st, float(T)) is not None})
+    if not hs:
+        return out
+    sig = []
+    for T in hs:
+        s = ftle_from_particles(X[0], Y[0], X[snapshot_at(st, T)], Y[snapshot_at(st, T)], T, radius)
+        sig.append(np.asarray(s[0] if isinstance(s, tuple) else s, float))
+    top = max(float(np.nanquantile(s, 0.995)) for s in sig)
+    edges = np.linspace(0.0, top if top > 0 else 1.0, bins + 1)
+    out = out.assign_coords(growth_horizon=hs, ftle_bin=0.5 * (edges[1:] + edges[:-1]))
+    out["ftle_hist"] = (("growth_horizon", "ftle_bin"),
+                        np.array([np.histogram(s[np.isfinite(s)], edges, density=True)[0] for s in sig]))
+    out["ftle_stretch_median"] = ("growth_horizon", np.array([np.nanmedian(s) * T for s, T in zip(sig, hs)]))
+    out["ftle_stretch_q90"] = ("growth_horizon", np.array([np.nanquantile(s, 0.9) * T for s, T in zip(sig, hs)]))
     return out
 
 

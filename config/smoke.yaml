@@ -180,7 +180,7 @@ mixer:   # toy size: 40 across, a faster cam (6 rpm: one revolution in 10 s) for
               poincare_spacing: 15.0}
   snapshot_every: 2.5
   figure_times: [0, 5]
-  ftle: {horizon: 5, times: [5, 7.5]}
+  ftle: {horizon: 5, times: [5, 7.5], growth_horizons: [2.5, 5, 10]}
   map_time: 20
   counter_time: 10
   slope_window: 10

@@ -154,14 +154,39 @@ def ftle_panel(ax, summary, k, vmax=None):
 
 
 def ftle_figure(summary):
-    """Fig. 3.7: forward FTLE (t0 = 0, T = +1 revolution) and backward (t0 = T, T = -1 revolution)."""
+    """Fig. 3.7: forward FTLE (t0 = 0, T = +1 revolution) and backward (t0 = T, T = -1 revolution); below, beyond
+    the thesis, the forward FTLE's histograms and its log-stretch against the horizon."""
     T = summary.attrs["ftle_horizon"]
     cases = [k for k in (ftle_case(summary, 0.0, 1), ftle_case(summary, T, -1)) if k is not None]
-    fig, ax = new_figure((6.0, 3.4 * max(len(cases), 1)), max(len(cases), 1), 1)
+    growth = "ftle_hist" in summary
+    rows = max(len(cases), 1) + (2 if growth else 0)
+    fig, ax = new_figure((6.0, 3.4 * rows), rows, 1, layout="constrained")
     for i, k in enumerate(cases):
         sc = ftle_panel(ax[i, 0], summary, k)
         fig.colorbar(sc, ax=ax[i, 0], shrink=0.8, label="σ (1/s)")
+    if growth:
+        ftle_growth_panels(ax[len(cases), 0], ax[len(cases) + 1, 0], summary)
     return fig
+
+
+def ftle_growth_panels(a_hist, a_growth, summary):
+    """(a) histograms of the forward FTLE from t0 = 0 at each horizon; (b) the median and 90th percentile of the
+    log-stretch sigma T against T, with the line through the origin and the last median (steady stretching)."""
+    hs = summary["growth_horizon"].values
+    cmap = __import__("matplotlib").colormaps["viridis"]
+    for j, T in enumerate(hs):
+        a_hist.plot(summary["ftle_bin"].values, summary["ftle_hist"].values[j], color=cmap(j / max(len(hs) - 1, 1)),
+                    label=f"T = {T:g} s")
+    a_hist.set(xlabel="σ (1/s)", ylabel="density", title="forward FTLE from t0 = 0: histograms (beyond the thesis)")
+    a_hist.legend(fontsize=7)
+    med, q90 = summary["ftle_stretch_median"].values, summary["ftle_stretch_q90"].values
+    a_growth.plot(hs, med, "o-", label="median σT")
+    a_growth.plot(hs, q90, "s-", label="90th percentile σT")
+    a_growth.plot([0.0, hs[-1]], [0.0, med[-1]], "k:", lw=0.8, label="steady stretching (through the last median)")
+    a_growth.set(xlabel="horizon T (s)", ylabel="σT = ln s_max", title="log-stretch against the horizon")
+    a_growth.legend(fontsize=7)
+    for a in (a_hist, a_growth):
+        a.title.set_fontsize(9)
 
 
 def ridges(summary, t0, direction):

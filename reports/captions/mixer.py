@@ -200,7 +200,29 @@ def ftle_caption(runs):
     return (f"Fig. 3.7, FTLE from the particles (3.4.5, 3.4.9: the least-squares map of the neighbours within "
             f"{s.attrs['ftle_radius']:.3g} mm, σ = ln s_max / |T|) over T = ±{T:g} s, {setting(r, s)}. Thesis: "
             f"{L['ch3_ftle_ridges']}. Backward FTLE uses the snapshots at t0 − T and t0 (no reverse run). Ours: "
-            + "; ".join(parts) + ".")
+            + "; ".join(parts) + "." + ftle_growth_sentence(s))
+
+
+def ftle_growth_sentence(s):
+    """Beyond the thesis: how the forward FTLE's log-stretch grows with the horizon (the bottom panels)."""
+    if "ftle_hist" not in s:
+        return ""
+    hs, med = s["growth_horizon"].values, s["ftle_stretch_median"].values
+    q90 = s["ftle_stretch_q90"].values
+    each = ", ".join(f"{m:.2g} at T = {T:g} s" for T, m in zip(hs, med))
+    grow = ""
+    if len(hs) > 1 and med[0] > 0:
+        fold, t_fold = med[-1] / med[0], hs[-1] / hs[0]
+        late = (med[-1] - med[-2]) / (hs[-1] - hs[-2])
+        grow = (f"; from T = {hs[0]:g} to {hs[-1]:g} s the median grows {fold:.2g}-fold against {t_fold:.2g}-fold in T"
+                + (f", about the same: stretching at a steady rate, a Lyapunov exponent of about "
+                   f"{med[-1] / hs[-1]:.2g} 1/s" if fold >= 0.8 * t_fold else
+                   f", more slowly: part of the fluid stretches less than linearly (regular regions) or the "
+                   f"neighbourhood fit saturates once a neighbourhood is stretched across the mixer; the last "
+                   f"interval's rate is {late:.2g} 1/s")
+                + f"; the 90th percentile {q90[0]:.2g} → {q90[-1]:.2g}")
+    return (" Beyond the thesis (which shows the fields only), the bottom panels: the forward FTLE's histograms from "
+            f"t0 = 0 at each horizon, and its log-stretch σT = ln s_max against T: median {each}" + grow + ".")
 
 
 def hyperbolic_sentence(s, reference):

@@ -104,3 +104,22 @@ def test_inner_exchange_of_a_rigid_turn_and_of_a_known_exit():
     ex = tw.inner_exchange(st, cx - r_s, np.full_like(r_s, cy), p, 20.0)   # away from the other cam
     assert ex["exchange"].size == st[(st >= 4.0) & (st + 40.0 <= st[-1])].size
     np.testing.assert_allclose(ex["exchange"], 1.0)
+
+
+def test_ftle_growth_of_a_uniform_stretch_is_linear_in_the_horizon():
+    """x -> (x e^(aT), y e^(-aT)): the least-squares map of any neighbourhood is exact, so sigma = a everywhere and
+    the log-stretch sigma T grows as a T at every horizon; the histograms put all the mass at a."""
+    import xarray as xr
+
+    a = 0.05
+    g = np.arange(0.0, 30.0, 1.0)
+    x0, y0 = (v.ravel() for v in np.meshgrid(g, g))
+    st = np.array([0.0, 10.0, 20.0, 40.0])
+    X = np.array([x0 * np.exp(a * t) for t in st])
+    Y = np.array([y0 * np.exp(-a * t) for t in st])
+    out = tw._ftle_growth(xr.Dataset(), st, X, Y, 2.5, [10, 20, 40, 80])   # 80: no snapshot, left out
+    np.testing.assert_allclose(out["growth_horizon"].values, [10, 20, 40])
+    np.testing.assert_allclose(out["ftle_stretch_median"].values, a * np.array([10, 20, 40]), rtol=1e-6)
+    np.testing.assert_allclose(out["ftle_stretch_q90"].values, a * np.array([10, 20, 40]), rtol=1e-6)
+    peak = out["ftle_bin"].values[np.argmax(out["ftle_hist"].values, axis=1)]
+    np.testing.assert_allclose(peak, a, atol=out["ftle_bin"].values[1] - out["ftle_bin"].values[0])

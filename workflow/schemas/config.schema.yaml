@@ -1076,6 +1076,7 @@ properties:
           radius: {description: "neighbour radius of the least-squares fit in smoothing lengths (thesis: 2h)", type: number, exclusiveMinimum: 0, default: 2.0}
           grid: {description: grid spacing of the ridge extraction in particle spacings, type: number, exclusiveMinimum: 0, default: 0.5}
           ridge_quantile: {description: "least FTLE height of a ridge, as a quantile of the field", type: number, minimum: 0, maximum: 1, default: 0.8}
+          growth_horizons: {description: "horizons T (s) of the main run's forward FTLE from t0 = 0 whose histograms and log-stretch sigma T show the FTLE's growth with T (those the snapshots reach)", type: array, items: {type: number, exclusiveMinimum: 0}, default: [10, 20, 40, 80, 120]}
           smooth: {description: "Gaussian smoothing of the gridded FTLE before the ridge search, in particle spacings (joins the fragments the particle noise breaks a ridge into)", type: number, minimum: 0, default: 0.75}
           persistence:
             description: >-
