@@ -228,9 +228,8 @@ def periodic_points(params, t0s, h=2.0, n_angles=24, dt=0.5, grid=3.0, margin=2.
             stokes.advect(orbit, t_prev, t0, dt, velocity=flow))  # later phases first follow the orbits found
         if found is None or not ok.any():
             found, ok = search(seed_minima(P, lattice[stokes.fluid_mask(lattice, angle, margin, **geo)], keep=keep))
-        inside = moving = ok
-        orbit, t_prev = found["x"][inside & moving], t0
-        for k in np.flatnonzero(inside & moving):
+        orbit, t_prev = found["x"][ok], t0   # in the fluid and moving (search)
+        for k in np.flatnonzero(ok):
             rows.append((float(t0), float(found["x"][k, 0]), float(found["x"][k, 1]), str(found["kind"][k]),
                          float(found["lam"][k]), float(found["residual"][k])))
     return rows
