@@ -170,6 +170,36 @@ def inner_exchange(st, X, Y, params, radius):
             "half_life": float(st[below[0]]) if below.size else float("nan")}
 
 
+def pair_spread(st, X, Y, sigma, dp, quantile=0.1, reach=1.5, t_max=None):
+    """How fast particles that start side by side drift apart where the flow hardly stretches: the pairs closer
+    than `reach` dp at t = 0 whose both particles' forward FTLE `sigma` is in the lowest `quantile` of the field.
+    Their mean squared separation growth msd(t) = <d^2(t) - d^2(0)> is fitted as 8 D t + c t^2 (no intercept;
+    two independent walks of diffusivity D in 2D part as 2 x 4 D t): in the exact flow a non-stretching region
+    separates a pair by shear alone (c t^2), so D measures each particle's random walk, numerical diffusion;
+    L^2 / (4 D) is then the time a walk takes to cover a scale L. The fit takes the snapshots up to `t_max` (the
+    FTLE's horizon, over which the pairs are known to be calm; all by default). Returns msd (per snapshot), D
+    (mm^2/s), shear c (mm^2/s^2), count, quantile, fit_time."""
+    from scipy.spatial import cKDTree
+
+    ok = np.isfinite(sigma)
+    calm = ok & (sigma <= np.nanquantile(sigma, quantile)) if ok.any() else ok
+    pairs = np.array(sorted(cKDTree(np.column_stack([X[0], Y[0]])).query_pairs(reach * dp)), dtype=int).reshape(-1, 2)
+    pairs = pairs[calm[pairs[:, 0]] & calm[pairs[:, 1]]]
+    nan = {"msd": np.full(st.size, np.nan), "D": math.nan, "shear": math.nan, "count": 0, "quantile": quantile,
+           "fit_time": math.nan}
+    if len(pairs) == 0 or st.size < 3:
+        return nan
+    d2 = (X[:, pairs[:, 0]] - X[:, pairs[:, 1]]) ** 2 + (Y[:, pairs[:, 0]] - Y[:, pairs[:, 1]]) ** 2
+    msd = (d2 - d2[0]).mean(axis=1)
+    t = np.asarray(st, float) - float(st[0])
+    fit = t <= (np.inf if t_max is None else float(t_max) + 1e-9)
+    if fit.sum() < 3:
+        return dict(nan, msd=msd, count=int(len(pairs)))
+    (D8, c), *_ = np.linalg.lstsq(np.column_stack([t[fit], t[fit] ** 2]), msd[fit], rcond=None)
+    return {"msd": msd, "D": float(D8) / 8.0, "shear": float(c), "count": int(len(pairs)), "quantile": quantile,
+            "fit_time": float(t[fit][-1])}
+
+
 def still_rising(t, m, tail=0.25, ratio=0.1):
     """Whether the curve m(t) still rises at the end: its least-squares slope over the last `tail` of the run is
     above `ratio` times its mean slope over the whole run."""
@@ -281,6 +311,11 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
     out = _judged_curves(out, curves, st, x0, y0, colours, lengths, dp, t_slope, ceiling_seed, min_length_dp)
     if role == "main":   # beyond the thesis: the FTLE's distribution and its growth with the horizon
         out = _ftle_growth(out, st, X, Y, radius, ftle.get("growth_horizons", ()))
+    forward0 = next((sig for t0, d, sig in rows if t0 == 0.0 and d == 1), None)
+    if forward0 is not None:   # the early plateaus' suspect: numerical diffusion where the flow does not stretch
+        spread = pair_spread(st, X, Y, forward0, dp, t_max=T)
+        out["pair_msd"] = ("time", spread["msd"])
+        out.attrs.update({f"pair_{k}": v for k, v in spread.items() if k != "msd"})
     ex = inner_exchange(st, X, Y, params, float(colourings["inner_radius"]))   # beyond the thesis
     out["inner_survival"] = ("time", ex["survival"])
     out.attrs.update({"inner_exchange_mean": float(np.mean(ex["exchange"])) if ex["exchange"].size else math.nan,

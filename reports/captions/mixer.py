@@ -402,7 +402,27 @@ def curves_caption(runs):
             f"(thesis {L['ch3_lengths']}), the chamber and the inner colourings, {setting(r, s)}. Thesis: chambers "
             f"plateau {L['ch3_plateau']} and {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
             + "; ".join(parts) + ". " + ceiling_sentence(s) + verdict + long + segregation_sentence(s)
-            + exchange_sentence(s))
+            + exchange_sentence(s) + diffusion_sentence(s))
+
+
+def diffusion_sentence(s):
+    """The early plateaus' suspect, numerical diffusion: adjacent pairs where the flow hardly stretches, and the
+    time their random walk needs to blur each judged L, beside the plateau times."""
+    a = s.attrs
+    if not a.get("pair_count") or not np.isfinite(a.get("pair_D", np.nan)):
+        return ""
+    D = float(a["pair_D"])
+    lengths = s["length"].values
+    ok = s["resolved"].values if "resolved" in s else np.ones(lengths.size, bool)
+    blur = ", ".join(f"L = {Lm:g}: {Lm * Lm / (4 * D):.3g} s" for Lm, k in zip(lengths, ok) if k) if D > 0 else ""
+    return (f" Why the plateaus come early (beyond the thesis): {a['pair_count']} pairs of particles side by side at "
+            f"t = 0 (closer than 1.5 Δp) in the least-stretching {100 * a['pair_quantile']:.0f} % of the fluid (forward "
+            f"FTLE over {a['ftle_horizon']:g} s) drift apart over 0-{a['pair_fit_time']:g} s as <Δd²> = 8Dt + ct² with "
+            f"D = {D:.3g} mm²/s (each "
+            f"particle's random walk, numerical diffusion: the exact flow separates such pairs by shear, ct², alone) "
+            f"and c = {float(a['pair_shear']):.3g} mm²/s²"
+            + (f"; that walk alone blurs a scale L in L²/(4D): {blur}, to set beside the plateau times above"
+               if blur else "; D is not positive, so no diffusion is seen") + ".")
 
 
 def exchange_sentence(s):

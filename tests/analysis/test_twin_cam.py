@@ -1,6 +1,8 @@
 """The chapter-3 summary's measures on cases with known answers: the blob mismatch of a shifted lattice is the
 shift, a saturating curve has stopped rising and a linear one has not, the colourings split where they say, the
 inner region's exchange and residence of flows that keep, release or swap its particles."""
+import math
+
 import numpy as np
 import pytest
 
@@ -123,3 +125,26 @@ def test_ftle_growth_of_a_uniform_stretch_is_linear_in_the_horizon():
     np.testing.assert_allclose(out["ftle_stretch_q90"].values, a * np.array([10, 20, 40]), rtol=1e-6)
     peak = out["ftle_bin"].values[np.argmax(out["ftle_hist"].values, axis=1)]
     np.testing.assert_allclose(peak, a, atol=out["ftle_bin"].values[1] - out["ftle_bin"].values[0])
+
+
+def test_pair_spread_separates_a_random_walk_from_shear():
+    """A lattice sheared as x + g y t, with every particle also on its own random walk of diffusivity D: pairs
+    side by side separate as <d^2 - d0^2> = 8 D t + (g^2 <dy0^2>) t^2, and the fit returns D (within the sampling
+    noise of 2000 pairs) and the shear term; without the walk, D is 0."""
+    rng = np.random.default_rng(4)
+    g = np.arange(0.0, 60.0, 1.0)
+    x0, y0 = (v.ravel() for v in np.meshgrid(g, g))
+    st = np.arange(0.0, 101.0, 10.0)
+    shear, D = 0.01, 0.002
+    steps = rng.normal(0.0, math.sqrt(2 * D * 10.0), (st.size - 1, 2, x0.size))
+    walk = np.concatenate([np.zeros((1, 2, x0.size)), np.cumsum(steps, axis=0)])
+    X = x0 + shear * y0 * st[:, None] + walk[:, 0]
+    Y = y0 + 0 * st[:, None] + walk[:, 1]
+    sigma = np.zeros(x0.size)   # a flow that does not stretch anywhere: every pair is calm
+    out = tw.pair_spread(st, X, Y, sigma, 1.0, quantile=1.0, reach=1.01)
+    assert out["count"] == 2 * 60 * 59   # the lattice's horizontal and vertical neighbours
+    assert out["D"] == pytest.approx(D, rel=0.1)
+    # vertical pairs (dy0 = 1) shear apart by g t, horizontal ones not: <dy0^2> = 1/2
+    assert out["shear"] == pytest.approx(0.5 * shear ** 2, rel=0.2)
+    still = tw.pair_spread(st, x0 + shear * y0 * st[:, None], np.broadcast_to(y0, X.shape), sigma, 1.0, 1.0, 1.01)
+    assert abs(still["D"]) < 1e-12 and still["shear"] == pytest.approx(0.5 * shear ** 2, rel=1e-9)
