@@ -170,3 +170,67 @@ def transport_table(ref):
                              "power window (s)": f"{float(ref['run_power_t0'].values[i]):g}–"
                                                  f"{float(ref['run_power_t1'].values[i]):g}"})
     return pd.DataFrame(rows)
+
+
+def verdict_runs(runs):
+    """The runs the verdict table compares: all but the counter-rotating one."""
+    return [(r, s) for r, s in runs if r["role"] != "counter"]
+
+
+def common_window(runs):
+    """The slope window every run reaches (s): the shortest run's end."""
+    return min(float(s.attrs["t_end"]) for _, s in runs)
+
+
+def common_lengths(runs):
+    """The length scales every run resolves (each run's `resolved`; all where a summary predates it)."""
+    ok = None
+    for _, s in runs:
+        r = np.asarray(s["resolved"].values, bool) if "resolved" in s else np.ones(s["length"].size, bool)
+        ok = r if ok is None else ok & r
+    return ok
+
+
+def window_orders(s, t_max, ok):
+    """Per colouring: the order in L of the headroom used's least-squares slope over 0 <= t <= t_max at the scales
+    `ok`, and the headroom used at t_max for them."""
+    t = np.asarray(s["time"].values, float)
+    sel = t <= t_max + 1e-9
+    used = s["headroom_used"].values
+    out = {}
+    for i, c in enumerate(MIXING_COLOURINGS):
+        slopes = [np.polyfit(t[sel], used[i, sel, j], 1)[0] for j in np.flatnonzero(ok)] if sel.sum() > 1 else []
+        at = [float(np.interp(t_max, t, used[i, :, j])) for j in np.flatnonzero(ok)]
+        out[c] = (slope_order(slopes), at)
+    return out
+
+
+def verdict_table(runs):
+    """Chapter 3's verdicts against the settings they do not study: every run (μ, c0, walls, resolution, method),
+    the slope order of each colouring's headroom used over the window all runs reach, at the scales all resolve,
+    beside the thesis' orders and the main run's over the same window. The counter-rotating run is left out: its
+    flow is another one (Fig. 3.9), not a setting."""
+    runs = verdict_runs(runs)
+    if not runs or any("headroom_used" not in s for _, s in runs):
+        return pd.DataFrame()
+    t_c, ok = common_window(runs), common_lengths(runs)
+    lengths = next(iter(runs))[1]["length"].values[ok]
+    main = next((s for r, s in runs if r["role"] == "main"), None)
+    ref = window_orders(main, t_c, ok) if main is not None else {}
+    rows = []
+    for r, s in runs:
+        p = yaml.safe_load(s.attrs["scene_config"])
+        orders = window_orders(s, t_c, ok)
+        row = {"run": r["name"], "role": r["role"], "n across": int(p["n_across"]), "μ (Pa s)": p["mu"],
+               "c0 (tip speeds)": p["sound_speed"], "walls": p["boundary"], "method": p["method"],
+               "rotation": p["rotation"]}
+        for c in MIXING_COLOURINGS:
+            order, at = orders[c]
+            same = "–" if r["role"] == "main" or not ref else ("same" if order == ref[c][0] else "differs")
+            row[f"{c}: slope order 0-{t_c:g} s"] = ORDER_TEXT[order]
+            row[f"{c}: as the main run"] = same
+            row[f"{c}: headroom used at {t_c:g} s"] = ", ".join(f"{v:.2f}" for v in at)
+        rows.append(row)
+    out = pd.DataFrame(rows)
+    out.attrs.update(window=t_c, lengths=list(map(float, lengths)))
+    return out

@@ -503,6 +503,29 @@ def table_caption(runs):
             f"|energy_residual| over the larger of the walls' booked work and the kinetic energy.")
 
 
+def verdict_caption(runs):
+    """The verdict table: the window and scales every run shares, and which settings change an order."""
+    from reports.mixer_tables import common_lengths, common_window, verdict_runs, verdict_table
+
+    table = verdict_table(runs)
+    if not len(table):
+        return ""
+    runs = verdict_runs(runs)
+    t_c, ok = common_window(runs), common_lengths(runs)
+    lengths = ", ".join(f"{v:g}" for v in runs[0][1]["length"].values[ok])
+    flips = {c: [r for r, v in zip(table["run"], table[f"{c}: as the main run"]) if v == "differs"]
+             for c in tw.MIXING_COLOURINGS}
+    verdict = "; ".join(f"{c}: " + (f"the order differs from the main run's in {', '.join(f)}" if f else
+                                   "every run gives the main run's order") for c, f in flips.items())
+    return (f"Chapter 3's mixing verdicts against the settings they do not study (beyond the thesis): every run "
+            f"but the counter-rotating one (resolution, μ, sound speed, wall type, method), the order in L of the "
+            f"slope of the headroom "
+            f"used (M − M0)/(M_ceil − M0) over 0-{t_c:g} s, the window every run reaches, at the scales every run "
+            f"resolves (L = {lengths} mm). Thesis: {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
+            f"{verdict}. A window this short tests the early slopes only; the plateau times need the "
+            f"main and long runs (the mixing table).")
+
+
 def mixing_table_caption(runs):
     return ("Mean mixing measure per length scale: the value at the end of the run, the plateau time (the first "
             "time the curve has made its plateau fraction of the rise to its maximum; 'not reached' while it "

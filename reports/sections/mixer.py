@@ -51,7 +51,8 @@ def _mixer_section(p, index):
         Section("Mixing measure and time scales (Section 3.6.3, Figs. 3.10-3.12)", [b for b in (
             fig("mixer_mixing_maps", mc.mixing_map_caption, "Chamber and inner colourings and M maps"),
             fig("mixer_mixing_curves", mc.curves_caption, "Mean M against time"),
-            _table("mixer_mixing", tabs, rtabs, index, mc.mixing_table_caption(runs))) if b], id="mixer-mixing"),
+            _table("mixer_mixing", tabs, rtabs, index, mc.mixing_table_caption(runs)),
+            _table("mixer_verdicts", tabs, rtabs, index, mc.verdict_caption(runs))) if b], id="mixer-mixing"),
         Section("Runs and cost per revolution", [b for b in (
             _table("mixer_table", tabs, rtabs, index, mc.table_caption(runs)),) if b], id="mixer-runs"),
     ]

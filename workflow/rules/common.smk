@@ -919,15 +919,15 @@ if MIXER_ON:
 
 
 def mixer_runs(role=None, summarised=False):
-    """The twin-cam runs as dicts (config order): name, role, n, t_end, method, label, path, summary. With
-    summarised, only those with a chapter summary (not the transport runs, which only the Stokes comparison reads)."""
+    """The twin-cam runs as dicts (config order): name, role, n, t_end, method, label, path, summary. Every run has
+    a chapter summary (summarised: the same list; the transport runs' summaries serve the verdict table)."""
     if not MIXER_ON:
         return []
     out = [{"name": name, "role": r["role"], "n": int(r["n_across"]), "t_end": float(r["t_end"]),
             "method": r.get("method", MIXER["method"]), "label": r.get("label", name),
             "path": MIXER_NC.format(mrun=name, n=int(r["n_across"])), "summary": MIXER_SUMMARY.format(mrun=name)}
            for name, r in MIXER["runs"].items()]
-    return [r for r in out if (role is None or r["role"] == role) and not (summarised and r["role"] == "transport")]
+    return [r for r in out if role is None or r["role"] == role]
 
 
 # ---- the Stokes reference beside the SPH transport (analysis.mixer_reference): one job for every listed run
@@ -984,6 +984,7 @@ MIXER_FIGURE_NAMES = (["mixer_geometry", "mixer_blob", "mixer_rectangle", "mixer
                       if MIXER_ON else [])
 MIXER_FIGURES = {name: figure_file(name) for name in MIXER_FIGURE_NAMES}
 MIXER_TABLES = ({"mixer_table": table_files("mixer_table"), "mixer_mixing": table_files("mixer_mixing")}
+                | {"mixer_verdicts": table_files("mixer_verdicts")}
                 | ({"mixer_transport": table_files("mixer_transport")} if MIXER_REFERENCE_ON else {})
                 if MIXER_ON else {})
 

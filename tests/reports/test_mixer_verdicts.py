@@ -1,0 +1,44 @@
+"""Chapter 3's verdict table: every run's slope order of the headroom used over the window all runs reach, at the
+scales all resolve, against the main run's; built on summaries whose curves are known lines."""
+import numpy as np
+import xarray as xr
+import yaml
+
+from reports.captions import mixer as mc
+from reports.mixer_tables import verdict_table
+
+LENGTHS = np.array([0.8, 1.6, 3.2, 7.5])
+
+
+def _summary(t_end, chambers_rates, inner_rates, resolved, mu=0.005, c0=30.0, walls="force"):
+    """Headroom used rising as rate x t at each L (chambers, inner) up to t_end."""
+    t = np.arange(0.0, t_end + 1e-9, 10.0)
+    used = np.array([[r * t for r in rates] for rates in (chambers_rates, inner_rates)]).transpose(0, 2, 1)
+    cfg = {"n_across": 80, "mu": mu, "sound_speed": c0, "boundary": walls, "method": "thesis", "rotation": "co"}
+    return xr.Dataset({"headroom_used": (("colouring", "time", "length"), used), "resolved": ("length", resolved)},
+                      coords={"time": t, "length": LENGTHS},
+                      attrs={"t_end": float(t_end), "scene_config": yaml.safe_dump(cfg)})
+
+
+def test_orders_are_read_over_the_common_window_at_the_common_scales():
+    res = np.array([False, True, True, True])
+    main = _summary(400, [9.0, 1.0, 2.0, 3.0], [9.0, 3.0, 2.0, 1.0], res)   # L = 0.8 unresolved: left out
+    same = _summary(40, [5.0, 1.0, 1.5, 2.5], [0.0, 2.0, 1.0, 0.5], res, mu=0.05, c0=95.0)
+    flip = _summary(40, [0.0, 3.0, 2.0, 1.0], [0.0, 3.0, 2.0, 1.0], np.array([False, False, True, True]),
+                    walls="layers")   # resolves only 3.2 and 7.5: the common scales
+    counter = _summary(20, [0.0, 3.0, 2.0, 1.0], [0.0, 1.0, 2.0, 3.0], res)   # not a setting: left out
+    runs = [({"name": "co", "role": "main"}, main), ({"name": "mu05", "role": "viscosity"}, same),
+            ({"name": "layers", "role": "transport"}, flip), ({"name": "counter", "role": "counter"}, counter)]
+    t = verdict_table(runs).set_index("run")
+    assert list(t.index) == ["co", "mu05", "layers"]
+    assert t.attrs["window"] == 40.0 and t.attrs["lengths"] == [3.2, 7.5]
+    col = "chambers: slope order 0-40 s"
+    assert t.loc["co", col] == "rises with L" and t.loc["mu05", col] == "rises with L"
+    assert t.loc["layers", col] == "falls with L"
+    assert t.loc["mu05", "chambers: as the main run"] == "same"
+    assert t.loc["layers", "chambers: as the main run"] == "differs"
+    assert t.loc["layers", "inner: as the main run"] == "same"   # both fall over 3.2 -> 7.5
+    assert t.loc["co", "chambers: headroom used at 40 s"] == "80.00, 120.00"
+    caption = mc.verdict_caption(runs)
+    assert "chambers: the order differs from the main run's in layers" in caption
+    assert "inner: every run gives the main run's order" in caption
