@@ -291,7 +291,6 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
                      for c in MIXING_COLOURINGS])   # (colouring, time, [M, I], length)
     curves = both[:, :, 0]
     out["mean_mixing"] = (("colouring", "time", "length"), curves)
-    out["segregation"] = (("colouring", "time", "length"), both[:, :, 1])   # Danckwerts' I, beyond the thesis
     im = snapshot_at(st, map_time)
     if im is not None:
         out["mixing_map"] = (("colouring", "particle"),
@@ -299,29 +298,16 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
                                        for c in MIXING_COLOURINGS]))
     # plateau: the first time a curve has made `plateau_fraction` of its rise from t = 0 to its maximum; a curve
     # still rising at the end (its slope over the last quarter above 10 % of its mean slope) has not plateaued
-    out["plateau_time"] = (("colouring", "length"),
-                           np.array([[plateau_time(st, curves[a, :, j], plateau_fraction, reference="max",
-                                                   from_start=True) if not still_rising(st, curves[a, :, j])
-                                      else np.nan
-                                      for j in range(lengths.size)] for a in range(len(MIXING_COLOURINGS))]))
+    out["plateau_time"] = (("colouring", "length"), np.array(
+        [[plateau_time(st, curves[a, :, j], plateau_fraction, reference="max", from_start=True)
+          if not still_rising(st, curves[a, :, j]) else np.nan for j in range(lengths.size)]
+         for a in range(len(MIXING_COLOURINGS))]))
     t_slope = min(float(st[-1]), float(slope_window))
     out["initial_slope"] = (("colouring", "length"),
                             np.array([[initial_slope(st, curves[a, :, j], t_slope)
                                        for j in range(lengths.size)] for a in range(len(MIXING_COLOURINGS))]))
-    out = _judged_curves(out, curves, st, x0, y0, colours, lengths, dp, t_slope, ceiling_seed, min_length_dp)
-    if role == "main":   # beyond the thesis: the FTLE's distribution and its growth with the horizon
-        out = _ftle_growth(out, st, X, Y, radius, ftle.get("growth_horizons", ()))
-    forward0 = next((sig for t0, d, sig in rows if t0 == 0.0 and d == 1), None)
-    if forward0 is not None:   # the early plateaus' suspect: numerical diffusion where the flow does not stretch
-        spread = pair_spread(st, X, Y, forward0, dp, t_max=T)
-        out["pair_msd"] = ("time", spread["msd"])
-        out.attrs.update({f"pair_{k}": v for k, v in spread.items() if k != "msd"})
-    ex = inner_exchange(st, X, Y, params, float(colourings["inner_radius"]))   # beyond the thesis
-    out["inner_survival"] = ("time", ex["survival"])
-    out.attrs.update({"inner_exchange_mean": float(np.mean(ex["exchange"])) if ex["exchange"].size else math.nan,
-                      "inner_exchange_std": float(np.std(ex["exchange"])) if ex["exchange"].size else math.nan,
-                      "inner_exchange_pairs": int(ex["exchange"].size), "inner_residence_s": ex["residence"],
-                      "inner_half_life_s": ex["half_life"], "flow_period": flow_period(params)})
+    out = _judged_curves(out, both, st, x0, y0, colours, lengths, dp, t_slope, ceiling_seed, min_length_dp)
+    out = _beyond_thesis(out, role, st, X, Y, rows, params, dp, T, radius, ftle, colourings)
 
     # the run's own health: density error, ledger, cost
     ke = ds["kinetic_energy"].values
@@ -351,6 +337,25 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
     return out
 
 
+def _beyond_thesis(out, role, st, X, Y, rows, params, dp, T, radius, ftle, colourings):
+    """The measures beyond the thesis: the FTLE's distribution and growth with the horizon (main run), the early
+    plateaus' suspect (numerical diffusion where the flow does not stretch), the inner regions' exchange."""
+    if role == "main":
+        out = _ftle_growth(out, st, X, Y, radius, ftle.get("growth_horizons", ()))
+    forward0 = next((sig for t0, d, sig in rows if t0 == 0.0 and d == 1), None)
+    if forward0 is not None:
+        spread = pair_spread(st, X, Y, forward0, dp, t_max=T)
+        out["pair_msd"] = ("time", spread["msd"])
+        out.attrs.update({f"pair_{k}": v for k, v in spread.items() if k != "msd"})
+    ex = inner_exchange(st, X, Y, params, float(colourings["inner_radius"]))
+    out["inner_survival"] = ("time", ex["survival"])
+    out.attrs.update({"inner_exchange_mean": float(np.mean(ex["exchange"])) if ex["exchange"].size else math.nan,
+                      "inner_exchange_std": float(np.std(ex["exchange"])) if ex["exchange"].size else math.nan,
+                      "inner_exchange_pairs": int(ex["exchange"].size), "inner_residence_s": ex["residence"],
+                      "inner_half_life_s": ex["half_life"], "flow_period": flow_period(params)})
+    return out
+
+
 def _ftle_growth(out, st, X, Y, radius, horizons, bins=40):
     """The forward FTLE (3.4.5) from t0 = 0 over each horizon T the snapshots reach: its histogram, and the median
     and 90th percentile of sigma T, the log-stretch ln s_max (linear in T where the flow stretches at a steady
@@ -372,11 +377,14 @@ def _ftle_growth(out, st, X, Y, radius, horizons, bins=40):
     return out
 
 
-def _judged_curves(out, curves, st, x0, y0, colours, lengths, dp, t_slope, seed, min_length_dp):
+def _judged_curves(out, both, st, x0, y0, colours, lengths, dp, t_slope, seed, min_length_dp):
     """What the verdicts read: each colouring's ceiling M_ceil (a random permutation of it over the t = 0
     positions), the headroom used (M - M0) / (M_ceil - M0) against time, its early slope, and which L the run's
     spacing resolves (L >= min_length_dp * dp); unresolved scales get NaN slopes and plateaus. The same
-    permutation gives Danckwerts' I its floor and the part of its fall made, (I - I0) / (I_floor - I0)."""
+    permutation gives Danckwerts' I its floor and the part of its fall made, (I - I0) / (I_floor - I0). ``both``:
+    (colouring, time, [M, I], length)."""
+    curves = both[:, :, 0]
+    out["segregation"] = (("colouring", "time", "length"), both[:, :, 1])   # Danckwerts' I, beyond the thesis
     mixed = np.array([mixing_and_segregation(x0, y0, permuted_colouring(colours[c], seed), lengths)
                       for c in MIXING_COLOURINGS])   # (colouring, [M, I], length) of the permuted colourings
     ceiling = mixed[:, 0]

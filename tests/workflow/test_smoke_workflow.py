@@ -72,9 +72,9 @@ def test_report_is_produced(smoke):
 
 # validation + scaling, anti-clumping, chapter 5 (Figs. 4.4-4.5, 5.1-5.8, spectra), chapter 6 (10 + 3 periodic
 # + 7 sweeps + 2 spinning box), chapter 7 (Figs. 7.1-7.11, the anti-clumping and tensile-instability
-# comparisons, the kernels beyond the thesis), chapter 3 (Figs. 3.3-3.9, 3.10-3.11 maps, 3.12 curves), chapter 5
-# against the spectral solver (E, errors, <k^2>, L~, vorticity)
-REPORT_IMAGES = 13 + 1 + 10 + 22 + 14 + 9 + 5
+# comparisons, the kernels beyond the thesis), chapter 3 (Figs. 3.3-3.9, 3.10-3.11 maps, 3.12 curves, the Stokes
+# reference's Poincare section), chapter 5 against the spectral solver (E, errors, <k^2>, L~, vorticity)
+REPORT_IMAGES = 13 + 1 + 10 + 22 + 14 + 10 + 5
 
 
 def test_report_opens_offline(smoke):
