@@ -116,15 +116,15 @@ scaling:   # thesis Sec. 2.12, Fig. 2.5; about 2 minutes on 2 cores (4 runs of 3
 report:
   title: "sphmix: Turbulence and Viscous Mixing using SPH, regenerated"
 
-decaying:   # thesis Ch. 5 at laptop scale: 48^2 instead of 300^2, t_end 30 instead of 60, 12 seeds as the thesis (2 with
-  # the sphmix method); 48^2, 2 sphmix seeds and the convergence runs n <= 56 to t = 10 keep chapter 5 with the
-  # same-field study below within its 25 minutes on 2 cores: 2430 CPU-s of jobs (at 56^2, 4 sphmix seeds, n <= 80 to
-  # t = 15 the ensemble and convergence alone were ~4000)
+decaying:   # thesis Ch. 5 at laptop scale: 40^2 instead of 300^2, t_end 30 instead of 60, 12 seeds as the thesis (2 with
+  # the sphmix method); 40^2, 2 sphmix seeds and the convergence runs n <= 56 to t = 10 keep chapter 5 with the
+  # same-field study below within its share of the 75 minutes (at 48^2: 2350 job-seconds; the workstation profile
+  # runs the ensemble at 48^2)
   method: thesis      # the ensemble, its figures and the convergence runs use the thesis' own method ...
   compare:            # ... and an ensemble with the sphmix method stands beside it in the comparison table
     method: sphmix
     seeds: [0, 1]
-  n: 48
+  n: 40
   t_end: 30
   seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]
   snapshot_every: 1.0
@@ -164,7 +164,7 @@ same_field:   # Ch. 5 beyond the thesis: SPH and a spectral solver (solver/spect
     sphmix_n40: {field: thesis, n: 40, t_end: 4, option: sphmix}
     sphmix_n48: {field: thesis, n: 48, t_end: 4, option: sphmix}
     sphmix_n60: {field: thesis, n: 60, t_end: 4, option: sphmix}
-    sphmix_n120: {field: thesis, n: 120, t_end: 4, option: sphmix}
+    sphmix_n120: {field: thesis, n: 120, t_end: 2, option: sphmix}   # to t = 2 (the targets' times; workstation: 4)
     thesis_n60: {field: thesis, n: 60, t_end: 4, option: thesis}
     thesis_n120: {field: thesis, n: 120, t_end: 1, option: thesis}
     previous_n60: {field: thesis, n: 60, t_end: 1, option: previous}
@@ -181,27 +181,30 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
   method: thesis
   runs:
     main: {role: main, n: 96, t_end: 60, sweeps: [resolution], label: "96²"}   # Figs. 6.3-6.11, Table 6.1
-    main_sphmix: {role: compare, n: 96, t_end: 60, method: sphmix}
-    periodic: {role: periodic, n: 96, t_end: 50, overrides: {boundary: periodic}}   # Sec. 6.5, Table 6.1
+    # the sphmix method beside base64 (64^2 to t = 30, like for like; the workstation profile: 96^2 to t = 60 beside main)
+    main_sphmix: {role: compare, n: 64, t_end: 30, method: sphmix}
+    # Sec. 6.5, Table 6.1 at 80^2 (the workstation profile: 96^2, as the main run)
+    periodic: {role: periodic, n: 80, t_end: 50, overrides: {boundary: periodic}}
     # Sec. 6.3 sweeps at 64^2 (thesis 300^2); the base point serves three of them
-    # (and the sound-speed sweep's time-step pair with c10: the same c at four times the step)
     base64: {role: sweep, n: 64, t_end: 30, sweeps: [resolution, h_over_dp, viscosity, smoothing, kernel,
-                                                      smoothing_length, sound_speed],
+                                                      smoothing_length],
              overrides: {snapshot_accelerations: true},
              label: "64², h/Δp 1.95, Monaghan"}
-    res48: {role: sweep, n: 48, t_end: 15, sweeps: [resolution], label: "48²"}
-    res128: {role: sweep, n: 128, t_end: 15, sweeps: [resolution], label: "128²"}
+    # res48 is also the sound-speed sweep's time-step pair with c10 (the same c at four times the step); 128^2 and
+    # 192^2 are the workstation profile's
+    res48: {role: sweep, n: 48, t_end: 15, sweeps: [resolution, sound_speed], label: "48²"}
     hdp13: {role: sweep, n: 64, t_end: 30, sweeps: [h_over_dp], label: "h/Δp 1.3", overrides: {h_over_dp: 1.3}}
     hdp4: {role: sweep, n: 64, t_end: 30, sweeps: [h_over_dp], label: "h/Δp 4.0",
            overrides: {h_over_dp: 4.0, wall_layers: 8, snapshot_accelerations: true}}   # Fig. 6.19: P_v
     cleary: {role: sweep, n: 64, t_end: 30, sweeps: [viscosity], label: "Cleary (literal)",
              overrides: {viscosity: cleary_literal}}
     morris: {role: sweep, n: 64, t_end: 30, sweeps: [viscosity], label: "Morris", overrides: {viscosity: morris}}
-    # to t = 10 (E has levelled off by t ~ 5; 3 x 200 CPU-s at four times the thesis' step; the workstation: t = 15)
-    c10: {role: sweep, n: 64, t_end: 10, sweeps: [sound_speed], label: "c = 10 v_m", overrides: {dt_factor: 100}}
-    c20: {role: sweep, n: 64, t_end: 10, sweeps: [sound_speed], label: "c = 20 v_m",
+    # at 48^2 to t = 10 (E has levelled off by t ~ 5; 3 x 80 CPU-s at four times the thesis' step; the workstation
+    # profile: 64^2 to t = 15 beside base64)
+    c10: {role: sweep, n: 48, t_end: 10, sweeps: [sound_speed], label: "c = 10 v_m", overrides: {dt_factor: 100}}
+    c20: {role: sweep, n: 48, t_end: 10, sweeps: [sound_speed], label: "c = 20 v_m",
           overrides: {dt_factor: 100, sound_speed: 20}}
-    c40: {role: sweep, n: 64, t_end: 10, sweeps: [sound_speed], label: "c = 40 v_m",
+    c40: {role: sweep, n: 48, t_end: 10, sweeps: [sound_speed], label: "c = 40 v_m",
           overrides: {dt_factor: 100, sound_speed: 40}}
     # Table 6.1's other kernels beside base64 (Wendland), with the thesis method's anti-clumping for the cubic
     # spline; nu = 3e-4 is the viscosity with which the thesis' cubic row adds up (the text states 5e-4)
@@ -239,10 +242,11 @@ forced:   # thesis Ch. 6 at laptop scale: 96^2 instead of 300^2, t_end 60 instea
   spectrum_average: 8.0     # 6.3 turnover times of T = 1.27
   structure_time: 47.3
   figure_times: [0.5, 3, 15, 30, 60]
-  spinning:   # Sec. 6.6, the oscillating box at 96^2 to t~ = 4 oscillations (thesis: resolution not given, t~ ~ 10)
+  spinning:   # Sec. 6.6, the oscillating box at 64^2 to t~ = 4 oscillations (thesis: resolution not given, t~ ~ 10;
+    # the workstation profile: 200^2)
     runs:
-      spin: {n: 96, t_end: 25.1327}
-      spin_sphmix: {n: 96, t_end: 25.1327, method: sphmix}
+      spin: {n: 64, t_end: 25.1327}
+      spin_sphmix: {n: 64, t_end: 25.1327, method: sphmix}
     snapshot_every: 0.5
     window: [1, 4]
     figure_times: [0.5, 1, 2, 3, 4]
@@ -262,14 +266,10 @@ kernels:   # thesis Ch. 7 on the forced box of Ch. 6 at 64^2 to t = 30 (thesis 3
     # Sec. 7.4: q_m h/dp of the cubic (q_m = 2/3) at h/dp 1.4625 equals the Wendland's (q_m = 1/2) at 1.95
     cubic_tensile: {n: 64, t_end: 15,
                     overrides: {kernel: cubic_spline, anticlump: 0.0, h_over_dp: 1.4625}}
-    # beyond the thesis (Sec. 7.3 suggests the higher Wendland orders); the quintic spline reaches 3h. R_rho only,
-    # to t = 15 (their nu_eff needs the window 20-30: the workstation profile runs them to t = 30)
+    # beyond the thesis (Sec. 7.3 suggests the higher Wendland orders). R_rho only, to t = 15 (their nu_eff needs
+    # the window 20-30: the workstation profile runs them to t = 30, and the quintic spline, which reaches 3h)
     wendland_c4: {n: 64, t_end: 15, overrides: {kernel: wendland_c4}}
     wendland_c6: {n: 64, t_end: 15, overrides: {kernel: wendland_c6}}
-    quintic: {n: 64, t_end: 15, overrides: {kernel: quintic_spline}}   # 2.4x a step
-    # the quintic's 3h at h/dp 1.3 reaches as far as the Wendland's 2h at 1.95: the same neighbours (1.2x the step
-    # measured, 1.8x per unit time: h/dp 1.3 also shortens the fixed dt)
-    quintic_h13: {n: 64, t_end: 15, overrides: {kernel: quintic_spline, h_over_dp: 1.3}}
   use:
     fig_7_1: cubic_noac
     fig_7_3: [tuned, q075, cubic_noac, q150]
@@ -279,7 +279,7 @@ kernels:   # thesis Ch. 7 on the forced box of Ch. 6 at 64^2 to t = 30 (thesis 3
     fig_7_9: [cubic_hdp13, hdp4]
     anticlump: [cubic_noac, cubic]
     tensile: [cubic_tensile, base64]
-    beyond: [base64, wendland_c4, wendland_c6, quintic, quintic_h13]
+    beyond: [base64, wendland_c4, wendland_c6]
   from_time: 10      # R_rho pools the snapshots of 10 <= t <= t_end
   pairs: 90000       # as Fig. 7.2
   bench: {n: 64, steps: 20, rounds: 5}

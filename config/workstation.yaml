@@ -13,7 +13,8 @@ forced:
     # the ladder of the main run (role sweep, in the resolution figure; the main run is 96^2), all to t = 60
     res48: {t_end: 60}
     res64: {role: sweep, n: 64, t_end: 60, sweeps: [resolution], label: "64²"}
-    res128: {t_end: 60, sweeps: [resolution, kernel]}        # and the Wendland row of the kernel sweep at 128^2
+    res128: {role: sweep, n: 128, t_end: 60, sweeps: [resolution, kernel],   # and the kernel sweep's Wendland row
+             label: "128²"}
     res192: {role: sweep, n: 192, t_end: 60, sweeps: [resolution], label: "192²"}
     # the literal reading of (6.1.10) (a quarter of the power), beside the main run and the 192^2 rung (width)
     main_literal: {role: sweep, n: 96, t_end: 60, label: "96², literal forcing",
@@ -21,11 +22,15 @@ forced:
     res192_literal: {role: sweep, n: 192, t_end: 60, label: "192², literal forcing",
                      overrides: {forcing_length: half_width}}
     # Table 6.1's kernel rows at 128^2 to t = 50 (the window 20-50): base64 keeps the other 64^2 sweeps
-    base64: {sweeps: [h_over_dp, viscosity, smoothing, smoothing_length]}
-    # the sound-speed sweep to t = 15 (the default profile: t = 10)
-    c10: {t_end: 15}
-    c20: {t_end: 15}
-    c40: {t_end: 15}
+    base64: {sweeps: [h_over_dp, viscosity, smoothing, smoothing_length, sound_speed]}
+    # the sphmix method beside the main run, and the periodic box at its resolution (the default: 64^2 and 80^2)
+    main_sphmix: {n: 96, t_end: 60}
+    periodic: {n: 96}
+    # the sound-speed sweep at 64^2 to t = 15, base64 its time-step pair (the default profile: 48^2 to t = 10)
+    res48: {sweeps: [resolution]}
+    c10: {n: 64, t_end: 15}
+    c20: {n: 64, t_end: 15}
+    c40: {n: 64, t_end: 15}
     cubic: {n: 128, t_end: 50}
     tuned: {n: 128, t_end: 50}
     cubic_nu3: {n: 128, t_end: 50}
@@ -41,14 +46,22 @@ kernels:
     cubic_noac: {n: 128}
     q075: {n: 128}   # to t = 15 as in the default profile (R_rho from t = 10)
     q150: {n: 128}
-    # the higher-order kernels to t = 30, so that they have nu_eff (the default profile: R_rho only, to t = 15)
+    # the higher-order kernels to t = 30, so that they have nu_eff (the default profile: R_rho only, to t = 15),
+    # and the quintic spline, which reaches 3h (2.4x a step); at h/dp 1.3 its 3h reaches as far as the Wendland's
+    # 2h at 1.95: the same neighbours (1.2x the step measured, 1.8x per unit time: h/dp 1.3 also shortens the dt)
     wendland_c4: {t_end: 30}
     wendland_c6: {t_end: 30}
-    quintic_h13: {t_end: 30}
+    quintic: {n: 64, t_end: 30, overrides: {kernel: quintic_spline}}
+    quintic_h13: {n: 64, t_end: 30, overrides: {kernel: quintic_spline, h_over_dp: 1.3}}
   use:
     fig_7_7: [cubic_noac, tuned, res128]
+    beyond: [base64, wendland_c4, wendland_c6, quintic, quintic_h13]
+
+decaying:
+  n: 48   # the ensemble at 48^2 (the default profile: 40^2)
 
 same_field:
   runs:
+    sphmix_n120: {t_end: 4}
     thesis_n300: {field: thesis, n: 300, t_end: 1, option: thesis}    # the thesis' method at its resolution
     sphmix_n300: {field: thesis, n: 300, t_end: 1, option: sphmix}

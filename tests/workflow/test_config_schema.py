@@ -286,8 +286,8 @@ def test_default_profile_is_loaded_without_configfile(snakemake_in):
         for nx in (20, 30, 50, 80):
             assert f"results/runs/validation/taylor_green/{variant}/nx{nx}.nc" in res.stdout
     # chapter 5: the thesis preset's ensemble and convergence runs, and the sphmix ensemble beside it
-    assert "results/runs/decaying/decaying_box/thesis/s11_hdp1.95_t30/n48.nc" in res.stdout
-    assert "results/runs/decaying/decaying_box/sphmix/s0_hdp1.95_t30/n48.nc" in res.stdout
+    assert "results/runs/decaying/decaying_box/thesis/s11_hdp1.95_t30/n40.nc" in res.stdout
+    assert "results/runs/decaying/decaying_box/sphmix/s0_hdp1.95_t30/n40.nc" in res.stdout
     assert "results/runs/decaying/decaying_box/sphmix/s0_hdp1.95_t10" not in res.stdout
 
 

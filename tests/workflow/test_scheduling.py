@@ -21,7 +21,8 @@ def test_longest_simulations_first_and_warm_up_before_them(snakemake_in):
     forced = {p.split("/")[-2]: v for p, (rule, v) in pr.items() if rule == "simulate_forced"}
     # 96^2 to t = 60 > 64^2 to t = 30 > 48^2 to t = 15; a quarter step costs four times the steps
     assert forced["main"] > forced["base64"] > forced["res48"] > 0
-    assert 3 * forced["c10"] == 4 * forced["base64"]   # 64^2, t = 10, dt_factor 100 against t = 30, 25
+    # 48^2, t = 10, dt_factor 100 against t = 15, 25 (priorities are whole seconds)
+    assert abs(3 * forced["c10"] - 8 * forced["res48"]) <= 8
     sims = {p: v for p, (rule, v) in pr.items() if rule.startswith("simulate") and rule != "simulate_scaling"}
     decaying = [v for p, (rule, v) in pr.items() if rule == "simulate_decaying"]
     mixer = [v for p, (rule, v) in pr.items() if rule == "simulate_mixer"]
