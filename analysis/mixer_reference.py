@@ -199,6 +199,16 @@ def run_positions(ds, t):
     return params, at(0), at(k)
 
 
+def fluid_lattice(params, spacing, angle, margin):
+    """A uniform `spacing`-mm lattice over the mixer's bounding box, cut to the fluid at least `margin` mm from every
+    wall at cam angle `angle` (rad): the points (N, 2)."""
+    geo = geometry_of(params)
+    width, radius = float(params["width"]), float(params["barrel_radius"])
+    X, Y = np.meshgrid(np.arange(0.5 * spacing, width, spacing), np.arange(0.5 * spacing, 2 * radius, spacing))
+    lattice = np.column_stack([X.ravel(), Y.ravel()])
+    return lattice[stokes.fluid_mask(lattice, angle, margin, **geo)]
+
+
 def periodic_points(params, t0s, h=2.0, n_angles=24, dt=0.5, grid=3.0, margin=2.0, keep=12):
     """The fixed points of the Stokes reference's period map from each t0 in `t0s` (after the spin-up: the steady
     rate), found by Newton from the smallest local residuals |P(x) - x| over a `grid`-mm lattice of seeds in the
@@ -210,9 +220,6 @@ def periodic_points(params, t0s, h=2.0, n_angles=24, dt=0.5, grid=3.0, margin=2.
     flow = stokes.twin_cam_flow(n_angles=n_angles, h=h, **geo)  # the same cached solves as reference_velocity
     omega = 2.0 * math.pi * float(params["rpm"]) / 60.0
     period = flow_period(params)
-    width, radius = float(params["width"]), float(params["barrel_radius"])
-    X, Y = np.meshgrid(np.arange(0.5 * grid, width, grid), np.arange(0.5 * grid, 2 * radius, grid))
-    lattice = np.column_stack([X.ravel(), Y.ravel()])
     rows, orbit, t_prev = [], None, None
     for t0 in sorted(float(t) for t in t0s):
         angle = omega * t0
@@ -227,7 +234,7 @@ def periodic_points(params, t0s, h=2.0, n_angles=24, dt=0.5, grid=3.0, margin=2.
         found, ok = (None, None) if orbit is None or not len(orbit) else search(
             stokes.advect(orbit, t_prev, t0, dt, velocity=flow))  # later phases first follow the orbits found
         if found is None or not ok.any():
-            found, ok = search(seed_minima(P, lattice[stokes.fluid_mask(lattice, angle, margin, **geo)], keep=keep))
+            found, ok = search(seed_minima(P, fluid_lattice(params, grid, angle, margin), keep=keep))
         orbit, t_prev = found["x"][ok], t0   # in the fluid and moving (search)
         for k in np.flatnonzero(ok):
             rows.append((float(t0), float(found["x"][k, 0]), float(found["x"][k, 1]), str(found["kind"][k]),
@@ -250,11 +257,8 @@ def poincare_section(params, t0, spacing=6.0, n_periods=100, margin=2.0, h=2.0, 
     geo = geometry_of(params)
     flow = stokes.twin_cam_flow(n_angles=n_angles, h=h, **geo)  # the same cached solves as reference_velocity
     period = flow_period(params)
-    width, radius = float(params["width"]), float(params["barrel_radius"])
-    X, Y = np.meshgrid(np.arange(0.5 * spacing, width, spacing), np.arange(0.5 * spacing, 2 * radius, spacing))
-    lattice = np.column_stack([X.ravel(), Y.ravel()])
     omega = 2.0 * math.pi * float(params["rpm"]) / 60.0
-    seeds = lattice[stokes.fluid_mask(lattice, omega * t0, margin, **geo)]
+    seeds = fluid_lattice(params, spacing, omega * t0, margin)
     n = len(seeds)
     x = np.concatenate([seeds, seeds + np.array([d0, 0.0])])
     P = period_map(flow, period, dt, t0=t0)   # the flow is periodic: one map serves every iterate

@@ -215,37 +215,15 @@ def still_rising(t, m, tail=0.25, ratio=0.1):
     return bool(end > ratio * max(mean, 1e-300))
 
 
-def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_length, map_time, counter_time,
-                  plateau_fraction, slope_window, ceiling_seed=2009, min_length_dp=1.5):
-    """Everything the chapter's figures and tables read from one run (see the module docstring)."""
-    params = run_params(ds)
-    fluid = ds["kind"].values == 0
-    st = ds["snapshot_time"].values
-    X = ds["x"].values[:, fluid]
-    Y = ds["y"].values[:, fluid]
-    x0, y0 = X[0], Y[0]
-    dp = float(ds.attrs["dp"])
-    h = float(ds.attrs["h"])
-    colours = colour_fields(x0, y0, params, colourings)
-    out = xr.Dataset(coords={"particle": np.arange(x0.size)})
-    for name, col in colours.items():
-        out[f"colour_{name}"] = ("particle", col)
-
-    # positions at the figure times (and the map / counter-rotating panel times) the run reached
-    want = sorted({float(t) for t in list(figure_times) + [map_time, counter_time] + list(ftle["times"])
-                   if t <= st[-1] + 1e-9})
-    have = [(t, snapshot_at(st, t)) for t in want]
-    have = [(t, i) for t, i in have if i is not None]
-    out = out.assign_coords(panel_time=[t for t, _ in have])
-    out["panel_x"] = (("panel_time", "particle"), np.array([X[i] for _, i in have]).reshape(len(have), -1))
-    out["panel_y"] = (("panel_time", "particle"), np.array([Y[i] for _, i in have]).reshape(len(have), -1))
-
-    # FTLE: forward from t0 over +T, backward from t0 over -T (3.4.5, 3.4.9), at t0 = 0 and the manifold times
+def _ftle_and_ridges(out, role, params, st, X, Y, dp, h, ftle):
+    """The FTLE fields, their ridges and the ridges' crossings (persistent ones marked on the main run) into out.
+    Returns (out, rows (t0, direction, sigma), the forward ridges at t0 = 0 (polylines), T, the fit radius)."""
+    # forward from t0 over +T, backward from t0 over -T (3.4.5, 3.4.9), at t0 = 0 and the manifold times
     T = float(ftle["horizon"])
     radius = float(ftle["radius"]) * h
     t0s = sorted({0.0, T, *map(float, ftle["times"])})
     rows, rx, ry, rid, rt0, rdir = [], [], [], [], [], []
-    cross, persists = [], []
+    cross, persists, lines_by = [], [], []   # lines_by: each row's ridge polylines
     variants = ridge_variants(ftle) if role == "main" else []
     tolerance = float((ftle.get("persistence") or {}).get("tolerance_dp", 3.0)) * dp
     key = 0
@@ -263,6 +241,7 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
             rows.append((t0, direction, sig))
             sigmas[direction] = sig
             lines[direction] = ridges_of(params, X[i0], Y[i0], sig, t0, dp, ftle)
+            lines_by.append(lines[direction])
             xs, ys, ids = _ragged(lines[direction], key)
             key += len(lines[direction])
             rx.append(xs)
@@ -283,6 +262,59 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
         out["ftle_x"] = (("ftle_case", "particle"), np.array([X[snapshot_at(st, r[0])] for r in rows]))
         out["ftle_y"] = (("ftle_case", "particle"), np.array([Y[snapshot_at(st, r[0])] for r in rows]))
     _store_ridges(out, (rx, ry, rid, rt0, rdir), cross, persists)
+    zero = next((lines_by[k] for k, r in enumerate(rows) if r[0] == 0.0 and r[1] == 1), [])
+    return out, rows, zero, T, radius
+
+
+def inner_radius_of(colourings, lines, params, sectors=36):
+    """The inner region's radius (Fig. 3.11: 'between the manifolds and the cam walls, approximated as a circular
+    area'): with inner_from 'ridges', from the forward-FTLE ridges (the stable manifolds) at t0 = 0: about each
+    cam centre, in each of `sectors` angular sectors, the distance to the nearest ridge point on that cam's side of
+    x = W/2; the median over the sectors of both cams, with its quartiles as the spread. The key inner_radius
+    where the run has no such ridges (too short for the FTLE horizon) or inner_from is 'key'."""
+    key = float(colourings["inner_radius"])
+    pts = np.concatenate(lines) if lines else np.zeros((0, 2))
+    if colourings.get("inner_from", "ridges") != "ridges" or not len(pts):
+        return {"inner_radius": key, "inner_source": "key", "inner_radius_key": key,
+                "inner_radius_q25": math.nan, "inner_radius_q75": math.nan, "inner_sectors": 0}
+    nearest = []
+    for k, (cx, cy) in enumerate(geometry.barrel_centres(params["width"], params["barrel_radius"])):
+        side = (pts[:, 0] < 0.5 * params["width"]) == (k == 0)
+        d = np.hypot(pts[side, 0] - cx, pts[side, 1] - cy)
+        sector = np.floor((np.arctan2(pts[side, 1] - cy, pts[side, 0] - cx) + math.pi) / (2 * math.pi) * sectors)
+        nearest += [d[sector == j].min() for j in range(sectors) if np.any(sector == j)]
+    q25, q50, q75 = np.quantile(nearest, [0.25, 0.5, 0.75])
+    return {"inner_radius": float(q50), "inner_source": "ridges", "inner_radius_key": key,
+            "inner_radius_q25": float(q25), "inner_radius_q75": float(q75), "inner_sectors": len(nearest)}
+
+
+def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_length, map_time, counter_time,
+                  plateau_fraction, slope_window, ceiling_seed=2009, min_length_dp=1.5):
+    """Everything the chapter's figures and tables read from one run (see the module docstring)."""
+    params = run_params(ds)
+    fluid = ds["kind"].values == 0
+    st = ds["snapshot_time"].values
+    X = ds["x"].values[:, fluid]
+    Y = ds["y"].values[:, fluid]
+    x0, y0 = X[0], Y[0]
+    dp = float(ds.attrs["dp"])
+    h = float(ds.attrs["h"])
+    out = xr.Dataset(coords={"particle": np.arange(x0.size)})
+
+    # positions at the figure times (and the map / counter-rotating panel times) the run reached
+    want = sorted({float(t) for t in list(figure_times) + [map_time, counter_time] + list(ftle["times"])
+                   if t <= st[-1] + 1e-9})
+    have = [(t, snapshot_at(st, t)) for t in want]
+    have = [(t, i) for t, i in have if i is not None]
+    out = out.assign_coords(panel_time=[t for t, _ in have])
+    out["panel_x"] = (("panel_time", "particle"), np.array([X[i] for _, i in have]).reshape(len(have), -1))
+    out["panel_y"] = (("panel_time", "particle"), np.array([Y[i] for _, i in have]).reshape(len(have), -1))
+
+    out, rows, zero_lines, T, radius = _ftle_and_ridges(out, role, params, st, X, Y, dp, h, ftle)
+    colourings = {**colourings, **inner_radius_of(colourings, zero_lines, params)}
+    colours = colour_fields(x0, y0, params, colourings)
+    for name, col in colours.items():
+        out[f"colour_{name}"] = ("particle", col)
 
     # the mean mixing measure against time for both colourings (Fig. 3.12) and the maps at map_time
     lengths = np.asarray(mixing_lengths, float)
@@ -324,7 +356,8 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
         "sound_speed": float(ds.attrs["sound_speed"]), "tip_speed": float(ds.attrs.get("tip_speed", math.nan)),
         "failure": str(ds.attrs.get("failure", "")),
         "figure_times": np.array([t for t in figure_times if snapshot_at(st, float(t)) is not None], float),
-        "inner_radius": float(colourings["inner_radius"]), "ridge_grid": float(ftle["grid"]),
+        **{k: colourings[k] for k in ("inner_radius", "inner_source", "inner_radius_key", "inner_radius_q25",
+                                      "inner_radius_q75", "inner_sectors")}, "ridge_grid": float(ftle["grid"]),
         "ridge_quantile": float(ftle["ridge_quantile"]),
         "ridge_smooth": float(ftle.get("smooth", 0.0)),
         "ftle_horizon": T, "ftle_radius": radius, "map_length": float(map_length), "map_time": float(map_time),

@@ -223,7 +223,9 @@ def verdict_table(runs):
         orders = window_orders(s, t_c, ok)
         row = {"run": r["name"], "role": r["role"], "n across": int(p["n_across"]), "μ (Pa s)": p["mu"],
                "c0 (tip speeds)": p["sound_speed"], "walls": p["boundary"], "method": p["method"],
-               "rotation": p["rotation"]}
+               "rotation": p["rotation"],
+               "inner radius (mm)": float(s.attrs.get("inner_radius", math.nan)),
+               "inner region from": s.attrs.get("inner_source", "key")}
         for c in MIXING_COLOURINGS:
             order, at = orders[c]
             same = "–" if r["role"] == "main" or not ref else ("same" if order == ref[c][0] else "differs")

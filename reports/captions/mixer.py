@@ -348,15 +348,26 @@ def _mirror_note(p):
             f"period), and the flow has no exact left/right symmetry.")
 
 
+def inner_region_text(s):
+    """Where a run's inner region comes from (analysis.twin_cam.inner_radius_of)."""
+    a = s.attrs
+    if a.get("inner_source", "key") == "ridges":
+        return (f"within {a['inner_radius']:.3g} mm of each cam centre, the median over {a['inner_sectors']} angular "
+                f"sectors (of both cams) of the distance to the nearest stable-manifold (forward-FTLE) ridge at "
+                f"t = 0, quartiles {a['inner_radius_q25']:.3g}–{a['inner_radius_q75']:.3g} mm; the key's {a['inner_radius_key']:g} mm "
+                "is the fallback of runs without that FTLE")
+    return f"within {a['inner_radius']:g} mm of each cam centre, the key inner_radius"
+
+
 def mixing_map_caption(runs):
     r, s = by_role(runs)["main"][0]
     if "mixing_map" not in s:
         return (f"Figs. 3.10-3.11: the run ends before t = {s.attrs['map_time']:g} s, so the M maps are not drawn. "
                 f"Thesis: {L['ch3_chambers_500']}.")
     means = {c: float(np.mean(s["mixing_map"].values[i])) for i, c in enumerate(tw.MIXING_COLOURINGS)}
-    return (f"Figs. 3.10-3.11: the chamber colouring (left/right) and the inner colouring (within "
-            f"{s.attrs['inner_radius']:g} mm of the cam centres; the thesis' inner region is 'approximated "
-            f"as a circular area' of unstated radius) at t = 0 and {s.attrs['map_time']:g} s, and the mixing measure M "
+    return (f"Figs. 3.10-3.11: the chamber colouring (left/right) and the inner colouring ({inner_region_text(s)}; "
+            f"the thesis' inner region lies 'between the manifolds and the cam walls', 'approximated as a circular "
+            f"area' of unstated radius) at t = 0 and {s.attrs['map_time']:g} s, and the mixing measure M "
             f"(3.4.10-3.4.13) at L = {s.attrs['map_length']:g} mm (thesis {L['ch3_map_length']}). Thesis: "
             f"{L['ch3_chambers_500']}; in the inner case only slow diffusion at the grey region's boundary. Ours: "
             f"mean M = {means['chambers']:.2f} (chambers), {means['inner']:.2f} (inner)"
@@ -437,7 +448,7 @@ def exchange_sentence(s):
             "the spin-up)" if a["inner_exchange_pairs"] else
             f"have no two snapshots one flow period ({a['flow_period']:.3g} s) apart, so no exchange per period")
     return (f" Exchange and residence (beyond the thesis), read at the {_snapshot_step(s):g} s snapshots: the inner "
-            f"regions (radius {a['inner_radius']:g} mm about each cam centre) {lose}; of the particles inside at "
+            f"regions ({inner_region_text(s)}) {lose}; of the particles inside at "
             f"t = 0, {100 * survival:.0f} % have never been seen outside by {a['t_end']:g} s, "
             + (f"half had left by {half:g} s" if np.isfinite(half) else "fewer than half have left")
             + f", and their mean residence time is {'at least ' if survival > 0 else ''}{a['inner_residence_s']:.0f} s.")
@@ -522,8 +533,16 @@ def verdict_caption(runs):
             f"slope of the headroom "
             f"used (M − M0)/(M_ceil − M0) over 0-{t_c:g} s, the window every run reaches, at the scales every run "
             f"resolves (L = {lengths} mm). Thesis: {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
-            f"{verdict}. A window this short tests the early slopes only; the plateau times need the "
-            f"main and long runs (the mixing table).")
+            f"{verdict}. Each run's inner region is its own ({inner_radii_text(table)}), so the inner order "
+            f"compares flows and regions together. A window this short tests the early slopes only; the plateau "
+            f"times need the main and long runs (the mixing table).")
+
+
+def inner_radii_text(table):
+    """The spread of the verdict runs' inner radii and where they come from."""
+    r = table["inner radius (mm)"]
+    return (f"radius {r.min():.3g}-{r.max():.3g} mm, from the "
+            + " and the ".join(sorted(set(table["inner region from"]))))
 
 
 def mixing_table_caption(runs):

@@ -148,3 +148,30 @@ def test_pair_spread_separates_a_random_walk_from_shear():
     assert out["shear"] == pytest.approx(0.5 * shear ** 2, rel=0.2)
     still = tw.pair_spread(st, x0 + shear * y0 * st[:, None], np.broadcast_to(y0, X.shape), sigma, 1.0, 1.0, 1.01)
     assert abs(still["D"]) < 1e-12 and still["shear"] == pytest.approx(0.5 * shear ** 2, rel=1e-9)
+
+
+def test_inner_radius_is_the_median_distance_to_the_nearest_stable_ridge():
+    p = resolve("twin_cam", geometry.PARAMS, {"boundary": "layers", "n_across": 60})
+    c = geometry.barrel_centres(p["width"], p["barrel_radius"])
+    a = np.linspace(0.0, 2.0 * math.pi, 400, endpoint=False)
+
+    def circle(k, r, part=slice(None)):
+        return np.column_stack([c[k, 0] + r * np.cos(a[part]), c[k, 1] + r * np.sin(a[part])])
+    # a ring of radius 22 mm about each cam, and an outer ring that is never the nearest, cut to its own barrel
+    lines = [circle(0, 22.0), circle(1, 22.0), circle(0, 30.0), circle(1, 30.0)]
+    lines = [ln[(ln[:, 0] < 60.0) == (k % 2 == 0)] for k, ln in enumerate(lines)]
+    spec = {"inner_radius": 20.0}
+    r = tw.inner_radius_of(spec, lines, p)
+    assert r["inner_source"] == "ridges" and r["inner_radius"] == pytest.approx(22.0, abs=1e-9)
+    assert r["inner_radius_q25"] == pytest.approx(22.0, abs=1e-9) and r["inner_sectors"] == 72
+    # half of each ring at 18 mm, half at 26: the median over the sectors lies between, the quartiles at the two
+    half = [circle(k, rr, part) for k in (0, 1) for rr, part in ((18.0, slice(0, 200)), (26.0, slice(200, 400)))]
+    half = [ln[(ln[:, 0] < 60.0) == (k < 2)] for k, ln in enumerate(half)]
+    r = tw.inner_radius_of(spec, half, p)
+    assert r["inner_radius_q25"] == pytest.approx(18.0, abs=1e-9)
+    assert r["inner_radius_q75"] == pytest.approx(26.0, abs=1e-9)
+    assert 18.0 <= r["inner_radius"] <= 26.0
+    # no ridges (a run shorter than the FTLE horizon) or inner_from key: the key, named as such
+    for lines_, spec_ in (([], spec), (lines, {**spec, "inner_from": "key"})):
+        r = tw.inner_radius_of(spec_, lines_, p)
+        assert r["inner_source"] == "key" and r["inner_radius"] == 20.0

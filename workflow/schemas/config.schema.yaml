@@ -1100,7 +1100,8 @@ properties:
           blob_centre: {description: "centre of the round blob (mm; Fig. 3.4's shape is a photograph, not given)", type: array, minItems: 2, maxItems: 2, items: {type: number}, default: [60.0, 42.0]}
           blob_radius: {description: "radius of the round blob (mm)", type: number, exclusiveMinimum: 0, default: 8.0}
           rectangle: {description: "the rectangular blob of Fig. 3.5 [x0, y0, x1, y1] (mm; not given)", type: array, minItems: 4, maxItems: 4, items: {type: number}, default: [53.0, 34.0, 67.0, 50.0]}
-          inner_radius: {description: "radius about each cam centre of the inner region of Fig. 3.11 (mm; 'approximated as a circular area', radius not given)", type: number, exclusiveMinimum: 0, default: 20.0}
+          inner_from: {description: "where the inner region's radius comes from: ridges (the median over angular sectors about the cam centres of the distance to the nearest forward-FTLE ridge at t = 0, the thesis' 'between the manifolds and the cam walls'; inner_radius where a run has no FTLE at t = 0) or key (inner_radius)", enum: [ridges, key], default: ridges}
+          inner_radius: {description: "radius about each cam centre of the inner region of Fig. 3.11 (mm; 'approximated as a circular area', radius not given): the fallback of inner_from ridges", type: number, exclusiveMinimum: 0, default: 20.0}
       mixing_lengths: {description: "L of the mixing measure (mm; thesis 0.8125 = W/150 to 15 = W/8)", type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}, default: [0.8125, 1.625, 3.25, 7.5, 15.0]}
       map_length: {description: "L of the M maps of Figs. 3.10-3.11 (mm; thesis 3.25)", type: number, exclusiveMinimum: 0, default: 3.25}
       map_time: {description: "time of the M maps and the 500 s panels (s)", type: number, minimum: 0, default: 500}
