@@ -236,3 +236,27 @@ def verdict_table(runs):
     out = pd.DataFrame(rows)
     out.attrs.update(window=t_c, lengths=list(map(float, lengths)))
     return out
+
+
+def settings_table(main):
+    """The main run's verdicts under the analysis settings they do not study (analysis.mixer_settings): per case,
+    each colouring's slope order in L of the headroom used at the scales it resolves, whether it is the nominal
+    order, and the headroom used at the end."""
+    if main is None or "settings_case" not in main:
+        return pd.DataFrame()
+    lengths = main["length"].values
+    rows, nominal = [], {}
+    for k, case in enumerate(str(c) for c in main["settings_case"].values):
+        ok = np.asarray(main["settings_resolved"].values[k], bool)
+        row = {"setting": case, "slope window (s)": f"0-{float(main['settings_window'].values[k]):g}",
+               "scales judged, L (mm)": ", ".join(f"{v:g}" for v in lengths[ok])}
+        for i, c in enumerate(MIXING_COLOURINGS):
+            order = slope_order(main["settings_slope"].values[k, i][ok])
+            nominal.setdefault(c, order)
+            row[f"{c}: slope order"] = ORDER_TEXT[order]
+            row[f"{c}: as nominal"] = "–" if k == 0 else ("same" if order == nominal[c] else "differs")
+            row[f"{c}: headroom used at the end"] = ", ".join(
+                f"{v:.2f}" for v in main["settings_used_end"].values[k, i][ok])
+        rows.append(row)
+    return pd.DataFrame(rows)
+

@@ -538,6 +538,29 @@ def verdict_caption(runs):
             f"times need the main and long runs (the mixing table).")
 
 
+def settings_caption(runs):
+    """The settings table: which analysis setting, moved on its own, changes a verdict of the main run."""
+    from reports.mixer_tables import settings_table
+
+    main = by_role(runs)["main"][0][1]
+    table = settings_table(main)
+    if not len(table):
+        return ""
+    flips = {c: [s for s, v in zip(table["setting"], table[f"{c}: as nominal"]) if v == "differs"]
+             for c in tw.MIXING_COLOURINGS}
+    nominal = table.iloc[0]
+    verdict = "; ".join(
+        f"{c} ({nominal[f'{c}: slope order']} at the nominal settings): "
+        + (f"changed by {', '.join(f)}" if f else "no setting changes it") for c, f in flips.items())
+    return (f"The main run's mixing verdicts under the analysis settings they do not study (beyond the thesis): "
+            f"the order in L of the slope of the headroom used, (M − M0)/(M_ceil − M0), with one setting moved at a "
+            f"time: the seed of the permutation that gives M_ceil, the smallest scale judged (min_length_dp "
+            f"spacings; nominal {main.attrs['min_length_dp']:g}), the inner region's radius (the quartiles of the "
+            f"ridge distances it is the median of, the key, 16 mm) and the slope window (nominal 0-"
+            f"{main.attrs['slope_window']:g} s). Thesis: {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
+            f"{verdict}.")
+
+
 def inner_radii_text(table):
     """The spread of the verdict runs' inner radii and where they come from."""
     r = table["inner radius (mm)"]

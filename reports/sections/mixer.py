@@ -52,7 +52,9 @@ def _mixer_section(p, index):
             fig("mixer_mixing_maps", mc.mixing_map_caption, "Chamber and inner colourings and M maps"),
             fig("mixer_mixing_curves", mc.curves_caption, "Mean M against time"),
             _table("mixer_mixing", tabs, rtabs, index, mc.mixing_table_caption(runs)),
-            _table("mixer_verdicts", tabs, rtabs, index, mc.verdict_caption(runs))) if b], id="mixer-mixing"),
+            _table("mixer_verdicts", tabs, rtabs, index, mc.verdict_caption(runs)),
+            _table("mixer_settings", tabs, rtabs, index, mc.settings_caption(runs)) if "mixer_settings" in tabs
+            else None) if b], id="mixer-mixing"),
         Section("Runs and cost per revolution", [b for b in (
             _table("mixer_table", tabs, rtabs, index, mc.table_caption(runs)),) if b], id="mixer-runs"),
     ]

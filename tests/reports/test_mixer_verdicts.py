@@ -42,3 +42,30 @@ def test_orders_are_read_over_the_common_window_at_the_common_scales():
     caption = mc.verdict_caption(runs)
     assert "chambers: the order differs from the main run's in layers" in caption
     assert "inner: every run gives the main run's order" in caption
+
+
+def test_settings_table_names_the_setting_that_changes_an_order():
+    from reports.mixer_tables import settings_table
+
+    cases = ["nominal", "ceiling seed 2010", "inner radius 16 mm (other)", "min_length_dp 2.5"]
+    slope = np.array([[[9.0, 1.0, 2.0, 3.0], [9.0, 3.0, 2.0, 1.0]],    # chambers rise, inner falls with L
+                      [[9.0, 1.1, 2.1, 3.1], [9.0, 3.1, 2.1, 1.1]],
+                      [[9.0, 1.0, 2.0, 3.0], [9.0, 1.0, 2.0, 3.0]],    # the smaller inner region: rises
+                      [[9.0, 1.0, 2.0, 3.0], [9.0, 3.0, 2.0, 1.0]]])
+    resolved = np.array([[False, True, True, True]] * 3 + [[False, False, True, True]])
+    main = xr.Dataset({"settings_slope": (("settings_case", "colouring", "length"), slope),
+                       "settings_used_end": (("settings_case", "colouring", "length"), np.full(slope.shape, 0.5)),
+                       "settings_resolved": (("settings_case", "length"), resolved),
+                       "settings_window": ("settings_case", np.full(4, 250.0))},
+                      coords={"settings_case": cases, "length": LENGTHS})
+    t = settings_table(main).set_index("setting")
+    assert t.loc["nominal", "chambers: slope order"] == "rises with L"
+    assert t.loc["nominal", "inner: slope order"] == "falls with L"
+    assert (t["chambers: as nominal"].iloc[1:] == "same").all()
+    assert t.loc["inner radius 16 mm (other)", "inner: as nominal"] == "differs"
+    assert t.loc["ceiling seed 2010", "inner: as nominal"] == "same"
+    assert t.loc["min_length_dp 2.5", "scales judged, L (mm)"] == "3.2, 7.5"
+    main.attrs.update(min_length_dp=1.5, slope_window=250.0)
+    text = mc.settings_caption([({"name": "co", "role": "main"}, main)])
+    assert "inner (falls with L at the nominal settings): changed by inner radius 16 mm (other)" in text
+    assert "chambers (rises with L at the nominal settings): no setting changes it" in text

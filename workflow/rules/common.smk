@@ -984,7 +984,7 @@ MIXER_FIGURE_NAMES = (["mixer_geometry", "mixer_blob", "mixer_rectangle", "mixer
                       if MIXER_ON else [])
 MIXER_FIGURES = {name: figure_file(name) for name in MIXER_FIGURE_NAMES}
 MIXER_TABLES = ({"mixer_table": table_files("mixer_table"), "mixer_mixing": table_files("mixer_mixing")}
-                | {"mixer_verdicts": table_files("mixer_verdicts")}
+                | {"mixer_verdicts": table_files("mixer_verdicts"), "mixer_settings": table_files("mixer_settings")}
                 | ({"mixer_transport": table_files("mixer_transport")} if MIXER_REFERENCE_ON else {})
                 if MIXER_ON else {})
 
