@@ -205,37 +205,53 @@ def window_orders(s, t_max, ok):
     return out
 
 
+def verdict_groups(runs):
+    """The run sets the verdict table compares, each over the window all its runs reach: every run but the
+    counter-rotating one (the shortest window), then, where it is longer, the runs beyond one flow period (all but
+    the transport runs)."""
+    runs = verdict_runs(runs)
+    groups = [runs]
+    longer = [(r, s) for r, s in runs if r["role"] != "transport"]
+    if longer and len(longer) > 1 and common_window(longer) > common_window(runs) + 1e-9:
+        groups.append(longer)
+    return groups
+
+
 def verdict_table(runs):
     """Chapter 3's verdicts against the settings they do not study: every run (μ, c0, walls, resolution, method),
-    the slope order of each colouring's headroom used over the window all runs reach, at the scales all resolve,
-    beside the thesis' orders and the main run's over the same window. The counter-rotating run is left out: its
-    flow is another one (Fig. 3.9), not a setting."""
+    the slope order of each colouring's headroom used over the window all runs of its group reach (verdict_groups),
+    at the scales all resolve, beside the thesis' orders and the main run's over the same window. The
+    counter-rotating run is left out: its flow is another one (Fig. 3.9), not a setting."""
     runs = verdict_runs(runs)
     if not runs or any("headroom_used" not in s for _, s in runs):
         return pd.DataFrame()
-    t_c, ok = common_window(runs), common_lengths(runs)
-    lengths = next(iter(runs))[1]["length"].values[ok]
-    main = next((s for r, s in runs if r["role"] == "main"), None)
-    ref = window_orders(main, t_c, ok) if main is not None else {}
-    rows = []
-    for r, s in runs:
-        p = yaml.safe_load(s.attrs["scene_config"])
-        orders = window_orders(s, t_c, ok)
-        row = {"run": r["name"], "role": r["role"], "n across": int(p["n_across"]), "μ (Pa s)": p["mu"],
-               "c0 (tip speeds)": p["sound_speed"], "walls": p["boundary"], "method": p["method"],
-               "rotation": p["rotation"],
-               "inner radius (mm)": float(s.attrs.get("inner_radius", math.nan)),
-               "inner region from": s.attrs.get("inner_source", "key")}
-        for c in MIXING_COLOURINGS:
-            order, at = orders[c]
-            same = "–" if r["role"] == "main" or not ref else ("same" if order == ref[c][0] else "differs")
-            row[f"{c}: slope order 0-{t_c:g} s"] = ORDER_TEXT[order]
-            row[f"{c}: as the main run"] = same
-            row[f"{c}: headroom used at {t_c:g} s"] = ", ".join(f"{v:.2f}" for v in at)
-        rows.append(row)
+    rows, windows = [], []
+    for group in verdict_groups(runs):
+        t_c, ok = common_window(group), common_lengths(group)
+        windows.append((t_c, list(map(float, group[0][1]["length"].values[ok]))))
+        main = next((s for r, s in group if r["role"] == "main"), None)
+        ref = window_orders(main, t_c, ok) if main is not None else {}
+        for r, s in group:
+            rows.append(_verdict_row(r, s, t_c, ok, ref))
     out = pd.DataFrame(rows)
-    out.attrs.update(window=t_c, lengths=list(map(float, lengths)))
+    out.attrs.update(window=windows[0][0], lengths=windows[0][1], windows=windows)
     return out
+
+
+def _verdict_row(r, s, t_c, ok, ref):
+    """One run's row of the verdict table over 0-t_c at the scales ok, against the main run's orders ref."""
+    p = yaml.safe_load(s.attrs["scene_config"])
+    row = {"run": r["name"], "window (s)": f"0-{t_c:g}", "role": r["role"], "n across": int(p["n_across"]),
+           "μ (Pa s)": p["mu"], "c0 (tip speeds)": p["sound_speed"], "walls": p["boundary"],
+           "method": p["method"], "rotation": p["rotation"],
+           "inner radius (mm)": float(s.attrs.get("inner_radius", math.nan)),
+           "inner region from": s.attrs.get("inner_source", "key")}
+    for c, (order, at) in window_orders(s, t_c, ok).items():
+        row[f"{c}: slope order"] = ORDER_TEXT[order]
+        row[f"{c}: as the main run"] = ("–" if r["role"] == "main" or not ref else
+                                        ("same" if order == ref[c][0] else "differs"))
+        row[f"{c}: headroom used at the window's end"] = ", ".join(f"{v:.2f}" for v in at)
+    return row
 
 
 def settings_table(main):

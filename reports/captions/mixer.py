@@ -515,27 +515,31 @@ def table_caption(runs):
 
 
 def verdict_caption(runs):
-    """The verdict table: the window and scales every run shares, and which settings change an order."""
-    from reports.mixer_tables import common_lengths, common_window, verdict_runs, verdict_table
+    """The verdict table: the windows and scales each group of runs shares, and which settings change an order."""
+    from reports.mixer_tables import verdict_table
 
     table = verdict_table(runs)
     if not len(table):
         return ""
-    runs = verdict_runs(runs)
-    t_c, ok = common_window(runs), common_lengths(runs)
-    lengths = ", ".join(f"{v:g}" for v in runs[0][1]["length"].values[ok])
-    flips = {c: [r for r, v in zip(table["run"], table[f"{c}: as the main run"]) if v == "differs"]
-             for c in tw.MIXING_COLOURINGS}
-    verdict = "; ".join(f"{c}: " + (f"the order differs from the main run's in {', '.join(f)}" if f else
-                                   "every run gives the main run's order") for c, f in flips.items())
+    parts = []
+    for t_c, lengths in table.attrs["windows"]:
+        g = table[table["window (s)"] == f"0-{t_c:g}"]
+        flips = {c: [r for r, v in zip(g["run"], g[f"{c}: as the main run"]) if v == "differs"]
+                 for c in tw.MIXING_COLOURINGS}
+        main = g[g["role"] == "main"]
+        orders = (" (main run: " + ", ".join(f"{c} {main.iloc[0][f'{c}: slope order']}" for c in flips) + ")"
+                  if len(main) else "")
+        parts.append(f"over 0-{t_c:g} s ({len(g)} runs, L = {', '.join(f'{v:g}' for v in lengths)} mm){orders}: "
+                     + "; ".join(f"{c} " + (f"differs from the main run's in {', '.join(f)}" if f else
+                                            "as the main run's in every run") for c, f in flips.items()))
     return (f"Chapter 3's mixing verdicts against the settings they do not study (beyond the thesis): every run "
             f"but the counter-rotating one (resolution, μ, sound speed, wall type, method), the order in L of the "
-            f"slope of the headroom "
-            f"used (M − M0)/(M_ceil − M0) over 0-{t_c:g} s, the window every run reaches, at the scales every run "
-            f"resolves (L = {lengths} mm). Thesis: {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
-            f"{verdict}. Each run's inner region is its own ({inner_radii_text(table)}), so the inner order "
-            f"compares flows and regions together. A window this short tests the early slopes only; the plateau "
-            f"times need the main and long runs (the mixing table).")
+            f"slope of the headroom used (M − M0)/(M_ceil − M0) over the window every run of the group reaches (all "
+            f"runs; then the runs beyond one flow period), at the scales all of them resolve. Thesis: "
+            f"{L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours, " + "; ".join(parts)
+            + f". Each run's inner region is its own ({inner_radii_text(table)}), so the inner order compares flows "
+            f"and regions together. These windows test the early slopes only; the plateau times need the main and "
+            f"long runs (the mixing table).")
 
 
 def settings_caption(runs):

@@ -32,16 +32,17 @@ def test_orders_are_read_over_the_common_window_at_the_common_scales():
     t = verdict_table(runs).set_index("run")
     assert list(t.index) == ["co", "mu05", "layers"]
     assert t.attrs["window"] == 40.0 and t.attrs["lengths"] == [3.2, 7.5]
-    col = "chambers: slope order 0-40 s"
+    col = "chambers: slope order"
+    assert (t["window (s)"] == "0-40").all()   # the transport run is as short as the rest: one window
     assert t.loc["co", col] == "rises with L" and t.loc["mu05", col] == "rises with L"
     assert t.loc["layers", col] == "falls with L"
     assert t.loc["mu05", "chambers: as the main run"] == "same"
     assert t.loc["layers", "chambers: as the main run"] == "differs"
     assert t.loc["layers", "inner: as the main run"] == "same"   # both fall over 3.2 -> 7.5
-    assert t.loc["co", "chambers: headroom used at 40 s"] == "80.00, 120.00"
+    assert t.loc["co", "chambers: headroom used at the window's end"] == "80.00, 120.00"
     caption = mc.verdict_caption(runs)
-    assert "chambers: the order differs from the main run's in layers" in caption
-    assert "inner: every run gives the main run's order" in caption
+    assert "chambers differs from the main run's in layers" in caption
+    assert "inner as the main run's in every run" in caption
 
 
 def test_settings_table_names_the_setting_that_changes_an_order():
@@ -69,3 +70,21 @@ def test_settings_table_names_the_setting_that_changes_an_order():
     text = mc.settings_caption([({"name": "co", "role": "main"}, main)])
     assert "inner (falls with L at the nominal settings): changed by inner radius 16 mm (other)" in text
     assert "chambers (rises with L at the nominal settings): no setting changes it" in text
+
+
+def test_a_longer_window_over_the_runs_beyond_one_period():
+    res = np.array([False, True, True, True])
+    main = _summary(400, [9.0, 1.0, 2.0, 3.0], [9.0, 3.0, 2.0, 1.0], res)
+    mu05 = _summary(160, [0.0, 1.0, 2.0, 3.0], [0.0, 1.0, 2.0, 3.0], res, mu=0.05)   # inner rises: differs
+    c60 = _summary(40, [0.0, 1.0, 2.0, 3.0], [0.0, 3.0, 2.0, 1.0], res, c0=60.0)
+    runs = [({"name": "co", "role": "main"}, main), ({"name": "mu05", "role": "viscosity"}, mu05),
+            ({"name": "c60", "role": "transport"}, c60)]
+    t = verdict_table(runs)
+    assert [w for w, _ in t.attrs["windows"]] == [40.0, 160.0]
+    long_ = t[t["window (s)"] == "0-160"].set_index("run")
+    assert list(long_.index) == ["co", "mu05"]
+    assert long_.loc["mu05", "inner: as the main run"] == "differs"
+    assert long_.loc["mu05", "chambers: as the main run"] == "same"
+    text = mc.verdict_caption(runs)
+    assert "over 0-160 s (2 runs" in text and "inner differs from the main run's in mu05" in text
+
