@@ -262,6 +262,8 @@ def _ftle_and_ridges(out, role, params, st, X, Y, dp, h, ftle):
         out["ftle_x"] = (("ftle_case", "particle"), np.array([X[snapshot_at(st, r[0])] for r in rows]))
         out["ftle_y"] = (("ftle_case", "particle"), np.array([Y[snapshot_at(st, r[0])] for r in rows]))
     _store_ridges(out, (rx, ry, rid, rt0, rdir), cross, persists)
+    out.attrs.update({"persistence_tolerance": tolerance, "persistence_variants": "; ".join(
+        f"{k} {v[k]:g}" for v in variants for k in ("ridge_quantile", "smooth", "grid") if v[k] != ftle.get(k))})
     zero = next((lines_by[k] for k, r in enumerate(rows) if r[0] == 0.0 and r[1] == 1), [])
     return out, rows, zero, T, radius
 
@@ -363,9 +365,6 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
         "ftle_horizon": T, "ftle_radius": radius, "map_length": float(map_length), "map_time": float(map_time),
         "counter_time": float(counter_time), "plateau_fraction": float(plateau_fraction),
         "ceiling_seed": int(ceiling_seed), "min_length_dp": float(min_length_dp),
-        "persistence_variants": "; ".join(f"{k} {v[k]:g}" for v in variants
-                                          for k in ("ridge_quantile", "smooth", "grid") if v[k] != ftle.get(k)),
-        "persistence_tolerance": tolerance,
     })
     return out
 
