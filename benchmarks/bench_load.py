@@ -134,7 +134,7 @@ def main(argv=None):
                     used = {c: [] for c in configs}
                     for _ in range(args.repeats):  # interleaved rounds: every configuration once per round
                         for c in configs:
-                            ns, ran_on = ns_per_particle_step(nx, *c[:3], work, layer=c[3])
+                            ns, ran_on = ns_per_particle_step(nx, c[0], c[1], work, chunksize=c[2], layer=c[3])
                             runs[c].append(ns)
                             used[c].append(ran_on)
                     for (threads, spin, cs, layer), r in runs.items():
