@@ -32,6 +32,17 @@ elif _jit != "serial" and _in_serial_folder:
     # inherited from a serial-mode process (a workflow that imported us for another job): parallel code goes to
     # the folder above, never among the serial machine code
     _os.environ["NUMBA_CACHE_DIR"] = _os.path.dirname(_os.path.normpath(_os.environ["NUMBA_CACHE_DIR"]))
+# numba's parallel loops run on Intel TBB's work-stealing scheduler when its library is installed (the extra `tbb`):
+# beside a process that holds a core, a 2-thread run at 50^2 took 1.05x the 1-thread time on TBB against 2.39x on
+# OpenMP, whose even split waits at every loop's end for the thread that shares the busy core; 13 % faster at 300^2
+# on a quiet machine (benchmarks/README.md). The same bits on either layer. The library sits in the venv's lib/,
+# which the loader does not search: loaded here by path, so numba's default choice (TBB first, then OpenMP) finds
+# it. No environment variable is set, so child processes that do not import us choose as before. A layer the user
+# names in NUMBA_THREADING_LAYER other than tbb is left alone.
+from .threading_layer import load_tbb as _load_tbb  # noqa: E402
+
+if _os.environ.get("NUMBA_THREADING_LAYER", "default") in ("default", "tbb", "safe", "threadsafe", "forksafe"):
+    _load_tbb()
 if "numba" in _sys.modules:  # imported before us: its config has read the environment already
     from numba.core import config as _config
 

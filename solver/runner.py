@@ -41,6 +41,7 @@ from .jit import JIT_MODE
 from .output import (check_writable, config_yaml, git_commit, remove_stale_temporaries, solver_hash,
                      write_npz_atomic, write_run_file)
 from .spool import SUFFIX as SPOOL_SUFFIX, Spool, SpoolMismatch
+from .threading_layer import layer_in_use
 
 TIME_EPS = 1e-12
 # attributes that describe this process's run (clock, traffic), not the result: they differ between a resumed
@@ -272,7 +273,7 @@ class Runner:
             "git_commit": git_commit(), "solver_hash": self.solver_hash, "n_fluid": s.n_fluid,
             "n_boundary": s.n_boundary, "n_steps": s.n_steps,
             "wall_time_s": wall_time, "loop_time_s": self.loop_time, "threads": numba.get_num_threads(),
-            "jit": JIT_MODE,
+            "jit": JIT_MODE, "threading_layer": layer_in_use(),
             "seed": s.params["seed"], "nu": s.setup.nu, "dp": s.dp, "h": s.h,
             "rho_ref": s.rho_fluid, "velocity_scale": s.U, "sound_speed": s.c_fluid,
             "domain_xmin": s.xlo, "domain_xmax": s.xhi, "domain_ymin": s.ylo, "domain_ymax": s.yhi,
