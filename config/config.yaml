@@ -1,5 +1,5 @@
-# Default profile: every study at laptop scale (validation, scaling, chapter 5: about 20 minutes with
-# `snakemake --cores 2` on 2 cores). Keys and defaults: workflow/schemas/config.schema.yaml; solver keys: docs/interfaces.md.
+# Default profile: every study at laptop scale (68 minutes with `snakemake --cores 2` on 2 cores from a fresh clone,
+# README's timings; budget 75). Keys and defaults: workflow/schemas/config.schema.yaml; solver keys: docs/interfaces.md.
 # A --configfile replaces this file rather than merging with it (see Snakefile).
 profile: default
 threads_per_run: 1

@@ -514,64 +514,6 @@ def table_caption(runs):
             f"|energy_residual| over the larger of the walls' booked work and the kinetic energy.")
 
 
-def verdict_caption(runs):
-    """The verdict table: the windows and scales each group of runs shares, and which settings change an order."""
-    from reports.mixer_tables import verdict_table
-
-    table = verdict_table(runs)
-    if not len(table):
-        return ""
-    parts = []
-    for t_c, lengths in table.attrs["windows"]:
-        g = table[table["window (s)"] == f"0-{t_c:g}"]
-        flips = {c: [r for r, v in zip(g["run"], g[f"{c}: as the main run"]) if v == "differs"]
-                 for c in tw.MIXING_COLOURINGS}
-        main = g[g["role"] == "main"]
-        orders = (" (main run: " + ", ".join(f"{c} {main.iloc[0][f'{c}: slope order']}" for c in flips) + ")"
-                  if len(main) else "")
-        parts.append(f"over 0-{t_c:g} s ({len(g)} runs, L = {', '.join(f'{v:g}' for v in lengths)} mm){orders}: "
-                     + "; ".join(f"{c} " + (f"differs from the main run's in {', '.join(f)}" if f else
-                                            "as the main run's in every run") for c, f in flips.items()))
-    return (f"Chapter 3's mixing verdicts against the settings they do not study (beyond the thesis): every run "
-            f"but the counter-rotating one (resolution, μ, sound speed, wall type, method), the order in L of the "
-            f"slope of the headroom used (M − M0)/(M_ceil − M0) over the window every run of the group reaches (all "
-            f"runs; then the runs beyond one flow period), at the scales all of them resolve. Thesis: "
-            f"{L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours, " + "; ".join(parts)
-            + f". Each run's inner region is its own ({inner_radii_text(table)}), so the inner order compares flows "
-            f"and regions together. These windows test the early slopes only; the plateau times need the main and "
-            f"long runs (the mixing table).")
-
-
-def settings_caption(runs):
-    """The settings table: which analysis setting, moved on its own, changes a verdict of the main run."""
-    from reports.mixer_tables import settings_table
-
-    main = by_role(runs)["main"][0][1]
-    table = settings_table(main)
-    if not len(table):
-        return ""
-    flips = {c: [s for s, v in zip(table["setting"], table[f"{c}: as nominal"]) if v == "differs"]
-             for c in tw.MIXING_COLOURINGS}
-    nominal = table.iloc[0]
-    verdict = "; ".join(
-        f"{c} ({nominal[f'{c}: slope order']} at the nominal settings): "
-        + (f"changed by {', '.join(f)}" if f else "no setting changes it") for c, f in flips.items())
-    return (f"The main run's mixing verdicts under the analysis settings they do not study (beyond the thesis): "
-            f"the order in L of the slope of the headroom used, (M − M0)/(M_ceil − M0), with one setting moved at a "
-            f"time: the seed of the permutation that gives M_ceil, the smallest scale judged (min_length_dp "
-            f"spacings; nominal {main.attrs['min_length_dp']:g}), the inner region's radius (the quartiles of the "
-            f"ridge distances it is the median of, the key, 16 mm) and the slope window (nominal 0-"
-            f"{main.attrs['slope_window']:g} s). Thesis: {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
-            f"{verdict}.")
-
-
-def inner_radii_text(table):
-    """The spread of the verdict runs' inner radii and where they come from."""
-    r = table["inner radius (mm)"]
-    return (f"radius {r.min():.3g}-{r.max():.3g} mm, from the "
-            + " and the ".join(sorted(set(table["inner region from"]))))
-
-
 def mixing_table_caption(runs):
     return ("Mean mixing measure per length scale: the value at the end of the run, the plateau time (the first "
             "time the curve has made its plateau fraction of the rise to its maximum; 'not reached' while it "

@@ -9,7 +9,7 @@ from .common import _figure, _open_nc, _table, _table_csv
 
 def _mixer_section(p, index):
     """Chapter 3: the twin-cam mixer's figures in thesis order and its two tables."""
-    from ..captions import mixer as mc
+    from ..captions import mixer as mc, mixer_verdicts as mv
 
     m = p.get("mixer") or {}
     runs = [(r, _open_nc(s)) for r, s in zip(m.get("runs") or [], m.get("summaries") or [])]
@@ -52,8 +52,8 @@ def _mixer_section(p, index):
             fig("mixer_mixing_maps", mc.mixing_map_caption, "Chamber and inner colourings and M maps"),
             fig("mixer_mixing_curves", mc.curves_caption, "Mean M against time"),
             _table("mixer_mixing", tabs, rtabs, index, mc.mixing_table_caption(runs)),
-            _table("mixer_verdicts", tabs, rtabs, index, mc.verdict_caption(runs)),
-            _table("mixer_settings", tabs, rtabs, index, mc.settings_caption(runs)) if "mixer_settings" in tabs
+            _table("mixer_verdicts", tabs, rtabs, index, mv.verdict_caption(runs)),
+            _table("mixer_settings", tabs, rtabs, index, mv.settings_caption(runs)) if "mixer_settings" in tabs
             else None) if b], id="mixer-mixing"),
         Section("Runs and cost per revolution", [b for b in (
             _table("mixer_table", tabs, rtabs, index, mc.table_caption(runs)),) if b], id="mixer-runs"),

@@ -4,7 +4,7 @@ import numpy as np
 import xarray as xr
 import yaml
 
-from reports.captions import mixer as mc
+from reports.captions import mixer_verdicts as mc
 from reports.mixer_tables import verdict_table
 
 LENGTHS = np.array([0.8, 1.6, 3.2, 7.5])
