@@ -306,11 +306,15 @@ mixer:   # thesis Ch. 3, the twin-cam mixer (scene twin_cam, mm and s): 160 acro
     # the sound-speed ladder: how far c0 must rise before doubling it moves particles < 2 % of their displacement
     mu005_c120: {role: transport, n_across: 80, t_end: 40, overrides: {sound_speed: 120}}
     mu005_c240: {role: transport, n_across: 80, t_end: 40, overrides: {sound_speed: 240}}
+    # the same ladder with fixed-layer walls, whose force does not scale with c0^2 as the boundary force's beta does
+    mu005_layers_c60: {role: transport, n_across: 80, t_end: 40, overrides: {boundary: layers, sound_speed: 60}}
+    mu005_layers_c120: {role: transport, n_across: 80, t_end: 40, overrides: {boundary: layers, sound_speed: 120}}
     mu005_layers: {role: transport, n_across: 80, t_end: 40, overrides: {boundary: layers}}
   reference:   # the quasi-static Stokes flow (analysis.stokes) beside the SPH transport, particle by particle
     enabled: true
-    runs: [mu005, mu005_c60, mu005_c120, mu005_c240, mu05, mu05_c190, mu005_layers]
+    runs: [mu005, mu005_c60, mu005_c120, mu005_c240, mu05, mu05_c190, mu005_layers, mu005_layers_c60,
+           mu005_layers_c120]
     pairs: [[mu005_c60, mu005], [mu005_c120, mu005_c60], [mu005_c240, mu005_c120], [mu05_c190, mu05], [mu05, mu005],
-            [mu005_layers, mu005]]
+            [mu005_layers, mu005], [mu005_layers_c60, mu005_layers], [mu005_layers_c120, mu005_layers_c60]]
   snapshot_every: 10
   map_time: 400      # Figs. 3.10-3.11's M maps at 400 s (thesis 500 s): the main run ends there

@@ -371,8 +371,12 @@ def mixing_map_caption(runs):
             f"(3.4.10-3.4.13) at L = {s.attrs['map_length']:g} mm (thesis {L['ch3_map_length']}). Thesis: "
             f"{L['ch3_chambers_500']}; in the inner case only slow diffusion at the grey region's boundary. Ours: "
             f"mean M = {means['chambers']:.2f} (chambers), {means['inner']:.2f} (inner)"
-            + (": the inner region mixes more slowly, but it is not left unmixed (not reproduced; the region's radius "
-               "is our choice and sets how much of the swept fluid it holds)." if means["inner"] > 0.5 else "."))
+            + (": the inner region mixes more slowly, but it is not left unmixed (not reproduced; "
+               + ("the region is bounded by the stable manifolds' ridges, so it is not a choice of ours: the "
+                  "manifolds do not isolate it as the thesis found; the settings table gives the verdict at other "
+                  "radii)." if s.attrs.get("inner_source") == "ridges" else
+                  "the region's radius is our choice and sets how much of the swept fluid it holds).")
+               if means["inner"] > 0.5 else "."))
 
 
 def curves_caption(runs):
@@ -543,7 +547,10 @@ def transport_caption(table):
         if len(g) > 1:
             g = g.sort_values("c0 (tip speeds)")
             trends.append(f"at μ = {mu:g} Pa s ({walls} walls) with c0: " + ", ".join(
-                f"{v:.1f} % at {c:g}" for c, v in zip(g["c0 (tip speeds)"], g[col])))
+                f"{v:.1f} % at {c:g}" for c, v in zip(g["c0 (tip speeds)"], g[col]))
+                + (" — SPH moves away from Stokes as c0 rises (the boundary-force walls' repulsion, β = "
+                   "boundary_beta c0²/y in (2.6.4), grows as c0²; the fixed-layer walls' ladder tells whether that "
+                   "is the cause)" if walls == "force" and len(g) > 2 and np.all(np.diff(g[col]) > 0) else ""))
     return ("Transport particle by particle against our Stokes reference (the experiment's creeping flow: "
             "Re = ρωr²/μ ≈ 1e-3 at 50 Pa s). Every run starts from the same lattice as the reference's tracers; "
             "after one flow period (a third of a turn) the RMS distance between each particle's SPH and Stokes "
