@@ -44,10 +44,11 @@ from .spool import SUFFIX as SPOOL_SUFFIX, Spool, SpoolMismatch
 from .threading_layer import layer_in_use
 
 TIME_EPS = 1e-12
-# attributes that describe this process's run (clock, traffic), not the result: they differ between a resumed
-# and an uninterrupted run, or between rank counts
+# attributes that describe this process's run (clock, traffic, threading layer), not the result: they differ
+# between a resumed and an uninterrupted run, or between rank counts (a process that ran no parallel loop records
+# the layer it asked for)
 PROCESS_ATTRS = ("wall_time_s", "loop_time_s", "step_time_median_s", "ghost_time_s", "ghost_fraction",
-                 "comm_bytes_per_rank_per_step", "comm_messages_per_rank_per_step")
+                 "comm_bytes_per_rank_per_step", "comm_messages_per_rank_per_step", "threading_layer")
 
 
 def snapshot_schedule(params):

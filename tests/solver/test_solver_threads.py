@@ -24,7 +24,8 @@ def _probe(**env):
 
 
 def test_short_spin_by_default_and_the_users_value_wins():
-    spin, layer = _probe()
+    # the spin setting is libgomp's: on the OpenMP layer (TBB is the default where installed) it is the one in use
+    spin, layer = _probe(NUMBA_THREADING_LAYER="omp")
     assert spin == "10000"
-    assert layer == "omp"  # the spin setting is libgomp's: the layer it applies to is the one in use
-    assert _probe(GOMP_SPINCOUNT="300000")[0] == "300000"
+    assert layer == "omp"
+    assert _probe(NUMBA_THREADING_LAYER="omp", GOMP_SPINCOUNT="300000")[0] == "300000"
