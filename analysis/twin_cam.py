@@ -200,6 +200,10 @@ def pair_spread(st, X, Y, sigma, dp, quantile=0.1, reach=1.5, t_max=None):
             "fit_time": float(t[fit][-1])}
 
 
+# windows over which the plateau times are also read (s): the default run, the thesis' plateau, the thesis' run
+PLATEAU_WINDOWS = (400.0, 1000.0, 2000.0, 5000.0)
+
+
 def still_rising(t, m, tail=0.25, ratio=0.1):
     """Whether the curve m(t) still rises at the end: its least-squares slope over the last `tail` of the run is
     above `ratio` times its mean slope over the whole run."""
@@ -213,6 +217,29 @@ def still_rising(t, m, tail=0.25, ratio=0.1):
     end = np.polyfit(t[sel], m[sel], 1)[0]
     mean = (m[-1] - m[0]) / (t[-1] - t[0])
     return bool(end > ratio * max(mean, 1e-300))
+
+
+def curve_plateau(t, m, fraction):
+    """The first time the curve m(t) has made `fraction` of its rise from t = 0 to its maximum; NaN while it still
+    rises at the end (its slope over the last quarter above 10 % of its mean slope: it has not plateaued)."""
+    return np.nan if still_rising(t, m) else plateau_time(t, m, fraction, reference="max", from_start=True)
+
+
+def _plateaus(out, st, curves, fraction):
+    """plateau_time (colouring, length) over the whole run, and plateau_window_time (colouring, plateau_window,
+    length) over each window 0-W of PLATEAU_WINDOWS the run reaches, and its own end: a curve that rises slowly
+    for long plateaus later the longer it is watched, so the thesis' plateau (over 5000 s) is compared at its
+    window (issue 26: the early plateaus' diagnosis)."""
+    n_c, _, n_l = curves.shape
+    out["plateau_time"] = (("colouring", "length"), np.array(
+        [[curve_plateau(st, curves[a, :, j], fraction) for j in range(n_l)] for a in range(n_c)]))
+    windows = sorted({float(w) for w in PLATEAU_WINDOWS if w < st[-1] - 1e-9} | {float(st[-1])})
+    cut = [st <= w + 1e-9 for w in windows]
+    out = out.assign_coords(plateau_window=windows)
+    out["plateau_window_time"] = (("colouring", "plateau_window", "length"), np.array(
+        [[[curve_plateau(st[k], curves[a, k, j], fraction) if k.sum() >= 4 else np.nan for j in range(n_l)]
+          for k in cut] for a in range(n_c)]))
+    return out
 
 
 def _ftle_and_ridges(out, role, params, st, X, Y, dp, h, ftle):
@@ -330,12 +357,7 @@ def mixer_summary(ds, role, figure_times, ftle, colourings, mixing_lengths, map_
         out["mixing_map"] = (("colouring", "particle"),
                              np.array([mixing_measure(X[im], Y[im], colours[c], map_length)
                                        for c in MIXING_COLOURINGS]))
-    # plateau: the first time a curve has made `plateau_fraction` of its rise from t = 0 to its maximum; a curve
-    # still rising at the end (its slope over the last quarter above 10 % of its mean slope) has not plateaued
-    out["plateau_time"] = (("colouring", "length"), np.array(
-        [[plateau_time(st, curves[a, :, j], plateau_fraction, reference="max", from_start=True)
-          if not still_rising(st, curves[a, :, j]) else np.nan for j in range(lengths.size)]
-         for a in range(len(MIXING_COLOURINGS))]))
+    out = _plateaus(out, st, curves, plateau_fraction)
     t_slope = min(float(st[-1]), float(slope_window))
     out["initial_slope"] = (("colouring", "length"),
                             np.array([[initial_slope(st, curves[a, :, j], t_slope)
@@ -436,7 +458,9 @@ def _judged_curves(out, both, st, x0, y0, colours, lengths, dp, t_slope, seed, m
                              np.array([[initial_slope(st, used[a, :, j], t_slope) if ok[j] and np.isfinite(
                                  used[a, :, j]).all() else np.nan for j in range(lengths.size)]
                                        for a in range(len(MIXING_COLOURINGS))]))
-    out["plateau_time"] = out["plateau_time"].where(xr.DataArray(ok, dims="length"))
+    judged = xr.DataArray(ok, dims="length")
+    out["plateau_time"] = out["plateau_time"].where(judged)
+    out["plateau_window_time"] = out["plateau_window_time"].where(judged)
     return out
 
 

@@ -119,6 +119,7 @@ def mixing_table(runs):
                 row.update({
                     "plateau time (s)": round(pt, 1) if np.isfinite(pt) else (
                         "not reached" if ok else f"L < {s.attrs.get('min_length_dp', 0):g} Δp: not judged"),
+                    "plateau over 0-W s (W: s)": window_plateaus(s, i, j),
                     "thesis plateau": thesis_plateau,
                     f"slope 0-{s.attrs['slope_window']:g} s (1/s)": float(slopes[j]),
                     "slope order (ours)": order, "thesis": thesis_order,
@@ -129,7 +130,16 @@ def mixing_table(runs):
     return pd.DataFrame(out)
 
 
+def window_plateaus(s, i, j):
+    """Colouring i's plateau at scale j over each window 0-W the run reaches, as 'W: time' ('–' still rising)."""
+    if "plateau_window_time" not in s:
+        return ""
+    return "; ".join(f"{W:g}: {t:.0f}" if np.isfinite(t) else f"{W:g}: –" for W, t in
+                     zip(s["plateau_window"].values, s["plateau_window_time"].values[i, :, j]))
+
+
 TRANSPORT_CRITERION = 0.02  # issue 26: doubling c0 should move particles by < 2 % of their displacement per period
+C0_STEP = "c0 step, SPH − SPH (% of displacement)"   # the pair that differs from its partner in c0 alone
 
 
 def transport_table(ref):
@@ -146,13 +156,14 @@ def transport_table(ref):
     c0 = dict(zip(names, (float(v) for v in ref["run_sound_speed"].values)))
     rows = []
     for i, name in enumerate(names):
-        cells = []
+        cells, c0_step = [], float("nan")
         for b, d in pairs.get(name, []):
             only_c0 = c0[b] != c0[name] and all(
                 ref[f"run_{k}"].values[i] == ref[f"run_{k}"].values[names.index(b)] for k in ("mu", "boundary"))
             verdict = ((" meets" if d < TRANSPORT_CRITERION else " misses") + f" the {100 * TRANSPORT_CRITERION:g} % "
                        f"c0 criterion" if only_c0 else "")
             cells.append(f"{100 * d:.1f} % against {b}{verdict}")
+            c0_step = 100 * d if only_c0 else c0_step
         rows.append({"run": name, "μ (Pa s)": float(ref["run_mu"].values[i]),
                      "Re (ρ ω r² / μ)": float(ref["run_reynolds"].values[i]),
                      "c0 (tip speeds)": float(ref["run_sound_speed"].values[i]),
@@ -162,7 +173,7 @@ def transport_table(ref):
                      "median particle (% of displacement)": 100 * float(
                          ref["run_stokes_difference_median"].values[i]) if "run_stokes_difference_median" in ref
                      else float("nan"),
-                     "SPH − SPH pair": "; ".join(cells) or "–"})
+                     "SPH − SPH pair": "; ".join(cells) or "–", C0_STEP: c0_step})
         if "run_sph_power" in ref:   # the cams' power over the run's last period after the spin-up
             rows[-1].update({"cams' power, SPH (W/m)": float(ref["run_sph_power"].values[i]),
                              "Stokes power (W/m)": float(ref["run_stokes_power"].values[i]),

@@ -416,8 +416,22 @@ def curves_caption(runs):
     return (f"Fig. 3.12, mean M over all particles against time for L = {', '.join(f'{v:g}' for v in lengths)} mm "
             f"(thesis {L['ch3_lengths']}), the chamber and the inner colourings, {setting(r, s)}. Thesis: chambers "
             f"plateau {L['ch3_plateau']} and {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
-            + "; ".join(parts) + ". " + ceiling_sentence(s) + verdict + long + segregation_sentence(s)
+            + "; ".join(parts) + ". " + ceiling_sentence(s) + verdict + long + window_sentence(m) + segregation_sentence(s)
             + exchange_sentence(s) + diffusion_sentence(s))
+
+
+def window_sentence(m):
+    """The chamber plateaus of the main and long runs over each window 0-W they reach (the early plateaus'
+    diagnosis: a curve still rising slowly plateaus later the longer it is watched; the thesis watched 5000 s)."""
+    parts = []
+    for r, s in [m[k][0] for k in ("main", "long") if k in m and "plateau_window_time" in m[k][0][1]]:
+        ok = s["resolved"].values
+        per = [f"0-{W:g} s: " + (", ".join(f"L {Lm:g}: {t:.0f}" for Lm, t, k in zip(s["length"].values, row, ok)
+                                          if k and np.isfinite(t)) or "none plateaus")
+               for W, row in zip(s["plateau_window"].values, s["plateau_window_time"].values[0])]
+        parts.append(f"{r['label']}, " + "; ".join(per))
+    return (" The chamber plateaus against the window watched (s; L in mm; a curve still rising at the window's "
+            "end has none): " + " | ".join(parts) + ".") if parts else ""
 
 
 def diffusion_sentence(s):
@@ -525,57 +539,3 @@ def mixing_table_caption(runs):
             "(Sec. 3.6.3); beyond the thesis, Danckwerts' intensity of segregation I at the end, its floor (the "
             "permuted colouring) and the part of its fall from t = 0 to that floor made (the thesis has no such "
             "measure).")
-
-
-def transport_caption(table):
-    """The Stokes comparison table (reports.mixer_tables.transport_table): what it measures, and whether SPH
-    approaches the Stokes transport as mu and as c0 rise, from its own rows."""
-    if table is None or not len(table):
-        return ""
-    from reports.mixer_tables import TRANSPORT_CRITERION
-
-    col = "SPH − Stokes (% of displacement)"
-    trends = []
-    for (c0, walls), g in table.groupby(["c0 (tip speeds)", "walls"]):
-        if len(g) > 1:
-            g = g.sort_values("μ (Pa s)")
-            d = g[col].to_numpy()
-            word = "falls" if np.all(np.diff(d) < 0) else ("rises" if np.all(np.diff(d) > 0) else "is not monotonic")
-            trends.append(f"at c0 = {c0:g} ({walls} walls) it {word} with μ: " + ", ".join(
-                f"{v:.1f} % at {m:g} Pa s" for m, v in zip(g["μ (Pa s)"], d)))
-    for (mu, walls), g in table.groupby(["μ (Pa s)", "walls"]):
-        if len(g) > 1:
-            g = g.sort_values("c0 (tip speeds)")
-            trends.append(f"at μ = {mu:g} Pa s ({walls} walls) with c0: " + ", ".join(
-                f"{v:.1f} % at {c:g}" for c, v in zip(g["c0 (tip speeds)"], g[col]))
-                + (" — SPH moves away from Stokes as c0 rises (the boundary-force walls' repulsion, β = "
-                   "boundary_beta c0²/y in (2.6.4), grows as c0²; the fixed-layer walls' ladder tells whether that "
-                   "is the cause)" if walls == "force" and len(g) > 2 and np.all(np.diff(g[col]) > 0) else ""))
-    return ("Transport particle by particle against our Stokes reference (the experiment's creeping flow: "
-            "Re = ρωr²/μ ≈ 1e-3 at 50 Pa s). Every run starts from the same lattice as the reference's tracers; "
-            "after one flow period (a third of a turn) the RMS distance between each particle's SPH and Stokes "
-            "positions over the Stokes RMS displacement is given (0: the same transport; two unrelated ones of "
-            "the same displacement give about 1.4), the median particle's distance over the same displacement "
-            "(the RMS is dominated by the few particles a small error carries across a separatrix, as in any "
-            "chaotic flow), and beside them the pairs of SPH runs that differ in one "
-            f"setting (the issue's criterion: doubling c0 moves particles by less than {100 * TRANSPORT_CRITERION:g} "
-            "% of their displacement per period). The thesis ran μ = 0.005 Pa s (Re ≈ 12, not creeping) and "
-            f"states that higher viscosities up to {L['ch3_mu_check']} show no distinguishable effect (Sec. 3.5.1). Ours: "
-            + ("; ".join(trends) + "." if trends else "") + power_sentence(table))
-
-
-def power_sentence(table):
-    """The cams' power against mu: each run's SPH power over the Stokes power at its mu and angles, and between the
-    lowest and highest mu with the same walls the SPH power ratio beside the Stokes one (P proportional to mu)."""
-    if "SPH / Stokes power" not in table:
-        return ""
-    each = ", ".join(f"{r['run']} {r['SPH / Stokes power']:.3g}" for _, r in table.iterrows())
-    scaling, power = [], "cams' power, SPH (W/m)"
-    for walls, g in table.groupby("walls"):
-        lo, hi = g.loc[g["μ (Pa s)"].idxmin()], g.loc[g["μ (Pa s)"].idxmax()]
-        if hi["μ (Pa s)"] > lo["μ (Pa s)"]:
-            scaling.append(f"{hi['run']} over {lo['run']} ({walls} walls): SPH {hi[power] / lo[power]:.3g}, Stokes "
-                           f"{hi['μ (Pa s)'] / lo['μ (Pa s)']:.3g}")
-    return (" The cams' power (the work the moving walls book on the fluid, over each run's last period after the "
-            "spin-up; the thesis gives none) over the Stokes power at the same angles and μ (P = μ∫|∇u|² dA ∝ μω²): "
-            + each + (". Power against μ, " + "; ".join(scaling) if scaling else "") + ".")

@@ -9,7 +9,7 @@ from .common import _figure, _open_nc, _table, _table_csv
 
 def _mixer_section(p, index):
     """Chapter 3: the twin-cam mixer's figures in thesis order and its two tables."""
-    from ..captions import mixer as mc, mixer_verdicts as mv
+    from ..captions import mixer as mc, mixer_transport as mt, mixer_verdicts as mv
 
     m = p.get("mixer") or {}
     runs = [(r, _open_nc(s)) for r, s in zip(m.get("runs") or [], m.get("summaries") or [])]
@@ -30,7 +30,7 @@ def _mixer_section(p, index):
             fig("mixer_geometry", mc.geometry_caption, "Twin-cam geometry"),
             fig("mixer_blob", lambda r: mc.blob_caption(r, "blob", reference), "Dyed blob at 0, 120, 160 s"),
             fig("mixer_rectangle", lambda r: mc.blob_caption(r, "rectangle", reference), "Dyed rectangle"),
-            _table("mixer_transport", tabs, rtabs, index, mc.transport_caption(_table_csv(p, "mixer_transport")))
+            _table("mixer_transport", tabs, rtabs, index, mt.transport_caption(_table_csv(p, "mixer_transport")))
             if "mixer_transport" in tabs else None,
             fig("mixer_resolution", mc.resolution_caption, "Blob at three resolutions") if "resolution" in roles
             else None,

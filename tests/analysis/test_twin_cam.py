@@ -28,6 +28,26 @@ def test_still_rising_tells_a_plateau_from_a_ramp():
     assert tw.still_rising(t, 1.0 - np.exp(-t / 60.0))  # far from its plateau at t = 100
 
 
+def test_a_slow_rise_plateaus_later_the_longer_it_is_watched():
+    """1 - exp(-t/tau) makes 95 % of its rise at tau ln 20 only when watched well past it; over a window too
+    short it still rises (no plateau), and a window ending at W < tau ln 20 cannot put the plateau after W."""
+    tau = 300.0
+    t = np.arange(0.0, 5000.0 + 1e-9, 10.0)
+    m = 1.0 - np.exp(-t / tau)
+    curves = m[None, :, None]                      # (colouring, time, length)
+    import xarray as xr
+    out = tw._plateaus(xr.Dataset(), t, curves, 0.95)
+    w = list(out["plateau_window"].values)
+    assert w == [400.0, 1000.0, 2000.0, 5000.0]
+    got = out["plateau_window_time"].values[0, :, 0]
+    assert np.isnan(got[0]) and np.isnan(got[1])   # over 0-400 and 0-1000 s it is still rising
+    assert got[-1] == pytest.approx(tau * math.log(20.0), rel=0.01)
+    assert out["plateau_time"].values[0, 0] == pytest.approx(got[-1])
+    assert got[-1] - 1e-9 >= got[2] > 800.0       # the longer the window, the later (or same) the plateau
+    short = tw._plateaus(xr.Dataset(), t[t <= 700.0], curves[:, t <= 700.0], 0.95)
+    assert list(short["plateau_window"].values) == [400.0, 700.0]
+
+
 def test_colourings_split_where_they_say():
     p = resolve("twin_cam", geometry.PARAMS, {"boundary": "layers", "n_across": 60})
     x, y = geometry.fluid_lattice(p, p["width"] / 60)

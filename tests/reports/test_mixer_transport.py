@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 import xarray as xr
 
-from reports.captions import mixer as mc
+from reports.captions import mixer as mc, mixer_transport as mt
 from reports.mixer_tables import TRANSPORT_CRITERION, transport_table
 
 
@@ -39,10 +39,33 @@ def test_the_c0_criterion_is_judged_only_on_pairs_that_differ_in_c0_alone():
 def test_the_caption_reads_the_trends_from_the_rows():
     rows = [_row("a", 0.005, 30, 0.20), _row("c", 0.05, 30, 0.10), _row("e", 0.5, 30, 0.05),
             _row("b", 0.005, 60, 0.22)]
-    text = mc.transport_caption(transport_table(_reference(rows, [])))
+    text = mt.transport_caption(transport_table(_reference(rows, [])))
     assert "at c0 = 30 (force walls) it falls with μ: 20.0 % at 0.005 Pa s, 10.0 % at 0.05 Pa s, 5.0 % at 0.5" in text
     assert "at μ = 0.005 Pa s (force walls) with c0: 20.0 % at 30, 22.0 % at 60" in text
-    assert mc.transport_caption(pd.DataFrame()) == ""
+    assert mt.transport_caption(pd.DataFrame()) == ""
+
+
+def _median_row(run, mu, c0, median, boundary):
+    return _row(run, mu, c0, 0.2, boundary) | {"stokes_difference_median": median}
+
+
+def test_the_c0_verdict_and_the_steady_wall_type_are_read_from_the_ladders():
+    rows = [_median_row("f30", 0.005, 30, 0.08, "force"), _median_row("f60", 0.005, 60, 0.13, "force"),
+            _median_row("f120", 0.005, 120, 0.25, "force"), _median_row("l30", 0.005, 30, 0.11, "layers"),
+            _median_row("l60", 0.005, 60, 0.10, "layers"), _median_row("l120", 0.005, 120, 0.105, "layers")]
+    pairs = [{"run_a": "f60", "run_b": "f30", "difference": 0.19}, {"run_a": "f120", "run_b": "f60",
+                                                                      "difference": 0.22},
+             {"run_a": "l60", "run_b": "l30", "difference": 0.14}, {"run_a": "l30", "run_b": "f30",
+                                                                      "difference": 0.23}]
+    table = transport_table(_reference(rows, pairs))
+    text = mt.transport_caption(table)
+    assert "fixed-layer walls 10.0-11.0 % over c0 = 30-120" in text
+    assert "the fixed-layer walls' transport is the one that does not move with c0" in text
+    assert "f60 19.0 %, f120 22.0 %, l60 14.0 %" in text and "l30 23" not in text.split("Each doubling")[1]
+    assert "No step meets the 2 % criterion" in text and "up to c0 = 120" in text
+    pairs[2]["difference"] = 0.01      # one step below the criterion: it is named, and no 'no step' verdict
+    text = mt.transport_caption(transport_table(_reference(rows, pairs)))
+    assert "within the criterion: l60." in text and "No step meets" not in text
 
 
 @pytest.fixture(scope="module")
