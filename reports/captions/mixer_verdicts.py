@@ -24,7 +24,7 @@ def verdict_caption(runs):
         orders = (" (main run: " + ", ".join(f"{c} {main.iloc[0][f'{c}: slope order']}" for c in flips) + ")"
                   if len(main) else "")
         parts.append(f"over 0-{t_c:g} s ({len(g)} runs, L = {', '.join(f'{v:g}' for v in lengths)} mm){orders}: "
-                     + "; ".join(f"{c} " + (f"differs from the main run's in {', '.join(f)}" if f else
+                     + agreement_sentence(g) + "; ".join(f"{c} " + (f"differs from the main run's in {', '.join(f)}" if f else
                                             "as the main run's in every run") for c, f in flips.items()))
     return (f"Chapter 3's mixing verdicts against the settings they do not study (beyond the thesis): every run "
             f"but the counter-rotating one (resolution, μ, sound speed, wall type, method), the order in L of the "
@@ -47,7 +47,7 @@ def settings_caption(runs):
     flips = {c: [s for s, v in zip(table["setting"], table[f"{c}: as nominal"]) if v == "differs"]
              for c in tw.MIXING_COLOURINGS}
     nominal = table.iloc[0]
-    verdict = "; ".join(
+    verdict = agreement_sentence(table, "cases") + "; ".join(
         f"{c} ({nominal[f'{c}: slope order']} at the nominal settings): "
         + (f"changed by {', '.join(f)}" if f else "no setting changes it") for c, f in flips.items())
     return (f"The main run's mixing verdicts under the analysis settings they do not study (beyond the thesis): "
@@ -57,6 +57,26 @@ def settings_caption(runs):
             f"ridge distances it is the median of, the key, 16 mm) and the slope window (nominal 0-"
             f"{main.attrs['slope_window']:g} s). Thesis: {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
             f"{verdict}.")
+
+
+# the orders the thesis states (Sec. 3.6.3): the chambers' slope rises with L, the inner region's falls with L
+THESIS_ORDER = {"chambers": 1, "inner": -1}
+
+
+def agreement_sentence(table, rows="runs"):
+    """The verdict against the thesis over every row (case or run) of a verdict table: in how many rows each
+    colouring's order is the thesis' order. A verdict that holds in all rows or in none does not depend on
+    the settings, whatever the finer order does."""
+    from reports.mixer_tables import ORDER_TEXT
+    parts = []
+    for c, order in THESIS_ORDER.items():
+        got = table[f"{c}: slope order"]
+        k = int((got == ORDER_TEXT[order]).sum())
+        word = ("reproduced in every one" if k == len(got) else "not reproduced in any" if k == 0 else
+                f"reproduced in {k} of {len(got)} {rows}, so the verdict depends on them")
+        parts.append(f"{c}, the thesis' order ({ORDER_TEXT[order]}) {word}"
+                     + (f" of the {len(got)} {rows}" if k in (0, len(got)) else ""))
+    return "against the thesis, " + "; ".join(parts) + "; the orders themselves: "
 
 
 def inner_radii_text(table):

@@ -88,3 +88,14 @@ def test_a_longer_window_over_the_runs_beyond_one_period():
     text = mc.verdict_caption(runs)
     assert "over 0-160 s (2 runs" in text and "inner differs from the main run's in mu05" in text
 
+
+
+def test_the_verdict_against_the_thesis_counts_the_rows_in_its_order():
+    import pandas as pd
+    rises, falls, mixed = "rises with L", "falls with L", "not monotonic in L"
+    table = pd.DataFrame({"chambers: slope order": [rises, rises, rises], "inner: slope order": [mixed, rises, mixed]})
+    text = mc.agreement_sentence(table)
+    assert "chambers, the thesis' order (rises with L) reproduced in every one of the 3 runs" in text
+    assert "inner, the thesis' order (falls with L) not reproduced in any of the 3 runs" in text
+    table.loc[1, "inner: slope order"] = falls
+    assert "reproduced in 1 of 3 runs, so the verdict depends on them" in mc.agreement_sentence(table)
