@@ -118,7 +118,7 @@ def transport_table(runs, period, pairs=(), h=2.0, n_angles=24, dt=0.5):
                      "stokes_difference_median": median_transport_difference(x0, x1, ref)})
     pair_rows = []
     for a, b in pairs:
-        (pa, xa0, xa), (pb, xb0, xb) = runs[a], runs[b]
+        (pa, _, xa), (pb, xb0, xb) = runs[a], runs[b]
         if _lattice_key(pa) != _lattice_key(pb):
             raise ValueError(f"mixer reference pair {a}, {b}: the runs start from different lattices")
         pair_rows.append({"run_a": a, "run_b": b, "difference": transport_difference(xb0, xa, xb)})

@@ -283,7 +283,7 @@ def comparison_table(sph_runs, spectral, times=(0.5, 1, 2, 4), radius_factor=2.0
     ``table.attrs`` (spectral_*).
     """
     spec = spectral if "energy_norm" in spectral else spectral_series(spectral)
-    ts, st_spec = np.asarray(spec["time"].values, float), np.asarray(spec["snapshot_time"].values, float)
+    ts = np.asarray(spec["time"].values, float)
     times = [float(x) for x in times]
     rows = []
     for run in sph_runs:

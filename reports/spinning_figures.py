@@ -9,7 +9,7 @@ import numpy as np
 
 from analysis.literature import LITERATURE as L
 
-from .style import WIDE, new_figure, variant_styles
+from .style import new_figure, variant_styles
 
 
 def spinning_vorticity(summary, clip=10.0):

@@ -365,7 +365,7 @@ def forced_sweep(sweep, runs):
             + (("." + why) if why else "")
             + ("" if sweep == "smoothing_length" else
                ". The spectra (c) are the Parseval E(k) at the snapshot nearest that time")
-            + (f"; (d) the viscous-power co-spectra −P_v(k) of the runs that stored their accelerations"
+            + ("; (d) the viscous-power co-spectra −P_v(k) of the runs that stored their accelerations"
                if sweep != "smoothing_length" and any("spectrum_viscous" in s for _, s in runs) else "")
             + ". The bottom row is each run's vorticity (clipped at ±10) at its field time nearest that time (cf. "
               "Figs. 6.14, 6.18; the field times are forced.figure_times and each run's end).")
@@ -489,8 +489,8 @@ def pressure_closeup_text(main):
         return text + " This run stored no accelerations (snapshot_accelerations: false), so (c) is empty."
     cfg = yaml.safe_load(main.attrs.get("config", "")) or {}
     clump = float(cfg.get("anticlump", 0.0) or 0.0)
-    return text + (f" Ours is a − a_v − a_F of the snapshot's last half step (the stored total, viscous and forcing "
-                   f"accelerations)" + (f", which includes the anti-clumping term (anticlump = {clump:g})" if clump
+    return text + (" Ours is a − a_v − a_F of the snapshot's last half step (the stored total, viscous and forcing "
+                   "accelerations)" + (f", which includes the anti-clumping term (anticlump = {clump:g})" if clump
                                         else "; the run has no anti-clumping term") +
                    f": RMS |∇P/ρ| = {st['rms']:.3g} over the fluid and {st['rms_region']:.3g} in the square, against "
                    f"RMS |F| = {_f(st['rms_forcing'])} of the forcing; neighbours closer than "

@@ -66,7 +66,7 @@ def energy_caption(table, times, highlight, re=1500.0):
             verdict = (f" Target: within 10 % of the spectral curve at t = 1 with n = {int(best['n'])}: "
                        + ("met" if abs(e1) <= 0.10 else "not met") + f" ({_pct(e1)})")
             if np.isfinite(e2):
-                verdict += (f"; goal within 5 % to t = 2: " + ("met" if abs(e2) <= 0.05 else "not met")
+                verdict += ("; goal within 5 % to t = 2: " + ("met" if abs(e2) <= 0.05 else "not met")
                             + f" ({_pct(e2)}).")
             else:
                 verdict += "."

@@ -26,7 +26,7 @@ def _same_field_section(p, index):
                  "(Legendre–Galerkin stream function, validated against the box's Stokes spectrum, its energy budget "
                  "and its convergence in N and dt: tests/solver/test_spectral.py), so the error of each SPH option "
                  "is measured run against run. The named options (config same_field.options) differ from the "
-                 f"sphmix preset in the keys the table lists; the preset is what the best of them became.</p>")
+                 "sphmix preset in the keys the table lists; the preset is what the best of them became.</p>")
     blocks = [intro] + [b for b in (
         fig("same_field_energy", sc.energy_caption(table, times, highlight, sf.get("re", 1500.0)),
             "E/E(0) of SPH and the spectral solver from the same field"),

@@ -14,7 +14,6 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")
 import time
 
 import numpy as np
-import xarray as xr
 
 from analysis.io import load_nc
 from analysis.mixer_reference import (flow_period, periodic_points, poincare_section, power_row, reference_panels,
