@@ -452,7 +452,7 @@ class Runner:
         t_end = p["t_end"]
         last_print = last_ckpt = time.perf_counter()
         steps0, tsim0 = s.n_steps, s.time
-        loop0 = time.perf_counter()
+        loop0 = start = time.perf_counter()   # loop0 restarts after each checkpoint (loop_time); start does not
         try:
             while s.time < t_end * (1 - TIME_EPS):
                 target = self.targets[self.next_target]
@@ -477,7 +477,7 @@ class Runner:
                     self.next_target += 1
                 now = time.perf_counter()
                 if not self.quiet and self.comm.is_root and now - last_print > self.progress_every:
-                    self._progress(loop0, steps0, tsim0)
+                    self._progress(start, steps0, tsim0)
                     last_print = now
                 due = p["checkpoint_interval"] > 0 and now - last_ckpt > p["checkpoint_interval"]
                 due, stop = self._agree(due, self.stops.pending)  # rank 0's clock decides for everyone

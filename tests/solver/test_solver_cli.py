@@ -124,6 +124,20 @@ def test_progress_lines_at_the_asked_interval(cli, tmp_path):
     assert q.returncode == 0 and "[taylor_green] t = " not in q.stderr
 
 
+def test_progress_rate_is_not_reset_by_a_checkpoint(cli, tmp_path):
+    """The rate and ETA count from the start of the loop, also when a checkpoint falls between two lines (before,
+    the rate took the steps since the start over the wall time since the last checkpoint, and grew with the step)."""
+    r = cli("run", "taylor_green", "--set", "nx=10", "--set", "t_end=0.3", "--set", "checkpoint_interval=1e-6",
+            "--progress-every", "1e-6", "--out", "a.nc")
+    rates = [float(ln.split(" steps/s")[0].rsplit(None, 1)[1]) for ln in r.stderr.splitlines()
+             if ln.startswith("[taylor_green] t = ")]
+    assert r.returncode == 0 and len(rates) >= 20
+    import xarray as xr
+    with xr.open_dataset(tmp_path / "a.nc") as ds:
+        mean_rate = ds.attrs["n_steps"] / ds.attrs["loop_time_s"]   # the loop's own clock, checkpoints excluded
+    assert max(rates) < 3 * mean_rate, (rates, mean_rate)
+
+
 def _digest(p):
     return hashlib.sha256(p.read_bytes()).hexdigest(), os.stat(p).st_mtime_ns
 
