@@ -239,6 +239,12 @@ def _plateaus(out, st, curves, fraction):
     out["plateau_window_time"] = (("colouring", "plateau_window", "length"), np.array(
         [[[curve_plateau(st[k], curves[a, k, j], fraction) if k.sum() >= 4 else np.nan for j in range(n_l)]
           for k in cut] for a in range(n_c)]))
+    # the part of its rise to the whole run's maximum a curve has made by each window's end (the thesis' reading:
+    # "close to their maximums by around 1000 s" of a 5000 s run)
+    rise = curves.max(axis=1) - curves[:, 0]
+    at = np.array([np.nonzero(k)[0][-1] for k in cut])
+    out["rise_by_window"] = (("colouring", "plateau_window", "length"),
+                             (curves[:, at] - curves[:, :1]) / np.where(rise > 0, rise, np.nan)[:, None, :])
     return out
 
 
@@ -461,6 +467,7 @@ def _judged_curves(out, both, st, x0, y0, colours, lengths, dp, t_slope, seed, m
     judged = xr.DataArray(ok, dims="length")
     out["plateau_time"] = out["plateau_time"].where(judged)
     out["plateau_window_time"] = out["plateau_window_time"].where(judged)
+    out["rise_by_window"] = out["rise_by_window"].where(judged)
     return out
 
 

@@ -397,11 +397,7 @@ def curves_caption(runs):
                 "The chambers' slope does not rise with L at every step as in the thesis; ") +
                ("the inner region's order is reversed as in the thesis." if orders["inner"] == -1 else
                 "the inner region's order is not the thesis' reversal (not reproduced)."))
-    reached = [float(t) for t in s["plateau_time"].values[0] if np.isfinite(t)]
-    if reached:
-        verdict += (f" The chamber curves that plateau do so by {max(reached):.0f} s, "
-                    f"{L['ch3_plateau'].value / max(reached):.1f} times sooner than the thesis' "
-                    f"{L['ch3_plateau'].value:g} s.")
+    verdict += thesis_plateau_sentence(s)
     long = ""
     if "long" in m:
         lr, ls = m["long"][0]
@@ -418,6 +414,25 @@ def curves_caption(runs):
             f"plateau {L['ch3_plateau']} and {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
             + "; ".join(parts) + ". " + ceiling_sentence(s) + verdict + long + window_sentence(m) + segregation_sentence(s)
             + exchange_sentence(s) + diffusion_sentence(s))
+
+
+def thesis_plateau_sentence(s):
+    """The thesis' plateau statement read as it is made (all chamber curves close to their maximums by about
+    1000 s of a 5000 s run): the part of its rise each judged curve has made by then, where the run goes beyond
+    it; otherwise when the curves that plateau do so, over the shorter window the run has."""
+    T = L["ch3_plateau"].value
+    w = list(s["plateau_window"].values) if "rise_by_window" in s else []
+    if T in w and T < s.attrs["t_end"]:
+        rise = s["rise_by_window"].values[0, w.index(T)]
+        rise = rise[np.isfinite(rise)]
+        return (f" By the thesis' {T:g} s the judged chamber curves have made {100 * rise.min():.1f}-"
+                f"{100 * rise.max():.1f} % of their rise to their maximum over the run's {s.attrs['t_end']:g} s: "
+                + ("close to their maximums, as in the thesis." if rise.min() >= s.attrs["plateau_fraction"] else
+                   f"not all within {100 * s.attrs['plateau_fraction']:.0f} % (not reproduced)."))
+    reached = [float(t) for t in s["plateau_time"].values[0] if np.isfinite(t)]
+    return (f" The chamber curves that plateau do so by {max(reached):.0f} s, over a window of "
+            f"{s.attrs['t_end']:g} s against the thesis' {L['ch3_inner_slow'].value:g} s (a curve that still rises "
+            f"slowly plateaus later the longer it is watched: below).") if reached else ""
 
 
 def window_sentence(m):

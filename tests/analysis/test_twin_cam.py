@@ -44,6 +44,8 @@ def test_a_slow_rise_plateaus_later_the_longer_it_is_watched():
     assert got[-1] == pytest.approx(tau * math.log(20.0), rel=0.01)
     assert out["plateau_time"].values[0, 0] == pytest.approx(got[-1])
     assert got[-1] - 1e-9 >= got[2] > 800.0       # the longer the window, the later (or same) the plateau
+    rise = out["rise_by_window"].values[0, :, 0]          # 1 - exp(-W/tau) over the rise to max(m)
+    assert rise == pytest.approx((1.0 - np.exp(-np.array(w) / tau)) / m.max(), rel=1e-12)
     short = tw._plateaus(xr.Dataset(), t[t <= 700.0], curves[:, t <= 700.0], 0.95)
     assert list(short["plateau_window"].values) == [400.0, 700.0]
 
