@@ -300,16 +300,17 @@ mixer:   # thesis Ch. 3, the twin-cam mixer (scene twin_cam, mm and s): 160 acro
     mu005: {role: viscosity, n_across: 80, t_end: 160, label: "μ = 0.005 Pa s"}
     mu05: {role: viscosity, n_across: 80, t_end: 160, label: "μ = 0.05 Pa s", overrides: {mu: 0.05, sound_speed: 95}}
     co_sphmix: {role: compare, n_across: 160, t_end: 160, method: sphmix, label: "sphmix method"}
-    # one flow period (40 s) beside the viscosity runs, for the Stokes comparison only (mixer.reference)
-    mu005_c60: {role: transport, n_across: 80, t_end: 40, overrides: {sound_speed: 60}}
-    mu05_c190: {role: transport, n_across: 80, t_end: 40, overrides: {mu: 0.05, sound_speed: 190}}
+    # the c0 pairs of the viscosity runs: the Stokes comparison reads their first period (mixer.reference), and to
+    # 160 s, as the viscosity runs, they join the verdict table's 0-160 s window (the verdicts under c0 and walls)
+    mu005_c60: {role: transport, n_across: 80, t_end: 160, overrides: {sound_speed: 60}}
+    mu05_c190: {role: transport, n_across: 80, t_end: 160, overrides: {mu: 0.05, sound_speed: 190}}
     # the sound-speed ladder: how far c0 must rise before doubling it moves particles < 2 % of their displacement
     mu005_c120: {role: transport, n_across: 80, t_end: 40, overrides: {sound_speed: 120}}
     mu005_c240: {role: transport, n_across: 80, t_end: 40, overrides: {sound_speed: 240}}
     # the same ladder with fixed-layer walls, whose force does not scale with c0^2 as the boundary force's beta does
-    mu005_layers_c60: {role: transport, n_across: 80, t_end: 40, overrides: {boundary: layers, sound_speed: 60}}
+    mu005_layers_c60: {role: transport, n_across: 80, t_end: 160, overrides: {boundary: layers, sound_speed: 60}}
     mu005_layers_c120: {role: transport, n_across: 80, t_end: 40, overrides: {boundary: layers, sound_speed: 120}}
-    mu005_layers: {role: transport, n_across: 80, t_end: 40, overrides: {boundary: layers}}
+    mu005_layers: {role: transport, n_across: 80, t_end: 160, overrides: {boundary: layers}}
   reference:   # the quasi-static Stokes flow (analysis.stokes) beside the SPH transport, particle by particle
     enabled: true
     runs: [mu005, mu005_c60, mu005_c120, mu005_c240, mu05, mu05_c190, mu005_layers, mu005_layers_c60,

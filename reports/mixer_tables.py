@@ -218,11 +218,12 @@ def window_orders(s, t_max, ok):
 
 def verdict_groups(runs):
     """The run sets the verdict table compares, each over the window all its runs reach: every run but the
-    counter-rotating one (the shortest window), then, where it is longer, the runs beyond one flow period (all but
-    the transport runs)."""
+    counter-rotating one (the shortest window), then, where it is longer, the runs that go beyond that window (a
+    transport run taken past its one flow period joins them)."""
     runs = verdict_runs(runs)
     groups = [runs]
-    longer = [(r, s) for r, s in runs if r["role"] != "transport"]
+    shortest = common_window(runs) if runs else 0.0
+    longer = [(r, s) for r, s in runs if float(s.attrs["t_end"]) > shortest + 1e-9]
     if longer and len(longer) > 1 and common_window(longer) > common_window(runs) + 1e-9:
         groups.append(longer)
     return groups

@@ -26,14 +26,42 @@ def verdict_caption(runs):
         parts.append(f"over 0-{t_c:g} s ({len(g)} runs, L = {', '.join(f'{v:g}' for v in lengths)} mm){orders}: "
                      + agreement_sentence(g) + "; ".join(f"{c} " + (f"differs from the main run's in {', '.join(f)}" if f else
                                             "as the main run's in every run") for c, f in flips.items()))
+    longest = table[table["window (s)"] == f"0-{table.attrs['windows'][-1][0]:g}"]
     return (f"Chapter 3's mixing verdicts against the settings they do not study (beyond the thesis): every run "
             f"but the counter-rotating one (resolution, μ, sound speed, wall type, method), the order in L of the "
             f"slope of the headroom used (M − M0)/(M_ceil − M0) over the window every run of the group reaches (all "
             f"runs; then the runs beyond one flow period), at the scales all of them resolve. Thesis: "
             f"{L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours, " + "; ".join(parts)
             + f". Each run's inner region is its own ({inner_radii_text(table)}), so the inner order compares flows "
-            f"and regions together. These windows test the early slopes only; the plateau times need the main and "
-            f"long runs (the mixing table).")
+            f"and regions together." + walls_sentence(longest) + " These windows test the early slopes only; the "
+            f"plateau times need the main and long runs (the mixing table).")
+
+
+def walls_sentence(g):
+    """Per colouring whose order is not the same in every run of the longest window: each wall type's orders
+    against c0 (thesis-method runs), and whether the order moves with c0 under one wall type only."""
+    from reports.captions.mixer_transport import WALLS
+    out = []
+    thesis = g[g["method"] == "thesis"]
+    for c in tw.MIXING_COLOURINGS:
+        col = f"{c}: slope order"
+        if g[col].nunique() < 2:
+            continue
+        per, moving = [], []
+        for walls, w in thesis.groupby("walls"):
+            by_c0 = w.groupby("c0 (tip speeds)")[col]
+            per.append(f"{WALLS.get(walls, walls)} walls " + ", ".join(
+                f"{' / '.join(sorted(set(o)))} at c0 = {c0:g}" + (f" ({len(o)} runs)" if len(o) > 1 else "")
+                for c0, o in by_c0))
+            if w[col].nunique() > 1:
+                moving.append(WALLS.get(walls, walls))
+        sph = g[g["method"] != "thesis"][col]
+        out.append(f" The {c} order over this window, by wall type (thesis method): " + "; ".join(per)
+                   + (f"; the sphmix method: {', '.join(sph)}" if len(sph) else "")
+                   + (f". It moves with c0 only with {' and '.join(moving)} walls." if len(moving) == 1 else
+                      ". It moves with c0 under every wall type." if moving else
+                      ". Under each wall type it is the same at every c0; the wall type sets it."))
+    return "".join(out)
 
 
 def settings_caption(runs):

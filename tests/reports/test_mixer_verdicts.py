@@ -87,6 +87,10 @@ def test_a_longer_window_over_the_runs_beyond_one_period():
     assert long_.loc["mu05", "chambers: as the main run"] == "same"
     text = mc.verdict_caption(runs)
     assert "over 0-160 s (2 runs" in text and "inner differs from the main run's in mu05" in text
+    # a transport run taken to 160 s joins the longer window
+    c60_long = _summary(160, [0.0, 1.0, 2.0, 3.0], [0.0, 3.0, 2.0, 1.0], res, c0=60.0)
+    t = verdict_table(runs[:2] + [({"name": "c60", "role": "transport"}, c60_long)])
+    assert [w for w, _ in t.attrs["windows"]] == [160.0]
 
 
 
@@ -99,3 +103,18 @@ def test_the_verdict_against_the_thesis_counts_the_rows_in_its_order():
     assert "inner, the thesis' order (falls with L) not reproduced in any of the 3 runs" in text
     table.loc[1, "inner: slope order"] = falls
     assert "reproduced in 1 of 3 runs, so the verdict depends on them" in mc.agreement_sentence(table)
+
+
+def test_the_walls_sentence_says_which_wall_type_moves_an_order_with_c0():
+    import pandas as pd
+    rises, falls, mixed = "rises with L", "falls with L", "not monotonic in L"
+    g = pd.DataFrame({"run": list("abcde"), "method": ["thesis"] * 4 + ["sphmix"],
+                      "walls": ["force", "force", "layers", "layers", "layers"],
+                      "c0 (tip speeds)": [30.0, 60.0, 30.0, 60.0, 30.0],
+                      "chambers: slope order": [rises] * 5, "inner: slope order": [mixed, falls, falls, falls, falls]})
+    text = mc.walls_sentence(g)
+    assert "chambers" not in text                      # the same in every run: nothing to split
+    assert "boundary-force walls not monotonic in L at c0 = 30, falls with L at c0 = 60" in text
+    assert "It moves with c0 only with boundary-force walls." in text
+    g.loc[1, "inner: slope order"] = mixed             # now each wall type keeps its order at every c0
+    assert "Under each wall type it is the same at every c0; the wall type sets it." in mc.walls_sentence(g)
