@@ -81,6 +81,8 @@ def slope_order(slopes):
 
 
 ORDER_TEXT = {1: "rises with L", -1: "falls with L", 0: "not monotonic in L"}
+# the orders the thesis states (Sec. 3.6.3): the chambers' slope rises with L, the inner region's falls with L
+THESIS_ORDER = {"chambers": 1, "inner": -1}
 
 
 def judged_order(s, i):

@@ -395,8 +395,8 @@ def curves_caption(runs):
                      f"headroom used over 0-{s.attrs['slope_window']:g} s {ORDER_TEXT[orders[c]]}")
     verdict = (("The chambers' slope rises with L as in the thesis; " if orders["chambers"] == 1 else
                 "The chambers' slope does not rise with L at every step as in the thesis; ") +
-               ("the inner region's order is reversed as in the thesis." if orders["inner"] == -1 else
-                "the inner region's order is not the thesis' reversal (not reproduced)."))
+               ("the inner region's order is reversed as in the thesis in this run" if orders["inner"] == -1 else
+                "the inner region's order is not the thesis' reversal in this run") + across_runs(runs) + ".")
     verdict += thesis_plateau_sentence(s)
     long = ""
     if "long" in m:
@@ -414,6 +414,20 @@ def curves_caption(runs):
             f"plateau {L['ch3_plateau']} and {L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours: "
             + "; ".join(parts) + ". " + ceiling_sentence(s) + verdict + long + window_sentence(m) + segregation_sentence(s)
             + exchange_sentence(s) + diffusion_sentence(s))
+
+
+def across_runs(runs):
+    """Whether the runs of the verdict table's longest window agree with the main run's orders against the thesis';
+    where they do not, the verdict is undecided and the table's caption names the setting that moves it."""
+    from reports.mixer_tables import ORDER_TEXT, THESIS_ORDER, verdict_table
+    table = verdict_table(runs)
+    if not len(table):
+        return ""
+    g = table[table["window (s)"] == f"0-{table.attrs['windows'][-1][0]:g}"]
+    split = {c: int((g[f"{c}: slope order"] == ORDER_TEXT[o]).sum()) for c, o in THESIS_ORDER.items()}
+    undecided = [f"{c} {k} of {len(g)}" for c, k in split.items() if 0 < k < len(g)]
+    return ("" if not undecided else f" (over {g['window (s)'].iloc[0]} s the thesis' order holds in "
+            + ", ".join(undecided) + " runs of the verdict table: undecided, that table's caption names what moves it)")
 
 
 def thesis_plateau_sentence(s):

@@ -87,15 +87,13 @@ def settings_caption(runs):
             f"{verdict}.")
 
 
-# the orders the thesis states (Sec. 3.6.3): the chambers' slope rises with L, the inner region's falls with L
-THESIS_ORDER = {"chambers": 1, "inner": -1}
 
 
 def agreement_sentence(table, rows="runs"):
     """The verdict against the thesis over every row (case or run) of a verdict table: in how many rows each
     colouring's order is the thesis' order. A verdict that holds in all rows or in none does not depend on
     the settings, whatever the finer order does."""
-    from reports.mixer_tables import ORDER_TEXT
+    from reports.mixer_tables import ORDER_TEXT, THESIS_ORDER
     parts = []
     for c, order in THESIS_ORDER.items():
         got = table[f"{c}: slope order"]

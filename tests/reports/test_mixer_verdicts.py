@@ -118,3 +118,15 @@ def test_the_walls_sentence_says_which_wall_type_moves_an_order_with_c0():
     assert "It moves with c0 only with boundary-force walls." in text
     g.loc[1, "inner: slope order"] = mixed             # now each wall type keeps its order at every c0
     assert "Under each wall type it is the same at every c0; the wall type sets it." in mc.walls_sentence(g)
+
+
+def test_fig_3_12_calls_an_order_undecided_when_the_runs_split_on_it():
+    from reports.captions import mixer as mixer_captions
+    res = np.array([False, True, True, True])
+    main = _summary(160, [9.0, 1.0, 2.0, 3.0], [9.0, 1.0, 3.0, 2.0], res)        # inner not monotonic
+    same = _summary(160, [0.0, 1.0, 2.0, 3.0], [0.0, 1.0, 3.0, 2.0], res, c0=60.0)
+    runs = [({"name": "co", "role": "main"}, main), ({"name": "c60", "role": "transport"}, same)]
+    assert mixer_captions.across_runs(runs) == ""                                 # they agree: nothing to add
+    reversed_ = _summary(160, [0.0, 1.0, 2.0, 3.0], [0.0, 3.0, 2.0, 1.0], res, c0=60.0)
+    text = mixer_captions.across_runs([runs[0], ({"name": "c60", "role": "transport"}, reversed_)])
+    assert "the thesis' order holds in inner 1 of 2 runs" in text and "undecided" in text
