@@ -33,8 +33,8 @@ def verdict_caption(runs):
             f"runs; then the runs beyond one flow period), at the scales all of them resolve. Thesis: "
             f"{L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours, " + "; ".join(parts)
             + f". Each run's inner region is its own ({inner_radii_text(table)}), so the inner order compares flows "
-            f"and regions together." + walls_sentence(longest) + " These windows test the early slopes only; the "
-            f"plateau times need the main and long runs (the mixing table).")
+            "and regions together." + walls_sentence(longest) + " These windows test the early slopes only; the "
+            "plateau times need the main and long runs (the mixing table).")
 
 
 def walls_sentence(g):
