@@ -12,7 +12,7 @@ forced:
   runs:
     # the ladder of the main run (role sweep, in the resolution figure; the main run is 96^2), all to t = 60
     res48: {t_end: 60}
-    res64: {role: sweep, n: 64, t_end: 60, sweeps: [resolution], label: "64²"}
+    res64: {role: sweep, n: 64, t_end: 60, sweeps: [resolution, sound_speed], label: "64²"}
     res128: {role: sweep, n: 128, t_end: 60, sweeps: [resolution, kernel],   # and the kernel sweep's Wendland row
              label: "128²"}
     res192: {role: sweep, n: 192, t_end: 60, sweeps: [resolution], label: "192²"}
@@ -28,7 +28,7 @@ forced:
     periodic: {n: 96}
     # the sound-speed sweep at 64^2 to t = 15, base64 its time-step pair (the default profile: 48^2 to t = 10)
     res48: {sweeps: [resolution]}
-    c10: {n: 64, t_end: 15}
+    c10: {n: 64, t_end: 60}   # the time-step pair of res64 at t = 60 (the thesis: E(60) 700 -> 1300)
     c20: {n: 64, t_end: 15}
     c40: {n: 64, t_end: 15}
     cubic: {n: 128, t_end: 50}

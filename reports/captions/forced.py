@@ -354,7 +354,7 @@ def forced_sweep(sweep, runs):
             text += density_drift_text(s)
         ours.append(text)
     if sweep == "sound_speed":
-        ours += time_step_pairs(runs, tc)
+        ours += time_step_pairs(runs)
     why = (" In a closed box of fixed mass and area ⟨ρ⟩ would stay put if the continuity density kept the volume; it "
            "follows instead the kernel sum (2.5.3) of the particles' positions, whose mean rises as the flow "
            "disorders the starting lattice (a disordered set has a larger mean kernel sum than a lattice), so the "
@@ -371,9 +371,10 @@ def forced_sweep(sweep, runs):
               "Figs. 6.14, 6.18; the field times are forced.figure_times and each run's end).")
 
 
-def time_step_pairs(runs, tc):
-    """Runs with the same n and sound speed but steps at least twice apart: E(tc) at the short step over the long
-    one, the measured counterpart of the thesis' 'E(60) ~ 700 at h/(25 v_m), ~ 1300 at h/(100 v_m)'."""
+def time_step_pairs(runs):
+    """Runs with the same n and sound speed but steps at least twice apart: E at the pair's common end time, the
+    short step's over the long one's, the measured counterpart of the thesis' 'E(60) ~ 700 at h/(25 v_m), ~ 1300
+    at h/(100 v_m)' (which is like for like when both runs reach t = 60)."""
     def dt(s):
         return float(s.attrs["t_end"]) / max(int(s.attrs["n_steps"]), 1)
 
@@ -385,6 +386,7 @@ def time_step_pairs(runs, tc):
             if not same or max(dt(a), dt(b)) < 2 * min(dt(a), dt(b)):
                 continue
             (nl, long_), (ns, short) = sorted(((na, a), (nb, b)), key=lambda r: -dt(r[1]))
+            tc = min(float(a.attrs["t_end"]), float(b.attrs["t_end"]))
             el, es = _energy_at(long_, tc), _energy_at(short, tc)
             out.append(f"time-step pair {nl} → {ns} (Δt × {dt(short) / dt(long_):.2g}, same c): E({tc:g}) "
                        f"{el:.3g} → {es:.3g} ({100 * (es / el - 1):+.0f} %; the thesis' pair at t = 60: "

@@ -355,12 +355,16 @@ def test_time_step_pair_and_energy_gap_set_ours_beside_the_thesis_pair(summaries
     short = main.copy(deep=True)
     short.attrs["n_steps"] = 4 * int(main.attrs["n_steps"])
     short["kinetic_energy"] = 1.5 * main["kinetic_energy"]
-    tc = float(main.attrs["t_end"])
-    (text,) = time_step_pairs([("long", main), ("short", short)], tc)
+    (text,) = time_step_pairs([("long", main), ("short", short)])
     assert "long → short (Δt × 0.25, same c)" in text and "(+50 %;" in text and "+86 %" in text
+    assert f"E({float(main.attrs['t_end']):g})" in text
+    early = short.isel(time=slice(0, (short.sizes["time"] + 1) // 2))
+    early.attrs["t_end"] = float(early["time"].values[-1])
+    (half,) = time_step_pairs([("long", main), ("short", early)])  # read at the shorter run's end
+    assert f"E({early.attrs['t_end']:g})" in half
     other_c = short.copy()
     other_c.attrs["sound_speed"] = 2 * float(main.attrs["sound_speed"])
-    assert time_step_pairs([("long", main), ("c", other_c)], tc) == []
+    assert time_step_pairs([("long", main), ("c", other_c)]) == []
     e = np.asarray(main["kinetic_energy"].values, float)
     t = np.asarray(main["time"].values, float)
     if np.count_nonzero(t >= 20) >= 3:
