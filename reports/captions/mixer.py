@@ -379,7 +379,8 @@ def mixing_map_caption(runs):
                if means["inner"] > 0.5 else "."))
 
 
-def curves_caption(runs):
+def curves_caption(runs, verdicts=None):
+    """Fig. 3.12; verdicts: the verdict table of runs (built by across_runs unless given)."""
     m = by_role(runs)
     r, s = m["main"][0]
     from reports.mixer_tables import ORDER_TEXT, judged_order
@@ -396,7 +397,7 @@ def curves_caption(runs):
     verdict = (("The chambers' slope rises with L as in the thesis; " if orders["chambers"] == 1 else
                 "The chambers' slope does not rise with L at every step as in the thesis; ") +
                ("the inner region's order is reversed as in the thesis in this run" if orders["inner"] == -1 else
-                "the inner region's order is not the thesis' reversal in this run") + across_runs(runs) + ".")
+                "the inner region's order is not the thesis' reversal in this run") + across_runs(runs, verdicts) + ".")
     verdict += thesis_plateau_sentence(s)
     long = ""
     if "long" in m:
@@ -416,11 +417,12 @@ def curves_caption(runs):
             + exchange_sentence(s) + diffusion_sentence(s))
 
 
-def across_runs(runs):
-    """Whether the runs of the verdict table's longest window agree with the main run's orders against the thesis';
-    where they do not, the verdict is undecided and the table's caption names the setting that moves it."""
+def across_runs(runs, table=None):
+    """Whether the runs of the verdict table's longest window (table: verdict_table(runs), built here unless given)
+    agree with the main run's orders against the thesis'; where they do not, the verdict is undecided and the
+    table's caption names the setting that moves it."""
     from reports.mixer_tables import ORDER_TEXT, THESIS_ORDER, verdict_table
-    table = verdict_table(runs)
+    table = verdict_table(runs) if table is None else table
     if not len(table):
         return ""
     g = table[table["window (s)"] == f"0-{table.attrs['windows'][-1][0]:g}"]

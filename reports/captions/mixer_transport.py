@@ -34,14 +34,12 @@ def transport_caption(table):
             word = "falls" if np.all(np.diff(d) < 0) else ("rises" if np.all(np.diff(d) > 0) else "is not monotonic")
             trends.append(f"at c0 = {c0:g} ({walls} walls) it {word} with μ: " + ", ".join(
                 f"{v:.1f} % at {m:g} Pa s" for m, v in zip(g["μ (Pa s)"], d)))
-    for (mu, walls), g in table.groupby(["μ (Pa s)", "walls"]):
-        if len(g) > 1:
-            g = g.sort_values("c0 (tip speeds)")
-            trends.append(f"at μ = {mu:g} Pa s ({walls} walls) with c0: " + ", ".join(
-                f"{v:.1f} % at {c:g}" for c, v in zip(g["c0 (tip speeds)"], g[col]))
-                + (" — SPH moves away from Stokes as c0 rises (the boundary-force walls' repulsion, β = "
-                   "boundary_beta c0²/y in (2.6.4), grows as c0²)" if walls == "force" and len(g) > 2
-                   and np.all(np.diff(g[col]) > 0) else ""))
+    for walls, mu, c0s, d in _c0_ladders(table, col):
+        trends.append(f"at μ = {mu:g} Pa s ({walls} walls) with c0: " + ", ".join(
+            f"{v:.1f} % at {c:g}" for c, v in zip(c0s, d))
+            + (" — SPH moves away from Stokes as c0 rises (the boundary-force walls' repulsion, β = "
+               "boundary_beta c0²/y in (2.6.4), grows as c0²)" if walls == "force" and len(d) > 2
+               and np.all(np.diff(d) > 0) else ""))
     return ("Transport particle by particle against our Stokes reference (the experiment's creeping flow: "
             "Re = ρωr²/μ ≈ 1e-3 at 50 Pa s). Every run starts from the same lattice as the reference's tracers; "
             "after one flow period (a third of a turn) the RMS distance between each particle's SPH and Stokes "

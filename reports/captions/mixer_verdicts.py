@@ -8,11 +8,12 @@ from analysis.literature import LITERATURE as L
 from .mixer import by_role
 
 
-def verdict_caption(runs):
-    """The verdict table: the windows and scales each group of runs shares, and which settings change an order."""
+def verdict_caption(runs, table=None):
+    """The verdict table (reports.mixer_tables.verdict_table of runs, built here unless given): the windows and
+    scales each group of runs shares, and which settings change an order."""
     from reports.mixer_tables import verdict_table
 
-    table = verdict_table(runs)
+    table = verdict_table(runs) if table is None else table
     if not len(table):
         return ""
     parts = []
@@ -33,11 +34,11 @@ def verdict_caption(runs):
             f"runs; then the runs beyond one flow period), at the scales all of them resolve. Thesis: "
             f"{L['ch3_slope_chambers']}; {L['ch3_slope_inner']}. Ours, " + "; ".join(parts)
             + f". Each run's inner region is its own ({inner_radii_text(table)}), so the inner order compares flows "
-            "and regions together." + walls_sentence(longest) + " These windows test the early slopes only; the "
+            "and regions together." + order_by_walls(longest) + " These windows test the early slopes only; the "
             "plateau times need the main and long runs (the mixing table).")
 
 
-def walls_sentence(g):
+def order_by_walls(g):
     """Per colouring whose order is not the same in every run of the longest window: each wall type's orders
     against c0 (thesis-method runs), and whether the order moves with c0 under one wall type only."""
     from reports.captions.mixer_transport import WALLS

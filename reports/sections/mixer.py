@@ -10,6 +10,7 @@ from .common import _figure, _open_nc, _table, _table_csv
 def _mixer_section(p, index):
     """Chapter 3: the twin-cam mixer's figures in thesis order and its two tables."""
     from ..captions import mixer as mc, mixer_transport as mt, mixer_verdicts as mv
+    from ..mixer_tables import verdict_table
 
     m = p.get("mixer") or {}
     runs = [(r, _open_nc(s)) for r, s in zip(m.get("runs") or [], m.get("summaries") or [])]
@@ -19,6 +20,7 @@ def _mixer_section(p, index):
     roles = {r["role"] for r, _ in runs}
     reference = _open_nc(m["reference"]) if m.get("reference") else None
     figs, rfigs, tabs, rtabs = p["figures"], p["report_figures"], p["tables"], p["report_tables"]
+    verdicts = verdict_table(runs)   # read by two captions
 
     def fig(name, caption_fn, alt):
         if name not in figs:
@@ -50,9 +52,9 @@ def _mixer_section(p, index):
             if b], id="mixer-counter"),
         Section("Mixing measure and time scales (Section 3.6.3, Figs. 3.10-3.12)", [b for b in (
             fig("mixer_mixing_maps", mc.mixing_map_caption, "Chamber and inner colourings and M maps"),
-            fig("mixer_mixing_curves", mc.curves_caption, "Mean M against time"),
+            fig("mixer_mixing_curves", lambda r: mc.curves_caption(r, verdicts), "Mean M against time"),
             _table("mixer_mixing", tabs, rtabs, index, mc.mixing_table_caption(runs)),
-            _table("mixer_verdicts", tabs, rtabs, index, mv.verdict_caption(runs)),
+            _table("mixer_verdicts", tabs, rtabs, index, mv.verdict_caption(runs, verdicts)),
             _table("mixer_settings", tabs, rtabs, index, mv.settings_caption(runs)) if "mixer_settings" in tabs
             else None) if b], id="mixer-mixing"),
         Section("Runs and cost per revolution", [b for b in (

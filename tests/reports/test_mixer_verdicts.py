@@ -105,19 +105,19 @@ def test_the_verdict_against_the_thesis_counts_the_rows_in_its_order():
     assert "reproduced in 1 of 3 runs, so the verdict depends on them" in mc.agreement_sentence(table)
 
 
-def test_the_walls_sentence_says_which_wall_type_moves_an_order_with_c0():
+def test_order_by_walls_says_which_wall_type_moves_an_order_with_c0():
     import pandas as pd
     rises, falls, mixed = "rises with L", "falls with L", "not monotonic in L"
     g = pd.DataFrame({"run": list("abcde"), "method": ["thesis"] * 4 + ["sphmix"],
                       "walls": ["force", "force", "layers", "layers", "layers"],
                       "c0 (tip speeds)": [30.0, 60.0, 30.0, 60.0, 30.0],
                       "chambers: slope order": [rises] * 5, "inner: slope order": [mixed, falls, falls, falls, falls]})
-    text = mc.walls_sentence(g)
+    text = mc.order_by_walls(g)
     assert "chambers" not in text                      # the same in every run: nothing to split
     assert "boundary-force walls not monotonic in L at c0 = 30, falls with L at c0 = 60" in text
     assert "It moves with c0 only with boundary-force walls." in text
     g.loc[1, "inner: slope order"] = mixed             # now each wall type keeps its order at every c0
-    assert "Under each wall type it is the same at every c0; the wall type sets it." in mc.walls_sentence(g)
+    assert "Under each wall type it is the same at every c0; the wall type sets it." in mc.order_by_walls(g)
 
 
 def test_fig_3_12_calls_an_order_undecided_when_the_runs_split_on_it():
