@@ -98,11 +98,43 @@ def ladder_columns(rows, ladder, main, thesis_nu_eff):
         cols[LADDER_AT_300] = (f"– (needs 3 rungs with the window and T ≥ "
                                                                 f"{LADDER_MIN_TRANSFER:g}; this profile has {len(rungs)}: "
                                                                 f"the workstation profile runs 48²–192²)")
+        cols[CAUSE_SPLIT] = cause_split(main.attrs, rungs[-1], thesis_nu_eff)
         return cols
     v, v_se = extrapolate_in_resolution([r[0] for r in rungs], [r[1] for r in rungs], [r[2] for r in rungs])
     cols[LADDER_AT_300] = f"{_pm(v / nu, v_se / nu)} ({len(rungs)} rungs)"
     cols[LADDER_VERDICT] = uncertainty_verdict(v, v_se, thesis_nu_eff)
+    cols[CAUSE_SPLIT] = cause_split(main.attrs, rungs[-1], thesis_nu_eff, (v, v_se))
     return cols
+
+
+def _ratio_se(a, a_se, b, b_se):
+    """a/b and its standard error (relative errors in quadrature)."""
+    r = a / b
+    return r, abs(r) * math.hypot(a_se / a, b_se / b)
+
+
+def cause_split(a, top, thesis_nu_eff, at300=None):
+    """The main run's fitted nu_eff over the thesis' (from its columns) as a product of measured factors: the
+    estimator (1/T, the fit's transfer on the run's own positions), resolution (the main run's corrected nu_eff
+    over the ladder's largest rung's, ``top`` = (n, nu_eff corrected, s.e., name)) and the remainder (that rung
+    over the thesis); with ``at300`` = (nu_eff, s.e.) of the ladder's fit, the remainder at the thesis' 300²."""
+    fit, fit_se = float(a["nu_eff_mean"]), float(a.get("nu_eff_se", math.nan))
+    T, T_se = float(a.get("omega2_transfer", math.nan)), float(a.get("omega2_transfer_std", 0.0))
+    y, y_se = float(a.get("nu_eff_corrected", math.nan)), float(a.get("nu_eff_corrected_se", math.nan))
+    if not all(_finite(x) and x > 0 for x in (fit, T, y, thesis_nu_eff)):
+        return "–"
+    n, y_top, y_top_se, _ = top
+    res, res_se = _ratio_se(y, y_se, y_top, y_top_se)
+    rem, rem_se = y_top / thesis_nu_eff, y_top_se / thesis_nu_eff
+    text = (f"×{fit / thesis_nu_eff:.3g} ± {fit_se / thesis_nu_eff:.2g} = estimator ×{1 / T:.3g} ± "
+            f"{T_se / T ** 2:.2g} · resolution {int(a['n_side'])}²→{n}² ×{res:.3g} ± {res_se:.2g} · remainder at "
+            f"{n}² ×{rem:.3g} ± {rem_se:.2g}")
+    if at300 is not None and _finite(at300[0]):
+        text += f" (at 300² by a + b/n: ×{at300[0] / thesis_nu_eff:.3g} ± {at300[1] / thesis_nu_eff:.2g})"
+    return text
+
+
+CAUSE_SPLIT = "nu_eff over the thesis' columns: the causes, measured"
 
 
 LADDER_AT_300 = "ladder: a + b/n at 300², nu_eff/nu corrected"

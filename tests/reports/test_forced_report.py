@@ -199,6 +199,7 @@ def test_main_row_carries_the_ladder_at_its_largest_n_and_its_extrapolation(summ
     assert df.loc[0, "ladder: a + b/n at 300², nu_eff/nu corrected"].startswith(f"{(2e-3 + 0.001) / nu:.4g}")
     assert df.loc[0, "ladder verdict (vs the thesis' columns)"].startswith(
         "reproduced" if abs(3e-3 - thesis_own_nu_eff("walls")) < 2e-5 else "not reproduced")
+    assert "resolution " in df.loc[0, "nu_eff over the thesis' columns: the causes, measured"]
     short = forced_table(rows[:2], ladder=names)
     assert "needs 3 rungs" in short.loc[0, "ladder: a + b/n at 300², nu_eff/nu corrected"]
     # a kernel row off the ladder at 48^2 moves along the ladder's line: x (f(300) / f(48))
@@ -212,6 +213,21 @@ def test_main_row_carries_the_ladder_at_its_largest_n_and_its_extrapolation(summ
     cubic.attrs["omega2_transfer"] = 0.2  # the correction cannot hold: no value
     df3 = forced_table(rows + [("cubic", "sweep", cubic, "c.nc")], ladder=names)
     assert df3.iloc[-1]["ladder: a + b/n at 300², nu_eff/nu corrected"].startswith("– (T = 0.20")
+
+
+def test_cause_split_factors_multiply_to_the_whole_gap():
+    """The main row's gap to the thesis' nu_eff is the product of the estimator's 1/T, the resolution ratio to the
+    ladder's top rung and the remainder there; each factor carries its standard error."""
+    import re
+    from reports.forced_tables import cause_split
+    a = {"nu_eff_mean": 4e-3, "nu_eff_se": 4e-5, "omega2_transfer": 0.5, "omega2_transfer_std": 0.01,
+         "nu_eff_corrected": 2e-3, "nu_eff_corrected_se": 2e-5, "n_side": 96}
+    text = cause_split(a, (192, 1.6e-3, 1.6e-5, "res192"), 1e-3, at300=(1.2e-3, 1e-4))
+    total, est, res, rem, far = (float(x) for x in re.findall(r"×([0-9.]+)", text))
+    assert (total, est, res, rem, far) == (4.0, 2.0, 1.25, 1.6, 1.2)
+    assert abs(est * res * rem - total) < 1e-9
+    assert "resolution 96²→192² ×1.25 ± 0.018" in text and "± 0.04 = estimator ×2 ± 0.04" in text
+    assert cause_split(dict(a, omega2_transfer=float("nan")), (192, 1.6e-3, 1.6e-5, "r"), 1e-3) == "–"
 
 
 def test_spectrum_caption_sets_both_estimators_slopes_beside_the_thesis(summaries):
