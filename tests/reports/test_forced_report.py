@@ -381,7 +381,6 @@ def test_time_step_pair_and_energy_gap_set_ours_beside_the_thesis_pair(summaries
     other_c = short.copy()
     other_c.attrs["sound_speed"] = 2 * float(main.attrs["sound_speed"])
     assert time_step_pairs([("long", main), ("c", other_c)]) == []
-    e = np.asarray(main["kinetic_energy"].values, float)
     t = np.asarray(main["time"].values, float)
     if np.count_nonzero(t >= 20) >= 3:
         assert f"E(60) = {float(main.attrs['kinetic_energy_end']):.4g}" in energy_gap_text(main)
