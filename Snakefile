@@ -21,22 +21,50 @@ if not workflow.overwrite_configfiles:
     configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 
 
+def _config_error(message):
+    files = ", ".join(os.path.relpath(str(f)) for f in workflow.configfiles) or "the config"
+    print(f"sphmix: config error in {files}: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+# YAML keeps the last of two equal keys in one mapping without a word (a run's settings split over two entries
+# lose the first); a profile file with one is refused instead.
+def _strict_yaml(path):
+    import yaml
+
+    class Strict(yaml.SafeLoader):
+        pass
+
+    def mapping(loader, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = loader.construct_object(key_node, deep=deep)
+            if key in seen:
+                _config_error(f"{os.path.relpath(str(path))} line {key_node.start_mark.line + 1}: key {key!r} "
+                              f"appears twice in one mapping (YAML would keep only the last); merge the two")
+            seen.add(key)
+        return loader.construct_mapping(node, deep=deep)
+
+    Strict.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
+    with open(path) as f:
+        return yaml.load(f, Loader=Strict)
+
+
+for _f in workflow.configfiles or [os.path.join(workflow.basedir, "config", "config.yaml")]:
+    if os.path.isfile(str(_f)):
+        _strict_yaml(_f)
+
+
 # A profile may start from another: `extends: config.yaml` (a file in config/) takes that profile and lays this one
 # over it, mappings merged key by key, anything else (lists, numbers) replaced (config/workstation.yaml does).
 def _extended(cfg, seen=()):
-    import yaml
-
     base_name = cfg.pop("extends", None)
     if not base_name:
         return cfg
     path = os.path.join(workflow.basedir, "config", str(base_name))
     if base_name in seen or not os.path.isfile(path):
-        files = ", ".join(os.path.relpath(str(f)) for f in workflow.configfiles) or "the config"
-        print(f"sphmix: config error in {files}: extends: {base_name!r} is not a profile in config/ (or extends "
-              f"itself)", file=sys.stderr)
-        sys.exit(2)
-    with open(path) as f:
-        base = _extended(yaml.safe_load(f) or {}, seen + (base_name,))
+        _config_error(f"extends: {base_name!r} is not a profile in config/ (or extends itself)")
+    base = _extended(_strict_yaml(path) or {}, seen + (base_name,))
 
     def merge(a, b):
         out = dict(a)

@@ -11,7 +11,7 @@ profile: workstation
 forced:
   runs:
     # the ladder of the main run (role sweep, in the resolution figure; the main run is 96^2), all to t = 60
-    res48: {t_end: 60}
+    res48: {t_end: 60, sweeps: [resolution]}   # not the sound-speed sweep's pair here (base64 and res64 are, at 64^2)
     res64: {role: sweep, n: 64, t_end: 60, sweeps: [resolution, sound_speed], label: "64²"}
     res128: {role: sweep, n: 128, t_end: 60, sweeps: [resolution, kernel],   # and the kernel sweep's Wendland row
              label: "128²"}
@@ -26,8 +26,8 @@ forced:
     # the sphmix method beside the main run, and the periodic box at its resolution (the default: 64^2 and 80^2)
     main_sphmix: {n: 96, t_end: 60}
     periodic: {n: 96}
-    # the sound-speed sweep at 64^2 to t = 15, base64 its time-step pair (the default profile: 48^2 to t = 10)
-    res48: {sweeps: [resolution]}
+    # the sound-speed sweep at 64^2 to t = 15, base64 its time-step pair to t = 30 and res64 c10's to t = 60 (the
+    # default profile: 48^2 to t = 10)
     c10: {n: 64, t_end: 60}   # the time-step pair of res64 at t = 60 (the thesis: E(60) 700 -> 1300)
     c20: {n: 64, t_end: 15}
     c40: {n: 64, t_end: 15}

@@ -307,6 +307,15 @@ def test_the_workstation_profile_extends_the_default_one(snakemake_in, tmp_path)
     assert_one_line_error(snakemake_in("-n", "--configfile", cfg), "extends", "no_such.yaml")
 
 
+def test_a_key_twice_in_one_mapping_is_refused(snakemake_in, tmp_path):
+    """YAML keeps the last of two equal keys silently (a run split over two entries loses the first's settings):
+    a profile file with one stops with one line naming the file, the line and the key; so does a base it extends."""
+    cfg = tmp_path / "twice.yaml"
+    cfg.write_text("extends: config.yaml\nprofile: twice\nforced:\n  runs:\n    res48: {t_end: 60}\n"
+                   "    res48: {sweeps: [resolution]}\n")
+    assert_one_line_error(snakemake_in("-n", "--configfile", cfg), "twice.yaml line 6", "'res48'", "appears twice")
+
+
 def test_configfile_replaces_the_default_profile(snakemake_in):
     """A --configfile replaces config/config.yaml instead of merging into it (else smoke would inherit the
     default profile's variants)."""
