@@ -19,8 +19,8 @@ from scipy.spatial import cKDTree
 
 from .kernel_transforms import clumping_length
 
-__all__ = ["nearest_neighbour_distances", "radial_density", "pooled_radial_density", "density_peak",
-           "clumping_measure", "kernel_clumping_summary", "clumping_prediction", "PREDICTION_TOLERANCE"]
+__all__ = ["nearest_neighbour_distances", "radial_density", "pooled_radial_density", "density_peak", "block_peaks",
+           "clumping_measure", "kernel_clumping_summary", "clumping_prediction", "PREDICTION_TOLERANCE", "PEAK_BLOCKS"]
 
 
 def _tree(x, y, box=None, origin=(0.0, 0.0)):
@@ -181,6 +181,7 @@ def kernel_clumping_summary(ds, from_time=0.0, n_pairs=90_000, region=0.75, bins
     edges, R, H = pooled_radial_density(frames, h, bins, box, origin, region, n_pairs, seed)
     qc = 0.5 * (edges[1:] + edges[:-1])
     q_peak, R_peak = density_peak(qc, R)
+    q_blocks = block_peaks(frames, h, bins, box, origin, region, n_pairs, seed)
     inner = qc < 0.25
     x, y = frames[-1]
     measures = clumping_measure(x, y, dp, h, close, box, origin)
@@ -198,8 +199,33 @@ def kernel_clumping_summary(ds, from_time=0.0, n_pairs=90_000, region=0.75, bins
         "frames": int(use.size), "pairs_used": int(H.sum()), "region": float(region), "seed": int(seed),
         "q_peak": q_peak, "R_peak": R_peak, "R_inner": float(np.mean(R[inner])) if np.any(inner) else math.nan,
         **sampling_errors(qc, R, H, q_peak, inner),
+        "q_peak_blocks": q_blocks.size, "q_peak_se": _standard_error(q_blocks),
         **{f"nn_{k}": v for k, v in measures.items()}})
     return out
+
+
+PEAK_BLOCKS = 4  # consecutive blocks of the window's frames whose R_rho peaks give the peak position's scatter
+
+
+def block_peaks(frames, h, bins=40, box=None, origin=(0.0, 0.0), region=None, n_pairs=None, seed=0,
+                blocks=PEAK_BLOCKS):
+    """The R_rho peak position q of each of up to ``blocks`` consecutive blocks of frames (each block drawing its
+    share of ``n_pairs``): the window scatter behind the pooled peak's standard error; empty below two frames."""
+    k = min(int(blocks), len(frames))
+    if k < 2:
+        return np.zeros(0)
+    share = None if n_pairs is None else max(int(n_pairs) // k, 1)
+    out = []
+    for j, idx in enumerate(np.array_split(np.arange(len(frames)), k)):
+        edges, R, _ = pooled_radial_density([frames[i] for i in idx], h, bins, box, origin, region, share, seed + j)
+        out.append(density_peak(0.5 * (edges[1:] + edges[:-1]), R)[0])
+    return np.asarray(out, float)
+
+
+def _standard_error(values):
+    v = np.asarray(values, float)
+    v = v[np.isfinite(v)]
+    return float(np.std(v, ddof=1) / math.sqrt(v.size)) if v.size >= 2 else math.nan
 
 
 def sampling_errors(qc, R, H, q_peak, inner):

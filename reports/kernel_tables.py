@@ -82,7 +82,8 @@ def kernels_table(runs, cost):
             "q0 (spline point)": float(a["q0"]) if a["kernel"] == "generalised_cubic" else
             (1.0 if a["kernel"] == "cubic_spline" else math.nan),
             "Δp/h": float(a["dp_over_h"]),
-            "R_ρ peak q": float(a["q_peak"]), "R_ρ peak": float(a["R_peak"]),
+            "R_ρ peak q": float(a["q_peak"]), "R_ρ peak q s.e. (window blocks)": float(a.get("q_peak_se", math.nan)),
+            "R_ρ peak": float(a["R_peak"]),
             "R_ρ peak s.e. (Poisson)": float(a.get("R_peak_se", math.nan)), "mean R_ρ, q < 0.25": float(a["R_inner"]),
             "mean R_ρ, q < 0.25 s.e. (Poisson)": float(a.get("R_inner_se", math.nan)),
             "predicted q* (2D transform)": clumping_prediction(a)[0],

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from analysis import kernel_transforms as kt
-from analysis.clumping import PREDICTION_TOLERANCE, clumping_prediction
+from analysis.clumping import PEAK_BLOCKS, PREDICTION_TOLERANCE, clumping_prediction
 from analysis.literature import LITERATURE as L
 
 from ..kernel_tables import thesis_nu_eff_over_wendland
@@ -43,9 +43,15 @@ def _setting(run):
             f"{float(a['region']):g})")
 
 
+def _peak_q(a):
+    """The R_rho peak position with its standard error from the window's blocks where there is one."""
+    se = float(a.get("q_peak_se", float("nan")))
+    return _f(a["q_peak"], ".2f") + (f" ± {se:.2f}" if isfinite(se) else "")
+
+
 def _peak(run):
     a = _c(run)
-    return f"peak of R_ρ at q = {_f(a['q_peak'], '.2f')} (R_ρ = {_f(a['R_peak'], '.2f')})"
+    return f"peak of R_ρ at q = {_peak_q(a)} (R_ρ = {_f(a['R_peak'], '.2f')})"
 
 
 def _minimum_between(run, lo, hi):
@@ -130,7 +136,7 @@ def fig7_3(runs):
         pred += verdict == "predicted"
         at_q0 += isfinite(qp) and abs(qp - q0) <= PREDICTION_TOLERANCE
         want = f"q* = {qs:.2f}" if isfinite(qs) else "no clumping (Ŵ > 0)"
-        parts.append(f"q0 = {q0:g}: peak at q = {_f(a['q_peak'], '.2f')} (R_ρ = {_f(a['R_peak'], '.2f')}), "
+        parts.append(f"q0 = {q0:g}: peak at q = {_peak_q(a)} (R_ρ = {_f(a['R_peak'], '.2f')}), "
                      f"predicted {want}: {verdict}")
     n = len(runs)
     return (f"R_ρ of the generalised cubic (7.2.2) at several spline points q0 (cf. Fig. 7.3; dashed: q0; ▼: the "
@@ -139,7 +145,8 @@ def fig7_3(runs):
             f"of (7.5.2): the longest wavelength at which Ŵ < 0 sets the pair separation, q* = 1/k̄ at Ŵ's first "
             f"negative k̄ (analysis.kernel_transforms.clumping_length), and a kernel whose Ŵ stays positive does not "
             f"clump. Ours ({int(_c(runs[0])['n_side'])}², Δp/h = {float(_c(runs[0])['dp_over_h']):.2f}): "
-            + "; ".join(parts) + f". The mechanism predicts {pred} of {n} (peak within {PREDICTION_TOLERANCE:g} h "
+            + "; ".join(parts) + f" (± the standard error of the peak over {PEAK_BLOCKS} consecutive blocks of "
+            f"the window's snapshots). The mechanism predicts {pred} of {n} (peak within {PREDICTION_TOLERANCE:g} h "
             f"of q*, or, where none is predicted, no peak above 1.2 or the peak at Δp/h: regular); the thesis' observation, a peak at q0, holds for "
             f"{at_q0} of {n}: what fails is Fig. 7.3's reading, which follows from the printed (7.5.2), not the "
             f"mechanism.")
@@ -234,13 +241,13 @@ def fig7_11(runs=()):
 def _prediction_text(runs):
     """The exact 2D transform's predicted clumping lengths q* (clumping_length) at the thesis' spline points, and
     beside them the measured R_rho peaks of the q0 sweep (Fig. 7.3) where it ran."""
-    measured = {round(_q0_of(_c(r)), 3): float(_c(r).get("q_peak", float("nan"))) for r in runs}
+    measured = {round(_q0_of(_c(r)), 3): _c(r) for r in runs}
     parts = []
     for q0 in (0.5, 0.75, 1.0, 1.5):
         qs = kt.clumping_length("tuned_cubic", q0)
         txt = f"q0 = {q0:g}: " + (f"q* = {qs:.2f}" if isfinite(qs) else "none (Ŵ > 0)")
         if q0 in measured:
-            txt += f", measured peak {_f(measured[q0], '.2f')}"
+            txt += f", measured peak {_peak_q(measured[q0])}"
         parts.append(txt)
     return ("The thesis' mechanism with the 2D transform (the longest wavelength where Ŵ < 0 sets the pair "
             "separation q* = 1/k̄): " + "; ".join(parts) + " (Fig. 7.3's caption gives each run's verdict).")

@@ -162,3 +162,27 @@ def test_sampling_errors_are_poisson_on_the_pair_counts():
     e = sampling_errors(qc, R, H, 0.98, qc < 0.25)
     assert e["R_peak_se"] == pytest.approx(1.4 / 10.0) and e["R_inner_se"] == pytest.approx(0.6 / 10.0)
     assert np.isnan(sampling_errors(qc, R, np.array([0, 0, 4, 0]), 1.0, qc < 0.25)["R_inner_se"])
+
+
+def test_block_peaks_give_the_peak_position_its_window_scatter():
+    """Frames of jittered lattices: the same spacing in every block puts every block's R_rho peak at dp/h (a small
+    scatter); blocks of two spacings (the first half of the window one, the second another) split their peaks,
+    and the standard error of the pooled peak grows with the split; one frame has no scatter to give."""
+    from analysis.clumping import _standard_error, block_peaks
+
+    rng = np.random.default_rng(5)
+    h = 0.05
+
+    def lattice(dp):
+        g = np.arange(-0.75, 0.75, dp)
+        X, Y = np.meshgrid(g, g, indexing="ij")
+        return X.ravel() + rng.normal(0, 0.03 * dp, X.size), Y.ravel() + rng.normal(0, 0.03 * dp, X.size)
+
+    same = [lattice(0.06) for _ in range(8)]   # the nearest ring (4 at dp) is R_rho's highest
+    q = block_peaks(same, h, bins=40, region=0.75, n_pairs=40_000)
+    assert q.size == 4 and np.allclose(q, 1.2, atol=0.05) and _standard_error(q) < 0.02
+    split = [lattice(0.06) for _ in range(4)] + [lattice(0.045) for _ in range(4)]
+    q2 = block_peaks(split, h, bins=40, region=0.75, n_pairs=40_000)
+    assert np.allclose(q2[:2], 1.2, atol=0.05) and np.allclose(q2[2:], 0.9, atol=0.05)
+    assert _standard_error(q2) == pytest.approx(np.std(q2, ddof=1) / 2) and _standard_error(q2) > 0.04
+    assert block_peaks(same[:1], h).size == 0 and np.isnan(_standard_error([]))

@@ -112,6 +112,11 @@ def test_captions_state_the_verdicts_from_the_data(runs):
     assert "The mechanism predicts 2 of 2" in both and "a peak at q0, holds for 2 of 2" in both
     q05 = kc.fig7_3([_with(q150, q0=0.5, q_peak=0.77, R_peak=1.5)])
     assert "predicted q* = 0.87: predicted" in q05 and "a peak at q0, holds for 0 of 1" in q05
+    # the peak position carries its window scatter where the summary has one
+    assert "peak at q = 0.77 ± 0.03 (R_ρ" in kc.fig7_3([_with(q150, q0=0.5, q_peak=0.77, q_peak_se=0.03,
+                                                              R_peak=1.5)])
+    assert "peak at q = 0.77 (R_ρ" in kc.fig7_3([_with(q150, q0=0.5, q_peak=0.77, q_peak_se=float("nan"),
+                                                        R_peak=1.5)])
     assert "not predicted" in kc.fig7_3([_with(q150, q_peak=1.0, R_peak=1.6, dp_over_h=0.51)])  # a clump at q = 1
     # anti-clumping: a difference counts only outside 2 combined Poisson errors (the thesis' '-2 %' vs +-3.5 %)
     ac = kc.anticlump([_with(cubic, R_inner=0.3, R_inner_se=0.02), _with(cubic, R_inner=0.1, R_inner_se=0.02)])
