@@ -204,7 +204,7 @@ def kernel_clumping_summary(ds, from_time=0.0, n_pairs=90_000, region=0.75, bins
     return out
 
 
-PEAK_BLOCKS = 4  # consecutive blocks of the window's frames whose R_rho peaks give the peak position's scatter
+PEAK_BLOCKS = 8  # at most this many consecutive blocks of the window's frames give the peak position's scatter
 
 
 def block_peaks(frames, h, bins=40, box=None, origin=(0.0, 0.0), region=None, n_pairs=None, seed=0,

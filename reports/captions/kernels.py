@@ -145,7 +145,7 @@ def fig7_3(runs):
             f"of (7.5.2): the longest wavelength at which Ŵ < 0 sets the pair separation, q* = 1/k̄ at Ŵ's first "
             f"negative k̄ (analysis.kernel_transforms.clumping_length), and a kernel whose Ŵ stays positive does not "
             f"clump. Ours ({int(_c(runs[0])['n_side'])}², Δp/h = {float(_c(runs[0])['dp_over_h']):.2f}): "
-            + "; ".join(parts) + f" (± the standard error of the peak over {PEAK_BLOCKS} consecutive blocks of "
+            + "; ".join(parts) + f" (± the standard error of the peak over up to {PEAK_BLOCKS} consecutive blocks of "
             f"the window's snapshots). The mechanism predicts {pred} of {n} (peak within {PREDICTION_TOLERANCE:g} h "
             f"of q*, or, where none is predicted, no peak above 1.2 or the peak at Δp/h: regular); the thesis' observation, a peak at q0, holds for "
             f"{at_q0} of {n}: what fails is Fig. 7.3's reading, which follows from the printed (7.5.2), not the "

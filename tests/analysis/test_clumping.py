@@ -180,9 +180,9 @@ def test_block_peaks_give_the_peak_position_its_window_scatter():
 
     same = [lattice(0.06) for _ in range(8)]   # the nearest ring (4 at dp) is R_rho's highest
     q = block_peaks(same, h, bins=40, region=0.75, n_pairs=40_000)
-    assert q.size == 4 and np.allclose(q, 1.2, atol=0.05) and _standard_error(q) < 0.02
+    assert q.size == 8 and np.allclose(q, 1.2, atol=0.05) and _standard_error(q) < 0.02
     split = [lattice(0.06) for _ in range(4)] + [lattice(0.045) for _ in range(4)]
     q2 = block_peaks(split, h, bins=40, region=0.75, n_pairs=40_000)
-    assert np.allclose(q2[:2], 1.2, atol=0.05) and np.allclose(q2[2:], 0.9, atol=0.05)
-    assert _standard_error(q2) == pytest.approx(np.std(q2, ddof=1) / 2) and _standard_error(q2) > 0.04
+    assert np.allclose(q2[:4], 1.2, atol=0.05) and np.allclose(q2[4:], 0.9, atol=0.05)
+    assert _standard_error(q2) == pytest.approx(np.std(q2, ddof=1) / np.sqrt(8)) and _standard_error(q2) > 0.04
     assert block_peaks(same[:1], h).size == 0 and np.isnan(_standard_error([]))
