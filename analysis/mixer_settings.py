@@ -52,6 +52,7 @@ def settings_sweep(ds, summary, colourings, slope_window, seed, min_length_dp):
             "slope_window": min(float(slope_window), float(st[-1]))}
     cases = settings_cases(a, slope_window, st[-1], int(seed), min_length_dp)
     slopes, used_end, resolved, windows = [], [], [], []
+    ceilings = {}   # (colouring, seed, inner radius for the inner colouring): the same ceiling for every case
     for _, change in cases:
         c = {**base, **change}
         colours = colour_fields(X[0], Y[0], params, {**colourings, "inner_radius": c["inner_radius"]})
@@ -60,7 +61,11 @@ def settings_sweep(ds, summary, colourings, slope_window, seed, min_length_dp):
         for i, name in enumerate(MIXING_COLOURINGS):
             curve = nominal_curves[i] if name != "inner" or "inner_radius" not in change else np.array(
                 [mixing_and_segregation(X[k], Y[k], colours[name], lengths)[0] for k in range(st.size)])
-            ceiling = mixing_and_segregation(X[0], Y[0], permuted_colouring(colours[name], c["seed"]), lengths)[0]
+            key = (name, c["seed"], c["inner_radius"] if name == "inner" else None)
+            if key not in ceilings:
+                ceilings[key] = mixing_and_segregation(X[0], Y[0], permuted_colouring(colours[name], c["seed"]),
+                                                       lengths)[0]
+            ceiling = ceilings[key]
             used = headroom_used(curve, curve[0], ceiling)
             s_row.append([initial_slope(st, used[:, j], c["slope_window"]) if ok[j] and np.isfinite(used[:, j]).all()
                           else np.nan for j in range(lengths.size)])
